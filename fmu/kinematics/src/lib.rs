@@ -1,0 +1,44 @@
+//! Planar kinematics and dynamics of a 3-joint serial arm that holds an object
+//! rigidly (paper eq. (1)-(2), SPEC sections 2-3).
+//!
+//! Angles are absolute link headings `psi_k = psi_0 + sum_{j<=k} s_j q_j`. Every
+//! quantity is computed from one [`ChainState`], so the plant and the
+//! controller share the same code and the same Baxter data.
+
+mod baxter;
+mod chain;
+
+pub use baxter::{baxter_left, baxter_right, BAXTER_JOINT_DAMPING, BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT};
+pub use chain::{ChainState, IkError, Link, PlanarArm};
+
+use nalgebra::{Matrix2, Vector2};
+
+/// Rotation by `angle` in the plane.
+#[inline]
+pub fn rot(angle: f64) -> Matrix2<f64> {
+    let (s, c) = angle.sin_cos();
+    Matrix2::new(c, -s, s, c)
+}
+
+/// `v` turned by +90 degrees: `d/dpsi (R(psi) v) = perp(R(psi) v)`.
+#[inline]
+pub fn perp(v: Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(-v.y, v.x)
+}
+
+/// Planar cross product `a x b` (z component).
+#[inline]
+pub fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// Angle wrapped to (-pi, pi].
+pub fn wrap_angle(a: f64) -> f64 {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let r = (a + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
+    if r <= -std::f64::consts::PI {
+        r + two_pi
+    } else {
+        r
+    }
+}
