@@ -73,6 +73,10 @@ pub trait Model: Send + Sized + 'static {
     const GUID: &'static str;
     /// `description` attribute of the model description.
     const DESCRIPTION: &'static str;
+    /// `DefaultExperiment stopTime` of the model description.
+    const DEFAULT_STOP_TIME: f64 = 20.0;
+    /// `DefaultExperiment stepSize` of the model description.
+    const DEFAULT_STEP: f64 = 1e-3;
 
     fn variables() -> &'static [Variable];
     fn units() -> &'static [Unit];
@@ -83,10 +87,21 @@ pub trait Model: Send + Sized + 'static {
     /// `fmi2ExitInitializationMode`: validate the parameters (messages name
     /// the parameter and its value) and compute the initial outputs.
     /// `start_time` is the `startTime` of `fmi2SetupExperiment`.
-    fn initialize(&mut self, values: &mut [f64], start_time: f64, log: &mut dyn Log) -> Result<(), String>;
+    fn initialize(
+        &mut self,
+        values: &mut [f64],
+        start_time: f64,
+        log: &mut dyn Log,
+    ) -> Result<(), String>;
 
     /// `fmi2DoStep` from `t` to `t + h` (`h > 0`, finite; checked by the layer).
-    fn do_step(&mut self, values: &mut [f64], t: f64, h: f64, log: &mut dyn Log) -> Result<(), String>;
+    fn do_step(
+        &mut self,
+        values: &mut [f64],
+        t: f64,
+        h: f64,
+        log: &mut dyn Log,
+    ) -> Result<(), String>;
 
     /// Append the model's internal state (not the value buffer, which the
     /// layer saves itself) to `out`, pointer-free.

@@ -1,14 +1,35 @@
-pub fn add(left: u64, right: u64) -> u64 {
-    left + right
-}
+//! Global adaptive neural-network (GANN) control of a bimanual robot: the
+//! controller of Yang et al., "Neural Control of Bimanual Robots with
+//! Guaranteed Global Stability and Motion Precision" (IEEE TII 2017),
+//! section III, as fixed by SPEC section 5. Pure Rust, no FFI.
+//!
+//! One [`Controller`] drives both planar 3-joint arms that hold one object:
+//!
+//! 1. shared pose estimate `x̂ = ½ (p_1(q_1) + p_2(q_2))`, `e = x̂ − x_d` (SPEC 5.1);
+//! 2. funnel (9), transformed error (10)-(11), transient control (15) — [`funnel`];
+//! 3. virtual control (19) and its analytic derivative — [`virtual_control`];
+//! 4. RBF network (23)-(24) with two input groups, Kronecker regressor — [`rbf`];
+//! 5. switching (30)-(31) — [`switching`]; robust term (33) — [`robust`];
+//! 6. torque law (32) with saturation and adaptation (34) — [`Controller::step`].
+//!
+//! Ablations ([`Mode`]): `u1` drops `F̂`, the robust term and adaptation; `u2`
+//! additionally sets `P = 0` and `σ = 0`.
+//!
+//! Outside the funnel (some `ξ_k ≥ 1`) the law (15) is undefined: `ξ_k` is
+//! clamped to `xi_max < 1` in (15), every output stays finite,
+//! [`Outputs::outside_funnel`] is raised and [`Outputs::left_funnel_now`]
+//! marks the step at which the error left (the FMU logs one warning there).
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+#![allow(clippy::needless_range_loop)]
 
-    #[test]
-    fn it_works() {
-        let result = add(2, 2);
-        assert_eq!(result, 4);
-    }
-}
+pub mod controller;
+pub mod funnel;
+pub mod params;
+pub mod rbf;
+pub mod robust;
+pub mod switching;
+pub mod virtual_control;
+
+pub use controller::{column_norm_sq, Arm, ArmOutputs, Controller, DynamicState, Inputs, Outputs, StepError};
+pub use params::{ArmParams, FunnelParams, Mode, NnParams, ParamError, Params, RobustParams, SwitchParams, ARM_NAMES};
+pub use rbf::Rbf;

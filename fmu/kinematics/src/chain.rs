@@ -174,16 +174,7 @@ impl PlanarArm {
 
     /// Joint-space mass matrix `M_i(q_i)` of (2) (arm links only).
     pub fn mass_matrix(&self, q: &Vector3<f64>) -> Matrix3<f64> {
-        let cs = self.state(q, &Vector3::zeros());
-        let mut m = Matrix3::zeros();
-        for k in 0..3 {
-            let link = &self.links[k];
-            let c = cs.joint[k] + rot(cs.psi[k]) * link.com;
-            let jv = cs.point_jacobian(c, k);
-            let jw = cs.heading_jacobian(k);
-            m += link.mass * jv.transpose() * jv + link.izz * jw.transpose() * jw;
-        }
-        m
+        self.mass_and_bias(&self.state(q, &Vector3::zeros())).0
     }
 
     /// Coriolis/centrifugal matrix `C_i(q_i, q̇_i)` of (2), `C = Σ m Jvᵀ J̇v`,
@@ -192,11 +183,31 @@ impl PlanarArm {
         let cs = self.state(q, qd);
         let mut c = Matrix3::zeros();
         for k in 0..3 {
-            let link = &self.links[k];
-            let p = cs.joint[k] + rot(cs.psi[k]) * link.com;
-            c += link.mass * cs.point_jacobian(p, k).transpose() * cs.point_jacobian_dot(p, k);
+            let p = self.link_com(&cs, k);
+            c += self.links[k].mass * cs.point_jacobian(p, k).transpose() * cs.point_jacobian_dot(p, k);
         }
         c
+    }
+
+    /// `(M(q), C(q, q̇) q̇)` of (2) at a chain state, from `T = Σ ½ m |v_c|² + ½ I ψ̇²`:
+    /// `M = Σ m Jvᵀ Jv + I Jwᵀ Jw`, `C q̇ = Σ m Jvᵀ (J̇v q̇)`.
+    pub fn mass_and_bias(&self, cs: &ChainState) -> (Matrix3<f64>, Vector3<f64>) {
+        let mut m = Matrix3::zeros();
+        let mut bias = Vector3::zeros();
+        for k in 0..3 {
+            let link = &self.links[k];
+            let p = self.link_com(cs, k);
+            let jv = cs.point_jacobian(p, k);
+            let jw = cs.heading_jacobian(k);
+            m += link.mass * jv.transpose() * jv + link.izz * jw.transpose() * jw;
+            bias += link.mass * jv.transpose() * cs.point_bias(p, k);
+        }
+        (m, bias)
+    }
+
+    /// Centre of mass of link `k` in the world.
+    fn link_com(&self, cs: &ChainState, k: usize) -> Vector2<f64> {
+        cs.joint[k] + rot(cs.psi[k]) * self.links[k].com
     }
 
     /// Kinetic energy `½ q̇ᵀ M q̇` of the links.

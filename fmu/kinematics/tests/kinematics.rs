@@ -150,3 +150,15 @@ fn arms_mirror_each_other() {
         assert!((flip * ml * flip - mr).abs().max() < 1e-12, "{ml} {mr}");
     }
 }
+
+#[test]
+fn velocity_product_term_is_coriolis_times_qdot() {
+    let qd = Vector3::new(0.3, 1.2, -0.8);
+    for arm in arms() {
+        for q in configurations(&arm) {
+            let (m, bias) = arm.mass_and_bias(&arm.state(&q, &qd));
+            assert!((m - arm.mass_matrix(&q)).abs().max() < 1e-14);
+            assert!((bias - arm.coriolis_matrix(&q, &qd) * qd).norm() < 1e-12);
+        }
+    }
+}

@@ -1,14 +1,187 @@
-pub fn add(left: u64, right: u64) -> u64 {
-    left + right
+//! The bimanual plant: arm dynamics (2) with friction and torque limits, the
+//! object dynamics (3), and a stiff compliant grasp (SPEC section 3) that makes
+//! the internal force (5) physical.
+//!
+//! State apart from the system (as in Drake): [`Plant`] holds parameters and
+//! computes; [`State`] is a plain vector of 18 numbers.
+
+mod params;
+
+pub use params::{ParamError, PlantParams};
+
+use kinematics::{baxter_left, baxter_right, cross, perp, rot, wrap_angle, ChainState, IkError, PlanarArm};
+use nalgebra::{SVector, Vector2, Vector3};
+
+/// `[q_left, q̇_left, q_right, q̇_right, x_object, ẋ_object]`, each in R³.
+pub type State = SVector<f64, 18>;
+
+/// Arm index: 0 left, 1 right.
+pub const ARMS: [usize; 2] = [0, 1];
+
+fn block(s: &State, i: usize) -> Vector3<f64> {
+    s.fixed_rows::<3>(3 * i).into_owned()
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+/// Joint angles of arm `i`.
+pub fn q(s: &State, i: usize) -> Vector3<f64> {
+    block(s, 2 * i)
+}
+/// Joint velocities of arm `i`.
+pub fn qd(s: &State, i: usize) -> Vector3<f64> {
+    block(s, 2 * i + 1)
+}
+/// Object pose `(x, y, θ)`.
+pub fn pose(s: &State) -> Vector3<f64> {
+    block(s, 4)
+}
+/// Object velocity `(ẋ, ẏ, θ̇)`.
+pub fn velocity(s: &State) -> Vector3<f64> {
+    block(s, 5)
+}
 
-    #[test]
-    fn it_works() {
-        let result = add(2, 2);
-        assert_eq!(result, 4);
+/// What the grasp of one arm does at a state.
+#[derive(Clone, Copy, Debug)]
+pub struct Grasp {
+    /// Wrench `(F_x, F_y, M_z)` the object exerts on the gripper, at the grasp point.
+    pub on_gripper: Vector3<f64>,
+    /// The same wrench as a generalized force conjugate to the object pose
+    /// through the arm's rigid kinematics: `F_oe,i` with `J_iᵀ F_oe,i = J_gᵀ w`.
+    pub on_gripper_at_object: Vector3<f64>,
+    /// Generalized force on the object `(F_x, F_y, M_z about its origin)`.
+    pub on_object: Vector3<f64>,
+    /// Joint torques the grasp applies to the arm.
+    pub joint_torque: Vector3<f64>,
+    /// Elastic energy of the grasp spring, J.
+    pub energy: f64,
+}
+
+/// Two Baxter arms and the object, with their parameters.
+#[derive(Clone, Debug)]
+pub struct Plant {
+    pub arms: [PlanarArm; 2],
+    pub params: PlantParams,
+}
+
+impl Plant {
+    /// A plant with the Baxter arms of SPEC section 2; fails on invalid parameters.
+    pub fn new(params: PlantParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Plant { arms: [baxter_left(), baxter_right()], params })
+    }
+
+    /// Both arms at the inverse kinematics of `pose`, everything at rest, the
+    /// grasp undeflected.
+    pub fn initial_state(&self, pose: &Vector3<f64>) -> Result<State, (usize, IkError)> {
+        let mut s = State::zeros();
+        for i in ARMS {
+            let q = self.arms[i].inverse_kinematics(pose).map_err(|e| (i, e))?;
+            s.fixed_rows_mut::<3>(6 * i).copy_from(&q);
+        }
+        s.fixed_rows_mut::<3>(12).copy_from(pose);
+        Ok(s)
+    }
+
+    /// Torque actually applied: the command saturated to the joint limits.
+    pub fn saturate(&self, tau: &Vector3<f64>) -> Vector3<f64> {
+        tau.zip_map(&self.params.tau_max, |t, m| t.clamp(-m, m))
+    }
+
+    /// Spring-damper between gripper `i` and its grasp frame on the object (SPEC 3).
+    pub fn grasp(&self, i: usize, cs: &ChainState, s: &State) -> Grasp {
+        let arm = &self.arms[i];
+        let p = &self.params;
+        let (x, v) = (pose(s), velocity(s));
+        let r = rot(x.z) * arm.grasp_point;
+        let grip = arm.grasp_position(cs);
+        let deflection = grip - (Vector2::new(x.x, x.y) + r);
+        let slip = cs.point_velocity(grip, 2) - (Vector2::new(v.x, v.y) + v.z * perp(r));
+        let twist = wrap_angle(cs.psi[2] - (x.z + arm.grip_heading));
+        let twist_rate = cs.psi_dot[2] - v.z;
+        let force = -p.k_lin * deflection - p.d_lin * slip;
+        let moment = -p.k_rot * twist - p.d_rot * twist_rate;
+        let on_gripper = Vector3::new(force.x, force.y, moment);
+        // Object origin as the arm's rigid kinematics sees it (1).
+        let lever = rot(cs.psi[2] - arm.grip_heading) * arm.grasp_point;
+        Grasp {
+            on_gripper,
+            on_gripper_at_object: Vector3::new(force.x, force.y, moment + cross(lever, force)),
+            // −force acts at the object's grasp point x + r.
+            on_object: Vector3::new(-force.x, -force.y, -moment - cross(r, force)),
+            joint_torque: cs.rigid_jacobian(grip, 2).transpose() * on_gripper,
+            energy: 0.5 * p.k_lin * deflection.norm_squared() + 0.5 * p.k_rot * twist * twist,
+        }
+    }
+
+    /// Joint friction `b q̇ + τ_c tanh(q̇ / v_c)` (SPEC 4).
+    pub fn friction(&self, qd: &Vector3<f64>) -> Vector3<f64> {
+        let p = &self.params;
+        Vector3::from_fn(|k, _| p.viscous[k] * qd[k] + p.coulomb[k] * (qd[k] / p.v_coulomb).tanh())
+    }
+
+    /// `ṡ` for applied (already saturated) torques: (2) for each arm with the
+    /// grasp wrench, (3) for the object (no Coriolis term in world coordinates, G = 0).
+    pub fn derivative(&self, s: &State, tau: &[Vector3<f64>; 2]) -> State {
+        let mut ds = State::zeros();
+        let mut object_force = Vector3::zeros();
+        for i in ARMS {
+            let (q, qd) = (q(s, i), qd(s, i));
+            let cs = self.arms[i].state(&q, &qd);
+            let (m, bias) = self.arms[i].mass_and_bias(&cs);
+            let g = self.grasp(i, &cs, s);
+            object_force += g.on_object;
+            let rhs = tau[i] - bias - self.friction(&qd) + g.joint_torque;
+            let qdd = m.cholesky().expect("mass matrix is positive definite").solve(&rhs);
+            ds.fixed_rows_mut::<3>(6 * i).copy_from(&qd);
+            ds.fixed_rows_mut::<3>(6 * i + 3).copy_from(&qdd);
+        }
+        let p = &self.params;
+        let acc = Vector3::new(object_force.x / p.object_mass, object_force.y / p.object_mass, object_force.z / p.object_inertia);
+        ds.fixed_rows_mut::<3>(12).copy_from(&velocity(s));
+        ds.fixed_rows_mut::<3>(15).copy_from(&acc);
+        ds
+    }
+
+    /// Advance `s` by `h` under the commanded torques held constant: RK4 with
+    /// equal substeps no longer than `h_internal`.
+    pub fn advance(&self, s: &State, tau_cmd: &[Vector3<f64>; 2], h: f64) -> State {
+        let tau = [self.saturate(&tau_cmd[0]), self.saturate(&tau_cmd[1])];
+        let n = (h / self.params.h_internal - 1e-9).ceil().max(1.0) as usize;
+        let dt = h / n as f64;
+        let mut x = *s;
+        for _ in 0..n {
+            let k1 = self.derivative(&x, &tau);
+            let k2 = self.derivative(&(x + 0.5 * dt * k1), &tau);
+            let k3 = self.derivative(&(x + 0.5 * dt * k2), &tau);
+            let k4 = self.derivative(&(x + dt * k3), &tau);
+            x += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        }
+        x
+    }
+
+    /// Grasp of both arms at `s`.
+    pub fn grasps(&self, s: &State) -> [Grasp; 2] {
+        ARMS.map(|i| self.grasp(i, &self.arms[i].state(&q(s, i), &qd(s, i)), s))
+    }
+
+    /// Internal force (5) with `D_1 = D_2 = ½ I`: `f_1 = ½ (F_oe,1 − F_oe,2)`, `f_2 = −f_1`.
+    pub fn internal_force(&self, s: &State) -> Vector3<f64> {
+        let [l, r] = self.grasps(s);
+        0.5 * (l.on_gripper_at_object - r.on_gripper_at_object)
+    }
+
+    /// Total mechanical energy: links, object and grasp springs, J.
+    pub fn energy(&self, s: &State) -> f64 {
+        let p = &self.params;
+        let v = velocity(s);
+        let object = 0.5 * p.object_mass * (v.x * v.x + v.y * v.y) + 0.5 * p.object_inertia * v.z * v.z;
+        let grasps = self.grasps(s);
+        object
+            + ARMS.iter().map(|&i| self.arms[i].kinetic_energy(&q(s, i), &qd(s, i)) + grasps[i].energy).sum::<f64>()
+    }
+
+    /// Joint angles as a 14-bit (or `bits`) encoder reports them.
+    pub fn quantize(q: &Vector3<f64>, bits: u32) -> Vector3<f64> {
+        let tick = 2.0 * std::f64::consts::PI / f64::from(2u32.pow(bits.min(31)));
+        q.map(|a| (a / tick).round() * tick)
     }
 }

@@ -1,0 +1,1 @@
+"""Co-simulation bench of the GANN bimanual controller and the Baxter plant FMUs."""

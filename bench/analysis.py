@@ -1,0 +1,218 @@
+"""Metrics of recorded runs, measured on the TRUE object pose from the plant."""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .master import Result
+
+AXES = ("x", "y", "theta")
+SIDES = ("left", "right")
+JOINTS = tuple(f"{side}.{k}" for side in ("left", "right") for k in (1, 2, 3))
+LAST = 5.0
+"""Length (s) of the steady-state window at the end of a run."""
+
+
+def vector(r: Result, fmt: str) -> np.ndarray:
+    """Parameter vector `fmt.format(k)`, k = 1..3, e.g. vector(r, 'controller.rho0[{}]')."""
+    return np.array([r.parameters[fmt.format(k)] for k in (1, 2, 3)])
+
+
+def funnel(r: Result) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper bound (n, 3) of eq. (9) recomputed from the controller parameters."""
+    rho0, rho_inf, a = (vector(r, f"controller.{p}[{{}}]") for p in ("rho0", "rho_inf", "a"))
+    phi = (rho0 - rho_inf) * np.exp(-np.outer(r.time, a)) + rho_inf
+    return -vector(r, "controller.beta1[{}]") * phi, vector(r, "controller.beta2[{}]") * phi
+
+
+def controller_bounds(r: Result) -> tuple[np.ndarray, np.ndarray]:
+    """The bounds the controller reported, (n, 3) each."""
+    return r.stack("controller.bound_lower[{}]"), r.stack("controller.bound_upper[{}]")
+
+
+def true_error(r: Result) -> np.ndarray:
+    """Plant object pose minus x_d, (n, 3); the heading difference wrapped to (-pi, pi]."""
+    e = np.column_stack([r["plant.object.x"], r["plant.object.y"], r["plant.object.theta"]]) - r.stack(
+        "reference.xd[{}]"
+    )
+    e[:, 2] = -np.remainder(-e[:, 2] + np.pi, 2 * np.pi) + np.pi
+    return e
+
+
+def funnel_ratio(e: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """xi of eq. (10)-(11): e / upper for e >= 0, e / lower otherwise; < 1 inside the funnel."""
+    return np.where(e >= 0, e / upper, e / lower)
+
+
+def internal_force_error(r: Result) -> np.ndarray:
+    """Plant f_1 (left.f) minus the desired f_d1 (controller left.fd), (n, 3)."""
+    return r.stack("plant.left.f[{}]") - vector(r, "controller.left.fd[{}]")
+
+
+def last(r: Result, seconds: float = LAST) -> np.ndarray:
+    """Mask of the samples in the last `seconds` of the run."""
+    return r.time >= r.time[-1] - seconds - 1e-9
+
+
+def rms(x: np.ndarray, axis: int = 0) -> np.ndarray:
+    return np.sqrt(np.mean(np.square(x), axis=axis))
+
+
+@dataclass
+class Summary:
+    """Per-run metrics. Arrays are per axis (x, y, theta), per joint (JOINTS) or per arm (left, right)."""
+
+    mode: str
+    max_ratio: np.ndarray  # max over the run of |e| / bound (true pose, recomputed funnel)
+    first_exit: float  # first time (s) the true error left the funnel, nan if never
+    max_ratio_controller: np.ndarray  # max of |e| / bound with the controller's own e
+    last_rms: np.ndarray  # RMS |e| over the last LAST s (m, m, rad)
+    last_max: np.ndarray  # max |e| over the last LAST s
+    rho_inf: np.ndarray
+    force_mean: np.ndarray  # internal force error over the last LAST s (N, N, N.m)
+    force_rms: np.ndarray
+    tau_max: np.ndarray  # max |applied torque| per joint (N.m)
+    saturated: np.ndarray  # fraction of time the controller saturated, per arm
+    weight_final: np.ndarray  # ||W_ij|| at the end, per joint
+    weight_last_growth: np.ndarray  # ||W_ij||(end) / ||W_ij||(end - LAST), per joint
+    outside_nn: np.ndarray  # fraction of time outside the NN domain, per arm
+    switch_min: np.ndarray  # min switching weight M_i, per arm
+    funnel_mismatch: float  # max |controller bound - recomputed (9)|
+    estimate_error: np.ndarray  # max |controller e - true e| per axis
+    wall_time: float
+    real_time_factor: float
+
+
+def summarize(r: Result, window: float = LAST) -> Summary:
+    lower, upper = funnel(r)
+    c_lower, c_upper = controller_bounds(r)
+    e = true_error(r)
+    ratio = funnel_ratio(e, lower, upper)
+    outside = np.flatnonzero(np.any(ratio >= 1.0, axis=1))
+    end = last(r, window)
+    f = internal_force_error(r)
+    w = np.column_stack([r.stack(f"controller.{side}.weight_norm[{{}}]") for side in SIDES])
+    w_start = w[np.argmax(end)]
+    return Summary(
+        mode=r.mode,
+        max_ratio=ratio.max(axis=0),
+        first_exit=float(r.time[outside[0]]) if outside.size else float("nan"),
+        max_ratio_controller=funnel_ratio(r.stack("controller.e[{}]"), c_lower, c_upper).max(axis=0),
+        last_rms=rms(e[end]),
+        last_max=np.abs(e[end]).max(axis=0),
+        rho_inf=vector(r, "controller.rho_inf[{}]"),
+        force_mean=f[end].mean(axis=0),
+        force_rms=rms(f[end]),
+        tau_max=np.abs(np.column_stack([r.stack(f"plant.{s}.tau_applied[{{}}]") for s in SIDES])).max(axis=0),
+        saturated=np.array([r[f"controller.{s}.saturated"].mean() for s in SIDES]),
+        weight_final=w[-1],
+        weight_last_growth=np.divide(w[-1], w_start, out=np.full(6, np.nan), where=w_start > 0),
+        outside_nn=np.array([r[f"controller.{s}.outside_nn_domain"].mean() for s in SIDES]),
+        switch_min=np.array([r[f"controller.{s}.switch_weight"].min() for s in SIDES]),
+        funnel_mismatch=float(max(np.abs(c_lower - lower).max(), np.abs(c_upper - upper).max())),
+        estimate_error=np.abs(r.stack("controller.e[{}]") - e).max(axis=0),
+        wall_time=r.wall_time,
+        real_time_factor=r.real_time_factor,
+    )
+
+
+def markdown(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
+    cells = [[str(c) for c in row] for row in rows]
+    lines = ["| " + " | ".join(headers) + " |", "|" + "|".join("---" for _ in headers) + "|"]
+    return "\n".join(lines + ["| " + " | ".join(row) + " |" for row in cells])
+
+
+def tracking_table(summaries: Sequence[Summary]) -> tuple[list[str], list[list[object]]]:
+    """Per mode and axis: funnel ratio over the run, steady-state error."""
+    headers = ["mode", "axis", "max abs(e)/bound", "first exit (s)", "RMS abs(e) last 5 s", "max abs(e) last 5 s",
+               "rho_inf", "max abs(e_ctrl - e_true)"]
+    rows = []
+    for s in summaries:
+        for k, axis in enumerate(AXES):
+            rows.append([s.mode, axis, f"{s.max_ratio[k]:.3f}", "-" if np.isnan(s.first_exit) else f"{s.first_exit:.3f}",
+                         f"{s.last_rms[k]:.2e}", f"{s.last_max[k]:.2e}", f"{s.rho_inf[k]:g}", f"{s.estimate_error[k]:.1e}"])
+    return headers, rows
+
+
+def run_table(summaries: Sequence[Summary]) -> tuple[list[str], list[list[object]]]:
+    """Per mode: internal force, torques, weights, NN domain, timing."""
+    def vec(v: np.ndarray, fmt: str) -> str:
+        return " / ".join(format(x, fmt) for x in v)
+
+    headers = ["mode", "f err mean last 5 s (x/y/m)", "f err RMS last 5 s", "max abs(tau) L1/L2/L3/R1/R2/R3",
+               "final abs(W) L1/L2/L3/R1/R2/R3", "outside NN L/R", "min switch L/R", "saturated L/R",
+               "funnel mismatch", "wall (s)", "RTF"]
+    rows = [[s.mode, vec(s.force_mean, ".3f"), vec(s.force_rms, ".3f"), vec(s.tau_max, ".1f"),
+             vec(s.weight_final, ".3g"), vec(s.outside_nn, ".3f"), vec(s.switch_min, ".2f"), vec(s.saturated, ".3f"),
+             f"{s.funnel_mismatch:.1e}", f"{s.wall_time:.2f}", f"{s.real_time_factor:.1f}"] for s in summaries]
+    return headers, rows
+
+
+def write_csv(path: Path, headers: Sequence[str], rows: Sequence[Sequence[object]]) -> None:
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(headers)
+        w.writerows(rows)
+
+
+def write_summary_csv(path: Path, summaries: Sequence[Summary]) -> None:
+    """Long format, full precision: mode, quantity, index, value."""
+    rows = []
+    for s in summaries:
+        for name, value in asdict(s).items():
+            if name == "mode":
+                continue
+            for i, v in enumerate(np.atleast_1d(value), start=1):
+                rows.append([s.mode, name, i, repr(float(v))])
+    write_csv(path, ["mode", "quantity", "index", "value"], rows)
+
+
+MAIN_SIGNALS = (
+    [f"reference.xd[{k}]" for k in (1, 2, 3)]
+    + ["plant.object.x", "plant.object.y", "plant.object.theta"]
+    + [f"controller.{b}[{k}]" for b in ("e", "bound_lower", "bound_upper") for k in (1, 2, 3)]
+    + [f"plant.{s}.{v}[{k}]" for v in ("q", "qd", "tau_applied", "f") for s in ("left", "right") for k in (1, 2, 3)]
+    + [f"controller.{s}.weight_norm[{k}]" for s in ("left", "right") for k in (1, 2, 3)]
+    + [f"controller.{s}.{v}" for v in ("switch_weight", "outside_nn_domain", "saturated") for s in ("left", "right")]
+    + ["controller.outside_funnel"]
+)
+
+
+def write_signals_csv(path: Path, r: Result) -> None:
+    """The main signals plus the true error (e_true[k]) at every communication point."""
+    names = ["time", *MAIN_SIGNALS, "e_true[1]", "e_true[2]", "e_true[3]"]
+    data = np.column_stack([r.time, *(r[n].astype(float) for n in MAIN_SIGNALS), true_error(r)])
+    np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.9g")
+
+
+@dataclass
+class GlobalMetrics:
+    """Switching behaviour of a run, per arm (left, right)."""
+
+    switch_initial: np.ndarray  # M_i at t = 0
+    switch_min: np.ndarray
+    back_in_domain: np.ndarray  # time from which M_i = 1 until the end (s)
+    outside_nn: np.ndarray  # fraction of time outside the NN domain
+    switch_final: np.ndarray
+    max_ratio: np.ndarray  # max |e|/bound per axis (true pose)
+
+
+def global_metrics(r: Result) -> GlobalMetrics:
+    m = np.column_stack([r[f"controller.{s}.switch_weight"] for s in SIDES])
+    back = []
+    for i in range(2):
+        below = np.flatnonzero(m[:, i] < 1.0)
+        back.append(0.0 if below.size == 0 else r.time[min(below[-1] + 1, len(r.time) - 1)])
+    return GlobalMetrics(
+        switch_initial=m[0],
+        switch_min=m.min(axis=0),
+        back_in_domain=np.array(back),
+        outside_nn=np.array([r[f"controller.{s}.outside_nn_domain"].mean() for s in SIDES]),
+        switch_final=m[-1],
+        max_ratio=funnel_ratio(true_error(r), *funnel(r)).max(axis=0),
+    )

@@ -1,0 +1,134 @@
+"""`python -m bench <command>`: package, circle, global, steps, timing."""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+from pathlib import Path
+
+from tqdm import tqdm
+
+from . import analysis, figures, package
+from .master import Result, run
+from .scenarios import MODES, Scenario, circle, global_stability
+
+
+def run_with_bar(scenario: Scenario) -> Result:
+    """Run one scenario with a tqdm progress bar."""
+    with tqdm(total=round(scenario.duration / scenario.step), desc=scenario.name, unit="step", unit_scale=True,
+              leave=False) as bar:
+        result = run(scenario, progress=bar.update)
+    print(f"{scenario.name}: {scenario.duration:g} s simulated in {result.wall_time:.2f} s "
+          f"(real-time factor {result.real_time_factor:.1f})")
+    return result
+
+
+def save_run(result: Result, out: Path) -> None:
+    result.save(out / f"{result.scenario}.npz")
+    analysis.write_signals_csv(out / f"{result.scenario}.csv", result)
+
+
+def cmd_circle(args: argparse.Namespace) -> None:
+    """The circle task with gann, u1 and u2: results, summary table, Figs. 6-9."""
+    out: Path = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    results = {}
+    for mode in args.modes:
+        results[mode] = run_with_bar(circle(mode, args.duration, args.step))
+        save_run(results[mode], out)
+    summaries = [analysis.summarize(r) for r in results.values()]
+    text = (f"# Circle task: {args.duration:g} s, step {args.step * 1e3:g} ms\n\n"
+            "Errors are measured on the true object pose from the plant; bounds are the funnel (9).\n\n"
+            f"{analysis.markdown(*analysis.tracking_table(summaries))}\n\n"
+            f"{analysis.markdown(*analysis.run_table(summaries))}\n")
+    print(text)
+    (out / "summary.md").write_text(text)
+    analysis.write_summary_csv(out / "summary.csv", summaries)
+    paths = [figures.fig6_tracking(results, out / "fig6_tracking.png"),
+             figures.fig7_errors(results, out / "fig7_errors.png"),
+             figures.fig7_errors(results, out / "fig7_errors_steady.png", t_from=analysis.LAST)]
+    if "gann" in results:
+        paths += [figures.fig8_torques_forces(results, out / "fig8_torques_forces.png"),
+                  figures.fig9_joints_weights(results, out / "fig9_joints_weights.png")]
+    print("wrote", ", ".join(str(p) for p in [out / "summary.md", out / "summary.csv", *paths]))
+
+
+def cmd_global(args: argparse.Namespace) -> None:
+    """Start outside the NN domain with the error inside the funnel; plot the recovery."""
+    args.out.mkdir(parents=True, exist_ok=True)
+    r = run_with_bar(global_stability(args.duration, args.step))
+    save_run(r, args.out)
+    g = analysis.global_metrics(r)
+    rows = [[side, f"{g.switch_initial[i]:.3f}", f"{g.switch_min[i]:.3f}", f"{g.back_in_domain[i]:.3f}",
+             f"{g.outside_nn[i]:.3f}", f"{g.switch_final[i]:.3f}"] for i, side in enumerate(analysis.SIDES)]
+    print(analysis.markdown(["arm", "M(0)", "min M", "M = 1 again from (s)", "time outside NN (frac)", "M(end)"], rows))
+    print("max |e|/bound per axis:", " / ".join(f"{x:.3f}" for x in g.max_ratio))
+    print("wrote", figures.global_figure(r, args.out / "global.png", r.parameters["controller.nn.v_max"]))
+
+
+def cmd_steps(args: argparse.Namespace) -> None:
+    """The gann circle task at several communication steps: does the funnel hold?"""
+    args.out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for step_ms in args.steps:
+        r = run_with_bar(circle("gann", args.duration, step_ms * 1e-3))
+        s = analysis.summarize(r)
+        rows.append([f"{step_ms:g}", *(f"{x:.3f}" for x in s.max_ratio), "yes" if s.max_ratio.max() < 1 else "no",
+                     *(f"{x:.2e}" for x in s.last_max), f"{r.wall_time:.2f}"])
+    headers = ["step (ms)", "max abs(e)/bound x", "y", "theta", "funnel held", "max abs(e) last 5 s x", "y",
+               "theta", "wall (s)"]
+    text = (f"# Communication-step study (gann, circle, {args.duration:g} s)\n\n"
+            "True object-pose error against the funnel (9).\n\n" + analysis.markdown(headers, rows) + "\n")
+    print(text)
+    (args.out / "step_study.md").write_text(text)
+
+
+def cmd_timing(args: argparse.Namespace) -> None:
+    """Median wall time of the gann circle run under fmpy, and the master's own share."""
+    walls, plant, controller = [], [], []
+    for _ in range(args.runs):
+        r = run_with_bar(circle("gann", args.duration, args.step))
+        walls.append(r.wall_time)
+        plant.append(r.fmu_time["plant"])
+        controller.append(r.fmu_time["controller"])
+    master = [w - p - c for w, p, c in zip(walls, plant, controller)]
+    n_steps = round(args.duration / args.step)
+    rows = []
+    for name, xs in (("total", walls), ("plant FMU calls", plant), ("controller FMU calls", controller),
+                     ("master (outside FMU calls)", master)):
+        med = statistics.median(xs)
+        rows.append([name, f"{med:.3f}", f"{min(xs):.3f}", f"{max(xs):.3f}", f"{med / statistics.median(walls):.1%}",
+                     f"{med / n_steps * 1e6:.1f}"])
+    print(f"gann circle, {args.duration:g} s at {args.step * 1e3:g} ms, {args.runs} runs "
+          f"(median real-time factor {args.duration / statistics.median(walls):.1f})")
+    print(analysis.markdown(["part", "median (s)", "min (s)", "max (s)", "share", "per step (us)"], rows))
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m bench", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    sub.add_parser("package", help="package the release builds as FMUs in build/fmus/")
+
+    def command(name: str, help_: str, duration: float = 20.0, out: bool = True) -> argparse.ArgumentParser:
+        p = sub.add_parser(name, help=help_)
+        p.add_argument("--duration", type=float, default=duration, help="simulated time (s)")
+        if out:
+            p.add_argument("--out", type=Path, default=Path("results"), help="output folder")
+        return p
+
+    p = command("circle", "circle task with gann, u1, u2: results, summary, figures")
+    p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
+    p.add_argument("--modes", nargs="+", choices=list(MODES), default=list(MODES))
+    p = command("global", "global-stability scenario (start outside the NN domain)", duration=10.0)
+    p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
+    p = command("steps", "communication-step study of the gann circle task")
+    p.add_argument("--steps", type=float, nargs="+", default=[0.5, 1.0, 2.0, 5.0], help="steps (ms)")
+    p = command("timing", "time the gann circle co-simulation", out=False)
+    p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
+    p.add_argument("--runs", type=int, default=5)
+
+    args = parser.parse_args(argv)
+    if args.command == "package":
+        package.main()
+    else:
+        {"circle": cmd_circle, "global": cmd_global, "steps": cmd_steps, "timing": cmd_timing}[args.command](args)

@@ -1,0 +1,495 @@
+"""Co-simulation master: the plant and the controller FMU coupled by variable name.
+
+Gauss-Seidel order at each communication point t_k = k h, k = 0 .. N-1 (N h = duration):
+
+1. read the plant outputs y_p(t_k)                          (recorded at t_k)
+2. set the controller inputs: plant outputs of the same name, and the reference
+   x_d, xd_dot, xd_ddot at t_k computed by the master from the task
+3. controller.doStep(t_k, h): a sampled controller, it samples its inputs at t_k
+   and outputs the torque it holds over [t_k, t_k + h)
+4. read the controller outputs                              (recorded at t_k)
+5. set the plant inputs: controller outputs of the same name
+6. plant.doStep(t_k, h)
+
+At t_N = duration, steps 1-4 run once more so that the last communication point
+is recorded as well; the controller's experiment therefore ends at duration + h.
+
+Initialization: instantiate both, setupExperiment, set the parameters, enter
+initialization mode (both), exit it for the plant, read the plant outputs, set
+the controller inputs, exit initialization mode for the controller.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import difflib
+import json
+import shutil
+import sys
+import time as clock
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from contextlib import ExitStack
+from dataclasses import dataclass, field
+from functools import wraps
+from pathlib import Path
+
+import numpy as np
+from fmpy import calloc, extract, free, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.logging import addLoggerProxy
+from fmpy.model_description import ModelDescription
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+
+from .package import FMU_DIR
+from .scenarios import Scenario
+
+TYPES = ("Real", "Integer", "Boolean")
+"""FMI base types the bench handles; Integer and Boolean are stored as int32."""
+DTYPES = {"Real": np.float64, "Integer": np.int32, "Boolean": np.int32}
+STATUS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
+REFERENCE = tuple(f"{base}[{k}]" for base in ("xd", "xd_dot", "xd_ddot") for k in (1, 2, 3))
+"""Controller inputs the master computes from the task, in the order of `Task.reference`."""
+MAX_PRINTED_WARNINGS = 5
+"""Per instance; further warnings are counted, not printed."""
+
+
+class FMUError(RuntimeError):
+    """An FMI call failed; the message carries what the FMU logged during that call."""
+
+
+class UnknownVariable(KeyError):
+    """A name that the model description does not declare (or declares with another causality)."""
+
+    def __str__(self) -> str:  # KeyError would quote the message
+        return str(self.args[0])
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One scalar variable of a model description."""
+
+    name: str
+    vr: int
+    type: str
+    causality: str
+    start: str | None = None
+
+
+class Variables:
+    """Name -> variable table of one FMU, with name resolution that fails clearly."""
+
+    def __init__(self, instance: str, variables: Iterable[Variable]):
+        self.instance = instance
+        self.by_name = {v.name: v for v in variables}
+
+    def names(self, causality: str, type_: str | None = None) -> list[str]:
+        """Names of the given causality (and type), in value-reference order."""
+        found = [v for v in self.by_name.values() if v.causality == causality and type_ in (None, v.type)]
+        return [v.name for v in sorted(found, key=lambda v: v.vr)]
+
+    def resolve(self, names: Sequence[str], causality: str | Iterable[str]) -> list[Variable]:
+        """The variables called `names`; `UnknownVariable` names the culprit and similar names."""
+        allowed = {causality} if isinstance(causality, str) else set(causality)
+        out = []
+        for name in names:
+            var = self.by_name.get(name)
+            if var is None:
+                close = difflib.get_close_matches(name, self.by_name, n=4)
+                hint = f"; similar: {', '.join(close)}" if close else ""
+                raise UnknownVariable(f"{self.instance}: no variable named {name!r}{hint}")
+            if var.causality not in allowed:
+                raise UnknownVariable(
+                    f"{self.instance}: {name!r} is a {var.causality}, expected {' or '.join(sorted(allowed))}"
+                )
+            out.append(var)
+        return out
+
+    def start_values(self, causality: str = "parameter") -> dict[str, float]:
+        """Start values (as numbers) of all variables of `causality`."""
+        values = {}
+        for name in self.names(causality):
+            start = self.by_name[name].start
+            if start is not None:
+                values[name] = float({"true": 1, "false": 0}.get(start, start))
+        return values
+
+
+def read_variables(instance: str, fmu: Path | ModelDescription) -> Variables:
+    """The variable table of an FMU (or of its parsed model description)."""
+    md = fmu if isinstance(fmu, ModelDescription) else read_model_description(str(fmu))
+    return Variables(
+        instance,
+        (Variable(v.name, v.valueReference, v.type, v.causality, v.start) for v in md.modelVariables),
+    )
+
+
+@dataclass(frozen=True)
+class LogMessage:
+    status: int
+    category: str
+    message: str
+
+    def __str__(self) -> str:
+        return f"[{STATUS[self.status] if self.status < len(STATUS) else self.status}] {self.category}: {self.message}"
+
+
+def _fmi_call(method):
+    """Time the call and turn fmpy's FMICallException into an FMUError with the logged messages."""
+
+    @wraps(method)
+    def wrapper(self, *args):
+        start, mark = clock.perf_counter(), len(self.messages)
+        try:
+            return method(self, *args)
+        except FMICallException as err:
+            logged = "\n  ".join(map(str, self.messages[mark:])) or "(nothing logged)"
+            raise FMUError(f"{self.name}: {err.function} returned {STATUS[err.status]}:\n  {logged}") from None
+        finally:
+            self.call_time += clock.perf_counter() - start
+
+    return wrapper
+
+
+class InputPort:
+    """Values for a fixed list of Real inputs, resolved once to value references.
+
+    Fill `values` in place, then `push()` sends them in one fmi2SetReal call.
+    """
+
+    def __init__(self, slave: Slave, names: Sequence[str]):
+        self.names = list(names)
+        self.values = np.zeros(len(self.names))
+        vrs = np.array([v.vr for v in slave.vars.resolve(self.names, "input")], dtype=np.uint32)
+        self._vrs = vrs  # keeps the buffer alive
+        self._args = (
+            vrs.ctypes.data_as(ctypes.POINTER(ctypes.c_uint)),
+            len(vrs),
+            self.values.ctypes.data_as(ctypes.POINTER(ctypes.c_double)),
+        )
+        self._slave = slave
+
+    def push(self) -> None:
+        self._slave.set_real(*self._args)
+
+
+class Slave:
+    """One FMI 2.0 co-simulation instance on fmpy's FMU2Slave, addressed by variable names.
+
+    `outputs[type]` lists the outputs of each type in value-reference order; `read()`
+    fetches all of them with one get call per type. `call_time` accumulates the time
+    spent in FMI calls (fmpy's ctypes wrapper included).
+    """
+
+    def __init__(self, fmu: Path, name: str, logging_on: bool = True):
+        self.name = name
+        md = read_model_description(str(fmu))
+        self.vars = read_variables(name, md)
+        self.messages: list[LogMessage] = []
+        self.warnings = 0
+        self.call_time = 0.0
+        self.outputs = {t: self.vars.names("output", t) for t in TYPES}
+        self._out_vrs = {
+            t: np.array([self.vars.by_name[n].vr for n in names], dtype=np.uint32)
+            for t, names in self.outputs.items()
+        }
+        self._out_vr_ptrs = {t: v.ctypes.data_as(ctypes.POINTER(ctypes.c_uint)) for t, v in self._out_vrs.items()}
+        self._unzipdir = extract(str(fmu))
+        self._fmu = FMU2Slave(
+            guid=md.guid,
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            unzipDirectory=self._unzipdir,
+            instanceName=name,
+        )
+        self._callbacks = fmi2CallbackFunctions()
+        self._callbacks.logger = fmi2CallbackLoggerTYPE(self._log)
+        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(ctypes.byref(self._callbacks))
+        self._instantiated = False
+        self._instantiate(logging_on)
+
+    def _log(self, _env, _instance, status: int, category: bytes, message: bytes) -> None:
+        entry = LogMessage(status, (category or b"").decode(errors="replace"), (message or b"").decode(errors="replace"))
+        self.messages.append(entry)
+        if status == 1:
+            self.warnings += 1
+            if self.warnings <= MAX_PRINTED_WARNINGS:
+                suffix = " (further warnings are counted, not printed)" if self.warnings == MAX_PRINTED_WARNINGS else ""
+                print(f"{self.name}: {entry}{suffix}", file=sys.stderr)
+
+    def _instantiate(self, logging_on: bool) -> None:
+        try:
+            self._fmu.instantiate(callbacks=self._callbacks, loggingOn=logging_on)
+        except Exception as err:
+            logged = "\n  ".join(map(str, self.messages)) or "(nothing logged)"
+            raise FMUError(f"{self.name}: fmi2Instantiate failed ({err}):\n  {logged}") from None
+        self._instantiated = True
+
+    @_fmi_call
+    def setup_experiment(self, start: float, stop: float | None) -> None:
+        self._fmu.setupExperiment(startTime=start, stopTime=stop)
+
+    @_fmi_call
+    def enter_initialization_mode(self) -> None:
+        self._fmu.enterInitializationMode()
+
+    @_fmi_call
+    def exit_initialization_mode(self) -> None:
+        self._fmu.exitInitializationMode()
+
+    @_fmi_call
+    def terminate(self) -> None:
+        self._fmu.terminate()
+
+    @_fmi_call
+    def do_step(self, t: float, h: float) -> None:
+        self._fmu.fmi2DoStep(self._fmu.component, t, h, 1)
+
+    @_fmi_call
+    def set_real(self, vrs, n: int, values) -> None:
+        self._fmu.fmi2SetReal(self._fmu.component, vrs, n, values)
+
+    def set_parameters(self, values: Mapping[str, float | int | bool]) -> None:
+        """Set parameters (or inputs' start values) by name, one set call per type."""
+        by_type: dict[str, list[tuple[int, float]]] = {}
+        for var, value in zip(self.vars.resolve(list(values), ("parameter", "input")), values.values()):
+            by_type.setdefault(var.type, []).append((var.vr, value))
+        for type_, pairs in by_type.items():
+            vrs, vals = zip(*pairs)
+            self._set(type_, list(vrs), list(vals))
+
+    @_fmi_call
+    def _set(self, type_: str, vrs: list[int], values: list) -> None:
+        if type_ == "Real":
+            self._fmu.setReal(vrs, [float(v) for v in values])
+        elif type_ == "Integer":
+            self._fmu.setInteger(vrs, [int(v) for v in values])
+        elif type_ == "Boolean":
+            self._fmu.setBoolean(vrs, [bool(v) for v in values])
+        else:
+            raise TypeError(f"{self.name}: cannot set a {type_} variable")
+
+    def input_port(self, names: Sequence[str]) -> InputPort:
+        """A port for the Real inputs `names` (resolved now; unknown names raise)."""
+        return InputPort(self, names)
+
+    @_fmi_call
+    def read(self, rows: Mapping[str, np.ndarray]) -> None:
+        """Write all outputs into `rows[type]` (contiguous float64 / int32 rows)."""
+        fmu, c = self._fmu, self._fmu.component
+        for type_, row in rows.items():
+            n = len(self._out_vrs[type_])
+            if n == 0:
+                continue
+            if type_ == "Real":
+                fmu.fmi2GetReal(c, self._out_vr_ptrs[type_], n, row.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
+            elif type_ == "Integer":
+                fmu.fmi2GetInteger(c, self._out_vr_ptrs[type_], n, row.ctypes.data_as(ctypes.POINTER(ctypes.c_int)))
+            else:
+                fmu.fmi2GetBoolean(c, self._out_vr_ptrs[type_], n, row.ctypes.data_as(ctypes.POINTER(ctypes.c_int)))
+
+    def free(self) -> None:
+        """Free the instance, unload the library and delete the extracted FMU."""
+        if self._instantiated:
+            self._instantiated = False
+            self._fmu.freeInstance()
+        shutil.rmtree(self._unzipdir, ignore_errors=True)
+
+
+@dataclass(frozen=True)
+class Coupling:
+    """Where each input comes from. Names are equal on both sides of a connection."""
+
+    controller_from_plant: list[str]
+    controller_from_reference: list[str]
+    plant_from_controller: list[str]
+
+
+def couple(plant: Variables, controller: Variables) -> Coupling:
+    """Connect every Real input by name; any input without a source raises `UnknownVariable`."""
+    from_plant, from_reference = [], []
+    plant_outputs = set(plant.names("output", "Real"))
+    controller_outputs = set(controller.names("output", "Real"))
+    for kind, vars_ in (("controller", controller), ("plant", plant)):
+        other = [n for n in vars_.names("input") if vars_.by_name[n].type != "Real"]
+        if other:
+            raise UnknownVariable(f"{kind}: non-Real inputs are not coupled: {other}")
+    for name in controller.names("input", "Real"):
+        if name in REFERENCE:
+            from_reference.append(name)
+        elif name in plant_outputs:
+            from_plant.append(name)
+        else:
+            raise UnknownVariable(f"controller input {name!r} has no source: no plant output and no reference of that name")
+    missing = [n for n in plant.names("input", "Real") if n not in controller_outputs]
+    if missing:
+        raise UnknownVariable(f"plant inputs without a controller output of the same name: {missing}")
+    return Coupling(from_plant, from_reference, plant.names("input", "Real"))
+
+
+@dataclass
+class Result:
+    """Recorded co-simulation: `signals['<fmu>.<variable>'][k]` at `time[k]`.
+
+    `<fmu>` is 'plant', 'controller' or 'reference' (the x_d fed to the controller).
+    `parameters['<fmu>.<name>']` are the parameter values in effect (start values
+    with the scenario's overrides). `fmu_time` is the wall time spent in each FMU's calls.
+    """
+
+    scenario: str
+    mode: str
+    time: np.ndarray
+    signals: dict[str, np.ndarray]
+    parameters: dict[str, float]
+    wall_time: float
+    fmu_time: dict[str, float] = field(default_factory=dict)
+    warnings: dict[str, int] = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.signals[name]
+
+    def stack(self, fmt: str, indices: Iterable[int] = (1, 2, 3)) -> np.ndarray:
+        """Columns `fmt.format(k)` side by side, e.g. stack('plant.left.q[{}]') -> (n, 3)."""
+        return np.column_stack([self.signals[fmt.format(k)] for k in indices])
+
+    @property
+    def real_time_factor(self) -> float:
+        """Simulated seconds per wall-clock second."""
+        return float(self.time[-1] - self.time[0]) / self.wall_time
+
+    def save(self, path: Path) -> None:
+        meta = {k: getattr(self, k) for k in ("scenario", "mode", "parameters", "wall_time", "fmu_time", "warnings")}
+        np.savez_compressed(
+            path, time=self.time, meta=np.array(json.dumps(meta)), **{f"signal:{k}": v for k, v in self.signals.items()}
+        )
+
+    @classmethod
+    def load(cls, path: Path) -> Result:
+        with np.load(path, allow_pickle=False) as z:
+            meta = json.loads(str(z["meta"]))
+            signals = {k.removeprefix("signal:"): z[k] for k in z.files if k.startswith("signal:")}
+            return cls(time=z["time"], signals=signals, **meta)
+
+
+class Recorder:
+    """Preallocated (n_points, n_outputs) arrays, one per FMU and type."""
+
+    def __init__(self, n: int, outputs: Mapping[str, Mapping[str, list[str]]]):
+        self.outputs = outputs
+        self.arrays = {
+            (fmu, t): np.zeros((n, len(names)), dtype=DTYPES[t])
+            for fmu, by_type in outputs.items()
+            for t, names in by_type.items()
+        }
+
+    def rows(self, fmu: str, k: int) -> dict[str, np.ndarray]:
+        return {t: self.arrays[fmu, t][k] for t in self.outputs[fmu]}
+
+    def signals(self) -> dict[str, np.ndarray]:
+        out = {}
+        for (fmu, t), array in self.arrays.items():
+            for j, name in enumerate(self.outputs[fmu][t]):
+                column = np.ascontiguousarray(array[:, j])
+                out[f"{fmu}.{name}"] = column.astype(bool) if t == "Boolean" else column
+        return out
+
+
+def cosimulate(
+    plant: Slave,
+    controller: Slave,
+    scenario: Scenario,
+    progress: Callable[[int], None] | None = None,
+) -> Result:
+    """Run `scenario` on two instantiated slaves (see the module docstring for the order).
+
+    `progress(n)` is called now and then with the number of steps done since the last call.
+    """
+    h, duration = scenario.step, scenario.duration
+    n_steps = round(duration / h)
+    if n_steps < 1 or abs(n_steps * h - duration) > 1e-9 * max(duration, 1.0):
+        raise ValueError(f"duration {duration} s is not a whole number of {h} s steps")
+    time = np.arange(n_steps + 1) * h
+    reference = np.column_stack(scenario.task.reference(time))
+    coupling = couple(plant.vars, controller.vars)
+    ref_cols = [REFERENCE.index(n) for n in coupling.controller_from_reference]
+
+    rec = Recorder(n_steps + 1, {"plant": plant.outputs, "controller": controller.outputs})
+    controller_in = controller.input_port(coupling.controller_from_plant + coupling.controller_from_reference)
+    plant_in = plant.input_port(coupling.plant_from_controller)
+    n_from_plant = len(coupling.controller_from_plant)
+    from_plant = np.array([plant.outputs["Real"].index(n) for n in coupling.controller_from_plant], dtype=np.intp)
+    from_controller = np.array(
+        [controller.outputs["Real"].index(n) for n in coupling.plant_from_controller], dtype=np.intp
+    )
+    reference_in = reference[:, ref_cols]
+    plant_params, controller_params = scenario.plant_parameters(), scenario.controller_parameters()
+
+    def feed_controller(k: int) -> None:
+        np.take(rec.arrays["plant", "Real"][k], from_plant, out=controller_in.values[:n_from_plant])
+        controller_in.values[n_from_plant:] = reference_in[k]
+        controller_in.push()
+
+    start = clock.perf_counter()
+    plant.setup_experiment(0.0, duration)
+    controller.setup_experiment(0.0, duration + h)
+    plant.set_parameters(plant_params)
+    controller.set_parameters(controller_params)
+    plant.enter_initialization_mode()
+    controller.enter_initialization_mode()
+    plant.exit_initialization_mode()
+    plant.read(rec.rows("plant", 0))
+    feed_controller(0)
+    controller.exit_initialization_mode()
+
+    controller_real = rec.arrays["controller", "Real"]
+    report_every = max(1, n_steps // 200)
+    for k in range(n_steps + 1):
+        t = time[k]
+        if k:
+            plant.read(rec.rows("plant", k))
+            feed_controller(k)
+        controller.do_step(t, h)
+        controller.read(rec.rows("controller", k))
+        if k == n_steps:
+            break
+        np.take(controller_real[k], from_controller, out=plant_in.values)
+        plant_in.push()
+        plant.do_step(t, h)
+        if progress and (k + 1) % report_every == 0:
+            progress(report_every)
+    plant.terminate()
+    controller.terminate()
+    wall = clock.perf_counter() - start
+    if progress:
+        progress(n_steps - (n_steps // report_every) * report_every)
+
+    signals = rec.signals()
+    signals.update({f"reference.{n}": np.ascontiguousarray(reference[:, j]) for j, n in enumerate(REFERENCE)})
+    parameters = {f"plant.{k}": v for k, v in {**plant.vars.start_values(), **plant_params}.items()}
+    parameters.update({f"controller.{k}": v for k, v in {**controller.vars.start_values(), **controller_params}.items()})
+    return Result(
+        scenario=scenario.name,
+        mode=scenario.mode,
+        time=time,
+        signals=signals,
+        parameters={k: float(v) for k, v in parameters.items()},
+        wall_time=wall,
+        fmu_time={"plant": plant.call_time, "controller": controller.call_time},
+        warnings={"plant": plant.warnings, "controller": controller.warnings},
+    )
+
+
+def run(scenario: Scenario, fmu_dir: Path = FMU_DIR, progress: Callable[[int], None] | None = None) -> Result:
+    """Instantiate both FMUs from `fmu_dir`, run `scenario`, free the instances."""
+    with ExitStack() as stack:
+        plant = Slave(fmu_dir / "BimanualPlant.fmu", "plant")
+        stack.callback(plant.free)
+        controller = Slave(fmu_dir / "GannController.fmu", "controller")
+        stack.callback(controller.free)
+        return cosimulate(plant, controller, scenario, progress)

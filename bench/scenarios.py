@@ -1,0 +1,71 @@
+"""Tasks and scenarios of the bench (SPEC section 6)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+MODES = {"gann": 0, "u1": 1, "u2": 2}
+"""Controller variants: GANN, u1 = no NN, u2 = no NN and no transient control."""
+
+
+class Task(Protocol):
+    def reference(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """x_d, xd_dot, xd_ddot at the times `t`, each of shape (len(t), 3)."""
+
+
+@dataclass(frozen=True)
+class Circle:
+    """Paper eq. (45): x_d = (cx + ax sin(w t), cy + ay cos(w t), theta), w = 2 pi / period."""
+
+    centre: tuple[float, float] = (0.65, 0.0)
+    amplitude: tuple[float, float] = (0.1, 0.12)
+    period: float = 5.0
+    theta: float = 0.0
+
+    def reference(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        w = 2.0 * math.pi / self.period
+        (cx, cy), (ax, ay) = self.centre, self.amplitude
+        s, c, zero = np.sin(w * t), np.cos(w * t), np.zeros_like(t)
+        xd = np.column_stack([cx + ax * s, cy + ay * c, zero + self.theta])
+        xd_dot = np.column_stack([ax * w * c, -ay * w * s, zero])
+        xd_ddot = np.column_stack([-ax * w * w * s, -ay * w * w * c, zero])
+        return xd, xd_dot, xd_ddot
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One co-simulation: task, initial object pose, controller variant and parameter overrides."""
+
+    name: str
+    task: Task = field(default_factory=Circle)
+    x0: tuple[float, float, float] = (0.55, 0.2, 0.2)
+    mode: str = "gann"
+    controller_params: dict[str, float] = field(default_factory=dict)
+    plant_params: dict[str, float] = field(default_factory=dict)
+    duration: float = 20.0
+    step: float = 1e-3
+
+    def __post_init__(self) -> None:
+        if self.mode not in MODES:
+            raise ValueError(f"mode {self.mode!r} is not one of {', '.join(MODES)}")
+
+    def plant_parameters(self) -> dict[str, float]:
+        x, y, theta = self.x0
+        return {"object.x0": x, "object.y0": y, "object.theta0": theta, **self.plant_params}
+
+    def controller_parameters(self) -> dict[str, float]:
+        return {"mode": MODES[self.mode], **self.controller_params}
+
+
+def circle(mode: str = "gann", duration: float = 20.0, step: float = 1e-3) -> Scenario:
+    """The paper's circle task with the paper's parameters (the FMUs' defaults)."""
+    return Scenario(name=f"circle_{mode}", mode=mode, duration=duration, step=step)
+
+
+def global_stability(duration: float = 10.0, step: float = 1e-3) -> Scenario:
+    """Start with the state outside the NN domain while the error is inside the funnel."""
+    return Scenario(name="global", x0=(0.55, 0.2, 0.36), duration=duration, step=step)

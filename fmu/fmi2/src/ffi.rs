@@ -1,0 +1,74 @@
+//! C types of the FMI 2.0 headers (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`),
+//! spelled as there.
+#![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
+
+use std::ffi::{c_char, c_int, c_uint, c_void};
+
+/// Pointer to an FMU instance (here a `Box<Instance<M>>`).
+pub type fmi2Component = *mut c_void;
+/// The importer's pointer, passed back unchanged to its callbacks.
+pub type fmi2ComponentEnvironment = *mut c_void;
+/// Pointer to a saved FMU state (here a `Box` of serialized bytes).
+pub type fmi2FMUstate = *mut c_void;
+pub type fmi2ValueReference = c_uint;
+pub type fmi2Real = f64;
+pub type fmi2Integer = c_int;
+pub type fmi2Boolean = c_int;
+pub type fmi2String = *const c_char;
+pub type fmi2Byte = c_char;
+
+pub const fmi2True: fmi2Boolean = 1;
+pub const fmi2False: fmi2Boolean = 0;
+
+/// Result of every FMI function (a C `int` enum).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum fmi2Status {
+    fmi2OK,
+    fmi2Warning,
+    fmi2Discard,
+    fmi2Error,
+    fmi2Fatal,
+    fmi2Pending,
+}
+pub use fmi2Status::*;
+
+/// `fmi2Type` enum, received as a plain `int` so that any value is safe.
+pub type fmi2Type = c_int;
+pub const fmi2ModelExchange: fmi2Type = 0;
+pub const fmi2CoSimulation: fmi2Type = 1;
+
+/// `fmi2StatusKind` enum, received as a plain `int` so that any value is safe.
+pub type fmi2StatusKind = c_int;
+pub const fmi2DoStepStatus: fmi2StatusKind = 0;
+pub const fmi2PendingStatus: fmi2StatusKind = 1;
+pub const fmi2LastSuccessfulTime: fmi2StatusKind = 2;
+pub const fmi2Terminated: fmi2StatusKind = 3;
+
+/// `logger(componentEnvironment, instanceName, status, category, message, ...)`:
+/// `message` is a printf format. This layer always passes `"%s"` and the text
+/// as its one argument.
+pub type fmi2CallbackLogger = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    ...
+);
+pub type fmi2CallbackAllocateMemory = unsafe extern "C" fn(usize, usize) -> *mut c_void;
+pub type fmi2CallbackFreeMemory = unsafe extern "C" fn(*mut c_void);
+pub type fmi2StepFinished = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status);
+
+/// The importer's callbacks. Null function pointers are `None`. Only `logger`
+/// and `componentEnvironment` are used (copied at instantiation); memory is
+/// allocated by Rust (`canNotUseMemoryManagementFunctions="true"`) and no step
+/// runs asynchronously.
+#[repr(C)]
+pub struct fmi2CallbackFunctions {
+    pub logger: Option<fmi2CallbackLogger>,
+    pub allocateMemory: Option<fmi2CallbackAllocateMemory>,
+    pub freeMemory: Option<fmi2CallbackFreeMemory>,
+    pub stepFinished: Option<fmi2StepFinished>,
+    pub componentEnvironment: fmi2ComponentEnvironment,
+}

@@ -1,0 +1,12 @@
+//! Drives the `fmi2...` functions that `export_fmi2!(Lag)` defines in this
+//! test binary the way an importer does, through the C ABI.
+
+mod calls;
+mod description;
+mod guards;
+mod harness;
+mod lag;
+mod panics;
+mod state;
+
+fmi2::export_fmi2!(lag::Lag);

@@ -1,0 +1,486 @@
+//! The bimanual GANN controller: one step of SPEC section 5 for both arms.
+
+use crate::funnel::{self, FunnelBounds};
+use crate::params::{Mode, ParamError, Params, ARM_NAMES};
+use crate::rbf::{self, Factors, Rbf};
+use crate::robust;
+use crate::switching::Switching;
+use crate::virtual_control::{self, PseudoInverse};
+use nalgebra::Vector3;
+use std::fmt;
+
+/// Left (`0`) or right (`1`) arm.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Arm {
+    Left = 0,
+    Right = 1,
+}
+
+impl Arm {
+    pub const BOTH: [Arm; 2] = [Arm::Left, Arm::Right];
+
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// FMI prefix: `left` / `right`.
+    pub fn name(self) -> &'static str {
+        ARM_NAMES[self as usize]
+    }
+}
+
+/// The signals the controller samples at a communication point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inputs {
+    /// Joint angles `q_i` (s0, e1, w1), rad, `[left, right]`.
+    pub q: [Vector3<f64>; 2],
+    /// Joint velocities `q̇_i`, rad/s.
+    pub qd: [Vector3<f64>; 2],
+    /// Desired object pose `x_d` and its first two derivatives (analytic).
+    pub xd: Vector3<f64>,
+    pub xd_dot: Vector3<f64>,
+    pub xd_ddot: Vector3<f64>,
+}
+
+impl Default for Inputs {
+    fn default() -> Self {
+        Inputs {
+            q: [Vector3::zeros(); 2],
+            qd: [Vector3::zeros(); 2],
+            xd: Vector3::zeros(),
+            xd_dot: Vector3::zeros(),
+            xd_ddot: Vector3::zeros(),
+        }
+    }
+}
+
+/// Per-arm results of one evaluation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmOutputs {
+    /// Torque (32) after saturation to `±tau_max`, N·m.
+    pub tau: Vector3<f64>,
+    /// Torque (32) before saturation.
+    pub tau_unsaturated: Vector3<f64>,
+    /// Some `|τ_j|` exceeded `tau_max_j` and was clipped.
+    pub saturated: bool,
+    /// `p_i(q_i)`, the object pose through this arm's grasp (1).
+    pub pose: Vector3<f64>,
+    /// Virtual control `α_i` (19), its analytic derivative, and `z_i = q̇_i − α_i` (8).
+    pub alpha: Vector3<f64>,
+    pub alpha_dot: Vector3<f64>,
+    pub z: Vector3<f64>,
+    /// `M_i` of (30) (`Q_i = M_i I`); evaluated in every mode (in u1/u2 only
+    /// as a diagnostic).
+    pub switch_weight: f64,
+    /// `M_i < 1`: `Z_i` has left the NN active region Ω_1 (the robust term takes part).
+    pub outside_nn_domain: bool,
+    /// NN output `F̂_i = Ŵ_iᵀ S_i` (23) with the weights the torque used (0 in u1/u2).
+    pub f_hat: Vector3<f64>,
+    /// Known bound `f^U` and robust term `Φ^b` of (33) (0 in u1/u2).
+    pub f_upper: Vector3<f64>,
+    pub phi_b: Vector3<f64>,
+    /// Column norms `‖Ŵ_ij‖` after this call (after the update in `step`).
+    pub weight_norm: Vector3<f64>,
+    /// `J_i` was ill conditioned and `J_i⁺` came from the SVD branch.
+    pub pseudo_inverse_svd: bool,
+}
+
+/// Results of one evaluation for both arms.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outputs {
+    pub arms: [ArmOutputs; 2],
+    /// Shared object pose estimate `x̂ = ½ (p_1(q_1) + p_2(q_2))` (SPEC 5.1).
+    pub xhat: Vector3<f64>,
+    /// `e = x̂ − x_d` (8) and `ė = ½ Σ J_i q̇_i − ẋ_d`.
+    pub e: Vector3<f64>,
+    pub e_dot: Vector3<f64>,
+    /// Funnel bounds `φ_a` (lower) and `φ_b` (upper) of (9).
+    pub bound_lower: Vector3<f64>,
+    pub bound_upper: Vector3<f64>,
+    /// `ξ` of (10), NOT clamped (`ξ_k ≥ 1` ⇔ axis k outside the funnel).
+    pub xi: Vector3<f64>,
+    /// Transient control `P` (15) (with `ξ` clamped to `xi_max`; 0 in u2).
+    pub p: Vector3<f64>,
+    /// `σ` of (19) (0 in u2).
+    pub sigma: Vector3<f64>,
+    /// Per axis and overall: `ξ_k ≥ 1`.
+    pub outside_axes: [bool; 3],
+    pub outside_funnel: bool,
+    /// `step` only: the error has just left the funnel (it was inside at the
+    /// previous step). The FMU logs one warning per such entry.
+    pub left_funnel_now: bool,
+}
+
+/// Why a step was refused. Nothing changed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepError {
+    /// An input (FMI name) is NaN or infinite.
+    NotFinite { input: String, value: f64 },
+    /// `h` is not a positive finite number.
+    BadStepSize { h: f64 },
+    /// Theorem 1 needs `φ_a,k(0) < e_k(0) < φ_b,k(0)` at the first step.
+    InitialErrorOutsideFunnel { e: Vector3<f64>, lower: Vector3<f64>, upper: Vector3<f64> },
+    /// An intermediate result was not finite (e.g. inputs so large that it overflows).
+    Numerical { what: &'static str },
+}
+
+impl fmt::Display for StepError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StepError::NotFinite { input, value } => write!(f, "input {input} = {value} is not finite"),
+            StepError::BadStepSize { h } => write!(f, "communication step size {h} must be finite and > 0"),
+            StepError::InitialErrorOutsideFunnel { e, lower, upper } => write!(
+                f,
+                "initial tracking error e(0) = ({:.6}, {:.6}, {:.6}) is not strictly inside the funnel \
+                 (phi_a(0), phi_b(0)) = (({:.6}, {:.6}, {:.6}), ({:.6}, {:.6}, {:.6})) on every axis, \
+                 as Theorem 1 requires",
+                e[0], e[1], e[2], lower[0], lower[1], lower[2], upper[0], upper[1], upper[2]
+            ),
+            StepError::Numerical { what } => write!(f, "{what} is not finite"),
+        }
+    }
+}
+
+impl std::error::Error for StepError {}
+
+/// The controller's evolving state apart from the weights.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DynamicState {
+    /// Experiment start time (funnel time is `t − start_time`).
+    pub start_time: f64,
+    /// Completed steps (0 before the first step: the Theorem-1 check is pending).
+    pub steps: u64,
+    /// The error was outside the funnel at the last step.
+    pub outside_funnel: bool,
+    /// Squared column norms `‖Ŵ_ij‖²` (kept up to date without a pass over `Ŵ`).
+    pub weight_norm_sq: [Vector3<f64>; 2],
+}
+
+/// GANN controller of both arms (SPEC section 5). The weights (2 × l × 3
+/// doubles) are allocated once in [`Controller::new`]; `step` and `evaluate`
+/// do not allocate (except for an error message).
+#[derive(Clone, Debug)]
+pub struct Controller {
+    params: Params,
+    rbf: Rbf,
+    switching: Switching,
+    weights: [Vec<f64>; 2],
+    state: DynamicState,
+}
+
+/// What one arm needs for the NN pass and for the torque.
+#[derive(Clone, Copy)]
+struct ArmPre {
+    j: nalgebra::Matrix3<f64>,
+    factors: Factors,
+    norm_s_sq: f64,
+}
+
+impl Controller {
+    /// Validate `params` and allocate `Ŵ_i(0) = 0`. Start time 0.
+    pub fn new(params: Params) -> Result<Controller, ParamError> {
+        params.validate()?;
+        let rbf = Rbf::new(&params.nn);
+        let switching = Switching::new(&params.switch, &rbf);
+        let n = rbf.weight_len();
+        Ok(Controller {
+            params,
+            rbf,
+            switching,
+            weights: [vec![0.0; n], vec![0.0; n]],
+            state: DynamicState {
+                start_time: 0.0,
+                steps: 0,
+                outside_funnel: false,
+                weight_norm_sq: [Vector3::zeros(); 2],
+            },
+        })
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    pub fn rbf(&self) -> &Rbf {
+        &self.rbf
+    }
+
+    /// Mutable access to the network grid (only to choose the kernel).
+    pub fn rbf_mut(&mut self) -> &mut Rbf {
+        &mut self.rbf
+    }
+
+    pub fn switching(&self) -> &Switching {
+        &self.switching
+    }
+
+    /// The experiment start time (`fmi2SetupExperiment`'s `startTime`).
+    pub fn set_start_time(&mut self, t0: f64) {
+        self.state.start_time = t0;
+    }
+
+    pub fn start_time(&self) -> f64 {
+        self.state.start_time
+    }
+
+    pub fn step_count(&self) -> u64 {
+        self.state.steps
+    }
+
+    /// `Ŵ_i`, flat node-major: `w[3·node + j]` (group A nodes, then group B).
+    pub fn weights(&self, arm: Arm) -> &[f64] {
+        &self.weights[arm.index()]
+    }
+
+    /// Replace `Ŵ_i` (length [`Rbf::weight_len`], all finite).
+    pub fn set_weights(&mut self, arm: Arm, w: &[f64]) -> Result<(), String> {
+        if w.len() != self.rbf.weight_len() {
+            return Err(format!("weight vector has {} entries, expected {}", w.len(), self.rbf.weight_len()));
+        }
+        if let Some(x) = w.iter().find(|x| !x.is_finite()) {
+            return Err(format!("weight {x} is not finite"));
+        }
+        self.weights[arm.index()].copy_from_slice(w);
+        self.state.weight_norm_sq[arm.index()] = column_norm_sq(w);
+        Ok(())
+    }
+
+    pub fn dynamic_state(&self) -> DynamicState {
+        self.state
+    }
+
+    /// Restore a saved state: `fill` receives the left and right weight
+    /// buffers (length [`Rbf::weight_len`]) to overwrite. The caller must
+    /// have validated its data first (this cannot fail).
+    pub fn restore(&mut self, state: DynamicState, fill: impl FnOnce(&mut [f64], &mut [f64])) {
+        let [l, r] = &mut self.weights;
+        fill(l, r);
+        self.state = state;
+    }
+
+    /// Column norms `‖Ŵ_ij‖` of arm `i`.
+    pub fn weight_norm(&self, arm: Arm) -> Vector3<f64> {
+        self.state.weight_norm_sq[arm.index()].map(|x| x.max(0.0).sqrt())
+    }
+
+    /// Evaluate the control law at `(inputs, t)` with the current weights,
+    /// WITHOUT adaptation and WITHOUT the Theorem-1 funnel check (used at
+    /// `fmi2ExitInitializationMode`). `&self`: nothing changes.
+    pub fn evaluate(&self, inputs: &Inputs, t: f64) -> Result<Outputs, StepError> {
+        let (mut out, pre) = self.prepare(inputs, t)?;
+        for arm in Arm::BOTH {
+            let i = arm.index();
+            if self.params.mode.uses_network() {
+                out.arms[i].f_hat = self.rbf.output(&pre[i].factors, &self.weights[i]);
+            }
+            self.finish_arm(&mut out, &pre[i], i);
+        }
+        Ok(out)
+    }
+
+    /// One communication step: sample `inputs` at `t`, compute the torques
+    /// for `[t, t+h)` with the weights `Ŵ(t)`, and advance the weights to
+    /// `t + h` by one explicit-Euler step of (34):
+    /// `Ŵ_ij ← Ŵ_ij + h Θ (M_i S z_ij − γ Ŵ_ij)`.
+    /// At the first step, `e(t)` must be strictly inside the funnel (Theorem 1).
+    /// On `Err` nothing has changed.
+    pub fn step(&mut self, inputs: &Inputs, t: f64, h: f64) -> Result<Outputs, StepError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(StepError::BadStepSize { h });
+        }
+        let (mut out, pre) = self.prepare(inputs, t)?;
+        if self.state.steps == 0 {
+            let inside = (0..3).all(|k| out.bound_lower[k] < out.e[k] && out.e[k] < out.bound_upper[k]);
+            if !inside {
+                return Err(StepError::InitialErrorOutsideFunnel { e: out.e, lower: out.bound_lower, upper: out.bound_upper });
+            }
+        }
+        // From here on the step cannot fail.
+        for arm in Arm::BOTH {
+            let i = arm.index();
+            if self.params.mode.uses_network() {
+                let ap = &self.params.arms[i];
+                let decay = 1.0 - h * ap.theta * ap.gamma;
+                let gain = (h * ap.theta * out.arms[i].switch_weight) * out.arms[i].z;
+                let f_hat = self.rbf.output_and_update(&pre[i].factors, &mut self.weights[i], decay, &gain);
+                out.arms[i].f_hat = f_hat;
+                // ‖d w + g s‖² = d² ‖w‖² + 2 d g (wᵀs) + g² ‖s‖², with wᵀs = F̂.
+                let n2 = &mut self.state.weight_norm_sq[i];
+                for j in 0..3 {
+                    n2[j] = (decay * decay * n2[j] + 2.0 * decay * gain[j] * f_hat[j] + gain[j] * gain[j] * pre[i].norm_s_sq).max(0.0);
+                }
+            }
+            self.finish_arm(&mut out, &pre[i], i);
+        }
+        out.left_funnel_now = out.outside_funnel && !self.state.outside_funnel;
+        self.state.outside_funnel = out.outside_funnel;
+        self.state.steps += 1;
+        Ok(out)
+    }
+
+    /// Everything up to the NN pass: kinematics, funnel, `P`, `σ`, `α`, `α̇`,
+    /// `z`, `M`, the robust term and the RBF factors.
+    fn prepare(&self, inp: &Inputs, t: f64) -> Result<(Outputs, [ArmPre; 2]), StepError> {
+        check_inputs(inp, t)?;
+        let p = &self.params;
+        let transient = p.mode.uses_transient_control();
+
+        // SPEC 5.1: shared pose estimate and error.
+        let mut pose = [Vector3::zeros(); 2];
+        let mut jac = [(nalgebra::Matrix3::zeros(), nalgebra::Matrix3::zeros()); 2];
+        for i in 0..2 {
+            let kin = &p.arms[i].kinematics;
+            pose[i] = kin.object_pose(&inp.q[i]);
+            let (j, jd, _) = kin.object_jacobian_and_rate(&inp.q[i], &inp.qd[i]);
+            jac[i] = (j, jd);
+        }
+        let xhat = 0.5 * (pose[0] + pose[1]);
+        let e = xhat - inp.xd;
+        let e_dot = 0.5 * (jac[0].0 * inp.qd[0] + jac[1].0 * inp.qd[1]) - inp.xd_dot;
+
+        // (9)-(11), (15), σ of (19).
+        let b: FunnelBounds = funnel::bounds(&p.funnel, t - self.state.start_time);
+        let xi = funnel::xi(&e, &b);
+        let outside_axes = [xi[0] >= 1.0, xi[1] >= 1.0, xi[2] >= 1.0];
+        let (pv, sigma, sigma_dot) = if transient {
+            let (s, sd) = funnel::sigma(&b, p.k_a);
+            (funnel::transient_control(&e, &xi, &b, p.xi_max), s, sd)
+        } else {
+            (Vector3::zeros(), Vector3::zeros(), Vector3::zeros())
+        };
+
+        let mut arms = [empty_arm(); 2];
+        let mut pre = [ArmPre { j: nalgebra::Matrix3::zeros(), factors: self.rbf.factors(&[0.0; 6], &[0.0; 9]), norm_s_sq: 0.0 }; 2];
+        for i in 0..2 {
+            let (q, qd) = (&inp.q[i], &inp.qd[i]);
+            let (j, jd) = jac[i];
+            // (19) and its analytic derivative.
+            let pi: PseudoInverse = virtual_control::pseudo_inverse(&j, &jd);
+            let (alpha, v) = virtual_control::alpha(&pi.pinv, &inp.xd_dot, &p.k1, &sigma, &e);
+            let alpha_dot = virtual_control::alpha_dot(&pi, &v, &inp.xd_ddot, &p.k1, &sigma, &sigma_dot, &e, &e_dot);
+            // (8)
+            let z = qd - alpha;
+            // (30)-(31)
+            let m = self.switching.weight(q, qd, &alpha, &alpha_dot);
+            let a = &mut arms[i];
+            a.pose = pose[i];
+            a.alpha = alpha;
+            a.alpha_dot = alpha_dot;
+            a.z = z;
+            a.switch_weight = m;
+            a.outside_nn_domain = m < 1.0;
+            a.pseudo_inverse_svd = pi.used_svd;
+            a.weight_norm = self.weight_norm(Arm::BOTH[i]);
+            if p.mode.uses_network() {
+                // (33)
+                a.f_upper = robust::upper_bound(&p.robust, qd, &alpha, &alpha_dot);
+                a.phi_b = robust::phi_b(&a.f_upper, &z, p.varpi);
+                // (24) factors of the two groups.
+                let factors = self.rbf.factors(&rbf::input_a(q, &alpha_dot), &rbf::input_b(q, qd, &alpha));
+                pre[i] = ArmPre { j, factors, norm_s_sq: self.rbf.regressor_norm_sq(&factors) };
+            } else {
+                pre[i].j = j;
+            }
+            let finite = alpha.iter().chain(alpha_dot.iter()).chain(a.phi_b.iter()).all(|x| x.is_finite()) && m.is_finite();
+            if !finite {
+                return Err(StepError::Numerical { what: "the virtual control alpha or its derivative" });
+            }
+        }
+        if !pv.iter().chain(e.iter()).chain(e_dot.iter()).all(|x| x.is_finite()) {
+            return Err(StepError::Numerical { what: "the tracking error or the transient control P" });
+        }
+        let outside_funnel = outside_axes.iter().any(|&o| o);
+        Ok((
+            Outputs {
+                arms,
+                xhat,
+                e,
+                e_dot,
+                bound_lower: b.phi_a,
+                bound_upper: b.phi_b,
+                xi,
+                p: pv,
+                sigma,
+                outside_axes,
+                outside_funnel,
+                left_funnel_now: false,
+            },
+            pre,
+        ))
+    }
+
+    /// Control law (32) with saturation, once `F̂_i` is known:
+    /// `τ_i = −K_2i z_i − J_iᵀ P − J_iᵀ f_di − M_i F̂_i − (1 − M_i) Φ^b_i`
+    /// (the last two terms only in mode gann).
+    fn finish_arm(&self, out: &mut Outputs, pre: &ArmPre, i: usize) {
+        let p = &self.params;
+        let ap = &p.arms[i];
+        let jt = pre.j.transpose();
+        let a = &mut out.arms[i];
+        let mut tau = -ap.k2.component_mul(&a.z) - jt * out.p - jt * ap.fd;
+        if p.mode == Mode::Gann {
+            let m = a.switch_weight;
+            tau -= m * a.f_hat + (1.0 - m) * a.phi_b;
+        }
+        a.tau_unsaturated = tau;
+        a.tau = Vector3::from_fn(|j, _| tau[j].clamp(-p.tau_max[j], p.tau_max[j]));
+        a.saturated = (0..3).any(|j| tau[j].abs() > p.tau_max[j]);
+        a.weight_norm = self.weight_norm(Arm::BOTH[i]);
+    }
+}
+
+fn empty_arm() -> ArmOutputs {
+    let z = Vector3::zeros();
+    ArmOutputs {
+        tau: z,
+        tau_unsaturated: z,
+        saturated: false,
+        pose: z,
+        alpha: z,
+        alpha_dot: z,
+        z,
+        switch_weight: 0.0,
+        outside_nn_domain: false,
+        f_hat: z,
+        f_upper: z,
+        phi_b: z,
+        weight_norm: z,
+        pseudo_inverse_svd: false,
+    }
+}
+
+/// Squared column norms of a flat node-major weight matrix.
+pub fn column_norm_sq(w: &[f64]) -> Vector3<f64> {
+    let mut n = Vector3::zeros();
+    for row in w.chunks_exact(3) {
+        for j in 0..3 {
+            n[j] += row[j] * row[j];
+        }
+    }
+    n
+}
+
+fn check_inputs(inp: &Inputs, t: f64) -> Result<(), StepError> {
+    let bad = |input: String, value: f64| Err(StepError::NotFinite { input, value });
+    if !t.is_finite() {
+        return bad("time".into(), t);
+    }
+    for i in 0..2 {
+        for k in 0..3 {
+            if !inp.q[i][k].is_finite() {
+                return bad(format!("{}.q[{}]", ARM_NAMES[i], k + 1), inp.q[i][k]);
+            }
+            if !inp.qd[i][k].is_finite() {
+                return bad(format!("{}.qd[{}]", ARM_NAMES[i], k + 1), inp.qd[i][k]);
+            }
+        }
+    }
+    for (name, v) in [("xd", &inp.xd), ("xd_dot", &inp.xd_dot), ("xd_ddot", &inp.xd_ddot)] {
+        for k in 0..3 {
+            if !v[k].is_finite() {
+                return bad(format!("{name}[{}]", k + 1), v[k]);
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,310 @@
+//! The `fmi2::Model` implementation: variable table, initialization,
+//! stepping, logging and the serialized state.
+
+use fmi2::{Causality, Log, LogLevel, Model, VarType};
+use gann::{Arm, Params};
+use nalgebra::Vector3;
+use std::collections::HashSet;
+use std::f64::consts::PI;
+use GannController::{layout, params_into, variables, GannController as Gc};
+
+#[derive(Default)]
+struct Logs(Vec<(LogLevel, String)>);
+
+impl Log for Logs {
+    fn log(&mut self, level: LogLevel, message: &str) {
+        self.0.push((level, message.to_string()));
+    }
+}
+
+impl Logs {
+    fn warnings(&self) -> usize {
+        self.0.iter().filter(|(l, _)| *l == LogLevel::Warning).count()
+    }
+}
+
+fn start_values() -> Vec<f64> {
+    variables().iter().map(|v| v.start).collect()
+}
+
+fn put3(values: &mut [f64], first: usize, v: &Vector3<f64>) {
+    values[first..first + 3].copy_from_slice(v.as_slice());
+}
+
+fn get3(values: &[f64], first: usize) -> Vector3<f64> {
+    Vector3::new(values[first], values[first + 1], values[first + 2])
+}
+
+/// The reference (45) at `t` and both arms at object pose `x`, at rest.
+fn set_inputs(values: &mut [f64], x: Vector3<f64>, t: f64) {
+    let l = layout();
+    let w = 2.0 * PI / 5.0;
+    let (s, c) = (w * t).sin_cos();
+    put3(values, l.xd, &Vector3::new(0.65 + 0.1 * s, 0.12 * c, 0.0));
+    put3(values, l.xd_dot, &Vector3::new(0.1 * w * c, -0.12 * w * s, 0.0));
+    put3(values, l.xd_ddot, &Vector3::new(-0.1 * w * w * s, -0.12 * w * w * c, 0.0));
+    let p = Params::default();
+    for i in 0..2 {
+        put3(values, l.q[i], &p.arms[i].kinematics.inverse_kinematics(&x).unwrap());
+        put3(values, l.qd[i], &Vector3::zeros());
+    }
+}
+
+fn initialized(values: &mut [f64]) -> Gc {
+    let mut m = Gc::new();
+    set_inputs(values, Vector3::new(0.55, 0.2, 0.2), 0.0);
+    m.initialize(values, 0.0, &mut Logs::default()).unwrap();
+    m
+}
+
+#[test]
+fn variable_names_follow_the_contract() {
+    let names: HashSet<&str> = variables().iter().map(|v| v.name).collect();
+    assert_eq!(names.len(), variables().len(), "unique names");
+    let mut expected: Vec<String> = Vec::new();
+    let idx = |base: &str, n: usize| -> Vec<String> { (1..=n).map(|k| format!("{base}[{k}]")).collect() };
+    for arm in ["left", "right"] {
+        for b in ["q", "qd", "tau", "weight_norm", "K2", "fd"] {
+            expected.extend(idx(&format!("{arm}.{b}"), 3));
+        }
+        for b in ["switch_weight", "saturated", "outside_nn_domain", "Theta", "gamma"] {
+            expected.push(format!("{arm}.{b}"));
+        }
+        for b in ["base", "link1", "link2", "link3", "grasp"] {
+            expected.extend(idx(&format!("kin.{arm}.{b}"), 2));
+        }
+        expected.push(format!("kin.{arm}.heading_offset"));
+        expected.push(format!("kin.{arm}.grip_heading"));
+    }
+    for b in ["xd", "xd_dot", "xd_ddot", "e", "bound_lower", "bound_upper", "xi", "xhat", "K1", "rho0", "rho_inf", "a",
+        "beta1", "beta2", "nn.q_min", "nn.q_max", "fU.c0", "fU.c1", "fU.c2", "tau_max"]
+    {
+        expected.extend(idx(b, 3));
+    }
+    for b in ["outside_funnel", "mode", "k_a", "varpi", "nn.centres", "nn.v_max", "nn.width_scale", "switch.d1_scale",
+        "switch.d2_scale", "switch.omega", "xi_max"]
+    {
+        expected.push(b.to_string());
+    }
+    for name in &expected {
+        assert!(names.contains(name.as_str()), "missing {name}");
+    }
+    // Additions beyond the draft.
+    let extra: Vec<&&str> = names.iter().filter(|n| !expected.iter().any(|e| e == **n)).collect();
+    assert_eq!(extra.len(), 2, "{extra:?}");
+    assert!(names.contains("left.near_singular") && names.contains("right.near_singular"));
+    for v in variables() {
+        assert!(!v.description.is_empty(), "{} has no description", v.name);
+    }
+    let ty = |n: &str| variables().iter().find(|v| v.name == n).unwrap().ty;
+    assert_eq!(ty("mode"), VarType::Integer);
+    assert_eq!(ty("nn.centres"), VarType::Integer);
+    assert_eq!(ty("left.saturated"), VarType::Boolean);
+    let input_count = variables().iter().filter(|v| v.causality == Causality::Input).count();
+    assert_eq!(input_count, 21);
+}
+
+#[test]
+fn kinematic_defaults_come_from_the_kinematics_crate_and_round_trip() {
+    let values = start_values();
+    let p = Gc::params_from(&values).unwrap();
+    assert_eq!(p, Params::default());
+    assert_eq!(p.arms[0].kinematics, kinematics::baxter_left());
+    assert_eq!(p.arms[1].kinematics, kinematics::baxter_right());
+    let mut p2 = p;
+    p2.mode = gann::Mode::U2;
+    p2.arms[1].kinematics.links[2].vector.x = 0.3;
+    p2.nn.centres = 2;
+    let mut v2 = start_values();
+    params_into(&p2, &mut v2);
+    assert_eq!(Gc::params_from(&v2).unwrap(), p2);
+}
+
+#[test]
+fn initialize_validates_parameters_by_name() {
+    let l = layout();
+    for (vr, value, expect) in [
+        (l.rho_inf + 1, 0.5, "rho_inf[2] = 0.5"),
+        (l.mode, 3.0, "mode = 3"),
+        (l.nn_centres, 7.0, "nn.centres = 7"),
+        (l.d1_scale, 1.5, "switch.d1_scale = 1.5"),
+        (l.xi_max, 1.0, "xi_max = 1"),
+        (l.theta[1], 0.0, "right.Theta = 0"),
+        (l.kin[0].grip_heading, f64::NAN, "kin.left.grip_heading = NaN"),
+    ] {
+        let mut values = start_values();
+        set_inputs(&mut values, Vector3::new(0.55, 0.2, 0.2), 0.0);
+        values[vr] = value;
+        let before = values.clone();
+        let mut m = Gc::new();
+        let e = m.initialize(&mut values, 0.0, &mut Logs::default()).unwrap_err();
+        assert!(e.contains(expect), "{e:?} should name {expect:?}");
+        assert!(m.controller().is_none());
+        assert_eq!(values.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), before.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+    }
+}
+
+#[test]
+fn initialize_computes_outputs_without_adaptation() {
+    let mut values = start_values();
+    let m = initialized(&mut values);
+    let l = layout();
+    let c = m.controller().unwrap();
+    assert_eq!(c.step_count(), 0);
+    assert!(c.weights(Arm::Left).iter().all(|&w| w == 0.0));
+    // e(0) = (0.55, 0.2, 0.2) - (0.65, 0.12, 0).
+    let e = get3(&values, l.e);
+    assert!((e - Vector3::new(-0.1, 0.08, 0.2)).norm() < 1e-9, "{e}");
+    assert_eq!(get3(&values, l.bound_upper), Vector3::new(0.2, 0.2, 0.4));
+    assert_eq!(get3(&values, l.bound_lower), -Vector3::new(0.2, 0.2, 0.4));
+    assert!(get3(&values, l.tau[0]).norm() > 0.0);
+    assert!(values.iter().all(|x| x.is_finite()));
+}
+
+#[test]
+fn do_step_advances_and_reports() {
+    let mut values = start_values();
+    let mut m = initialized(&mut values);
+    let l = layout();
+    let mut logs = Logs::default();
+    for k in 0..5 {
+        let t = k as f64 * 1e-3;
+        set_inputs(&mut values, Vector3::new(0.55, 0.2, 0.2), t);
+        m.do_step(&mut values, t, 1e-3, &mut logs).unwrap();
+    }
+    assert_eq!(m.controller().unwrap().step_count(), 5);
+    assert!(values.iter().all(|x| x.is_finite()));
+    assert_eq!(values[l.outside_funnel], 0.0);
+    assert_eq!(logs.warnings(), 0);
+    // Saturation flag and torque limits.
+    for i in 0..2 {
+        let tau = get3(&values, l.tau[i]);
+        assert!(tau.iter().zip([50.0, 50.0, 15.0]).all(|(t, m)| t.abs() <= m));
+    }
+}
+
+#[test]
+fn leaving_the_funnel_warns_once_per_exit() {
+    let mut values = start_values();
+    let mut m = initialized(&mut values);
+    let l = layout();
+    let mut logs = Logs::default();
+    m.do_step(&mut values, 0.0, 1e-3, &mut logs).unwrap();
+    // At t = 2 s the funnel is about 0.013 wide; hold the object 0.15 m off in y.
+    let t = 2.0;
+    let w = 2.0 * PI / 5.0;
+    let xd = Vector3::new(0.65 + 0.1 * (w * t).sin(), 0.12 * (w * t).cos(), 0.0);
+    for k in 0..3 {
+        set_inputs(&mut values, xd + Vector3::new(0.0, 0.15, 0.0), t);
+        m.do_step(&mut values, t + k as f64 * 1e-3, 1e-3, &mut logs).unwrap();
+        assert_eq!(values[l.outside_funnel], 1.0);
+        assert!(values[l.xi + 1] > 1.0);
+        assert!(values.iter().all(|x| x.is_finite()));
+    }
+    assert_eq!(logs.warnings(), 1, "{:?}", logs.0);
+    assert!(logs.0[0].1.contains("left the funnel on y"), "{}", logs.0[0].1);
+    set_inputs(&mut values, xd, t);
+    m.do_step(&mut values, t + 0.003, 1e-3, &mut logs).unwrap();
+    assert_eq!(values[l.outside_funnel], 0.0);
+    assert!(logs.0.last().unwrap().1.contains("back inside"));
+}
+
+#[test]
+fn first_step_outside_the_funnel_is_refused_and_changes_nothing() {
+    let mut values = start_values();
+    let mut m = Gc::new();
+    // e_y(0) = 0.25 > rho0 = 0.2.
+    set_inputs(&mut values, Vector3::new(0.65, 0.37, 0.0), 0.0);
+    m.initialize(&mut values, 0.0, &mut Logs::default()).unwrap();
+    let before = values.clone();
+    let e = m.do_step(&mut values, 0.0, 1e-3, &mut Logs::default()).unwrap_err();
+    assert!(e.contains("e(0)") && e.contains("Theorem 1"), "{e}");
+    assert_eq!(values, before);
+    assert_eq!(m.controller().unwrap().step_count(), 0);
+}
+
+#[test]
+fn start_time_shifts_the_funnel_clock() {
+    let mut values = start_values();
+    let mut m = Gc::new();
+    set_inputs(&mut values, Vector3::new(0.55, 0.2, 0.2), 0.0);
+    m.initialize(&mut values, 100.0, &mut Logs::default()).unwrap();
+    assert_eq!(get3(&values, layout().bound_upper), Vector3::new(0.2, 0.2, 0.4));
+    m.do_step(&mut values, 100.0, 1e-3, &mut Logs::default()).unwrap();
+}
+
+#[test]
+fn serialized_state_round_trips_and_continues_identically() {
+    let mut values = start_values();
+    let mut a = initialized(&mut values);
+    let mut logs = Logs::default();
+    let run = |m: &mut Gc, values: &mut Vec<f64>, from: usize, to: usize, logs: &mut Logs| {
+        for k in from..to {
+            let t = k as f64 * 1e-3;
+            let x = Vector3::new(0.55 + 0.01 * t, 0.2 - 0.02 * t, 0.2);
+            set_inputs(values, x, t);
+            m.do_step(values, t, 1e-3, logs).unwrap();
+        }
+    };
+    run(&mut a, &mut values, 0, 10, &mut logs);
+    let mut bytes = Vec::new();
+    a.serialize(&mut bytes);
+    let saved_values = values.clone();
+    run(&mut a, &mut values, 10, 20, &mut logs);
+    let after_a = values.clone();
+
+    // Into a fresh model (as fmi2DeSerializeFMUstate's check does), and into `a` itself.
+    for target in 0..2 {
+        let mut b = if target == 0 { Gc::new() } else { std::mem::replace(&mut a, Gc::new()) };
+        b.deserialize(&bytes).unwrap();
+        let mut v = saved_values.clone();
+        assert_eq!(b.controller().unwrap().step_count(), 10);
+        run(&mut b, &mut v, 10, 20, &mut logs);
+        assert_eq!(v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), after_a.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+        if target == 1 {
+            a = b;
+        }
+    }
+
+    // A model without a controller round-trips too.
+    let mut empty = Vec::new();
+    Gc::new().serialize(&mut empty);
+    let mut m = initialized(&mut start_values());
+    m.deserialize(&empty).unwrap();
+    assert!(m.controller().is_none());
+}
+
+#[test]
+fn corrupt_states_are_rejected_without_change() {
+    let mut values = start_values();
+    let mut a = initialized(&mut values);
+    a.do_step(&mut values, 0.0, 1e-3, &mut Logs::default()).unwrap();
+    let mut bytes = Vec::new();
+    a.serialize(&mut bytes);
+    let weights = a.controller().unwrap().weights(Arm::Left).to_vec();
+    let mut fresh_bytes = Vec::new();
+    initialized(&mut start_values()).serialize(&mut fresh_bytes);
+    let mut b = initialized(&mut start_values());
+    for cut in [0, 4, 8, 100, bytes.len() / 2, bytes.len() - 1] {
+        assert!(b.deserialize(&bytes[..cut]).is_err(), "prefix {cut} accepted");
+    }
+    let mut longer = bytes.clone();
+    longer.push(0);
+    assert!(b.deserialize(&longer).is_err());
+    let mut wrong_version = bytes.clone();
+    wrong_version[0] = 9;
+    assert!(b.deserialize(&wrong_version).unwrap_err().contains("version"));
+    // A NaN weight.
+    let mut nan = bytes.clone();
+    let n = nan.len();
+    nan[n - 8..].copy_from_slice(&f64::NAN.to_bits().to_le_bytes());
+    assert!(b.deserialize(&nan).is_err());
+    // Nothing changed: b still is a fresh, initialized model.
+    assert_eq!(b.controller().unwrap().step_count(), 0);
+    let mut again = Vec::new();
+    b.serialize(&mut again);
+    assert_eq!(again, fresh_bytes);
+    // The good state still loads.
+    b.deserialize(&bytes).unwrap();
+    assert_eq!(b.controller().unwrap().weights(Arm::Left), &weights[..]);
+}

@@ -1,0 +1,275 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="BimanualPlant" guid="{5b0c7a3e-9d41-4a8e-b2f6-1c3d9e7a5f02}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" generationTool="fmi2-rs" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="BimanualPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="rad"><BaseUnit rad="1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
+    <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
+    <Unit name="N.m/rad"><BaseUnit kg="1" m="2" s="-2" rad="-1"/></Unit>
+    <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
+    <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="kg.m2"><BaseUnit kg="1" m="2"/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="J"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Why a call returned fmi2Error or fmi2Fatal (always reported)"/>
+    <Category name="logStatusDiscard" description="Why a status request returned fmi2Discard"/>
+    <Category name="logWarning" description="Warnings of the model"/>
+    <Category name="logInfo" description="Information from the model"/>
+    <Category name="logCalls" description="Every FMI function call with its scalar arguments"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="left.tau[1]" valueReference="0" description="Commanded torque of left s0 (saturated to tau_max[1] by the plant)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.tau[2]" valueReference="1" description="Commanded torque of left e1 (saturated to tau_max[2])" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.tau[3]" valueReference="2" description="Commanded torque of left w1 (saturated to tau_max[3])" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.tau[1]" valueReference="3" description="Commanded torque of right s0 (saturated to tau_max[1])" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.tau[2]" valueReference="4" description="Commanded torque of right e1 (saturated to tau_max[2])" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.tau[3]" valueReference="5" description="Commanded torque of right w1 (saturated to tau_max[3])" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.q[1]" valueReference="6" description="Measured angle of left s0, q_1,1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.q[2]" valueReference="7" description="Measured angle of left e1, q_1,2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.q[3]" valueReference="8" description="Measured angle of left w1, q_1,3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.q[1]" valueReference="9" description="Measured angle of right s0, q_2,1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.q[2]" valueReference="10" description="Measured angle of right e1, q_2,2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.q[3]" valueReference="11" description="Measured angle of right w1, q_2,3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.qd[1]" valueReference="12" description="Velocity of left s0" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.qd[2]" valueReference="13" description="Velocity of left e1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.qd[3]" valueReference="14" description="Velocity of left w1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.qd[1]" valueReference="15" description="Velocity of right s0" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.qd[2]" valueReference="16" description="Velocity of right e1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.qd[3]" valueReference="17" description="Velocity of right w1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.x" valueReference="18" description="True object position x (world frame)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.y" valueReference="19" description="True object position y (world frame)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.theta" valueReference="20" description="True object heading theta about z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.vx" valueReference="21" description="True object velocity along x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.vy" valueReference="22" description="True object velocity along y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.omega" valueReference="23" description="True object angular velocity about z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.f[1]" valueReference="24" description="Internal force f_1 = (F_oe,1 - F_oe,2)/2, eq. (5), x component" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.f[2]" valueReference="25" description="Internal force f_1, y component" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.f[3]" valueReference="26" description="Internal force f_1, moment about z at the object origin" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.f[1]" valueReference="27" description="Internal force f_2 = -f_1, x component" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.f[2]" valueReference="28" description="Internal force f_2, y component" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.f[3]" valueReference="29" description="Internal force f_2, moment about z at the object origin" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.tau_applied[1]" valueReference="30" description="Torque applied at left s0 after saturation" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.tau_applied[2]" valueReference="31" description="Torque applied at left e1 after saturation" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.tau_applied[3]" valueReference="32" description="Torque applied at left w1 after saturation" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.tau_applied[1]" valueReference="33" description="Torque applied at right s0 after saturation" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.tau_applied[2]" valueReference="34" description="Torque applied at right e1 after saturation" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.tau_applied[3]" valueReference="35" description="Torque applied at right w1 after saturation" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="energy" valueReference="36" description="Kinetic energy of arms and object plus elastic energy of the grasps" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.x0" valueReference="37" description="Initial object position x; joints start at its inverse kinematics" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.55"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.y0" valueReference="38" description="Initial object position y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.theta0" valueReference="39" description="Initial object heading" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.mass" valueReference="40" description="Object mass (M_o of eq. (3)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.inertia" valueReference="41" description="Object inertia about z (M_o of eq. (3)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" start="0.000106"/>
+    </ScalarVariable>
+    <ScalarVariable name="grasp.k_lin" valueReference="42" description="Grasp translational stiffness, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="2000"/>
+    </ScalarVariable>
+    <ScalarVariable name="grasp.d_lin" valueReference="43" description="Grasp translational damping" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" min="0" start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="grasp.k_rot" valueReference="44" description="Grasp rotational stiffness, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" min="0" start="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="grasp.d_rot" valueReference="45" description="Grasp rotational damping" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.viscous[1]" valueReference="46" description="Viscous friction b of s0 (both arms)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0" start="0.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.viscous[2]" valueReference="47" description="Viscous friction b of e1 (both arms)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0" start="0.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.viscous[3]" valueReference="48" description="Viscous friction b of w1 (both arms)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0" start="0.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.coulomb[1]" valueReference="49" description="Coulomb friction tau_c of s0: tau_c tanh(qd/v_coulomb)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.coulomb[2]" valueReference="50" description="Coulomb friction tau_c of e1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.coulomb[3]" valueReference="51" description="Coulomb friction tau_c of w1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="0.3"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.v_coulomb" valueReference="52" description="Velocity scale of the smoothed Coulomb friction, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_max[1]" valueReference="53" description="Torque limit of s0 (both arms), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_max[2]" valueReference="54" description="Torque limit of e1 (both arms), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_max[3]" valueReference="55" description="Torque limit of w1 (both arms), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="15"/>
+    </ScalarVariable>
+    <ScalarVariable name="encoder.quantize" valueReference="56" description="Quantize the measured joint angles to the encoder resolution" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="encoder.bits" valueReference="57" description="Encoder resolution in bits per turn (Baxter: 14)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="31" start="14"/>
+    </ScalarVariable>
+    <ScalarVariable name="h_internal" valueReference="58" description="Longest internal RK4 step; each communication step is split into equal substeps" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-6" max="0.01" start="0.00025"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
+      <Unknown index="17" dependencies=""/>
+      <Unknown index="18" dependencies=""/>
+      <Unknown index="19" dependencies=""/>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

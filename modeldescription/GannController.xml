@@ -1,0 +1,534 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{fac6f4ce-fdac-44aa-911a-ec51a2526177}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" generationTool="fmi2-rs" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="GannController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="rad"><BaseUnit rad="1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+    <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+    <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
+    <Unit name="1/s"><BaseUnit s="-1"/></Unit>
+    <Unit name="1/s2"><BaseUnit s="-2"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Why a call returned fmi2Error or fmi2Fatal (always reported)"/>
+    <Category name="logStatusDiscard" description="Why a status request returned fmi2Discard"/>
+    <Category name="logWarning" description="Warnings of the model"/>
+    <Category name="logInfo" description="Information from the model"/>
+    <Category name="logCalls" description="Every FMI function call with its scalar arguments"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="left.q[1]" valueReference="0" description="Measured angle of the left s0, a component of q_1 (arm 1 of the paper), sampled at the communication point" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.q[2]" valueReference="1" description="Measured angle of the left e1, a component of q_1 (arm 1 of the paper), sampled at the communication point" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.q[3]" valueReference="2" description="Measured angle of the left w1, a component of q_1 (arm 1 of the paper), sampled at the communication point" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.qd[1]" valueReference="3" description="Measured velocity of the left s0, a component of dq_1/dt, sampled at the communication point" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.qd[2]" valueReference="4" description="Measured velocity of the left e1, a component of dq_1/dt, sampled at the communication point" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.qd[3]" valueReference="5" description="Measured velocity of the left w1, a component of dq_1/dt, sampled at the communication point" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.q[1]" valueReference="6" description="Measured angle of the right s0, a component of q_2 (arm 2 of the paper), sampled at the communication point" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.q[2]" valueReference="7" description="Measured angle of the right e1, a component of q_2 (arm 2 of the paper), sampled at the communication point" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.q[3]" valueReference="8" description="Measured angle of the right w1, a component of q_2 (arm 2 of the paper), sampled at the communication point" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.qd[1]" valueReference="9" description="Measured velocity of the right s0, a component of dq_2/dt, sampled at the communication point" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.qd[2]" valueReference="10" description="Measured velocity of the right e1, a component of dq_2/dt, sampled at the communication point" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.qd[3]" valueReference="11" description="Measured velocity of the right w1, a component of dq_2/dt, sampled at the communication point" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="xd[1]" valueReference="12" description="Desired object pose x_d, eq. (45), x" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="xd[2]" valueReference="13" description="Desired object pose x_d, eq. (45), y" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="xd[3]" valueReference="14" description="Desired object pose x_d, eq. (45), theta" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="xd_dot[1]" valueReference="15" description="Desired object velocity dx_d/dt (analytic), x" causality="input" variability="continuous">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="xd_dot[2]" valueReference="16" description="Desired object velocity dx_d/dt (analytic), y" causality="input" variability="continuous">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="xd_dot[3]" valueReference="17" description="Desired object velocity dx_d/dt (analytic), theta" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="xd_ddot[1]" valueReference="18" description="Desired object acceleration d2x_d/dt2 (analytic), x" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="xd_ddot[2]" valueReference="19" description="Desired object acceleration d2x_d/dt2 (analytic), y" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="xd_ddot[3]" valueReference="20" description="Desired object acceleration d2x_d/dt2 (analytic), theta" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.tau[1]" valueReference="21" description="Joint torque tau_1 of the control law eq. (32), left s0, saturated to +-tau_max; computed from the inputs at t, held over [t, t+h)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.tau[2]" valueReference="22" description="Joint torque tau_1 of the control law eq. (32), left e1, saturated to +-tau_max; computed from the inputs at t, held over [t, t+h)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.tau[3]" valueReference="23" description="Joint torque tau_1 of the control law eq. (32), left w1, saturated to +-tau_max; computed from the inputs at t, held over [t, t+h)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.tau[1]" valueReference="24" description="Joint torque tau_2 of the control law eq. (32), right s0, saturated to +-tau_max; computed from the inputs at t, held over [t, t+h)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.tau[2]" valueReference="25" description="Joint torque tau_2 of the control law eq. (32), right e1, saturated to +-tau_max; computed from the inputs at t, held over [t, t+h)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.tau[3]" valueReference="26" description="Joint torque tau_2 of the control law eq. (32), right w1, saturated to +-tau_max; computed from the inputs at t, held over [t, t+h)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="e[1]" valueReference="27" description="Tracking error e = xhat - x_d, eq. (8), x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="e[2]" valueReference="28" description="Tracking error e = xhat - x_d, eq. (8), y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="e[3]" valueReference="29" description="Tracking error e = xhat - x_d, eq. (8), theta" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="bound_lower[1]" valueReference="30" description="Lower funnel bound phi_a = -beta1 phi, eq. (9), x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="bound_lower[2]" valueReference="31" description="Lower funnel bound phi_a = -beta1 phi, eq. (9), y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="bound_lower[3]" valueReference="32" description="Lower funnel bound phi_a = -beta1 phi, eq. (9), theta" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="bound_upper[1]" valueReference="33" description="Upper funnel bound phi_b = beta2 phi, eq. (9), x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="bound_upper[2]" valueReference="34" description="Upper funnel bound phi_b = beta2 phi, eq. (9), y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="bound_upper[3]" valueReference="35" description="Upper funnel bound phi_b = beta2 phi, eq. (9), theta" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="xi[1]" valueReference="36" description="Transformed error xi, eqs. (10)-(11), x: e/phi_b if e &gt;= 0 else e/phi_a; &gt;= 1 outside the funnel (reported unclamped)" causality="output" variability="continuous" initial="calculated">
+      <Real min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="xi[2]" valueReference="37" description="Transformed error xi, eqs. (10)-(11), y: e/phi_b if e &gt;= 0 else e/phi_a; &gt;= 1 outside the funnel (reported unclamped)" causality="output" variability="continuous" initial="calculated">
+      <Real min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="xi[3]" valueReference="38" description="Transformed error xi, eqs. (10)-(11), theta: e/phi_b if e &gt;= 0 else e/phi_a; &gt;= 1 outside the funnel (reported unclamped)" causality="output" variability="continuous" initial="calculated">
+      <Real min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="xhat[1]" valueReference="39" description="Object pose estimate xhat = (p_1(q_1) + p_2(q_2))/2 from the rigid-grasp kinematics eq. (1), x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="xhat[2]" valueReference="40" description="Object pose estimate xhat = (p_1(q_1) + p_2(q_2))/2 from the rigid-grasp kinematics eq. (1), y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="xhat[3]" valueReference="41" description="Object pose estimate xhat = (p_1(q_1) + p_2(q_2))/2 from the rigid-grasp kinematics eq. (1), theta" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.switch_weight" valueReference="42" description="Switching weight M_1 of eq. (30) (Q_1 = M_1 I): 1 inside the NN region, 0 outside, left arm" causality="output" variability="continuous" initial="calculated">
+      <Real min="0" max="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.weight_norm[1]" valueReference="43" description="Norm of the NN weight column ||W_1,j|| of eq. (34) for joint s0 of the left arm, after the step&apos;s update" causality="output" variability="continuous" initial="calculated">
+      <Real min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.weight_norm[2]" valueReference="44" description="Norm of the NN weight column ||W_1,j|| of eq. (34) for joint e1 of the left arm, after the step&apos;s update" causality="output" variability="continuous" initial="calculated">
+      <Real min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.weight_norm[3]" valueReference="45" description="Norm of the NN weight column ||W_1,j|| of eq. (34) for joint w1 of the left arm, after the step&apos;s update" causality="output" variability="continuous" initial="calculated">
+      <Real min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.switch_weight" valueReference="46" description="Switching weight M_2 of eq. (30) (Q_2 = M_2 I): 1 inside the NN region, 0 outside, right arm" causality="output" variability="continuous" initial="calculated">
+      <Real min="0" max="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.weight_norm[1]" valueReference="47" description="Norm of the NN weight column ||W_2,j|| of eq. (34) for joint s0 of the right arm, after the step&apos;s update" causality="output" variability="continuous" initial="calculated">
+      <Real min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.weight_norm[2]" valueReference="48" description="Norm of the NN weight column ||W_2,j|| of eq. (34) for joint e1 of the right arm, after the step&apos;s update" causality="output" variability="continuous" initial="calculated">
+      <Real min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.weight_norm[3]" valueReference="49" description="Norm of the NN weight column ||W_2,j|| of eq. (34) for joint w1 of the right arm, after the step&apos;s update" causality="output" variability="continuous" initial="calculated">
+      <Real min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="outside_funnel" valueReference="50" description="Some xi_k &gt;= 1: the error is outside the funnel (P of eq. (15) uses xi clamped to xi_max; one warning per exit)" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="left.saturated" valueReference="51" description="Some torque of the left arm exceeded tau_max and was clipped" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="left.outside_nn_domain" valueReference="52" description="M_1 &lt; 1: Z_1 = (q, dq/dt, alpha, dalpha/dt) left the NN active region, the robust term Phi^b of eq. (33) takes part" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="left.near_singular" valueReference="53" description="J_1 is ill conditioned: J_1^+ of eq. (19) is the truncated SVD pseudo-inverse instead of the inverse" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="right.saturated" valueReference="54" description="Some torque of the right arm exceeded tau_max and was clipped" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="right.outside_nn_domain" valueReference="55" description="M_2 &lt; 1: Z_2 = (q, dq/dt, alpha, dalpha/dt) left the NN active region, the robust term Phi^b of eq. (33) takes part" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="right.near_singular" valueReference="56" description="J_2 is ill conditioned: J_2^+ of eq. (19) is the truncated SVD pseudo-inverse instead of the inverse" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="mode" valueReference="57" description="Controller: 0 = GANN eqs. (32)-(34); 1 = u1 (no NN, no robust term, no adaptation); 2 = u2 (u1 and P = 0, sigma = 0); paper Fig. 7" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="K1[1]" valueReference="58" description="K_1 diagonal, eq. (19), x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="K1[2]" valueReference="59" description="K_1 diagonal, eq. (19), y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="9"/>
+    </ScalarVariable>
+    <ScalarVariable name="K1[3]" valueReference="60" description="K_1 diagonal, eq. (19), theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="9"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.K2[1]" valueReference="61" description="K_21 diagonal, eq. (32), left s0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0" start="9"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.K2[2]" valueReference="62" description="K_21 diagonal, eq. (32), left e1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0" start="4.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.K2[3]" valueReference="63" description="K_21 diagonal, eq. (32), left w1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0" start="1.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.K2[1]" valueReference="64" description="K_22 diagonal, eq. (32), right s0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0" start="9"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.K2[2]" valueReference="65" description="K_22 diagonal, eq. (32), right e1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0" start="4.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.K2[3]" valueReference="66" description="K_22 diagonal, eq. (32), right w1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0" start="1.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho0[1]" valueReference="67" description="rho_0 of the performance function phi, eq. (9), x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho0[2]" valueReference="68" description="rho_0 of the performance function phi, eq. (9), y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho0[3]" valueReference="69" description="rho_0 of the performance function phi, eq. (9), theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" min="0" start="0.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho_inf[1]" valueReference="70" description="rho_inf of eq. (9), x (0 &lt; rho_inf &lt; rho0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.012"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho_inf[2]" valueReference="71" description="rho_inf of eq. (9), y (0 &lt; rho_inf &lt; rho0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.012"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho_inf[3]" valueReference="72" description="rho_inf of eq. (9), theta (0 &lt; rho_inf &lt; rho0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" min="0" start="0.025"/>
+    </ScalarVariable>
+    <ScalarVariable name="a[1]" valueReference="73" description="Convergence rate a of eq. (9), x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="2.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="a[2]" valueReference="74" description="Convergence rate a of eq. (9), y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="2.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="a[3]" valueReference="75" description="Convergence rate a of eq. (9), theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="2.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="beta1[1]" valueReference="76" description="beta_1 of phi_a = -beta_1 phi, eq. (9), x" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="beta1[2]" valueReference="77" description="beta_1 of phi_a = -beta_1 phi, eq. (9), y" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="beta1[3]" valueReference="78" description="beta_1 of phi_a = -beta_1 phi, eq. (9), theta" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="beta2[1]" valueReference="79" description="beta_2 of phi_b = beta_2 phi, eq. (9), x" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="beta2[2]" valueReference="80" description="beta_2 of phi_b = beta_2 phi, eq. (9), y" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="beta2[3]" valueReference="81" description="beta_2 of phi_b = beta_2 phi, eq. (9), theta" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_a" valueReference="82" description="k_a of sigma_k = sqrt((dphi_a/phi_a)^2 + (dphi_b/phi_b)^2 + k_a), eq. (19)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.Theta" valueReference="83" description="Adaptation gain Theta_1 (Theta_1 = diag(Theta), scalar) of eq. (34), left arm" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.gamma" valueReference="84" description="Leakage gamma_1 of the adaptation law eq. (34), left arm" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.Theta" valueReference="85" description="Adaptation gain Theta_2 (Theta_2 = diag(Theta), scalar) of eq. (34), right arm" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.gamma" valueReference="86" description="Leakage gamma_2 of the adaptation law eq. (34), right arm" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="varpi" valueReference="87" description="varpi of the robust term Phi^b = f^U tanh(f^U z / varpi), eq. (33)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.fd[1]" valueReference="88" description="Desired internal force f_d1 of eq. (32), x (object coordinates)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.fd[2]" valueReference="89" description="Desired internal force f_d1 of eq. (32), y (object coordinates)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" start="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.fd[3]" valueReference="90" description="Desired internal force f_d1 of eq. (32), theta (object coordinates)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.fd[1]" valueReference="91" description="Desired internal force f_d2 of eq. (32), x (object coordinates)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.fd[2]" valueReference="92" description="Desired internal force f_d2 of eq. (32), y (object coordinates)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" start="-3"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.fd[3]" valueReference="93" description="Desired internal force f_d2 of eq. (32), theta (object coordinates)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="nn.centres" valueReference="94" description="RBF centres per input dimension, eqs. (23)-(24): n^6 + n^9 nodes per arm (20412 for n = 3)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="2" max="4" start="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="nn.q_min[1]" valueReference="95" description="Lower end of the NN range (first centre) of the joint angle s0, both arms" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="-1.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="nn.q_min[2]" valueReference="96" description="Lower end of the NN range (first centre) of the joint angle e1, both arms" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="-1.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="nn.q_min[3]" valueReference="97" description="Lower end of the NN range (first centre) of the joint angle w1, both arms" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="-1.57"/>
+    </ScalarVariable>
+    <ScalarVariable name="nn.q_max[1]" valueReference="98" description="Upper end of the NN range (last centre) of the joint angle s0, both arms" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="1.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="nn.q_max[2]" valueReference="99" description="Upper end of the NN range (last centre) of the joint angle e1, both arms" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="2.61"/>
+    </ScalarVariable>
+    <ScalarVariable name="nn.q_max[3]" valueReference="100" description="Upper end of the NN range (last centre) of the joint angle w1, both arms" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="2.09"/>
+    </ScalarVariable>
+    <ScalarVariable name="nn.v_max" valueReference="101" description="NN range [-v_max, v_max] of every velocity-like input (dq/dt, alpha, dalpha/dt)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="nn.width_scale" valueReference="102" description="Gaussian width vartheta of eq. (24) = centre spacing x width_scale" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="switch.d1_scale" valueReference="103" description="d_1 of eq. (31) = d1_scale x half-width of each input&apos;s NN range (&lt; d2_scale)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="switch.d2_scale" valueReference="104" description="d_2 of eq. (31) = d2_scale x half-width of each input&apos;s NN range" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="switch.omega" valueReference="105" description="omega of eq. (31) (&gt;= 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="1" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fU.c0[1]" valueReference="106" description="c0 (&gt; 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint s0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="fU.c0[2]" valueReference="107" description="c0 (&gt; 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint e1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="fU.c0[3]" valueReference="108" description="c0 (&gt; 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint w1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="fU.c1[1]" valueReference="109" description="c1 (&gt;= 0, N.m.s/rad) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint s0" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fU.c1[2]" valueReference="110" description="c1 (&gt;= 0, N.m.s/rad) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint e1" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fU.c1[3]" valueReference="111" description="c1 (&gt;= 0, N.m.s/rad) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint w1" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fU.c2[1]" valueReference="112" description="c2 (&gt;= 0, N.m.s2/rad2) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint s0" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fU.c2[2]" valueReference="113" description="c2 (&gt;= 0, N.m.s2/rad2) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint e1" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fU.c2[3]" valueReference="114" description="c2 (&gt;= 0, N.m.s2/rad2) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint w1" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_max[1]" valueReference="115" description="Joint torque limit of s0 (both arms): the torque of eq. (32) is saturated to +-tau_max" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_max[2]" valueReference="116" description="Joint torque limit of e1 (both arms): the torque of eq. (32) is saturated to +-tau_max" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_max[3]" valueReference="117" description="Joint torque limit of w1 (both arms): the torque of eq. (32) is saturated to +-tau_max" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="15"/>
+    </ScalarVariable>
+    <ScalarVariable name="xi_max" valueReference="118" description="Largest xi used in eq. (15) (0 &lt; xi_max &lt; 1): outside the funnel xi is clamped to it" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1" start="0.999"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.left.base[1]" valueReference="119" description="Position of the left s0 axis in the base frame, x (controller&apos;s kinematics p_1(q), eq. (1))" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.064027"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.left.base[2]" valueReference="120" description="Position of the left s0 axis in the base frame, y (controller&apos;s kinematics p_1(q), eq. (1))" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.259027"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.left.heading_offset" valueReference="121" description="Heading psi_0 of the left link 1 at s0 = 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="0.7853981633974483"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.left.link1[1]" valueReference="122" description="left link 1 vector to the e1 axis in the link&apos;s frame, along" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.43342"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.left.link1[2]" valueReference="123" description="left link 1 vector to the e1 axis in the link&apos;s frame, lateral" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="-0.069"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.left.link2[1]" valueReference="124" description="left link 2 vector to the w1 axis in the link&apos;s frame, along" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.37429"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.left.link2[2]" valueReference="125" description="left link 2 vector to the w1 axis in the link&apos;s frame, lateral" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="-0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.left.link3[1]" valueReference="126" description="left link 3 vector to the grasp point in the link&apos;s frame, along" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.254525"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.left.link3[2]" valueReference="127" description="left link 3 vector to the grasp point in the link&apos;s frame, lateral" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.left.grasp[1]" valueReference="128" description="left grasp point in the object frame, x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.left.grasp[2]" valueReference="129" description="left grasp point in the object frame, y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.left.grip_heading" valueReference="130" description="left gripper heading minus object heading" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="-1.5707963267948966"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.right.base[1]" valueReference="131" description="Position of the right s0 axis in the base frame, x (controller&apos;s kinematics p_2(q), eq. (1))" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.064027"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.right.base[2]" valueReference="132" description="Position of the right s0 axis in the base frame, y (controller&apos;s kinematics p_2(q), eq. (1))" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="-0.259027"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.right.heading_offset" valueReference="133" description="Heading psi_0 of the right link 1 at s0 = 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="-0.7853981633974483"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.right.link1[1]" valueReference="134" description="right link 1 vector to the e1 axis in the link&apos;s frame, along" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.43342"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.right.link1[2]" valueReference="135" description="right link 1 vector to the e1 axis in the link&apos;s frame, lateral" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.069"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.right.link2[1]" valueReference="136" description="right link 2 vector to the w1 axis in the link&apos;s frame, along" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.37429"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.right.link2[2]" valueReference="137" description="right link 2 vector to the w1 axis in the link&apos;s frame, lateral" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.right.link3[1]" valueReference="138" description="right link 3 vector to the grasp point in the link&apos;s frame, along" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.254525"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.right.link3[2]" valueReference="139" description="right link 3 vector to the grasp point in the link&apos;s frame, lateral" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.right.grasp[1]" valueReference="140" description="right grasp point in the object frame, x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.right.grasp[2]" valueReference="141" description="right grasp point in the object frame, y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="-0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="kin.right.grip_heading" valueReference="142" description="right gripper heading minus object heading" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="1.5707963267948966"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37" dependencies=""/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
+      <Unknown index="42" dependencies=""/>
+      <Unknown index="43" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
+      <Unknown index="47" dependencies=""/>
+      <Unknown index="48" dependencies=""/>
+      <Unknown index="49" dependencies=""/>
+      <Unknown index="50" dependencies=""/>
+      <Unknown index="51" dependencies=""/>
+      <Unknown index="52" dependencies=""/>
+      <Unknown index="53" dependencies=""/>
+      <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,113 @@
+"""The co-simulation master on pure-Python fakes (fast), plus name coupling on the real FMUs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from fakes import ARM, REF, TAU, FakeController, FakePlant, closed_loop
+
+from bench.master import REFERENCE, Result, UnknownVariable, Variable, Variables, couple, cosimulate, read_variables
+from bench.package import FMU_DIR
+from bench.scenarios import Scenario
+
+
+def fake_run(duration: float = 0.05, step: float = 1e-3) -> tuple[Result, FakePlant, FakeController]:
+    plant, controller = FakePlant(), FakeController()
+    result = cosimulate(plant, controller, Scenario("fake", duration=duration, step=step))
+    return result, plant, controller
+
+
+def test_coupling_resolves_every_input_of_the_fakes():
+    c = couple(FakePlant().vars, FakeController().vars)
+    assert sorted(c.controller_from_plant) == sorted(ARM)
+    assert sorted(c.controller_from_reference) == sorted(REF) == sorted(REFERENCE)
+    assert sorted(c.plant_from_controller) == sorted(TAU)
+
+
+def test_input_without_source_is_a_clear_error():
+    plant, controller = FakePlant(), FakeController()
+    controller.vars.by_name["left.qdd[1]"] = Variable("left.qdd[1]", 999, "Real", "input")
+    with pytest.raises(UnknownVariable, match=r"controller input 'left.qdd\[1\]' has no source"):
+        couple(plant.vars, controller.vars)
+
+
+def test_unknown_name_names_it_and_suggests_neighbours():
+    with pytest.raises(UnknownVariable) as info:
+        FakePlant().set_parameters({"object.x_0": 0.5})
+    assert "plant: no variable named 'object.x_0'" in str(info.value)
+    assert "object.x0" in str(info.value)
+
+
+def test_wrong_causality_is_an_error():
+    with pytest.raises(UnknownVariable, match="is a output, expected input or parameter"):
+        FakePlant().set_parameters({"object.x": 0.5})
+
+
+def test_recorded_arrays_have_one_row_per_communication_point():
+    result, plant, controller = fake_run(duration=0.05, step=1e-3)
+    n = 51
+    assert result.time.shape == (n,) and result.time[0] == 0.0 and result.time[-1] == pytest.approx(0.05)
+    expected = {f"plant.{v}" for t in plant.outputs.values() for v in t}
+    expected |= {f"controller.{v}" for t in controller.outputs.values() for v in t}
+    expected |= {f"reference.{v}" for v in REFERENCE}
+    assert set(result.signals) == expected
+    assert all(s.shape == (n,) for s in result.signals.values())
+    assert result.signals["controller.outside_funnel"].dtype == bool
+
+
+def test_gauss_seidel_order_and_initialization():
+    """The controller samples the plant at t_k; the plant integrates the torque of that sample."""
+    result, plant, controller = fake_run(duration=0.2, step=1e-3)
+    np.testing.assert_allclose(result["plant.clock"], result.time, atol=1e-12)
+    np.testing.assert_allclose(result["controller.sample_time"], result.time, atol=1e-12)
+    xd = result.stack("reference.xd[{}]")
+    np.testing.assert_allclose(result.stack("plant.left.q[{}]"), closed_loop(result.time, xd), rtol=1e-12)
+    assert plant.calls == ["setup", "enter", "exit", "terminate"]
+    assert controller.calls == ["setup", "enter", "exit", "terminate"]
+    assert controller.stop_time == pytest.approx(0.2 + 1e-3) and plant.stop_time == pytest.approx(0.2)
+
+
+def test_reference_is_the_circle_with_consistent_derivatives():
+    result, _, _ = fake_run(duration=1.0, step=1e-3)
+    xd, xd_dot, xd_ddot = (result.stack(f"reference.{b}[{{}}]") for b in ("xd", "xd_dot", "xd_ddot"))
+    np.testing.assert_allclose(xd[0], [0.65, 0.12, 0.0])
+    np.testing.assert_allclose(np.gradient(xd, result.time, axis=0)[1:-1], xd_dot[1:-1], atol=1e-5)
+    np.testing.assert_allclose(np.gradient(xd_dot, result.time, axis=0)[1:-1], xd_ddot[1:-1], atol=1e-5)
+
+
+def test_scenario_parameters_reach_the_fmus():
+    plant, controller = FakePlant(), FakeController()
+    s = Scenario("fake", x0=(0.5, 0.1, 0.0), mode="u2", duration=0.01, controller_params={"kp": 10.0})
+    result = cosimulate(plant, controller, s)
+    assert plant.v["object.x0"] == 0.5 and controller.v["mode"] == 2 and controller.v["kp"] == 10.0
+    assert result.parameters["controller.kp"] == 10.0 and result.parameters["plant.object.y0"] == 0.1
+
+
+def test_step_must_divide_duration():
+    with pytest.raises(ValueError, match="whole number"):
+        cosimulate(FakePlant(), FakeController(), Scenario("fake", duration=0.0105, step=1e-3))
+
+
+def test_result_round_trips_through_npz(tmp_path):
+    result, _, _ = fake_run()
+    result.save(tmp_path / "r.npz")
+    back = Result.load(tmp_path / "r.npz")
+    assert back.scenario == result.scenario and back.parameters == result.parameters
+    assert back.signals.keys() == result.signals.keys()
+    for k, v in result.signals.items():
+        np.testing.assert_array_equal(back.signals[k], v)
+        assert back.signals[k].dtype == v.dtype
+
+
+def test_variables_list_outputs_in_value_reference_order():
+    table = Variables("x", [Variable("b", 2, "Real", "output"), Variable("a", 1, "Real", "output")])
+    assert table.names("output") == ["a", "b"]
+
+
+@pytest.mark.skipif(not (FMU_DIR / "GannController.fmu").exists(), reason="FMUs not built (./run build)")
+def test_coupling_resolves_every_input_of_the_real_fmus():
+    plant = read_variables("plant", FMU_DIR / "BimanualPlant.fmu")
+    controller = read_variables("controller", FMU_DIR / "GannController.fmu")
+    c = couple(plant, controller)
+    assert len(c.controller_from_plant) == 12 and len(c.controller_from_reference) == 9
+    assert len(c.plant_from_controller) == 6
