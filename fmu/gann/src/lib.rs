@@ -19,6 +19,15 @@
 //! clamped to `xi_max < 1` in (15), every output stays finite,
 //! [`Outputs::outside_funnel`] is raised and [`Outputs::left_funnel_now`]
 //! marks the step at which the error left (the FMU logs one warning there).
+//!
+//! # Cost of a step
+//! Everything but the network is a few hundred flops (< 1 µs for both arms).
+//! The network pass reads and writes both weight matrices once (2 × 20412 × 3
+//! doubles ≈ 980 KB); see [`rbf`] for the fused, factorised kernel. On the
+//! 2-core development VM a GANN step of both arms took 31–43 µs (noisy), against
+//! ≈ 25 µs for a bare read-modify-write of 980 KB there: the pass is
+//! memory-bound, so reaching 20 µs needs less memory traffic (e.g. `f32`
+//! weights), not fewer flops.
 
 #![allow(clippy::needless_range_loop)]
 

@@ -1,0 +1,186 @@
+"""BimanualPlant through fmpy: initial pose, rest, initial acceleration, squeeze, bad input.
+
+The expectations are computed here from SPEC sections 2-4 (numpy, finite differences of an
+independent forward kinematics in tests/oracle.py), not from the Rust code.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+
+import numpy as np
+import pytest
+
+from bench.master import FMUError, Slave
+from bench.package import FMU_DIR
+
+import oracle
+
+PLANT_FMU = FMU_DIR / "BimanualPlant.fmu"
+X0 = np.array([0.55, 0.2, 0.2])
+ARMS = {"left": oracle.LEFT, "right": oracle.RIGHT}
+
+# SPEC section 2, lumped links: mass (kg), COM (along, lateral) from the proximal axis (m), Izz (kg m^2).
+LINK_MASS = (13.24024, 4.31891, 2.15237)
+LINK_IZZ = (0.367794, 0.076794, 0.011053)
+LINK_COM = {"left": ((0.15579, 0.0), (0.13900, 0.0), (0.08619, -0.00651)),
+            "right": ((0.15579, 0.0), (0.13900, 0.0), (0.08619, 0.00651))}
+
+
+@pytest.fixture
+def plant() -> Iterator[Slave]:
+    if not PLANT_FMU.exists():
+        pytest.fail(f"{PLANT_FMU} missing: run ./run build")
+    slave = Slave(PLANT_FMU, "plant")
+    yield slave
+    slave.free()
+
+
+def start(slave: Slave, parameters: Mapping[str, float] | None = None) -> None:
+    slave.setup_experiment(0.0, None)
+    if parameters:
+        slave.set_parameters(parameters)
+    slave.enter_initialization_mode()
+    slave.exit_initialization_mode()
+
+
+def outputs(slave: Slave) -> dict[str, float]:
+    rows = {t: np.zeros(len(n), dtype=np.float64 if t == "Real" else np.int32) for t, n in slave.outputs.items()}
+    slave.read(rows)
+    return dict(zip(slave.outputs["Real"], rows["Real"]))
+
+
+def vec(out: Mapping[str, float], name: str) -> np.ndarray:
+    return np.array([out[f"{name}[{k}]"] for k in (1, 2, 3)])
+
+
+def pose(out: Mapping[str, float]) -> np.ndarray:
+    return np.array([out["object.x"], out["object.y"], out["object.theta"]])
+
+
+def set_torques(slave: Slave, tau: Mapping[str, np.ndarray]) -> None:
+    port = slave.input_port([f"{arm}.tau[{k}]" for arm in ARMS for k in (1, 2, 3)])
+    port.values[:] = np.concatenate([tau["left"], tau["right"]])
+    port.push()
+
+
+def mass_matrix(arm: str, q: np.ndarray) -> np.ndarray:
+    """M(q) = sum_k m_k Jv_k^T Jv_k + I_k Jw_k^T Jw_k, Jv by central differences of the COM positions."""
+    kin = ARMS[arm]
+    a = kin.heading_matrix()
+
+    def com(qq: np.ndarray, k: int) -> np.ndarray:
+        psi = kin.heading_offset + a @ qq
+        p = np.array(kin.base, float)
+        for j in range(k):
+            p = p + oracle.rot(psi[j]) @ np.array((kin.link1, kin.link2)[j])
+        return p + oracle.rot(psi[k]) @ np.array(LINK_COM[arm][k])
+
+    h = 1e-6
+    m = np.zeros((3, 3))
+    for k in range(3):
+        jv = np.column_stack([(com(q + h * e, k) - com(q - h * e, k)) / (2 * h) for e in np.eye(3)])
+        jw = a[k : k + 1]
+        m += LINK_MASS[k] * jv.T @ jv + LINK_IZZ[k] * jw.T @ jw
+    return m
+
+
+def test_initializes_at_ik_pose_undeflected(plant: Slave) -> None:
+    start(plant)
+    out = outputs(plant)
+    assert np.allclose(pose(out), X0, atol=1e-12)
+    for arm, kin in ARMS.items():
+        q = vec(out, f"{arm}.q")
+        assert np.allclose(oracle.object_pose(kin, q), X0, atol=1e-12), arm
+        assert q[1] > 0, "elbow branch of SPEC section 2"
+        assert np.all(vec(out, f"{arm}.qd") == 0)
+        assert np.allclose(vec(out, f"{arm}.f"), 0, atol=1e-9)
+    assert out["energy"] == pytest.approx(0, abs=1e-12)
+
+
+def test_rest_stays_put_for_5_s(plant: Slave) -> None:
+    """Zero torque from rest: an exact equilibrium, so the drift bound is round-off, 1e-12."""
+    start(plant)
+    before = outputs(plant)
+    for k in range(5000):
+        plant.do_step(k * 1e-3, 1e-3)
+    after = outputs(plant)
+    drift = max(abs(after[n] - before[n]) for n in before)
+    assert drift < 1e-12, f"drift {drift:g} over 5 s"
+
+
+def test_constant_torque_gives_spec_initial_acceleration(plant: Slave) -> None:
+    """From rest and undeflected, q̈(0) = M(q0)^-1 τ; measured as q̇(h)/h over a 10 µs step.
+    Friction and grasp damping are off (both act at first order in h); the grasp spring acts at
+    O(h²): about k |J| q̈ h² / 2 ≈ 1e-7 N·m here, far below the 1e-4 relative tolerance."""
+    dissipation_off = {f"friction.{kind}[{k}]": 0.0 for kind in ("viscous", "coulomb") for k in (1, 2, 3)}
+    dissipation_off.update({"grasp.d_lin": 0.0, "grasp.d_rot": 0.0})
+    start(plant, dissipation_off)
+    q0 = {arm: vec(outputs(plant), f"{arm}.q") for arm in ARMS}
+    tau = {"left": np.array([3.0, -2.0, 0.5]), "right": np.array([-2.5, 1.5, -0.4])}
+    set_torques(plant, tau)
+    h = 1e-5
+    plant.do_step(0.0, h)
+    out = outputs(plant)
+    for arm in ARMS:
+        expected = np.linalg.solve(mass_matrix(arm, q0[arm]), tau[arm])
+        measured = vec(out, f"{arm}.qd") / h
+        assert np.allclose(measured, expected, rtol=1e-4, atol=1e-6 * np.abs(expected).max()), (arm, measured, expected)
+
+
+def test_constant_squeeze_settles_to_internal_force(plant: Slave) -> None:
+    """τ_i = −J_iᵀ f_di with f_d = (0, ±3, 0): the grasp settles to f_1 ≈ (0, 3, 0).
+    Coulomb friction is smooth (tanh), so it holds nothing at rest and the squeeze is reached
+    up to the settling residual after 3 s; bound 1 % of |f_d|."""
+    start(plant)
+    out = outputs(plant)
+    fd = {"left": np.array([0.0, 3.0, 0.0]), "right": np.array([0.0, -3.0, 0.0])}
+    tau = {arm: -oracle.jacobian(kin, vec(out, f"{arm}.q")).T @ fd[arm] for arm, kin in ARMS.items()}
+    set_torques(plant, tau)
+    for k in range(3000):
+        plant.do_step(k * 1e-3, 1e-3)
+    out = outputs(plant)
+    f1 = vec(out, "left.f")
+    assert np.allclose(f1, fd["left"], atol=0.03), f1
+    assert np.allclose(vec(out, "right.f"), -f1)
+    assert np.allclose(vec(out, "left.tau_applied"), tau["left"])
+
+
+def test_nan_torque_is_rejected_and_state_kept(plant: Slave) -> None:
+    start(plant)
+    plant.do_step(0.0, 1e-3)
+    before = outputs(plant)
+    port = plant.input_port(["left.tau[2]"])
+    port.values[:] = np.nan
+    with pytest.raises(FMUError) as err:
+        port.push()
+    assert "left.tau[2]" in str(err.value) and "nan" in str(err.value).lower()
+    assert outputs(plant) == before
+    plant.do_step(1e-3, 1e-3)  # still usable
+
+
+@pytest.mark.parametrize("name", ["grasp.k_lin", "object.mass"])
+def test_negative_parameter_is_named(plant: Slave, name: str) -> None:
+    plant.setup_experiment(0.0, None)
+    with pytest.raises(FMUError) as err:
+        plant.set_parameters({name: -1.0})
+    assert name in str(err.value)
+
+
+@pytest.mark.parametrize("name", ["grasp.k_lin", "object.mass", "object.inertia"])
+def test_zero_parameter_fails_at_exit_initialization(plant: Slave, name: str) -> None:
+    plant.setup_experiment(0.0, None)
+    plant.set_parameters({name: 0.0})
+    plant.enter_initialization_mode()
+    with pytest.raises(FMUError) as err:
+        plant.exit_initialization_mode()
+    assert name in str(err.value) and "positive" in str(err.value)
+
+
+def test_unreachable_initial_pose_is_reported(plant: Slave) -> None:
+    plant.setup_experiment(0.0, None)
+    plant.set_parameters({"object.x0": 1.6})
+    plant.enter_initialization_mode()
+    with pytest.raises(FMUError) as err:
+        plant.exit_initialization_mode()
+    assert "not reachable" in str(err.value) and "1.6" in str(err.value)
