@@ -325,13 +325,17 @@ def funnel(params: OracleParams, t: float) -> Funnel:
 
 
 def transformed_error(params: OracleParams, fun: Funnel, e: Vec) -> tuple[Vec, Vec, bool]:
-    """xi (10)-(11), transient control P (15) in the SPEC 5.4 form, outside-funnel flag."""
+    """xi (10)-(11) (unclamped), transient control P (15) in the SPEC 5.4 form, outside-funnel flag.
+
+    Outside the funnel (xi >= 1) P uses xi clamped to xi_max (SPEC 5.4); the returned xi (the FMU
+    output `xi`) is the unclamped value, so that it shows how far outside the error is.
+    """
     side = np.where(e >= 0, fun.upper, -fun.lower)  # |varphi| on e's side
     xi = np.abs(e) / side  # = e/varphi_b if e >= 0 else e/varphi_a
     outside = bool(np.any(xi >= 1.0))
     xi_c = np.minimum(xi, params.xi_max)
     p = np.sign(e) * xi_c / ((1.0 - xi_c**2) * side)
-    return xi_c, p, outside
+    return xi, p, outside
 
 
 def virtual_control(
@@ -444,6 +448,7 @@ def step(params: OracleParams, state: OracleState, inp: OracleInputs, t: float, 
 
         out[f"{arm}.switch_weight"] = m_sw
         out[f"{arm}.saturated"] = bool(np.any(np.abs(tau) > params.tau_max))
+        out[f"{arm}.outside_nn_domain"] = m_sw < 1.0  # Z_i has left the inner NN domain (Omega_1)
         for k in range(3):
             out[f"{arm}.tau[{k + 1}]"] = tau_sat[k]
             out[f"{arm}.weight_norm[{k + 1}]"] = norm[k]

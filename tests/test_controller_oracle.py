@@ -154,9 +154,12 @@ def test_transient_control_is_odd_and_zero_at_zero() -> None:
         # the SPEC 5.4 form equals the paper's (15) xi^2 / ((1 - xi^2) e) away from e = 0
         np.testing.assert_allclose(pc, xi**2 / ((1 - xi**2) * e), rtol=1e-13)
         assert np.all(pc * e > 0)  # P pushes e back to 0
-    # outside the funnel: clamped, finite, flagged
-    xi, pc, outside = o.transformed_error(p, fun, np.array([2.0, -2.0, 0.0]) * fun.phi)
-    assert outside and np.all(np.isfinite(pc)) and np.all(xi <= p.xi_max)
+    # outside the funnel: P from xi clamped to xi_max, finite, flagged; xi itself reported unclamped
+    e = np.array([2.0, -2.0, 0.0]) * fun.phi
+    xi, pc, outside = o.transformed_error(p, fun, e)
+    assert outside and np.all(np.isfinite(pc))
+    np.testing.assert_allclose(xi, [2.0, 2.0, 0.0], rtol=1e-15)
+    np.testing.assert_allclose(pc, [1, -1, 0] * (p.xi_max / ((1 - p.xi_max**2) * fun.phi)), rtol=1e-15)
 
 
 def smooth_trajectory(t: float) -> tuple[dict, dict]:
@@ -333,7 +336,7 @@ REAL_OUTPUTS = (
     + [f"{arm}.switch_weight" for arm in o.ARMS]
     + [f"{arm}.weight_norm[{k}]" for arm in o.ARMS for k in (1, 2, 3)]
 )
-BOOLEAN_OUTPUTS = ["outside_funnel", "left.saturated", "right.saturated"]
+BOOLEAN_OUTPUTS = ["outside_funnel"] + [f"{arm}.{flag}" for arm in o.ARMS for flag in ("saturated", "outside_nn_domain")]
 
 
 @pytest.fixture(scope="module")
@@ -346,7 +349,7 @@ def fmu_path() -> Path:
 class Controller:
     """The GannController FMU driven through fmpy, variables addressed by name."""
 
-    def __init__(self, path: Path, mode: int = 0, start_time: float = 0.0) -> None:
+    def __init__(self, path: Path, mode: int = 0, start_time: float = 0.0, reals: dict[str, float] | None = None) -> None:
         from fmpy import extract, read_model_description
         from fmpy.fmi2 import FMU2Slave
 
@@ -362,6 +365,8 @@ class Controller:
         self.fmu.instantiate()
         self.fmu.setupExperiment(startTime=start_time)
         self.fmu.setInteger([self.vr("mode")], [mode])
+        for name, value in (reals or {}).items():
+            self.fmu.setReal([self.vr(name)], [value])
         self.fmu.enterInitializationMode()
         self.fmu.exitInitializationMode()
 
@@ -503,3 +508,34 @@ def test_funnel_time_counts_from_start_time(fmu_path: Path) -> None:
     """With startTime = 2 s the funnel (and everything depending on it) starts over at t - startTime = 0."""
     run = run_both(fmu_path, mode=0, n_steps=20, seed=5, start_time=2.0)
     compare(run, "gann, startTime 2 s")
+
+
+def test_outside_funnel_is_clamped_flagged_and_finite(fmu_path: Path) -> None:
+    """SPEC 5.4: once e leaves the funnel, P uses xi clamped to xi_max, outputs stay finite and
+    outside_funnel is raised. The torque limit is lifted (tau_max = 1e9 on both sides) so that the
+    clamped P is visible in the torques instead of being hidden by the saturation. The first step is
+    inside the funnel (the FMU refuses an initial error outside the funnel, Theorem 1)."""
+    tau_max = 1e9
+    params = o.OracleParams(tau_max=np.full(3, tau_max))
+    state = o.OracleState.initial(params)
+    ctrl = Controller(fmu_path, reals={f"tau_max[{k}]": tau_max for k in (1, 2, 3)})
+    run = Run(fmu=[], oracle=[])
+    rng = np.random.default_rng(3)
+    try:
+        for k in range(8):
+            t = k * H
+            xd, xd_dot, xd_ddot = o.circle_reference(t)
+            phi = o.funnel(params, t).phi
+            # step 0 inside; then x and y beyond the lower bound, theta inside
+            offset = rng.uniform(-0.3, 0.3, 3) * phi if k == 0 else np.array([-1.05, -1.2, 0.5]) * phi
+            q = {a: o.inverse_kinematics(params.arm(a, "kin"), xd + offset, o.SPEC_CENTRE_JOINTS[a]) for a in o.ARMS}
+            qd = {a: rng.uniform(-0.3, 0.3, 3) for a in o.ARMS}
+            inp = o.OracleInputs(q["left"], qd["left"], q["right"], qd["right"], xd, xd_dot, xd_ddot)
+            run.fmu.append(ctrl.do_step(t, H, inp.fmu_values()))
+            run.oracle.append(o.step(params, state, inp, t, H))
+    finally:
+        ctrl.close()
+    assert [bool(r["outside_funnel"]) for r in run.fmu] == [False] + [True] * 7
+    assert all(np.isfinite(r[name]) for r in run.fmu for name in REAL_OUTPUTS)
+    assert max(abs(r["left.tau[1]"]) for r in run.oracle) > 100  # P with xi_max dominates the torque
+    compare(run, "outside the funnel, tau_max 1e9")
