@@ -13,7 +13,6 @@ from .master import Result
 
 AXES = ("x", "y", "theta")
 SIDES = ("left", "right")
-JOINTS = tuple(f"{side}.{k}" for side in ("left", "right") for k in (1, 2, 3))
 LAST = 5.0
 """Length (s) of the steady-state window at the end of a run."""
 
@@ -65,11 +64,11 @@ def rms(x: np.ndarray, axis: int = 0) -> np.ndarray:
 
 @dataclass
 class Summary:
-    """Per-run metrics. Arrays are per axis (x, y, theta), per joint (JOINTS) or per arm (left, right)."""
+    """Per-run metrics. Arrays are per axis (x, y, theta), per joint (left 1-3, right 1-3) or per arm (left, right)."""
 
     mode: str
     max_ratio: np.ndarray  # max over the run of |e| / bound (true pose, recomputed funnel)
-    first_exit: float  # first time (s) the true error left the funnel, nan if never
+    first_exit: np.ndarray  # first time (s) the true error left the funnel, nan if never
     max_ratio_controller: np.ndarray  # max of |e| / bound with the controller's own e
     last_rms: np.ndarray  # RMS |e| over the last LAST s (m, m, rad)
     last_max: np.ndarray  # max |e| over the last LAST s
@@ -93,7 +92,6 @@ def summarize(r: Result, window: float = LAST) -> Summary:
     c_lower, c_upper = controller_bounds(r)
     e = true_error(r)
     ratio = funnel_ratio(e, lower, upper)
-    outside = np.flatnonzero(np.any(ratio >= 1.0, axis=1))
     end = last(r, window)
     f = internal_force_error(r)
     w = np.column_stack([r.stack(f"controller.{side}.weight_norm[{{}}]") for side in SIDES])
@@ -101,7 +99,7 @@ def summarize(r: Result, window: float = LAST) -> Summary:
     return Summary(
         mode=r.mode,
         max_ratio=ratio.max(axis=0),
-        first_exit=float(r.time[outside[0]]) if outside.size else float("nan"),
+        first_exit=np.array([r.time[np.argmax(out)] if out.any() else np.nan for out in (ratio >= 1.0).T]),
         max_ratio_controller=funnel_ratio(r.stack("controller.e[{}]"), c_lower, c_upper).max(axis=0),
         last_rms=rms(e[end]),
         last_max=np.abs(e[end]).max(axis=0),
@@ -134,7 +132,7 @@ def tracking_table(summaries: Sequence[Summary]) -> tuple[list[str], list[list[o
     rows = []
     for s in summaries:
         for k, axis in enumerate(AXES):
-            rows.append([s.mode, axis, f"{s.max_ratio[k]:.3f}", "-" if np.isnan(s.first_exit) else f"{s.first_exit:.3f}",
+            rows.append([s.mode, axis, f"{s.max_ratio[k]:.3f}", "-" if np.isnan(s.first_exit[k]) else f"{s.first_exit[k]:.3f}",
                          f"{s.last_rms[k]:.2e}", f"{s.last_max[k]:.2e}", f"{s.rho_inf[k]:g}", f"{s.estimate_error[k]:.1e}"])
     return headers, rows
 
@@ -196,7 +194,8 @@ class GlobalMetrics:
 
     switch_initial: np.ndarray  # M_i at t = 0
     switch_min: np.ndarray
-    back_in_domain: np.ndarray  # time from which M_i = 1 until the end (s)
+    back_in_domain: np.ndarray  # first time M_i = 1 (s): the robust term has brought Z_i back
+    inside_after: np.ndarray  # fraction of the time after that with M_i = 1
     outside_nn: np.ndarray  # fraction of time outside the NN domain
     switch_final: np.ndarray
     max_ratio: np.ndarray  # max |e|/bound per axis (true pose)
@@ -204,14 +203,16 @@ class GlobalMetrics:
 
 def global_metrics(r: Result) -> GlobalMetrics:
     m = np.column_stack([r[f"controller.{s}.switch_weight"] for s in SIDES])
-    back = []
+    back, inside = [], []
     for i in range(2):
-        below = np.flatnonzero(m[:, i] < 1.0)
-        back.append(0.0 if below.size == 0 else r.time[min(below[-1] + 1, len(r.time) - 1)])
+        first = int(np.argmax(m[:, i] >= 1.0)) if np.any(m[:, i] >= 1.0) else len(r.time) - 1
+        back.append(r.time[first])
+        inside.append(float(np.mean(m[first:, i] >= 1.0)))
     return GlobalMetrics(
         switch_initial=m[0],
         switch_min=m.min(axis=0),
         back_in_domain=np.array(back),
+        inside_after=np.array(inside),
         outside_nn=np.array([r[f"controller.{s}.outside_nn_domain"].mean() for s in SIDES]),
         switch_final=m[-1],
         max_ratio=funnel_ratio(true_error(r), *funnel(r)).max(axis=0),

@@ -1,9 +1,10 @@
-"""`python -m bench <command>`: package, circle, global, steps, timing."""
+"""`python -m bench <command>`: package, circle, global, steps, timing, container, soak, vartable."""
 
 from __future__ import annotations
 
 import argparse
 import statistics
+import time
 from pathlib import Path
 
 from tqdm import tqdm
@@ -60,10 +61,10 @@ def cmd_global(args: argparse.Namespace) -> None:
     save_run(r, args.out)
     g = analysis.global_metrics(r)
     rows = [[side, f"{g.switch_initial[i]:.3f}", f"{g.switch_min[i]:.3f}", f"{g.back_in_domain[i]:.3f}",
-             f"{g.outside_nn[i]:.3f}", f"{g.switch_final[i]:.3f}"] for i, side in enumerate(analysis.SIDES)]
-    print(analysis.markdown(["arm", "M(0)", "min M", "M = 1 again from (s)", "time outside NN (frac)", "M(end)"], rows))
+             f"{g.inside_after[i]:.3f}", f"{g.outside_nn[i]:.3f}", f"{g.switch_final[i]:.3f}"] for i, side in enumerate(analysis.SIDES)]
+    print(analysis.markdown(["arm", "M(0)", "min M", "first M = 1 (s)", "M = 1 after that (frac)", "time outside NN (frac)", "M(end)"], rows))
     print("max |e|/bound per axis:", " / ".join(f"{x:.3f}" for x in g.max_ratio))
-    print("wrote", figures.global_figure(r, args.out / "global.png", r.parameters["controller.nn.v_max"]))
+    print("wrote", figures.global_figure(r, args.out / "global.png"))
 
 
 def cmd_steps(args: argparse.Namespace) -> None:
@@ -74,34 +75,40 @@ def cmd_steps(args: argparse.Namespace) -> None:
         r = run_with_bar(circle("gann", args.duration, step_ms * 1e-3))
         s = analysis.summarize(r)
         rows.append([f"{step_ms:g}", *(f"{x:.3f}" for x in s.max_ratio), "yes" if s.max_ratio.max() < 1 else "no",
-                     *(f"{x:.2e}" for x in s.last_max), f"{r.wall_time:.2f}"])
-    headers = ["step (ms)", "max abs(e)/bound x", "y", "theta", "funnel held", "max abs(e) last 5 s x", "y",
-               "theta", "wall (s)"]
+                     f"{s.max_ratio_controller.max():.3f}", *(f"{x:.2e}" for x in s.last_max),
+                     f"{s.saturated.max():.3f}", f"{s.outside_nn.max():.3f}", f"{r.wall_time:.2f}"])
+    headers = ["step (ms)", "max abs(e)/bound x", "y", "theta", "funnel held", "same, controller's e",
+               "max abs(e) last 5 s x", "y", "theta", "saturated", "outside NN", "wall (s)"]
     text = (f"# Communication-step study (gann, circle, {args.duration:g} s)\n\n"
-            "True object-pose error against the funnel (9).\n\n" + analysis.markdown(headers, rows) + "\n")
+            "True object-pose error against the funnel (9); 'controller's e' is the controller's own estimate\n"
+            "(rigid-grasp kinematics). Saturated / outside NN: largest fraction of the run over the two arms.\n\n"
+            + analysis.markdown(headers, rows) + "\n")
     print(text)
     (args.out / "step_study.md").write_text(text)
 
 
 def cmd_timing(args: argparse.Namespace) -> None:
     """Median wall time of the gann circle run under fmpy, and the master's own share."""
-    walls, plant, controller = [], [], []
+    whole, walls, plant, controller = [], [], [], []
     for _ in range(args.runs):
+        start = time.perf_counter()
         r = run_with_bar(circle("gann", args.duration, args.step))
+        whole.append(time.perf_counter() - start)
         walls.append(r.wall_time)
         plant.append(r.fmu_time["plant"])
         controller.append(r.fmu_time["controller"])
     master = [w - p - c for w, p, c in zip(walls, plant, controller)]
     n_steps = round(args.duration / args.step)
     rows = []
-    for name, xs in (("total", walls), ("plant FMU calls", plant), ("controller FMU calls", controller),
-                     ("master (outside FMU calls)", master)):
+    for name, xs in (("run() incl. extract, instantiate, free", whole), ("co-simulation (setup to terminate)", walls),
+                     ("  plant FMU calls", plant), ("  controller FMU calls", controller),
+                     ("  master (outside FMU calls)", master)):
         med = statistics.median(xs)
         rows.append([name, f"{med:.3f}", f"{min(xs):.3f}", f"{max(xs):.3f}", f"{med / statistics.median(walls):.1%}",
                      f"{med / n_steps * 1e6:.1f}"])
     print(f"gann circle, {args.duration:g} s at {args.step * 1e3:g} ms, {args.runs} runs "
           f"(median real-time factor {args.duration / statistics.median(walls):.1f})")
-    print(analysis.markdown(["part", "median (s)", "min (s)", "max (s)", "share", "per step (us)"], rows))
+    print(analysis.markdown(["part", "median (s)", "min (s)", "max (s)", "of co-simulation", "per step (us)"], rows))
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -127,8 +134,25 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
     p.add_argument("--runs", type=int, default=5)
 
+    p = command("container", "container FMU of controller + plant (fmucontainer) against the bench")
+    p = command("soak", "one hour of the gann circle task: funnel, weights, finiteness per block", duration=3600.0)
+    p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
+    p.add_argument("--every", type=int, default=10, help="record every n-th communication point")
+    p.add_argument("--block", type=float, default=600.0, help="statistics block (s)")
+    p = sub.add_parser("vartable", help="write docs/variables.md from the model descriptions")
+    p.add_argument("--out", type=Path, default=None, help="output file (default: docs/variables.md)")
+
     args = parser.parse_args(argv)
     if args.command == "package":
         package.main()
+    elif args.command in ("container", "soak", "vartable"):
+        from . import container, soak, vartable
+
+        if args.command == "container":
+            print(container.report(args.duration, args.out))
+        elif args.command == "soak":
+            raise SystemExit(0 if soak.main(args.duration, args.step, args.every, args.block, args.out) else 1)
+        else:
+            print("wrote", vartable.main(args.out))
     else:
         {"circle": cmd_circle, "global": cmd_global, "steps": cmd_steps, "timing": cmd_timing}[args.command](args)

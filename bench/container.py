@@ -33,19 +33,29 @@ initialization mode before the plant's initial outputs are linked to it (and war
 That changes the controller's initial *outputs* only (evaluated once, without adaptation, see
 fmu/gann_controller/src/lib.rs): its first doStep at t0 samples the plant's initial outputs,
 and the plant's first step uses that step's torque, so the trajectory is that of the bench.
+
+Measured (`python -m bench container`, results/container.md): the sequential container
+reproduces the bench bit for bit; the parallel (Jacobi) one, at h = 1 ms, makes the torques
+chatter and the heading error leave the funnel.
 """
 
 from __future__ import annotations
 
+import ctypes
 import json
+import shutil
 import subprocess
 import sys
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from fmpy import read_model_description, simulate_fmu
+from fmpy import simulate_fmu
+from fmpy.fmi2 import fmi2CallbackFunctions
+from fmpy.logging import addLoggerProxy
 
+from . import analysis, master
 from .master import REFERENCE, Result, couple, read_variables, run
 from .package import FMU_DIR
 from .scenarios import Scenario, circle
@@ -116,16 +126,129 @@ def reference_input(scenario: Scenario) -> np.ndarray:
     return table
 
 
-def simulate(fmu: Path, scenario: Scenario, outputs: list[str] | None = None) -> np.ndarray:
-    """fmpy's simulate_fmu on the container with the reference of `scenario` as input."""
+def simulate(
+    fmu: Path, scenario: Scenario, outputs: list[str] | None = None, log: list[tuple[int, str, str]] | None = None
+) -> np.ndarray:
+    """fmpy's simulate_fmu on the container with the reference of `scenario` as input.
+
+    The communication step is the scenario's (fmpy steps at its `output_interval`); the parameters
+    of the scenario are set as start values of the container's `plant.*` / `controller.*` parameters.
+    The container's log messages (status, category, message) go to `log`. fmpy's varargs logger
+    proxy has one process-wide target: the call points it at its own logger, then back at the
+    bench's (`bench.master`), so that no instance ever logs into a freed callback.
+    """
     start = {f"plant.{k}": v for k, v in scenario.plant_parameters().items()}
     start.update({f"controller.{k}": v for k, v in scenario.controller_parameters().items()})
-    return simulate_fmu(
-        str(fmu),
-        start_time=0.0,
-        stop_time=scenario.duration,
-        output_interval=scenario.step,
-        input=reference_input(scenario),
-        start_values=start,
-        output=outputs,
+    messages = log if log is not None else []
+
+    def logger(_env, _instance, status, category, message):
+        text = [(x or b"").decode(errors="replace") for x in (category, message)]
+        messages.append((int(status), *text))
+
+    try:
+        return simulate_fmu(
+            str(fmu),
+            start_time=0.0,
+            stop_time=scenario.duration,
+            output_interval=scenario.step,
+            input=reference_input(scenario),
+            start_values=start,
+            output=outputs,
+            logger=logger,
+        )
+    finally:
+        bench_logger = fmi2CallbackFunctions()
+        bench_logger.logger = master._LOGGER
+        addLoggerProxy(ctypes.byref(bench_logger))
+
+
+def to_result(table: np.ndarray, scenario: Scenario, fmu_dir: Path = FMU_DIR) -> Result:
+    """The container's record as a bench `Result` on t_0 .. t_{N-1}, aligned with the bench's.
+
+    The plant's outputs at row k are at t_k; the controller's outputs at row k + 1 are those of
+    its step at t_k (see the module docstring), so they move back by one row. The last
+    communication point has no controller step and is left out.
+    """
+    signals: dict[str, np.ndarray] = {}
+    for name in table.dtype.names:
+        if name.startswith("plant."):
+            signals[name] = np.ascontiguousarray(table[name][:-1])
+        elif name.startswith("controller."):
+            signals[name] = np.ascontiguousarray(table[name][1:])
+    reference = reference_input(scenario)[:-1]
+    signals.update({f"reference.{r}": np.ascontiguousarray(reference[r]) for r in REFERENCE})
+    parameters: dict[str, float] = {}
+    for prefix, fmu, overrides in (("plant", PLANT, scenario.plant_parameters()),
+                                   ("controller", CONTROLLER, scenario.controller_parameters())):
+        values = {**read_variables(prefix, fmu_dir / fmu).start_values(), **overrides}
+        parameters.update({f"{prefix}.{k}": float(v) for k, v in values.items()})
+    return Result(scenario=scenario.name, mode=scenario.mode, time=np.ascontiguousarray(table["time"][:-1]),
+                  signals=signals, parameters=parameters, wall_time=float("nan"))
+
+
+@dataclass(frozen=True)
+class Deviation:
+    """Container run against the bench run, on the common communication points t_0 .. t_{N-1}."""
+
+    error: np.ndarray  # max |e_container - e_bench| per axis, true object pose (m, m, rad)
+    joints: float  # max |q_container - q_bench| over the 6 joints (rad)
+    torque: float  # max |tau_container - tau_bench| over the 6 commanded torques (N.m)
+    container: analysis.Summary
+    bench: analysis.Summary
+
+
+def compare(c: Result, b: Result) -> Deviation:
+    n = len(c.time)
+    if not np.array_equal(c.time, b.time[:n]):
+        raise ValueError("the container and the bench runs are not on the same communication points")
+    joints = [f"plant.{s}.q[{k}]" for s in analysis.SIDES for k in (1, 2, 3)]
+    torques = [f"controller.{s}.tau[{k}]" for s in analysis.SIDES for k in (1, 2, 3)]
+    return Deviation(
+        error=np.abs(analysis.true_error(c) - analysis.true_error(b)[:n]).max(axis=0),
+        joints=float(max(np.abs(c[j] - b[j][:n]).max() for j in joints)),
+        torque=float(max(np.abs(c[j] - b[j][:n]).max() for j in torques)),
+        container=analysis.summarize(c),
+        bench=analysis.summarize(b),
     )
+
+
+def _vec(x: np.ndarray, fmt: str) -> str:
+    return " / ".join(format(v, fmt) for v in x)
+
+
+def _summary_cells(s: analysis.Summary) -> list[str]:
+    return [_vec(s.max_ratio, ".3f"), "yes" if s.max_ratio.max() < 1 else "no", _vec(s.last_max, ".2e"),
+            _vec(s.saturated, ".3f")]
+
+
+def report(duration: float = 20.0, out: Path = Path("results"), fmu_dir: Path = FMU_DIR) -> str:
+    """Build the container (and its Jacobi variant in a temporary folder), run both and the bench, compare."""
+    scenario = circle("gann", duration, STEP)
+    fmu, _ = build(fmu_dir)
+    print(f"built {fmu} from {fmu.with_suffix('.json')}")
+    bench = run(scenario, fmu_dir)
+    rows, logged = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in (PLANT, CONTROLLER):
+            shutil.copy(fmu_dir / name, Path(tmp) / name)
+        jacobi, _ = build(Path(tmp), f"{NAME}Jacobi", sequential=False)
+        for label, path in ((f"{NAME}.fmu: sequential, controller first (Gauss-Seidel)", fmu),
+                            ("same, fmucontainer's default parallel mode (Jacobi)", jacobi)):
+            d = compare(to_result(simulate(path, scenario, log=logged), scenario, fmu_dir), bench)
+            rows.append([label, *(f"{x:.2e}" for x in d.error), f"{d.joints:.2e}", f"{d.torque:.2e}",
+                         *_summary_cells(d.container)])
+    rows.append(["bench.master.run (reference)", "-", "-", "-", "-", "-", *_summary_cells(d.bench)])
+    headers = ["run", "max abs(de) x (m)", "y (m)", "theta (rad)", "max abs(dq) (rad)", "max abs(dtau) (N.m)",
+               "max abs(e)/bound x / y / theta", "funnel held", "max abs(e) last 5 s x / y / theta",
+               "saturated L / R"]
+    messages = sorted({f"[{m[0]}] {m[1]}: {m[2]}" for m in logged})
+    text = (f"# Container FMU against the bench (gann circle, {duration:g} s, h = {STEP * 1e3:g} ms)\n\n"
+            "fmpy `simulate_fmu` on the fmucontainer FMU of controller + plant, x_d fed as container inputs;\n"
+            "differences against `bench.master.run` on the true object pose (plant outputs), the joint angles and\n"
+            "the commanded torques, on the communication points t_0 .. t_{N-1} (controller outputs aligned).\n\n"
+            + analysis.markdown(headers, rows)
+            + "\n\nMessages the container logged (status 0 OK .. 4 Fatal; nothing from the embedded FMUs):\n\n"
+            + "\n".join(f"- `{m}`" for m in messages) + "\n")
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "container.md").write_text(text)
+    return text

@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .analysis import AXES, SIDES, controller_bounds, internal_force_error, true_error  # noqa: E402
+from .analysis import AXES, SIDES, controller_bounds, funnel, funnel_ratio, internal_force_error, true_error  # noqa: E402
 from .master import Result  # noqa: E402
 
 COLOURS = {"gann": "tab:blue", "u1": "tab:orange", "u2": "tab:green"}
@@ -33,21 +33,21 @@ def fig6_tracking(results: Mapping[str, Result], path: Path) -> Path:
     ref = next(iter(results.values()))
     xd = ref.stack("reference.xd[{}]")
     for k, ax in enumerate(axes.flat[:3]):
-        ax.plot(ref.time, xd[:, k], "k--", lw=1.2, label="x_d")
         for mode, r in results.items():
             pose = np.column_stack([r["plant.object.x"], r["plant.object.y"], r["plant.object.theta"]])
             ax.plot(r.time, pose[:, k], color=COLOURS.get(mode), lw=1.0, label=mode)
+        ax.plot(ref.time, xd[:, k], "k--", lw=1.0, label="x_d", zorder=5)
         ax.set(xlabel="t (s)", ylabel=AXIS_LABELS[k], title=f"({'abc'[k]}) {AXES[k]}")
         ax.grid(alpha=0.3)
-    axes[0, 0].legend(loc="upper right")
+    axes[1, 0].legend(loc="upper right", fontsize=9)
     ax = axes[1, 1]
-    ax.plot(xd[:, 0], xd[:, 1], "k--", lw=1.2, label="x_d")
     for mode, r in results.items():
         ax.plot(r["plant.object.x"], r["plant.object.y"], color=COLOURS.get(mode), lw=1.0, label=mode)
-    ax.plot(ref["plant.object.x"][0], ref["plant.object.y"][0], "ko", label="start")
+    ax.plot(xd[:, 0], xd[:, 1], "k--", lw=1.0, label="x_d", zorder=5)
+    ax.plot(ref["plant.object.x"][0], ref["plant.object.y"][0], "ko", label="start (0.55, 0.2)")
     ax.set(xlabel="x (m)", ylabel="y (m)", title="(d) task-space path", aspect="equal")
     ax.grid(alpha=0.3)
-    ax.legend(loc="upper right")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)
     return _save(fig, path)
 
 
@@ -79,25 +79,29 @@ def fig7_errors(results: Mapping[str, Result], path: Path, t_from: float = 0.0) 
     return _save(fig, path)
 
 
-def fig8_torques_forces(results: Mapping[str, Result], path: Path, mode: str = "gann") -> Path:
-    """Applied joint torques of both arms and the internal force error f_1 - f_d1."""
+def fig8_torques_forces(results: Mapping[str, Result], path: Path, mode: str = "gann", zoom_from: float = 2.0) -> Path:
+    """Applied joint torques of both arms and the internal force error f_1 - f_d1; right column from `zoom_from`."""
     r = results[mode]
-    fig, axes = plt.subplots(3, 1, figsize=(11, 9), sharex=True, constrained_layout=True)
-    for ax, side in zip(axes[:2], SIDES):
-        for k in range(3):
-            ax.plot(r.time, r[f"plant.{side}.tau_applied[{k + 1}]"], color=JOINT_COLOURS[k], lw=0.8,
-                    label=f"τ_{side},{k + 1}")
-        ax.set(ylabel="N·m", title=f"({'ab'[SIDES.index(side)]}) {mode}: {side} arm torque (applied)")
-        ax.legend(loc="upper right", ncol=3, fontsize=8)
-        ax.grid(alpha=0.3)
     f = internal_force_error(r)
-    for k, label in enumerate(("f_x − f_dx (N)", "f_y − f_dy (N)", "m_z − m_dz (N·m)")):
-        axes[2].plot(r.time, f[:, k], color=JOINT_COLOURS[k], lw=0.8, label=label)
-    axes[2].set(xlabel="t (s)", ylabel="N, N·m", title=f"(c) {mode}: internal force error f_1 − f_d1")
-    span = max(1.0, 3 * np.abs(f[r.time >= 2.0]).max())
-    axes[2].set_ylim(-span, span)
-    axes[2].legend(loc="upper right", ncol=3, fontsize=8)
-    axes[2].grid(alpha=0.3)
+    fig, axes = plt.subplots(3, 2, figsize=(15, 9), sharex="col", constrained_layout=True,
+                             gridspec_kw={"width_ratios": [1, 2]})
+    for col, sel in enumerate((r.time >= 0, r.time >= zoom_from)):
+        t = r.time[sel]
+        for row, side in enumerate(SIDES):
+            ax = axes[row, col]
+            for k in range(3):
+                ax.plot(t, r[f"plant.{side}.tau_applied[{k + 1}]"][sel], color=JOINT_COLOURS[k], lw=0.8,
+                        label=f"τ_{side},{k + 1}")
+            ax.set(ylabel="N·m", title=f"({'ab'[row]}) {mode}: {side} arm torque (applied)"
+                   + (f", t ≥ {zoom_from:g} s" if col else ""))
+        for k, label in enumerate(("f_x − f_dx (N)", "f_y − f_dy (N)", "m_z − m_dz (N·m)")):
+            axes[2, col].plot(t, f[sel, k], color=JOINT_COLOURS[k], lw=0.8, label=label)
+        axes[2, col].set(xlabel="t (s)", ylabel="N, N·m", title=f"(c) {mode}: internal force error f_1 − f_d1"
+                         + (f", t ≥ {zoom_from:g} s" if col else ""))
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+    for ax in axes[:, 1]:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     return _save(fig, path)
 
 
@@ -114,46 +118,49 @@ def fig9_joints_weights(results: Mapping[str, Result], path: Path, mode: str = "
     axes[0].set(ylabel="rad", title=f"(a) {mode}: joint angles")
     axes[1].set(xlabel="t (s)", ylabel="‖W‖", title=f"(b) {mode}: NN weight norms")
     for ax in axes:
-        ax.legend(loc="upper right", ncol=3, fontsize=8)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
         ax.grid(alpha=0.3)
     return _save(fig, path)
 
 
-def global_figure(r: Result, path: Path, v_max: float) -> Path:
-    """Switching weights, joint velocities against the NN domain, errors in the funnel."""
+def global_figure(r: Result, path: Path) -> Path:
+    """Switching weights, joint velocities against the NN domain, true and estimated error in the funnel."""
+    v_max, d2 = r.parameters["controller.nn.v_max"], r.parameters["controller.switch.d2_scale"]
     fig, axes = plt.subplots(2, 2, figsize=(13, 8), constrained_layout=True)
     ax = axes[0, 0]
     for side, ls in zip(SIDES, ("-", "--")):
         ax.plot(r.time, r[f"controller.{side}.switch_weight"], ls=ls, label=f"M_{side}")
-        ax.fill_between(r.time, 0, 1, where=r[f"controller.{side}.outside_nn_domain"], alpha=0.12,
-                        label=f"{side} outside NN domain")
-    ax.set(xlabel="t (s)", ylabel="M_i", title="(a) switching weight", ylim=(-0.05, 1.05))
-    ax.legend(fontsize=8)
+    ax.fill_between(r.time, 0, 1, where=r["controller.left.outside_nn_domain"], color="0.5", alpha=0.2,
+                    label="left outside NN domain")
+    ax.set(xlabel="t (s)", ylabel="M_i", title="(a) switching weight", ylim=(-0.05, 1.05), xlim=(0, 2))
+    ax.legend(loc="lower right", fontsize=8)
     ax = axes[0, 1]
     for side, ls in zip(SIDES, ("-", "--")):
         for k in range(3):
             ax.plot(r.time, r[f"plant.{side}.qd[{k + 1}]"], color=JOINT_COLOURS[k], ls=ls, lw=1.0,
                     label=f"q̇_{side},{k + 1}")
-    for y in (v_max, -v_max):
-        ax.axhline(y, color="k", lw=0.8, ls=":")
-    ax.set(xlabel="t (s)", ylabel="rad/s", title=f"(b) joint velocities (NN range ±{v_max:g} rad/s)")
-    ax.legend(ncol=2, fontsize=7)
-    ax = axes[1, 0]
-    lower, upper = controller_bounds(r)
+    for y, style, label in ((v_max, ":", "NN range (d1)"), (d2 * v_max, "-.", "M = 0 beyond (d2)")):
+        ax.axhline(y, color="k", lw=0.8, ls=style, label=label)
+        ax.axhline(-y, color="k", lw=0.8, ls=style)
+    ax.set(xlabel="t (s)", ylabel="rad/s", title="(b) joint velocities", xlim=(0, 2))
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    lower, upper = funnel(r)
     e = true_error(r)
+    ax = axes[1, 0]
+    ratio = funnel_ratio(e, lower, upper)
     for k in range(3):
-        ratio = np.where(e[:, k] >= 0, e[:, k] / upper[:, k], e[:, k] / lower[:, k])
-        ax.plot(r.time, ratio, color=JOINT_COLOURS[k], lw=1.0, label=f"ξ_{AXES[k]}")
+        ax.plot(r.time, ratio[:, k], color=JOINT_COLOURS[k], lw=1.0, label=f"ξ_{AXES[k]}")
     ax.axhline(1.0, **BOUND, label="funnel edge")
     ax.set(xlabel="t (s)", ylabel="|e| / bound", title="(c) true error relative to the funnel", ylim=(0, 1.1))
-    ax.legend(fontsize=8)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     ax = axes[1, 1]
-    for k in range(3):
-        ax.plot(r.time, e[:, k] / upper[:, k], color=JOINT_COLOURS[k], lw=1.0, label=f"e_{AXES[k]} / φ_{AXES[k]}")
-    ax.axhline(1.0, **BOUND)
-    ax.axhline(-1.0, **BOUND)
-    ax.set(xlabel="t (s)", ylabel="e / φ", title="(d) signed true error / φ", ylim=(-1.1, 1.1))
-    ax.legend(fontsize=8)
+    ax.plot(r.time, e[:, 0], color=JOINT_COLOURS[0], lw=1.0, label="true e_x")
+    ax.plot(r.time, r["controller.e[1]"], color="0.3", lw=0.8, ls=":", label="controller e_x")
+    ax.plot(r.time, upper[:, 0], **BOUND, label="funnel")
+    ax.plot(r.time, lower[:, 0], **BOUND)
+    ax.set(xlabel="t (s)", ylabel="m", title="(d) x error: true pose vs the controller's estimate",
+           ylim=(-3 * upper[-1, 0], 3 * upper[-1, 0]))
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     for ax in axes.flat:
         ax.grid(alpha=0.3)
     return _save(fig, path)

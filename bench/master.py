@@ -17,6 +17,7 @@ is recorded as well; the controller's experiment therefore ends at duration + h.
 Initialization: instantiate both, setupExperiment, set the parameters, enter
 initialization mode (both), exit it for the plant, read the plant outputs, set
 the controller inputs, exit initialization mode for the controller.
+
 """
 
 from __future__ import annotations
@@ -178,15 +179,37 @@ class InputPort:
         self._slave.set_real(*self._args)
 
 
+_LIVE: dict[bytes, Slave] = {}
+"""Instantiated slaves by instance name, for the logger."""
+
+
+def _dispatch(_env, instance: bytes, status: int, category: bytes, message: bytes) -> None:
+    """The one logger of all slaves: fmpy's varargs proxy keeps a single, process-wide Python target,
+    so every slave registers this function and messages are routed by instance name."""
+    slave = _LIVE.get(instance)
+    if slave is None:
+        print(f"{(instance or b'?').decode(errors='replace')}: {(message or b'').decode(errors='replace')}",
+              file=sys.stderr)
+    else:
+        slave._log(_env, instance, status, category, message)
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_dispatch)
+
+
 class Slave:
     """One FMI 2.0 co-simulation instance on fmpy's FMU2Slave, addressed by variable names.
 
     `outputs[type]` lists the outputs of each type in value-reference order; `read()`
     fetches all of them with one get call per type. `call_time` accumulates the time
-    spent in FMI calls (fmpy's ctypes wrapper included).
+    spent in FMI calls (fmpy's ctypes wrapper included). With `logging_on` the FMU logs
+    every declared category except `quiet` (by default its per-call trace `logCalls`);
+    errors are logged in any case.
     """
 
-    def __init__(self, fmu: Path, name: str, logging_on: bool = True):
+    def __init__(self, fmu: Path, name: str, logging_on: bool = True, quiet: Sequence[str] = ("logCalls",)):
+        if name.encode() in _LIVE:
+            raise ValueError(f"an instance named {name!r} already exists: instance names route the log")
         self.name = name
         md = read_model_description(str(fmu))
         self.vars = read_variables(name, md)
@@ -207,14 +230,17 @@ class Slave:
             instanceName=name,
         )
         self._callbacks = fmi2CallbackFunctions()
-        self._callbacks.logger = fmi2CallbackLoggerTYPE(self._log)
+        self._callbacks.logger = _LOGGER
         self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         addLoggerProxy(ctypes.byref(self._callbacks))
         self._instantiated = False
         self._instantiate(logging_on)
+        if logging_on:
+            self._set_debug_logging([c.name for c in md.logCategories if c.name not in quiet])
 
     def _log(self, _env, _instance, status: int, category: bytes, message: bytes) -> None:
+        """Keep a message of this instance; print the first warnings."""
         entry = LogMessage(status, (category or b"").decode(errors="replace"), (message or b"").decode(errors="replace"))
         self.messages.append(entry)
         if status == 1:
@@ -224,12 +250,18 @@ class Slave:
                 print(f"{self.name}: {entry}{suffix}", file=sys.stderr)
 
     def _instantiate(self, logging_on: bool) -> None:
+        _LIVE[self.name.encode()] = self
         try:
             self._fmu.instantiate(callbacks=self._callbacks, loggingOn=logging_on)
         except Exception as err:
             logged = "\n  ".join(map(str, self.messages)) or "(nothing logged)"
+            del _LIVE[self.name.encode()]
             raise FMUError(f"{self.name}: fmi2Instantiate failed ({err}):\n  {logged}") from None
         self._instantiated = True
+
+    @_fmi_call
+    def _set_debug_logging(self, categories: list[str]) -> None:
+        self._fmu.setDebugLogging(True, categories)
 
     @_fmi_call
     def setup_experiment(self, start: float, stop: float | None) -> None:
@@ -299,6 +331,7 @@ class Slave:
         if self._instantiated:
             self._instantiated = False
             self._fmu.freeInstance()
+            del _LIVE[self.name.encode()]
         shutil.rmtree(self._unzipdir, ignore_errors=True)
 
 
@@ -391,6 +424,11 @@ class Recorder:
     def rows(self, fmu: str, k: int) -> dict[str, np.ndarray]:
         return {t: self.arrays[fmu, t][k] for t in self.outputs[fmu]}
 
+    def store(self, k: int, source: Recorder, j: int = 0) -> None:
+        """Copy row `j` of `source` (same outputs) into row `k`."""
+        for key, array in self.arrays.items():
+            array[k] = source.arrays[key][j]
+
     def signals(self) -> dict[str, np.ndarray]:
         out = {}
         for (fmu, t), array in self.arrays.items():
@@ -405,21 +443,30 @@ def cosimulate(
     controller: Slave,
     scenario: Scenario,
     progress: Callable[[int], None] | None = None,
+    record_every: int = 1,
 ) -> Result:
     """Run `scenario` on two instantiated slaves (see the module docstring for the order).
 
     `progress(n)` is called now and then with the number of steps done since the last call.
+    `record_every` = m > 1 records only the communication points t = 0, m h, 2 m h, ... (the
+    number of steps must be a multiple of m): a long run keeps n/m samples in memory, not n.
+    The coupling itself is unchanged (every step goes through a one-row buffer).
     """
     h, duration = scenario.step, scenario.duration
     n_steps = round(duration / h)
     if n_steps < 1 or abs(n_steps * h - duration) > 1e-9 * max(duration, 1.0):
         raise ValueError(f"duration {duration} s is not a whole number of {h} s steps")
+    every = record_every
+    if every < 1 or n_steps % every:
+        raise ValueError(f"record_every = {every} does not divide the {n_steps} steps")
     time = np.arange(n_steps + 1) * h
     reference = np.column_stack(scenario.task.reference(time))
     coupling = couple(plant.vars, controller.vars)
     ref_cols = [REFERENCE.index(n) for n in coupling.controller_from_reference]
 
-    rec = Recorder(n_steps + 1, {"plant": plant.outputs, "controller": controller.outputs})
+    outputs = {"plant": plant.outputs, "controller": controller.outputs}
+    rec = Recorder(n_steps // every + 1, outputs)
+    live = rec if every == 1 else Recorder(1, outputs)  # the rows the coupling goes through
     controller_in = controller.input_port(coupling.controller_from_plant + coupling.controller_from_reference)
     plant_in = plant.input_port(coupling.plant_from_controller)
     n_from_plant = len(coupling.controller_from_plant)
@@ -429,9 +476,13 @@ def cosimulate(
     )
     reference_in = reference[:, ref_cols]
     plant_params, controller_params = scenario.plant_parameters(), scenario.controller_parameters()
+    parameters = {f"plant.{k}": float(v) for k, v in {**plant.vars.start_values(), **plant_params}.items()}
+    parameters.update(
+        {f"controller.{k}": float(v) for k, v in {**controller.vars.start_values(), **controller_params}.items()}
+    )
 
-    def feed_controller(k: int) -> None:
-        np.take(rec.arrays["plant", "Real"][k], from_plant, out=controller_in.values[:n_from_plant])
+    def feed_controller(k: int, j: int) -> None:
+        np.take(live.arrays["plant", "Real"][j], from_plant, out=controller_in.values[:n_from_plant])
         controller_in.values[n_from_plant:] = reference_in[k]
         controller_in.push()
 
@@ -443,22 +494,25 @@ def cosimulate(
     plant.enter_initialization_mode()
     controller.enter_initialization_mode()
     plant.exit_initialization_mode()
-    plant.read(rec.rows("plant", 0))
-    feed_controller(0)
+    plant.read(live.rows("plant", 0))
+    feed_controller(0, 0)
     controller.exit_initialization_mode()
 
-    controller_real = rec.arrays["controller", "Real"]
+    controller_real = live.arrays["controller", "Real"]
     report_every = max(1, n_steps // 200)
     for k in range(n_steps + 1):
         t = time[k]
+        j = k if every == 1 else 0
         if k:
-            plant.read(rec.rows("plant", k))
-            feed_controller(k)
+            plant.read(live.rows("plant", j))
+            feed_controller(k, j)
         controller.do_step(t, h)
-        controller.read(rec.rows("controller", k))
+        controller.read(live.rows("controller", j))
+        if every > 1 and k % every == 0:
+            rec.store(k // every, live)
         if k == n_steps:
             break
-        np.take(controller_real[k], from_controller, out=plant_in.values)
+        np.take(controller_real[j], from_controller, out=plant_in.values)
         plant_in.push()
         plant.do_step(t, h)
         if progress and (k + 1) % report_every == 0:
@@ -470,26 +524,30 @@ def cosimulate(
         progress(n_steps - (n_steps // report_every) * report_every)
 
     signals = rec.signals()
-    signals.update({f"reference.{n}": np.ascontiguousarray(reference[:, j]) for j, n in enumerate(REFERENCE)})
-    parameters = {f"plant.{k}": v for k, v in {**plant.vars.start_values(), **plant_params}.items()}
-    parameters.update({f"controller.{k}": v for k, v in {**controller.vars.start_values(), **controller_params}.items()})
+    recorded = reference[::every]
+    signals.update({f"reference.{n}": np.ascontiguousarray(recorded[:, j]) for j, n in enumerate(REFERENCE)})
     return Result(
         scenario=scenario.name,
         mode=scenario.mode,
-        time=time,
+        time=np.ascontiguousarray(time[::every]),
         signals=signals,
-        parameters={k: float(v) for k, v in parameters.items()},
+        parameters=parameters,
         wall_time=wall,
         fmu_time={"plant": plant.call_time, "controller": controller.call_time},
         warnings={"plant": plant.warnings, "controller": controller.warnings},
     )
 
 
-def run(scenario: Scenario, fmu_dir: Path = FMU_DIR, progress: Callable[[int], None] | None = None) -> Result:
-    """Instantiate both FMUs from `fmu_dir`, run `scenario`, free the instances."""
+def run(
+    scenario: Scenario,
+    fmu_dir: Path = FMU_DIR,
+    progress: Callable[[int], None] | None = None,
+    record_every: int = 1,
+) -> Result:
+    """Instantiate both FMUs from `fmu_dir`, run `scenario`, free the instances (`record_every`: see cosimulate)."""
     with ExitStack() as stack:
         plant = Slave(fmu_dir / "BimanualPlant.fmu", "plant")
         stack.callback(plant.free)
         controller = Slave(fmu_dir / "GannController.fmu", "controller")
         stack.callback(controller.free)
-        return cosimulate(plant, controller, scenario, progress)
+        return cosimulate(plant, controller, scenario, progress, record_every)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import platform
 import zipfile
 from pathlib import Path
@@ -34,7 +35,7 @@ def package(model: str, out_dir: Path = FMU_DIR, target: Path = ROOT / "target" 
             raise FileNotFoundError(f"{path} is missing: run `cargo build --release` first")
     out_dir.mkdir(parents=True, exist_ok=True)
     fmu = out_dir / f"{model}.fmu"
-    tmp = fmu.with_suffix(".tmp")
+    tmp = fmu.with_suffix(f".{os.getpid()}.tmp")  # unique: concurrent builds must not share it
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
         z.write(xml, "modelDescription.xml")
         z.write(lib, f"binaries/{platform_folder()}/{model}{lib.suffix}")

@@ -43,6 +43,7 @@ class Scenario:
     name: str
     task: Task = field(default_factory=Circle)
     x0: tuple[float, float, float] = (0.55, 0.2, 0.2)
+    v0: tuple[float, float, float] = (0.0, 0.0, 0.0)
     mode: str = "gann"
     controller_params: dict[str, float] = field(default_factory=dict)
     plant_params: dict[str, float] = field(default_factory=dict)
@@ -54,8 +55,10 @@ class Scenario:
             raise ValueError(f"mode {self.mode!r} is not one of {', '.join(MODES)}")
 
     def plant_parameters(self) -> dict[str, float]:
-        x, y, theta = self.x0
-        return {"object.x0": x, "object.y0": y, "object.theta0": theta, **self.plant_params}
+        (x, y, theta), (vx, vy, omega) = self.x0, self.v0
+        initial = {"object.x0": x, "object.y0": y, "object.theta0": theta}
+        initial.update({"object.vx0": vx, "object.vy0": vy, "object.omega0": omega})
+        return {**initial, **self.plant_params}
 
     def controller_parameters(self) -> dict[str, float]:
         return {"mode": MODES[self.mode], **self.controller_params}
@@ -67,5 +70,11 @@ def circle(mode: str = "gann", duration: float = 20.0, step: float = 1e-3) -> Sc
 
 
 def global_stability(duration: float = 10.0, step: float = 1e-3) -> Scenario:
-    """Start with the state outside the NN domain while the error is inside the funnel."""
-    return Scenario(name="global", x0=(0.55, 0.2, 0.36), duration=duration, step=step)
+    """The circle task entered from a moving state outside the NN domain, error inside the funnel.
+
+    The object starts at the paper's pose moving at 0.8 m/s along x, the arms with it
+    (plant parameters object.vx0 ...): the w1 joints start beyond the switching's
+    d2 = 2.25 rad/s, so M_i(0) = 0, while the error (-0.1, 0.08, 0.2) is inside the funnel
+    (0.2, 0.2, 0.4).
+    """
+    return Scenario(name="global", v0=(0.8, 0.0, 0.0), duration=duration, step=step)

@@ -203,6 +203,15 @@
     <ScalarVariable name="h_internal" valueReference="58" description="Longest internal RK4 step; each communication step is split into equal substeps" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-6" max="0.01" start="0.00025"/>
     </ScalarVariable>
+    <ScalarVariable name="object.vx0" valueReference="59" description="Initial object velocity along x; the arms start moving with it (dq/dt = J_i^-1 dx/dt)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.vy0" valueReference="60" description="Initial object velocity along y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.omega0" valueReference="61" description="Initial object angular velocity about z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

@@ -11,7 +11,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from bench.master import TYPES, Variable, Variables
+from bench.master import TYPES, InputPort, Variable, Variables
 
 ARM = [f"{side}.{s}[{k}]" for side in ("left", "right") for s in ("q", "qd") for k in (1, 2, 3)]
 TAU = [f"{side}.tau[{k}]" for side in ("left", "right") for k in (1, 2, 3)]
@@ -48,9 +48,7 @@ class FakeSlave:
         for var, value in zip(self.vars.resolve(list(values), ("parameter", "input")), values.values()):
             self.v[var.name] = float(value)
 
-    def input_port(self, names):
-        from bench.master import InputPort
-
+    def input_port(self, names) -> InputPort:
         return InputPort(self, names)
 
     def set_real(self, vrs, n: int, values) -> None:
@@ -74,6 +72,7 @@ class FakePlant(FakeSlave):
         spec = [(n, "Real", "input", "0") for n in TAU]
         spec += [(n, "Real", "output", None) for n in ARM + ["object.x", "object.y", "object.theta", "clock"]]
         spec += [(f"object.{p}0", "Real", "parameter", s) for p, s in (("x", "0.55"), ("y", "0.2"), ("theta", "0.2"))]
+        spec += [(f"object.{p}0", "Real", "parameter", "0") for p in ("vx", "vy", "omega")]
         super().__init__("plant", spec)
 
     def _init(self) -> None:

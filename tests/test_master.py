@@ -111,3 +111,52 @@ def test_coupling_resolves_every_input_of_the_real_fmus():
     c = couple(plant, controller)
     assert len(c.controller_from_plant) == 12 and len(c.controller_from_reference) == 9
     assert len(c.plant_from_controller) == 6
+
+
+needs_fmus = pytest.mark.skipif(not (FMU_DIR / "GannController.fmu").exists(), reason="FMUs not built (./run build)")
+
+
+@needs_fmus
+def test_real_run_records_every_output_at_every_point():
+    from bench.master import run
+
+    r = run(Scenario("short", duration=0.01))
+    plant = read_variables("plant", FMU_DIR / "BimanualPlant.fmu")
+    controller = read_variables("controller", FMU_DIR / "GannController.fmu")
+    expected = {f"plant.{n}" for n in plant.names("output")} | {f"controller.{n}" for n in controller.names("output")}
+    assert set(r.signals) == expected | {f"reference.{n}" for n in REFERENCE}
+    assert r.time.shape == (11,) and all(x.shape == (11,) for x in r.signals.values())
+
+
+@needs_fmus
+def test_unknown_parameter_of_a_real_fmu_is_a_clear_error():
+    from bench.master import run
+
+    with pytest.raises(UnknownVariable, match=r"controller: no variable named 'K1\[4\]'; similar: .*K1\[1\]"):
+        run(Scenario("bad", duration=0.01, controller_params={"K1[4]": 1.0}))
+
+
+@needs_fmus
+def test_fmu_errors_carry_the_logged_message():
+    from bench.master import FMUError, run
+
+    with pytest.raises(FMUError, match="not strictly inside the funnel"):
+        run(Scenario("outside", x0=(0.3, 0.2, 0.2), duration=0.01))
+
+
+@needs_fmus
+def test_each_instance_gets_its_own_log_messages():
+    """fmpy's varargs logger proxy is process-wide; the master routes messages by instance name."""
+    from bench.master import FMUError, Slave
+
+    plant = Slave(FMU_DIR / "BimanualPlant.fmu", "plant")
+    controller = Slave(FMU_DIR / "GannController.fmu", "controller")
+    try:
+        with pytest.raises(ValueError, match="already exists"):
+            Slave(FMU_DIR / "BimanualPlant.fmu", "plant")
+        with pytest.raises(FMUError, match=r"plant: fmi2DoStep returned Error:\n  \[Error\] .*not allowed"):
+            plant.do_step(0.0, 1e-3)
+        assert not any("not allowed" in m.message for m in controller.messages)
+    finally:
+        plant.free()
+        controller.free()

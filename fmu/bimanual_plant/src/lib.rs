@@ -97,9 +97,9 @@ impl Model for BimanualPlant {
     fn initialize(&mut self, values: &mut [f64], _start_time: f64, _log: &mut dyn Log) -> Result<(), String> {
         let plant = Plant::new(Self::params_from(values)).map_err(|e| e.to_string())?;
         let x0 = vec3(values, P_POSE0);
-        let state = plant.initial_state(&x0).map_err(|(arm, e)| {
+        let state = plant.initial_state(&x0, &vec3(values, P_VELOCITY0)).map_err(|(arm, e)| {
             format!(
-                "initial object pose (object.x0, object.y0, object.theta0) = ({}, {}, {}) is not reachable by the {} arm: {e}",
+                "initial object pose (object.x0, object.y0, object.theta0) = ({}, {}, {}) is not reachable by the {} arm, or its velocity is not: {e}",
                 x0.x,
                 x0.y,
                 x0.z,

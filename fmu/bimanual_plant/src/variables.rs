@@ -25,6 +25,7 @@ pub const P_TAU_MAX: usize = 53;
 pub const P_ENCODER_QUANTIZE: usize = 56;
 pub const P_ENCODER_BITS: usize = 57;
 pub const P_H_INTERNAL: usize = 58;
+pub const P_VELOCITY0: usize = 59;
 
 const fn var(name: &'static str, causality: Causality, unit: &'static str, description: &'static str) -> Variable {
     Variable { name, ty: VarType::Real, causality, start: 0.0, unit, min: None, max: None, description }
@@ -62,7 +63,7 @@ pub static UNITS: [Unit; 14] = [
     Unit { name: "J", kg: 1, m: 2, s: -2, rad: 0 },
 ];
 
-pub static VARIABLES: [Variable; 59] = [
+pub static VARIABLES: [Variable; 62] = [
     input("left.tau[1]", "Commanded torque of left s0 (saturated to tau_max[1] by the plant)"),
     input("left.tau[2]", "Commanded torque of left e1 (saturated to tau_max[2])"),
     input("left.tau[3]", "Commanded torque of left w1 (saturated to tau_max[3])"),
@@ -140,6 +141,9 @@ pub static VARIABLES: [Variable; 59] = [
         description: "Encoder resolution in bits per turn (Baxter: 14)",
     },
     param("h_internal", 0.25e-3, "s", Some(1e-6), Some(0.01), "Longest internal RK4 step; each communication step is split into equal substeps"),
+    param("object.vx0", 0.0, "m/s", None, None, "Initial object velocity along x; the arms start moving with it (dq/dt = J_i^-1 dx/dt)"),
+    param("object.vy0", 0.0, "m/s", None, None, "Initial object velocity along y"),
+    param("object.omega0", 0.0, "rad/s", None, None, "Initial object angular velocity about z"),
 ];
 
 #[cfg(test)]
@@ -165,6 +169,7 @@ mod tests {
         assert_eq!(names(OUT_POSE, 3), ["object.x", "object.y", "object.theta"]);
         assert_eq!(names(OUT_VELOCITY, 3), ["object.vx", "object.vy", "object.omega"]);
         assert_eq!(names(P_POSE0, 3), ["object.x0", "object.y0", "object.theta0"]);
+        assert_eq!(names(P_VELOCITY0, 3), ["object.vx0", "object.vy0", "object.omega0"]);
         assert_eq!(names(P_VISCOUS, 3)[0], "friction.viscous[1]");
         assert_eq!(names(P_COULOMB, 3)[2], "friction.coulomb[3]");
         assert_eq!(names(P_TAU_MAX, 3)[0], "tau_max[1]");

@@ -27,7 +27,7 @@ fn quantiles(mut xs: Vec<f64>) -> [f64; 3] {
 fn main() {
     // Record 4 s of the closed loop (inside the NN domain after ~0.5 s).
     let plant = Plant::new(PlantParams::default()).unwrap();
-    let mut s = plant.initial_state(&Vector3::new(0.55, 0.2, 0.2)).unwrap();
+    let mut s = plant.initial_state(&Vector3::new(0.55, 0.2, 0.2), &Vector3::zeros()).unwrap();
     let mut c = Controller::new(Params::default()).unwrap();
     let h = 1e-3;
     let mut trajectory = Vec::new();

@@ -14,7 +14,7 @@ fn main() {
         _ => Mode::Gann,
     };
     let plant = Plant::new(PlantParams::default()).unwrap();
-    let mut s = plant.initial_state(&Vector3::new(0.55, 0.2, 0.2)).unwrap();
+    let mut s = plant.initial_state(&Vector3::new(0.55, 0.2, 0.2), &Vector3::zeros()).unwrap();
     let mut c = Controller::new(Params { mode, ..Params::default() }).unwrap();
     let h = 1e-3;
     let w = 2.0 * PI / 5.0;
@@ -29,6 +29,15 @@ fn main() {
         let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot };
         let out = c.step(&inputs, t, h).unwrap();
         let e = pose(&s) - xd;
+        if std::env::var_os("DIAG").is_some() && t > 1.5 {
+            for i in 0..2 {
+                let a = &out.arms[i];
+                if a.switch_weight < 1.0 {
+                    println!("t={t:.3} arm {i} M={:.2} q={:.2?} qd={:.2?} alpha={:.2?} alpha_dot={:.2?}", a.switch_weight,
+                        inputs.q[i].as_slice(), inputs.qd[i].as_slice(), a.alpha.as_slice(), a.alpha_dot.as_slice());
+                }
+            }
+        }
         for j in 0..3 {
             let b = if e[j] >= 0.0 { out.bound_upper[j] } else { -out.bound_lower[j] };
             worst[j] = worst[j].max(e[j].abs() / b);

@@ -46,6 +46,8 @@ pub enum IkError {
     JointLimit { joint: usize, angle: f64 },
     /// An input was NaN or infinite.
     NotFinite,
+    /// The object Jacobian is singular there: no joint velocity moves the object as asked.
+    Singular,
 }
 
 impl std::fmt::Display for IkError {
@@ -58,6 +60,7 @@ impl std::fmt::Display for IkError {
                 write!(f, "joint {joint} would be at {angle:.4} rad, beyond its limit")
             }
             IkError::NotFinite => write!(f, "pose is not finite"),
+            IkError::Singular => write!(f, "the arm is singular at this pose"),
         }
     }
 }

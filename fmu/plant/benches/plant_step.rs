@@ -8,7 +8,7 @@ use std::time::Instant;
 
 fn main() {
     let plant = Plant::new(PlantParams::default()).unwrap();
-    let mut s = plant.initial_state(&Vector3::new(0.55, 0.2, 0.2)).unwrap();
+    let mut s = plant.initial_state(&Vector3::new(0.55, 0.2, 0.2), &Vector3::zeros()).unwrap();
     let tau = [Vector3::new(3.0, -2.0, 0.5), Vector3::new(-2.0, 1.0, -0.3)];
     let batch = 200;
     let mut per_step: Vec<f64> = (0..200)
@@ -17,7 +17,7 @@ fn main() {
             for _ in 0..batch {
                 s = plant.advance(black_box(&s), black_box(&tau), 1e-3);
                 if s[0].abs() > 1.0 {
-                    s = plant.initial_state(&Vector3::new(0.55, 0.2, 0.2)).unwrap();
+                    s = plant.initial_state(&Vector3::new(0.55, 0.2, 0.2), &Vector3::zeros()).unwrap();
                 }
             }
             t0.elapsed().as_secs_f64() / batch as f64

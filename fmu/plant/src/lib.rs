@@ -69,15 +69,22 @@ impl Plant {
         Ok(Plant { arms: [baxter_left(), baxter_right()], params })
     }
 
-    /// Both arms at the inverse kinematics of `pose`, everything at rest, the
-    /// grasp undeflected.
-    pub fn initial_state(&self, pose: &Vector3<f64>) -> Result<State, (usize, IkError)> {
+    /// Both arms at the inverse kinematics of `pose`, moving with the object at
+    /// `velocity` (`q̇_i = J_i⁻¹ ẋ`), the grasp undeflected.
+    pub fn initial_state(&self, pose: &Vector3<f64>, velocity: &Vector3<f64>) -> Result<State, (usize, IkError)> {
         let mut s = State::zeros();
         for i in ARMS {
             let q = self.arms[i].inverse_kinematics(pose).map_err(|e| (i, e))?;
+            let qd = self.arms[i]
+                .object_jacobian(&q)
+                .try_inverse()
+                .map(|j_inv| j_inv * velocity)
+                .ok_or((i, IkError::Singular))?;
             s.fixed_rows_mut::<3>(6 * i).copy_from(&q);
+            s.fixed_rows_mut::<3>(6 * i + 3).copy_from(&qd);
         }
         s.fixed_rows_mut::<3>(12).copy_from(pose);
+        s.fixed_rows_mut::<3>(15).copy_from(velocity);
         Ok(s)
     }
 
@@ -130,7 +137,12 @@ impl Plant {
             let g = self.grasp(i, &cs, s);
             object_force += g.on_object;
             let rhs = tau[i] - bias - self.friction(&qd) + g.joint_torque;
-            let qdd = m.cholesky().expect("mass matrix is positive definite").solve(&rhs);
+            // M(q) is positive definite for every finite q; no factor means a non-finite state
+            // (a diverging integration): propagate NaN, so the caller sees a non-finite state.
+            let Some(chol) = m.cholesky() else {
+                return State::from_element(f64::NAN);
+            };
+            let qdd = chol.solve(&rhs);
             ds.fixed_rows_mut::<3>(6 * i).copy_from(&qd);
             ds.fixed_rows_mut::<3>(6 * i + 3).copy_from(&qdd);
         }

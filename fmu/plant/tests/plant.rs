@@ -8,7 +8,7 @@ fn initial_pose() -> Vector3<f64> {
 }
 
 fn rest(plant: &Plant) -> State {
-    plant.initial_state(&initial_pose()).unwrap()
+    plant.initial_state(&initial_pose(), &Vector3::zeros()).unwrap()
 }
 
 /// A conservative plant: no friction, no grasp damping.
@@ -151,7 +151,7 @@ fn invalid_parameters_are_named() {
 #[test]
 fn unreachable_pose_is_reported() {
     let plant = Plant::new(PlantParams::default()).unwrap();
-    let (arm, err) = plant.initial_state(&Vector3::new(1.5, 0.0, 0.0)).unwrap_err();
+    let (arm, err) = plant.initial_state(&Vector3::new(1.5, 0.0, 0.0), &Vector3::zeros()).unwrap_err();
     assert_eq!(arm, 0);
     assert!(err.to_string().contains("reach"));
 }
@@ -164,4 +164,19 @@ fn quantization_rounds_to_encoder_ticks() {
         assert!(((q[k] / tick) - (q[k] / tick).round()).abs() < 1e-9);
     }
     assert!((q - Vector3::new(0.1, 1.0, -0.5)).amax() <= tick / 2.0);
+}
+
+/// A moving start: both grippers move with the object, nothing deflects.
+#[test]
+fn initial_velocity_moves_arms_with_the_object() {
+    let plant = Plant::new(PlantParams::default()).unwrap();
+    let v0 = Vector3::new(0.3, -0.2, 0.5);
+    let s = plant.initial_state(&initial_pose(), &v0).unwrap();
+    assert_eq!(velocity(&s), v0);
+    for i in ARMS {
+        let j = plant.arms[i].object_jacobian(&q(&s, i));
+        assert!((j * qd(&s, i) - v0).norm() < 1e-12);
+    }
+    // No slip: the grasp dampers carry no force at the start.
+    assert!(plant.internal_force(&s).norm() < 1e-9);
 }

@@ -1,0 +1,212 @@
+"""`python -m bench vartable`: the variable tables of both FMUs as docs/variables.md.
+
+Read from modeldescription/*.xml (themselves generated from the Rust variable tables), so the
+document cannot drift from the FMUs: tests/test_tools.py checks that the file is current.
+Vectors `name[1..n]` are collapsed into one row; where the components' descriptions differ
+word by word, the differing words are joined with '/'. The paper symbol of each group comes
+from `SYMBOLS` below (a new variable without a symbol is an error, on purpose).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from fmpy import read_model_description
+
+from .package import MODELS, ROOT
+
+SOURCE = ROOT / "modeldescription"
+TARGET = ROOT / "docs" / "variables.md"
+
+# Paper symbol per group, keyed by "<model>:<name without [k]>" with the arm replaced by "{arm}";
+# "{i}" becomes the paper's arm index (left = 1, right = 2). "-" = not a symbol of the paper.
+SYMBOLS = {
+    # BimanualPlant
+    "BimanualPlant:{arm}.tau": "τ_{i}, eq. (2) (commanded)",
+    "BimanualPlant:{arm}.q": "q_{i}",
+    "BimanualPlant:{arm}.qd": "q̇_{i}",
+    "BimanualPlant:object.x": "x (1st component of the object pose x)",
+    "BimanualPlant:object.y": "x (2nd component)",
+    "BimanualPlant:object.theta": "x (3rd component, θ)",
+    "BimanualPlant:object.vx": "ẋ (1st component)",
+    "BimanualPlant:object.vy": "ẋ (2nd component)",
+    "BimanualPlant:object.omega": "ẋ (3rd component, θ̇)",
+    "BimanualPlant:{arm}.f": "f_{i}, eq. (5)",
+    "BimanualPlant:{arm}.tau_applied": "τ_{i} after the torque limit",
+    "BimanualPlant:energy": "-",
+    "BimanualPlant:object.x0": "x(0)",
+    "BimanualPlant:object.y0": "x(0)",
+    "BimanualPlant:object.theta0": "x(0)",
+    "BimanualPlant:object.mass": "M_o, eq. (3)",
+    "BimanualPlant:object.inertia": "M_o, eq. (3)",
+    "BimanualPlant:grasp.k_lin": "- (plant model: compliant grasp)",
+    "BimanualPlant:grasp.d_lin": "-",
+    "BimanualPlant:grasp.k_rot": "-",
+    "BimanualPlant:grasp.d_rot": "-",
+    "BimanualPlant:friction.viscous": "- (plant model: joint friction)",
+    "BimanualPlant:friction.coulomb": "-",
+    "BimanualPlant:friction.v_coulomb": "-",
+    "BimanualPlant:tau_max": "-",
+    "BimanualPlant:encoder.quantize": "-",
+    "BimanualPlant:encoder.bits": "-",
+    "BimanualPlant:h_internal": "-",
+    # GannController
+    "GannController:{arm}.q": "q_{i}",
+    "GannController:{arm}.qd": "q̇_{i}",
+    "GannController:xd": "x_d, eq. (45)",
+    "GannController:xd_dot": "ẋ_d",
+    "GannController:xd_ddot": "ẍ_d",
+    "GannController:{arm}.tau": "τ_{i}, eq. (32)",
+    "GannController:e": "e, eq. (8)",
+    "GannController:bound_lower": "φ_a,k = -β_1k φ_k, eq. (9)",
+    "GannController:bound_upper": "φ_b,k = β_2k φ_k, eq. (9)",
+    "GannController:xi": "ξ_k, eqs. (10)-(11)",
+    "GannController:xhat": "x̂ (x from the kinematics (1))",
+    "GannController:{arm}.switch_weight": "M_{i}, eq. (30)",
+    "GannController:{arm}.weight_norm": "‖Ŵ_{i},j‖, eq. (34)",
+    "GannController:outside_funnel": "ξ_k ≥ 1",
+    "GannController:{arm}.saturated": "-",
+    "GannController:{arm}.outside_nn_domain": "M_{i} < 1",
+    "GannController:{arm}.near_singular": "J_{i}^+ of eq. (19)",
+    "GannController:mode": "u, u_1, u_2 of Fig. 7",
+    "GannController:K1": "K_1, eq. (19)",
+    "GannController:{arm}.K2": "K_2{i}, eq. (32)",
+    "GannController:rho0": "ρ_0k, eq. (9)",
+    "GannController:rho_inf": "ρ_∞k, eq. (9)",
+    "GannController:a": "a_k, eq. (9)",
+    "GannController:beta1": "β_1k, eq. (9)",
+    "GannController:beta2": "β_2k, eq. (9)",
+    "GannController:k_a": "k_a, eq. (19)",
+    "GannController:{arm}.Theta": "Θ_{i}, eq. (34)",
+    "GannController:{arm}.gamma": "γ_{i}, eq. (34)",
+    "GannController:varpi": "ϖ, eq. (33)",
+    "GannController:{arm}.fd": "f_d{i}, eq. (32)",
+    "GannController:nn.centres": "RBF nodes, eqs. (23)-(24)",
+    "GannController:nn.q_min": "RBF centres μ, eq. (24)",
+    "GannController:nn.q_max": "RBF centres μ, eq. (24)",
+    "GannController:nn.v_max": "RBF centres μ, eq. (24)",
+    "GannController:nn.width_scale": "ϑ, eq. (24)",
+    "GannController:switch.d1_scale": "d_1, eq. (31)",
+    "GannController:switch.d2_scale": "d_2, eq. (31)",
+    "GannController:switch.omega": "ω, eq. (31)",
+    "GannController:fU.c0": "f^U, eq. (33)",
+    "GannController:fU.c1": "f^U, eq. (33)",
+    "GannController:fU.c2": "f^U, eq. (33)",
+    "GannController:tau_max": "-",
+    "GannController:xi_max": "-",
+    "GannController:kin.{arm}.base": "p_{i}(q_{i}), J_{i}, eq. (1)",
+    "GannController:kin.{arm}.heading_offset": "p_{i}(q_{i}), eq. (1)",
+    "GannController:kin.{arm}.link1": "p_{i}(q_{i}), eq. (1)",
+    "GannController:kin.{arm}.link2": "p_{i}(q_{i}), eq. (1)",
+    "GannController:kin.{arm}.link3": "p_{i}(q_{i}), eq. (1)",
+    "GannController:kin.{arm}.grasp": "p_{i}(q_{i}), eq. (1)",
+    "GannController:kin.{arm}.grip_heading": "p_{i}(q_{i}), eq. (1)",
+}
+ARMS = {"left": "1", "right": "2"}
+CAUSALITIES = ("input", "output", "parameter")
+_INDEX = re.compile(r"^(.*)\[(\d+)\]$")
+_TOKENS = re.compile(r"\w+|\s+|[^\w\s]")
+
+
+@dataclass
+class Group:
+    """One scalar or one vector `base[1..n]` of equal causality and type."""
+
+    base: str
+    causality: str
+    type: str
+    names: list[str]
+    units: list[str]
+    starts: list[str | None]
+    descriptions: list[str]
+
+
+def groups(xml: Path) -> list[Group]:
+    md = read_model_description(str(xml), validate=False)
+    out: list[Group] = []
+    by_key: dict[tuple[str, str, str], Group] = {}
+    for v in md.modelVariables:
+        m = _INDEX.match(v.name)
+        base = m.group(1) if m else v.name
+        key = (base, v.causality, v.type)
+        if m and key in by_key:
+            g = by_key[key]
+        else:
+            g = Group(base, v.causality, v.type, [], [], [], [])
+            out.append(g)
+            if m:
+                by_key[key] = g
+        g.names.append(v.name)
+        g.units.append(v.unit or "")
+        g.starts.append(v.start)
+        g.descriptions.append(v.description or "")
+    return out
+
+
+def collapse(texts: Sequence[str]) -> str:
+    """One description for all components: equal texts as they are; texts that differ in single
+    words only, with those words joined by '/'; else each text after its index."""
+    if len(set(texts)) == 1:
+        return texts[0]
+    tokens = [_TOKENS.findall(t) for t in texts]
+    if len({len(t) for t in tokens}) != 1:
+        return "; ".join(f"[{k}] {t}" for k, t in enumerate(texts, start=1))
+    merged = []
+    for column in zip(*tokens):
+        merged.append(column[0] if len(set(column)) == 1 else "/".join(dict.fromkeys(column)))
+    return "".join(merged)
+
+
+def symbol(model: str, base: str) -> str:
+    arm = next((a for a in ARMS if base == a or base.startswith(a + ".") or f".{a}." in base), None)
+    key = f"{model}:{base.replace(arm, '{arm}', 1)}" if arm else f"{model}:{base}"
+    if key not in SYMBOLS:
+        raise KeyError(f"no paper symbol for {key!r}: add it to SYMBOLS in bench/vartable.py")
+    return SYMBOLS[key].replace("{i}", ARMS[arm]) if arm else SYMBOLS[key]
+
+
+def cell(text: str) -> str:
+    return text.replace("|", "\\|")
+
+
+def value_list(values: Sequence[str]) -> str:
+    return values[0] if len(values) == 1 else "(" + ", ".join(values) + ")"
+
+
+def row(model: str, g: Group) -> list[str]:
+    name = g.base if len(g.names) == 1 and g.names[0] == g.base else f"{g.base}[1..{len(g.names)}]"
+    units = list(dict.fromkeys(g.units))
+    unit = units[0] if len(units) == 1 else ", ".join(u or "1" for u in g.units)
+    default = "(calculated)" if g.causality == "output" else value_list([s if s is not None else "-" for s in g.starts])
+    meaning = cell(collapse(g.descriptions))
+    return [f"`{name}`", g.causality, g.type, unit or "-", default, meaning, symbol(model, g.base)]
+
+
+def render(source: Path = SOURCE) -> str:
+    lines = [
+        "# Variables of the two FMUs",
+        "",
+        "Generated by `python -m bench vartable` from `modeldescription/*.xml` (generated in turn from the Rust",
+        "variable tables); do not edit by hand. `name[1..3]` are the joints (s0, e1, w1) of one arm or the",
+        "object-pose components (x, y, θ); arm 1 of the paper is `left`, arm 2 `right`. Inputs have the start",
+        "value shown as default; outputs are calculated (available after `fmi2ExitInitializationMode`).",
+    ]
+    for model in MODELS:
+        gs = groups(source / f"{model}.xml")
+        n = sum(len(g.names) for g in gs)
+        lines += ["", f"## {model}", "", f"{n} scalar variables.", "",
+                  "| name | causality | type | unit | default | meaning | paper symbol |",
+                  "|---|---|---|---|---|---|---|"]
+        for causality in CAUSALITIES:
+            lines += ["| " + " | ".join(row(model, g)) + " |" for g in gs if g.causality == causality]
+    return "\n".join(lines) + "\n"
+
+
+def main(out: Path | None = None) -> Path:
+    target = out or TARGET
+    target.parent.mkdir(parents=True, exist_ok=True)
+    target.write_text(render(), encoding="utf-8")
+    return target

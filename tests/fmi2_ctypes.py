@@ -1,0 +1,294 @@
+"""The FMI 2.0 co-simulation C API of the project's FMUs through ctypes, without fmpy's wrappers.
+
+`Library` loads binaries/linux64/<modelIdentifier>.so of an extracted FMU once and declares every
+fmi2 prototype; `Instance` is one fmi2Component with its own logger callback collecting messages.
+The logger is variadic in C (`logger(env, name, status, category, message, ...)`); the FMUs always
+call it as `(..., "%s", text)`, so a CFUNCTYPE with the five fixed arguments plus one char* reads it.
+`ClosedLoop` couples a plant and a controller instance like bench.master.cosimulate (same
+Gauss-Seidel order, same name coupling via bench.master.couple).
+"""
+
+from __future__ import annotations
+
+import ctypes as C
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from bench.master import REFERENCE, Variables, couple, read_variables
+from bench.package import FMU_DIR
+from bench.scenarios import Circle
+
+OK, WARNING, DISCARD, ERROR, FATAL, PENDING = range(6)
+ME, CS = 0, 1
+DO_STEP_STATUS, PENDING_STATUS, LAST_SUCCESSFUL_TIME, TERMINATED = range(4)
+FMUS = {"plant": "BimanualPlant", "controller": "GannController"}
+
+LOGGER = C.CFUNCTYPE(None, C.c_void_p, C.c_char_p, C.c_int, C.c_char_p, C.c_char_p, C.c_char_p)
+
+
+class Callbacks(C.Structure):
+    _fields_ = [
+        ("logger", LOGGER),
+        ("allocateMemory", C.c_void_p),
+        ("freeMemory", C.c_void_p),
+        ("stepFinished", C.c_void_p),
+        ("componentEnvironment", C.c_void_p),
+    ]
+
+
+VRS, INTS, REALS = C.POINTER(C.c_uint), C.POINTER(C.c_int), C.POINTER(C.c_double)
+_c, _st, _sz = C.c_void_p, C.c_int, C.c_size_t
+PROTOTYPES: dict[str, tuple[type | None, list[type]]] = {
+    "fmi2GetTypesPlatform": (C.c_char_p, []),
+    "fmi2GetVersion": (C.c_char_p, []),
+    "fmi2SetDebugLogging": (_st, [_c, C.c_int, _sz, C.POINTER(C.c_char_p)]),
+    "fmi2Instantiate": (_c, [C.c_char_p, C.c_int, C.c_char_p, C.c_char_p, C.POINTER(Callbacks), C.c_int, C.c_int]),
+    "fmi2FreeInstance": (None, [_c]),
+    "fmi2SetupExperiment": (_st, [_c, C.c_int, C.c_double, C.c_double, C.c_int, C.c_double]),
+    "fmi2EnterInitializationMode": (_st, [_c]),
+    "fmi2ExitInitializationMode": (_st, [_c]),
+    "fmi2Terminate": (_st, [_c]),
+    "fmi2Reset": (_st, [_c]),
+    "fmi2GetReal": (_st, [_c, VRS, _sz, REALS]),
+    "fmi2GetInteger": (_st, [_c, VRS, _sz, INTS]),
+    "fmi2GetBoolean": (_st, [_c, VRS, _sz, INTS]),
+    "fmi2GetString": (_st, [_c, VRS, _sz, C.POINTER(C.c_char_p)]),
+    "fmi2SetReal": (_st, [_c, VRS, _sz, REALS]),
+    "fmi2SetInteger": (_st, [_c, VRS, _sz, INTS]),
+    "fmi2SetBoolean": (_st, [_c, VRS, _sz, INTS]),
+    "fmi2SetString": (_st, [_c, VRS, _sz, C.POINTER(C.c_char_p)]),
+    "fmi2GetFMUstate": (_st, [_c, C.POINTER(C.c_void_p)]),
+    "fmi2SetFMUstate": (_st, [_c, C.c_void_p]),
+    "fmi2FreeFMUstate": (_st, [_c, C.POINTER(C.c_void_p)]),
+    "fmi2SerializedFMUstateSize": (_st, [_c, C.c_void_p, C.POINTER(C.c_size_t)]),
+    "fmi2SerializeFMUstate": (_st, [_c, C.c_void_p, C.c_void_p, _sz]),
+    "fmi2DeSerializeFMUstate": (_st, [_c, C.c_void_p, _sz, C.POINTER(C.c_void_p)]),
+    "fmi2GetDirectionalDerivative": (_st, [_c, VRS, _sz, VRS, _sz, REALS, REALS]),
+    "fmi2SetRealInputDerivatives": (_st, [_c, VRS, _sz, INTS, REALS]),
+    "fmi2GetRealOutputDerivatives": (_st, [_c, VRS, _sz, INTS, REALS]),
+    "fmi2DoStep": (_st, [_c, C.c_double, C.c_double, C.c_int]),
+    "fmi2CancelStep": (_st, [_c]),
+    "fmi2GetStatus": (_st, [_c, C.c_int, INTS]),
+    "fmi2GetRealStatus": (_st, [_c, C.c_int, REALS]),
+    "fmi2GetIntegerStatus": (_st, [_c, C.c_int, INTS]),
+    "fmi2GetBooleanStatus": (_st, [_c, C.c_int, INTS]),
+    "fmi2GetStringStatus": (_st, [_c, C.c_int, C.POINTER(C.c_char_p)]),
+}
+
+
+class Library:
+    """One FMU's shared library (loaded once per path) and its variable table."""
+
+    def __init__(self, fmu: Path, directory: Path):
+        with zipfile.ZipFile(fmu) as z:
+            z.extractall(directory)
+        self.vars: Variables = read_variables(fmu.stem, fmu)
+        from fmpy import read_model_description
+
+        md = read_model_description(str(fmu))
+        self.guid: str = md.guid
+        self.identifier: str = md.coSimulation.modelIdentifier
+        self.limits = {v.name: (v.min, v.max) for v in md.modelVariables}
+        self.path = directory / "binaries" / "linux64" / f"{self.identifier}.so"
+        self.dll = C.CDLL(str(self.path))
+        for name, (restype, argtypes) in PROTOTYPES.items():
+            f = getattr(self.dll, name)
+            f.restype, f.argtypes = restype, argtypes
+
+    def vr(self, name: str) -> int:
+        return self.vars.by_name[name].vr
+
+    def vrs(self, names: list[str]) -> list[int]:
+        return [self.vr(n) for n in names]
+
+    @property
+    def n_vars(self) -> int:
+        return len(self.vars.by_name)
+
+
+def load(kind: str, directory: Path) -> Library:
+    return Library(FMU_DIR / f"{FMUS[kind]}.fmu", directory / kind)
+
+
+def uints(values: list[int]) -> C.Array:
+    return (C.c_uint * max(1, len(values)))(*values)
+
+
+def doubles(values: list[float]) -> C.Array:
+    return (C.c_double * max(1, len(values)))(*values)
+
+
+def ints(values: list[int]) -> C.Array:
+    return (C.c_int * max(1, len(values)))(*values)
+
+
+@dataclass(frozen=True)
+class Message:
+    instance: str
+    status: int
+    category: str
+    text: str
+    format: str = "%s"
+
+
+@dataclass
+class Instance:
+    """One fmi2Component. `messages` collects everything its logger received (None: null logger)."""
+
+    lib: Library
+    name: str = "instance"
+    logging_on: bool = False
+    logger: bool = True
+    guid: str | None = None
+    messages: list[Message] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self._logger = LOGGER(self._log) if self.logger else LOGGER()
+        self.callbacks = Callbacks(logger=self._logger)
+        guid = (self.guid or self.lib.guid).encode()
+        self.c = self.lib.dll.fmi2Instantiate(
+            self.name.encode(), CS, guid, b"file:///unused", C.byref(self.callbacks), 0, int(self.logging_on)
+        )
+        if not self.c:
+            raise RuntimeError(f"fmi2Instantiate failed: {self.messages}")
+        self.time = 0.0
+
+    def _log(self, _env, name: bytes | None, status: int, category: bytes | None, fmt: bytes | None, text: bytes | None) -> None:
+        decode = lambda b: (b or b"").decode(errors="replace")  # noqa: E731
+        self.messages.append(Message(decode(name), status, decode(category), decode(text), decode(fmt)))
+
+    def __call__(self, function: str, *args) -> int:
+        """`function(c, *args)`: the raw status."""
+        return getattr(self.lib.dll, function)(self.c, *args)
+
+    def ok(self, function: str, *args) -> None:
+        mark = len(self.messages)
+        status = self(function, *args)
+        assert status == OK, f"{self.name}: {function} returned {status}: {self.messages[mark:]}"
+
+    def errors(self) -> list[Message]:
+        return [m for m in self.messages if m.status >= ERROR]
+
+    def free(self) -> None:
+        if self.c:
+            self.lib.dll.fmi2FreeInstance(self.c)
+            self.c = None
+
+    # -- convenience, each asserting fmi2OK --------------------------------------------------
+
+    def set_reals(self, names: list[str], values: list[float]) -> None:
+        self.ok("fmi2SetReal", uints(self.lib.vrs(names)), len(names), doubles(values))
+
+    def set_ints(self, names: list[str], values: list[int]) -> None:
+        self.ok("fmi2SetInteger", uints(self.lib.vrs(names)), len(names), ints(values))
+
+    def get_reals(self, names: list[str]) -> np.ndarray:
+        out = (C.c_double * len(names))()
+        self.ok("fmi2GetReal", uints(self.lib.vrs(names)), len(names), out)
+        return np.array(out)
+
+    def setup(self, start: float = 0.0, stop: float | None = None) -> None:
+        self.ok("fmi2SetupExperiment", 0, 0.0, start, int(stop is not None), stop or 0.0)
+        self.time = start
+
+    def step(self, h: float) -> None:
+        self.ok("fmi2DoStep", self.time, h, 1)
+        self.time += h
+
+    def outputs(self) -> bytes:
+        """Every output, bit-exact: the Reals' bytes, then the Integers' and Booleans'."""
+        out = b""
+        for type_, ctype, getter in (("Real", C.c_double, "fmi2GetReal"), ("Integer", C.c_int, "fmi2GetInteger"),
+                                     ("Boolean", C.c_int, "fmi2GetBoolean")):
+            names = self.lib.vars.names("output", type_)
+            if names:
+                buf = (ctype * len(names))()
+                self.ok(getter, uints(self.lib.vrs(names)), len(names), buf)
+                out += bytes(buf)
+        return out
+
+    def get_state(self) -> C.c_void_p:
+        state = C.c_void_p()
+        self.ok("fmi2GetFMUstate", C.byref(state))
+        return state
+
+    def serialize(self, state: C.c_void_p) -> bytes:
+        size = C.c_size_t()
+        self.ok("fmi2SerializedFMUstateSize", state, C.byref(size))
+        buf = C.create_string_buffer(size.value)
+        self.ok("fmi2SerializeFMUstate", state, buf, size)
+        return buf.raw
+
+    def deserialize(self, data: bytes) -> C.c_void_p:
+        state = C.c_void_p()
+        self.ok("fmi2DeSerializeFMUstate", data, len(data), C.byref(state))
+        return state
+
+    def free_state(self, state: C.c_void_p) -> None:
+        self.ok("fmi2FreeFMUstate", C.byref(state))
+
+
+def circle_reference(times: np.ndarray) -> np.ndarray:
+    """(len(times), 9): x_d, xd_dot, xd_ddot of the circle task in REFERENCE order."""
+    return np.column_stack(Circle().reference(times))
+
+
+class ClosedLoop:
+    """Instantiated `plant` + `controller` on the circle task with steps of `h`, coupled like
+    bench.master.cosimulate (the plant starts at the object pose `x0`)."""
+
+    def __init__(self, plant: Instance, controller: Instance, n_steps: int, h: float = 1e-3,
+                 x0: tuple[float, float, float] = (0.55, 0.2, 0.2)):
+        self.plant, self.controller, self.h, self.x0, self.k = plant, controller, h, x0, 0
+        cp = couple(plant.lib.vars, controller.lib.vars)
+        ref_names = cp.controller_from_reference
+        self.ref = circle_reference(np.arange(n_steps + 1) * h)[:, [REFERENCE.index(n) for n in ref_names]]
+        self.c_in = uints(controller.lib.vrs(cp.controller_from_plant + ref_names))
+        self.n_from_plant = len(cp.controller_from_plant)
+        self.n_in = self.n_from_plant + len(ref_names)
+        self.p_out = uints(plant.lib.vrs(cp.controller_from_plant))
+        self.c_out, self.p_in = uints(controller.lib.vrs(cp.plant_from_controller)), uints(plant.lib.vrs(cp.plant_from_controller))
+        self.n_tau = len(cp.plant_from_controller)
+        self.values, self.tau = (C.c_double * self.n_in)(), (C.c_double * self.n_tau)()
+
+    def _feed(self, k: int) -> None:
+        self.plant.ok("fmi2GetReal", self.p_out, self.n_from_plant, self.values)
+        self.values[self.n_from_plant:] = list(self.ref[k])
+        self.controller.ok("fmi2SetReal", self.c_in, self.n_in, self.values)
+
+    def start(self) -> None:
+        plant, controller = self.plant, self.controller
+        for inst in (plant, controller):
+            inst.setup(0.0, None)
+        plant.set_reals(["object.x0", "object.y0", "object.theta0"], list(self.x0))
+        for inst in (plant, controller):
+            inst.ok("fmi2EnterInitializationMode")
+        plant.ok("fmi2ExitInitializationMode")
+        self._feed(0)
+        controller.ok("fmi2ExitInitializationMode")
+
+    def step(self) -> bytes:
+        """One communication step; the outputs of both FMUs afterwards (see Instance.outputs)."""
+        k, h = self.k, self.h
+        if k:
+            self._feed(k)
+        self.controller.ok("fmi2DoStep", k * h, h, 1)
+        self.controller.ok("fmi2GetReal", self.c_out, self.n_tau, self.tau)
+        self.plant.ok("fmi2SetReal", self.p_in, self.n_tau, self.tau)
+        self.plant.ok("fmi2DoStep", k * h, h, 1)
+        self.k += 1
+        return self.plant.outputs() + self.controller.outputs()
+
+
+def closed_loop(plant: Instance, controller: Instance, n_steps: int, h: float = 1e-3,
+                x0: tuple[float, float, float] = (0.55, 0.2, 0.2), barrier=None) -> list[bytes]:
+    """`n_steps` of a ClosedLoop; the outputs after every step. `barrier.wait()` (if given) runs
+    between initialization and the first step."""
+    loop = ClosedLoop(plant, controller, n_steps, h, x0)
+    loop.start()
+    if barrier is not None:
+        barrier.wait()
+    return [loop.step() for _ in range(n_steps)]

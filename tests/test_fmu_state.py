@@ -1,0 +1,460 @@
+"""FMU state and communication steps of both FMUs, through fmpy on the real FMUs, on the gann circle task.
+
+`Loop` steps controller + plant one communication point at a time with the coupling and the
+Gauss-Seidel order of bench.master.cosimulate, built from bench.master's Slave, couple,
+InputPort and Recorder (test_loop_is_the_bench_master checks that it reproduces bench.master.run
+bit for bit). FMU states are taken at a communication point k, after the plant step to t_k and
+before the controller samples the plant at t_k.
+
+Comparisons are bit-identical (bytes of every recorded output of both FMUs, weight norms included).
+
+Bench bug worked around here (see test_bench_slave_gets_its_own_messages): Slave registers its logger
+with fmpy's addLoggerProxy, whose native proxy keeps ONE process-wide Python logger, the last one
+registered; so every FMU's messages land in the most recently created Slave. `route_messages()`
+installs one logger that hands each message to the Slave of its instance name (unique per Loop).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import itertools
+import struct
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2FMUstate
+from fmpy.logging import addLoggerProxy
+
+from bench.master import REFERENCE, FMUError, Recorder, Slave, couple, run
+from bench.package import FMU_DIR
+from bench.scenarios import Scenario, circle
+
+FMUS = {"plant": FMU_DIR / "BimanualPlant.fmu", "controller": FMU_DIR / "GannController.fmu"}
+H = 1e-3
+K_SAVE, K_END = 5000, 6000  # t = 5 s and 6 s
+K_SHORT = K_SAVE + 200  # continuation checked after a refused call (0.2 s)
+WEIGHT_NORMS = [f"controller.{arm}.weight_norm[{j}]" for arm in ("left", "right") for j in (1, 2, 3)]
+LAST_SUCCESSFUL_TIME = 2
+
+
+SLAVES: dict[bytes, Slave] = {}
+_serial = itertools.count()
+
+
+def _route(env, instance: bytes, status: int, category: bytes, message: bytes) -> None:
+    SLAVES[instance]._log(env, instance, status, category, message)
+
+
+_ROUTER = fmi2CallbackLoggerTYPE(_route)
+
+
+def route_messages() -> None:
+    """Make the process-wide logger of fmpy's proxy the router (after any new Slave)."""
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = _ROUTER
+    addLoggerProxy(ctypes.byref(callbacks))
+
+
+class Loop:
+    """Plant + controller on the communication points `times`, steps `steps[k]` from `times[k]`."""
+
+    def __init__(self, scenario: Scenario, times: np.ndarray, steps: np.ndarray):
+        self.scenario, self.times, self.steps, self.k = scenario, times, steps, 0
+        n = next(_serial)
+        self.plant = Slave(FMUS["plant"], f"plant{n}", logging_on=False)
+        self.controller = Slave(FMUS["controller"], f"controller{n}", logging_on=False)
+        self.slaves = {"plant": self.plant, "controller": self.controller}
+        SLAVES.update({s.name.encode(): s for s in self.slaves.values()})
+        route_messages()
+        c = couple(self.plant.vars, self.controller.vars)
+        reference = np.column_stack(scenario.task.reference(times))
+        self.reference = reference[:, [REFERENCE.index(n) for n in c.controller_from_reference]]
+        self.rec = Recorder(len(times), {"plant": self.plant.outputs, "controller": self.controller.outputs})
+        self.controller_in = self.controller.input_port(c.controller_from_plant + c.controller_from_reference)
+        self.plant_in = self.plant.input_port(c.plant_from_controller)
+        self.n_from_plant = len(c.controller_from_plant)
+        self.from_plant = np.array([self.plant.outputs["Real"].index(n) for n in c.controller_from_plant])
+        self.from_controller = np.array([self.controller.outputs["Real"].index(n) for n in c.plant_from_controller])
+
+    @classmethod
+    def fixed(cls, scenario: Scenario) -> Loop:
+        n = round(scenario.duration / scenario.step)
+        return cls(scenario, np.arange(n + 1) * scenario.step, np.full(n, scenario.step))
+
+    def start(self) -> None:
+        """Initialization as in bench.master.cosimulate."""
+        self.plant.setup_experiment(0.0, None)
+        self.controller.setup_experiment(0.0, None)
+        self.plant.set_parameters(self.scenario.plant_parameters())
+        self.controller.set_parameters(self.scenario.controller_parameters())
+        self.plant.enter_initialization_mode()
+        self.controller.enter_initialization_mode()
+        self.plant.exit_initialization_mode()
+        self.plant.read(self.rec.rows("plant", 0))
+        self._feed(0)
+        self.controller.exit_initialization_mode()
+
+    def _feed(self, k: int) -> None:
+        values = self.controller_in.values
+        np.take(self.rec.arrays["plant", "Real"][k], self.from_plant, out=values[: self.n_from_plant])
+        values[self.n_from_plant :] = self.reference[k]
+        self.controller_in.push()
+
+    def advance(self, k_end: int) -> None:
+        """Communication points self.k .. k_end - 1: record both FMUs there and step on to t_k_end."""
+        for k in range(self.k, k_end):
+            t, h = self.times[k], self.steps[k]
+            if k:
+                self.plant.read(self.rec.rows("plant", k))
+                self._feed(k)
+            self.controller.do_step(t, h)
+            self.controller.read(self.rec.rows("controller", k))
+            np.take(self.rec.arrays["controller", "Real"][k], self.from_controller, out=self.plant_in.values)
+            self.plant_in.push()
+            self.plant.do_step(t, h)
+        self.k = k_end
+
+    def recorded(self, k0: int, k1: int) -> dict[str, np.ndarray]:
+        return {name: signal[k0:k1].copy() for name, signal in self.rec.signals().items()}
+
+    # FMU states of both slaves, through fmpy's FMU2Slave
+    def get_states(self) -> dict[str, fmi2FMUstate]:
+        return {kind: s._fmu.getFMUstate() for kind, s in self.slaves.items()}
+
+    def set_states(self, states: dict[str, fmi2FMUstate], k: int) -> None:
+        for kind, s in self.slaves.items():
+            s._fmu.setFMUstate(states[kind])
+        self.k = k
+
+    def free_states(self, states: dict[str, fmi2FMUstate]) -> None:
+        for kind, s in self.slaves.items():
+            s._fmu.freeFMUstate(states[kind])
+
+    def serialize(self, states: dict[str, fmi2FMUstate]) -> dict[str, bytes]:
+        return {kind: s._fmu.serializeFMUstate(states[kind]) for kind, s in self.slaves.items()}
+
+    def deserialize(self, data: dict[str, bytes]) -> dict[str, fmi2FMUstate]:
+        return {kind: s._fmu.deSerializeFMUstate(data[kind]) for kind, s in self.slaves.items()}
+
+    def fmu_time(self, kind: str) -> float:
+        return self.slaves[kind]._fmu.getRealStatus(LAST_SUCCESSFUL_TIME)
+
+    def free(self) -> None:
+        for s in self.slaves.values():
+            s.free()
+
+
+def assert_bit_identical(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> None:
+    assert a.keys() == b.keys()
+    differing = [n for n in a if a[n].tobytes() != b[n].tobytes()]
+    assert not differing, f"{len(differing)} signals differ, e.g. {differing[:5]}"
+
+
+def circle_loop() -> Loop:
+    return Loop.fixed(circle("gann", duration=K_END * H, step=H))
+
+
+@dataclass
+class AtFiveSeconds:
+    """The run to 5 s, its FMU states serialized, and the continuation to 6 s recorded twice:
+    straight on, and again after fmi2SetFMUstate of the states taken at 5 s."""
+
+    data: dict[str, bytes]
+    straight: dict[str, np.ndarray]
+    replayed: dict[str, np.ndarray]
+    fmu_times: list[float]
+
+
+@pytest.fixture(scope="module")
+def at_5s() -> AtFiveSeconds:
+    loop = circle_loop()
+    try:
+        loop.start()
+        loop.advance(K_SAVE)
+        states = loop.get_states()
+        data = loop.serialize(states)
+        loop.advance(K_END)
+        straight = loop.recorded(K_SAVE, K_END)
+        loop.set_states(states, K_SAVE)
+        times = [loop.fmu_time(kind) for kind in ("plant", "controller")]
+        loop.advance(K_END)
+        replayed = loop.recorded(K_SAVE, K_END)
+        loop.free_states(states)
+    finally:
+        loop.free()  # the instances are gone: every further test starts from the serialized bytes
+    return AtFiveSeconds(data, straight, replayed, times)
+
+
+@pytest.fixture(scope="module")
+def restored(at_5s: AtFiveSeconds) -> Iterator[tuple[Loop, dict[str, fmi2FMUstate]]]:
+    """New instances (never initialized) holding the deserialized states of 5 s."""
+    loop = circle_loop()
+    states = loop.deserialize(at_5s.data)
+    yield loop, states
+    loop.free_states(states)
+    loop.free()
+
+
+def test_loop_is_the_bench_master() -> None:
+    scenario = circle("gann", duration=0.3, step=H)
+    master = run(scenario)
+    loop = Loop.fixed(scenario)
+    try:
+        loop.start()
+        loop.advance(len(loop.times) - 1)
+        mine = loop.recorded(0, len(loop.times) - 1)
+    finally:
+        loop.free()
+    assert_bit_identical(mine, {k: v[:-1] for k, v in master.signals.items() if k in mine})
+
+
+def test_bench_slave_gets_its_own_messages() -> None:
+    first = Slave(FMUS["plant"], "first", logging_on=False)
+    second = Slave(FMUS["plant"], "second", logging_on=False)
+    try:
+        with pytest.raises(FMUError) as err:
+            first.do_step(0.0, 1e-3)  # not allowed in state instantiated
+        assert "not allowed in state instantiated" in str(err.value)
+        assert [m.message for m in first.messages] == ["fmi2DoStep is not allowed in state instantiated"]
+        assert second.messages == []
+    finally:
+        first.free()
+        second.free()
+        route_messages()
+
+
+def test_set_state_replays_bit_identically(at_5s: AtFiveSeconds) -> None:
+    assert at_5s.fmu_times == [5.0, 5.0]
+    assert_bit_identical(at_5s.straight, at_5s.replayed)
+    # the weights adapt over the second (so a restore without them would show)
+    for name in WEIGHT_NORMS:
+        w = at_5s.straight[name]
+        assert w[0] > 0 and w[-1] != w[0] and np.all(np.isfinite(w)), name
+
+
+def test_state_holds_the_weights(at_5s: AtFiveSeconds) -> None:
+    data = at_5s.data["controller"]
+    n_weights = 2 * 3 * 20412  # two arms, 3 joints, 3^6 + 3^9 RBF nodes
+    assert len(data) > 8 * n_weights
+    assert len(at_5s.data["plant"]) < 2000
+
+
+@pytest.mark.parametrize("target", ["instantiated", "initialized_otherwise"])
+def test_serialized_state_continues_in_new_instances(at_5s: AtFiveSeconds, target: str) -> None:
+    """fmi2DeSerializeFMUstate + fmi2SetFMUstate into new instances (of a new load of each library):
+    straight after instantiation, or after an initialization with other parameters (u1, other x0),
+    which the state overrides."""
+    loop = circle_loop()
+    try:
+        if target == "initialized_otherwise":
+            loop.scenario = Scenario("other", x0=(0.6, 0.1, 0.1), mode="u1", controller_params={"K1[1]": 5.0})
+            loop.start()
+            loop.advance(3)
+        states = loop.deserialize(at_5s.data)
+        loop.set_states(states, K_SAVE)
+        loop.free_states(states)
+        assert [loop.fmu_time(kind) for kind in ("plant", "controller")] == [5.0, 5.0]
+        loop.advance(K_END)
+        assert_bit_identical(loop.recorded(K_SAVE, K_END), at_5s.straight)
+    finally:
+        loop.free()
+
+
+# --- refused FMU state bytes ------------------------------------------------------------------
+
+
+def fnv1a64(data: bytes) -> int:
+    h = 0xCBF29CE484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def u64(data: bytes, at: int) -> int:
+    return struct.unpack_from("<Q", data, at)[0]
+
+
+def offsets(data: bytes, kind: str) -> dict[str, int]:
+    """Byte offsets of the fields of a serialized state (layout of fmu/fmi2/src/lib.rs), and of the
+    model part's fields (GannController: fmu/gann_controller/src/lib.rs; BimanualPlant: plant state)."""
+    o = {"version": 6, "length": 10}
+    at = 18
+    at += 8 + u64(data, at)  # GUID
+    o["machine_state"], at = at, at + 4
+    o["start"], at = at, at + 8
+    o["stop_flag"], at = at, at + 4 + 8
+    o["time"], at = at, at + 8
+    o["values"], at = at + 8, at + 8 + 8 * u64(data, at)
+    o["model"], at = at + 8, at + 8 + u64(data, at)
+    o["checksum"] = at
+    m = o["model"]
+    if kind == "controller":  # initialized: version, controller flag, parameters, ...
+        assert struct.unpack_from("<II", data, m) == (1, 1)
+        at = m + 8
+        o["params"] = at + 8
+        at += 8 + 8 * u64(data, at)
+        o["model_start"], at = at, at + 8
+        o["steps"], at = at, at + 8
+        o["funnel_flag"], at = at, at + 4
+        at += 8 + 8 * u64(data, at)  # squared weight norms
+        o["weights_left"], at = at + 8, at + 8 + 8 * u64(data, at)
+        o["weights_right"] = at + 8
+    else:
+        o["plant_state"] = m + 8
+    return o
+
+
+def patch(data: bytes, at: int, fmt: str, value, fix_checksum: bool = True) -> bytes:
+    out = bytearray(data)
+    struct.pack_into(fmt, out, at, value)
+    if fix_checksum:
+        struct.pack_into("<Q", out, len(out) - 8, fnv1a64(out[:-8]))
+    return bytes(out)
+
+
+def flip(data: bytes, at: int) -> bytes:
+    out = bytearray(data)
+    out[at] ^= 0x10
+    return bytes(out)
+
+
+# (name, FMUs it applies to, bad bytes from the good ones, expected text in the error message)
+CORRUPTIONS = [
+    ("empty", ("plant", "controller"), lambda d, o: b"", 'does not start with "FMI2RS"'),
+    ("truncated_to_10", ("plant", "controller"), lambda d, o: d[:10], "truncated"),
+    ("truncated_half", ("plant", "controller"), lambda d, o: d[: len(d) // 2], "truncated or padded"),
+    ("truncated_by_1", ("plant", "controller"), lambda d, o: d[:-1], "truncated or padded"),
+    ("padded", ("plant", "controller"), lambda d, o: d + b"\0", "truncated or padded"),
+    ("flip_magic", ("plant", "controller"), lambda d, o: flip(d, 0), 'does not start with "FMI2RS"'),
+    ("flip_version", ("plant", "controller"), lambda d, o: flip(d, o["version"]), "format version 17"),
+    ("flip_length", ("plant", "controller"), lambda d, o: flip(d, o["length"]), "truncated or padded"),
+    ("flip_guid", ("plant", "controller"), lambda d, o: flip(d, 30), "checksum mismatch"),
+    ("flip_time", ("plant", "controller"), lambda d, o: flip(d, o["time"] + 7), "checksum mismatch"),
+    ("flip_value_buffer", ("plant", "controller"), lambda d, o: flip(d, o["values"] + 3), "checksum mismatch"),
+    ("flip_plant_state", ("plant",), lambda d, o: flip(d, o["plant_state"] + 5), "checksum mismatch"),
+    ("flip_weights_left", ("controller",), lambda d, o: flip(d, o["weights_left"] + 8 * 1000 + 6), "checksum mismatch"),
+    ("flip_weights_right", ("controller",), lambda d, o: flip(d, o["checksum"] - 2), "checksum mismatch"),
+    ("flip_checksum", ("plant", "controller"), lambda d, o: flip(d, len(d) - 1), "checksum mismatch"),
+    # consistent checksum: the inner checks of the layer and of the models
+    ("version_2", ("plant", "controller"), lambda d, o: patch(d, o["version"], "<I", 2), "format version 2"),
+    ("machine_state_3", ("plant", "controller"), lambda d, o: patch(d, o["machine_state"], "<I", 3),
+     "machine state code 3"),
+    ("stop_flag_2", ("plant", "controller"), lambda d, o: patch(d, o["stop_flag"], "<I", 2), "stop time flag"),
+    ("nan_time", ("plant", "controller"), lambda d, o: patch(d, o["time"], "<d", float("nan")), "non-finite"),
+    ("nan_value", ("plant", "controller"), lambda d, o: patch(d, o["values"] + 8, "<d", float("inf")), "non-finite"),
+    ("model_version_2", ("controller",), lambda d, o: patch(d, o["model"], "<I", 2), "GannController state: version 2"),
+    ("funnel_flag_7", ("controller",), lambda d, o: patch(d, o["funnel_flag"], "<I", 7), "funnel flag 7"),
+    ("nan_weight", ("controller",), lambda d, o: patch(d, o["weights_right"] + 8 * 4321, "<d", float("nan")),
+     "non-finite numbers"),
+    ("invalid_parameter_in_model", ("controller",),
+     lambda d, o: patch(d, o["params"] + 8 * param_index("rho_inf[1]"), "<d", 0.5), "rho_inf[1] = 0.5"),
+    ("nan_plant_state", ("plant",), lambda d, o: patch(d, o["plant_state"] + 16, "<d", float("nan")),
+     "non-finite"),
+    ("invalid_mass_in_model", ("plant",), lambda d, o: patch(d, o["plant_state"] + 8 * 18 + 8, "<d", -1.0),
+     "object.mass = -1"),
+]
+
+
+def param_index(name: str) -> int:
+    """Position of a GannController parameter in the model part (parameters in value-reference order)."""
+    from bench.master import read_variables
+
+    return read_variables("controller", FMUS["controller"]).names("parameter").index(name)
+
+
+CORRUPTION_CASES = [pytest.param(kind, bad, text, id=f"{kind}-{name}")
+                    for name, kinds, bad, text in CORRUPTIONS for kind in kinds]
+
+
+@pytest.mark.parametrize(("kind", "bad", "text"), CORRUPTION_CASES)
+def test_bad_state_bytes_are_refused_and_change_nothing(restored, at_5s: AtFiveSeconds, kind, bad, text) -> None:
+    loop, states = restored
+    loop.set_states(states, K_SAVE)
+    route_messages()
+    good = at_5s.data[kind]
+    data = bad(good, offsets(good, kind))
+    assert data != good
+    fmu = loop.slaves[kind]._fmu
+    messages = loop.slaves[kind].messages
+    reused = fmu.getFMUstate()  # a live state of 5 s that a refused call must leave as it is
+    for slot in (None, reused):
+        pointer = None if slot is None else slot.value
+        mark = len(messages)
+        with pytest.raises(FMICallException) as err:
+            fmu.deSerializeFMUstate(data, slot)
+        assert err.value.status == 3, err.value
+        logged = [m for m in messages[mark:] if m.status == 3 and m.category == "logStatusError"]
+        assert logged and "fmi2DeSerializeFMUstate" in logged[-1].message, messages[mark:]
+        assert text in logged[-1].message, logged[-1].message
+        if slot is not None:
+            assert slot.value == pointer
+    assert loop.fmu_time(kind) == 5.0
+    fmu.setFMUstate(reused)  # what the slot holds is still the state of 5 s
+    fmu.freeFMUstate(reused)
+    loop.advance(K_SHORT)
+    assert_bit_identical(loop.recorded(K_SAVE, K_SHORT), {n: s[: K_SHORT - K_SAVE] for n, s in at_5s.straight.items()})
+
+
+def test_state_of_the_other_fmu_is_refused(restored) -> None:
+    loop, states = restored
+    loop.set_states(states, K_SAVE)
+    route_messages()
+    for kind, other in (("plant", "controller"), ("controller", "plant")):
+        slave = loop.slaves[kind]
+        mark = len(slave.messages)
+        with pytest.raises(FMICallException):
+            slave._fmu.setFMUstate(states[other])
+        assert "not made by this FMU" in slave.messages[-1].message, slave.messages[mark:]
+        data = loop.serialize(states)[other]
+        with pytest.raises(FMICallException):
+            slave._fmu.deSerializeFMUstate(data)
+        assert "GUID" in slave.messages[-1].message and loop.fmu_time(kind) == 5.0
+
+
+# --- communication steps ---------------------------------------------------------------------
+
+
+def test_variable_steps_stay_inside_the_funnel() -> None:
+    """Steps alternating 0.5 / 1 / 2 ms over 6 s of the circle task (more than one lap)."""
+    steps = np.tile([0.5e-3, 1e-3, 2e-3], 1715)
+    times = np.concatenate([[0.0], np.cumsum(steps)])
+    loop = Loop(circle("gann", duration=times[-1]), times, steps)
+    try:
+        loop.start()
+        loop.advance(len(steps))
+        out = loop.recorded(0, len(steps))
+        assert loop.fmu_time("plant") == loop.fmu_time("controller") == times[-1]
+    finally:
+        loop.free()
+    assert not out["controller.outside_funnel"].any()
+    for k in (1, 2, 3):
+        e = out[f"controller.e[{k}]"]
+        assert np.all(out[f"controller.bound_lower[{k}]"] < e) and np.all(e < out[f"controller.bound_upper[{k}]"])
+    assert all(np.all(np.isfinite(out[n])) and out[n][-1] > 0 for n in WEIGHT_NORMS)
+
+
+BAD_STEPS = [
+    ("h_zero", lambda t: (t, 0.0), "communicationStepSize = 0.0 must be finite and > 0"),
+    ("h_negative", lambda t: (t, -1e-3), "communicationStepSize = -0.001 must be finite and > 0"),
+    ("h_nan", lambda t: (t, float("nan")), "communicationStepSize = NaN"),
+    ("h_inf", lambda t: (t, float("inf")), "communicationStepSize = inf"),
+    ("t_ahead", lambda t: (t + 1e-3, 1e-3), "currentCommunicationPoint = 5.001 differs from the FMU's time 5.0"),
+    ("t_behind", lambda t: (t - 1e-3, 1e-3), "currentCommunicationPoint = 4.999 differs from the FMU's time 5.0"),
+    ("t_nan", lambda t: (float("nan"), 1e-3), "currentCommunicationPoint = NaN differs"),
+]
+
+
+@pytest.mark.parametrize("kind", ["plant", "controller"])
+@pytest.mark.parametrize(("bad", "text"), [pytest.param(b, t, id=n) for n, b, t in BAD_STEPS])
+def test_do_step_refuses_bad_steps_and_stays_usable(restored, at_5s: AtFiveSeconds, kind, bad, text) -> None:
+    loop, states = restored
+    loop.set_states(states, K_SAVE)
+    route_messages()
+    with pytest.raises(FMUError, match="fmi2DoStep returned Error") as err:
+        loop.slaves[kind].do_step(*bad(5.0))
+    assert text in str(err.value)
+    loop.advance(K_SHORT)
+    assert_bit_identical(loop.recorded(K_SAVE, K_SHORT), {n: s[: K_SHORT - K_SAVE] for n, s in at_5s.straight.items()})
