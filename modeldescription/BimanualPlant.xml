@@ -29,19 +29,19 @@
     <ScalarVariable name="left.tau[1]" valueReference="0" description="Commanded torque of left s0 (saturated to tau_max[1] by the plant)" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="left.tau[2]" valueReference="1" description="Commanded torque of left e1 (saturated to tau_max[2])" causality="input" variability="continuous">
+    <ScalarVariable name="left.tau[2]" valueReference="1" description="Commanded torque of left e1 (saturated to tau_max[2] by the plant)" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="left.tau[3]" valueReference="2" description="Commanded torque of left w1 (saturated to tau_max[3])" causality="input" variability="continuous">
+    <ScalarVariable name="left.tau[3]" valueReference="2" description="Commanded torque of left w1 (saturated to tau_max[3] by the plant)" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="right.tau[1]" valueReference="3" description="Commanded torque of right s0 (saturated to tau_max[1])" causality="input" variability="continuous">
+    <ScalarVariable name="right.tau[1]" valueReference="3" description="Commanded torque of right s0 (saturated to tau_max[1] by the plant)" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="right.tau[2]" valueReference="4" description="Commanded torque of right e1 (saturated to tau_max[2])" causality="input" variability="continuous">
+    <ScalarVariable name="right.tau[2]" valueReference="4" description="Commanded torque of right e1 (saturated to tau_max[2] by the plant)" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="right.tau[3]" valueReference="5" description="Commanded torque of right w1 (saturated to tau_max[3])" causality="input" variability="continuous">
+    <ScalarVariable name="right.tau[3]" valueReference="5" description="Commanded torque of right w1 (saturated to tau_max[3] by the plant)" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="left.q[1]" valueReference="6" description="Measured angle of left s0, q_1,1" causality="output" variability="continuous" initial="calculated">

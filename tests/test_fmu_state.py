@@ -7,16 +7,11 @@ bit for bit). FMU states are taken at a communication point k, after the plant s
 before the controller samples the plant at t_k.
 
 Comparisons are bit-identical (bytes of every recorded output of both FMUs, weight norms included).
-
-Bench bug worked around here (see test_bench_slave_gets_its_own_messages): Slave registers its logger
-with fmpy's addLoggerProxy, whose native proxy keeps ONE process-wide Python logger, the last one
-registered; so every FMU's messages land in the most recently created Slave. `route_messages()`
-installs one logger that hands each message to the Slave of its instance name (unique per Loop).
+Instance names are unique per Loop (bench.master routes the FMUs' messages by instance name).
 """
 
 from __future__ import annotations
 
-import ctypes
 import itertools
 import struct
 from collections.abc import Iterator
@@ -25,8 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2FMUstate
-from fmpy.logging import addLoggerProxy
+from fmpy.fmi2 import fmi2FMUstate
 
 from bench.master import REFERENCE, FMUError, Recorder, Slave, couple, run
 from bench.package import FMU_DIR
@@ -40,22 +34,7 @@ WEIGHT_NORMS = [f"controller.{arm}.weight_norm[{j}]" for arm in ("left", "right"
 LAST_SUCCESSFUL_TIME = 2
 
 
-SLAVES: dict[bytes, Slave] = {}
 _serial = itertools.count()
-
-
-def _route(env, instance: bytes, status: int, category: bytes, message: bytes) -> None:
-    SLAVES[instance]._log(env, instance, status, category, message)
-
-
-_ROUTER = fmi2CallbackLoggerTYPE(_route)
-
-
-def route_messages() -> None:
-    """Make the process-wide logger of fmpy's proxy the router (after any new Slave)."""
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = _ROUTER
-    addLoggerProxy(ctypes.byref(callbacks))
 
 
 class Loop:
@@ -67,8 +46,6 @@ class Loop:
         self.plant = Slave(FMUS["plant"], f"plant{n}", logging_on=False)
         self.controller = Slave(FMUS["controller"], f"controller{n}", logging_on=False)
         self.slaves = {"plant": self.plant, "controller": self.controller}
-        SLAVES.update({s.name.encode(): s for s in self.slaves.values()})
-        route_messages()
         c = couple(self.plant.vars, self.controller.vars)
         reference = np.column_stack(scenario.task.reference(times))
         self.reference = reference[:, [REFERENCE.index(n) for n in c.controller_from_reference]]
@@ -223,7 +200,6 @@ def test_bench_slave_gets_its_own_messages() -> None:
     finally:
         first.free()
         second.free()
-        route_messages()
 
 
 def test_set_state_replays_bit_identically(at_5s: AtFiveSeconds) -> None:
@@ -373,7 +349,6 @@ CORRUPTION_CASES = [pytest.param(kind, bad, text, id=f"{kind}-{name}")
 def test_bad_state_bytes_are_refused_and_change_nothing(restored, at_5s: AtFiveSeconds, kind, bad, text) -> None:
     loop, states = restored
     loop.set_states(states, K_SAVE)
-    route_messages()
     good = at_5s.data[kind]
     data = bad(good, offsets(good, kind))
     assert data != good
@@ -401,7 +376,6 @@ def test_bad_state_bytes_are_refused_and_change_nothing(restored, at_5s: AtFiveS
 def test_state_of_the_other_fmu_is_refused(restored) -> None:
     loop, states = restored
     loop.set_states(states, K_SAVE)
-    route_messages()
     for kind, other in (("plant", "controller"), ("controller", "plant")):
         slave = loop.slaves[kind]
         mark = len(slave.messages)
@@ -452,7 +426,6 @@ BAD_STEPS = [
 def test_do_step_refuses_bad_steps_and_stays_usable(restored, at_5s: AtFiveSeconds, kind, bad, text) -> None:
     loop, states = restored
     loop.set_states(states, K_SAVE)
-    route_messages()
     with pytest.raises(FMUError, match="fmi2DoStep returned Error") as err:
         loop.slaves[kind].do_step(*bad(5.0))
     assert text in str(err.value)

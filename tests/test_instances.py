@@ -6,8 +6,8 @@ the duration of each foreign call), must give the bit-identical results of separ
 Each closed loop (plant + controller, tests/fmi2_ctypes.py) starts from another object pose, so
 cross-talk between instances would show.
 
-tests/valgrind/run.sh runs a C driver under valgrind memcheck (see there); it is marked `valgrind`:
-`pytest -m "not valgrind"` skips it for quick local runs.
+tests/valgrind/run.sh runs a C driver under valgrind memcheck (see there); those tests are marked
+`valgrind`: `pytest -m "not valgrind"` skips them for quick local runs.
 """
 
 from __future__ import annotations
@@ -112,12 +112,27 @@ def test_threads_equal_sequential_runs(libs: dict[str, Library], sequential: lis
             c.free()
 
 
-@pytest.mark.valgrind
-def test_valgrind_finds_no_leak_and_no_invalid_access() -> None:
-    """tests/valgrind/run.sh: 100 cycles per FMU under memcheck (leaks: definite and indirect count)."""
-    proc = subprocess.run(["bash", str(VALGRIND)], capture_output=True, text=True, timeout=900)
-    summary = [line for line in (proc.stdout + proc.stderr).splitlines()
-               if any(key in line for key in ("ERROR SUMMARY", "definitely lost", "indirectly lost", "driver:"))]
+def valgrind(mode: str) -> None:
+    proc = subprocess.run(["bash", str(VALGRIND), mode], capture_output=True, text=True, timeout=900)
+    lines = (proc.stdout + proc.stderr).splitlines()
+    summary = [line for line in lines if any(key in line for key in ("ERROR SUMMARY", "definitely lost:",
+                                                                    "indirectly lost:", "driver:", "run.sh"))]
     print("\n".join(summary))
-    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-6000:]
-    assert sum("ERROR SUMMARY: 0 errors" in line for line in summary) == 2, summary
+    assert proc.returncode == 0, "\n".join(lines[-150:])
+    assert any("ERROR SUMMARY: 0 errors" in line for line in summary), summary
+
+
+@pytest.mark.valgrind
+def test_valgrind_cycles() -> None:
+    """100 cycles of instantiate / setup / init / steps / refused calls / FMU state round trip / free,
+    both libraries loaded once: no definite or indirect leak, no invalid access."""
+    valgrind("cycles")
+
+
+@pytest.mark.valgrind
+@pytest.mark.xfail(strict=True, reason="GannController bug: its variable table is built once per process in a "
+                   "OnceLock (GannController::variables::build, leaked names) that dlclose cannot free: "
+                   "~37 KB lost per load/unload of the library (fmpy unloads it at every freeInstance)")
+def test_valgrind_reload() -> None:
+    """Load, run briefly and unload both libraries three times: nothing may stay allocated."""
+    valgrind("reload")

@@ -65,11 +65,11 @@ pub static UNITS: [Unit; 14] = [
 
 pub static VARIABLES: [Variable; 62] = [
     input("left.tau[1]", "Commanded torque of left s0 (saturated to tau_max[1] by the plant)"),
-    input("left.tau[2]", "Commanded torque of left e1 (saturated to tau_max[2])"),
-    input("left.tau[3]", "Commanded torque of left w1 (saturated to tau_max[3])"),
-    input("right.tau[1]", "Commanded torque of right s0 (saturated to tau_max[1])"),
-    input("right.tau[2]", "Commanded torque of right e1 (saturated to tau_max[2])"),
-    input("right.tau[3]", "Commanded torque of right w1 (saturated to tau_max[3])"),
+    input("left.tau[2]", "Commanded torque of left e1 (saturated to tau_max[2] by the plant)"),
+    input("left.tau[3]", "Commanded torque of left w1 (saturated to tau_max[3] by the plant)"),
+    input("right.tau[1]", "Commanded torque of right s0 (saturated to tau_max[1] by the plant)"),
+    input("right.tau[2]", "Commanded torque of right e1 (saturated to tau_max[2] by the plant)"),
+    input("right.tau[3]", "Commanded torque of right w1 (saturated to tau_max[3] by the plant)"),
     output("left.q[1]", "rad", "Measured angle of left s0, q_1,1"),
     output("left.q[2]", "rad", "Measured angle of left e1, q_1,2"),
     output("left.q[3]", "rad", "Measured angle of left w1, q_1,3"),
