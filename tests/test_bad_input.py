@@ -18,7 +18,6 @@ import ctypes as C
 import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -26,7 +25,7 @@ import pytest
 from bench.master import REFERENCE, couple, read_variables
 from bench.package import FMU_DIR
 from fmi2_ctypes import (CS, DISCARD, DO_STEP_STATUS, ERROR, FMUS, LAST_SUCCESSFUL_TIME, ME, OK, PENDING_STATUS,
-                         PROTOTYPES, TERMINATED, Instance, Library, circle_reference, doubles, ints, load, uints)
+                         PROTOTYPES, TERMINATED, Instance, Library, circle_reference, closed_loop, doubles, ints, load, uints)
 
 H = 1e-3
 STOP = 100.0
@@ -790,26 +789,22 @@ def test_case_count() -> None:
     assert all(n > 200 for n in per_kind.values()), per_kind
 
 
-@pytest.mark.xfail(strict=True, reason="GannController bug: a legal but huge h (>= ~1e100 s) overflows the Euler step "
-                   "of the adaptation law (34): fmi2OK with NaN torques at the next step, weight_norm reads 0 "
-                   "(NaN clamped by max(0)), and its own FMU state is refused by fmi2DeSerializeFMUstate")
-@pytest.mark.parametrize("h", [1e100, 1e300])
-def test_huge_controller_step_is_refused_or_stays_finite(h: float, libs: dict[str, Library]) -> None:
-    from fmi2_ctypes import closed_loop
-
+@pytest.mark.parametrize("h", [1e6, 1e100, 1e300])
+def test_huge_step_is_refused_and_changes_nothing(h: float, libs: dict[str, Library]) -> None:
+    """Without a stopTime any finite h > 0 is legal for the layer. The plant refuses steps that
+    need more than plant::MAX_SUBSTEPS internal steps (it would otherwise run for ever), the
+    controller steps with h Theta gamma >= 1 (the Euler leakage of (34) would flip the weights);
+    both leave the instance as it was, and the next normal step works."""
     plant, controller = Instance(libs["plant"], "plant"), Instance(libs["controller"], "controller")
     try:
         closed_loop(plant, controller, 500)  # non-zero weights
-        names = libs["controller"].vars.names("output", "Real")
-        t = 0.5
-        for step in (h, h, H):
-            before = controller.outputs()
-            status = controller("fmi2DoStep", t, step, 1)
-            if status == OK:
-                t += step
-                assert np.all(np.isfinite(controller.get_reals(names))), f"non-finite outputs with fmi2OK after h = {step}"
-            else:
-                assert status == ERROR and controller.outputs() == before
+        for inst, text in ((plant, "internal steps of h_internal"), (controller, "too long for the explicit Euler step")):
+            before = inst.outputs()
+            mark = len(inst.messages)
+            assert inst("fmi2DoStep", 0.5, h, 1) == ERROR
+            assert any(text in m.text for m in inst.messages[mark:]), inst.messages[mark:]
+            assert inst.outputs() == before
+            inst.ok("fmi2DoStep", 0.5, H, 1)
         state = controller.get_state()
         data = controller.serialize(state)
         controller.free_state(state)

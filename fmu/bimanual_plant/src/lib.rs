@@ -115,6 +115,13 @@ impl Model for BimanualPlant {
     }
 
     fn do_step(&mut self, values: &mut [f64], t: f64, h: f64, _log: &mut dyn Log) -> Result<(), String> {
+        if self.plant.substeps(h).is_none() {
+            return Err(format!(
+                "communication step size {h} s needs more than {} internal steps of h_internal = {} s: split it",
+                plant::MAX_SUBSTEPS,
+                self.plant.params.h_internal
+            ));
+        }
         let next = self.plant.advance(&self.state, &Self::commanded(values), h);
         if !next.iter().all(|x| x.is_finite()) {
             return Err(format!("the plant state became non-finite in the step from t = {t} s to {} s", t + h));

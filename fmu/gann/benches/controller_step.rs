@@ -1,9 +1,18 @@
 //! Cost of one GANN controller step (both arms, 2 × 20412 nodes, weight update
 //! included), measured along the real circle-task trajectory of the plant, and
 //! the memory-traffic floor of the same step: one read-modify-write pass over
-//! the 2 × 20412 × 3 weights. `cargo bench -p gann` prints medians and the ratio.
+//! the 2 × 20412 × 3 weights (957 KiB, L2-resident), with SSE2, AVX2 and
+//! AVX-512 loops (the wider ones only where the CPU has them, detected at run
+//! time). `cargo bench -p gann` prints medians, quartiles and the ratios.
+//!
+//! All measurements run round-robin (one batch of each per round), so that
+//! the noise of a shared machine hits all of them alike; medians over rounds.
+//!
+//! Also measured, for information only (not used by the controller): the NN
+//! pass alone, the step without the network (mode `u1`), and the same pass
+//! and floor with `f32` weights (half the bytes) — the controller keeps `f64`.
 
-use gann::{Controller, Inputs, Params};
+use gann::{Arm, Controller, Inputs, Mode, Params};
 use nalgebra::Vector3;
 use plant::{pose, q, qd, Plant, PlantParams};
 use std::f64::consts::PI;
@@ -24,6 +33,203 @@ fn quantiles(mut xs: Vec<f64>) -> [f64; 3] {
     [0.25, 0.5, 0.75].map(|p| xs[((xs.len() - 1) as f64 * p) as usize] * 1e6)
 }
 
+/// A 64-byte aligned buffer of `len` values starting `offset` values after
+/// an aligned address (offset 0: every 64-byte vector is one cache line).
+struct Buf<T: Copy> {
+    store: Vec<Line>,
+    offset: usize,
+    len: usize,
+    _t: std::marker::PhantomData<T>,
+}
+
+#[derive(Clone, Copy)]
+#[repr(C, align(64))]
+struct Line([u8; 64]);
+
+impl<T: Copy> Buf<T> {
+    fn new(len: usize, offset: usize, value: T) -> Buf<T> {
+        let bytes = (len + offset) * std::mem::size_of::<T>();
+        let mut b = Buf { store: vec![Line([0; 64]); bytes.div_ceil(64)], offset, len, _t: std::marker::PhantomData };
+        b.slice().fill(value);
+        b
+    }
+    fn slice(&mut self) -> &mut [T] {
+        // SAFETY: the store holds at least (offset + len) values of T, and T is plain data.
+        unsafe { std::slice::from_raw_parts_mut((self.store.as_mut_ptr() as *mut T).add(self.offset), self.len) }
+    }
+}
+
+/// The floors: `acc += w; w = d·w + g` over `w`, nothing else.
+mod floor {
+    /// Baseline x86-64 code (SSE2, 2 doubles per vector).
+    #[inline(never)]
+    pub fn rmw_sse2(w: &mut [f64], d: f64, g: f64) -> f64 {
+        let mut acc = [0.0; 8];
+        for chunk in w.chunks_exact_mut(8) {
+            for (a, x) in acc.iter_mut().zip(chunk) {
+                *a += *x;
+                *x = d * *x + g;
+            }
+        }
+        acc.iter().sum()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    pub use x86::*;
+
+    #[cfg(target_arch = "x86_64")]
+    mod x86 {
+        use std::arch::x86_64::*;
+
+        /// AVX2 + FMA, 4 doubles per vector, 4 vectors per iteration.
+        #[target_feature(enable = "avx2,fma")]
+        pub unsafe fn rmw_avx2(w: &mut [f64], d: f64, g: f64) -> f64 {
+            let (dv, gv) = (_mm256_set1_pd(d), _mm256_set1_pd(g));
+            let mut acc = [_mm256_setzero_pd(); 4];
+            let p = w.as_mut_ptr();
+            let n = w.len() / 16 * 16;
+            let mut i = 0;
+            while i < n {
+                for k in 0..4 {
+                    let x = _mm256_loadu_pd(p.add(i + 4 * k));
+                    acc[k] = _mm256_add_pd(acc[k], x);
+                    _mm256_storeu_pd(p.add(i + 4 * k), _mm256_fmadd_pd(dv, x, gv));
+                }
+                i += 16;
+            }
+            let mut s = [0.0; 4];
+            _mm256_storeu_pd(s.as_mut_ptr(), _mm256_add_pd(_mm256_add_pd(acc[0], acc[1]), _mm256_add_pd(acc[2], acc[3])));
+            for x in &mut w[n..] {
+                s[0] += *x;
+                *x = d * *x + g;
+            }
+            s.iter().sum()
+        }
+
+        /// AVX-512F, 8 doubles per vector, 4 vectors per iteration.
+        #[target_feature(enable = "avx512f")]
+        pub unsafe fn rmw_avx512(w: &mut [f64], d: f64, g: f64) -> f64 {
+            let (dv, gv) = (_mm512_set1_pd(d), _mm512_set1_pd(g));
+            let mut acc = [_mm512_setzero_pd(); 4];
+            let p = w.as_mut_ptr();
+            let n = w.len() / 32 * 32;
+            let mut i = 0;
+            while i < n {
+                for k in 0..4 {
+                    let x = _mm512_loadu_pd(p.add(i + 8 * k));
+                    acc[k] = _mm512_add_pd(acc[k], x);
+                    _mm512_storeu_pd(p.add(i + 8 * k), _mm512_fmadd_pd(dv, x, gv));
+                }
+                i += 32;
+            }
+            let mut s = _mm512_reduce_add_pd(_mm512_add_pd(_mm512_add_pd(acc[0], acc[1]), _mm512_add_pd(acc[2], acc[3])));
+            for x in &mut w[n..] {
+                s += *x;
+                *x = d * *x + g;
+            }
+            s
+        }
+
+        /// AVX-512F read only (`Σ w`): the L2 → core read bandwidth.
+        #[target_feature(enable = "avx512f")]
+        pub unsafe fn read_avx512(w: &[f64]) -> f64 {
+            let mut acc = [_mm512_setzero_pd(); 4];
+            let p = w.as_ptr();
+            let n = w.len() / 32 * 32;
+            let mut i = 0;
+            while i < n {
+                for k in 0..4 {
+                    acc[k] = _mm512_add_pd(acc[k], _mm512_loadu_pd(p.add(i + 8 * k)));
+                }
+                i += 32;
+            }
+            _mm512_reduce_add_pd(_mm512_add_pd(_mm512_add_pd(acc[0], acc[1]), _mm512_add_pd(acc[2], acc[3]))) + w[n..].iter().sum::<f64>()
+        }
+
+        /// AVX-512F read-modify-write of `f32` values (16 per vector).
+        #[target_feature(enable = "avx512f")]
+        pub unsafe fn rmw_avx512_f32(w: &mut [f32], d: f32, g: f32) -> f32 {
+            let (dv, gv) = (_mm512_set1_ps(d), _mm512_set1_ps(g));
+            let mut acc = [_mm512_setzero_ps(); 4];
+            let p = w.as_mut_ptr();
+            let n = w.len() / 64 * 64;
+            let mut i = 0;
+            while i < n {
+                for k in 0..4 {
+                    let x = _mm512_loadu_ps(p.add(i + 16 * k));
+                    acc[k] = _mm512_add_ps(acc[k], x);
+                    _mm512_storeu_ps(p.add(i + 16 * k), _mm512_fmadd_ps(dv, x, gv));
+                }
+                i += 64;
+            }
+            let mut s = _mm512_reduce_add_ps(_mm512_add_ps(_mm512_add_ps(acc[0], acc[1]), _mm512_add_ps(acc[2], acc[3])));
+            for x in &mut w[n..] {
+                s += *x;
+                *x = d * *x + g;
+            }
+            s
+        }
+
+        /// The controller's NN pass with `f32` weights (one arm, blocks of
+        /// `3·ni` weights against the expanded inner vector, `acc += w·I`,
+        /// `w ← d·w + g_j s_o I`), compiled for AVX-512: an estimate of what
+        /// an f32 mode would cost. Benchmark only.
+        #[target_feature(enable = "avx512f,fma")]
+        pub unsafe fn pass_f32(w: &mut [f32], inner3: &[f32], outer: &[f32], d: f32, g: [f32; 3]) -> [f32; 3] {
+            let mut out = [0.0f32; 3];
+            for (o, block) in w.chunks_exact_mut(inner3.len()).enumerate() {
+                let so = outer[o % outer.len()];
+                let gs: [f32; 48] = std::array::from_fn(|l| g[l % 3] * so);
+                let mut acc = [0.0f32; 48];
+                let mut wc = block.chunks_exact_mut(48);
+                let mut ic = inner3.chunks_exact(48);
+                for (wb, ib) in (&mut wc).zip(&mut ic) {
+                    for l in 0..48 {
+                        let old = wb[l];
+                        acc[l] = old.mul_add(ib[l], acc[l]);
+                        wb[l] = gs[l].mul_add(ib[l], d * old);
+                    }
+                }
+                for (l, (wv, iv)) in wc.into_remainder().iter_mut().zip(ic.remainder()).enumerate() {
+                    let old = *wv;
+                    acc[l] = old.mul_add(*iv, acc[l]);
+                    *wv = gs[l].mul_add(*iv, d * old);
+                }
+                for l in 0..48 {
+                    out[l % 3] += so * acc[l];
+                }
+            }
+            out
+        }
+    }
+}
+
+fn has(feature: &str) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        match feature {
+            "avx2" => std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma"),
+            "avx512" => std::is_x86_feature_detected!("avx512f"),
+            _ => false,
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = feature;
+        false
+    }
+}
+
+struct Case<'a> {
+    name: String,
+    run: Box<dyn FnMut(usize) + 'a>,
+    times: Vec<f64>,
+}
+
+fn add<'a>(cases: &mut Vec<Case<'a>>, name: &str, run: Box<dyn FnMut(usize) + 'a>) {
+    cases.push(Case { name: name.into(), run, times: Vec::new() });
+}
+
 fn main() {
     // Record 4 s of the closed loop (inside the NN domain after ~0.5 s).
     let plant = Plant::new(PlantParams::default()).unwrap();
@@ -41,45 +247,162 @@ fn main() {
     }
     let _ = pose(&s);
 
-    // Replay the inside-the-domain part (t ≥ 1 s) through the step, batch by batch.
+    // Replay the inside-the-domain part (t ≥ 1 s) through the step.
     let replay = &trajectory[1000..];
-    let batch = replay.len();
-    let mut step_times = Vec::new();
-    for _ in 0..15 {
-        let t0 = Instant::now();
-        for (t, inputs) in replay {
+    let batch = 1000;
+    let rounds = 31;
+    let mut cursor = 0usize;
+    let mut next_inputs = move || {
+        cursor = (cursor + 1) % replay.len();
+        &replay[cursor]
+    };
+
+    let mut u1 = {
+        let mut p = Params::default();
+        p.mode = Mode::U1;
+        Controller::new(p).unwrap()
+    };
+    let u1_inputs: Vec<_> = replay.iter().take(batch).cloned().collect();
+
+    // The NN pass alone (both arms), at the factors of one real sample.
+    let rbf = *c.rbf();
+    let (_, inp) = &replay[0];
+    let f = rbf.factors(
+        &[inp.q[0][0], inp.q[0][1], inp.q[0][2], 0.1, -0.2, 0.05],
+        &[inp.q[0][0], inp.q[0][1], inp.q[0][2], 0.1, 0.2, -0.1, 0.0, 0.1, 0.2],
+    );
+    let mut nn_w = [c.weights(Arm::Left).to_vec(), c.weights(Arm::Right).to_vec()];
+
+    let n = 2 * rbf.weight_len();
+    let bytes = n * 8;
+    let mut floor_sse2 = Buf::new(n, 0, 0.001f64);
+    let mut floor_avx2 = Buf::new(n, 0, 0.001f64);
+    let mut floor_avx512 = Buf::new(n, 0, 0.001f64);
+    let mut floor_avx512_mis = Buf::new(n, 2, 0.001f64);
+    let mut read512 = Buf::new(n, 0, 0.001f64);
+    let mut floor_f32 = Buf::new(n, 0, 0.001f32);
+    let mut pass32 = Buf::new(n, 0, 0.001f32);
+    let ni = rbf.centres().pow(5);
+    let inner3_32: Vec<f32> = (0..3 * ni).map(|k| 0.5 + 0.4 * ((k / 3) as f32 / ni as f32)).collect();
+    let outer32: Vec<f32> = (0..81).map(|o| 0.3 + 0.01 * o as f32).collect();
+
+    let mut cases: Vec<Case> = Vec::new();
+    add(
+        &mut cases,
+        "controller step, both arms (gann)",
+        Box::new(|_k| {
+            let (t, inputs) = next_inputs();
             black_box(c.step(black_box(inputs), *t, h).unwrap());
+        }),
+    );
+    add(
+        &mut cases,
+        "  of which the NN pass alone (both arms)",
+        Box::new(|k| {
+            let g = Vector3::new(1e-9, -2e-9, 1e-9) * (k % 7) as f64;
+            for w in &mut nn_w {
+                black_box(rbf.output_and_update(black_box(&f), w, 0.999_98, &g));
+            }
+        }),
+    );
+    add(
+        &mut cases,
+        "  step without the network (mode u1)",
+        Box::new(|k| {
+            let (t, inputs) = &u1_inputs[k % u1_inputs.len()];
+            black_box(u1.step(black_box(inputs), *t, h).unwrap());
+        }),
+    );
+    add(
+        &mut cases,
+        "RMW floor, SSE2 (baseline x86-64)",
+        Box::new(|k| {
+            black_box(floor::rmw_sse2(floor_sse2.slice(), 0.999_98, black_box(1e-9 * k as f64)));
+        }),
+    );
+    #[cfg(target_arch = "x86_64")]
+    {
+        if has("avx2") {
+            // SAFETY: AVX2 and FMA detected.
+            add(
+                &mut cases,
+                "RMW floor, AVX2+FMA",
+                Box::new(|k| {
+                    unsafe { black_box(floor::rmw_avx2(floor_avx2.slice(), 0.999_98, black_box(1e-9 * k as f64))) };
+                }),
+            );
         }
-        step_times.push(t0.elapsed().as_secs_f64() / batch as f64);
+        if has("avx512") {
+            // SAFETY (all four): AVX-512F detected.
+            add(
+                &mut cases,
+                "RMW floor, AVX-512 (64-byte aligned)",
+                Box::new(|k| {
+                    unsafe { black_box(floor::rmw_avx512(floor_avx512.slice(), 0.999_98, black_box(1e-9 * k as f64))) };
+                }),
+            );
+            add(
+                &mut cases,
+                "RMW floor, AVX-512 (misaligned by 16 B)",
+                Box::new(|k| {
+                    unsafe { black_box(floor::rmw_avx512(floor_avx512_mis.slice(), 0.999_98, black_box(1e-9 * k as f64))) };
+                }),
+            );
+            add(
+                &mut cases,
+                "read-only pass, AVX-512",
+                Box::new(|_k| {
+                    unsafe { black_box(floor::read_avx512(black_box(read512.slice()))) };
+                }),
+            );
+            add(
+                &mut cases,
+                "f32 (info): RMW floor, AVX-512, 479 KiB",
+                Box::new(|k| {
+                    unsafe { black_box(floor::rmw_avx512_f32(floor_f32.slice(), 0.999_98, black_box(1e-9 * k as f32))) };
+                }),
+            );
+            add(
+                &mut cases,
+                "f32 (info): NN pass, AVX-512, both arms",
+                Box::new(|k| {
+                    let g = [1e-9, -2e-9, (k % 7) as f32 * 1e-9];
+                    let (wa, wb) = pass32.slice().split_at_mut(n / 2);
+                    for w in [wa, wb] {
+                        black_box(unsafe { floor::pass_f32(w, &inner3_32, &outer32, 0.999_98, g) });
+                    }
+                }),
+            );
+        }
     }
 
-    // Floor: w = decay·w + g·s over the same amount of memory, nothing else.
-    let n = 2 * c.weights(gann::Arm::Left).len();
-    let mut w = vec![0.001f64; n];
-    let mut floor_times = Vec::new();
-    for _ in 0..15 {
-        let t0 = Instant::now();
-        for k in 0..batch {
-            let g = black_box(1e-9 * k as f64);
-            let mut acc = [0.0; 8];
-            for chunk in w.chunks_exact_mut(8) {
-                for (a, x) in acc.iter_mut().zip(chunk) {
-                    *a += *x;
-                    *x = 0.999_98 * *x + g;
-                }
+    for _ in 0..rounds {
+        for case in cases.iter_mut() {
+            let t0 = Instant::now();
+            for k in 0..batch {
+                (case.run)(k);
             }
-            black_box(acc);
+            case.times.push(t0.elapsed().as_secs_f64() / batch as f64);
         }
-        floor_times.push(t0.elapsed().as_secs_f64() / batch as f64);
     }
-    let [s25, s50, s75] = quantiles(step_times);
-    let [f25, f50, f75] = quantiles(floor_times);
-    let bytes = n * 8;
-    println!("controller step, both arms ({} weights, {:.0} KiB): median {s50:.1} µs (quartiles {s25:.1} / {s75:.1})", n, bytes as f64 / 1024.0);
-    println!("read-modify-write floor over the same weights:   median {f50:.1} µs (quartiles {f25:.1} / {f75:.1})");
+
     println!(
-        "ratio step / floor = {:.2}; effective bandwidth of the step {:.1} GB/s (read + write)",
-        s50 / f50,
-        2.0 * bytes as f64 / (s50 * 1e-6) / 1e9
+        "both weight matrices: {} f64 = {:.0} KiB; {rounds} rounds of {batch} calls, round-robin; µs per call",
+        n,
+        bytes as f64 / 1024.0
     );
+    let mut medians = Vec::new();
+    for case in &cases {
+        let [q25, q50, q75] = quantiles(case.times.clone());
+        medians.push((case.name.clone(), q50));
+        println!("{:<44} median {q50:6.2} µs  (quartiles {q25:.2} / {q75:.2})", case.name);
+    }
+    let step = medians[0].1;
+    for (name, m) in &medians[3..] {
+        if name.starts_with("RMW floor") {
+            let gbs = 2.0 * bytes as f64 / (m * 1e-6) / 1e9;
+            println!("step / {:<38} = {:.2}  (floor moves {gbs:.0} GB/s read + write)", name.trim_start_matches("RMW floor, "), step / m);
+        }
+    }
+    println!("effective bandwidth of the step: {:.1} GB/s (read + write)", 2.0 * bytes as f64 / (step * 1e-6) / 1e9);
 }

@@ -118,6 +118,9 @@ pub enum StepError {
     NotFinite { input: String, value: f64 },
     /// `h` is not a positive finite number.
     BadStepSize { h: f64 },
+    /// `h Θ_i γ_i ≥ 1`: the explicit Euler step of the leakage in (34) would
+    /// flip the weights' sign (and overflow for huge `h`).
+    StepTooLongForAdaptation { h: f64, limit: f64 },
     /// Theorem 1 needs `φ_a,k(0) < e_k(0) < φ_b,k(0)` at the first step.
     InitialErrorOutsideFunnel { e: Vector3<f64>, lower: Vector3<f64>, upper: Vector3<f64> },
     /// An intermediate result was not finite (e.g. inputs so large that it overflows).
@@ -129,6 +132,11 @@ impl fmt::Display for StepError {
         match self {
             StepError::NotFinite { input, value } => write!(f, "input {input} = {value} is not finite"),
             StepError::BadStepSize { h } => write!(f, "communication step size {h} must be finite and > 0"),
+            StepError::StepTooLongForAdaptation { h, limit } => write!(
+                f,
+                "communication step size {h} s is too long for the explicit Euler step of the adaptation law (34): \
+                 h Theta gamma must stay below 1, i.e. h < {limit} s"
+            ),
             StepError::InitialErrorOutsideFunnel { e, lower, upper } => write!(
                 f,
                 "initial tracking error e(0) = ({:.6}, {:.6}, {:.6}) is not strictly inside the funnel \
@@ -287,6 +295,12 @@ impl Controller {
     pub fn step(&mut self, inputs: &Inputs, t: f64, h: f64) -> Result<Outputs, StepError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(StepError::BadStepSize { h });
+        }
+        if self.params.mode.uses_network() {
+            let limit = self.params.arms.iter().map(|a| 1.0 / (a.theta * a.gamma)).fold(f64::INFINITY, f64::min);
+            if h >= limit {
+                return Err(StepError::StepTooLongForAdaptation { h, limit });
+            }
         }
         let (mut out, pre) = self.prepare(inputs, t)?;
         if self.state.steps == 0 {

@@ -16,12 +16,28 @@
 //! accumulate `F̂` with the old `w`, write the new `w`. `S` is never stored: a
 //! group's `S = O ⊗ I` (outer = first `D − 5` dimensions, inner = last 5), and
 //! for each outer entry `o` the block of `|I|` nodes is processed against the
-//! inner vector (in L1). On x86-64 with AVX2+FMA the kernel is compiled for
-//! those features (detected at run time); results then differ from the
-//! portable kernel only by rounding (fused multiply-add).
+//! inner vector (in L1). `S` (outer and inner vectors) is built in stack
+//! buffers that are never zero-filled (a 24 KiB memset per group and arm
+//! used to cost ≈ 1 µs a step and evicted weights from L1).
+//!
+//! # Kernels ([`Kernel`], chosen at run time)
+//! * portable (any CPU, `a·b + c`);
+//! * AVX2+FMA: the portable loop compiled for those features (fused
+//!   multiply-add), 24 doubles (6 ymm) per iteration;
+//! * AVX-512F: explicit intrinsics, 8 doubles per vector, 48 doubles per
+//!   iteration (6 accumulators), and every block's head peeled with a masked
+//!   vector so that the loads and stores of `w` are 64-byte aligned (one
+//!   cache line each; split lines cost ≈ 10 % of the L2 bandwidth). A
+//!   vector starting at weight `e` holds outputs `(e + m) mod 3` in lane `m`,
+//!   so the gain vectors and the folding of the accumulators follow `e mod 3`.
+//!
+//! The updated weights are bit-identical between AVX2 and AVX-512 (both
+//! `fma(g_j s_o, I_i, decay · w)`); `F̂` differs by summation order only.
+//! Fused and portable results differ only by rounding (fused multiply-add).
 
 use crate::params::NnParams;
 use nalgebra::Vector3;
+use std::mem::MaybeUninit;
 
 /// Most centres per dimension (`nn.centres` ≤ 4).
 pub const MAX_CENTRES: usize = 4;
@@ -32,6 +48,40 @@ pub const DIMS_B: usize = 9;
 const INNER_DIMS: usize = 5;
 const MAX_INNER: usize = 1024; // 4^5
 const MAX_OUTER: usize = 256; // 4^4
+
+/// The inner loop of the NN pass (see the module documentation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kernel {
+    /// Portable Rust, no fused multiply-add.
+    Portable,
+    /// x86-64 with AVX2 and FMA.
+    Avx2Fma,
+    /// x86-64 with AVX-512F.
+    Avx512,
+}
+
+impl Kernel {
+    /// Whether this CPU can run the kernel.
+    pub fn available(self) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            match self {
+                Kernel::Portable => true,
+                Kernel::Avx2Fma => std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma"),
+                Kernel::Avx512 => std::is_x86_feature_detected!("avx512f"),
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            self == Kernel::Portable
+        }
+    }
+
+    /// The fastest kernel this CPU runs.
+    pub fn best() -> Kernel {
+        [Kernel::Avx512, Kernel::Avx2Fma].into_iter().find(|k| k.available()).unwrap_or(Kernel::Portable)
+    }
+}
 
 /// One input dimension of the grid: `n` centres evenly spaced over `[lo, hi]`
 /// (both ends included), Gaussian width `ϑ` = spacing × `width_scale`.
@@ -91,7 +141,7 @@ pub struct Rbf {
     pub axes_a: [Axis; DIMS_A],
     /// Group B axes: `q_1..3`, `q̇_1..3`, `α_1..3`.
     pub axes_b: [Axis; DIMS_B],
-    fused: bool,
+    kernel: Kernel,
 }
 
 /// Group A input `(q, α̇)`.
@@ -107,6 +157,34 @@ pub fn input_b(q: &Vector3<f64>, qd: &Vector3<f64>, alpha: &Vector3<f64>) -> [f6
 /// `n^d`.
 fn pow(n: usize, d: usize) -> usize {
     n.pow(d as u32)
+}
+
+/// Kronecker product of `factors[..]` (each of length `n`), first factor
+/// most significant, then (if `times3`) of `[1, 1, 1]` (which repeats every
+/// entry 3 times: the node-major weight layout), into the start of `out`,
+/// which need not be initialised. Returns the initialised part.
+fn kron_uninit<'a>(factors: &[[f64; MAX_CENTRES]], n: usize, times3: bool, out: &'a mut [MaybeUninit<f64>]) -> &'a [f64] {
+    fn times(out: &mut [MaybeUninit<f64>], len: usize, f: &[f64]) -> usize {
+        for idx in (0..len).rev() {
+            // SAFETY: `out[..len]` is initialised (and `idx·|f| + c ≥ idx` is
+            // written only after `out[idx]` was read).
+            let v = unsafe { out[idx].assume_init() };
+            for (c, fc) in f.iter().enumerate() {
+                out[idx * f.len() + c].write(v * fc);
+            }
+        }
+        len * f.len()
+    }
+    out[0].write(1.0);
+    let mut len = 1;
+    for f in factors {
+        len = times(out, len, &f[..n]);
+    }
+    if times3 {
+        len = times(out, len, &[1.0; 3]);
+    }
+    // SAFETY: `times` initialised `out[..len]`.
+    unsafe { out[..len].assume_init_ref() }
 }
 
 /// Kronecker product of `factors[..]` (each of length `n`) into `out`,
@@ -136,7 +214,7 @@ impl Rbf {
             n,
             axes_a: [q(0), q(1), q(2), v, v, v],
             axes_b: [q(0), q(1), q(2), v, v, v, v, v, v],
-            fused: fma_available(),
+            kernel: Kernel::best(),
         }
     }
 
@@ -165,7 +243,22 @@ impl Rbf {
 
     /// Use the portable kernel even where AVX2+FMA is available (for tests).
     pub fn set_portable_kernel(&mut self, portable: bool) {
-        self.fused = !portable && fma_available();
+        self.kernel = if portable { Kernel::Portable } else { Kernel::best() };
+    }
+
+    /// Choose the kernel (tests, benchmarks); `false` (and no change) if this
+    /// CPU cannot run it.
+    pub fn set_kernel(&mut self, kernel: Kernel) -> bool {
+        let ok = kernel.available();
+        if ok {
+            self.kernel = kernel;
+        }
+        ok
+    }
+
+    /// The kernel in use (by default [`Kernel::best`]).
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
     }
 
     /// The per-dimension factors of (24) (`6n + 9n` exps).
@@ -235,47 +328,61 @@ impl Rbf {
 
     /// Outer and expanded inner vectors of one group: `S = O ⊗ I`, and
     /// `inner3[3i + j] = I[i]` matches the node-major weight layout.
-    fn split(&self, fs: &[[f64; MAX_CENTRES]], outer: &mut [f64; MAX_OUTER], inner3: &mut [f64; 3 * MAX_INNER]) -> (usize, usize) {
+    fn split<'a>(
+        &self,
+        fs: &[[f64; MAX_CENTRES]],
+        outer: &'a mut [MaybeUninit<f64>; MAX_OUTER],
+        inner3: &'a mut [MaybeUninit<f64>; 3 * MAX_INNER],
+    ) -> (&'a [f64], &'a [f64]) {
         let k = INNER_DIMS.min(fs.len());
-        let no = kron_into(&fs[..fs.len() - k], self.n, outer);
-        let mut inner = [0.0; MAX_INNER];
-        let ni = kron_into(&fs[fs.len() - k..], self.n, &mut inner);
-        for i in 0..ni {
-            inner3[3 * i] = inner[i];
-            inner3[3 * i + 1] = inner[i];
-            inner3[3 * i + 2] = inner[i];
-        }
-        (no, ni)
+        (kron_uninit(&fs[..fs.len() - k], self.n, false, outer), kron_uninit(&fs[fs.len() - k..], self.n, true, inner3))
     }
 
     fn group_read(&self, fs: &[[f64; MAX_CENTRES]], w: &[f64], acc: &mut [f64; 12]) {
-        let mut outer = [0.0; MAX_OUTER];
-        let mut inner3 = [0.0; 3 * MAX_INNER];
-        let (no, ni) = self.split(fs, &mut outer, &mut inner3);
-        let inner3 = &inner3[..3 * ni];
-        for (o, block) in w.chunks_exact(3 * ni).enumerate().take(no) {
-            let b = if self.fused { kernel::read_fused(block, inner3) } else { kernel::read_portable(block, inner3) };
-            for l in 0..12 {
-                acc[l] += outer[o] * b[l];
+        let mut outer_buf = [MaybeUninit::uninit(); MAX_OUTER];
+        let mut inner3_buf = [MaybeUninit::uninit(); 3 * MAX_INNER];
+        let (outer, inner3) = self.split(fs, &mut outer_buf, &mut inner3_buf);
+        for (block, &so) in w.chunks_exact(inner3.len()).zip(outer) {
+            match self.kernel {
+                Kernel::Avx512 => {
+                    let b = kernel::read_avx512(block, inner3);
+                    for j in 0..3 {
+                        acc[j] += so * b[j];
+                    }
+                }
+                k => {
+                    let b = if k == Kernel::Avx2Fma { kernel::read_fused(block, inner3) } else { kernel::read_portable(block, inner3) };
+                    for l in 0..12 {
+                        acc[l] += so * b[l];
+                    }
+                }
             }
         }
     }
 
     fn group_update(&self, fs: &[[f64; MAX_CENTRES]], w: &mut [f64], acc: &mut [f64; 12], decay: f64, g: [f64; 3]) {
-        let mut outer = [0.0; MAX_OUTER];
-        let mut inner3 = [0.0; 3 * MAX_INNER];
-        let (no, ni) = self.split(fs, &mut outer, &mut inner3);
-        let inner3 = &inner3[..3 * ni];
-        for (o, block) in w.chunks_exact_mut(3 * ni).enumerate().take(no) {
-            let so = outer[o];
+        let mut outer_buf = [MaybeUninit::uninit(); MAX_OUTER];
+        let mut inner3_buf = [MaybeUninit::uninit(); 3 * MAX_INNER];
+        let (outer, inner3) = self.split(fs, &mut outer_buf, &mut inner3_buf);
+        for (block, &so) in w.chunks_exact_mut(inner3.len()).zip(outer) {
             let gs: [f64; 12] = std::array::from_fn(|l| g[l % 3] * so);
-            let b = if self.fused {
-                kernel::update_fused(block, inner3, decay, &gs)
-            } else {
-                kernel::update_portable(block, inner3, decay, &gs)
-            };
-            for l in 0..12 {
-                acc[l] += so * b[l];
+            match self.kernel {
+                Kernel::Avx512 => {
+                    let b = kernel::update_avx512(block, inner3, decay, [gs[0], gs[1], gs[2]]);
+                    for j in 0..3 {
+                        acc[j] += so * b[j];
+                    }
+                }
+                k => {
+                    let b = if k == Kernel::Avx2Fma {
+                        kernel::update_fused(block, inner3, decay, &gs)
+                    } else {
+                        kernel::update_portable(block, inner3, decay, &gs)
+                    };
+                    for l in 0..12 {
+                        acc[l] += so * b[l];
+                    }
+                }
             }
         }
     }
@@ -289,17 +396,6 @@ fn fold(acc: &[f64; 12]) -> Vector3<f64> {
         f[l % 3] += a;
     }
     f
-}
-
-fn fma_available() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
 }
 
 /// The inner loops over one block of nodes (`3·|I|` weights against the
@@ -385,7 +481,7 @@ mod kernel {
         update::<Fused>(w, inner3, decay, gs)
     }
 
-    /// Only called when `fma_available()` (checked when the `Rbf` was built).
+    /// Only called when AVX2 and FMA were detected (`Kernel::available`).
     pub fn read_fused(w: &[f64], inner3: &[f64]) -> [f64; 12] {
         #[cfg(target_arch = "x86_64")]
         {
@@ -407,6 +503,120 @@ mod kernel {
         #[cfg(not(target_arch = "x86_64"))]
         {
             update::<Plain>(w, inner3, decay, gs)
+        }
+    }
+
+    /// `Σ_i w[3i + j] I[i]` (3 outputs) and, with `UPDATE`,
+    /// `w ← decay·w + gs_j I[i]`, with AVX-512F. Only called when AVX-512F
+    /// was detected (`Kernel::available`).
+    pub fn update_avx512(w: &mut [f64], inner3: &[f64], decay: f64, gs: [f64; 3]) -> [f64; 3] {
+        assert_eq!(w.len(), inner3.len());
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: AVX-512F detected by the caller; `w` and `inner3` hold `w.len()` values.
+            unsafe { avx512::pass::<true>(w.as_mut_ptr(), inner3.as_ptr(), w.len(), decay, gs) }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            let b = update::<Plain>(w, inner3, decay, &std::array::from_fn(|l| gs[l % 3]));
+            std::array::from_fn(|j| (0..4).map(|k| b[3 * k + j]).sum())
+        }
+    }
+
+    pub fn read_avx512(w: &[f64], inner3: &[f64]) -> [f64; 3] {
+        assert_eq!(w.len(), inner3.len());
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: as above; without UPDATE nothing is written through the pointer.
+            unsafe { avx512::pass::<false>(w.as_ptr() as *mut f64, inner3.as_ptr(), w.len(), 1.0, [0.0; 3]) }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            let b = read::<Plain>(w, inner3);
+            std::array::from_fn(|j| (0..4).map(|k| b[3 * k + j]).sum())
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    mod avx512 {
+        use std::arch::x86_64::*;
+
+        /// Gains of a vector whose first weight `e` has `e mod 3 = r`: lane
+        /// `m` holds output `(r + m) mod 3`.
+        #[inline]
+        #[target_feature(enable = "avx512f")]
+        unsafe fn gains(gs: [f64; 3], r: usize) -> __m512d {
+            let a: [f64; 8] = std::array::from_fn(|m| gs[(r + m) % 3]);
+            _mm512_loadu_pd(a.as_ptr())
+        }
+
+        /// Add the lanes of an accumulator of pattern `r` to the outputs.
+        #[inline]
+        #[target_feature(enable = "avx512f")]
+        unsafe fn fold(acc: __m512d, r: usize, out: &mut [f64; 3]) {
+            let mut a = [0.0; 8];
+            _mm512_storeu_pd(a.as_mut_ptr(), acc);
+            for (m, x) in a.iter().enumerate() {
+                out[(r + m) % 3] += x;
+            }
+        }
+
+        /// One block of `len` weights at `w` (inner vector at `inner3`).
+        /// Head: masked, up to the next 64-byte boundary of `w`; body: 6
+        /// aligned vectors (48 weights) per iteration; tail: masked vectors.
+        ///
+        /// # Safety
+        /// AVX-512F available; `w` and `inner3` valid for `len` values
+        /// (`w` writable if `UPDATE`), `w` 8-byte aligned.
+        #[target_feature(enable = "avx512f")]
+        pub unsafe fn pass<const UPDATE: bool>(w: *mut f64, inner3: *const f64, len: usize, decay: f64, gs: [f64; 3]) -> [f64; 3] {
+            let dv = _mm512_set1_pd(decay);
+            let mut out = [0.0; 3];
+            let head = (((w as usize).wrapping_neg() % 64) / 8).min(len);
+            if head > 0 {
+                let m = ((1u32 << head) - 1) as __mmask8;
+                let x = _mm512_maskz_loadu_pd(m, w);
+                let s = _mm512_maskz_loadu_pd(m, inner3);
+                fold(_mm512_mul_pd(x, s), 0, &mut out);
+                if UPDATE {
+                    _mm512_mask_storeu_pd(w, m, _mm512_fmadd_pd(gains(gs, 0), s, _mm512_mul_pd(dv, x)));
+                }
+            }
+            // Vector k after the head starts at weight head + 8k: pattern
+            // (head + 2k) mod 3, which repeats every 3 vectors.
+            let r = [head % 3, (head + 2) % 3, (head + 1) % 3];
+            let g = [gains(gs, r[0]), gains(gs, r[1]), gains(gs, r[2])];
+            let mut acc = [_mm512_setzero_pd(); 6];
+            let mut e = head;
+            while e + 48 <= len {
+                for k in 0..6 {
+                    let p = w.add(e + 8 * k);
+                    let x = _mm512_load_pd(p);
+                    let s = _mm512_loadu_pd(inner3.add(e + 8 * k));
+                    acc[k] = _mm512_fmadd_pd(x, s, acc[k]);
+                    if UPDATE {
+                        _mm512_store_pd(p, _mm512_fmadd_pd(g[k % 3], s, _mm512_mul_pd(dv, x)));
+                    }
+                }
+                e += 48;
+            }
+            let mut k = 0;
+            while e < len {
+                let m = ((1u32 << (len - e).min(8)) - 1) as __mmask8;
+                let p = w.add(e);
+                let x = _mm512_maskz_loadu_pd(m, p);
+                let s = _mm512_maskz_loadu_pd(m, inner3.add(e));
+                acc[k] = _mm512_fmadd_pd(x, s, acc[k]);
+                if UPDATE {
+                    _mm512_mask_storeu_pd(p, m, _mm512_fmadd_pd(g[k % 3], s, _mm512_mul_pd(dv, x)));
+                }
+                e += 8;
+                k += 1;
+            }
+            for k in 0..3 {
+                fold(_mm512_add_pd(acc[k], acc[k + 3]), r[k], &mut out);
+            }
+            out
         }
     }
 }

@@ -593,3 +593,19 @@ fn singular_jacobian_keeps_outputs_finite() {
     assert!(o.arms[0].pseudo_inverse_svd && !o.arms[1].pseudo_inverse_svd);
     assert!(finite_outputs(&o));
 }
+
+/// A step so long that the Euler leakage `1 − hΘγ` would turn negative is refused,
+/// and nothing changes.
+#[test]
+fn step_too_long_for_the_adaptation_is_refused() {
+    let mut c = gann::Controller::new(gann::Params::default()).unwrap();
+    let limit = 1.0 / (2.0 * 0.01);
+    let before = c.weights(gann::Arm::Left).to_vec();
+    let inputs = gann::Inputs::default();
+    match c.step(&inputs, 0.0, limit) {
+        Err(gann::StepError::StepTooLongForAdaptation { h, limit: l }) => assert_eq!((h, l), (limit, limit)),
+        other => panic!("expected a refusal, got {other:?}"),
+    }
+    assert_eq!(c.step_count(), 0);
+    assert_eq!(c.weights(gann::Arm::Left), &before[..]);
+}

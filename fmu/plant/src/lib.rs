@@ -15,6 +15,9 @@ use nalgebra::{SVector, Vector2, Vector3};
 /// `[q_left, q̇_left, q_right, q̇_right, x_object, ẋ_object]`, each in R³.
 pub type State = SVector<f64, 18>;
 
+/// Most RK4 substeps of one communication step (250 s at the default 0.25 ms).
+pub const MAX_SUBSTEPS: usize = 1_000_000;
+
 /// Arm index: 0 left, 1 right.
 pub const ARMS: [usize; 2] = [0, 1];
 
@@ -153,11 +156,18 @@ impl Plant {
         ds
     }
 
+    /// Number of equal RK4 substeps, no longer than `h_internal`, that make up
+    /// a step `h`; `None` beyond [`MAX_SUBSTEPS`].
+    pub fn substeps(&self, h: f64) -> Option<usize> {
+        let n = (h / self.params.h_internal - 1e-9).ceil().max(1.0);
+        (n <= MAX_SUBSTEPS as f64).then_some(n as usize)
+    }
+
     /// Advance `s` by `h` under the commanded torques held constant: RK4 with
-    /// equal substeps no longer than `h_internal`.
+    /// equal substeps no longer than `h_internal` (at most [`MAX_SUBSTEPS`]).
     pub fn advance(&self, s: &State, tau_cmd: &[Vector3<f64>; 2], h: f64) -> State {
         let tau = [self.saturate(&tau_cmd[0]), self.saturate(&tau_cmd[1])];
-        let n = (h / self.params.h_internal - 1e-9).ceil().max(1.0) as usize;
+        let n = self.substeps(h).unwrap_or(MAX_SUBSTEPS);
         let dt = h / n as f64;
         let mut x = *s;
         for _ in 0..n {

@@ -180,3 +180,13 @@ fn initial_velocity_moves_arms_with_the_object() {
     // No slip: the grasp dampers carry no force at the start.
     assert!(plant.internal_force(&s).norm() < 1e-9);
 }
+
+#[test]
+fn substeps_are_bounded() {
+    let plant = Plant::new(PlantParams::default()).unwrap();
+    assert_eq!(plant.substeps(1e-3), Some(4));
+    assert_eq!(plant.substeps(0.1e-3), Some(1));
+    assert_eq!(plant.substeps(250.0), Some(plant::MAX_SUBSTEPS));
+    assert_eq!(plant.substeps(251.0), None);
+    assert_eq!(plant.substeps(1e300), None);
+}
