@@ -1,7 +1,7 @@
 """Independent numpy reference ("oracle") for one communication step of the GannController FMU.
 
 Written only from /work/shared/SPEC.md (sections 1, 2, 3, 5, 6), the paper (section III) and
-VARIABLES.draft.md, without looking at the Rust sources, so that the FMU can be checked against a
+the variable-name contract (now docs/variables.md), without looking at the Rust sources, so that the FMU can be checked against a
 second, independent reading of the control law. It favours the plainest formula over speed:
 
 * J_i and dJ_i/dt are analytic (planar chain, see `jacobian` / `jacobian_dot`);
@@ -173,7 +173,7 @@ def _v(*values: float):
 
 @dataclass
 class OracleParams:
-    """Controller parameters; defaults are those of VARIABLES.draft.md / SPEC section 5."""
+    """Controller parameters; defaults are those of SPEC section 5 (listed in docs/variables.md)."""
 
     mode: int = 0  # 0 gann, 1 u1 (no NN, no robust term, no adaptation), 2 u2 (u1 and P = 0, sigma = 0)
     K1: Vec = _v(10.0, 9.0, 9.0)
@@ -277,7 +277,7 @@ class OracleInputs:
         return getattr(self, f"{arm}_{name}")
 
     def fmu_values(self) -> dict[str, float]:
-        """Input values keyed by FMU variable name (VARIABLES.draft.md)."""
+        """Input values keyed by FMU variable name (docs/variables.md)."""
         out: dict[str, float] = {}
         for attr, name in (
             ("left_q", "left.q"),

@@ -1,6 +1,6 @@
 //! Controller parameters, their paper defaults (SPEC section 5) and their
 //! validation. Error messages name each parameter by its FMI variable name
-//! (VARIABLES.draft.md), so the FMU can report them verbatim.
+//! (docs/variables.md), so the FMU can report them verbatim.
 
 use kinematics::{baxter_left, baxter_right, PlanarArm, BAXTER_TORQUE_LIMIT};
 use nalgebra::Vector3;
