@@ -130,9 +130,6 @@ def test_valgrind_cycles() -> None:
 
 
 @pytest.mark.valgrind
-@pytest.mark.xfail(strict=True, reason="GannController bug: its variable table is built once per process in a "
-                   "OnceLock (GannController::variables::build, leaked names) that dlclose cannot free: "
-                   "~37 KB lost per load/unload of the library (fmpy unloads it at every freeInstance)")
 def test_valgrind_reload() -> None:
     """Load, run briefly and unload both libraries three times: nothing may stay allocated."""
     valgrind("reload")

@@ -27,6 +27,9 @@
 
 #![allow(non_snake_case)] // the library is named after the FMU's modelIdentifier
 
+#[cfg(test)]
+mod builder;
+mod layout;
 mod variables;
 
 use fmi2::bytes::{Reader, Writer};
@@ -34,7 +37,8 @@ use fmi2::{Log, LogLevel, Model, Unit, Variable};
 use gann::{Arm, Controller, DynamicState, Inputs, Mode, Outputs, Params, StepError};
 use kinematics::{baxter_left, baxter_right};
 use nalgebra::{Vector2, Vector3};
-pub use variables::{layout, variables, KinLayout, Layout, UNITS};
+pub use layout::{KinLayout, Layout};
+pub use variables::{layout, variables, UNITS};
 
 /// The model behind the FMU: the controller exists after initialization.
 pub struct GannController {
