@@ -1,5 +1,5 @@
 //! The builder of the variable table of `GannController` (names:
-//! VARIABLES.draft.md): the one source of its variables, their order (value
+//! docs/variables.md): the one source of its variables, their order (value
 //! reference = index), names, descriptions, units, ranges and start values,
 //! and of the value references of every group ([`Layout`]).
 //!
