@@ -1,4 +1,4 @@
-//! The variable table of `GannController` (names: VARIABLES.draft.md), the
+//! The variable table of `GannController` (names: docs/variables.md), the
 //! one source of the model description (value reference = index), and the
 //! value references of every group ([`Layout`]).
 //!
