@@ -1,4 +1,4 @@
-"""`python -m bench <command>`: package, circle, global, steps, timing, container, soak, vartable."""
+"""`python -m bench <command>`: package, circle, global, steps, timing, oracle-ratio, container, soak, vartable."""
 
 from __future__ import annotations
 
@@ -134,6 +134,11 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
     p.add_argument("--runs", type=int, default=5)
 
+    p = sub.add_parser("oracle-ratio", help="time the Rust controller step (FMU) against the numpy oracle, same inputs")
+    p.add_argument("--steps", type=int, default=200, help="communication points of the gann circle task replayed")
+    p.add_argument("--reps", type=int, default=5, help="fresh FMU instances replaying them")
+    p.add_argument("--cargo", action="store_true", help="also run `cargo bench -p gann` for the step without FMU")
+
     p = command("container", "container FMU of controller + plant (fmucontainer) against the bench")
     p = command("soak", "one hour of the gann circle task: funnel, weights, finiteness per block", duration=3600.0)
     p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
@@ -145,6 +150,10 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     if args.command == "package":
         package.main()
+    elif args.command == "oracle-ratio":
+        from . import oracle_ratio
+
+        print(oracle_ratio.main(args.steps, args.reps, args.cargo))
     elif args.command in ("container", "soak", "vartable"):
         from . import container, soak, vartable
 

@@ -202,9 +202,14 @@ class Slave:
 
     `outputs[type]` lists the outputs of each type in value-reference order; `read()`
     fetches all of them with one get call per type. `call_time` accumulates the time
-    spent in FMI calls (fmpy's ctypes wrapper included). With `logging_on` the FMU logs
-    every declared category except `quiet` (by default its per-call trace `logCalls`);
-    errors are logged in any case.
+    spent in FMI calls. With `logging_on` the FMU logs every declared category except
+    `quiet` (by default its per-call trace `logCalls`); errors are logged in any case.
+
+    The per-step calls (`do_step`, `set_real`, `read`, and the closures of `row_reader`
+    and `row_writer`) call the library's functions directly through ctypes function
+    pointers bound once (fmpy's per-call wrapper costs a few µs per call); a status
+    above Warning raises `FMUError` with the messages logged during the call, as the
+    other calls do through fmpy.
     """
 
     def __init__(self, fmu: Path, name: str, logging_on: bool = True, quiet: Sequence[str] = ("logCalls",)):
@@ -236,6 +241,7 @@ class Slave:
         addLoggerProxy(ctypes.byref(self._callbacks))
         self._instantiated = False
         self._instantiate(logging_on)
+        self._bind_raw()
         if logging_on:
             self._set_debug_logging([c.name for c in md.logCategories if c.name not in quiet])
 
@@ -259,6 +265,26 @@ class Slave:
             raise FMUError(f"{self.name}: fmi2Instantiate failed ({err}):\n  {logged}") from None
         self._instantiated = True
 
+    def _bind_raw(self) -> None:
+        """ctypes function pointers of the per-step calls (our own objects: fmpy's are left alone)."""
+        dll, vp, size = self._fmu.dll, ctypes.c_void_p, ctypes.c_size_t
+
+        def bind(name: str, *argtypes):
+            function = dll[name]  # a new function pointer object (attribute access would share fmpy's)
+            function.argtypes, function.restype = argtypes, ctypes.c_int
+            return function
+
+        self._component = self._fmu.component
+        self._c_do_step = bind("fmi2DoStep", vp, ctypes.c_double, ctypes.c_double, ctypes.c_int)
+        self._c_set_real = bind("fmi2SetReal", vp, vp, size, vp)
+        self._c_get = {t: bind(f"fmi2Get{t}", vp, vp, size, vp) for t in TYPES}
+
+    def _failed(self, function: str, status: int, mark: int) -> FMUError:
+        """The error of a raw call that returned `status` (> Warning); `mark`: messages before the call."""
+        logged = "\n  ".join(map(str, self.messages[mark:])) or "(nothing logged)"
+        name = STATUS[status] if 0 <= status < len(STATUS) else str(status)
+        return FMUError(f"{self.name}: {function} returned {name}:\n  {logged}")
+
     @_fmi_call
     def _set_debug_logging(self, categories: list[str]) -> None:
         self._fmu.setDebugLogging(True, categories)
@@ -279,13 +305,20 @@ class Slave:
     def terminate(self) -> None:
         self._fmu.terminate()
 
-    @_fmi_call
     def do_step(self, t: float, h: float) -> None:
-        self._fmu.fmi2DoStep(self._fmu.component, t, h, 1)
+        start, mark = clock.perf_counter(), len(self.messages)
+        status = self._c_do_step(self._component, t, h, 1)
+        self.call_time += clock.perf_counter() - start
+        if status > 1:
+            raise self._failed("fmi2DoStep", status, mark)
 
-    @_fmi_call
     def set_real(self, vrs, n: int, values) -> None:
-        self._fmu.fmi2SetReal(self._fmu.component, vrs, n, values)
+        """fmi2SetReal; `vrs` and `values`: ctypes pointers (or addresses) of n value references / doubles."""
+        start, mark = clock.perf_counter(), len(self.messages)
+        status = self._c_set_real(self._component, vrs, n, values)
+        self.call_time += clock.perf_counter() - start
+        if status > 1:
+            raise self._failed("fmi2SetReal", status, mark)
 
     def set_parameters(self, values: Mapping[str, float | int | bool]) -> None:
         """Set parameters (or inputs' start values) by name, one set call per type."""
@@ -311,20 +344,83 @@ class Slave:
         """A port for the Real inputs `names` (resolved now; unknown names raise)."""
         return InputPort(self, names)
 
-    @_fmi_call
     def read(self, rows: Mapping[str, np.ndarray]) -> None:
         """Write all outputs into `rows[type]` (contiguous float64 / int32 rows)."""
-        fmu, c = self._fmu, self._fmu.component
-        for type_, row in rows.items():
+        start, mark = clock.perf_counter(), len(self.messages)
+        try:
+            for type_, row in rows.items():
+                n = len(self._out_vrs[type_])
+                if n == 0:
+                    continue
+                if row.dtype != DTYPES[type_] or row.shape != (n,) or not row.flags.c_contiguous:
+                    raise ValueError(f"{self.name}: {type_} outputs need a contiguous {DTYPES[type_].__name__} row of {n}")
+                status = self._c_get[type_](self._component, self._out_vr_ptrs[type_], n, row.ctypes.data)
+                if status > 1:
+                    raise self._failed(f"fmi2Get{type_}", status, mark)
+        finally:
+            self.call_time += clock.perf_counter() - start
+
+    def row_reader(self, arrays: Mapping[str, np.ndarray]) -> Callable[[int], None]:
+        """`read_row(k)`: all outputs into row k of `arrays[type]` (C-contiguous (rows, n_outputs)
+        arrays of the type's dtype, kept alive by the closure); what `read` does, without the
+        per-call dictionary and ctypes pointer objects (the addresses are computed)."""
+        calls = []
+        n_rows = min((len(a) for a in arrays.values()), default=0)
+        for type_, array in arrays.items():
             n = len(self._out_vrs[type_])
             if n == 0:
                 continue
-            if type_ == "Real":
-                fmu.fmi2GetReal(c, self._out_vr_ptrs[type_], n, row.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
-            elif type_ == "Integer":
-                fmu.fmi2GetInteger(c, self._out_vr_ptrs[type_], n, row.ctypes.data_as(ctypes.POINTER(ctypes.c_int)))
-            else:
-                fmu.fmi2GetBoolean(c, self._out_vr_ptrs[type_], n, row.ctypes.data_as(ctypes.POINTER(ctypes.c_int)))
+            if array.dtype != DTYPES[type_] or array.ndim != 2 or array.shape[1] != n or not array.flags.c_contiguous:
+                raise ValueError(f"{self.name}: {type_} outputs need a C-contiguous (rows, {n}) array")
+            calls.append((self._c_get[type_], f"fmi2Get{type_}", self._out_vr_ptrs[type_], n, array.ctypes.data,
+                          array.strides[0], array))
+        component, messages, perf_counter = self._component, self.messages, clock.perf_counter
+
+        def read_row(k: int) -> None:
+            if not 0 <= k < n_rows:
+                raise IndexError(f"row {k} of {n_rows}")
+            start, mark = perf_counter(), len(messages)
+            try:
+                for function, name, vrs, n, base, stride, _ in calls:
+                    status = function(component, vrs, n, base + k * stride)
+                    if status > 1:
+                        raise self._failed(name, status, mark)
+            finally:
+                self.call_time += perf_counter() - start
+
+        return read_row
+
+    def row_writer(self, names: Sequence[str], source: np.ndarray, columns: Sequence[int]) -> Callable[[int], None]:
+        """`write_row(k)`: set the Real inputs `names` to `source[k, columns]` in one fmi2SetReal call.
+        Where `columns` is a run of consecutive columns of a C-contiguous float64 `source`, the FMU
+        reads them in place; otherwise they are gathered into a buffer first."""
+        vrs = np.array([v.vr for v in self.vars.resolve(list(names), "input")], dtype=np.uint32)
+        cols = np.asarray(columns, dtype=np.intp)
+        if source.dtype != np.float64 or source.ndim != 2 or len(cols) != len(vrs):
+            raise ValueError(f"{self.name}: a float64 (rows, columns) source with one column per input is needed")
+        n, n_rows = len(vrs), len(source)
+        set_real, component, vr_ptr = self._c_set_real, self._component, vrs.ctypes.data
+        in_place = source.flags.c_contiguous and n > 0 and bool(np.all(cols == cols[0] + np.arange(n)))
+        if in_place:
+            base, stride = source.ctypes.data + int(cols[0]) * 8, source.strides[0]
+        else:
+            buffer = np.zeros(n)
+            base, stride = buffer.ctypes.data, 0
+        messages, perf_counter = self.messages, clock.perf_counter
+
+        def write_row(k: int) -> None:
+            if not 0 <= k < n_rows:
+                raise IndexError(f"row {k} of {n_rows}")
+            if not in_place:
+                np.take(source[k], cols, out=buffer)
+            start, mark = perf_counter(), len(messages)
+            status = set_real(component, vr_ptr, n, base + k * stride)
+            self.call_time += perf_counter() - start
+            if status > 1:
+                raise self._failed("fmi2SetReal", status, mark)
+
+        write_row.keep = (vrs, source, cols, None if in_place else buffer)  # type: ignore[attr-defined]
+        return write_row
 
     def free(self) -> None:
         """Free the instance, unload the library and delete the extracted FMU."""
@@ -438,6 +534,28 @@ class Recorder:
         return out
 
 
+def _row_reader(slave, recorder: Recorder, fmu: str) -> Callable[[int], None]:
+    """`read(k)`: the outputs of `slave` into row k of `recorder` (`Slave.row_reader`, or
+    `read(rows)` for other objects with the Slave interface, such as the tests' fakes)."""
+    if isinstance(slave, Slave):
+        return slave.row_reader({t: recorder.arrays[fmu, t] for t in recorder.outputs[fmu]})
+    return lambda k: slave.read(recorder.rows(fmu, k))
+
+
+def _row_writer(slave, names: Sequence[str], source: np.ndarray, columns: np.ndarray) -> Callable[[int], None]:
+    """`write(k)`: the inputs `names` of `slave` from `source[k, columns]` (`Slave.row_writer`, or an
+    input port for other objects with the Slave interface)."""
+    if isinstance(slave, Slave):
+        return slave.row_writer(names, source, columns)
+    port, cols = slave.input_port(names), np.asarray(columns, dtype=np.intp)
+
+    def write(k: int) -> None:
+        np.take(source[k], cols, out=port.values)
+        port.push()
+
+    return write
+
+
 def cosimulate(
     plant: Slave,
     controller: Slave,
@@ -467,24 +585,29 @@ def cosimulate(
     outputs = {"plant": plant.outputs, "controller": controller.outputs}
     rec = Recorder(n_steps // every + 1, outputs)
     live = rec if every == 1 else Recorder(1, outputs)  # the rows the coupling goes through
-    controller_in = controller.input_port(coupling.controller_from_plant + coupling.controller_from_reference)
-    plant_in = plant.input_port(coupling.plant_from_controller)
-    n_from_plant = len(coupling.controller_from_plant)
     from_plant = np.array([plant.outputs["Real"].index(n) for n in coupling.controller_from_plant], dtype=np.intp)
     from_controller = np.array(
         [controller.outputs["Real"].index(n) for n in coupling.plant_from_controller], dtype=np.intp
     )
-    reference_in = reference[:, ref_cols]
+    reference_in = np.ascontiguousarray(reference[:, ref_cols])
+    # Per-step transfers, bound once: outputs into row j of `live`, inputs from rows of arrays.
+    # The controller's plant-sourced inputs are set in the plant's column order, so that they
+    # are one run of consecutive columns that the FMU reads in place.
+    read_plant, read_controller = _row_reader(plant, live, "plant"), _row_reader(controller, live, "controller")
+    plant_real, controller_real = live.arrays["plant", "Real"], live.arrays["controller", "Real"]
+    order = np.argsort(from_plant, kind="stable")
+    feed_from_plant = _row_writer(
+        controller, [coupling.controller_from_plant[i] for i in order], plant_real, from_plant[order]
+    )
+    feed_reference = _row_writer(
+        controller, coupling.controller_from_reference, reference_in, np.arange(reference_in.shape[1])
+    )
+    feed_plant = _row_writer(plant, coupling.plant_from_controller, controller_real, from_controller)
     plant_params, controller_params = scenario.plant_parameters(), scenario.controller_parameters()
     parameters = {f"plant.{k}": float(v) for k, v in {**plant.vars.start_values(), **plant_params}.items()}
     parameters.update(
         {f"controller.{k}": float(v) for k, v in {**controller.vars.start_values(), **controller_params}.items()}
     )
-
-    def feed_controller(k: int, j: int) -> None:
-        np.take(live.arrays["plant", "Real"][j], from_plant, out=controller_in.values[:n_from_plant])
-        controller_in.values[n_from_plant:] = reference_in[k]
-        controller_in.push()
 
     start = clock.perf_counter()
     plant.setup_experiment(0.0, duration)
@@ -494,26 +617,27 @@ def cosimulate(
     plant.enter_initialization_mode()
     controller.enter_initialization_mode()
     plant.exit_initialization_mode()
-    plant.read(live.rows("plant", 0))
-    feed_controller(0, 0)
+    read_plant(0)
+    feed_from_plant(0)
+    feed_reference(0)
     controller.exit_initialization_mode()
 
-    controller_real = live.arrays["controller", "Real"]
     report_every = max(1, n_steps // 200)
+    times = time.tolist()  # Python floats: no numpy scalar per step
     for k in range(n_steps + 1):
-        t = time[k]
+        t = times[k]
         j = k if every == 1 else 0
         if k:
-            plant.read(live.rows("plant", j))
-            feed_controller(k, j)
+            read_plant(j)
+            feed_from_plant(j)
+            feed_reference(k)
         controller.do_step(t, h)
-        controller.read(live.rows("controller", j))
+        read_controller(j)
         if every > 1 and k % every == 0:
             rec.store(k // every, live)
         if k == n_steps:
             break
-        np.take(controller_real[j], from_controller, out=plant_in.values)
-        plant_in.push()
+        feed_plant(j)
         plant.do_step(t, h)
         if progress and (k + 1) % report_every == 0:
             progress(report_every)

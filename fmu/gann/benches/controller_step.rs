@@ -8,9 +8,17 @@
 //! All measurements run round-robin (one batch of each per round), so that
 //! the noise of a shared machine hits all of them alike; medians over rounds.
 //!
-//! Also measured, for information only (not used by the controller): the NN
-//! pass alone, the step without the network (mode `u1`), and the same pass
-//! and floor with `f32` weights (half the bytes) — the controller keeps `f64`.
+//! Also measured, for information: the NN pass alone, the step without the
+//! network (mode `u1`), the 90 exps of the RBF factors, the step with 512 KiB
+//! of other memory traffic between steps (as a co-simulation host causes),
+//! read-only and write-only passes over the 957 KiB (the write-back to L2 is
+//! what bounds the floor), and the NN pass and floor with `f32` weights (half
+//! the bytes; benchmark only — the controller keeps `f64`).
+//!
+//! `cargo bench -p gann -- WORD` runs only the cases whose name contains WORD
+//! (and the controller step).
+
+#![allow(clippy::needless_range_loop, clippy::field_reassign_with_default)]
 
 use gann::{Arm, Controller, Inputs, Mode, Params};
 use nalgebra::Vector3;
@@ -130,6 +138,33 @@ mod floor {
             s
         }
 
+        /// As `rmw_avx512`, with a software prefetch (to L1) `ahead` bytes ahead.
+        #[target_feature(enable = "avx512f")]
+        pub unsafe fn rmw_avx512_prefetch(w: &mut [f64], d: f64, g: f64, ahead: usize) -> f64 {
+            let (dv, gv) = (_mm512_set1_pd(d), _mm512_set1_pd(g));
+            let mut acc = [_mm512_setzero_pd(); 4];
+            let p = w.as_mut_ptr();
+            let n = w.len() / 32 * 32;
+            let mut i = 0;
+            while i < n {
+                for k in 0..4 {
+                    _mm_prefetch::<_MM_HINT_T0>((p.add(i + 8 * k) as *const i8).wrapping_add(ahead));
+                }
+                for k in 0..4 {
+                    let x = _mm512_loadu_pd(p.add(i + 8 * k));
+                    acc[k] = _mm512_add_pd(acc[k], x);
+                    _mm512_storeu_pd(p.add(i + 8 * k), _mm512_fmadd_pd(dv, x, gv));
+                }
+                i += 32;
+            }
+            let mut s = _mm512_reduce_add_pd(_mm512_add_pd(_mm512_add_pd(acc[0], acc[1]), _mm512_add_pd(acc[2], acc[3])));
+            for x in &mut w[n..] {
+                s += *x;
+                *x = d * *x + g;
+            }
+            s
+        }
+
         /// AVX-512F read only (`Σ w`): the L2 → core read bandwidth.
         #[target_feature(enable = "avx512f")]
         pub unsafe fn read_avx512(w: &[f64]) -> f64 {
@@ -144,6 +179,22 @@ mod floor {
                 i += 32;
             }
             _mm512_reduce_add_pd(_mm512_add_pd(_mm512_add_pd(acc[0], acc[1]), _mm512_add_pd(acc[2], acc[3]))) + w[n..].iter().sum::<f64>()
+        }
+
+        /// AVX-512F write only (`w = g`, nothing read): the core → L2 write-back bandwidth.
+        #[target_feature(enable = "avx512f")]
+        pub unsafe fn write_avx512(w: &mut [f64], g: f64) {
+            let gv = _mm512_set1_pd(g);
+            let p = w.as_mut_ptr();
+            let n = w.len() / 32 * 32;
+            let mut i = 0;
+            while i < n {
+                for k in 0..4 {
+                    _mm512_storeu_pd(p.add(i + 8 * k), gv);
+                }
+                i += 32;
+            }
+            w[n..].fill(g);
         }
 
         /// AVX-512F read-modify-write of `f32` values (16 per vector).
@@ -170,33 +221,54 @@ mod floor {
             s
         }
 
-        /// The controller's NN pass with `f32` weights (one arm, blocks of
+        /// The controller's NN pass with `f32` weights (one arm: blocks of
         /// `3·ni` weights against the expanded inner vector, `acc += w·I`,
-        /// `w ← d·w + g_j s_o I`), compiled for AVX-512: an estimate of what
-        /// an f32 mode would cost. Benchmark only.
-        #[target_feature(enable = "avx512f,fma")]
+        /// `w ← d·w + g_j s_o I`), AVX-512 intrinsics (16 lanes, 3 vectors per
+        /// iteration, prefetch as in the f64 kernel, unaligned, masked tail):
+        /// an estimate of what an f32 mode would cost. Benchmark only.
+        #[target_feature(enable = "avx512f")]
         pub unsafe fn pass_f32(w: &mut [f32], inner3: &[f32], outer: &[f32], d: f32, g: [f32; 3]) -> [f32; 3] {
-            let mut out = [0.0f32; 3];
-            for (o, block) in w.chunks_exact_mut(inner3.len()).enumerate() {
-                let so = outer[o % outer.len()];
-                let gs: [f32; 48] = std::array::from_fn(|l| g[l % 3] * so);
-                let mut acc = [0.0f32; 48];
-                let mut wc = block.chunks_exact_mut(48);
-                let mut ic = inner3.chunks_exact(48);
-                for (wb, ib) in (&mut wc).zip(&mut ic) {
-                    for l in 0..48 {
-                        let old = wb[l];
-                        acc[l] = old.mul_add(ib[l], acc[l]);
-                        wb[l] = gs[l].mul_add(ib[l], d * old);
+            let len = inner3.len();
+            let ip = inner3.as_ptr();
+            // Vector k of a block starts at weight 16k: lane m holds output (k + m) mod 3.
+            let pattern: [[f32; 16]; 3] = std::array::from_fn(|r| std::array::from_fn(|m| g[(r + m) % 3]));
+            let base = pattern.map(|p| _mm512_loadu_ps(p.as_ptr()));
+            let dv = _mm512_set1_ps(d);
+            let mut total = [_mm512_setzero_ps(); 3];
+            for (o, block) in w.chunks_exact_mut(len).enumerate() {
+                let sv = _mm512_set1_ps(outer[o % outer.len()]);
+                let gs = base.map(|b| _mm512_mul_ps(b, sv));
+                let p = block.as_mut_ptr();
+                let mut acc = [_mm512_setzero_ps(); 3];
+                let mut e = 0;
+                while e + 48 <= len {
+                    for k in 0..3 {
+                        _mm_prefetch::<_MM_HINT_T0>((p.add(e + 16 * k) as *const i8).wrapping_add(2048));
+                        let x = _mm512_loadu_ps(p.add(e + 16 * k));
+                        let s = _mm512_loadu_ps(ip.add(e + 16 * k));
+                        acc[k] = _mm512_fmadd_ps(x, s, acc[k]);
+                        _mm512_storeu_ps(p.add(e + 16 * k), _mm512_fmadd_ps(gs[k], s, _mm512_mul_ps(dv, x)));
                     }
+                    e += 48;
                 }
-                for (l, (wv, iv)) in wc.into_remainder().iter_mut().zip(ic.remainder()).enumerate() {
-                    let old = *wv;
-                    acc[l] = old.mul_add(*iv, acc[l]);
-                    *wv = gs[l].mul_add(*iv, d * old);
+                for k in 0..3 {
+                    let lanes = len.saturating_sub(e + 16 * k).min(16);
+                    let m = ((1u32 << lanes) - 1) as __mmask16;
+                    let x = _mm512_maskz_loadu_ps(m, p.wrapping_add(e + 16 * k));
+                    let s = _mm512_maskz_loadu_ps(m, ip.wrapping_add(e + 16 * k));
+                    acc[k] = _mm512_fmadd_ps(x, s, acc[k]);
+                    _mm512_mask_storeu_ps(p.wrapping_add(e + 16 * k), m, _mm512_fmadd_ps(gs[k], s, _mm512_mul_ps(dv, x)));
                 }
-                for l in 0..48 {
-                    out[l % 3] += so * acc[l];
+                for k in 0..3 {
+                    total[k] = _mm512_fmadd_ps(sv, acc[k], total[k]);
+                }
+            }
+            let mut out = [0.0f32; 3];
+            for (k, t) in total.iter().enumerate() {
+                let mut a = [0.0f32; 16];
+                _mm512_storeu_ps(a.as_mut_ptr(), *t);
+                for (m, x) in a.iter().enumerate() {
+                    out[(k + m) % 3] += x;
                 }
             }
             out
@@ -278,14 +350,23 @@ fn main() {
     let mut floor_sse2 = Buf::new(n, 0, 0.001f64);
     let mut floor_avx2 = Buf::new(n, 0, 0.001f64);
     let mut floor_avx512 = Buf::new(n, 0, 0.001f64);
+    let mut floor_avx512_pf = Buf::new(n, 0, 0.001f64);
     let mut floor_avx512_mis = Buf::new(n, 2, 0.001f64);
     let mut read512 = Buf::new(n, 0, 0.001f64);
+    let mut write512 = Buf::new(n, 0, 0.001f64);
     let mut floor_f32 = Buf::new(n, 0, 0.001f32);
     let mut pass32 = Buf::new(n, 0, 0.001f32);
     let ni = rbf.centres().pow(5);
     let inner3_32: Vec<f32> = (0..3 * ni).map(|k| 0.5 + 0.4 * ((k / 3) as f32 / ni as f32)).collect();
     let outer32: Vec<f32> = (0..81).map(|o| 0.3 + 0.01 * o as f32).collect();
 
+    // A co-simulation host runs other code between two controller steps (the
+    // plant, the master): here 512 KiB of other memory traffic, which pushes
+    // part of the weights out of L2. Step + traffic minus traffic alone.
+    let mut polluted = c.clone();
+    let mut polluted_cursor = 0usize;
+    let mut other = vec![1.0f64; 1 << 16];
+    let mut other_alone = vec![1.0f64; 1 << 16];
     let mut cases: Vec<Case> = Vec::new();
     add(
         &mut cases,
@@ -293,6 +374,29 @@ fn main() {
         Box::new(|_k| {
             let (t, inputs) = next_inputs();
             black_box(c.step(black_box(inputs), *t, h).unwrap());
+        }),
+    );
+    add(
+        &mut cases,
+        "  step + 512 KiB of other traffic",
+        Box::new(move |_k| {
+            polluted_cursor = (polluted_cursor + 1) % replay.len();
+            let (t, inputs) = &replay[polluted_cursor];
+            black_box(polluted.step(black_box(inputs), *t, h).unwrap());
+            for x in other.iter_mut().step_by(8) {
+                *x += 1.0;
+            }
+            black_box(&other);
+        }),
+    );
+    add(
+        &mut cases,
+        "  512 KiB of other traffic alone",
+        Box::new(move |_k| {
+            for x in other_alone.iter_mut().step_by(8) {
+                *x += 1.0;
+            }
+            black_box(&other_alone);
         }),
     );
     add(
@@ -315,6 +419,20 @@ fn main() {
     );
     add(
         &mut cases,
+        "  the RBF factors (2 × 45 exps)",
+        Box::new(|k| {
+            let (_, inp) = &u1_inputs[k % u1_inputs.len()];
+            for i in 0..2 {
+                let (q, qd) = (inp.q[i], inp.qd[i]);
+                black_box(rbf.factors(
+                    black_box(&[q[0], q[1], q[2], qd[0], qd[1], qd[2]]),
+                    black_box(&[q[0], q[1], q[2], qd[0], qd[1], qd[2], 0.1, 0.2, 0.3]),
+                ));
+            }
+        }),
+    );
+    add(
+        &mut cases,
         "RMW floor, SSE2 (baseline x86-64)",
         Box::new(|k| {
             black_box(floor::rmw_sse2(floor_sse2.slice(), 0.999_98, black_box(1e-9 * k as f64)));
@@ -333,12 +451,19 @@ fn main() {
             );
         }
         if has("avx512") {
-            // SAFETY (all four): AVX-512F detected.
+            // SAFETY (all of them): AVX-512F detected.
             add(
                 &mut cases,
                 "RMW floor, AVX-512 (64-byte aligned)",
                 Box::new(|k| {
                     unsafe { black_box(floor::rmw_avx512(floor_avx512.slice(), 0.999_98, black_box(1e-9 * k as f64))) };
+                }),
+            );
+            add(
+                &mut cases,
+                "RMW floor, AVX-512 + prefetch 2 KiB ahead",
+                Box::new(|k| {
+                    unsafe { black_box(floor::rmw_avx512_prefetch(floor_avx512_pf.slice(), 0.999_98, black_box(1e-9 * k as f64), 2048)) };
                 }),
             );
             add(
@@ -353,6 +478,14 @@ fn main() {
                 "read-only pass, AVX-512",
                 Box::new(|_k| {
                     unsafe { black_box(floor::read_avx512(black_box(read512.slice()))) };
+                }),
+            );
+            add(
+                &mut cases,
+                "write-only pass, AVX-512",
+                Box::new(|k| {
+                    unsafe { floor::write_avx512(write512.slice(), black_box(1e-9 * k as f64)) };
+                    black_box(write512.slice()[0]);
                 }),
             );
             add(
@@ -376,6 +509,12 @@ fn main() {
         }
     }
 
+    // `cargo bench -p gann -- WORD`: only the cases whose name contains WORD
+    // (the controller step is always kept: the ratios refer to it).
+    if let Some(word) = std::env::args().skip(1).find(|a| !a.starts_with("--")) {
+        let mut first = true;
+        cases.retain(|c| std::mem::take(&mut first) || c.name.contains(&word));
+    }
     for _ in 0..rounds {
         for case in cases.iter_mut() {
             let t0 = Instant::now();
@@ -398,7 +537,7 @@ fn main() {
         println!("{:<44} median {q50:6.2} µs  (quartiles {q25:.2} / {q75:.2})", case.name);
     }
     let step = medians[0].1;
-    for (name, m) in &medians[3..] {
+    for (name, m) in &medians[1..] {
         if name.starts_with("RMW floor") {
             let gbs = 2.0 * bytes as f64 / (m * 1e-6) / 1e9;
             println!("step / {:<38} = {:.2}  (floor moves {gbs:.0} GB/s read + write)", name.trim_start_matches("RMW floor, "), step / m);

@@ -165,14 +165,15 @@ pub struct DynamicState {
 }
 
 /// GANN controller of both arms (SPEC section 5). The weights (2 × l × 3
-/// doubles) are allocated once in [`Controller::new`]; `step` and `evaluate`
+/// doubles, cache-line aligned: [`rbf::WeightBuf`]) are allocated once in
+/// [`Controller::new`]; `step` and `evaluate`
 /// do not allocate (except for an error message).
 #[derive(Clone, Debug)]
 pub struct Controller {
     params: Params,
     rbf: Rbf,
     switching: Switching,
-    weights: [Vec<f64>; 2],
+    weights: [rbf::WeightBuf; 2],
     state: DynamicState,
 }
 
@@ -195,7 +196,7 @@ impl Controller {
             params,
             rbf,
             switching,
-            weights: [vec![0.0; n], vec![0.0; n]],
+            weights: [rbf::WeightBuf::zeros(n), rbf::WeightBuf::zeros(n)],
             state: DynamicState {
                 start_time: 0.0,
                 steps: 0,
@@ -262,7 +263,7 @@ impl Controller {
     /// have validated its data first (this cannot fail).
     pub fn restore(&mut self, state: DynamicState, fill: impl FnOnce(&mut [f64], &mut [f64])) {
         let [l, r] = &mut self.weights;
-        fill(l, r);
+        fill(&mut l[..], &mut r[..]);
         self.state = state;
     }
 

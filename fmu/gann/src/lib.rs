@@ -21,13 +21,15 @@
 //! marks the step at which the error left (the FMU logs one warning there).
 //!
 //! # Cost of a step
-//! Everything but the network is a few hundred flops (< 1 µs for both arms).
-//! The network pass reads and writes both weight matrices once (2 × 20412 × 3
-//! doubles ≈ 980 KB); see [`rbf`] for the fused, factorised kernel. On the
-//! 2-core development VM a GANN step of both arms took 31–43 µs (noisy), against
-//! ≈ 25 µs for a bare read-modify-write of 980 KB there: the pass is
-//! memory-bound, so reaching 20 µs needs less memory traffic (e.g. `f32`
-//! weights), not fewer flops.
+//! Everything but the network is a few hundred flops and 90 `exp` (≈ 1 µs for
+//! both arms). The network pass reads and writes both weight matrices once
+//! (2 × 20412 × 3 doubles = 957 KiB, L2-resident); see [`rbf`] for the fused,
+//! factorised kernel (AVX-512 where available). On the 2-core development VM
+//! (Xeon, 2 MiB L2 per core) a GANN step of both arms takes ≈ 20.5 µs median,
+//! against ≈ 18.4 µs for a bare read-modify-write of the same 957 KiB with
+//! AVX-512 (`cargo bench -p gann`): the pass is bound by writing the weights
+//! back to L2, so reaching well below 20 µs needs less memory traffic (e.g.
+//! `f32` weights, ≈ 11 µs for the pass in the benchmark), not fewer flops.
 
 #![allow(clippy::needless_range_loop)]
 

@@ -30,6 +30,9 @@
 //!   cache line each; split lines cost ≈ 10 % of the L2 bandwidth). A
 //!   vector starting at weight `e` holds outputs `(e + m) mod 3` in lane `m`,
 //!   so the gain vectors and the folding of the accumulators follow `e mod 3`.
+//!   Software prefetch 2 KiB ahead; one call per group. The weights are kept
+//!   cache-line aligned ([`WeightBuf`]) so that this blocking, and with it the
+//!   rounding of `F̂`, does not depend on the allocator.
 //!
 //! The updated weights are bit-identical between AVX2 and AVX-512 (both
 //! `fma(g_j s_o, I_i, decay · w)`); `F̂` differs by summation order only.
@@ -48,6 +51,49 @@ pub const DIMS_B: usize = 9;
 const INNER_DIMS: usize = 5;
 const MAX_INNER: usize = 1024; // 4^5
 const MAX_OUTER: usize = 256; // 4^4
+
+/// A weight vector whose first value starts a 64-byte cache line. The AVX-512
+/// kernel splits each block at cache-line boundaries, so its summation order
+/// (hence the last bits of `F̂`) would otherwise depend on where the
+/// allocator happened to put the weights: with this buffer a run is
+/// reproducible bit for bit in any instance. Derefs to `[f64]`.
+#[derive(Clone)]
+pub struct WeightBuf {
+    lines: Vec<Line>,
+    len: usize,
+}
+
+#[derive(Clone, Copy)]
+#[repr(C, align(64))]
+struct Line([f64; 8]);
+
+impl WeightBuf {
+    /// `len` zeros.
+    pub fn zeros(len: usize) -> WeightBuf {
+        WeightBuf { lines: vec![Line([0.0; 8]); len.div_ceil(8)], len }
+    }
+}
+
+impl std::ops::Deref for WeightBuf {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        // SAFETY: `lines` holds ≥ `len` initialised f64s, contiguous (repr(C) arrays of f64).
+        unsafe { std::slice::from_raw_parts(self.lines.as_ptr() as *const f64, self.len) }
+    }
+}
+
+impl std::ops::DerefMut for WeightBuf {
+    fn deref_mut(&mut self) -> &mut [f64] {
+        // SAFETY: as above, borrowed mutably through `self`.
+        unsafe { std::slice::from_raw_parts_mut(self.lines.as_mut_ptr() as *mut f64, self.len) }
+    }
+}
+
+impl std::fmt::Debug for WeightBuf {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Debug::fmt(&**self, f)
+    }
+}
 
 /// The inner loop of the NN pass (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -160,30 +206,67 @@ fn pow(n: usize, d: usize) -> usize {
 }
 
 /// Kronecker product of `factors[..]` (each of length `n`), first factor
-/// most significant, then (if `times3`) of `[1, 1, 1]` (which repeats every
-/// entry 3 times: the node-major weight layout), into the start of `out`,
-/// which need not be initialised. Returns the initialised part.
-fn kron_uninit<'a>(factors: &[[f64; MAX_CENTRES]], n: usize, times3: bool, out: &'a mut [MaybeUninit<f64>]) -> &'a [f64] {
-    fn times(out: &mut [MaybeUninit<f64>], len: usize, f: &[f64]) -> usize {
-        for idx in (0..len).rev() {
-            // SAFETY: `out[..len]` is initialised (and `idx·|f| + c ≥ idx` is
-            // written only after `out[idx]` was read).
-            let v = unsafe { out[idx].assume_init() };
-            for (c, fc) in f.iter().enumerate() {
-                out[idx * f.len() + c].write(v * fc);
+/// most significant, into the start of `out`, which need not be
+/// initialised. Returns the initialised part (the same values as
+/// [`kron_into`]).
+#[inline(always)]
+fn kron_uninit<'a>(factors: &[[f64; MAX_CENTRES]], n: usize, out: &'a mut [MaybeUninit<f64>]) -> &'a [f64] {
+    #[inline(always)]
+    fn go<const N: usize>(factors: &[[f64; MAX_CENTRES]], out: &mut [MaybeUninit<f64>]) -> usize {
+        out[0].write(1.0);
+        let mut len = 1;
+        for f in factors {
+            for idx in (0..len).rev() {
+                // SAFETY: `out[..len]` is initialised (and `idx·N + c ≥ idx` is
+                // written only after `out[idx]` was read).
+                let v = unsafe { out[idx].assume_init() };
+                for (o, fc) in out[idx * N..idx * N + N].iter_mut().zip(&f[..N]) {
+                    o.write(v * fc);
+                }
+            }
+            len *= N;
+        }
+        len
+    }
+    let len = match n {
+        2 => go::<2>(factors, out),
+        3 => go::<3>(factors, out),
+        _ => go::<4>(factors, out),
+    };
+    // SAFETY: `go` initialised `out[..len]`.
+    unsafe { out[..len].assume_init_ref() }
+}
+
+/// `(prefix ⊗ last) ⊗ [1, 1, 1]` into the start of `out` (uninitialised):
+/// `out[3(n·i + c) + j] = prefix[i]·last[c]`, the expanded inner vector in
+/// the node-major weight layout (the same products as [`kron_into`]). One
+/// pass of `N = 3n`-wide pattern multiplies (vectorised), instead of the
+/// in-place recursion, which costs ≈ 1000 cycles per group for `3·3⁵`.
+#[inline(always)]
+fn expand3_uninit<'a>(prefix: &[f64], last: &[f64], out: &'a mut [MaybeUninit<f64>]) -> &'a [f64] {
+    #[inline(always)]
+    fn go<const N: usize>(prefix: &[f64], last: &[f64], out: &mut [MaybeUninit<f64>]) {
+        let pattern: [f64; N] = std::array::from_fn(|k| last[k / 3]);
+        for (chunk, &v) in out.chunks_exact_mut(N).zip(prefix) {
+            for (o, p) in chunk.iter_mut().zip(&pattern) {
+                o.write(v * p);
             }
         }
-        len * f.len()
     }
-    out[0].write(1.0);
-    let mut len = 1;
-    for f in factors {
-        len = times(out, len, &f[..n]);
+    let len = 3 * last.len() * prefix.len();
+    match last.len() {
+        2 => go::<6>(prefix, last, &mut out[..len]),
+        3 => go::<9>(prefix, last, &mut out[..len]),
+        4 => go::<12>(prefix, last, &mut out[..len]),
+        n => {
+            for (i, &v) in prefix.iter().enumerate() {
+                for k in 0..3 * n {
+                    out[3 * n * i + k].write(v * last[k / 3]);
+                }
+            }
+        }
     }
-    if times3 {
-        len = times(out, len, &[1.0; 3]);
-    }
-    // SAFETY: `times` initialised `out[..len]`.
+    // SAFETY: every branch initialised `out[..len]`.
     unsafe { out[..len].assume_init_ref() }
 }
 
@@ -328,34 +411,37 @@ impl Rbf {
 
     /// Outer and expanded inner vectors of one group: `S = O ⊗ I`, and
     /// `inner3[3i + j] = I[i]` matches the node-major weight layout.
+    #[inline(always)]
     fn split<'a>(
         &self,
         fs: &[[f64; MAX_CENTRES]],
         outer: &'a mut [MaybeUninit<f64>; MAX_OUTER],
         inner3: &'a mut [MaybeUninit<f64>; 3 * MAX_INNER],
     ) -> (&'a [f64], &'a [f64]) {
-        let k = INNER_DIMS.min(fs.len());
-        (kron_uninit(&fs[..fs.len() - k], self.n, false, outer), kron_uninit(&fs[fs.len() - k..], self.n, true, inner3))
+        let (fo, fi) = fs.split_at(fs.len() - INNER_DIMS.min(fs.len()));
+        let (fi, last) = fi.split_at(fi.len() - 1);
+        let mut prefix = [MaybeUninit::uninit(); MAX_OUTER];
+        let prefix = kron_uninit(fi, self.n, &mut prefix);
+        let last = &last[0][..self.n];
+        let inner3 = if self.kernel == Kernel::Avx512 { kernel::expand3_avx512(prefix, last, inner3) } else { expand3_uninit(prefix, last, inner3) };
+        (kron_uninit(fo, self.n, outer), inner3)
     }
 
     fn group_read(&self, fs: &[[f64; MAX_CENTRES]], w: &[f64], acc: &mut [f64; 12]) {
         let mut outer_buf = [MaybeUninit::uninit(); MAX_OUTER];
         let mut inner3_buf = [MaybeUninit::uninit(); 3 * MAX_INNER];
         let (outer, inner3) = self.split(fs, &mut outer_buf, &mut inner3_buf);
+        if self.kernel == Kernel::Avx512 {
+            let b = kernel::read_avx512(w, outer, inner3);
+            for j in 0..3 {
+                acc[j] += b[j];
+            }
+            return;
+        }
         for (block, &so) in w.chunks_exact(inner3.len()).zip(outer) {
-            match self.kernel {
-                Kernel::Avx512 => {
-                    let b = kernel::read_avx512(block, inner3);
-                    for j in 0..3 {
-                        acc[j] += so * b[j];
-                    }
-                }
-                k => {
-                    let b = if k == Kernel::Avx2Fma { kernel::read_fused(block, inner3) } else { kernel::read_portable(block, inner3) };
-                    for l in 0..12 {
-                        acc[l] += so * b[l];
-                    }
-                }
+            let b = if self.kernel == Kernel::Avx2Fma { kernel::read_fused(block, inner3) } else { kernel::read_portable(block, inner3) };
+            for l in 0..12 {
+                acc[l] += so * b[l];
             }
         }
     }
@@ -364,25 +450,22 @@ impl Rbf {
         let mut outer_buf = [MaybeUninit::uninit(); MAX_OUTER];
         let mut inner3_buf = [MaybeUninit::uninit(); 3 * MAX_INNER];
         let (outer, inner3) = self.split(fs, &mut outer_buf, &mut inner3_buf);
+        if self.kernel == Kernel::Avx512 {
+            let b = kernel::update_avx512(w, outer, inner3, decay, g);
+            for j in 0..3 {
+                acc[j] += b[j];
+            }
+            return;
+        }
         for (block, &so) in w.chunks_exact_mut(inner3.len()).zip(outer) {
             let gs: [f64; 12] = std::array::from_fn(|l| g[l % 3] * so);
-            match self.kernel {
-                Kernel::Avx512 => {
-                    let b = kernel::update_avx512(block, inner3, decay, [gs[0], gs[1], gs[2]]);
-                    for j in 0..3 {
-                        acc[j] += so * b[j];
-                    }
-                }
-                k => {
-                    let b = if k == Kernel::Avx2Fma {
-                        kernel::update_fused(block, inner3, decay, &gs)
-                    } else {
-                        kernel::update_portable(block, inner3, decay, &gs)
-                    };
-                    for l in 0..12 {
-                        acc[l] += so * b[l];
-                    }
-                }
+            let b = if self.kernel == Kernel::Avx2Fma {
+                kernel::update_fused(block, inner3, decay, &gs)
+            } else {
+                kernel::update_portable(block, inner3, decay, &gs)
+            };
+            for l in 0..12 {
+                acc[l] += so * b[l];
             }
         }
     }
@@ -402,6 +485,8 @@ fn fold(acc: &[f64; 12]) -> Vector3<f64> {
 /// expanded inner vector), in chunks of 24 doubles (a multiple of
 /// lcm(3, 4) = 12) so that lane `l` always holds output `l mod 3`.
 mod kernel {
+    use std::mem::MaybeUninit;
+
     trait Arith {
         fn mul_add(a: f64, b: f64, c: f64) -> f64;
     }
@@ -506,115 +591,219 @@ mod kernel {
         }
     }
 
-    /// `Σ_i w[3i + j] I[i]` (3 outputs) and, with `UPDATE`,
-    /// `w ← decay·w + gs_j I[i]`, with AVX-512F. Only called when AVX-512F
-    /// was detected (`Kernel::available`).
-    pub fn update_avx512(w: &mut [f64], inner3: &[f64], decay: f64, gs: [f64; 3]) -> [f64; 3] {
-        assert_eq!(w.len(), inner3.len());
+    /// One whole group with AVX-512F: returns `Σ_o s_o Σ_i w[o][3i + j] I[i]`
+    /// (3 outputs) and sets `w[o][3i + j] ← decay·w + (g_j s_o) I[i]`. Only
+    /// called when AVX-512F was detected (`Kernel::available`).
+    pub fn update_avx512(w: &mut [f64], outer: &[f64], inner3: &[f64], decay: f64, g: [f64; 3]) -> [f64; 3] {
+        assert_eq!(w.len(), outer.len() * inner3.len());
         #[cfg(target_arch = "x86_64")]
         {
-            // SAFETY: AVX-512F detected by the caller; `w` and `inner3` hold `w.len()` values.
-            unsafe { avx512::pass::<true>(w.as_mut_ptr(), inner3.as_ptr(), w.len(), decay, gs) }
+            // SAFETY: AVX-512F detected by the caller; `w` holds `|outer|·|inner3|` values.
+            unsafe { avx512::group::<true>(w.as_mut_ptr(), outer, inner3, decay, g) }
         }
         #[cfg(not(target_arch = "x86_64"))]
         {
-            let b = update::<Plain>(w, inner3, decay, &std::array::from_fn(|l| gs[l % 3]));
-            std::array::from_fn(|j| (0..4).map(|k| b[3 * k + j]).sum())
+            portable_group(w, outer, inner3, decay, g)
         }
     }
 
-    pub fn read_avx512(w: &[f64], inner3: &[f64]) -> [f64; 3] {
-        assert_eq!(w.len(), inner3.len());
+    /// [`super::expand3_uninit`] with AVX-512F (two masked stores per prefix
+    /// value instead of 9 scalar ones). Only called when AVX-512F was detected.
+    pub fn expand3_avx512<'a>(prefix: &[f64], last: &[f64], out: &'a mut [MaybeUninit<f64>]) -> &'a [f64] {
+        let len = 3 * last.len() * prefix.len();
+        assert!(last.len() <= 5 && len <= out.len());
         #[cfg(target_arch = "x86_64")]
         {
-            // SAFETY: as above; without UPDATE nothing is written through the pointer.
-            unsafe { avx512::pass::<false>(w.as_ptr() as *mut f64, inner3.as_ptr(), w.len(), 1.0, [0.0; 3]) }
+            // SAFETY: AVX-512F detected by the caller; `out` holds `len` values; they are initialised then.
+            unsafe {
+                avx512::expand3(prefix, last, out.as_mut_ptr() as *mut f64);
+                out[..len].assume_init_ref()
+            }
         }
         #[cfg(not(target_arch = "x86_64"))]
         {
-            let b = read::<Plain>(w, inner3);
-            std::array::from_fn(|j| (0..4).map(|k| b[3 * k + j]).sum())
+            super::expand3_uninit(prefix, last, out)
         }
+    }
+
+    /// `update_avx512` without the update.
+    pub fn read_avx512(w: &[f64], outer: &[f64], inner3: &[f64]) -> [f64; 3] {
+        assert_eq!(w.len(), outer.len() * inner3.len());
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: as above; without UPDATE nothing is written through the pointer.
+            unsafe { avx512::group::<false>(w.as_ptr() as *mut f64, outer, inner3, 1.0, [0.0; 3]) }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            portable_group(&mut w.to_vec(), outer, inner3, 1.0, [0.0; 3])
+        }
+    }
+
+    #[cfg(not(target_arch = "x86_64"))]
+    fn portable_group(w: &mut [f64], outer: &[f64], inner3: &[f64], decay: f64, g: [f64; 3]) -> [f64; 3] {
+        let mut out = [0.0; 3];
+        for (block, &so) in w.chunks_exact_mut(inner3.len()).zip(outer) {
+            let b = update::<Plain>(block, inner3, decay, &std::array::from_fn(|l| g[l % 3] * so));
+            for l in 0..12 {
+                out[l % 3] += so * b[l];
+            }
+        }
+        out
     }
 
     #[cfg(target_arch = "x86_64")]
     mod avx512 {
         use std::arch::x86_64::*;
 
-        /// Gains of a vector whose first weight `e` has `e mod 3 = r`: lane
-        /// `m` holds output `(r + m) mod 3`.
+        /// Lane `m` of a vector whose first weight `e` has `e mod 3 = r` holds
+        /// output `(r + m) mod 3`: the 3 patterns of `g`.
         #[inline]
         #[target_feature(enable = "avx512f")]
-        unsafe fn gains(gs: [f64; 3], r: usize) -> __m512d {
-            let a: [f64; 8] = std::array::from_fn(|m| gs[(r + m) % 3]);
-            _mm512_loadu_pd(a.as_ptr())
+        unsafe fn patterns(g: [f64; 3]) -> [__m512d; 3] {
+            std::array::from_fn(|r| {
+                let a: [f64; 8] = std::array::from_fn(|m| g[(r + m) % 3]);
+                _mm512_loadu_pd(a.as_ptr())
+            })
         }
 
-        /// Add the lanes of an accumulator of pattern `r` to the outputs.
-        #[inline]
-        #[target_feature(enable = "avx512f")]
-        unsafe fn fold(acc: __m512d, r: usize, out: &mut [f64; 3]) {
-            let mut a = [0.0; 8];
-            _mm512_storeu_pd(a.as_mut_ptr(), acc);
-            for (m, x) in a.iter().enumerate() {
-                out[(r + m) % 3] += x;
-            }
-        }
-
-        /// One block of `len` weights at `w` (inner vector at `inner3`).
-        /// Head: masked, up to the next 64-byte boundary of `w`; body: 6
-        /// aligned vectors (48 weights) per iteration; tail: masked vectors.
+        /// `out[N·i + k] = prefix[i]·last[k / 3]`, `N = 3·|last|` ≤ 16.
         ///
         /// # Safety
-        /// AVX-512F available; `w` and `inner3` valid for `len` values
-        /// (`w` writable if `UPDATE`), `w` 8-byte aligned.
+        /// AVX-512F available; `out` writable for `N·|prefix|` values.
         #[target_feature(enable = "avx512f")]
-        pub unsafe fn pass<const UPDATE: bool>(w: *mut f64, inner3: *const f64, len: usize, decay: f64, gs: [f64; 3]) -> [f64; 3] {
-            let dv = _mm512_set1_pd(decay);
-            let mut out = [0.0; 3];
-            let head = (((w as usize).wrapping_neg() % 64) / 8).min(len);
-            if head > 0 {
-                let m = ((1u32 << head) - 1) as __mmask8;
-                let x = _mm512_maskz_loadu_pd(m, w);
-                let s = _mm512_maskz_loadu_pd(m, inner3);
-                fold(_mm512_mul_pd(x, s), 0, &mut out);
-                if UPDATE {
-                    _mm512_mask_storeu_pd(w, m, _mm512_fmadd_pd(gains(gs, 0), s, _mm512_mul_pd(dv, x)));
-                }
+        pub unsafe fn expand3(prefix: &[f64], last: &[f64], out: *mut f64) {
+            let n = 3 * last.len();
+            let pattern: [f64; 16] = std::array::from_fn(|k| if k < n { last[k / 3] } else { 0.0 });
+            let (p0, p1) = (_mm512_loadu_pd(pattern.as_ptr()), _mm512_loadu_pd(pattern.as_ptr().add(8)));
+            let m0 = ((1u32 << n.min(8)) - 1) as __mmask8;
+            let m1 = ((1u32 << n.saturating_sub(8)) - 1) as __mmask8;
+            for (i, &v) in prefix.iter().enumerate() {
+                let v = _mm512_set1_pd(v);
+                let o = out.add(n * i);
+                _mm512_mask_storeu_pd(o, m0, _mm512_mul_pd(v, p0));
+                _mm512_mask_storeu_pd(o.wrapping_add(8), m1, _mm512_mul_pd(v, p1));
             }
-            // Vector k after the head starts at weight head + 8k: pattern
-            // (head + 2k) mod 3, which repeats every 3 vectors.
-            let r = [head % 3, (head + 2) % 3, (head + 1) % 3];
-            let g = [gains(gs, r[0]), gains(gs, r[1]), gains(gs, r[2])];
+        }
+
+        /// Software prefetch distance (bytes ahead of the loads of `w`): the
+        /// L2 streamer alone leaves ≈ 10 % of the L2 bandwidth unused here.
+        const PREFETCH: usize = 2048;
+
+        /// One vector of 8 weights at `p` against the inner values at `s`:
+        /// `acc += w·s`; with `UPDATE`, `w ← fma(g, s, d·w)`. Lanes outside
+        /// `mask` are neither read nor written.
+        #[inline]
+        #[target_feature(enable = "avx512f")]
+        unsafe fn masked<const UPDATE: bool>(p: *mut f64, s: *const f64, mask: __mmask8, g: __m512d, d: __m512d, acc: &mut __m512d) {
+            let x = _mm512_maskz_loadu_pd(mask, p);
+            let s = _mm512_maskz_loadu_pd(mask, s);
+            *acc = _mm512_fmadd_pd(x, s, *acc);
+            if UPDATE {
+                _mm512_mask_storeu_pd(p, mask, _mm512_fmadd_pd(g, s, _mm512_mul_pd(d, x)));
+            }
+        }
+
+        /// As `masked`, all 8 lanes, `p` 64-byte aligned.
+        #[inline]
+        #[target_feature(enable = "avx512f")]
+        unsafe fn aligned<const UPDATE: bool>(p: *mut f64, s: *const f64, g: __m512d, d: __m512d, acc: &mut __m512d) {
+            let x = _mm512_load_pd(p);
+            let s = _mm512_loadu_pd(s);
+            *acc = _mm512_fmadd_pd(x, s, *acc);
+            if UPDATE {
+                _mm512_store_pd(p, _mm512_fmadd_pd(g, s, _mm512_mul_pd(d, x)));
+            }
+        }
+
+        /// The part of one block from its first 64-byte boundary (`head`
+        /// weights in, `head mod 3 = R`) to its end: 6 aligned vectors (48
+        /// weights) per iteration, then 3 more, then 3 masked ones. Vector k
+        /// starts at weight `head + 8k`, so it has the lane pattern
+        /// `(R + 2k) mod 3` (see `patterns`); `R` is a constant so that
+        /// every accumulator stays in a register. Returns the sums per
+        /// pattern (`[r]` = pattern `r`).
+        #[inline]
+        #[target_feature(enable = "avx512f")]
+        unsafe fn block<const UPDATE: bool, const R: usize>(
+            wb: *mut f64,
+            ip: *const f64,
+            len: usize,
+            head: usize,
+            gs: &[__m512d; 3],
+            d: __m512d,
+        ) -> [__m512d; 3] {
+            let g = [gs[R], gs[(R + 2) % 3], gs[(R + 1) % 3]];
             let mut acc = [_mm512_setzero_pd(); 6];
             let mut e = head;
             while e + 48 <= len {
                 for k in 0..6 {
-                    let p = w.add(e + 8 * k);
-                    let x = _mm512_load_pd(p);
-                    let s = _mm512_loadu_pd(inner3.add(e + 8 * k));
-                    acc[k] = _mm512_fmadd_pd(x, s, acc[k]);
-                    if UPDATE {
-                        _mm512_store_pd(p, _mm512_fmadd_pd(g[k % 3], s, _mm512_mul_pd(dv, x)));
-                    }
+                    _mm_prefetch::<_MM_HINT_T0>((wb.add(e + 8 * k) as *const i8).wrapping_add(PREFETCH));
+                }
+                for k in 0..6 {
+                    aligned::<UPDATE>(wb.add(e + 8 * k), ip.add(e + 8 * k), g[k % 3], d, &mut acc[k]);
                 }
                 e += 48;
             }
-            let mut k = 0;
-            while e < len {
-                let m = ((1u32 << (len - e).min(8)) - 1) as __mmask8;
-                let p = w.add(e);
-                let x = _mm512_maskz_loadu_pd(m, p);
-                let s = _mm512_maskz_loadu_pd(m, inner3.add(e));
-                acc[k] = _mm512_fmadd_pd(x, s, acc[k]);
-                if UPDATE {
-                    _mm512_mask_storeu_pd(p, m, _mm512_fmadd_pd(g[k % 3], s, _mm512_mul_pd(dv, x)));
+            if e + 24 <= len {
+                for k in 0..3 {
+                    aligned::<UPDATE>(wb.add(e + 8 * k), ip.add(e + 8 * k), g[k], d, &mut acc[k]);
                 }
-                e += 8;
-                k += 1;
+                e += 24;
             }
             for k in 0..3 {
-                fold(_mm512_add_pd(acc[k], acc[k + 3]), r[k], &mut out);
+                let lanes = len.saturating_sub(e + 8 * k).min(8);
+                let mask = ((1u32 << lanes) - 1) as __mmask8;
+                masked::<UPDATE>(wb.wrapping_add(e + 8 * k), ip.wrapping_add(e + 8 * k), mask, g[k], d, &mut acc[k + 3]);
+            }
+            let mut out = [_mm512_setzero_pd(); 3];
+            out[R] = _mm512_add_pd(acc[0], acc[3]);
+            out[(R + 2) % 3] = _mm512_add_pd(acc[1], acc[4]);
+            out[(R + 1) % 3] = _mm512_add_pd(acc[2], acc[5]);
+            out
+        }
+
+        /// The blocks `o` of `|inner3|` weights at `w`. Per block: a masked
+        /// head up to the next 64-byte boundary of `w` (lane pattern 0), then
+        /// `block`. The block sums are accumulated (× `s_o`) per lane
+        /// pattern and folded once at the end.
+        ///
+        /// # Safety
+        /// AVX-512F available; `w` valid (writable if `UPDATE`) for
+        /// `|outer|·|inner3|` values and 8-byte aligned.
+        #[target_feature(enable = "avx512f")]
+        pub unsafe fn group<const UPDATE: bool>(w: *mut f64, outer: &[f64], inner3: &[f64], decay: f64, g: [f64; 3]) -> [f64; 3] {
+            let len = inner3.len();
+            let ip = inner3.as_ptr();
+            let d = _mm512_set1_pd(decay);
+            let base = patterns(g);
+            // total[r]: Σ_o s_o (block sums of lane pattern r).
+            let mut total = [_mm512_setzero_pd(); 3];
+            for (o, &so) in outer.iter().enumerate() {
+                let wb = w.add(o * len);
+                let sv = _mm512_set1_pd(so);
+                // g_j·s_o, as the scalar product of the other kernels.
+                let gs = [_mm512_mul_pd(base[0], sv), _mm512_mul_pd(base[1], sv), _mm512_mul_pd(base[2], sv)];
+                let head = (((wb as usize).wrapping_neg() % 64) / 8).min(len);
+                let mut head_sum = _mm512_setzero_pd();
+                masked::<UPDATE>(wb, ip, ((1u32 << head) - 1) as __mmask8, gs[0], d, &mut head_sum);
+                let mut b = match head % 3 {
+                    0 => block::<UPDATE, 0>(wb, ip, len, head, &gs, d),
+                    1 => block::<UPDATE, 1>(wb, ip, len, head, &gs, d),
+                    _ => block::<UPDATE, 2>(wb, ip, len, head, &gs, d),
+                };
+                b[0] = _mm512_add_pd(b[0], head_sum);
+                for r in 0..3 {
+                    total[r] = _mm512_fmadd_pd(sv, b[r], total[r]);
+                }
+            }
+            let mut out = [0.0; 3];
+            for (r, t) in total.iter().enumerate() {
+                let mut a = [0.0; 8];
+                _mm512_storeu_pd(a.as_mut_ptr(), *t);
+                for (m, x) in a.iter().enumerate() {
+                    out[(r + m) % 3] += x;
+                }
             }
             out
         }

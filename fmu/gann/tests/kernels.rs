@@ -45,9 +45,15 @@ fn every_kernel_matches_the_explicit_regressor_at_every_alignment() {
                 buf[offset..offset + l].copy_from_slice(&w0);
                 let w = &mut buf[offset..offset + l];
                 let read = r.output(&f, w);
-                assert!((read - expect_f).norm() < 1e-12 * expect_f.norm().max(1.0), "{kernel:?} n={centres} +{offset}: {read} vs {expect_f}");
+                assert!(
+                    (read - expect_f).norm() < 1e-12 * expect_f.norm().max(1.0),
+                    "{kernel:?} n={centres} +{offset}: {read} vs {expect_f}"
+                );
                 let got = r.output_and_update(&f, w, decay, &gain);
-                assert!((got - expect_f).norm() < 1e-12 * expect_f.norm().max(1.0), "{kernel:?} n={centres} +{offset}: {got} vs {expect_f}");
+                assert!(
+                    (got - expect_f).norm() < 1e-12 * expect_f.norm().max(1.0),
+                    "{kernel:?} n={centres} +{offset}: {got} vs {expect_f}"
+                );
                 let d = w.iter().zip(&expect_w).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
                 assert!(d < 1e-15, "{kernel:?} n={centres} +{offset}: weights off by {d}");
                 assert!(buf[..offset].iter().chain(&buf[offset + l..]).all(|&x| x == 0.0), "{kernel:?} wrote outside the slice");
@@ -98,4 +104,23 @@ fn closed_loop_steps_agree_across_kernels() {
         let scale = w0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         assert!(d <= 1e-10 * scale.max(1e-300), "{k0:?} vs {k:?}: weights differ by {d} (max |w| {scale})");
     }
+}
+
+#[test]
+fn weights_start_a_cache_line_so_that_runs_do_not_depend_on_the_allocator() {
+    // The AVX-512 kernel's summation order follows the cache lines of the weights.
+    let mut c = Controller::new(Params::default()).unwrap();
+    let clone = c.clone();
+    for arm in [Arm::Left, Arm::Right] {
+        assert_eq!(c.weights(arm).as_ptr() as usize % 64, 0);
+        assert_eq!(clone.weights(arm).as_ptr() as usize % 64, 0);
+    }
+    let w: Vec<f64> = (0..c.rbf().weight_len()).map(|k| (k % 17) as f64 * 1e-3).collect();
+    c.set_weights(Arm::Left, &w).unwrap();
+    assert_eq!(c.weights(Arm::Left), &w[..]);
+    c.restore(c.dynamic_state(), |l, r| {
+        l.fill(0.5);
+        r.copy_from_slice(&w);
+    });
+    assert!(c.weights(Arm::Left).iter().all(|&x| x == 0.5) && c.weights(Arm::Right) == &w[..]);
 }
