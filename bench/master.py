@@ -35,6 +35,7 @@ from functools import wraps
 from pathlib import Path
 
 import numpy as np
+from tqdm import tqdm
 from fmpy import calloc, extract, free, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.logging import addLoggerProxy
@@ -253,7 +254,7 @@ class Slave:
             self.warnings += 1
             if self.warnings <= MAX_PRINTED_WARNINGS:
                 suffix = " (further warnings are counted, not printed)" if self.warnings == MAX_PRINTED_WARNINGS else ""
-                print(f"{self.name}: {entry}{suffix}", file=sys.stderr)
+                tqdm.write(f"{self.name}: {entry}{suffix}", file=sys.stderr)  # keeps a progress bar intact
 
     def _instantiate(self, logging_on: bool) -> None:
         _LIVE[self.name.encode()] = self
