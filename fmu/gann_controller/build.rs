@@ -87,6 +87,8 @@ fn main() {
     let table = builder::build();
     let mut out = String::from("// Written by fmu/gann_controller/build.rs from src/builder.rs: do not edit.\n\n");
     writeln!(out, "/// The variables, value reference = index.").unwrap();
+    // Exact start values such as π/4 print as digits, which clippy would flag.
+    out.push_str("#[allow(clippy::approx_constant)]\n");
     writeln!(out, "pub static VARIABLES: [fmi2::Variable; {}] = [", table.vars.len()).unwrap();
     for v in &table.vars {
         write_variable(&mut out, v);

@@ -103,7 +103,7 @@ pub static VARIABLES: [Variable; 62] = [
     output("energy", "J", "Kinetic energy of arms and object plus elastic energy of the grasps"),
     param("object.x0", 0.55, "m", None, None, "Initial object position x; joints start at its inverse kinematics"),
     param("object.y0", 0.2, "m", None, None, "Initial object position y"),
-    param("object.theta0", 0.2, "rad", Some(-3.141592653589793), Some(3.141592653589793), "Initial object heading"),
+    param("object.theta0", 0.2, "rad", Some(-std::f64::consts::PI), Some(std::f64::consts::PI), "Initial object heading"),
     param("object.mass", 0.1, "kg", POS, None, "Object mass (M_o of eq. (3)), > 0"),
     param("object.inertia", 1.06e-4, "kg.m2", POS, None, "Object inertia about z (M_o of eq. (3)), > 0"),
     param("grasp.k_lin", 2000.0, "N/m", POS, None, "Grasp translational stiffness, > 0"),

@@ -15,6 +15,7 @@ pub const BAXTER_JOINT_DAMPING: f64 = 0.7;
 
 /// `side = +1` for the left arm, `-1` for the right arm: the right arm is the
 /// left arm mirrored about the x axis.
+#[allow(clippy::approx_constant)] // -1.5708 is the URDF's w1 limit as published, not π/2
 fn baxter_arm(side: f64) -> PlanarArm {
     PlanarArm {
         base: Vector2::new(0.064027, side * 0.259027),
