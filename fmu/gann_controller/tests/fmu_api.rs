@@ -14,9 +14,8 @@ fn vr(first: usize, n: usize) -> Vec<fmi2ValueReference> {
     (first..first + n).map(|v| v as fmi2ValueReference).collect()
 }
 
-#[test]
-fn c_api_round_trip() {
-    let l = layout();
+/// An instance without logger, through the C API.
+fn instantiate() -> fmi2Component {
     let callbacks = fmi2CallbackFunctions {
         logger: None,
         allocateMemory: None,
@@ -25,8 +24,15 @@ fn c_api_round_trip() {
         componentEnvironment: null_mut(),
     };
     let guid = std::ffi::CString::new(<Gc as Model>::GUID).unwrap();
+    // The layer copies what it needs from the callbacks; they may go out of scope.
+    unsafe { fmi2Instantiate(c"ctrl".as_ptr(), fmi2CoSimulation, guid.as_ptr(), null(), &callbacks, 0, 0) }
+}
+
+#[test]
+fn c_api_round_trip() {
+    let l = layout();
     unsafe {
-        let c = fmi2Instantiate(c"ctrl".as_ptr(), fmi2CoSimulation, guid.as_ptr(), null(), &callbacks, 0, 0);
+        let c = instantiate();
         assert!(!c.is_null());
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 1.0), fmi2OK);
         assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
@@ -98,16 +104,8 @@ fn c_api_round_trip() {
 #[test]
 fn bad_parameter_fails_exit_initialization_with_its_name() {
     let l = layout();
-    let callbacks = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    };
-    let guid = std::ffi::CString::new(<Gc as Model>::GUID).unwrap();
     unsafe {
-        let c = fmi2Instantiate(c"ctrl".as_ptr(), fmi2CoSimulation, guid.as_ptr(), null(), &callbacks, 0, 0);
+        let c = instantiate();
         fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
         fmi2EnterInitializationMode(c);
         let bad = [0.5];

@@ -11,13 +11,18 @@ use std::ptr::null_mut;
 /// An Euler run with a nontrivial state at t = 0.5.
 fn halfway() -> Fmu {
     let fmu = Fmu::new(false);
+    run_halfway(&fmu);
+    fmu
+}
+
+/// From instantiated: parameters, setup, initialization and 10 steps of 0.05 s.
+fn run_halfway(fmu: &Fmu) {
     assert_eq!(fmu.set_real(T, 0.3), OK);
     assert_eq!(fmu.set_integer(N, 3), OK);
     assert_eq!(fmu.set_real(U, 1.0), OK);
     assert_eq!(fmu.setup(0.0, Some(2.0)), OK);
     fmu.initialize();
     fmu.run(0.05, 10);
-    fmu
 }
 
 /// The rest of a run after [`halfway`], with an input change.
@@ -211,12 +216,7 @@ fn reset_gives_the_same_run_again() {
     assert_eq!(unsafe { fmi2EnterInitializationMode(fmu.c) }, OK);
     assert_eq!(fmu.get_real(T), 1.0, "start values are back");
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
-    assert_eq!(fmu.set_real(T, 0.3), OK);
-    assert_eq!(fmu.set_integer(N, 3), OK);
-    assert_eq!(fmu.set_real(U, 1.0), OK);
-    assert_eq!(fmu.setup(0.0, Some(2.0)), OK);
-    fmu.initialize();
-    fmu.run(0.05, 10);
+    run_halfway(&fmu);
     assert_eq!(finish(&fmu), first);
     assert!(
         fmu.messages()
