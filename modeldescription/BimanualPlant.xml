@@ -1,21 +1,21 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BimanualPlant" guid="{5b0c7a3e-9d41-4a8e-b2f6-1c3d9e7a5f02}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" generationTool="fmi2-rs" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BimanualPlant" guid="{2bd2d05c-0b1c-7b62-1566-ad0d3580351f}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" author="The GANN bimanual FMU developers" version="0.1.0" copyright="Copyright (c) the GANN bimanual FMU developers" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BimanualPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
     <Unit name="rad"><BaseUnit rad="1"/></Unit>
     <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
     <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="kg.m2"><BaseUnit kg="1" m="2"/></Unit>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="J"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
     <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
     <Unit name="N.m/rad"><BaseUnit kg="1" m="2" s="-2" rad="-1"/></Unit>
     <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
-    <Unit name="kg"><BaseUnit kg="1"/></Unit>
-    <Unit name="kg.m2"><BaseUnit kg="1" m="2"/></Unit>
-    <Unit name="s"><BaseUnit s="1"/></Unit>
-    <Unit name="J"><BaseUnit kg="1" m="2" s="-2"/></Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Why a call returned fmi2Error or fmi2Fatal (always reported)"/>
@@ -98,22 +98,22 @@
     <ScalarVariable name="object.omega" valueReference="23" description="True object angular velocity about z" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="left.f[1]" valueReference="24" description="Internal force f_1 = (F_oe,1 - F_oe,2)/2, eq. (5), x component" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="left.f[1]" valueReference="24" description="Internal force f_1 = (F_oe,1 - F_oe,2)/2 of eq. (5), x force (N, N, N.m)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="left.f[2]" valueReference="25" description="Internal force f_1, y component" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="left.f[2]" valueReference="25" description="Internal force f_1 = (F_oe,1 - F_oe,2)/2 of eq. (5), y force (N, N, N.m)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="left.f[3]" valueReference="26" description="Internal force f_1, moment about z at the object origin" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="left.f[3]" valueReference="26" description="Internal force f_1 = (F_oe,1 - F_oe,2)/2 of eq. (5), moment about z at the object origin (N, N, N.m)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="right.f[1]" valueReference="27" description="Internal force f_2 = -f_1, x component" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="right.f[1]" valueReference="27" description="Internal force f_2 = -f_1, x force (N, N, N.m)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="right.f[2]" valueReference="28" description="Internal force f_2, y component" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="right.f[2]" valueReference="28" description="Internal force f_2 = -f_1, y force (N, N, N.m)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="right.f[3]" valueReference="29" description="Internal force f_2, moment about z at the object origin" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="right.f[3]" valueReference="29" description="Internal force f_2 = -f_1, moment about z at the object origin (N, N, N.m)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <ScalarVariable name="left.tau_applied[1]" valueReference="30" description="Torque applied at left s0 after saturation" causality="output" variability="continuous" initial="calculated">
@@ -176,10 +176,10 @@
     <ScalarVariable name="friction.coulomb[1]" valueReference="49" description="Coulomb friction tau_c of s0: tau_c tanh(qd/v_coulomb)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="friction.coulomb[2]" valueReference="50" description="Coulomb friction tau_c of e1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="friction.coulomb[2]" valueReference="50" description="Coulomb friction tau_c of e1: tau_c tanh(qd/v_coulomb)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="friction.coulomb[3]" valueReference="51" description="Coulomb friction tau_c of w1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="friction.coulomb[3]" valueReference="51" description="Coulomb friction tau_c of w1: tau_c tanh(qd/v_coulomb)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0" start="0.3"/>
     </ScalarVariable>
     <ScalarVariable name="friction.v_coulomb" valueReference="52" description="Velocity scale of the smoothed Coulomb friction, &gt; 0" causality="parameter" variability="fixed" initial="exact">
@@ -239,46 +239,46 @@
       <Unknown index="28" dependencies=""/>
       <Unknown index="29" dependencies=""/>
       <Unknown index="30" dependencies=""/>
-      <Unknown index="31" dependencies=""/>
-      <Unknown index="32" dependencies=""/>
-      <Unknown index="33" dependencies=""/>
-      <Unknown index="34" dependencies=""/>
-      <Unknown index="35" dependencies=""/>
-      <Unknown index="36" dependencies=""/>
+      <Unknown index="31" dependencies="1"/>
+      <Unknown index="32" dependencies="2"/>
+      <Unknown index="33" dependencies="3"/>
+      <Unknown index="34" dependencies="4"/>
+      <Unknown index="35" dependencies="5"/>
+      <Unknown index="36" dependencies="6"/>
       <Unknown index="37" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
-      <Unknown index="15"/>
-      <Unknown index="16"/>
-      <Unknown index="17"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
+      <Unknown index="17" dependencies=""/>
+      <Unknown index="18" dependencies=""/>
+      <Unknown index="19" dependencies=""/>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies="1"/>
+      <Unknown index="32" dependencies="2"/>
+      <Unknown index="33" dependencies="3"/>
+      <Unknown index="34" dependencies="4"/>
+      <Unknown index="35" dependencies="5"/>
+      <Unknown index="36" dependencies="6"/>
+      <Unknown index="37" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{fac6f4ce-fdac-44aa-911a-ec51a2526177}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" generationTool="fmi2-rs" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{677a4490-069b-4876-3e4d-a9208b98509a}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU developers" version="0.1.0" copyright="Copyright (c) the GANN bimanual FMU developers" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GannController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -13,6 +13,9 @@
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
+    <Unit name="N.m.s2/rad"><BaseUnit kg="1" m="2" rad="-1"/></Unit>
+    <Unit name="N.m.s2/rad2"><BaseUnit kg="1" m="2" rad="-2"/></Unit>
+    <Unit name="N.m.rad/s"><BaseUnit kg="1" m="2" s="-3" rad="1"/></Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Why a call returned fmi2Error or fmi2Fatal (always reported)"/>
@@ -59,31 +62,31 @@
     <ScalarVariable name="right.qd[3]" valueReference="11" description="Measured velocity of the right w1, a component of dq_2/dt, sampled at the communication point" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="xd[1]" valueReference="12" description="Desired object pose x_d, eq. (45), x" causality="input" variability="continuous">
+    <ScalarVariable name="xd[1]" valueReference="12" description="Desired object pose x_d, eq. (45), x (m, m, rad)" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="xd[2]" valueReference="13" description="Desired object pose x_d, eq. (45), y" causality="input" variability="continuous">
+    <ScalarVariable name="xd[2]" valueReference="13" description="Desired object pose x_d, eq. (45), y (m, m, rad)" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="xd[3]" valueReference="14" description="Desired object pose x_d, eq. (45), theta" causality="input" variability="continuous">
+    <ScalarVariable name="xd[3]" valueReference="14" description="Desired object pose x_d, eq. (45), theta (m, m, rad)" causality="input" variability="continuous">
       <Real unit="rad" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="xd_dot[1]" valueReference="15" description="Desired object velocity dx_d/dt (analytic), x" causality="input" variability="continuous">
+    <ScalarVariable name="xd_dot[1]" valueReference="15" description="Desired object velocity dx_d/dt (analytic), x (m/s, m/s, rad/s)" causality="input" variability="continuous">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="xd_dot[2]" valueReference="16" description="Desired object velocity dx_d/dt (analytic), y" causality="input" variability="continuous">
+    <ScalarVariable name="xd_dot[2]" valueReference="16" description="Desired object velocity dx_d/dt (analytic), y (m/s, m/s, rad/s)" causality="input" variability="continuous">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="xd_dot[3]" valueReference="17" description="Desired object velocity dx_d/dt (analytic), theta" causality="input" variability="continuous">
+    <ScalarVariable name="xd_dot[3]" valueReference="17" description="Desired object velocity dx_d/dt (analytic), theta (m/s, m/s, rad/s)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="xd_ddot[1]" valueReference="18" description="Desired object acceleration d2x_d/dt2 (analytic), x" causality="input" variability="continuous">
+    <ScalarVariable name="xd_ddot[1]" valueReference="18" description="Desired object acceleration d2x_d/dt2 (analytic), x (m/s2, m/s2, rad/s2)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="xd_ddot[2]" valueReference="19" description="Desired object acceleration d2x_d/dt2 (analytic), y" causality="input" variability="continuous">
+    <ScalarVariable name="xd_ddot[2]" valueReference="19" description="Desired object acceleration d2x_d/dt2 (analytic), y (m/s2, m/s2, rad/s2)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="xd_ddot[3]" valueReference="20" description="Desired object acceleration d2x_d/dt2 (analytic), theta" causality="input" variability="continuous">
+    <ScalarVariable name="xd_ddot[3]" valueReference="20" description="Desired object acceleration d2x_d/dt2 (analytic), theta (m/s2, m/s2, rad/s2)" causality="input" variability="continuous">
       <Real unit="rad/s2" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="left.tau[1]" valueReference="21" description="Joint torque tau_1 of the control law eq. (32), left s0, saturated to +-tau_max; computed from the inputs at t, held over [t, t+h)" causality="output" variability="continuous" initial="calculated">
@@ -104,31 +107,31 @@
     <ScalarVariable name="right.tau[3]" valueReference="26" description="Joint torque tau_2 of the control law eq. (32), right w1, saturated to +-tau_max; computed from the inputs at t, held over [t, t+h)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="e[1]" valueReference="27" description="Tracking error e = xhat - x_d, eq. (8), x" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="e[1]" valueReference="27" description="Tracking error e = xhat - x_d, eq. (8), x (m, m, rad)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="e[2]" valueReference="28" description="Tracking error e = xhat - x_d, eq. (8), y" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="e[2]" valueReference="28" description="Tracking error e = xhat - x_d, eq. (8), y (m, m, rad)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="e[3]" valueReference="29" description="Tracking error e = xhat - x_d, eq. (8), theta" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="e[3]" valueReference="29" description="Tracking error e = xhat - x_d, eq. (8), theta (m, m, rad)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="bound_lower[1]" valueReference="30" description="Lower funnel bound phi_a = -beta1 phi, eq. (9), x" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bound_lower[1]" valueReference="30" description="Lower funnel bound phi_a = -beta1 phi, eq. (9), x (m, m, rad)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="bound_lower[2]" valueReference="31" description="Lower funnel bound phi_a = -beta1 phi, eq. (9), y" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bound_lower[2]" valueReference="31" description="Lower funnel bound phi_a = -beta1 phi, eq. (9), y (m, m, rad)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="bound_lower[3]" valueReference="32" description="Lower funnel bound phi_a = -beta1 phi, eq. (9), theta" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bound_lower[3]" valueReference="32" description="Lower funnel bound phi_a = -beta1 phi, eq. (9), theta (m, m, rad)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="bound_upper[1]" valueReference="33" description="Upper funnel bound phi_b = beta2 phi, eq. (9), x" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bound_upper[1]" valueReference="33" description="Upper funnel bound phi_b = beta2 phi, eq. (9), x (m, m, rad)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="bound_upper[2]" valueReference="34" description="Upper funnel bound phi_b = beta2 phi, eq. (9), y" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bound_upper[2]" valueReference="34" description="Upper funnel bound phi_b = beta2 phi, eq. (9), y (m, m, rad)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="bound_upper[3]" valueReference="35" description="Upper funnel bound phi_b = beta2 phi, eq. (9), theta" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bound_upper[3]" valueReference="35" description="Upper funnel bound phi_b = beta2 phi, eq. (9), theta (m, m, rad)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
     <ScalarVariable name="xi[1]" valueReference="36" description="Transformed error xi, eqs. (10)-(11), x: e/phi_b if e &gt;= 0 else e/phi_a; &gt;= 1 outside the funnel (reported unclamped)" causality="output" variability="continuous" initial="calculated">
@@ -140,38 +143,38 @@
     <ScalarVariable name="xi[3]" valueReference="38" description="Transformed error xi, eqs. (10)-(11), theta: e/phi_b if e &gt;= 0 else e/phi_a; &gt;= 1 outside the funnel (reported unclamped)" causality="output" variability="continuous" initial="calculated">
       <Real min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="xhat[1]" valueReference="39" description="Object pose estimate xhat = (p_1(q_1) + p_2(q_2))/2 from the rigid-grasp kinematics eq. (1), x" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="xhat[1]" valueReference="39" description="Object pose estimate xhat = (p_1(q_1) + p_2(q_2))/2 from the rigid-grasp kinematics eq. (1), x (m, m, rad)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="xhat[2]" valueReference="40" description="Object pose estimate xhat = (p_1(q_1) + p_2(q_2))/2 from the rigid-grasp kinematics eq. (1), y" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="xhat[2]" valueReference="40" description="Object pose estimate xhat = (p_1(q_1) + p_2(q_2))/2 from the rigid-grasp kinematics eq. (1), y (m, m, rad)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="xhat[3]" valueReference="41" description="Object pose estimate xhat = (p_1(q_1) + p_2(q_2))/2 from the rigid-grasp kinematics eq. (1), theta" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="xhat[3]" valueReference="41" description="Object pose estimate xhat = (p_1(q_1) + p_2(q_2))/2 from the rigid-grasp kinematics eq. (1), theta (m, m, rad)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
     <ScalarVariable name="left.switch_weight" valueReference="42" description="Switching weight M_1 of eq. (30) (Q_1 = M_1 I): 1 inside the NN region, 0 outside, left arm" causality="output" variability="continuous" initial="calculated">
       <Real min="0" max="1"/>
     </ScalarVariable>
     <ScalarVariable name="left.weight_norm[1]" valueReference="43" description="Norm of the NN weight column ||W_1,j|| of eq. (34) for joint s0 of the left arm, after the step&apos;s update" causality="output" variability="continuous" initial="calculated">
-      <Real min="0"/>
+      <Real unit="N.m" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="left.weight_norm[2]" valueReference="44" description="Norm of the NN weight column ||W_1,j|| of eq. (34) for joint e1 of the left arm, after the step&apos;s update" causality="output" variability="continuous" initial="calculated">
-      <Real min="0"/>
+      <Real unit="N.m" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="left.weight_norm[3]" valueReference="45" description="Norm of the NN weight column ||W_1,j|| of eq. (34) for joint w1 of the left arm, after the step&apos;s update" causality="output" variability="continuous" initial="calculated">
-      <Real min="0"/>
+      <Real unit="N.m" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="right.switch_weight" valueReference="46" description="Switching weight M_2 of eq. (30) (Q_2 = M_2 I): 1 inside the NN region, 0 outside, right arm" causality="output" variability="continuous" initial="calculated">
       <Real min="0" max="1"/>
     </ScalarVariable>
     <ScalarVariable name="right.weight_norm[1]" valueReference="47" description="Norm of the NN weight column ||W_2,j|| of eq. (34) for joint s0 of the right arm, after the step&apos;s update" causality="output" variability="continuous" initial="calculated">
-      <Real min="0"/>
+      <Real unit="N.m" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="right.weight_norm[2]" valueReference="48" description="Norm of the NN weight column ||W_2,j|| of eq. (34) for joint e1 of the right arm, after the step&apos;s update" causality="output" variability="continuous" initial="calculated">
-      <Real min="0"/>
+      <Real unit="N.m" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="right.weight_norm[3]" valueReference="49" description="Norm of the NN weight column ||W_2,j|| of eq. (34) for joint w1 of the right arm, after the step&apos;s update" causality="output" variability="continuous" initial="calculated">
-      <Real min="0"/>
+      <Real unit="N.m" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="outside_funnel" valueReference="50" description="Some xi_k &gt;= 1: the error is outside the funnel (P of eq. (15) uses xi clamped to xi_max; one warning per exit)" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
@@ -224,22 +227,22 @@
     <ScalarVariable name="right.K2[3]" valueReference="66" description="K_22 diagonal, eq. (32), right w1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0" start="1.2"/>
     </ScalarVariable>
-    <ScalarVariable name="rho0[1]" valueReference="67" description="rho_0 of the performance function phi, eq. (9), x" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rho0[1]" valueReference="67" description="rho_0 of the performance function phi, eq. (9), x (m, m, rad)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.2"/>
     </ScalarVariable>
-    <ScalarVariable name="rho0[2]" valueReference="68" description="rho_0 of the performance function phi, eq. (9), y" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rho0[2]" valueReference="68" description="rho_0 of the performance function phi, eq. (9), y (m, m, rad)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.2"/>
     </ScalarVariable>
-    <ScalarVariable name="rho0[3]" valueReference="69" description="rho_0 of the performance function phi, eq. (9), theta" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rho0[3]" valueReference="69" description="rho_0 of the performance function phi, eq. (9), theta (m, m, rad)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="0" start="0.4"/>
     </ScalarVariable>
-    <ScalarVariable name="rho_inf[1]" valueReference="70" description="rho_inf of eq. (9), x (0 &lt; rho_inf &lt; rho0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rho_inf[1]" valueReference="70" description="rho_inf of eq. (9), x (0 &lt; rho_inf &lt; rho0; m, m, rad)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.012"/>
     </ScalarVariable>
-    <ScalarVariable name="rho_inf[2]" valueReference="71" description="rho_inf of eq. (9), y (0 &lt; rho_inf &lt; rho0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rho_inf[2]" valueReference="71" description="rho_inf of eq. (9), y (0 &lt; rho_inf &lt; rho0; m, m, rad)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.012"/>
     </ScalarVariable>
-    <ScalarVariable name="rho_inf[3]" valueReference="72" description="rho_inf of eq. (9), theta (0 &lt; rho_inf &lt; rho0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rho_inf[3]" valueReference="72" description="rho_inf of eq. (9), theta (0 &lt; rho_inf &lt; rho0; m, m, rad)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="0" start="0.025"/>
     </ScalarVariable>
     <ScalarVariable name="a[1]" valueReference="73" description="Convergence rate a of eq. (9), x" causality="parameter" variability="fixed" initial="exact">
@@ -285,24 +288,24 @@
       <Real min="0" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="varpi" valueReference="87" description="varpi of the robust term Phi^b = f^U tanh(f^U z / varpi), eq. (33)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="0.1"/>
+      <Real unit="N.m.rad/s" min="0" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="left.fd[1]" valueReference="88" description="Desired internal force f_d1 of eq. (32), x (object coordinates)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="left.fd[1]" valueReference="88" description="Desired internal force f_d1 of eq. (32), x (object coordinates; N, N, N.m)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="left.fd[2]" valueReference="89" description="Desired internal force f_d1 of eq. (32), y (object coordinates)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="left.fd[2]" valueReference="89" description="Desired internal force f_d1 of eq. (32), y (object coordinates; N, N, N.m)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" start="3"/>
     </ScalarVariable>
-    <ScalarVariable name="left.fd[3]" valueReference="90" description="Desired internal force f_d1 of eq. (32), theta (object coordinates)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="left.fd[3]" valueReference="90" description="Desired internal force f_d1 of eq. (32), theta (object coordinates; N, N, N.m)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="right.fd[1]" valueReference="91" description="Desired internal force f_d2 of eq. (32), x (object coordinates)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="right.fd[1]" valueReference="91" description="Desired internal force f_d2 of eq. (32), x (object coordinates; N, N, N.m)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="right.fd[2]" valueReference="92" description="Desired internal force f_d2 of eq. (32), y (object coordinates)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="right.fd[2]" valueReference="92" description="Desired internal force f_d2 of eq. (32), y (object coordinates; N, N, N.m)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" start="-3"/>
     </ScalarVariable>
-    <ScalarVariable name="right.fd[3]" valueReference="93" description="Desired internal force f_d2 of eq. (32), theta (object coordinates)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="right.fd[3]" valueReference="93" description="Desired internal force f_d2 of eq. (32), theta (object coordinates; N, N, N.m)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="nn.centres" valueReference="94" description="RBF centres per input dimension, eqs. (23)-(24): n^6 + n^9 nodes per arm (20412 for n = 3)" causality="parameter" variability="fixed" initial="exact">
@@ -350,23 +353,23 @@
     <ScalarVariable name="fU.c0[3]" valueReference="108" description="c0 (&gt; 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint w1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0" start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="fU.c1[1]" valueReference="109" description="c1 (&gt;= 0, N.m.s/rad) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint s0" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1"/>
+    <ScalarVariable name="fU.c1[1]" valueReference="109" description="c1 (&gt;= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint s0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad" min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="fU.c1[2]" valueReference="110" description="c1 (&gt;= 0, N.m.s/rad) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint e1" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1"/>
+    <ScalarVariable name="fU.c1[2]" valueReference="110" description="c1 (&gt;= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint e1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad" min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="fU.c1[3]" valueReference="111" description="c1 (&gt;= 0, N.m.s/rad) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint w1" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1"/>
+    <ScalarVariable name="fU.c1[3]" valueReference="111" description="c1 (&gt;= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint w1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad" min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="fU.c2[1]" valueReference="112" description="c2 (&gt;= 0, N.m.s2/rad2) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint s0" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1"/>
+    <ScalarVariable name="fU.c2[1]" valueReference="112" description="c2 (&gt;= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint s0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad2" min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="fU.c2[2]" valueReference="113" description="c2 (&gt;= 0, N.m.s2/rad2) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint e1" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1"/>
+    <ScalarVariable name="fU.c2[2]" valueReference="113" description="c2 (&gt;= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint e1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad2" min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="fU.c2[3]" valueReference="114" description="c2 (&gt;= 0, N.m.s2/rad2) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint w1" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1"/>
+    <ScalarVariable name="fU.c2[3]" valueReference="114" description="c2 (&gt;= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint w1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad2" min="0" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[1]" valueReference="115" description="Joint torque limit of s0 (both arms): the torque of eq. (32) is saturated to +-tau_max" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0" start="50"/>
@@ -493,42 +496,42 @@
       <Unknown index="57" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
-      <Unknown index="51"/>
-      <Unknown index="52"/>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="51" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="52" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="55" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="56" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

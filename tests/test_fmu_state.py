@@ -267,11 +267,9 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
     o["model"], at = at + 8, at + 8 + u64(data, at)
     o["checksum"] = at
     m = o["model"]
-    if kind == "controller":  # initialized: version, controller flag, parameters, ...
-        assert struct.unpack_from("<II", data, m) == (1, 1)
+    if kind == "controller":  # initialized: version, controller flag, start time, ... (parameters: in the values)
+        assert struct.unpack_from("<II", data, m) == (2, 1)
         at = m + 8
-        o["params"] = at + 8
-        at += 8 + 8 * u64(data, at)
         o["model_start"], at = at, at + 8
         o["steps"], at = at, at + 8
         o["funnel_flag"], at = at, at + 4
@@ -321,24 +319,25 @@ CORRUPTIONS = [
     ("stop_flag_2", ("plant", "controller"), lambda d, o: patch(d, o["stop_flag"], "<I", 2), "stop time flag"),
     ("nan_time", ("plant", "controller"), lambda d, o: patch(d, o["time"], "<d", float("nan")), "non-finite"),
     ("nan_value", ("plant", "controller"), lambda d, o: patch(d, o["values"] + 8, "<d", float("inf")), "non-finite"),
-    ("model_version_2", ("controller",), lambda d, o: patch(d, o["model"], "<I", 2), "GannController state: version 2"),
+    ("model_version_3", ("controller",), lambda d, o: patch(d, o["model"], "<I", 3), "GannController state: version 3"),
     ("funnel_flag_7", ("controller",), lambda d, o: patch(d, o["funnel_flag"], "<I", 7), "funnel flag 7"),
     ("nan_weight", ("controller",), lambda d, o: patch(d, o["weights_right"] + 8 * 4321, "<d", float("nan")),
      "non-finite numbers"),
-    ("invalid_parameter_in_model", ("controller",),
-     lambda d, o: patch(d, o["params"] + 8 * param_index("rho_inf[1]"), "<d", 0.5), "rho_inf[1] = 0.5"),
+    ("invalid_parameter_in_values", ("controller",),
+     lambda d, o: patch(d, o["values"] + 8 * value_index("controller", "rho_inf[1]"), "<d", 0.5), "rho_inf[1] = 0.5"),
     ("nan_plant_state", ("plant",), lambda d, o: patch(d, o["plant_state"] + 16, "<d", float("nan")),
      "non-finite"),
-    ("invalid_mass_in_model", ("plant",), lambda d, o: patch(d, o["plant_state"] + 8 * 18 + 8, "<d", -1.0),
-     "object.mass = -1"),
+    ("invalid_mass_in_values", ("plant",),
+     lambda d, o: patch(d, o["values"] + 8 * value_index("plant", "object.mass"), "<d", -1.0), "object.mass = -1"),
 ]
 
 
-def param_index(name: str) -> int:
-    """Position of a GannController parameter in the model part (parameters in value-reference order)."""
+def value_index(kind: str, name: str) -> int:
+    """Value reference of a variable: its position in the saved value buffer (the models read their
+    parameters from there when a state is restored)."""
     from bench.master import read_variables
 
-    return read_variables("controller", FMUS["controller"]).names("parameter").index(name)
+    return read_variables(kind, FMUS[kind]).by_name[name].vr
 
 
 CORRUPTION_CASES = [pytest.param(kind, bad, text, id=f"{kind}-{name}")

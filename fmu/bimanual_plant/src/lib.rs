@@ -9,7 +9,7 @@
 mod variables;
 
 use fmi2::bytes::{Reader, Writer};
-use fmi2::{Log, Model, Unit, Variable};
+use fmi2::{Log, Model, Scalar, Variable};
 use nalgebra::Vector3;
 use plant::{pose, q, qd, velocity, Plant, PlantParams, State, ARMS};
 pub use variables::*;
@@ -31,24 +31,29 @@ fn put3(values: &mut [f64], first: usize, v: &Vector3<f64>) {
 }
 
 impl BimanualPlant {
-    fn params_from(values: &[f64]) -> PlantParams {
+    pub fn params_from(values: &[f64]) -> PlantParams {
         PlantParams {
-            object_mass: values[P_OBJECT_MASS],
-            object_inertia: values[P_OBJECT_INERTIA],
-            k_lin: values[P_K_LIN],
-            d_lin: values[P_D_LIN],
-            k_rot: values[P_K_ROT],
-            d_rot: values[P_D_ROT],
-            viscous: vec3(values, P_VISCOUS),
-            coulomb: vec3(values, P_COULOMB),
-            v_coulomb: values[P_V_COULOMB],
-            tau_max: vec3(values, P_TAU_MAX),
-            h_internal: values[P_H_INTERNAL],
+            object_mass: values[vr!("object.mass")],
+            object_inertia: values[vr!("object.inertia")],
+            k_lin: values[vr!("grasp.k_lin")],
+            d_lin: values[vr!("grasp.d_lin")],
+            k_rot: values[vr!("grasp.k_rot")],
+            d_rot: values[vr!("grasp.d_rot")],
+            viscous: vec3(values, vr!("friction.viscous")),
+            coulomb: vec3(values, vr!("friction.coulomb")),
+            v_coulomb: values[vr!("friction.v_coulomb")],
+            tau_max: vec3(values, vr!("tau_max")),
+            h_internal: values[vr!("h_internal")],
         }
     }
 
+    /// Encoder resolution in bits if quantization is on.
+    fn encoder_bits(values: &[f64]) -> Option<u32> {
+        (values[vr!("encoder.quantize")] != 0.0).then_some(values[vr!("encoder.bits")] as u32)
+    }
+
     fn commanded(values: &[f64]) -> [Vector3<f64>; 2] {
-        ARMS.map(|i| vec3(values, IN_TAU + 3 * i))
+        ARMS.map(|i| vec3(values, vr!("left.tau") + 3 * i))
     }
 
     fn write_outputs(&self, values: &mut [f64]) {
@@ -59,31 +64,29 @@ impl BimanualPlant {
                 Some(bits) => Plant::quantize(&q(s, i), bits),
                 None => q(s, i),
             };
-            put3(values, OUT_Q + 3 * i, &measured);
-            put3(values, OUT_QD + 3 * i, &qd(s, i));
-            put3(values, OUT_TAU_APPLIED + 3 * i, &self.plant.saturate(&tau[i]));
+            put3(values, vr!("left.q") + 3 * i, &measured);
+            put3(values, vr!("left.qd") + 3 * i, &qd(s, i));
+            put3(values, vr!("left.tau_applied") + 3 * i, &self.plant.saturate(&tau[i]));
         }
         let f1 = self.plant.internal_force(s);
-        put3(values, OUT_F, &f1);
-        put3(values, OUT_F + 3, &-f1);
-        put3(values, OUT_POSE, &pose(s));
-        put3(values, OUT_VELOCITY, &velocity(s));
-        values[OUT_ENERGY] = self.plant.energy(s);
+        put3(values, vr!("left.f"), &f1);
+        put3(values, vr!("left.f") + 3, &-f1);
+        put3(values, vr!("object.x"), &pose(s));
+        put3(values, vr!("object.vx"), &velocity(s));
+        values[vr!("energy")] = self.plant.energy(s);
     }
 }
 
 impl Model for BimanualPlant {
     const MODEL_IDENTIFIER: &'static str = "BimanualPlant";
-    const GUID: &'static str = "{5b0c7a3e-9d41-4a8e-b2f6-1c3d9e7a5f02}";
     const DESCRIPTION: &'static str =
         "Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits";
 
-    fn variables() -> &'static [Variable] {
-        &VARIABLES
-    }
+    const VERSION: &'static str = env!("CARGO_PKG_VERSION");
+    const VARIABLES: &'static [Variable] = VARIABLES;
 
-    fn units() -> &'static [Unit] {
-        &UNITS
+    fn scalars() -> &'static [Scalar] {
+        fmi2::scalar_table!(VARIABLES)
     }
 
     fn new() -> Self {
@@ -96,8 +99,8 @@ impl Model for BimanualPlant {
 
     fn initialize(&mut self, values: &mut [f64], _start_time: f64, _log: &mut dyn Log) -> Result<(), String> {
         let plant = Plant::new(Self::params_from(values)).map_err(|e| e.to_string())?;
-        let x0 = vec3(values, P_POSE0);
-        let state = plant.initial_state(&x0, &vec3(values, P_VELOCITY0)).map_err(|(arm, e)| {
+        let x0 = vec3(values, vr!("object.x0"));
+        let state = plant.initial_state(&x0, &vec3(values, vr!("object.vx0"))).map_err(|(arm, e)| {
             format!(
                 "initial object pose (object.x0, object.y0, object.theta0) = ({}, {}, {}) is not reachable by the {} arm, or its velocity is not: {e}",
                 x0.x,
@@ -106,8 +109,7 @@ impl Model for BimanualPlant {
                 ["left", "right"][arm]
             )
         })?;
-        let bits = values[P_ENCODER_BITS];
-        self.encoder_bits = (values[P_ENCODER_QUANTIZE] != 0.0).then_some(bits as u32);
+        self.encoder_bits = Self::encoder_bits(values);
         self.plant = plant;
         self.state = state;
         self.write_outputs(values);
@@ -131,47 +133,29 @@ impl Model for BimanualPlant {
         Ok(())
     }
 
+    /// The 18 states; parameters and the encoder setting come from the
+    /// saved value buffer.
     fn serialize(&self, out: &mut Vec<u8>) {
-        let p = &self.plant.params;
-        let mut w = Writer(out);
-        w.put_f64s(self.state.as_slice());
-        w.put_f64s(&[p.object_mass, p.object_inertia, p.k_lin, p.d_lin, p.k_rot, p.d_rot, p.v_coulomb, p.h_internal]);
-        w.put_f64s(&[p.viscous.as_slice(), p.coulomb.as_slice(), p.tau_max.as_slice()].concat());
-        w.put_u32(self.encoder_bits.unwrap_or(0));
+        Writer(out).put_f64s(self.state.as_slice());
     }
 
-    fn deserialize(&mut self, bytes: &[u8]) -> Result<(), String> {
+    fn deserialize(&mut self, values: &[f64], bytes: &[u8]) -> Result<(), String> {
         let mut r = Reader::new(bytes);
         let state = r.get_f64s()?;
-        let scalars = r.get_f64s()?;
-        let joints = r.get_f64s()?;
-        let bits = r.get_u32()?;
         r.finish()?;
-        if state.len() != 18 || scalars.len() != 8 || joints.len() != 9 {
-            return Err("BimanualPlant state has the wrong layout".into());
+        if state.len() != 18 {
+            return Err(format!("BimanualPlant state has {} numbers, expected 18", state.len()));
         }
-        let params = PlantParams {
-            object_mass: scalars[0],
-            object_inertia: scalars[1],
-            k_lin: scalars[2],
-            d_lin: scalars[3],
-            k_rot: scalars[4],
-            d_rot: scalars[5],
-            v_coulomb: scalars[6],
-            h_internal: scalars[7],
-            viscous: vec3(&joints, 0),
-            coulomb: vec3(&joints, 3),
-            tau_max: vec3(&joints, 6),
-        };
-        let plant = Plant::new(params).map_err(|e| format!("BimanualPlant state: {e}"))?;
+        let plant = Plant::new(Self::params_from(values)).map_err(|e| format!("BimanualPlant state: {e}"))?;
         if !state.iter().all(|x| x.is_finite()) {
             return Err("BimanualPlant state holds non-finite numbers".into());
         }
         self.plant = plant;
         self.state = State::from_column_slice(&state);
-        self.encoder_bits = (bits != 0).then_some(bits);
+        self.encoder_bits = Self::encoder_bits(values);
         Ok(())
     }
 }
 
 fmi2::export_fmi2!(BimanualPlant);
+fmi2::export_fmi3!(BimanualPlant);

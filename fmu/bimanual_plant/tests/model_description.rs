@@ -1,16 +1,13 @@
-//! The committed modelDescription.xml is the one the binary's variable table
-//! generates. `UPDATE_MODEL_DESCRIPTION=1 cargo test` rewrites it.
+//! The committed modeldescription/BimanualPlant.xml and
+//! modeldescription/fmi3/BimanualPlant.xml are the ones the declaration
+//! generates. `UPDATE_MODEL_DESCRIPTION=1 cargo test -p bimanual_plant`
+//! rewrites them.
 
 use BimanualPlant::BimanualPlant as Plant;
 
 #[test]
-fn model_description_is_current() {
+fn model_descriptions_are_current() {
     fmi2::validate_variables::<Plant>().unwrap();
-    let xml = fmi2::model_description::<Plant>();
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modeldescription/BimanualPlant.xml");
-    if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some() {
-        std::fs::write(path, &xml).unwrap();
-    }
-    let committed = std::fs::read_to_string(path).unwrap_or_default();
-    assert!(committed == xml, "{path} is stale: run `UPDATE_MODEL_DESCRIPTION=1 cargo test -p bimanual_plant`");
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modeldescription");
+    fmi2::check_reviewed_copies::<Plant>(dir.as_ref()).unwrap();
 }

@@ -17,26 +17,26 @@
 
 use crate::description::{fmt_value, validate_variables};
 use crate::ffi::*;
-use crate::instance::{call, check, outcome, Instance, Snapshot, State};
+use crate::instance::{call, call_api, check, outcome, Api, Instance, Run, Snapshot, State};
 use crate::log::{Category, Logger};
 use crate::model::{Causality, Model, VarType, Variable};
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr::null_mut;
 
-const INST: u8 = State::Instantiated as u8;
-const INIT: u8 = State::InitializationMode as u8;
-const STEP: u8 = State::StepComplete as u8;
-const TERM: u8 = State::Terminated as u8;
+pub(crate) const INST: u8 = State::Instantiated as u8;
+pub(crate) const INIT: u8 = State::InitializationMode as u8;
+pub(crate) const STEP: u8 = State::StepComplete as u8;
+pub(crate) const TERM: u8 = State::Terminated as u8;
 /// Every state but fatal.
-const LIVE: u8 = INST | INIT | STEP | TERM;
+pub(crate) const LIVE: u8 = INST | INIT | STEP | TERM;
 /// States that allow `fmi2Get{Real,Integer,Boolean,String}`.
-const GET: u8 = INIT | STEP | TERM;
+pub(crate) const GET: u8 = INIT | STEP | TERM;
 /// States that allow `fmi2Set{Real,Integer,Boolean,String}`.
-const SET: u8 = INST | INIT | STEP;
+pub(crate) const SET: u8 = INST | INIT | STEP;
 
 /// `n` elements at `p` (`p` may be anything when `n == 0`).
-unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
     match n {
         0 => Ok(&[]),
         _ if p.is_null() => Err(format!(
@@ -46,7 +46,7 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Str
     }
 }
 
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
     match n {
         0 => Ok(&mut []),
         _ if p.is_null() => Err(format!(
@@ -56,11 +56,11 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T
     }
 }
 
-unsafe fn target<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, String> {
+pub(crate) unsafe fn target<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, String> {
     unsafe { p.as_mut() }.ok_or_else(|| format!("{what} is a null pointer"))
 }
 
-unsafe fn c_str<'a>(p: *const c_char, what: &str) -> Result<&'a str, String> {
+pub(crate) unsafe fn c_str<'a>(p: *const c_char, what: &str) -> Result<&'a str, String> {
     if p.is_null() {
         return Err(format!("{what} is a null pointer"));
     }
@@ -69,50 +69,56 @@ unsafe fn c_str<'a>(p: *const c_char, what: &str) -> Result<&'a str, String> {
         .map_err(|_| format!("{what} is not UTF-8"))
 }
 
-/// `vr[0..nvr]`, with at most as many entries as there are variables.
-unsafe fn refs<'a, M: Model>(
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-) -> Result<&'a [u32], String> {
-    let n = M::variables().len();
+/// `vr[0..nvr]`, with at most as many entries as there are scalars.
+pub(crate) unsafe fn refs<'a, M: Model>(vr: *const u32, nvr: usize) -> Result<&'a [u32], String> {
+    let n = M::scalars().len();
     if nvr > n {
         return Err(format!("nvr = {nvr} exceeds the number of variables ({n})"));
     }
     unsafe { slice(vr, nvr, "vr") }
 }
 
-fn variable<M: Model>(vr: u32) -> Result<&'static Variable, String> {
-    let vars = M::variables();
-    vars.get(vr as usize).ok_or_else(|| {
-        format!(
-            "unknown value reference {vr} (the model has {} variables)",
-            vars.len()
-        )
-    })
+/// A scalar addressed by a value reference: its variable and component.
+#[derive(Clone, Copy)]
+pub(crate) struct Target {
+    pub(crate) var: &'static Variable,
+    pub(crate) k: usize,
+    pub(crate) vr: u32,
 }
 
-fn wrong_type(var: &Variable, vr: u32, wanted: &str) -> String {
-    format!(
-        "`{}` (vr {vr}) is of type {:?}, not {wanted}",
-        var.name, var.ty
-    )
-}
-
-/// The variable `vr` if it exists and is of type `ty`.
-fn typed<M: Model>(vr: u32, ty: VarType) -> Result<&'static Variable, String> {
-    let var = variable::<M>(vr)?;
-    if var.ty == ty {
-        Ok(var)
-    } else {
-        Err(wrong_type(var, vr, &format!("{ty:?}")))
+impl Target {
+    fn name(&self) -> String {
+        self.var.scalar_name(self.k)
     }
 }
 
-/// May `var` (vr `vr`) take the value `x` in `state`? Outputs never; parameters
+pub(crate) fn variable<M: Model>(vr: u32) -> Result<Target, String> {
+    let scalars = M::scalars();
+    let s = scalars.get(vr as usize).ok_or_else(|| {
+        format!("unknown value reference {vr} (the model has {} variables)", scalars.len())
+    })?;
+    Ok(Target { var: &M::VARIABLES[s.var as usize], k: s.k as usize, vr })
+}
+
+pub(crate) fn wrong_type(t: Target, wanted: &str) -> String {
+    format!("`{}` (vr {}) is of type {:?}, not {wanted}", t.name(), t.vr, t.var.ty)
+}
+
+/// The scalar `vr` if it exists and is of type `ty`.
+pub(crate) fn typed<M: Model>(vr: u32, ty: VarType) -> Result<Target, String> {
+    let t = variable::<M>(vr)?;
+    if t.var.ty == ty {
+        Ok(t)
+    } else {
+        Err(wrong_type(t, &format!("{ty:?}")))
+    }
+}
+
+/// May scalar `t` take the value `x` in `state`? Outputs never; parameters
 /// not after initialization; Reals must be finite; declared min/max hold for
 /// Integers and parameters (not for Real inputs, which may overshoot).
-fn check_set(var: &Variable, vr: u32, state: State, x: f64) -> Result<(), String> {
-    let name = var.name;
+pub(crate) fn check_set(t: Target, state: State, x: f64) -> Result<(), String> {
+    let (var, name, vr) = (t.var, t.name(), t.vr);
     match var.causality {
         Causality::Output => {
             return Err(format!("`{name}` (vr {vr}) is an output and cannot be set"))
@@ -182,7 +188,7 @@ unsafe fn set<M: Model, T: Copy>(
             let vrs = refs::<M>(vr, nvr)?;
             let vals = slice(value, nvr, "value")?;
             for (&r, &v) in vrs.iter().zip(vals) {
-                check_set(typed::<M>(r, ty)?, r, inst.run.state, conv(v))?;
+                check_set(typed::<M>(r, ty)?, inst.run.state, conv(v))?;
             }
             for (&r, &v) in vrs.iter().zip(vals) {
                 inst.run.values[r as usize] = conv(v);
@@ -214,7 +220,7 @@ unsafe fn strings<M: Model>(
                 None => Ok(fmi2OK),
                 Some(&r) => Err(format!(
                     "{} (this FMU has no String variables)",
-                    wrong_type(variable::<M>(r)?, r, "String")
+                    wrong_type(variable::<M>(r)?, "String")
                 )),
             }
         })
@@ -222,7 +228,7 @@ unsafe fn strings<M: Model>(
 }
 
 /// Tolerance of time comparisons at `t`.
-fn time_tolerance(t: f64) -> f64 {
+pub(crate) fn time_tolerance(t: f64) -> f64 {
     1e-9 * t.abs().max(1.0) + 1e-12
 }
 
@@ -243,9 +249,24 @@ pub unsafe fn set_debug_logging<M: Model>(
     n_categories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
+    unsafe { set_debug_logging_as::<M>(Api::Fmi2, "fmi2SetDebugLogging", c, logging_on, n_categories, categories) }
+}
+
+/// [`set_debug_logging`] for the C API `api`, as function `name`.
+pub(crate) unsafe fn set_debug_logging_as<M: Model>(
+    api: Api,
+    name: &str,
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
+    n_categories: usize,
+    categories: *const fmi2String
+) -> fmi2Status {
     let args = format_args!("loggingOn = {logging_on}, nCategories = {n_categories}");
     unsafe {
-        call::<M>(c, "fmi2SetDebugLogging", LIVE, args, |inst| {
+        call_api::<M>(
+            api,
+            c,
+            name, LIVE, args, |inst| {
             let names = slice(categories, n_categories, "categories")?
                 .iter()
                 .enumerate()
@@ -290,17 +311,17 @@ pub unsafe fn instantiate<M: Model>(
             return Err(format!("fmuType = {fmu_type}: this FMU supports only fmi2CoSimulation ({fmi2CoSimulation})"));
         }
         let guid = unsafe { c_str(guid, "fmuGUID")? };
-        if guid != M::GUID {
+        validate_variables::<M>()?;
+        let own = crate::guid::<M>();
+        if guid != own {
             return Err(format!(
-                "fmuGUID \"{guid}\" does not match the GUID of this FMU \"{}\"",
-                M::GUID
+                "fmuGUID \"{guid}\" does not match the GUID of this FMU \"{own}\": the model description is not this binary's"
             ));
         }
-        validate_variables::<M>()?;
         Ok(M::new())
     }));
     match outcome("fmi2Instantiate", created) {
-        Ok(model) => Instance::into_raw(model, log),
+        Ok(model) => Instance::into_raw(model, log, Api::Fmi2),
         Err((status, message)) => {
             log.error(status, message);
             null_mut()
@@ -310,7 +331,20 @@ pub unsafe fn instantiate<M: Model>(
 
 /// Allowed in every state, fatal included; ignores a null or foreign pointer.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
-    unsafe { Instance::<M>::free(c) }
+    unsafe { Instance::<M>::free(c, Api::Fmi2) }
+}
+
+/// Records `start` (finite) and `stop` if defined (finite and greater than
+/// `start`) as the run's times; on `Err` nothing changed.
+pub(crate) fn set_times(run: &mut Run, start: f64, stop: Option<f64>) -> Result<(), String> {
+    if !start.is_finite() {
+        return Err(format!("startTime = {start:?} is not finite"));
+    }
+    if let Some(stop) = stop.filter(|&stop| !(stop.is_finite() && stop > start)) {
+        return Err(format!("stopTime = {stop:?} must be finite and greater than startTime = {start:?}"));
+    }
+    (run.start_time, run.stop_time, run.time) = (start, stop, start);
+    Ok(())
 }
 
 /// Records `startTime` (finite) and `stopTime` if defined (finite and
@@ -327,14 +361,7 @@ pub unsafe fn setup_experiment<M: Model>(
     let args = format_args!("startTime = {start_time:?}, stopTime = {stop:?}");
     unsafe {
         call::<M>(c, "fmi2SetupExperiment", INST, args, |inst| {
-            if !start_time.is_finite() {
-                return Err(format!("startTime = {start_time:?} is not finite"));
-            }
-            if stop.is_some_and(|stop| !(stop.is_finite() && stop > start_time)) {
-                return Err(format!("stopTime = {stop_time:?} must be finite and greater than startTime = {start_time:?}"));
-            }
-            let run = &mut inst.run;
-            (run.start_time, run.stop_time, run.time) = (start_time, stop, start_time);
+            set_times(&mut inst.run, start_time, stop)?;
             Ok(fmi2OK)
         })
     }
@@ -358,10 +385,20 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
 /// Runs [`Model::initialize`]; if it fails, the instance stays in
 /// initialization mode (parameters can be corrected and the call repeated).
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe { exit_initialization_mode_as::<M>(Api::Fmi2, "fmi2ExitInitializationMode", c) }
+}
+
+/// [`exit_initialization_mode`] for the C API `api`, as function `name`.
+pub(crate) unsafe fn exit_initialization_mode_as<M: Model>(
+    api: Api,
+    name: &str,
+    c: fmi2Component
+) -> fmi2Status {
     unsafe {
-        call::<M>(
+        call_api::<M>(
+            api,
             c,
-            "fmi2ExitInitializationMode",
+            name,
             INIT,
             format_args!(""),
             |inst| {
@@ -376,8 +413,20 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
 }
 
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe { terminate_as::<M>(Api::Fmi2, "fmi2Terminate", c) }
+}
+
+/// [`terminate`] for the C API `api`, as function `name`.
+pub(crate) unsafe fn terminate_as<M: Model>(
+    api: Api,
+    name: &str,
+    c: fmi2Component
+) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2Terminate", STEP, format_args!(""), |inst| {
+        call_api::<M>(
+            api,
+            c,
+            name, STEP, format_args!(""), |inst| {
             inst.run.state = State::Terminated;
             Ok(fmi2OK)
         })
@@ -387,8 +436,20 @@ pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
 /// Back to instantiated with `Model::new()` and the start values, keeping the
 /// logging settings.
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe { reset_as::<M>(Api::Fmi2, "fmi2Reset", c) }
+}
+
+/// [`reset`] for the C API `api`, as function `name`.
+pub(crate) unsafe fn reset_as<M: Model>(
+    api: Api,
+    name: &str,
+    c: fmi2Component
+) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2Reset", LIVE, format_args!(""), |inst| {
+        call_api::<M>(
+            api,
+            c,
+            name, LIVE, format_args!(""), |inst| {
             inst.reset();
             Ok(fmi2OK)
         })
@@ -503,8 +564,20 @@ pub unsafe fn set_string<M: Model>(
 /// Saves the whole instance (machine state, times, values, model) except
 /// the logging settings. Reuses `*state` if it is not null.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    unsafe { get_fmu_state_as::<M>(Api::Fmi2, "fmi2GetFMUstate", c, state) }
+}
+
+/// [`get_fmu_state`] for the C API `api`, as function `name`.
+pub(crate) unsafe fn get_fmu_state_as<M: Model>(
+    api: Api,
+    name: &str,
+    c: fmi2Component, state: *mut fmi2FMUstate
+) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2GetFMUstate", LIVE, format_args!(""), |inst| {
+        call_api::<M>(
+            api,
+            c,
+            name, LIVE, format_args!(""), |inst| {
             let slot = target(state, "FMUstate")?;
             let reused = match slot.is_null() {
                 true => None,
@@ -521,8 +594,20 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 }
 
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    unsafe { set_fmu_state_as::<M>(Api::Fmi2, "fmi2SetFMUstate", c, state) }
+}
+
+/// [`set_fmu_state`] for the C API `api`, as function `name`.
+pub(crate) unsafe fn set_fmu_state_as<M: Model>(
+    api: Api,
+    name: &str,
+    c: fmi2Component, state: fmi2FMUstate
+) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2SetFMUstate", LIVE, format_args!(""), |inst| {
+        call_api::<M>(
+            api,
+            c,
+            name, LIVE, format_args!(""), |inst| {
             inst.restore(&Snapshot::from_ptr::<M>(state)?.bytes)?;
             Ok(fmi2OK)
         })
@@ -531,8 +616,20 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 
 /// Frees `*state` and sets it to null; a null `*state` is ignored.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    unsafe { free_fmu_state_as::<M>(Api::Fmi2, "fmi2FreeFMUstate", c, state) }
+}
+
+/// [`free_fmu_state`] for the C API `api`, as function `name`.
+pub(crate) unsafe fn free_fmu_state_as<M: Model>(
+    api: Api,
+    name: &str,
+    c: fmi2Component, state: *mut fmi2FMUstate
+) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2FreeFMUstate", LIVE, format_args!(""), |_| {
+        call_api::<M>(
+            api,
+            c,
+            name, LIVE, format_args!(""), |_| {
             let slot = target(state, "FMUstate")?;
             if !slot.is_null() {
                 Snapshot::free::<M>(*slot)?;
@@ -548,10 +645,22 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
+    unsafe { serialized_fmu_state_size_as::<M>(Api::Fmi2, "fmi2SerializedFMUstateSize", c, state, size) }
+}
+
+/// [`serialized_fmu_state_size`] for the C API `api`, as function `name`.
+pub(crate) unsafe fn serialized_fmu_state_size_as<M: Model>(
+    api: Api,
+    name: &str,
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize
+) -> fmi2Status {
     unsafe {
-        call::<M>(
+        call_api::<M>(
+            api,
             c,
-            "fmi2SerializedFMUstateSize",
+            name,
             LIVE,
             format_args!(""),
             |_| {
@@ -570,10 +679,23 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     serialized: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
+    unsafe { serialize_fmu_state_as::<M>(Api::Fmi2, "fmi2SerializeFMUstate", c, state, serialized, size) }
+}
+
+/// [`serialize_fmu_state`] for the C API `api`, as function `name`.
+pub(crate) unsafe fn serialize_fmu_state_as<M: Model>(
+    api: Api,
+    name: &str,
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    serialized: *mut fmi2Byte,
+    size: usize
+) -> fmi2Status {
     unsafe {
-        call::<M>(
+        call_api::<M>(
+            api,
             c,
-            "fmi2SerializeFMUstate",
+            name,
             LIVE,
             format_args!("size = {size}"),
             |_| {
@@ -599,20 +721,33 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
+    unsafe { de_serialize_fmu_state_as::<M>(Api::Fmi2, "fmi2DeSerializeFMUstate", c, serialized, size, state) }
+}
+
+/// [`de_serialize_fmu_state`] for the C API `api`, as function `name`.
+pub(crate) unsafe fn de_serialize_fmu_state_as<M: Model>(
+    api: Api,
+    name: &str,
+    c: fmi2Component,
+    serialized: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate
+) -> fmi2Status {
     unsafe {
-        call::<M>(
+        call_api::<M>(
+            api,
             c,
-            "fmi2DeSerializeFMUstate",
+            name,
             LIVE,
             format_args!("size = {size}"),
-            |_| {
+            |inst| {
                 let bytes = slice(serialized.cast::<u8>(), size, "serializedState")?;
                 let slot = target(state, "FMUstate")?;
                 let reused = match slot.is_null() {
                     true => None,
                     false => Some(Snapshot::from_ptr::<M>(*slot)?),
                 };
-                check::<M>(bytes)?;
+                check::<M>(bytes, &inst.guid)?;
                 match reused {
                     Some(snapshot) => snapshot.bytes = bytes.to_vec(),
                     None => *slot = Snapshot::into_raw::<M>(bytes.to_vec()),
@@ -624,9 +759,9 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
 }
 
 /// For functions whose capability flag says they are absent.
-unsafe fn unsupported<M: Model>(c: fmi2Component, name: &str, why: &str) -> fmi2Status {
+pub(crate) unsafe fn unsupported<M: Model>(api: Api, c: fmi2Component, name: &str, why: &str) -> fmi2Status {
     unsafe {
-        call::<M>(c, name, LIVE, format_args!(""), |_| {
+        call_api::<M>(api, c, name, LIVE, format_args!(""), |_| {
             Err(format!("not supported by this FMU ({why})"))
         })
     }
@@ -643,6 +778,7 @@ pub unsafe fn get_directional_derivative<M: Model>(
 ) -> fmi2Status {
     unsafe {
         unsupported::<M>(
+            Api::Fmi2,
             c,
             "fmi2GetDirectionalDerivative",
             "providesDirectionalDerivative=\"false\"",
@@ -659,6 +795,7 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
 ) -> fmi2Status {
     unsafe {
         unsupported::<M>(
+            Api::Fmi2,
             c,
             "fmi2SetRealInputDerivatives",
             "canInterpolateInputs=\"false\"",
@@ -675,6 +812,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
 ) -> fmi2Status {
     unsafe {
         unsupported::<M>(
+            Api::Fmi2,
             c,
             "fmi2GetRealOutputDerivatives",
             "maxOutputDerivativeOrder=\"0\"",
@@ -685,6 +823,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe {
         unsupported::<M>(
+            Api::Fmi2,
             c,
             "fmi2CancelStep",
             "fmi2DoStep never returns fmi2Pending: canRunAsynchronuously=\"false\"",
@@ -701,9 +840,24 @@ pub unsafe fn do_step<M: Model>(
     h: fmi2Real,
     _no_set_prior_state: fmi2Boolean,
 ) -> fmi2Status {
+    unsafe { do_step_as::<M>(Api::Fmi2, "fmi2DoStep", c, t, h, _no_set_prior_state) }
+}
+
+/// [`do_step`] for the C API `api`, as function `name`.
+pub(crate) unsafe fn do_step_as<M: Model>(
+    api: Api,
+    name: &str,
+    c: fmi2Component,
+    t: fmi2Real,
+    h: fmi2Real,
+    _no_set_prior_state: fmi2Boolean
+) -> fmi2Status {
     let args = format_args!("currentCommunicationPoint = {t:?}, communicationStepSize = {h:?}");
     unsafe {
-        call::<M>(c, "fmi2DoStep", STEP, args, |inst| {
+        call_api::<M>(
+            api,
+            c,
+            name, STEP, args, |inst| {
             let run = &mut inst.run;
             if !(h.is_finite() && h > 0.0) {
                 return Err(format!(
@@ -827,4 +981,39 @@ pub unsafe fn get_string_status<M: Model>(
     value: *mut fmi2String,
 ) -> fmi2Status {
     unsafe { status::<M, _>(c, "fmi2GetStringStatus", kind, value, |_| None) }
+}
+
+/// `fmi_rs_model_description(fmiVersion, generationDateAndTime, buffer,
+/// size)`, the extra symbol of every FMU binary of this layer: the
+/// model description for FMI `fmiVersion` (2 or 3), with the attribute
+/// `generationDateAndTime` if not null, as a NUL-terminated UTF-8 string.
+/// Returns the size it needs (length + 1), and writes the string if `size`
+/// is at least that; returns 0 for an unknown version, a non-UTF-8 date or a
+/// panic.
+pub unsafe fn model_description_into<M: Model>(
+    fmi_version: std::ffi::c_int,
+    generated: *const c_char,
+    buffer: *mut c_char,
+    size: usize,
+) -> usize {
+    let made = catch_unwind(AssertUnwindSafe(|| {
+        let version = match fmi_version {
+            2 => crate::FmiVersion::Fmi2,
+            3 => crate::FmiVersion::Fmi3,
+            _ => return None,
+        };
+        let date = match generated.is_null() {
+            true => None,
+            false => Some(unsafe { CStr::from_ptr(generated) }.to_str().ok()?),
+        };
+        Some(crate::model_description::<M>(version, date))
+    }));
+    let Ok(Some(xml)) = made else { return 0 };
+    let needed = xml.len() + 1;
+    if !buffer.is_null() && size >= needed {
+        let out = unsafe { std::slice::from_raw_parts_mut(buffer.cast::<u8>(), needed) };
+        out[..xml.len()].copy_from_slice(xml.as_bytes());
+        out[xml.len()] = 0;
+    }
+    needed
 }

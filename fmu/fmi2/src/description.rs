@@ -1,9 +1,17 @@
 //! `modelDescription.xml`, and the checks of what a model declares.
 
+use crate::bytes::fnv1a64;
 use crate::log::LOG_CATEGORIES;
-use crate::model::{Causality, Model, VarType, Variable};
+use crate::model::{scalar_count, value_reference, Causality, Model, Unit, VarType, Variable, UNITS};
 use std::collections::HashSet;
 use std::fmt::Write;
+
+/// `author` of every model description.
+pub const AUTHOR: &str = "The GANN bimanual FMU developers";
+/// `copyright` of every model description.
+pub const COPYRIGHT: &str = "Copyright (c) the GANN bimanual FMU developers";
+/// `license` of every model description (the workspace's licence).
+pub const LICENSE: &str = "MIT";
 
 /// `writeln!` into a `String`, which cannot fail.
 macro_rules! put {
@@ -31,32 +39,30 @@ pub(crate) fn fmt_value(ty: VarType, x: f64) -> String {
     }
 }
 
-/// Checks the model's declarations: variable count fits a value reference;
-/// names non-empty and unique; units declared once and used only by Reals;
+/// Checks the model's declaration: scalar count fits a value reference;
+/// names non-empty and unique; sizes ≥ 1; units in [`UNITS`], used only by
+/// Reals, one or one per component; labels none or one per component;
 /// start, min and max finite with `min <= max`; start within min/max for
 /// parameters and inputs; Integer values whole and within `i32`; Boolean
-/// start 0 or 1 and no min/max; default stop time and step size positive.
+/// start 0 or 1 and no min/max; feedthrough only from an output to an input
+/// of the same size; default stop time and step size positive.
 pub fn validate_variables<M: Model>() -> Result<(), String> {
-    let (vars, units) = (M::variables(), M::units());
-    if u32::try_from(vars.len()).is_err() {
-        return Err(format!(
-            "{} variables do not fit 32-bit value references",
-            vars.len()
-        ));
-    }
-    for (i, unit) in units.iter().enumerate() {
-        if unit.name.is_empty() || units[..i].iter().any(|u| u.name == unit.name) {
-            return Err(format!("unit \"{}\" is empty or declared twice", unit.name));
-        }
+    let vars = M::VARIABLES;
+    let n = scalar_count(vars);
+    if u32::try_from(n).is_err() {
+        return Err(format!("{n} scalars do not fit 32-bit value references"));
     }
     let mut names = HashSet::new();
-    for (vr, var) in vars.iter().enumerate() {
-        check_variable(var, units.iter().any(|u| u.name == var.unit))
+    for var in vars {
+        check_variable(var, vars)
             .and_then(|()| match names.insert(var.name) {
                 true => Ok(()),
                 false => Err("the name is used twice".into()),
             })
-            .map_err(|e| format!("variable `{}` (vr {vr}): {e}", var.name))?;
+            .map_err(|e| format!("variable `{}`: {e}", var.name))?;
+    }
+    if M::scalars().len() != n {
+        return Err("Model::scalars() is not scalar_table!(VARIABLES)".into());
     }
     for (what, x) in [
         ("DEFAULT_STOP_TIME", M::DEFAULT_STOP_TIME),
@@ -69,44 +75,92 @@ pub fn validate_variables<M: Model>() -> Result<(), String> {
     Ok(())
 }
 
-fn check_variable(var: &Variable, unit_declared: bool) -> Result<(), String> {
+fn check_variable(var: &Variable, vars: &[Variable]) -> Result<(), String> {
     if var.name.is_empty() {
         return Err("empty name".into());
     }
-    match (var.ty, var.unit) {
-        (_, "") => {}
-        (VarType::Real, _) if unit_declared => {}
-        (VarType::Real, unit) => return Err(format!("unit \"{unit}\" is not in Model::units()")),
-        (ty, _) => return Err(format!("an {ty:?} variable cannot have a unit")),
+    if var.size == 0 {
+        return Err("size 0".into());
     }
-    let bounds = [
-        ("start", Some(var.start)),
-        ("min", var.min),
-        ("max", var.max),
-    ];
-    for (what, x) in bounds.iter().filter_map(|&(w, x)| x.map(|x| (w, x))) {
-        let whole_i32 =
-            x.fract() == 0.0 && (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&x);
-        if !x.is_finite() || (var.ty == VarType::Integer && !whole_i32) {
-            return Err(format!("{what} = {x:?} is not a valid {:?} value", var.ty));
+    if !(var.units.len() <= 1 || var.units.len() == var.size) {
+        return Err(format!("{} units for {} components", var.units.len(), var.size));
+    }
+    if !(var.labels.is_empty() || var.labels.len() == var.size) {
+        return Err(format!("{} labels for {} components", var.labels.len(), var.size));
+    }
+    for &unit in var.units.iter().filter(|u| !u.is_empty()) {
+        if var.ty != VarType::Real {
+            return Err(format!("an {:?} variable cannot have a unit", var.ty));
+        }
+        if !UNITS.iter().any(|u| u.name == unit) {
+            return Err(format!("unit \"{unit}\" is not in the unit catalogue UNITS"));
         }
     }
-    if var.ty == VarType::Boolean
-        && (var.min.is_some() || var.max.is_some() || !(var.start == 0.0 || var.start == 1.0))
-    {
-        return Err("a Boolean has start 0 or 1 and no min/max".into());
+    if let Some(input) = var.feedthrough {
+        let ok = vars.iter().any(|v| v.name == input && v.causality == Causality::Input && v.size == var.size);
+        if var.causality != Causality::Output || !ok {
+            return Err(format!("feedthrough from `{input}`: needs an output and an input of the same size"));
+        }
     }
     if let (Some(min), Some(max)) = (var.min, var.max) {
         if min > max {
             return Err(format!("min = {min:?} > max = {max:?}"));
         }
     }
-    let outside =
-        var.min.is_some_and(|min| var.start < min) || var.max.is_some_and(|max| var.start > max);
-    if var.causality != Causality::Output && outside {
-        return Err(format!("start = {:?} is outside min/max", var.start));
+    for k in 0..var.size {
+        let start = (var.start)(k);
+        let bounds = [("start", Some(start)), ("min", var.min), ("max", var.max)];
+        for (what, x) in bounds.iter().filter_map(|&(w, x)| x.map(|x| (w, x))) {
+            let whole_i32 =
+                x.fract() == 0.0 && (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&x);
+            if !x.is_finite() || (var.ty == VarType::Integer && !whole_i32) {
+                return Err(format!("{what} = {x:?} is not a valid {:?} value", var.ty));
+            }
+        }
+        if var.ty == VarType::Boolean
+            && (var.min.is_some() || var.max.is_some() || !(start == 0.0 || start == 1.0))
+        {
+            return Err("a Boolean has start 0 or 1 and no min/max".into());
+        }
+        let outside =
+            var.min.is_some_and(|min| start < min) || var.max.is_some_and(|max| start > max);
+        if var.causality != Causality::Output && outside {
+            return Err(format!("start = {start:?} of component {} is outside min/max", k + 1));
+        }
     }
     Ok(())
+}
+
+/// The GUID (FMI 2.0) and instantiation token (FMI 3.0) of `M`: two FNV-1a
+/// 64 hashes of a canonical text of the model identifier and of everything
+/// declared about each variable (order, names, types, causalities, sizes,
+/// units, start values, ranges, descriptions, dependencies), as
+/// `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`. A model description that is not
+/// the binary's therefore carries another GUID and is refused at
+/// instantiation.
+pub fn guid<M: Model>() -> String {
+    let mut text = format!("{}\n", M::MODEL_IDENTIFIER);
+    for v in M::VARIABLES {
+        let starts: Vec<u64> = (0..v.size).map(|k| (v.start)(k).to_bits()).collect();
+        let bits = |x: Option<f64>| x.map(f64::to_bits);
+        let _ = writeln!(
+            text,
+            "{}|{:?}|{:?}|{}|{:?}|{starts:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            v.name, v.ty, v.causality, v.size, v.units, bits(v.min), bits(v.max),
+            v.description, v.labels, v.feedthrough,
+        );
+    }
+    let _ = write!(text, "{}", M::INITIAL_OUTPUTS_FROM_INPUTS);
+    let a = fnv1a64(text.as_bytes());
+    let b = fnv1a64(&[text.as_bytes(), &a.to_le_bytes()].concat());
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        a >> 32,
+        (a >> 16) & 0xffff,
+        a & 0xffff,
+        b >> 48,
+        b & 0xffff_ffff_ffff
+    )
 }
 
 /// `s` escaped for an XML attribute value.
@@ -133,7 +187,36 @@ fn attrs<'a>(list: impl IntoIterator<Item = (&'a str, Option<String>)>) -> Strin
         .collect()
 }
 
-fn scalar_variable(out: &mut String, vr: usize, var: &Variable) {
+/// FMI version of a model description.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FmiVersion {
+    Fmi2,
+    Fmi3,
+}
+
+/// Value references (FMI 2.0: 1-based scalar indices) of the inputs that
+/// component `k` of `var` depends on directly, in steps (`initial = false`)
+/// or at initialization.
+fn dependencies<M: Model>(var: &Variable, k: usize, initial: bool, version: FmiVersion) -> String {
+    let vars = M::VARIABLES;
+    let index = |name: &str, k: usize| match version {
+        FmiVersion::Fmi2 => value_reference(vars, name) + k + 1,
+        FmiVersion::Fmi3 => value_reference(vars, name),
+    };
+    let list: Vec<String> = if initial && M::INITIAL_OUTPUTS_FROM_INPUTS {
+        let inputs = vars.iter().filter(|v| v.causality == Causality::Input);
+        match version {
+            FmiVersion::Fmi2 => inputs.flat_map(|v| (0..v.size).map(|j| index(v.name, j))).map(|i| i.to_string()).collect(),
+            FmiVersion::Fmi3 => inputs.map(|v| index(v.name, 0).to_string()).collect(),
+        }
+    } else {
+        var.feedthrough.iter().map(|input| index(input, k).to_string()).collect()
+    };
+    list.join(" ")
+}
+
+/// `causality`, `variability` and `initial` of `var`.
+fn kind(var: &Variable) -> [(&'static str, Option<String>); 3] {
     let (causality, initial) = match var.causality {
         Causality::Parameter => ("parameter", Some("exact")),
         Causality::Input => ("input", None),
@@ -144,116 +227,214 @@ fn scalar_variable(out: &mut String, vr: usize, var: &Variable) {
         (_, VarType::Real) => "continuous",
         _ => "discrete",
     };
-    let head = attrs([
-        ("name", Some(var.name.to_string())),
-        ("valueReference", Some(vr.to_string())),
-        (
-            "description",
-            (!var.description.is_empty()).then(|| var.description.to_string()),
-        ),
+    [
         ("causality", Some(causality.to_string())),
         ("variability", Some(variability.to_string())),
         ("initial", initial.map(str::to_string)),
-    ]);
+    ]
+}
+
+fn fmi2_variable(out: &mut String, var: &Variable, first_vr: usize) {
+    for k in 0..var.size {
+        let mut head = vec![
+            ("name", Some(var.scalar_name(k))),
+            ("valueReference", Some((first_vr + k).to_string())),
+            ("description", Some(var.describe(Some(k))).filter(|d| !d.is_empty())),
+        ];
+        head.extend(kind(var));
+        let show = |x: Option<f64>| x.map(|x| fmt_value(var.ty, x));
+        let start = show((var.causality != Causality::Output).then(|| (var.start)(k)));
+        let unit = var.unit(k);
+        let body = attrs([
+            ("unit", (!unit.is_empty()).then(|| unit.to_string())),
+            ("min", show(var.min)),
+            ("max", show(var.max)),
+            ("start", start),
+        ]);
+        let (head, ty) = (attrs(head), format!("{:?}", var.ty));
+        put!(out, "    <ScalarVariable{head}>\n      <{ty}{body}/>\n    </ScalarVariable>");
+    }
+}
+
+fn fmi3_variable(out: &mut String, var: &Variable, vr: usize) {
+    let element = match var.ty {
+        VarType::Real => "Float64",
+        VarType::Integer => "Int32",
+        VarType::Boolean => "Boolean",
+    };
     let show = |x: Option<f64>| x.map(|x| fmt_value(var.ty, x));
-    let start = show((var.causality != Causality::Output).then_some(var.start));
-    let body = attrs([
-        ("unit", (!var.unit.is_empty()).then(|| var.unit.to_string())),
+    let start = (var.causality != Causality::Output).then(|| {
+        (0..var.size).map(|k| fmt_value(var.ty, (var.start)(k))).collect::<Vec<_>>().join(" ")
+    });
+    let unit = var.common_unit();
+    let mut list = vec![
+        ("name", Some(var.name.to_string())),
+        ("valueReference", Some(vr.to_string())),
+        ("description", Some(var.describe(None)).filter(|d| !d.is_empty())),
+    ];
+    list.extend(kind(var));
+    list.extend([
+        ("unit", (!unit.is_empty()).then(|| unit.to_string())),
         ("min", show(var.min)),
         ("max", show(var.max)),
         ("start", start),
     ]);
-    let ty = format!("{:?}", var.ty);
-    put!(
-        out,
-        "    <ScalarVariable{head}>\n      <{ty}{body}/>\n    </ScalarVariable>"
-    );
+    let head = attrs(list);
+    match var.size {
+        1 => put!(out, "    <{element}{head}/>"),
+        n => put!(out, "    <{element}{head}>\n      <Dimension start=\"{n}\"/>\n    </{element}>"),
+    }
 }
 
-/// The complete FMI 2.0 co-simulation `modelDescription.xml` of `M`.
+/// The complete co-simulation `modelDescription.xml` of `M` for `version`,
+/// with `generationDateAndTime` if given.
 ///
 /// # Panics
-/// If [`validate_variables`] fails (a bug in the model's tables).
-pub fn model_description<M: Model>() -> String {
+/// If [`validate_variables`] fails (a bug in the declaration).
+pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>) -> String {
     if let Err(e) = validate_variables::<M>() {
         panic!("invalid declarations of model {}: {e}", M::MODEL_IDENTIFIER);
     }
+    let fmi3 = version == FmiVersion::Fmi3;
+    let guid = guid::<M>();
     let fixed =
         |list: &[(&'static str, &str)]| attrs(list.iter().map(|&(n, v)| (n, Some(v.to_string()))));
-    let head = fixed(&[
-        ("fmiVersion", "2.0"),
-        ("modelName", M::MODEL_IDENTIFIER),
-        ("guid", M::GUID),
-        ("description", M::DESCRIPTION),
-        ("generationTool", "fmi2-rs"),
-        ("variableNamingConvention", "structured"),
-        ("numberOfEventIndicators", "0"),
+    let head = attrs([
+        ("fmiVersion", Some(if fmi3 { "3.0" } else { "2.0" }.to_string())),
+        ("modelName", Some(M::MODEL_IDENTIFIER.to_string())),
+        (if fmi3 { "instantiationToken" } else { "guid" }, Some(guid)),
+        ("description", Some(M::DESCRIPTION.to_string())),
+        ("author", Some(AUTHOR.to_string())),
+        ("version", Some(M::VERSION.to_string())),
+        ("copyright", Some(COPYRIGHT.to_string())),
+        ("license", Some(LICENSE.to_string())),
+        ("generationTool", Some(format!("fmi2-rs {}", env!("CARGO_PKG_VERSION")))),
+        ("generationDateAndTime", generated.map(str::to_string)),
+        ("variableNamingConvention", Some("structured".to_string())),
+        ("numberOfEventIndicators", (!fmi3).then(|| "0".to_string())),
     ]);
-    let flags = fixed(&[
-        ("modelIdentifier", M::MODEL_IDENTIFIER),
-        ("needsExecutionTool", "false"),
-        ("canHandleVariableCommunicationStepSize", "true"),
-        ("canInterpolateInputs", "false"),
-        ("maxOutputDerivativeOrder", "0"),
-        ("canRunAsynchronuously", "false"),
-        ("canBeInstantiatedOnlyOncePerProcess", "false"),
-        ("canNotUseMemoryManagementFunctions", "true"),
-        ("canGetAndSetFMUstate", "true"),
-        ("canSerializeFMUstate", "true"),
-        ("providesDirectionalDerivative", "false"),
-    ]);
+    let flags = if fmi3 {
+        fixed(&[
+            ("modelIdentifier", M::MODEL_IDENTIFIER),
+            ("needsExecutionTool", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canGetAndSetFMUState", "true"),
+            ("canSerializeFMUState", "true"),
+            ("providesDirectionalDerivatives", "false"),
+            ("providesAdjointDerivatives", "false"),
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("maxOutputDerivativeOrder", "0"),
+            ("providesIntermediateUpdate", "false"),
+            ("mightReturnEarlyFromDoStep", "false"),
+            ("canReturnEarlyAfterIntermediateUpdate", "false"),
+            ("hasEventMode", "false"),
+        ])
+    } else {
+        fixed(&[
+            ("modelIdentifier", M::MODEL_IDENTIFIER),
+            ("needsExecutionTool", "false"),
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("canInterpolateInputs", "false"),
+            ("maxOutputDerivativeOrder", "0"),
+            ("canRunAsynchronuously", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canNotUseMemoryManagementFunctions", "true"),
+            ("canGetAndSetFMUstate", "true"),
+            ("canSerializeFMUstate", "true"),
+            ("providesDirectionalDerivative", "false"),
+        ])
+    };
+    let vars = M::VARIABLES;
     let mut x = String::new();
     let w = &mut x;
     put!(w, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
     put!(w, "<fmiModelDescription{head}>\n  <CoSimulation{flags}/>");
-    if !M::units().is_empty() {
+    let used: Vec<&Unit> = UNITS
+        .iter()
+        .filter(|u| vars.iter().any(|v| v.units.contains(&u.name)) || (fmi3 && u.name == "s"))
+        .collect();
+    if !used.is_empty() {
         put!(w, "  <UnitDefinitions>");
-        for u in M::units() {
+        for u in used {
             let exponents = [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)];
             let base = attrs(exponents.map(|(n, e)| (n, (e != 0).then(|| e.to_string()))));
-            let base = if base.is_empty() {
-                String::new()
-            } else {
-                format!("<BaseUnit{base}/>")
-            };
+            let base = if base.is_empty() { String::new() } else { format!("<BaseUnit{base}/>") };
             put!(w, "    <Unit name=\"{}\">{base}</Unit>", esc(u.name));
         }
         put!(w, "  </UnitDefinitions>");
     }
     put!(w, "  <LogCategories>");
     for &(name, description) in LOG_CATEGORIES {
-        put!(
-            w,
-            "    <Category{}/>",
-            fixed(&[("name", name), ("description", description)])
-        );
+        put!(w, "    <Category{}/>", fixed(&[("name", name), ("description", description)]));
     }
     put!(w, "  </LogCategories>");
     let (stop, step) = (fmt_real(M::DEFAULT_STOP_TIME), fmt_real(M::DEFAULT_STEP));
-    put!(
-        w,
-        "  <DefaultExperiment startTime=\"0\" stopTime=\"{stop}\" stepSize=\"{step}\"/>"
-    );
+    put!(w, "  <DefaultExperiment startTime=\"0\" stopTime=\"{stop}\" stepSize=\"{step}\"/>");
     put!(w, "  <ModelVariables>");
-    for (vr, var) in M::variables().iter().enumerate() {
-        scalar_variable(w, vr, var);
+    if fmi3 {
+        let vr = scalar_count(vars);
+        put!(w, "    <Float64 name=\"time\" valueReference=\"{vr}\" description=\"Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)\" causality=\"independent\" variability=\"continuous\" unit=\"s\"/>");
+    }
+    for var in vars {
+        let vr = value_reference(vars, var.name);
+        match version {
+            FmiVersion::Fmi2 => fmi2_variable(w, var, vr),
+            FmiVersion::Fmi3 => fmi3_variable(w, var, vr),
+        }
     }
     put!(w, "  </ModelVariables>\n  <ModelStructure>");
-    let outputs: Vec<usize> = (M::variables().iter().enumerate())
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(vr, _)| vr + 1)
-        .collect();
-    if !outputs.is_empty() {
-        for (element, deps) in [("Outputs", " dependencies=\"\""), ("InitialUnknowns", "")] {
+    let outputs: Vec<&Variable> = vars.iter().filter(|v| v.causality == Causality::Output).collect();
+    if fmi3 {
+        for (element, initial) in [("Output", false), ("InitialUnknown", true)] {
+            for var in &outputs {
+                let vr = value_reference(vars, var.name);
+                let deps = dependencies::<M>(var, 0, initial, version);
+                put!(w, "    <{element} valueReference=\"{vr}\" dependencies=\"{deps}\"/>");
+            }
+        }
+    } else if !outputs.is_empty() {
+        for (element, initial) in [("Outputs", false), ("InitialUnknowns", true)] {
             put!(w, "    <{element}>");
-            for index in &outputs {
-                put!(w, "      <Unknown index=\"{index}\"{deps}/>");
+            for var in &outputs {
+                for k in 0..var.size {
+                    let index = value_reference(vars, var.name) + k + 1;
+                    let deps = dependencies::<M>(var, k, initial, version);
+                    put!(w, "      <Unknown index=\"{index}\" dependencies=\"{deps}\"/>");
+                }
             }
             put!(w, "    </{element}>");
         }
     }
     put!(w, "  </ModelStructure>\n</fmiModelDescription>");
     x
+}
+
+/// The reviewed copies `<dir>/<id>.xml` (FMI 2.0) and `<dir>/fmi3/<id>.xml`
+/// (FMI 3.0) of `M`'s model descriptions, without generation date: `Ok` if
+/// both equal what the declaration gives. With `UPDATE_MODEL_DESCRIPTION=1`
+/// in the environment they are rewritten first.
+pub fn check_reviewed_copies<M: Model>(dir: &std::path::Path) -> Result<(), String> {
+    let update = std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some_and(|v| v == "1");
+    let mut stale = Vec::new();
+    for (version, sub) in [(FmiVersion::Fmi2, ""), (FmiVersion::Fmi3, "fmi3")] {
+        let path = dir.join(sub).join(format!("{}.xml", M::MODEL_IDENTIFIER));
+        let xml = model_description::<M>(version, None);
+        if update {
+            std::fs::create_dir_all(path.parent().expect("a file has a parent"))
+                .and_then(|()| std::fs::write(&path, &xml))
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+        if std::fs::read_to_string(&path).ok().as_deref() != Some(xml.as_str()) {
+            stale.push(path.display().to_string());
+        }
+    }
+    match stale.is_empty() {
+        true => Ok(()),
+        false => Err(format!(
+            "stale: {}; rewrite with `UPDATE_MODEL_DESCRIPTION=1 cargo test` of the model crate",
+            stale.join(", ")
+        )),
+    }
 }
 
 #[cfg(test)]

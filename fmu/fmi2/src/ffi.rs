@@ -72,3 +72,28 @@ pub struct fmi2CallbackFunctions {
     pub stepFinished: Option<fmi2StepFinished>,
     pub componentEnvironment: fmi2ComponentEnvironment,
 }
+
+// FMI 3.0 (`fmi3PlatformTypes.h`, `fmi3FunctionTypes.h`).
+
+/// Pointer to an FMI 3.0 instance (a `Box<Instance<M>>` of its own tag).
+pub type fmi3Instance = *mut c_void;
+pub type fmi3InstanceEnvironment = *mut c_void;
+pub type fmi3FMUState = *mut c_void;
+pub type fmi3ValueReference = u32;
+pub type fmi3Float64 = f64;
+pub type fmi3Float32 = f32;
+pub type fmi3Int32 = i32;
+/// C `bool`, received as a byte so that any value is safe.
+pub type fmi3Boolean = u8;
+pub type fmi3String = *const c_char;
+pub type fmi3Byte = u8;
+/// `fmi3Status` has the values 0..=4 of `fmi2Status` (no `Pending`).
+pub type fmi3Status = fmi2Status;
+
+/// `logMessage(instanceEnvironment, status, category, message)`.
+pub type fmi3LogMessageCallback =
+    unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String);
+/// Never called: `providesIntermediateUpdate="false"`.
+pub type fmi3IntermediateUpdateCallback = Option<
+    unsafe extern "C" fn(fmi3InstanceEnvironment, f64, u8, u8, u8, u8, *mut u8, *mut f64),
+>;

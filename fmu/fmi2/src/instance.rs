@@ -4,6 +4,7 @@
 use crate::bytes::{fnv1a64, Reader, Writer};
 use crate::ffi::{fmi2Component, fmi2FMUstate, fmi2Status};
 use crate::log::Logger;
+use crate::description::guid;
 use crate::model::Model;
 use std::any::Any;
 use std::ffi::c_void;
@@ -72,17 +73,36 @@ impl Run {
             start_time: 0.0,
             stop_time: None,
             time: 0.0,
-            values: M::variables().iter().map(|v| v.start).collect(),
+            values: start_values::<M>(),
         }
     }
 }
 
-/// `salt` mixed with the model's GUID: tags the memory of one kind of object
+/// The start values of every scalar, value reference = index.
+pub fn start_values<M: Model>() -> Vec<f64> {
+    M::VARIABLES.iter().flat_map(|v| (0..v.size).map(v.start)).collect()
+}
+
+/// `salt` mixed with the model identifier: tags the memory of one kind of object
 /// of one model, so that a pointer of another kind or model is rejected.
 fn magic<M: Model>(salt: &[u8; 8]) -> u64 {
-    u64::from_le_bytes(*salt) ^ fnv1a64(M::GUID.as_bytes())
+    u64::from_le_bytes(*salt) ^ fnv1a64(M::MODEL_IDENTIFIER.as_bytes())
 }
-const INSTANCE: &[u8; 8] = b"fmi2inst";
+/// Which C API made an instance: its functions accept only their own.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Api {
+    Fmi2,
+    Fmi3,
+}
+
+impl Api {
+    fn salt(self) -> &'static [u8; 8] {
+        match self {
+            Api::Fmi2 => b"fmi2inst",
+            Api::Fmi3 => b"fmi3inst",
+        }
+    }
+}
 const SNAPSHOT: &[u8; 8] = b"fmi2snap";
 
 /// The `#[repr(C)]` `T` behind `p` if its first field (a `u64`) is `magic`.
@@ -105,6 +125,8 @@ pub(crate) struct Instance<M: Model> {
     pub(crate) run: Run,
     pub(crate) model: M,
     pub(crate) log: Logger,
+    /// [`guid`] of `M`, computed once at instantiation.
+    pub(crate) guid: String,
 }
 
 /// Compiles only if instances may move between threads.
@@ -113,12 +135,13 @@ fn _instance_is_send<M: Model>(inst: Instance<M>) -> impl Send {
 }
 
 impl<M: Model> Instance<M> {
-    pub(crate) fn into_raw(model: M, log: Logger) -> fmi2Component {
+    pub(crate) fn into_raw(model: M, log: Logger, api: Api) -> fmi2Component {
         let inst = Instance {
-            magic: magic::<M>(INSTANCE),
+            magic: magic::<M>(api.salt()),
             run: Run::new::<M>(),
             model,
             log,
+            guid: guid::<M>(),
         };
         Box::into_raw(Box::new(inst)).cast()
     }
@@ -128,8 +151,8 @@ impl<M: Model> Instance<M> {
     /// # Safety
     /// `c` is null or a pointer the importer got from `fmi2Instantiate` (of
     /// any FMU), not used concurrently.
-    pub(crate) unsafe fn from_ptr<'a>(c: fmi2Component) -> Option<&'a mut Self> {
-        unsafe { tagged(c, magic::<M>(INSTANCE)) }
+    pub(crate) unsafe fn from_ptr<'a>(c: fmi2Component, api: Api) -> Option<&'a mut Self> {
+        unsafe { tagged(c, magic::<M>(api.salt())) }
     }
 
     /// `fmi2FreeInstance`: drops the instance (a panic in the model's `Drop`
@@ -137,9 +160,10 @@ impl<M: Model> Instance<M> {
     ///
     /// # Safety
     /// As [`Self::from_ptr`]; `c` is not used afterwards.
-    pub(crate) unsafe fn free(c: fmi2Component) {
-        if let Some(inst) = unsafe { Self::from_ptr(c) } {
-            inst.log.call("fmi2FreeInstance", format_args!(""));
+    pub(crate) unsafe fn free(c: fmi2Component, api: Api) {
+        if let Some(inst) = unsafe { Self::from_ptr(c, api) } {
+            let name = ["fmi2FreeInstance", "fmi3FreeInstance"][api as usize];
+            inst.log.call(name, format_args!(""));
             inst.magic = 0;
             // SAFETY: `inst` came from `Box::into_raw` in `into_raw`.
             let inst = unsafe { Box::from_raw(inst) };
@@ -162,7 +186,7 @@ impl<M: Model> Instance<M> {
         let mut w = Writer(&mut out);
         w.put_u32(FORMAT_VERSION);
         w.put_u64(0); // total length, patched below
-        w.put_bytes(M::GUID.as_bytes());
+        w.put_bytes(self.guid.as_bytes());
         w.put_u32(run.state as u32);
         w.put_f64(run.start_time);
         w.put_u32(run.stop_time.is_some().into());
@@ -179,8 +203,8 @@ impl<M: Model> Instance<M> {
 
     /// Restores what [`Self::save`] wrote; on `Err` nothing has changed.
     pub(crate) fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
-        let (run, model) = decode::<M>(bytes)?;
-        self.model.deserialize(model)?;
+        let (run, model) = decode::<M>(bytes, &self.guid)?;
+        self.model.deserialize(&run.values, model)?;
         self.run = run;
         Ok(())
     }
@@ -194,13 +218,13 @@ const HEADER: usize = 6 + 4 + 8;
 
 /// Checks serialized bytes completely: the layer's part, then the model's
 /// part by deserializing it into a fresh model.
-pub(crate) fn check<M: Model>(bytes: &[u8]) -> Result<(), String> {
-    let (_, model) = decode::<M>(bytes)?;
-    M::new().deserialize(model)
+pub(crate) fn check<M: Model>(bytes: &[u8], guid: &str) -> Result<(), String> {
+    let (run, model) = decode::<M>(bytes, guid)?;
+    M::new().deserialize(&run.values, model)
 }
 
 /// The run and the model's bytes of a serialized state.
-fn decode<M: Model>(bytes: &[u8]) -> Result<(Run, &[u8]), String> {
+fn decode<'a, M: Model>(bytes: &'a [u8], this_guid: &str) -> Result<(Run, &'a [u8]), String> {
     let corrupt = |what: &str| Err(format!("serialized FMU state corrupt: {what}"));
     let Some(rest) = bytes.strip_prefix(FORMAT_MAGIC) else {
         return corrupt("it does not start with \"FMI2RS\"");
@@ -225,11 +249,10 @@ fn decode<M: Model>(bytes: &[u8]) -> Result<(Run, &[u8]), String> {
     }
     let mut r = Reader::new(&body[HEADER..]);
     let guid = r.get_bytes()?;
-    if guid != M::GUID.as_bytes() {
+    if guid != this_guid.as_bytes() {
         return Err(format!(
-            "serialized FMU state is of GUID \"{}\", this FMU has GUID \"{}\"",
+            "serialized FMU state is of GUID \"{}\", this FMU has GUID \"{this_guid}\"",
             String::from_utf8_lossy(guid),
-            M::GUID
         ));
     }
     let state = State::from_code(r.get_u32()?)?;
@@ -244,11 +267,11 @@ fn decode<M: Model>(bytes: &[u8]) -> Result<(Run, &[u8]), String> {
         1 => Some(stop),
         _ => return corrupt("stop time flag"),
     };
-    if values.len() != M::variables().len() {
+    if values.len() != M::scalars().len() {
         return corrupt(&format!(
             "{} values for {} variables",
             values.len(),
-            M::variables().len()
+            M::scalars().len()
         ));
     }
     if !values
@@ -360,7 +383,19 @@ pub(crate) unsafe fn call<M: Model>(
     args: fmt::Arguments,
     body: impl FnOnce(&mut Instance<M>) -> Result<fmi2Status, String>,
 ) -> fmi2Status {
-    let Some(inst) = (unsafe { Instance::<M>::from_ptr(c) }) else {
+    unsafe { call_api(Api::Fmi2, c, name, allowed, args, body) }
+}
+
+/// [`call`] for an instance of the C API `api`.
+pub(crate) unsafe fn call_api<M: Model>(
+    api: Api,
+    c: fmi2Component,
+    name: &str,
+    allowed: u8,
+    args: fmt::Arguments,
+    body: impl FnOnce(&mut Instance<M>) -> Result<fmi2Status, String>,
+) -> fmi2Status {
+    let Some(inst) = (unsafe { Instance::<M>::from_ptr(c, api) }) else {
         return fmi2Status::fmi2Error;
     };
     inst.log.call(name, args);
@@ -391,7 +426,7 @@ pub(crate) unsafe fn call<M: Model>(
 /// `c` is null or a component from `fmi2Instantiate` (of any FMU), not used
 /// by another thread meanwhile.
 pub unsafe fn last_error<M: Model>(c: fmi2Component) -> Option<String> {
-    unsafe { Instance::<M>::from_ptr(c) }?
+    unsafe { Instance::<M>::from_ptr(c, Api::Fmi2).or_else(|| Instance::<M>::from_ptr(c, Api::Fmi3)) }?
         .log
         .last_error
         .clone()

@@ -7,7 +7,7 @@
 //! fmi2True)`, none after `loggingOn = fmi2False`, then as
 //! `fmi2SetDebugLogging` sets them. With a null logger nothing is reported.
 
-use crate::ffi::{fmi2CallbackFunctions, fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
+use crate::ffi::{fmi2CallbackFunctions, fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi3LogMessageCallback};
 use crate::model::{Log, LogLevel};
 use std::ffi::CString;
 use std::fmt;
@@ -46,7 +46,7 @@ const ALL_CATEGORIES: u32 = (1 << LOG_CATEGORIES.len()) - 1;
 /// The importer's logger plus the instance's logging settings and last error.
 pub(crate) struct Logger {
     name: CString,
-    callback: Option<fmi2CallbackLogger>,
+    callback: Callback,
     env: fmi2ComponentEnvironment,
     /// Bit `i` enables `LOG_CATEGORIES[i]`.
     enabled: u32,
@@ -58,6 +58,14 @@ pub(crate) struct Logger {
 // that call from.
 unsafe impl Send for Logger {}
 
+/// The importer's logger: FMI 2.0 (variadic, with instance name) or FMI 3.0.
+#[derive(Clone, Copy)]
+enum Callback {
+    None,
+    Fmi2(fmi2CallbackLogger),
+    Fmi3(fmi3LogMessageCallback),
+}
+
 /// A C string of `s`, with any NUL replaced so that nothing is cut off.
 fn c_string(s: &str) -> CString {
     CString::new(s).unwrap_or_else(|_| CString::new(s.replace('\0', "\\0")).expect("no NUL left"))
@@ -67,8 +75,24 @@ impl Logger {
     pub(crate) fn new(name: CString, functions: &fmi2CallbackFunctions, logging_on: bool) -> Self {
         Logger {
             name,
-            callback: functions.logger,
+            callback: functions.logger.map_or(Callback::None, Callback::Fmi2),
             env: functions.componentEnvironment,
+            enabled: if logging_on { ALL_CATEGORIES } else { 0 },
+            last_error: None,
+        }
+    }
+
+    /// The logger of an FMI 3.0 instance.
+    pub(crate) fn new3(
+        name: CString,
+        env: fmi2ComponentEnvironment,
+        callback: Option<fmi3LogMessageCallback>,
+        logging_on: bool,
+    ) -> Self {
+        Logger {
+            name,
+            callback: callback.map_or(Callback::None, Callback::Fmi3),
+            env,
             enabled: if logging_on { ALL_CATEGORIES } else { 0 },
             last_error: None,
         }
@@ -80,11 +104,12 @@ impl Logger {
 
     /// Passes `message` to the importer's logger as the argument of `"%s"`.
     fn emit(&self, status: fmi2Status, cat: Category, message: &str) {
-        if let Some(logger) = self.callback {
-            let (cat, msg) = (c_string(LOG_CATEGORIES[cat as usize].0), c_string(message));
+        let (cat, msg) = (c_string(LOG_CATEGORIES[cat as usize].0), c_string(message));
+        match self.callback {
+            Callback::None => {}
             // SAFETY: all strings are NUL-terminated and outlive the call;
             // the format "%s" consumes exactly the one pointer argument.
-            unsafe {
+            Callback::Fmi2(logger) => unsafe {
                 logger(
                     self.env,
                     self.name.as_ptr(),
@@ -93,7 +118,9 @@ impl Logger {
                     c"%s".as_ptr(),
                     msg.as_ptr(),
                 )
-            };
+            },
+            // SAFETY: as above; FMI 3.0 statuses have the values of FMI 2.0's.
+            Callback::Fmi3(logger) => unsafe { logger(self.env, status, cat.as_ptr(), msg.as_ptr()) },
         }
     }
 

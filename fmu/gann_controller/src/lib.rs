@@ -27,18 +27,40 @@
 
 #![allow(non_snake_case)] // the library is named after the FMU's modelIdentifier
 
-#[cfg(test)]
-mod builder;
-mod layout;
 mod variables;
 
 use fmi2::bytes::{Reader, Writer};
-use fmi2::{Log, LogLevel, Model, Unit, Variable};
+use fmi2::{Log, LogLevel, Model, Scalar, Variable};
 use gann::{Arm, Controller, DynamicState, Inputs, Mode, Outputs, Params, StepError};
 use kinematics::{baxter_left, baxter_right};
 use nalgebra::{Vector2, Vector3};
-pub use layout::{KinLayout, Layout};
-pub use variables::{layout, variables, UNITS};
+pub use variables::VARIABLES;
+
+/// Value references of the kinematic parameters of arm `i` (0 left, 1 right).
+struct KinRefs {
+    base: usize,
+    heading_offset: usize,
+    link: [usize; 3],
+    grasp: usize,
+    grip_heading: usize,
+}
+
+const KIN: [KinRefs; 2] = [
+    KinRefs {
+        base: vr!("kin.left.base"),
+        heading_offset: vr!("kin.left.heading_offset"),
+        link: [vr!("kin.left.link1"), vr!("kin.left.link2"), vr!("kin.left.link3")],
+        grasp: vr!("kin.left.grasp"),
+        grip_heading: vr!("kin.left.grip_heading"),
+    },
+    KinRefs {
+        base: vr!("kin.right.base"),
+        heading_offset: vr!("kin.right.heading_offset"),
+        link: [vr!("kin.right.link1"), vr!("kin.right.link2"), vr!("kin.right.link3")],
+        grasp: vr!("kin.right.grasp"),
+        grip_heading: vr!("kin.right.grip_heading"),
+    },
+];
 
 /// The model behind the FMU: the controller exists after initialization.
 pub struct GannController {
@@ -46,7 +68,7 @@ pub struct GannController {
 }
 
 /// Version of the model part of the serialized FMU state.
-const STATE_VERSION: u32 = 1;
+const STATE_VERSION: u32 = 2;
 
 fn vec3(values: &[f64], first: usize) -> Vector3<f64> {
     Vector3::new(values[first], values[first + 1], values[first + 2])
@@ -68,7 +90,7 @@ fn flag(b: bool) -> f64 {
 fn integer(values: &[f64], vr: usize) -> Result<i64, String> {
     let x = values[vr];
     if x.fract() != 0.0 || !x.is_finite() {
-        return Err(format!("parameter {} = {x} is not an integer", variables()[vr].name));
+        return Err(format!("parameter {} = {x} is not an integer", fmi2::scalar_name(VARIABLES, vr)));
     }
     Ok(x as i64)
 }
@@ -78,42 +100,41 @@ impl GannController {
     /// from the integer parameters' conversion).
     #[allow(clippy::field_reassign_with_default)]
     pub fn params_from(values: &[f64]) -> Result<Params, String> {
-        let l = layout();
         let mut p = Params::default();
-        p.mode = Mode::from_index(integer(values, l.mode)?).map_err(|e| e.to_string())?;
-        p.k1 = vec3(values, l.k1);
-        p.funnel.rho0 = vec3(values, l.rho0);
-        p.funnel.rho_inf = vec3(values, l.rho_inf);
-        p.funnel.a = vec3(values, l.a);
-        p.funnel.beta1 = vec3(values, l.beta1);
-        p.funnel.beta2 = vec3(values, l.beta2);
-        p.k_a = values[l.k_a];
-        p.varpi = values[l.varpi];
-        let centres = integer(values, l.nn_centres)?;
+        p.mode = Mode::from_index(integer(values, vr!("mode"))?).map_err(|e| e.to_string())?;
+        p.k1 = vec3(values, vr!("K1"));
+        p.funnel.rho0 = vec3(values, vr!("rho0"));
+        p.funnel.rho_inf = vec3(values, vr!("rho_inf"));
+        p.funnel.a = vec3(values, vr!("a"));
+        p.funnel.beta1 = vec3(values, vr!("beta1"));
+        p.funnel.beta2 = vec3(values, vr!("beta2"));
+        p.k_a = values[vr!("k_a")];
+        p.varpi = values[vr!("varpi")];
+        let centres = integer(values, vr!("nn.centres"))?;
         p.nn.centres = usize::try_from(centres).unwrap_or(0);
         if !(2..=4).contains(&centres) {
             return Err(format!("parameter nn.centres = {centres} is invalid: it must be an integer in 2..=4"));
         }
-        p.nn.q_min = vec3(values, l.nn_q_min);
-        p.nn.q_max = vec3(values, l.nn_q_max);
-        p.nn.v_max = values[l.nn_v_max];
-        p.nn.width_scale = values[l.nn_width_scale];
-        p.switch.d1_scale = values[l.d1_scale];
-        p.switch.d2_scale = values[l.d2_scale];
-        p.switch.omega = values[l.omega];
-        p.robust.c0 = vec3(values, l.c0);
-        p.robust.c1 = vec3(values, l.c1);
-        p.robust.c2 = vec3(values, l.c2);
-        p.tau_max = vec3(values, l.tau_max);
-        p.xi_max = values[l.xi_max];
+        p.nn.q_min = vec3(values, vr!("nn.q_min"));
+        p.nn.q_max = vec3(values, vr!("nn.q_max"));
+        p.nn.v_max = values[vr!("nn.v_max")];
+        p.nn.width_scale = values[vr!("nn.width_scale")];
+        p.switch.d1_scale = values[vr!("switch.d1_scale")];
+        p.switch.d2_scale = values[vr!("switch.d2_scale")];
+        p.switch.omega = values[vr!("switch.omega")];
+        p.robust.c0 = vec3(values, vr!("fU.c0"));
+        p.robust.c1 = vec3(values, vr!("fU.c1"));
+        p.robust.c2 = vec3(values, vr!("fU.c2"));
+        p.tau_max = vec3(values, vr!("tau_max"));
+        p.xi_max = values[vr!("xi_max")];
         for (i, base) in [baxter_left(), baxter_right()].into_iter().enumerate() {
             let a = &mut p.arms[i];
-            a.k2 = vec3(values, l.k2[i]);
-            a.theta = values[l.theta[i]];
-            a.gamma = values[l.gamma[i]];
-            a.fd = vec3(values, l.fd[i]);
+            a.k2 = vec3(values, arms!("K2")[i]);
+            a.theta = values[arms!("Theta")[i]];
+            a.gamma = values[arms!("gamma")[i]];
+            a.fd = vec3(values, arms!("fd")[i]);
             // Joint signs, limits, IK branch and inertias stay Baxter's.
-            let k = &l.kin[i];
+            let k = &KIN[i];
             let mut kin = base;
             kin.base = vec2(values, k.base);
             kin.heading_offset = values[k.heading_offset];
@@ -128,33 +149,31 @@ impl GannController {
     }
 
     fn inputs_from(values: &[f64]) -> Inputs {
-        let l = layout();
         Inputs {
-            q: [vec3(values, l.q[0]), vec3(values, l.q[1])],
-            qd: [vec3(values, l.qd[0]), vec3(values, l.qd[1])],
-            xd: vec3(values, l.xd),
-            xd_dot: vec3(values, l.xd_dot),
-            xd_ddot: vec3(values, l.xd_ddot),
+            q: [vec3(values, arms!("q")[0]), vec3(values, arms!("q")[1])],
+            qd: [vec3(values, arms!("qd")[0]), vec3(values, arms!("qd")[1])],
+            xd: vec3(values, vr!("xd")),
+            xd_dot: vec3(values, vr!("xd_dot")),
+            xd_ddot: vec3(values, vr!("xd_ddot")),
         }
     }
 
     fn write_outputs(values: &mut [f64], o: &Outputs) {
-        let l = layout();
         for arm in Arm::BOTH {
             let (i, a) = (arm.index(), &o.arms[arm.index()]);
-            put3(values, l.tau[i], &a.tau);
-            values[l.switch_weight[i]] = a.switch_weight;
-            put3(values, l.weight_norm[i], &a.weight_norm);
-            values[l.saturated[i]] = flag(a.saturated);
-            values[l.outside_nn_domain[i]] = flag(a.outside_nn_domain);
-            values[l.near_singular[i]] = flag(a.pseudo_inverse_svd);
+            put3(values, arms!("tau")[i], &a.tau);
+            values[arms!("switch_weight")[i]] = a.switch_weight;
+            put3(values, arms!("weight_norm")[i], &a.weight_norm);
+            values[arms!("saturated")[i]] = flag(a.saturated);
+            values[arms!("outside_nn_domain")[i]] = flag(a.outside_nn_domain);
+            values[arms!("near_singular")[i]] = flag(a.pseudo_inverse_svd);
         }
-        put3(values, l.e, &o.e);
-        put3(values, l.bound_lower, &o.bound_lower);
-        put3(values, l.bound_upper, &o.bound_upper);
-        put3(values, l.xi, &o.xi);
-        put3(values, l.xhat, &o.xhat);
-        values[l.outside_funnel] = flag(o.outside_funnel);
+        put3(values, vr!("e"), &o.e);
+        put3(values, vr!("bound_lower"), &o.bound_lower);
+        put3(values, vr!("bound_upper"), &o.bound_upper);
+        put3(values, vr!("xi"), &o.xi);
+        put3(values, vr!("xhat"), &o.xhat);
+        values[vr!("outside_funnel")] = flag(o.outside_funnel);
     }
 
     /// The controller (after initialization).
@@ -169,16 +188,15 @@ fn step_error(e: StepError) -> String {
 
 impl Model for GannController {
     const MODEL_IDENTIFIER: &'static str = "GannController";
-    const GUID: &'static str = "{fac6f4ce-fdac-44aa-911a-ec51a2526177}";
     const DESCRIPTION: &'static str = "Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, \
         with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller";
 
-    fn variables() -> &'static [Variable] {
-        variables()
-    }
+    const VERSION: &'static str = env!("CARGO_PKG_VERSION");
+    const INITIAL_OUTPUTS_FROM_INPUTS: bool = true;
+    const VARIABLES: &'static [Variable] = VARIABLES;
 
-    fn units() -> &'static [Unit] {
-        &UNITS
+    fn scalars() -> &'static [Scalar] {
+        fmi2::scalar_table!(VARIABLES)
     }
 
     fn new() -> Self {
@@ -223,7 +241,7 @@ impl Model for GannController {
     }
 
     /// Layout: version (u32), has-controller flag (u32); then, with a
-    /// controller: the parameter values (f64s, table order), start time,
+    /// controller (whose parameters are the saved values'): start time,
     /// step count (u64), funnel flag (u32), squared weight norms (f64s, 6),
     /// left and right weights (f64s each).
     fn serialize(&self, out: &mut Vec<u8>) {
@@ -234,10 +252,6 @@ impl Model for GannController {
             return;
         };
         w.put_u32(1);
-        let mut values = vec![0.0; variables().len()];
-        params_into(c.params(), &mut values);
-        let params: Vec<f64> = layout().parameters.iter().map(|&vr| values[vr]).collect();
-        w.put_f64s(&params);
         let s = c.dynamic_state();
         w.put_f64(s.start_time);
         w.put_u64(s.steps);
@@ -248,7 +262,7 @@ impl Model for GannController {
         w.put_f64s(c.weights(Arm::Right));
     }
 
-    fn deserialize(&mut self, bytes: &[u8]) -> Result<(), String> {
+    fn deserialize(&mut self, values: &[f64], bytes: &[u8]) -> Result<(), String> {
         let bad = |what: String| format!("GannController state: {what}");
         let mut r = Reader::new(bytes);
         let version = r.get_u32()?;
@@ -264,16 +278,7 @@ impl Model for GannController {
             1 => {}
             x => return Err(bad(format!("controller flag {x}"))),
         }
-        let params = r.get_f64s()?;
-        let l = layout();
-        if params.len() != l.parameters.len() {
-            return Err(bad(format!("{} parameters, expected {}", params.len(), l.parameters.len())));
-        }
-        let mut values: Vec<f64> = variables().iter().map(|v| v.start).collect();
-        for (&vr, &x) in l.parameters.iter().zip(&params) {
-            values[vr] = x;
-        }
-        let params = Self::params_from(&values).map_err(bad)?;
+        let params = Self::params_from(values).map_err(bad)?;
         let start_time = r.get_f64()?;
         let steps = r.get_u64()?;
         let outside = match r.get_u32()? {
@@ -321,36 +326,35 @@ impl Model for GannController {
 /// Write `p` into the parameter slots of a value buffer (inverse of
 /// [`GannController::params_from`]).
 pub fn params_into(p: &Params, values: &mut [f64]) {
-    let l = layout();
-    values[l.mode] = p.mode.index() as f64;
-    put3(values, l.k1, &p.k1);
-    put3(values, l.rho0, &p.funnel.rho0);
-    put3(values, l.rho_inf, &p.funnel.rho_inf);
-    put3(values, l.a, &p.funnel.a);
-    put3(values, l.beta1, &p.funnel.beta1);
-    put3(values, l.beta2, &p.funnel.beta2);
-    values[l.k_a] = p.k_a;
-    values[l.varpi] = p.varpi;
-    values[l.nn_centres] = p.nn.centres as f64;
-    put3(values, l.nn_q_min, &p.nn.q_min);
-    put3(values, l.nn_q_max, &p.nn.q_max);
-    values[l.nn_v_max] = p.nn.v_max;
-    values[l.nn_width_scale] = p.nn.width_scale;
-    values[l.d1_scale] = p.switch.d1_scale;
-    values[l.d2_scale] = p.switch.d2_scale;
-    values[l.omega] = p.switch.omega;
-    put3(values, l.c0, &p.robust.c0);
-    put3(values, l.c1, &p.robust.c1);
-    put3(values, l.c2, &p.robust.c2);
-    put3(values, l.tau_max, &p.tau_max);
-    values[l.xi_max] = p.xi_max;
+    values[vr!("mode")] = p.mode.index() as f64;
+    put3(values, vr!("K1"), &p.k1);
+    put3(values, vr!("rho0"), &p.funnel.rho0);
+    put3(values, vr!("rho_inf"), &p.funnel.rho_inf);
+    put3(values, vr!("a"), &p.funnel.a);
+    put3(values, vr!("beta1"), &p.funnel.beta1);
+    put3(values, vr!("beta2"), &p.funnel.beta2);
+    values[vr!("k_a")] = p.k_a;
+    values[vr!("varpi")] = p.varpi;
+    values[vr!("nn.centres")] = p.nn.centres as f64;
+    put3(values, vr!("nn.q_min"), &p.nn.q_min);
+    put3(values, vr!("nn.q_max"), &p.nn.q_max);
+    values[vr!("nn.v_max")] = p.nn.v_max;
+    values[vr!("nn.width_scale")] = p.nn.width_scale;
+    values[vr!("switch.d1_scale")] = p.switch.d1_scale;
+    values[vr!("switch.d2_scale")] = p.switch.d2_scale;
+    values[vr!("switch.omega")] = p.switch.omega;
+    put3(values, vr!("fU.c0"), &p.robust.c0);
+    put3(values, vr!("fU.c1"), &p.robust.c1);
+    put3(values, vr!("fU.c2"), &p.robust.c2);
+    put3(values, vr!("tau_max"), &p.tau_max);
+    values[vr!("xi_max")] = p.xi_max;
     for i in 0..2 {
         let a = &p.arms[i];
-        put3(values, l.k2[i], &a.k2);
-        values[l.theta[i]] = a.theta;
-        values[l.gamma[i]] = a.gamma;
-        put3(values, l.fd[i], &a.fd);
-        let k = &l.kin[i];
+        put3(values, arms!("K2")[i], &a.k2);
+        values[arms!("Theta")[i]] = a.theta;
+        values[arms!("gamma")[i]] = a.gamma;
+        put3(values, arms!("fd")[i], &a.fd);
+        let k = &KIN[i];
         values[k.base..k.base + 2].copy_from_slice(a.kinematics.base.as_slice());
         values[k.heading_offset] = a.kinematics.heading_offset;
         for j in 0..3 {
@@ -362,3 +366,4 @@ pub fn params_into(p: &Params, values: &mut [f64]) {
 }
 
 fmi2::export_fmi2!(GannController);
+fmi2::export_fmi3!(GannController);

@@ -1,71 +1,122 @@
-//! The variable table of `GannController` (names: docs/variables.md), the
-//! one source of the model description (value reference = index), and the
-//! value references of every group ([`Layout`]).
-//!
-//! The table is built at build time by `src/builder.rs` (run by `build.rs`,
-//! so the kinematic parameters' start values come from
-//! [`kinematics::baxter_left`] / `baxter_right` and the controller defaults
-//! from [`gann::Params::default`], not re-typed numbers) and included here as
-//! plain statics: nothing is allocated at run time, so unloading the library
-//! (`dlclose`) leaks nothing.
+//! The declaration of `GannController`'s variables (names:
+//! docs/variables.md): the one source of its value references, of the
+//! layer's get/set tables and of its FMI 2.0 and FMI 3.0 model descriptions
+//! (see `fmi2::Variable`). Start values are derived, not re-typed: the
+//! controller defaults from [`Params::default`], the kinematic parameters
+//! from its arms (`kinematics::baxter_left` / `baxter_right`), the torque
+//! limits from `kinematics::BAXTER_TORQUE_LIMIT` (as the plant's). Add a
+//! variable here (one line) and read or write it in `lib.rs` with [`vr!`].
 
-use crate::layout::Layout;
-use fmi2::{Unit, Variable};
+use fmi2::{input, output, param, variable, Causality, VarType, Variable, JOINTS, POSE};
+use gann::Params;
+use kinematics::BAXTER_TORQUE_LIMIT;
 
-pub static UNITS: [Unit; 11] = [
-    Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0 },
-    Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1 },
-    Unit { name: "m/s", kg: 0, m: 1, s: -1, rad: 0 },
-    Unit { name: "rad/s", kg: 0, m: 0, s: -1, rad: 1 },
-    Unit { name: "m/s2", kg: 0, m: 1, s: -2, rad: 0 },
-    Unit { name: "rad/s2", kg: 0, m: 0, s: -2, rad: 1 },
-    Unit { name: "1/s", kg: 0, m: 0, s: -1, rad: 0 },
-    Unit { name: "1/s2", kg: 0, m: 0, s: -2, rad: 0 },
-    Unit { name: "N", kg: 1, m: 1, s: -2, rad: 0 },
-    Unit { name: "N.m", kg: 1, m: 2, s: -2, rad: 0 },
-    Unit { name: "N.m.s/rad", kg: 1, m: 2, s: -1, rad: -1 },
+/// Value reference of the first scalar of a variable, checked at compile time.
+#[macro_export]
+macro_rules! vr {
+    ($name:expr) => {
+        const { fmi2::value_reference($crate::VARIABLES, $name) }
+    };
+}
+
+/// `[left, right]` value references of `<arm>.<what>`.
+#[macro_export]
+macro_rules! arms {
+    ($what:literal) => {
+        [$crate::vr!(concat!("left.", $what)), $crate::vr!(concat!("right.", $what))]
+    };
+}
+
+fn d() -> Params {
+    Params::default()
+}
+
+const XY: [&str; 2] = ["x", "y"];
+const LINK: [&str; 2] = ["along", "lateral"];
+const PU: &[&str] = &["m", "m", "rad"];
+
+/// A Boolean output.
+const fn flag(name: &'static str, description: &'static str) -> Variable {
+    variable(name, VarType::Boolean, Causality::Output, 1, &[], description)
+}
+
+/// An Integer parameter.
+const fn integer(name: &'static str, start: fn(usize) -> f64, description: &'static str) -> Variable {
+    variable(name, VarType::Integer, Causality::Parameter, 1, &[], description).start(start)
+}
+
+/// The variables of `GannController`, in value-reference order.
+pub const VARIABLES: &[Variable] = &[
+    // Inputs
+    input("left.q", 3, &["rad"], "Measured angle of the left {c}, a component of q_1 (arm 1 of the paper), sampled at the communication point").labels(&JOINTS),
+    input("left.qd", 3, &["rad/s"], "Measured velocity of the left {c}, a component of dq_1/dt, sampled at the communication point").labels(&JOINTS),
+    input("right.q", 3, &["rad"], "Measured angle of the right {c}, a component of q_2 (arm 2 of the paper), sampled at the communication point").labels(&JOINTS),
+    input("right.qd", 3, &["rad/s"], "Measured velocity of the right {c}, a component of dq_2/dt, sampled at the communication point").labels(&JOINTS),
+    input("xd", 3, PU, "Desired object pose x_d, eq. (45), {c} (m, m, rad)").labels(&POSE),
+    input("xd_dot", 3, &["m/s", "m/s", "rad/s"], "Desired object velocity dx_d/dt (analytic), {c} (m/s, m/s, rad/s)").labels(&POSE),
+    input("xd_ddot", 3, &["m/s2", "m/s2", "rad/s2"], "Desired object acceleration d2x_d/dt2 (analytic), {c} (m/s2, m/s2, rad/s2)").labels(&POSE),
+    // Outputs
+    output("left.tau", 3, &["N.m"], "Joint torque tau_1 of the control law eq. (32), left {c}, saturated to +-tau_max; computed from the inputs at t, held over [t, t+h)").labels(&JOINTS),
+    output("right.tau", 3, &["N.m"], "Joint torque tau_2 of the control law eq. (32), right {c}, saturated to +-tau_max; computed from the inputs at t, held over [t, t+h)").labels(&JOINTS),
+    output("e", 3, PU, "Tracking error e = xhat - x_d, eq. (8), {c} (m, m, rad)").labels(&POSE),
+    output("bound_lower", 3, PU, "Lower funnel bound phi_a = -beta1 phi, eq. (9), {c} (m, m, rad)").labels(&POSE),
+    output("bound_upper", 3, PU, "Upper funnel bound phi_b = beta2 phi, eq. (9), {c} (m, m, rad)").labels(&POSE),
+    output("xi", 3, &[], "Transformed error xi, eqs. (10)-(11), {c}: e/phi_b if e >= 0 else e/phi_a; >= 1 outside the funnel (reported unclamped)").labels(&POSE).min(0.0),
+    output("xhat", 3, PU, "Object pose estimate xhat = (p_1(q_1) + p_2(q_2))/2 from the rigid-grasp kinematics eq. (1), {c} (m, m, rad)").labels(&POSE),
+    output("left.switch_weight", 1, &[], "Switching weight M_1 of eq. (30) (Q_1 = M_1 I): 1 inside the NN region, 0 outside, left arm").min(0.0).max(1.0),
+    output("left.weight_norm", 3, &["N.m"], "Norm of the NN weight column ||W_1,j|| of eq. (34) for joint {c} of the left arm, after the step's update").labels(&JOINTS).min(0.0),
+    output("right.switch_weight", 1, &[], "Switching weight M_2 of eq. (30) (Q_2 = M_2 I): 1 inside the NN region, 0 outside, right arm").min(0.0).max(1.0),
+    output("right.weight_norm", 3, &["N.m"], "Norm of the NN weight column ||W_2,j|| of eq. (34) for joint {c} of the right arm, after the step's update").labels(&JOINTS).min(0.0),
+    flag("outside_funnel", "Some xi_k >= 1: the error is outside the funnel (P of eq. (15) uses xi clamped to xi_max; one warning per exit)"),
+    flag("left.saturated", "Some torque of the left arm exceeded tau_max and was clipped"),
+    flag("left.outside_nn_domain", "M_1 < 1: Z_1 = (q, dq/dt, alpha, dalpha/dt) left the NN active region, the robust term Phi^b of eq. (33) takes part"),
+    flag("left.near_singular", "J_1 is ill conditioned: J_1^+ of eq. (19) is the truncated SVD pseudo-inverse instead of the inverse"),
+    flag("right.saturated", "Some torque of the right arm exceeded tau_max and was clipped"),
+    flag("right.outside_nn_domain", "M_2 < 1: Z_2 = (q, dq/dt, alpha, dalpha/dt) left the NN active region, the robust term Phi^b of eq. (33) takes part"),
+    flag("right.near_singular", "J_2 is ill conditioned: J_2^+ of eq. (19) is the truncated SVD pseudo-inverse instead of the inverse"),
+    // Parameters
+    integer("mode", |_| d().mode.index() as f64, "Controller: 0 = GANN eqs. (32)-(34); 1 = u1 (no NN, no robust term, no adaptation); 2 = u2 (u1 and P = 0, sigma = 0); paper Fig. 7").min(0.0).max(2.0),
+    param("K1", 3, &["1/s"], |k| d().k1[k], "K_1 diagonal, eq. (19), {c}").labels(&POSE).min(0.0),
+    param("left.K2", 3, &["N.m.s/rad"], |k| d().arms[0].k2[k], "K_21 diagonal, eq. (32), left {c}").labels(&JOINTS).min(0.0),
+    param("right.K2", 3, &["N.m.s/rad"], |k| d().arms[1].k2[k], "K_22 diagonal, eq. (32), right {c}").labels(&JOINTS).min(0.0),
+    param("rho0", 3, PU, |k| d().funnel.rho0[k], "rho_0 of the performance function phi, eq. (9), {c} (m, m, rad)").labels(&POSE).min(0.0),
+    param("rho_inf", 3, PU, |k| d().funnel.rho_inf[k], "rho_inf of eq. (9), {c} (0 < rho_inf < rho0; m, m, rad)").labels(&POSE).min(0.0),
+    param("a", 3, &["1/s"], |k| d().funnel.a[k], "Convergence rate a of eq. (9), {c}").labels(&POSE).min(0.0),
+    param("beta1", 3, &[], |k| d().funnel.beta1[k], "beta_1 of phi_a = -beta_1 phi, eq. (9), {c}").labels(&POSE).min(0.0),
+    param("beta2", 3, &[], |k| d().funnel.beta2[k], "beta_2 of phi_b = beta_2 phi, eq. (9), {c}").labels(&POSE).min(0.0),
+    param("k_a", 1, &["1/s2"], |_| d().k_a, "k_a of sigma_k = sqrt((dphi_a/phi_a)^2 + (dphi_b/phi_b)^2 + k_a), eq. (19)").min(0.0),
+    param("left.Theta", 1, &[], |_| d().arms[0].theta, "Adaptation gain Theta_1 (Theta_1 = diag(Theta), scalar) of eq. (34), left arm").min(0.0),
+    param("left.gamma", 1, &[], |_| d().arms[0].gamma, "Leakage gamma_1 of the adaptation law eq. (34), left arm").min(0.0),
+    param("right.Theta", 1, &[], |_| d().arms[1].theta, "Adaptation gain Theta_2 (Theta_2 = diag(Theta), scalar) of eq. (34), right arm").min(0.0),
+    param("right.gamma", 1, &[], |_| d().arms[1].gamma, "Leakage gamma_2 of the adaptation law eq. (34), right arm").min(0.0),
+    param("varpi", 1, &["N.m.rad/s"], |_| d().varpi, "varpi of the robust term Phi^b = f^U tanh(f^U z / varpi), eq. (33)").min(0.0),
+    param("left.fd", 3, &["N", "N", "N.m"], |k| d().arms[0].fd[k], "Desired internal force f_d1 of eq. (32), {c} (object coordinates; N, N, N.m)").labels(&POSE),
+    param("right.fd", 3, &["N", "N", "N.m"], |k| d().arms[1].fd[k], "Desired internal force f_d2 of eq. (32), {c} (object coordinates; N, N, N.m)").labels(&POSE),
+    integer("nn.centres", |_| d().nn.centres as f64, "RBF centres per input dimension, eqs. (23)-(24): n^6 + n^9 nodes per arm (20412 for n = 3)").min(2.0).max(4.0),
+    param("nn.q_min", 3, &["rad"], |k| d().nn.q_min[k], "Lower end of the NN range (first centre) of the joint angle {c}, both arms").labels(&JOINTS),
+    param("nn.q_max", 3, &["rad"], |k| d().nn.q_max[k], "Upper end of the NN range (last centre) of the joint angle {c}, both arms").labels(&JOINTS),
+    param("nn.v_max", 1, &["rad/s"], |_| d().nn.v_max, "NN range [-v_max, v_max] of every velocity-like input (dq/dt, alpha, dalpha/dt)").min(0.0),
+    param("nn.width_scale", 1, &[], |_| d().nn.width_scale, "Gaussian width vartheta of eq. (24) = centre spacing x width_scale").min(0.0),
+    param("switch.d1_scale", 1, &[], |_| d().switch.d1_scale, "d_1 of eq. (31) = d1_scale x half-width of each input's NN range (< d2_scale)").min(0.0),
+    param("switch.d2_scale", 1, &[], |_| d().switch.d2_scale, "d_2 of eq. (31) = d2_scale x half-width of each input's NN range").min(0.0),
+    param("switch.omega", 1, &[], |_| d().switch.omega, "omega of eq. (31) (>= 1)").min(1.0),
+    param("fU.c0", 3, &["N.m"], |k| d().robust.c0[k], "c0 (> 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint {c}").labels(&JOINTS).min(0.0),
+    param("fU.c1", 3, &["N.m.s2/rad"], |k| d().robust.c1[k], "c1 (>= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint {c}").labels(&JOINTS).min(0.0),
+    param("fU.c2", 3, &["N.m.s2/rad2"], |k| d().robust.c2[k], "c2 (>= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint {c}").labels(&JOINTS).min(0.0),
+    param("tau_max", 3, &["N.m"], |k| BAXTER_TORQUE_LIMIT[k], "Joint torque limit of {c} (both arms): the torque of eq. (32) is saturated to +-tau_max").labels(&JOINTS).min(0.0),
+    param("xi_max", 1, &[], |_| d().xi_max, "Largest xi used in eq. (15) (0 < xi_max < 1): outside the funnel xi is clamped to it").min(0.0).max(1.0),
+    param("kin.left.base", 2, &["m"], |k| d().arms[0].kinematics.base[k], "Position of the left s0 axis in the base frame, {c} (controller's kinematics p_1(q), eq. (1))").labels(&XY),
+    param("kin.left.heading_offset", 1, &["rad"], |_| d().arms[0].kinematics.heading_offset, "Heading psi_0 of the left link 1 at s0 = 0"),
+    param("kin.left.link1", 2, &["m"], |k| d().arms[0].kinematics.links[0].vector[k], "left link 1 vector to the e1 axis in the link's frame, {c}").labels(&LINK),
+    param("kin.left.link2", 2, &["m"], |k| d().arms[0].kinematics.links[1].vector[k], "left link 2 vector to the w1 axis in the link's frame, {c}").labels(&LINK),
+    param("kin.left.link3", 2, &["m"], |k| d().arms[0].kinematics.links[2].vector[k], "left link 3 vector to the grasp point in the link's frame, {c}").labels(&LINK),
+    param("kin.left.grasp", 2, &["m"], |k| d().arms[0].kinematics.grasp_point[k], "left grasp point in the object frame, {c}").labels(&XY),
+    param("kin.left.grip_heading", 1, &["rad"], |_| d().arms[0].kinematics.grip_heading, "left gripper heading minus object heading"),
+    param("kin.right.base", 2, &["m"], |k| d().arms[1].kinematics.base[k], "Position of the right s0 axis in the base frame, {c} (controller's kinematics p_2(q), eq. (1))").labels(&XY),
+    param("kin.right.heading_offset", 1, &["rad"], |_| d().arms[1].kinematics.heading_offset, "Heading psi_0 of the right link 1 at s0 = 0"),
+    param("kin.right.link1", 2, &["m"], |k| d().arms[1].kinematics.links[0].vector[k], "right link 1 vector to the e1 axis in the link's frame, {c}").labels(&LINK),
+    param("kin.right.link2", 2, &["m"], |k| d().arms[1].kinematics.links[1].vector[k], "right link 2 vector to the w1 axis in the link's frame, {c}").labels(&LINK),
+    param("kin.right.link3", 2, &["m"], |k| d().arms[1].kinematics.links[2].vector[k], "right link 3 vector to the grasp point in the link's frame, {c}").labels(&LINK),
+    param("kin.right.grasp", 2, &["m"], |k| d().arms[1].kinematics.grasp_point[k], "right grasp point in the object frame, {c}").labels(&XY),
+    param("kin.right.grip_heading", 1, &["rad"], |_| d().arms[1].kinematics.grip_heading, "right gripper heading minus object heading"),
 ];
-
-// `pub static VARIABLES: [fmi2::Variable; N]` and `pub static LAYOUT: Layout`,
-// written by build.rs.
-include!(concat!(env!("OUT_DIR"), "/variables_table.rs"));
-
-/// The variables, value reference = index.
-pub fn variables() -> &'static [Variable] {
-    &VARIABLES
-}
-
-/// Where each group lives in the value buffer.
-pub fn layout() -> &'static Layout {
-    &LAYOUT
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::builder;
-
-    /// The statics written by build.rs are exactly a fresh build (strings,
-    /// bit patterns of the numbers, layout).
-    #[test]
-    fn statics_equal_the_builder() {
-        let t = builder::build();
-        assert_eq!(t.vars.len(), VARIABLES.len());
-        for (vr, (b, v)) in t.vars.iter().zip(&VARIABLES).enumerate() {
-            let bits = |x: Option<f64>| x.map(f64::to_bits);
-            assert!(
-                b.name == v.name
-                    && b.ty == v.ty
-                    && b.causality == v.causality
-                    && b.start.to_bits() == v.start.to_bits()
-                    && b.unit == v.unit
-                    && bits(b.min) == bits(v.min)
-                    && bits(b.max) == bits(v.max)
-                    && b.description == v.description,
-                "variable {vr}: built {b:?}, static {v:?}"
-            );
-        }
-        assert_eq!(LAYOUT.parameters, &t.parameters[..]);
-        assert_eq!(Layout { parameters: &[], ..LAYOUT }, t.layout);
-    }
-}

@@ -6,7 +6,7 @@ use gann::{Arm, Params};
 use nalgebra::Vector3;
 use std::collections::HashSet;
 use std::f64::consts::PI;
-use GannController::{layout, params_into, variables, GannController as Gc};
+use GannController::{arms, params_into, vr, GannController as Gc, VARIABLES};
 
 #[derive(Default)]
 struct Logs(Vec<(LogLevel, String)>);
@@ -24,7 +24,7 @@ impl Logs {
 }
 
 fn start_values() -> Vec<f64> {
-    variables().iter().map(|v| v.start).collect()
+    fmi2::start_values::<Gc>()
 }
 
 fn put3(values: &mut [f64], first: usize, v: &Vector3<f64>) {
@@ -37,16 +37,15 @@ fn get3(values: &[f64], first: usize) -> Vector3<f64> {
 
 /// The reference (45) at `t` and both arms at object pose `x`, at rest.
 fn set_inputs(values: &mut [f64], x: Vector3<f64>, t: f64) {
-    let l = layout();
     let w = 2.0 * PI / 5.0;
     let (s, c) = (w * t).sin_cos();
-    put3(values, l.xd, &Vector3::new(0.65 + 0.1 * s, 0.12 * c, 0.0));
-    put3(values, l.xd_dot, &Vector3::new(0.1 * w * c, -0.12 * w * s, 0.0));
-    put3(values, l.xd_ddot, &Vector3::new(-0.1 * w * w * s, -0.12 * w * w * c, 0.0));
+    put3(values, vr!("xd"), &Vector3::new(0.65 + 0.1 * s, 0.12 * c, 0.0));
+    put3(values, vr!("xd_dot"), &Vector3::new(0.1 * w * c, -0.12 * w * s, 0.0));
+    put3(values, vr!("xd_ddot"), &Vector3::new(-0.1 * w * w * s, -0.12 * w * w * c, 0.0));
     let p = Params::default();
     for i in 0..2 {
-        put3(values, l.q[i], &p.arms[i].kinematics.inverse_kinematics(&x).unwrap());
-        put3(values, l.qd[i], &Vector3::zeros());
+        put3(values, arms!("q")[i], &p.arms[i].kinematics.inverse_kinematics(&x).unwrap());
+        put3(values, arms!("qd")[i], &Vector3::zeros());
     }
 }
 
@@ -59,8 +58,9 @@ fn initialized(values: &mut [f64]) -> Gc {
 
 #[test]
 fn variable_names_follow_the_contract() {
-    let names: HashSet<&str> = variables().iter().map(|v| v.name).collect();
-    assert_eq!(names.len(), variables().len(), "unique names");
+    let all: Vec<String> = VARIABLES.iter().flat_map(|v| (0..v.size).map(|k| v.scalar_name(k))).collect();
+    let names: HashSet<&str> = all.iter().map(String::as_str).collect();
+    assert_eq!(names.len(), all.len(), "unique names");
     let mut expected: Vec<String> = Vec::new();
     let idx = |base: &str, n: usize| -> Vec<String> { (1..=n).map(|k| format!("{base}[{k}]")).collect() };
     for arm in ["left", "right"] {
@@ -93,14 +93,14 @@ fn variable_names_follow_the_contract() {
     let extra: Vec<&&str> = names.iter().filter(|n| !expected.iter().any(|e| e == **n)).collect();
     assert_eq!(extra.len(), 2, "{extra:?}");
     assert!(names.contains("left.near_singular") && names.contains("right.near_singular"));
-    for v in variables() {
+    for v in VARIABLES {
         assert!(!v.description.is_empty(), "{} has no description", v.name);
     }
-    let ty = |n: &str| variables().iter().find(|v| v.name == n).unwrap().ty;
+    let ty = |n: &str| VARIABLES.iter().find(|v| v.name == n).unwrap().ty;
     assert_eq!(ty("mode"), VarType::Integer);
     assert_eq!(ty("nn.centres"), VarType::Integer);
     assert_eq!(ty("left.saturated"), VarType::Boolean);
-    let input_count = variables().iter().filter(|v| v.causality == Causality::Input).count();
+    let input_count: usize = VARIABLES.iter().filter(|v| v.causality == Causality::Input).map(|v| v.size).sum();
     assert_eq!(input_count, 21);
 }
 
@@ -122,15 +122,14 @@ fn kinematic_defaults_come_from_the_kinematics_crate_and_round_trip() {
 
 #[test]
 fn initialize_validates_parameters_by_name() {
-    let l = layout();
     for (vr, value, expect) in [
-        (l.rho_inf + 1, 0.5, "rho_inf[2] = 0.5"),
-        (l.mode, 3.0, "mode = 3"),
-        (l.nn_centres, 7.0, "nn.centres = 7"),
-        (l.d1_scale, 1.5, "switch.d1_scale = 1.5"),
-        (l.xi_max, 1.0, "xi_max = 1"),
-        (l.theta[1], 0.0, "right.Theta = 0"),
-        (l.kin[0].grip_heading, f64::NAN, "kin.left.grip_heading = NaN"),
+        (vr!("rho_inf") + 1, 0.5, "rho_inf[2] = 0.5"),
+        (vr!("mode"), 3.0, "mode = 3"),
+        (vr!("nn.centres"), 7.0, "nn.centres = 7"),
+        (vr!("switch.d1_scale"), 1.5, "switch.d1_scale = 1.5"),
+        (vr!("xi_max"), 1.0, "xi_max = 1"),
+        (arms!("Theta")[1], 0.0, "right.Theta = 0"),
+        (vr!("kin.left.grip_heading"), f64::NAN, "kin.left.grip_heading = NaN"),
     ] {
         let mut values = start_values();
         set_inputs(&mut values, Vector3::new(0.55, 0.2, 0.2), 0.0);
@@ -148,16 +147,15 @@ fn initialize_validates_parameters_by_name() {
 fn initialize_computes_outputs_without_adaptation() {
     let mut values = start_values();
     let m = initialized(&mut values);
-    let l = layout();
     let c = m.controller().unwrap();
     assert_eq!(c.step_count(), 0);
     assert!(c.weights(Arm::Left).iter().all(|&w| w == 0.0));
     // e(0) = (0.55, 0.2, 0.2) - (0.65, 0.12, 0).
-    let e = get3(&values, l.e);
+    let e = get3(&values, vr!("e"));
     assert!((e - Vector3::new(-0.1, 0.08, 0.2)).norm() < 1e-9, "{e}");
-    assert_eq!(get3(&values, l.bound_upper), Vector3::new(0.2, 0.2, 0.4));
-    assert_eq!(get3(&values, l.bound_lower), -Vector3::new(0.2, 0.2, 0.4));
-    assert!(get3(&values, l.tau[0]).norm() > 0.0);
+    assert_eq!(get3(&values, vr!("bound_upper")), Vector3::new(0.2, 0.2, 0.4));
+    assert_eq!(get3(&values, vr!("bound_lower")), -Vector3::new(0.2, 0.2, 0.4));
+    assert!(get3(&values, arms!("tau")[0]).norm() > 0.0);
     assert!(values.iter().all(|x| x.is_finite()));
 }
 
@@ -165,7 +163,6 @@ fn initialize_computes_outputs_without_adaptation() {
 fn do_step_advances_and_reports() {
     let mut values = start_values();
     let mut m = initialized(&mut values);
-    let l = layout();
     let mut logs = Logs::default();
     for k in 0..5 {
         let t = k as f64 * 1e-3;
@@ -174,11 +171,11 @@ fn do_step_advances_and_reports() {
     }
     assert_eq!(m.controller().unwrap().step_count(), 5);
     assert!(values.iter().all(|x| x.is_finite()));
-    assert_eq!(values[l.outside_funnel], 0.0);
+    assert_eq!(values[vr!("outside_funnel")], 0.0);
     assert_eq!(logs.warnings(), 0);
     // Saturation flag and torque limits.
     for i in 0..2 {
-        let tau = get3(&values, l.tau[i]);
+        let tau = get3(&values, arms!("tau")[i]);
         assert!(tau.iter().zip([50.0, 50.0, 15.0]).all(|(t, m)| t.abs() <= m));
     }
 }
@@ -187,7 +184,6 @@ fn do_step_advances_and_reports() {
 fn leaving_the_funnel_warns_once_per_exit() {
     let mut values = start_values();
     let mut m = initialized(&mut values);
-    let l = layout();
     let mut logs = Logs::default();
     m.do_step(&mut values, 0.0, 1e-3, &mut logs).unwrap();
     // At t = 2 s the funnel is about 0.013 wide; hold the object 0.15 m off in y.
@@ -197,15 +193,15 @@ fn leaving_the_funnel_warns_once_per_exit() {
     for k in 0..3 {
         set_inputs(&mut values, xd + Vector3::new(0.0, 0.15, 0.0), t);
         m.do_step(&mut values, t + k as f64 * 1e-3, 1e-3, &mut logs).unwrap();
-        assert_eq!(values[l.outside_funnel], 1.0);
-        assert!(values[l.xi + 1] > 1.0);
+        assert_eq!(values[vr!("outside_funnel")], 1.0);
+        assert!(values[vr!("xi") + 1] > 1.0);
         assert!(values.iter().all(|x| x.is_finite()));
     }
     assert_eq!(logs.warnings(), 1, "{:?}", logs.0);
     assert!(logs.0[0].1.contains("left the funnel on y"), "{}", logs.0[0].1);
     set_inputs(&mut values, xd, t);
     m.do_step(&mut values, t + 0.003, 1e-3, &mut logs).unwrap();
-    assert_eq!(values[l.outside_funnel], 0.0);
+    assert_eq!(values[vr!("outside_funnel")], 0.0);
     assert!(logs.0.last().unwrap().1.contains("back inside"));
 }
 
@@ -229,7 +225,7 @@ fn start_time_shifts_the_funnel_clock() {
     let mut m = Gc::new();
     set_inputs(&mut values, Vector3::new(0.55, 0.2, 0.2), 0.0);
     m.initialize(&mut values, 100.0, &mut Logs::default()).unwrap();
-    assert_eq!(get3(&values, layout().bound_upper), Vector3::new(0.2, 0.2, 0.4));
+    assert_eq!(get3(&values, vr!("bound_upper")), Vector3::new(0.2, 0.2, 0.4));
     m.do_step(&mut values, 100.0, 1e-3, &mut Logs::default()).unwrap();
 }
 
@@ -256,7 +252,7 @@ fn serialized_state_round_trips_and_continues_identically() {
     // Into a fresh model (as fmi2DeSerializeFMUstate's check does), and into `a` itself.
     for target in 0..2 {
         let mut b = if target == 0 { Gc::new() } else { std::mem::replace(&mut a, Gc::new()) };
-        b.deserialize(&bytes).unwrap();
+        b.deserialize(&saved_values, &bytes).unwrap();
         let mut v = saved_values.clone();
         assert_eq!(b.controller().unwrap().step_count(), 10);
         run(&mut b, &mut v, 10, 20, &mut logs);
@@ -270,7 +266,7 @@ fn serialized_state_round_trips_and_continues_identically() {
     let mut empty = Vec::new();
     Gc::new().serialize(&mut empty);
     let mut m = initialized(&mut start_values());
-    m.deserialize(&empty).unwrap();
+    m.deserialize(&start_values(), &empty).unwrap();
     assert!(m.controller().is_none());
 }
 
@@ -286,25 +282,25 @@ fn corrupt_states_are_rejected_without_change() {
     initialized(&mut start_values()).serialize(&mut fresh_bytes);
     let mut b = initialized(&mut start_values());
     for cut in [0, 4, 8, 100, bytes.len() / 2, bytes.len() - 1] {
-        assert!(b.deserialize(&bytes[..cut]).is_err(), "prefix {cut} accepted");
+        assert!(b.deserialize(&values, &bytes[..cut]).is_err(), "prefix {cut} accepted");
     }
     let mut longer = bytes.clone();
     longer.push(0);
-    assert!(b.deserialize(&longer).is_err());
+    assert!(b.deserialize(&values, &longer).is_err());
     let mut wrong_version = bytes.clone();
     wrong_version[0] = 9;
-    assert!(b.deserialize(&wrong_version).unwrap_err().contains("version"));
+    assert!(b.deserialize(&values, &wrong_version).unwrap_err().contains("version"));
     // A NaN weight.
     let mut nan = bytes.clone();
     let n = nan.len();
     nan[n - 8..].copy_from_slice(&f64::NAN.to_bits().to_le_bytes());
-    assert!(b.deserialize(&nan).is_err());
+    assert!(b.deserialize(&values, &nan).is_err());
     // Nothing changed: b still is a fresh, initialized model.
     assert_eq!(b.controller().unwrap().step_count(), 0);
     let mut again = Vec::new();
     b.serialize(&mut again);
     assert_eq!(again, fresh_bytes);
     // The good state still loads.
-    b.deserialize(&bytes).unwrap();
+    b.deserialize(&values, &bytes).unwrap();
     assert_eq!(b.controller().unwrap().weights(Arm::Left), &weights[..]);
 }

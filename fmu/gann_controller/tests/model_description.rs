@@ -1,16 +1,13 @@
-//! The committed modelDescription.xml is the one the binary's variable table
-//! generates. `UPDATE_MODEL_DESCRIPTION=1 cargo test -p gann_controller` rewrites it.
+//! The committed modeldescription/GannController.xml and
+//! modeldescription/fmi3/GannController.xml are the ones the declaration
+//! generates. `UPDATE_MODEL_DESCRIPTION=1 cargo test -p gann_controller`
+//! rewrites them.
 
 use GannController::GannController as Controller;
 
 #[test]
-fn model_description_is_current() {
+fn model_descriptions_are_current() {
     fmi2::validate_variables::<Controller>().unwrap();
-    let xml = fmi2::model_description::<Controller>();
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modeldescription/GannController.xml");
-    if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some_and(|v| v == "1") {
-        std::fs::write(path, &xml).unwrap();
-    }
-    let committed = std::fs::read_to_string(path).unwrap_or_default();
-    assert!(committed == xml, "{path} is stale: run `UPDATE_MODEL_DESCRIPTION=1 cargo test -p gann_controller`");
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modeldescription");
+    fmi2::check_reviewed_copies::<Controller>(dir.as_ref()).unwrap();
 }

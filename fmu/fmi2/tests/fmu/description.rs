@@ -2,8 +2,8 @@
 
 use crate::lag::Lag;
 use fmi2::{
-    model_description, validate_variables, Causality, Log, Model, Unit, VarType, Variable,
-    LOG_CATEGORIES,
+    model_description, param, validate_variables, variable, Causality, FmiVersion, Log, Model,
+    Scalar, VarType, Variable, LOG_CATEGORIES,
 };
 
 /// An XML element; text content must be whitespace.
@@ -147,14 +147,18 @@ fn parse(xml: &str) -> Element {
 #[test]
 fn lag_description() {
     validate_variables::<Lag>().unwrap();
-    let root = parse(&model_description::<Lag>());
+    let root = parse(&model_description::<Lag>(FmiVersion::Fmi2, Some("2026-01-02T03:04:05Z")));
     assert_eq!(root.name, "fmiModelDescription");
     for (attr, value) in [
         ("fmiVersion", "2.0"),
         ("modelName", "lag"),
-        ("guid", Lag::GUID),
+        ("guid", fmi2::guid::<Lag>().as_str()),
         ("description", Lag::DESCRIPTION),
-        ("generationTool", "fmi2-rs"),
+        ("version", "1.2.3"),
+        ("author", fmi2::AUTHOR),
+        ("license", fmi2::LICENSE),
+        ("generationTool", concat!("fmi2-rs ", env!("CARGO_PKG_VERSION"))),
+        ("generationDateAndTime", "2026-01-02T03:04:05Z"),
         ("variableNamingConvention", "structured"),
         ("numberOfEventIndicators", "0"),
     ] {
@@ -191,15 +195,15 @@ fn lag_description() {
             .iter()
             .map(|u| u.attr("name").unwrap())
             .collect::<Vec<_>>(),
-        ["s", "m"]
+        ["m", "s"]
     );
     assert_eq!(
         units[0].child("BaseUnit").attrs,
-        [("s".to_string(), "1".to_string())]
+        [("m".to_string(), "1".to_string())]
     );
     assert_eq!(
         units[1].child("BaseUnit").attrs,
-        [("m".to_string(), "1".to_string())]
+        [("s".to_string(), "1".to_string())]
     );
 
     let categories: Vec<(&str, &str)> = root
@@ -221,10 +225,10 @@ fn lag_description() {
     );
 
     let vars = root.child("ModelVariables").all("ScalarVariable");
-    assert_eq!(vars.len(), Lag::variables().len());
+    assert_eq!(vars.len(), Lag::VARIABLES.len());
     for (vr, v) in vars.iter().enumerate() {
         assert_eq!(v.attr("valueReference"), Some(vr.to_string().as_str()));
-        assert_eq!(v.attr("name"), Some(Lag::variables()[vr].name));
+        assert_eq!(v.attr("name"), Some(Lag::VARIABLES[vr].name));
         assert_eq!(v.children.len(), 1);
     }
     let shape = |vr: usize| {
@@ -315,7 +319,7 @@ fn lag_description() {
     );
     assert_eq!(
         unknowns(structure.child("InitialUnknowns")),
-        [(s("3"), None), (s("7"), None)]
+        [(s("3"), s("")), (s("7"), s(""))]
     );
 }
 
@@ -324,78 +328,61 @@ struct Table<const K: usize>;
 
 const fn real(
     name: &'static str,
-    start: f64,
-    unit: &'static str,
-    min: Option<f64>,
-    max: Option<f64>,
+    start: fn(usize) -> f64,
+    units: &'static [&'static str],
 ) -> Variable {
-    Variable {
-        name,
-        ty: VarType::Real,
-        causality: Causality::Parameter,
-        start,
-        unit,
-        min,
-        max,
-        description: "",
-    }
+    param(name, 1, units, start, "")
 }
-const fn typed(ty: VarType, start: f64, min: Option<f64>) -> Variable {
-    Variable {
-        ty,
-        start,
-        min,
-        ..real("x", 0.0, "", None, None)
-    }
+const fn typed(ty: VarType, start: fn(usize) -> f64) -> Variable {
+    variable("x", ty, Causality::Parameter, 1, &[], "").start(start)
 }
 
-static TABLES: [(&[Variable], &str); 9] = [
+const TABLES: [(&[Variable], &str); 10] = [
     (
-        &[
-            real("a", 0.0, "", None, None),
-            real("a", 0.0, "", None, None),
-        ],
-        "variable `a` (vr 1): the name is used twice",
+        &[real("a", |_| 0.0, &[]), real("a", |_| 0.0, &[])],
+        "variable `a`: the name is used twice",
     ),
-    (&[real("", 0.0, "", None, None)], "empty name"),
+    (&[real("", |_| 0.0, &[])], "empty name"),
     (
-        &[real("a", 2.0, "", Some(0.0), Some(1.0))],
-        "start = 2.0 is outside min/max",
+        &[real("a", |_| 2.0, &[]).min(0.0).max(1.0)],
+        "start = 2.0 of component 1 is outside min/max",
     ),
     (
-        &[real("a", 0.5, "", Some(1.0), Some(0.0))],
+        &[real("a", |_| 0.5, &[]).min(1.0).max(0.0)],
         "min = 1.0 > max = 0.0",
     ),
     (
-        &[real("a", 0.0, "furlong", None, None)],
-        "unit \"furlong\" is not in Model::units()",
+        &[real("a", |_| 0.0, &["furlong"])],
+        "unit \"furlong\" is not in the unit catalogue UNITS",
     ),
     (
-        &[real("a", f64::NAN, "", None, None)],
+        &[real("a", |_| f64::NAN, &[])],
         "start = NaN is not a valid Real value",
     ),
     (
-        &[typed(VarType::Integer, 0.5, None)],
+        &[typed(VarType::Integer, |_| 0.5)],
         "start = 0.5 is not a valid Integer value",
     ),
     (
-        &[typed(VarType::Integer, 0.0, Some(-3e9))],
+        &[typed(VarType::Integer, |_| 0.0).min(-3e9)],
         "min = -3000000000.0 is not a valid Integer value",
     ),
     (
-        &[typed(VarType::Boolean, 0.0, Some(0.0))],
+        &[typed(VarType::Boolean, |_| 0.0).min(0.0)],
         "a Boolean has start 0 or 1 and no min/max",
+    ),
+    (
+        &[fmi2::output("y", 2, &[], "").feedthrough("u"), fmi2::input("u", 3, &[], "")],
+        "feedthrough from `u`: needs an output and an input of the same size",
     ),
 ];
 
 impl<const K: usize> Model for Table<K> {
     const MODEL_IDENTIFIER: &'static str = "table";
-    const GUID: &'static str = "table";
+    const VERSION: &'static str = "0";
     const DESCRIPTION: &'static str = "";
-    fn variables() -> &'static [Variable] {
-        TABLES[K].0
-    }
-    fn units() -> &'static [Unit] {
+    const VARIABLES: &'static [Variable] = TABLES[K].0;
+    fn scalars() -> &'static [Scalar] {
         &[]
     }
     fn new() -> Self {
@@ -408,7 +395,7 @@ impl<const K: usize> Model for Table<K> {
         Ok(())
     }
     fn serialize(&self, _: &mut Vec<u8>) {}
-    fn deserialize(&mut self, _: &[u8]) -> Result<(), String> {
+    fn deserialize(&mut self, _: &[f64], _: &[u8]) -> Result<(), String> {
         Ok(())
     }
 }
@@ -425,6 +412,7 @@ fn invalid_tables_are_rejected() {
         validate_variables::<Table<6>>(),
         validate_variables::<Table<7>>(),
         validate_variables::<Table<8>>(),
+        validate_variables::<Table<9>>(),
     ];
     for (result, (_, part)) in results.iter().zip(&TABLES) {
         let e = result.as_ref().unwrap_err();
@@ -446,8 +434,8 @@ fn invalid_tables_are_rejected() {
     assert!(c.is_null());
     assert!(log.lock().unwrap()[0]
         .text
-        .starts_with("fmi2Instantiate: variable `a` (vr 1)"));
-    let panic = std::panic::catch_unwind(model_description::<Table<2>>).unwrap_err();
+        .starts_with("fmi2Instantiate: variable `a`: the name is used twice"));
+    let panic = std::panic::catch_unwind(|| model_description::<Table<2>>(FmiVersion::Fmi2, None)).unwrap_err();
     assert!(panic
         .downcast_ref::<String>()
         .unwrap()

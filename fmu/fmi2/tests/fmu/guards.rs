@@ -4,7 +4,6 @@ use crate::harness::{callbacks, instantiate, Fmu, Log, ERROR, OK};
 use crate::lag::*;
 use crate::*;
 use fmi2::ffi::*;
-use fmi2::Model;
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
@@ -29,13 +28,13 @@ fn instantiate_checks_its_arguments() {
         Some(wrong),
         &format!(
             "fmuGUID \"{wrong}\" does not match the GUID of this FMU \"{}\"",
-            Lag::GUID
+            fmi2::guid::<Lag>()
         ),
     );
     refused(
         Some("x"),
         fmi2ModelExchange,
-        Some(Lag::GUID),
+        Some(fmi2::guid::<Lag>().as_str()),
         "supports only fmi2CoSimulation",
     );
     refused(
@@ -47,12 +46,12 @@ fn instantiate_checks_its_arguments() {
     refused(
         None,
         fmi2CoSimulation,
-        Some(Lag::GUID),
+        Some(fmi2::guid::<Lag>().as_str()),
         "instanceName is a null pointer",
     );
     assert!(log.lock().unwrap().iter().all(|m| m.format == "%s"));
 
-    let guid = CString::new(Lag::GUID).unwrap();
+    let guid = CString::new(fmi2::guid::<Lag>()).unwrap();
     let c = unsafe {
         fmi2Instantiate(
             c"x".as_ptr(),

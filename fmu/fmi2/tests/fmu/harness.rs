@@ -117,7 +117,7 @@ impl Fmu {
         let c = instantiate(
             Some("lag1"),
             fmi2CoSimulation,
-            Some(<Lag as fmi2::Model>::GUID),
+            Some(fmi2::guid::<Lag>().as_str()),
             &log,
             logging_on,
         );

@@ -2,7 +2,7 @@
 //! `n` explicit Euler substeps, with an output counting the steps.
 
 use fmi2::bytes::{Reader, Writer};
-use fmi2::{Causality, Log, LogLevel, Model, Unit, VarType, Variable};
+use fmi2::{input, output, param, variable, Causality, Log, LogLevel, Model, Scalar, VarType, Variable};
 
 pub const T: u32 = 0;
 pub const U: u32 = 1;
@@ -13,94 +13,19 @@ pub const Y0: u32 = 5;
 pub const STEPS: u32 = 6;
 pub const HOLD: u32 = 7;
 
-#[allow(clippy::too_many_arguments)]
-const fn var(
-    name: &'static str,
-    ty: VarType,
-    causality: Causality,
-    start: f64,
-    unit: &'static str,
-    min: Option<f64>,
-    max: Option<f64>,
-    description: &'static str,
-) -> Variable {
-    Variable {
-        name,
-        ty,
-        causality,
-        start,
-        unit,
-        min,
-        max,
-        description,
-    }
-}
-
 use Causality::*;
 use VarType::*;
 
-static VARIABLES: [Variable; 8] = [
-    var(
-        "T",
-        Real,
-        Parameter,
-        1.0,
-        "s",
-        Some(1e-3),
-        Some(1e3),
-        "time constant",
-    ),
-    var("u", Real, Input, 0.0, "m", Some(-10.0), Some(10.0), "input"),
-    var("y", Real, Output, 0.0, "m", None, None, "output"),
-    var(
-        "n",
-        Integer,
-        Parameter,
-        1.0,
-        "",
-        Some(1.0),
-        Some(100.0),
-        "Euler substeps per step",
-    ),
-    var(
-        "exact",
-        Boolean,
-        Parameter,
-        0.0,
-        "",
-        None,
-        None,
-        "exact discretization instead of Euler",
-    ),
-    var(
-        "y0",
-        Real,
-        Parameter,
-        0.0,
-        "m",
-        None,
-        None,
-        "initial output",
-    ),
-    var("steps", Integer, Output, 0.0, "", None, None, "steps taken"),
-    var("hold", Boolean, Input, 0.0, "", None, None, "freeze y"),
-];
-
-static UNITS: [Unit; 2] = [
-    Unit {
-        name: "s",
-        kg: 0,
-        m: 0,
-        s: 1,
-        rad: 0,
-    },
-    Unit {
-        name: "m",
-        kg: 0,
-        m: 1,
-        s: 0,
-        rad: 0,
-    },
+/// The declaration: value reference = position (all scalars).
+pub const VARIABLES: &[Variable] = &[
+    param("T", 1, &["s"], |_| 1.0, "time constant").min(1e-3).max(1e3),
+    input("u", 1, &["m"], "input").min(-10.0).max(10.0),
+    output("y", 1, &["m"], "output"),
+    variable("n", Integer, Parameter, 1, &[], "Euler substeps per step").start(|_| 1.0).min(1.0).max(100.0),
+    variable("exact", Boolean, Parameter, 1, &[], "exact discretization instead of Euler"),
+    param("y0", 1, &["m"], |_| 0.0, "initial output"),
+    variable("steps", Integer, Output, 1, &[], "steps taken"),
+    variable("hold", Boolean, Input, 1, &[], "freeze y"),
 ];
 
 #[derive(Debug)]
@@ -115,16 +40,14 @@ fn at(values: &[f64], vr: u32) -> f64 {
 
 impl Model for Lag {
     const MODEL_IDENTIFIER: &'static str = "lag";
-    const GUID: &'static str = "{7f1c2a8e-0b4d-4e55-9a0e-3c5d8f6b1a20}";
     const DESCRIPTION: &'static str = "First-order lag y' = (u - y)/T, \"toy\" <test> & more";
     const DEFAULT_STOP_TIME: f64 = 5.0;
 
-    fn variables() -> &'static [Variable] {
-        &VARIABLES
-    }
+    const VERSION: &'static str = "1.2.3";
+    const VARIABLES: &'static [Variable] = VARIABLES;
 
-    fn units() -> &'static [Unit] {
-        &UNITS
+    fn scalars() -> &'static [Scalar] {
+        fmi2::scalar_table!(VARIABLES)
     }
 
     fn new() -> Self {
@@ -197,7 +120,7 @@ impl Model for Lag {
         w.put_u32(self.steps);
     }
 
-    fn deserialize(&mut self, bytes: &[u8]) -> Result<(), String> {
+    fn deserialize(&mut self, _values: &[f64], bytes: &[u8]) -> Result<(), String> {
         let mut r = Reader::new(bytes);
         let (y, steps) = (r.get_f64()?, r.get_u32()?);
         r.finish()?;

@@ -4,34 +4,23 @@
 use crate::harness::{callbacks, Log};
 use fmi2::api;
 use fmi2::ffi::*;
-use fmi2::{Causality, Log as ModelLog, Model, Unit, VarType, Variable};
+use fmi2::{Log as ModelLog, Model, Variable};
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
 /// Panics in `do_step` when `u > 0` and in `serialize` when `u < 0`.
 struct Panicky(f64);
 
-static VARIABLES: [Variable; 1] = [Variable {
-    name: "u",
-    ty: VarType::Real,
-    causality: Causality::Input,
-    start: 0.0,
-    unit: "",
-    min: None,
-    max: None,
-    description: "",
-}];
+const VARIABLES: &[Variable] = &[fmi2::input("u", 1, &[], "")];
 
 impl Model for Panicky {
     const MODEL_IDENTIFIER: &'static str = "panicky";
-    const GUID: &'static str = "panicky-1";
     const DESCRIPTION: &'static str = "panics on demand";
 
-    fn variables() -> &'static [Variable] {
-        &VARIABLES
-    }
-    fn units() -> &'static [Unit] {
-        &[]
+    const VERSION: &'static str = "1";
+    const VARIABLES: &'static [Variable] = VARIABLES;
+    fn scalars() -> &'static [fmi2::Scalar] {
+        fmi2::scalar_table!(VARIABLES)
     }
     fn new() -> Self {
         Panicky(0.0)
@@ -53,14 +42,14 @@ impl Model for Panicky {
     fn serialize(&self, _: &mut Vec<u8>) {
         assert!(self.0 >= 0.0, "boom in serialize");
     }
-    fn deserialize(&mut self, _: &[u8]) -> Result<(), String> {
+    fn deserialize(&mut self, _: &[f64], _: &[u8]) -> Result<(), String> {
         Ok(())
     }
 }
 
 /// A started instance of [`Panicky`] with input `u`.
 fn started(log: &Log, u: f64) -> fmi2Component {
-    let guid = CString::new(Panicky::GUID).unwrap();
+    let guid = CString::new(fmi2::guid::<Panicky>()).unwrap();
     let functions = callbacks(log, true);
     unsafe {
         let c = api::instantiate::<Panicky>(

@@ -5,7 +5,6 @@ use crate::lag::*;
 use crate::*;
 use fmi2::bytes::fnv1a64;
 use fmi2::ffi::*;
-use fmi2::Model;
 use std::ptr::null_mut;
 
 /// An Euler run with a nontrivial state at t = 0.5.
@@ -171,12 +170,12 @@ fn bad_bytes_are_rejected_and_change_nothing() {
 
     let mut guid = bytes.clone();
     let at = guid
-        .windows(Lag::GUID.len())
-        .position(|w| w == Lag::GUID.as_bytes())
+        .windows(fmi2::guid::<Lag>().len())
+        .position(|w| w == fmi2::guid::<Lag>().as_bytes())
         .unwrap();
-    guid[at + 1] = b'0';
+    guid[at + 1] = b'g';
     reseal(&mut guid);
-    rejected(&guid, "serialized FMU state is of GUID \"{0f1c");
+    rejected(&guid, "serialized FMU state is of GUID \"{g");
 
     // The model's part: y (f64) and steps (u32), 12 bytes before the checksum.
     let mut model = bytes.clone();
