@@ -441,3 +441,61 @@ fn invalid_tables_are_rejected() {
         .unwrap()
         .contains("invalid declarations of model table"));
 }
+
+/// Declarations that differ in one thing each from the first.
+const GUID_TABLES: [&[Variable]; 5] = [
+    &[real("a", |_| 1.0, &["m"]), real("b", |_| 2.0, &[])],
+    &[real("a", |_| 1.0, &["m"]), real("c", |_| 0.0, &[]), real("b", |_| 2.0, &[])],
+    &[real("a", |_| 1.5, &["m"]), real("b", |_| 2.0, &[])],
+    &[real("a", |_| 1.0, &["s"]), real("b", |_| 2.0, &[])],
+    &[real("a", |_| 1.0, &["m"]), real("b", |_| 2.0, &[]).max(3.0)],
+];
+
+struct Guid<const K: usize>;
+
+impl<const K: usize> Model for Guid<K> {
+    const MODEL_IDENTIFIER: &'static str = "guid";
+    const DESCRIPTION: &'static str = "";
+    const VERSION: &'static str = "0";
+    const VARIABLES: &'static [Variable] = GUID_TABLES[K];
+    fn scalars() -> &'static [Scalar] {
+        &[]
+    }
+    fn new() -> Self {
+        Guid
+    }
+    fn initialize(&mut self, _: &mut [f64], _: f64, _: &mut dyn Log) -> Result<(), String> {
+        Ok(())
+    }
+    fn do_step(&mut self, _: &mut [f64], _: f64, _: f64, _: &mut dyn Log) -> Result<(), String> {
+        Ok(())
+    }
+    fn serialize(&self, _: &mut Vec<u8>) {}
+    fn deserialize(&mut self, _: &[f64], _: &[u8]) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// The GUID is a function of the declaration: an inserted parameter (the
+/// stale-description case that shifts value references), another start
+/// value, unit or range each give another GUID; the same declaration always
+/// the same one.
+#[test]
+fn guid_follows_the_declaration() {
+    let guids = [
+        fmi2::guid::<Guid<0>>(),
+        fmi2::guid::<Guid<1>>(),
+        fmi2::guid::<Guid<2>>(),
+        fmi2::guid::<Guid<3>>(),
+        fmi2::guid::<Guid<4>>(),
+    ];
+    for (i, a) in guids.iter().enumerate() {
+        assert_eq!(a.len(), 38, "{a}");
+        for b in &guids[i + 1..] {
+            assert_ne!(a, b);
+        }
+    }
+    assert_eq!(guids[0], fmi2::guid::<Guid<0>>());
+    let xml = model_description::<Lag>(FmiVersion::Fmi3, None);
+    assert!(xml.contains(&format!("instantiationToken=\"{}\"", fmi2::guid::<Lag>())));
+}
