@@ -87,7 +87,7 @@ impl Path {
     /// The parameters in a value buffer; `period` must be > 0.
     pub fn from_values(values: &[f64]) -> Result<Path, String> {
         let period = values[vr!("period")];
-        if !(period > 0.0) {
+        if !(period.is_finite() && period > 0.0) {
             return Err(format!("parameter period = {period} s is invalid: it must be > 0"));
         }
         let shape = match values[vr!("shape")] {

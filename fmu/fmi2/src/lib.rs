@@ -1,21 +1,34 @@
-//! FMI 2.0 co-simulation export layer: a [`Model`] plus [`export_fmi2!`]
-//! make a cdylib that is an FMU binary, and [`model_description`] makes its
-//! `modelDescription.xml`.
+//! FMI 2.0 and FMI 3.0 co-simulation export layer (crate name kept from
+//! its FMI 2.0-only days): a [`Model`] with its one declaration
+//! [`Model::VARIABLES`] plus [`export_fmi2!`] and [`export_fmi3!`] make a
+//! cdylib that is the binary of both an FMI 2.0 and an FMI 3.0 FMU, and
+//! that returns its own model descriptions ([`model_description`], exported
+//! as `fmi_rs_model_description`). See docs/fmi.md.
 //!
 //! ```ignore
 //! // lib.rs of a model crate (crate-type = ["cdylib", "rlib"])
+//! pub const VARIABLES: &[fmi2::Variable] = &[fmi2::input("u", 3, &["m"], "input {c}")];
 //! pub struct MyModel { /* ... */ }
-//! impl fmi2::Model for MyModel { /* ... */ }
+//! impl fmi2::Model for MyModel {
+//!     const VARIABLES: &'static [fmi2::Variable] = VARIABLES;
+//!     fn scalars() -> &'static [fmi2::Scalar] { fmi2::scalar_table!(VARIABLES) }
+//!     /* ... */
+//! }
 //! fmi2::export_fmi2!(MyModel);
-//! // and, in a build tool or test:
-//! std::fs::write("modelDescription.xml", fmi2::model_description::<MyModel>())?;
+//! fmi2::export_fmi3!(MyModel);
 //! ```
+//!
+//! The FMI 3.0 functions ([`api3`]) run on the same instance type, state
+//! machine (one bit mask of allowed states per function), guards, value
+//! buffer and FMU state as the FMI 2.0 ones below; an instance answers only
+//! the API that made it.
 //!
 //! # What the layer does
 //!
-//! It owns the value buffer (`values[vr]`, value reference = index in
-//! [`Model::variables`]), checks every argument and the FMI 2.0
-//! co-simulation state machine, and calls the model only with valid data:
+//! It owns the value buffer (`values[vr]`, one per scalar, the value
+//! reference being the scalar's position in the declaration, see
+//! [`Variable`]), checks every argument and the FMI 2.0 co-simulation state
+//! machine, and calls the model only with valid data:
 //!
 //! | state | allowed calls (besides `fmi2GetTypesPlatform`, `fmi2GetVersion`, `fmi2FreeInstance`) |
 //! |---|---|
@@ -58,13 +71,17 @@
 //! * `serialize` / `deserialize` cover the model's internal state only; use
 //!   [`bytes::Writer`] / [`bytes::Reader`]. `deserialize` is also run on a
 //!   fresh `Model::new()` to validate bytes in `fmi2DeSerializeFMUstate`.
-//! * Call [`validate_variables`] in the model's tests; `fmi2Instantiate`
-//!   refuses a model whose table is invalid.
+//! * `deserialize` receives the saved value buffer: parameters are not
+//!   saved twice.
+//! * Call [`validate_variables`] and [`check_reviewed_copies`] in the
+//!   model's tests; instantiation refuses a model whose declaration is
+//!   invalid, and a GUID / instantiation token other than [`guid`] (a hash
+//!   of the declaration).
 //!
 //! # Serialized FMU state
 //!
 //! `"FMI2RS"`, format version ([`FORMAT_VERSION`], u32), total length
-//! (u64), GUID (length-prefixed), machine state (u32), start time, stop time
+//! (u64), GUID (length-prefixed; FMI 2.0 and 3.0 alike), machine state (u32), start time, stop time
 //! (u32 flag, f64), current time, the value buffer (length-prefixed f64s),
 //! the model's bytes (length-prefixed), then the FNV-1a 64 checksum of all
 //! that. Integers little-endian, `f64` bit-exact. Truncated, padded,
@@ -297,8 +314,8 @@ macro_rules! export_fmi3 {
                     => a::not_provided::<M>(c, "fmi3EnterStepMode", "without event mode, fmi3ExitInitializationMode enters step mode");
                 fmi3EvaluateDiscreteStates(c: fmi3Instance) -> fmi3Status
                     => a::not_provided::<M>(c, "fmi3EvaluateDiscreteStates", "hasEventMode=\"false\"");
-                fmi3UpdateDiscreteStates(c: fmi3Instance, _a: *mut fmi3Boolean, _b: *mut fmi3Boolean,
-                    _c: *mut fmi3Boolean, _d: *mut fmi3Boolean, _e: *mut fmi3Boolean, _t: *mut f64) -> fmi3Status
+                fmi3UpdateDiscreteStates(c: fmi3Instance, _update: *mut fmi3Boolean, _stop: *mut fmi3Boolean,
+                    _nominals: *mut fmi3Boolean, _states: *mut fmi3Boolean, _next: *mut fmi3Boolean, _t: *mut f64) -> fmi3Status
                     => a::not_provided::<M>(c, "fmi3UpdateDiscreteStates", "hasEventMode=\"false\"");
                 fmi3EnterConfigurationMode(c: fmi3Instance) -> fmi3Status
                     => a::not_provided::<M>(c, "fmi3EnterConfigurationMode", "the FMU has no structural parameters");
