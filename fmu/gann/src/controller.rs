@@ -165,15 +165,15 @@ pub struct DynamicState {
 }
 
 /// GANN controller of both arms (SPEC section 5). The weights (2 × l × 3
-/// doubles, cache-line aligned: [`rbf::WeightBuf`]) are allocated once in
-/// [`Controller::new`]; `step` and `evaluate`
+/// doubles, cache-line aligned, with their deferred updates: [`rbf::Weights`])
+/// are allocated once in [`Controller::new`]; `step` and `evaluate`
 /// do not allocate (except for an error message).
 #[derive(Clone, Debug)]
 pub struct Controller {
     params: Params,
     rbf: Rbf,
     switching: Switching,
-    weights: [rbf::WeightBuf; 2],
+    weights: [rbf::Weights; 2],
     state: DynamicState,
 }
 
@@ -191,12 +191,11 @@ impl Controller {
         params.validate()?;
         let rbf = Rbf::new(&params.nn);
         let switching = Switching::new(&params.switch, &rbf);
-        let n = rbf.weight_len();
         Ok(Controller {
             params,
             rbf,
             switching,
-            weights: [rbf::WeightBuf::zeros(n), rbf::WeightBuf::zeros(n)],
+            weights: [rbf::Weights::zeros(&rbf), rbf::Weights::zeros(&rbf)],
             state: DynamicState {
                 start_time: 0.0,
                 steps: 0,
@@ -236,9 +235,26 @@ impl Controller {
         self.state.steps
     }
 
-    /// `Ŵ_i`, flat node-major: `w[3·node + j]` (group A nodes, then group B).
-    pub fn weights(&self, arm: Arm) -> &[f64] {
+    /// `Ŵ_i` exactly (its pending updates folded in; allocates), flat
+    /// node-major: `w[3·node + j]` (group A nodes, then group B).
+    pub fn weights(&self, arm: Arm) -> Vec<f64> {
+        self.weights[arm.index()].folded(&self.rbf)
+    }
+
+    /// `Ŵ_i` as the controller holds it: stored part, scalar decay and
+    /// pending updates (what the FMU state saves).
+    pub fn adaptive_weights(&self, arm: Arm) -> &rbf::Weights {
         &self.weights[arm.index()]
+    }
+
+    /// Fold the weight updates of (34) every `capacity` steps
+    /// (≤ [`rbf::deferred::MAX_HISTORY`]; 0: rewrite the weights every step,
+    /// the direct kernel). Default [`rbf::deferred::HISTORY`]. Folds what is
+    /// pending first.
+    pub fn set_update_history(&mut self, capacity: usize) {
+        for w in &mut self.weights {
+            w.set_capacity(&self.rbf, capacity);
+        }
     }
 
     /// Replace `Ŵ_i` (length [`Rbf::weight_len`], all finite).
@@ -249,7 +265,7 @@ impl Controller {
         if let Some(x) = w.iter().find(|x| !x.is_finite()) {
             return Err(format!("weight {x} is not finite"));
         }
-        self.weights[arm.index()].copy_from_slice(w);
+        self.weights[arm.index()].set(w);
         self.state.weight_norm_sq[arm.index()] = column_norm_sq(w);
         Ok(())
     }
@@ -258,12 +274,12 @@ impl Controller {
         self.state
     }
 
-    /// Restore a saved state: `fill` receives the left and right weight
-    /// buffers (length [`Rbf::weight_len`]) to overwrite. The caller must
-    /// have validated its data first (this cannot fail).
-    pub fn restore(&mut self, state: DynamicState, fill: impl FnOnce(&mut [f64], &mut [f64])) {
+    /// Restore a saved state: `fill` receives the left and right weights to
+    /// overwrite ([`rbf::Weights::load`]). The caller must have validated its
+    /// data first (this cannot fail).
+    pub fn restore(&mut self, state: DynamicState, fill: impl FnOnce(&mut rbf::Weights, &mut rbf::Weights)) {
         let [l, r] = &mut self.weights;
-        fill(&mut l[..], &mut r[..]);
+        fill(l, r);
         self.state = state;
     }
 
@@ -319,7 +335,8 @@ impl Controller {
                 let gain = (h * ap.theta * out.arms[i].switch_weight) * out.arms[i].z;
                 let f_hat = self.rbf.output_and_update(&pre[i].factors, &mut self.weights[i], decay, &gain);
                 out.arms[i].f_hat = f_hat;
-                // ‖d w + g s‖² = d² ‖w‖² + 2 d g (wᵀs) + g² ‖s‖², with wᵀs = F̂.
+                // ‖d w + g s‖² = d² ‖w‖² + 2 d g (wᵀs) + g² ‖s‖², with wᵀs = F̂
+                // (the exact weights' output: the pending updates included).
                 let n2 = &mut self.state.weight_norm_sq[i];
                 for j in 0..3 {
                     n2[j] = (decay * decay * n2[j] + 2.0 * decay * gain[j] * f_hat[j] + gain[j] * gain[j] * pre[i].norm_s_sq).max(0.0);

@@ -42,6 +42,9 @@ use crate::params::NnParams;
 use nalgebra::Vector3;
 use std::mem::MaybeUninit;
 
+pub mod deferred;
+pub use deferred::{Update, Weights};
+
 /// Most centres per dimension (`nn.centres` ≤ 4).
 pub const MAX_CENTRES: usize = 4;
 /// Input dimensions of group A = `(q, α̇)` and group B = `(q, q̇, α)`.
@@ -177,6 +180,27 @@ impl Axis {
 pub struct Factors {
     pub a: [[f64; MAX_CENTRES]; DIMS_A],
     pub b: [[f64; MAX_CENTRES]; DIMS_B],
+}
+
+/// A weight matrix `Ŵ ∈ R^{l×3}` the network pass can read and adapt: flat
+/// node-major weights (`[f64]`, today's direct kernel, one read-modify-write
+/// pass per step) or [`Weights`] (the adaptation's rank-one updates
+/// deferred, see [`deferred`]).
+pub trait Adaptive {
+    /// `F̂ = ŴᵀS` (23).
+    fn output(&self, rbf: &Rbf, f: &Factors) -> Vector3<f64>;
+    /// `F̂` with the weights before the step, then `Ŵ ← decay·Ŵ + S gainᵀ` (34).
+    fn output_and_update(&mut self, rbf: &Rbf, f: &Factors, decay: f64, gain: &Vector3<f64>) -> Vector3<f64>;
+}
+
+impl Adaptive for [f64] {
+    fn output(&self, rbf: &Rbf, f: &Factors) -> Vector3<f64> {
+        rbf.output_direct(f, self)
+    }
+
+    fn output_and_update(&mut self, rbf: &Rbf, f: &Factors, decay: f64, gain: &Vector3<f64>) -> Vector3<f64> {
+        rbf.output_and_update_direct(f, self, decay, gain)
+    }
 }
 
 /// The grid of one arm's network (both arms use the same grid).
@@ -378,8 +402,21 @@ impl Rbf {
         (-sum).exp()
     }
 
-    /// `F̂ = ŴᵀS` (23) without changing `Ŵ`.
-    pub fn output(&self, f: &Factors, w: &[f64]) -> Vector3<f64> {
+    /// `F̂ = ŴᵀS` (23) without changing `Ŵ` (flat weights: today's kernel;
+    /// [`Weights`]: the stored part plus the pending updates).
+    pub fn output<W: Adaptive + ?Sized>(&self, f: &Factors, w: &W) -> Vector3<f64> {
+        w.output(self, f)
+    }
+
+    /// Fused (23)+(34): returns `F̂ = ŴᵀS` with the weights before the update,
+    /// and replaces every `w[3·node + j]` by `decay · w + gain_j · s_node`
+    /// (explicit Euler of (34): `decay = 1 − hΘγ`, `gain_j = hΘ M z_j`).
+    pub fn output_and_update<W: Adaptive + ?Sized>(&self, f: &Factors, w: &mut W, decay: f64, gain: &Vector3<f64>) -> Vector3<f64> {
+        w.output_and_update(self, f, decay, gain)
+    }
+
+    /// `F̂ = ŴᵀS` over flat weights, one read pass.
+    fn output_direct(&self, f: &Factors, w: &[f64]) -> Vector3<f64> {
         assert_eq!(w.len(), self.weight_len());
         let (wa, wb) = w.split_at(3 * self.nodes_a());
         let mut acc = [0.0; 12];
@@ -388,10 +425,8 @@ impl Rbf {
         fold(&acc)
     }
 
-    /// Fused (23)+(34): returns `F̂ = ŴᵀS` with the weights before the update,
-    /// and replaces every `w[3·node + j]` by `decay · w + gain_j · s_node`
-    /// (explicit Euler of (34): `decay = 1 − hΘγ`, `gain_j = hΘ M z_j`).
-    pub fn output_and_update(&self, f: &Factors, w: &mut [f64], decay: f64, gain: &Vector3<f64>) -> Vector3<f64> {
+    /// [`Rbf::output_and_update`] over flat weights: one read-modify-write pass.
+    fn output_and_update_direct(&self, f: &Factors, w: &mut [f64], decay: f64, gain: &Vector3<f64>) -> Vector3<f64> {
         assert_eq!(w.len(), self.weight_len());
         let (wa, wb) = w.split_at_mut(3 * self.nodes_a());
         let mut acc = [0.0; 12];

@@ -247,7 +247,7 @@ fn network_output_is_w_transpose_s() {
         for portable in [false, true] {
             let mut r = rbf;
             r.set_portable_kernel(portable);
-            let got = r.output(&f, c.weights(Arm::Left));
+            let got = r.output(&f, &c.weights(Arm::Left)[..]);
             assert!((got - expect).norm() < 1e-12 * expect.norm().max(1.0), "{got} vs {expect}");
         }
     }
@@ -391,7 +391,7 @@ fn weights_start_at_zero_and_learn_from_the_first_step() {
     let o = c.step(&inp, 0.0, 1e-3).unwrap();
     assert_eq!(o.arms[0].f_hat, Vector3::zeros());
     assert!(o.arms[0].weight_norm.norm() > 0.0);
-    let exact = gann::column_norm_sq(c.weights(Arm::Left)).map(f64::sqrt);
+    let exact = gann::column_norm_sq(&c.weights(Arm::Left)).map(f64::sqrt);
     assert!((exact - o.arms[0].weight_norm).norm() < 1e-14);
 }
 

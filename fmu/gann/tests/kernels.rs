@@ -112,15 +112,16 @@ fn weights_start_a_cache_line_so_that_runs_do_not_depend_on_the_allocator() {
     let mut c = Controller::new(Params::default()).unwrap();
     let clone = c.clone();
     for arm in [Arm::Left, Arm::Right] {
-        assert_eq!(c.weights(arm).as_ptr() as usize % 64, 0);
-        assert_eq!(clone.weights(arm).as_ptr() as usize % 64, 0);
+        assert_eq!(c.adaptive_weights(arm).stored().as_ptr() as usize % 64, 0);
+        assert_eq!(clone.adaptive_weights(arm).stored().as_ptr() as usize % 64, 0);
     }
     let w: Vec<f64> = (0..c.rbf().weight_len()).map(|k| (k % 17) as f64 * 1e-3).collect();
     c.set_weights(Arm::Left, &w).unwrap();
     assert_eq!(c.weights(Arm::Left), &w[..]);
+    let half = vec![0.5; w.len()];
     c.restore(c.dynamic_state(), |l, r| {
-        l.fill(0.5);
-        r.copy_from_slice(&w);
+        l.load(&half, 1.0, &[]);
+        r.load(&w, 1.0, &[]);
     });
     assert!(c.weights(Arm::Left).iter().all(|&x| x == 0.5) && c.weights(Arm::Right) == &w[..]);
 }

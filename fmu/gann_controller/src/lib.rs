@@ -22,8 +22,9 @@
 //!   logged as `logInfo`.
 //! * The FMU state holds the parameters the controller was built with, the
 //!   step count, the funnel flag, the running weight norms and both weight
-//!   matrices (`fmi2::bytes`); a state is validated completely before
-//!   anything changes.
+//!   matrices as the controller holds them (stored part, scalar decay and the
+//!   pending rank-one updates, so that a restored state replays bit for bit;
+//!   `fmi2::bytes`); a state is validated completely before anything changes.
 
 #![allow(non_snake_case)] // the library is named after the FMU's modelIdentifier
 
@@ -34,6 +35,8 @@ mod variables;
 
 use fmi2::bytes::{Reader, Writer};
 use fmi2::{Log, LogLevel, Model, Unit, Variable};
+use gann::rbf::deferred::MAX_HISTORY;
+use gann::rbf::{Factors, Update, MAX_CENTRES};
 use gann::{Arm, Controller, DynamicState, Inputs, Mode, Outputs, Params, StepError};
 use kinematics::{baxter_left, baxter_right};
 use nalgebra::{Vector2, Vector3};
@@ -46,7 +49,7 @@ pub struct GannController {
 }
 
 /// Version of the model part of the serialized FMU state.
-const STATE_VERSION: u32 = 1;
+const STATE_VERSION: u32 = 2;
 
 fn vec3(values: &[f64], first: usize) -> Vector3<f64> {
     Vector3::new(values[first], values[first + 1], values[first + 2])
@@ -225,7 +228,9 @@ impl Model for GannController {
     /// Layout: version (u32), has-controller flag (u32); then, with a
     /// controller: the parameter values (f64s, table order), start time,
     /// step count (u64), funnel flag (u32), squared weight norms (f64s, 6),
-    /// left and right weights (f64s each).
+    /// left and right stored weights (f64s each); then per arm the scalar
+    /// decay (f64), the pending updates' coefficients (f64s, 3 each) and
+    /// factors (f64s, 15 × 4 each, `gann::rbf::Factors` a then b).
     fn serialize(&self, out: &mut Vec<u8>) {
         let mut w = Writer(out);
         w.put_u32(STATE_VERSION);
@@ -244,8 +249,16 @@ impl Model for GannController {
         w.put_u32(s.outside_funnel.into());
         let n2 = [s.weight_norm_sq[0].as_slice(), s.weight_norm_sq[1].as_slice()].concat();
         w.put_f64s(&n2);
-        w.put_f64s(c.weights(Arm::Left));
-        w.put_f64s(c.weights(Arm::Right));
+        w.put_f64s(c.adaptive_weights(Arm::Left).stored());
+        w.put_f64s(c.adaptive_weights(Arm::Right).stored());
+        for arm in Arm::BOTH {
+            let aw = c.adaptive_weights(arm);
+            w.put_f64(aw.scale());
+            let coef: Vec<f64> = aw.pending().flat_map(|u| <[f64; 3]>::from(u.coef)).collect();
+            w.put_f64s(&coef);
+            let factors: Vec<f64> = aw.pending().flat_map(|u| factor_values(&u.factors)).collect();
+            w.put_f64s(&factors);
+        }
     }
 
     fn deserialize(&mut self, bytes: &[u8]) -> Result<(), String> {
@@ -284,6 +297,13 @@ impl Model for GannController {
         let n2 = r.get_f64s()?;
         let wl = r.get_f64s()?;
         let wr = r.get_f64s()?;
+        let mut pending = Vec::with_capacity(2);
+        for _ in Arm::BOTH {
+            let scale = r.get_f64()?;
+            let coef = r.get_f64s()?;
+            let factors = r.get_f64s()?;
+            pending.push((scale, coef, factors));
+        }
         r.finish()?;
         if n2.len() != 6 {
             return Err(bad(format!("{} weight norms, expected 6", n2.len())));
@@ -292,6 +312,25 @@ impl Model for GannController {
         let n = gann::Rbf::new(&params.nn).weight_len();
         if wl.len() != n || wr.len() != n {
             return Err(bad(format!("weight matrices of {} and {} entries, expected {n}", wl.len(), wr.len())));
+        }
+        let mut updates: [Vec<Update>; 2] = [Vec::new(), Vec::new()];
+        for (i, (scale, coef, factors)) in pending.iter().enumerate() {
+            let k = coef.len() / 3;
+            if coef.len() % 3 != 0 || factors.len() != k * FACTOR_VALUES || k > MAX_HISTORY {
+                return Err(bad(format!(
+                    "{} pending weight updates with {} coefficients and {} factors, expected at most {MAX_HISTORY} with 3 and \
+                     {FACTOR_VALUES} each",
+                    Arm::BOTH[i].name(),
+                    coef.len(),
+                    factors.len()
+                )));
+            }
+            if !(scale.is_finite() && coef.iter().chain(factors).all(|x| x.is_finite())) {
+                return Err(bad("non-finite numbers".into()));
+            }
+            updates[i] = (0..k)
+                .map(|e| Update { factors: factors_from(&factors[e * FACTOR_VALUES..]), coef: vec3(coef, 3 * e) })
+                .collect();
         }
         if !(start_time.is_finite() && n2.iter().chain(&wl).chain(&wr).all(|x| x.is_finite())) {
             return Err(bad("non-finite numbers".into()));
@@ -310,12 +349,26 @@ impl Model for GannController {
             weight_norm_sq: [Vector3::new(n2[0], n2[1], n2[2]), Vector3::new(n2[3], n2[4], n2[5])],
         };
         c.restore(state, |l, r| {
-            l.copy_from_slice(&wl);
-            r.copy_from_slice(&wr);
+            l.load(&wl, pending[0].0, &updates[0]);
+            r.load(&wr, pending[1].0, &updates[1]);
         });
         self.controller = Some(c);
         Ok(())
     }
+}
+
+/// Values of one pending update's factors in the FMU state.
+const FACTOR_VALUES: usize = (gann::rbf::DIMS_A + gann::rbf::DIMS_B) * MAX_CENTRES;
+
+/// The factors of `S` as [`FACTOR_VALUES`] values: group A's dimensions, then group B's.
+fn factor_values(f: &Factors) -> Vec<f64> {
+    f.a.iter().chain(&f.b).flatten().copied().collect()
+}
+
+/// Inverse of [`factor_values`] (from the first [`FACTOR_VALUES`] of `v`).
+fn factors_from(v: &[f64]) -> Factors {
+    let dim = |d: usize| std::array::from_fn(|c| v[d * MAX_CENTRES + c]);
+    Factors { a: std::array::from_fn(dim), b: std::array::from_fn(|d| dim(gann::rbf::DIMS_A + d)) }
 }
 
 /// Write `p` into the parameter slots of a value buffer (inverse of

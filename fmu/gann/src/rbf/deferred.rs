@@ -1,0 +1,433 @@
+//! The adaptation (34) with its rank-one updates deferred (docs/performance.md
+//! "Deferred weight updates").
+//!
+//! One explicit-Euler step of (34) is `Ŵ ← d Ŵ + S gᵀ` (`d = 1 − hΘγ`,
+//! `g = hΘ M z`): a uniform decay plus a rank-one update. [`Weights`] keeps
+//! `Ŵ = D·W₀ + Σ_k S_k c_kᵀ`: stored weights `W₀`, a scalar `D` and up to
+//! `capacity` pending updates, each the per-dimension RBF factors of its `S_k`
+//! and a coefficient `c_k ∈ R³`. A step
+//! * reads `W₀` once: `F̂ = ŴᵀS = D (W₀ᵀS) + Σ_k c_k (S_kᵀS)`, where
+//!   `S_kᵀS = Π_{d∈A} f_{k,d}·f_d + Π_{d∈B} f_{k,d}·f_d` (a Kronecker
+//!   product's inner product is the product of the per-dimension ones);
+//! * then `D ← dD`, `c_k ← d c_k`, and appends `(S, g)` unless `g = 0`
+//!   (`M = 0`);
+//! * when `capacity` updates are pending, folds them into `W₀` in one
+//!   read-modify-write pass: per group `S_k = O_k ⊗ I_k`, so the block of
+//!   outer entry `o` gains `Σ_k O_k[o] (I_k ⊗ c_k)`, a matrix product
+//!   `(|O| × K)·(K × 3|I|)` ([`fold_group`]).
+//!
+//! The result equals the direct update up to rounding. Capacity 0 runs the
+//! direct kernel (one read-modify-write pass per step).
+
+use super::{kron_into, pow, Adaptive, Factors, Kernel, Rbf, WeightBuf, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES};
+use nalgebra::Vector3;
+
+/// Most pending updates a [`Weights`] can hold.
+pub const MAX_HISTORY: usize = 32;
+/// Pending updates folded together by default (chosen by measurement:
+/// docs/performance.md).
+pub const HISTORY: usize = 16;
+/// Fold also when the scalar decay `D` falls below this (long spells with
+/// `M = 0` append nothing), so that `D` never underflows.
+const MIN_SCALE: f64 = 1e-100;
+const DIMS: usize = DIMS_A + DIMS_B;
+/// Columns of a panel of the fold's right-hand matrix (two AVX-512 vectors).
+const PANEL: usize = 16;
+
+/// One pending rank-one update `S cᵀ`: the factors of `S` (24) and `c`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Update {
+    pub factors: Factors,
+    pub coef: Vector3<f64>,
+}
+
+/// One arm's weights `Ŵ = D·W₀ + Σ_k S_k c_kᵀ` (see the module
+/// documentation). Allocated once; a step does not allocate.
+#[derive(Clone)]
+pub struct Weights {
+    stored: WeightBuf,
+    scale: f64,
+    len: usize,
+    capacity: usize,
+    /// Factors of the pending `S_k`, `[dimension (A then B)][centre][k]`
+    /// (the inner products run over `k` in vector lanes).
+    factors: Box<[[[f64; MAX_HISTORY]; MAX_CENTRES]; DIMS]>,
+    /// `[j][k]`: `c_kj`.
+    coef: [[f64; MAX_HISTORY]; 3],
+    /// The fold's operands: right-hand panels then left-hand matrix.
+    scratch: Vec<f64>,
+}
+
+impl std::fmt::Debug for Weights {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Weights")
+            .field("len", &self.stored.len())
+            .field("scale", &self.scale)
+            .field("pending", &self.len)
+            .field("capacity", &self.capacity)
+            .finish()
+    }
+}
+
+impl Weights {
+    /// `Ŵ = 0` on `rbf`'s grid, [`HISTORY`] pending updates at most.
+    pub fn zeros(rbf: &Rbf) -> Weights {
+        let n = rbf.centres();
+        let l = 3 * pow(n, INNER_DIMS);
+        let scratch = l.div_ceil(PANEL) * PANEL * MAX_HISTORY + pow(n, DIMS_B - INNER_DIMS) * MAX_HISTORY;
+        Weights {
+            stored: WeightBuf::zeros(rbf.weight_len()),
+            scale: 1.0,
+            len: 0,
+            capacity: HISTORY,
+            factors: Box::new([[[0.0; MAX_HISTORY]; MAX_CENTRES]; DIMS]),
+            coef: [[0.0; MAX_HISTORY]; 3],
+            scratch: vec![0.0; scratch],
+        }
+    }
+
+    /// Pending updates folded together (0: the direct kernel, every step).
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// Fold what is pending, then fold every `capacity` updates (≤ [`MAX_HISTORY`]).
+    pub fn set_capacity(&mut self, rbf: &Rbf, capacity: usize) {
+        assert!(capacity <= MAX_HISTORY, "at most {MAX_HISTORY} pending updates");
+        self.fold(rbf);
+        self.capacity = capacity;
+    }
+
+    /// The stored part `W₀` (flat node-major, cache-line aligned).
+    pub fn stored(&self) -> &[f64] {
+        &self.stored
+    }
+
+    /// The scalar decay `D`.
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+
+    /// The pending updates, oldest first.
+    pub fn pending(&self) -> impl Iterator<Item = Update> + '_ {
+        (0..self.len).map(|k| {
+            let f = |d: usize| std::array::from_fn(|c| self.factors[d][c][k]);
+            Update {
+                factors: Factors { a: std::array::from_fn(f), b: std::array::from_fn(|d| f(DIMS_A + d)) },
+                coef: Vector3::new(self.coef[0][k], self.coef[1][k], self.coef[2][k]),
+            }
+        })
+    }
+
+    /// `Ŵ = w` exactly (nothing pending).
+    pub fn set(&mut self, w: &[f64]) {
+        self.stored.copy_from_slice(w);
+        self.scale = 1.0;
+        self.len = 0;
+    }
+
+    /// `Ŵ = scale·stored + Σ pending` (a state saved from [`Weights::stored`],
+    /// [`Weights::scale`] and [`Weights::pending`]; at most [`MAX_HISTORY`]
+    /// updates, lengths validated by the caller).
+    pub fn load(&mut self, stored: &[f64], scale: f64, pending: &[Update]) {
+        assert!(pending.len() <= MAX_HISTORY);
+        self.set(stored);
+        self.scale = scale;
+        for u in pending {
+            self.push(&u.factors, &u.coef);
+        }
+    }
+
+    /// The exact weights `Ŵ` (flat node-major; allocates).
+    pub fn folded(&self, rbf: &Rbf) -> Vec<f64> {
+        let mut w = self.clone();
+        w.fold(rbf);
+        w.stored.to_vec()
+    }
+
+    fn push(&mut self, f: &Factors, coef: &Vector3<f64>) {
+        let k = self.len;
+        for d in 0..DIMS {
+            let fd = if d < DIMS_A { &f.a[d] } else { &f.b[d - DIMS_A] };
+            for c in 0..MAX_CENTRES {
+                self.factors[d][c][k] = fd[c];
+            }
+        }
+        for j in 0..3 {
+            self.coef[j][k] = coef[j];
+        }
+        self.len += 1;
+    }
+
+    /// `Σ_k c_k (S_kᵀS)` over the pending updates.
+    fn pending_output(&self, rbf: &Rbf, f: &Factors) -> Vector3<f64> {
+        if self.len == 0 {
+            return Vector3::zeros();
+        }
+        let k = match rbf.kernel() {
+            Kernel::Portable => pending_products(&self.factors, f, rbf.centres(), self.len),
+            // SAFETY: the kernel is only selected where AVX2 and FMA (or AVX-512F, a superset here) were detected.
+            _ => unsafe { pending_products_avx2(&self.factors, f, rbf.centres(), self.len) },
+        };
+        let mut out = Vector3::zeros();
+        for (e, ke) in k[..self.len].iter().enumerate() {
+            for j in 0..3 {
+                out[j] += self.coef[j][e] * ke;
+            }
+        }
+        out
+    }
+
+    /// `Ŵ ← D·W₀ + Σ_k S_k c_kᵀ` into `W₀`; then `D = 1`, nothing pending.
+    pub fn fold(&mut self, rbf: &Rbf) {
+        if self.len == 0 && self.scale == 1.0 {
+            return;
+        }
+        let n = rbf.centres();
+        let split = 3 * rbf.nodes_a();
+        let (wa, wb) = self.stored.split_at_mut(split);
+        for (w, dims) in [(wa, 0..DIMS_A), (wb, DIMS_A..DIMS)] {
+            fold_group(rbf.kernel(), w, n, &self.factors[dims], &self.coef, self.len, self.scale, &mut self.scratch);
+        }
+        self.scale = 1.0;
+        self.len = 0;
+    }
+}
+
+impl Adaptive for Weights {
+    fn output(&self, rbf: &Rbf, f: &Factors) -> Vector3<f64> {
+        self.scale * rbf.output_direct(f, &self.stored) + self.pending_output(rbf, f)
+    }
+
+    /// Reads `W₀` once; every `capacity`-th update (or when `D` gets tiny)
+    /// also rewrites it. Capacity 0: the direct kernel.
+    fn output_and_update(&mut self, rbf: &Rbf, f: &Factors, decay: f64, gain: &Vector3<f64>) -> Vector3<f64> {
+        if self.capacity == 0 && self.len == 0 && self.scale == 1.0 {
+            return rbf.output_and_update_direct(f, &mut self.stored, decay, gain);
+        }
+        let f_hat = self.output(rbf, f);
+        self.scale *= decay;
+        for c in &mut self.coef {
+            for x in &mut c[..self.len] {
+                *x *= decay;
+            }
+        }
+        if *gain != Vector3::zeros() {
+            if self.len == MAX_HISTORY {
+                self.fold(rbf);
+            }
+            self.push(f, gain);
+        }
+        if self.len >= self.capacity || self.scale < MIN_SCALE {
+            self.fold(rbf);
+        }
+        f_hat
+    }
+}
+
+/// `Π_{d∈A} f_{k,d}·f_d + Π_{d∈B} f_{k,d}·f_d` for the first `len` updates
+/// (whole chunks of 8).
+#[inline(always)]
+fn pending_products(hist: &[[[f64; MAX_HISTORY]; MAX_CENTRES]; DIMS], f: &Factors, n: usize, len: usize) -> [f64; MAX_HISTORY] {
+    let mut out = [0.0; MAX_HISTORY];
+    for chunk in 0..len.div_ceil(8) {
+        let r = 8 * chunk..8 * chunk + 8;
+        let mut prod = [[1.0; 8]; 2];
+        for (d, hd) in hist.iter().enumerate() {
+            let (g, fd) = if d < DIMS_A { (0, &f.a[d]) } else { (1, &f.b[d - DIMS_A]) };
+            let mut dot = [0.0; 8];
+            for c in 0..n {
+                for (x, h) in dot.iter_mut().zip(&hd[c][r.clone()]) {
+                    *x += h * fd[c];
+                }
+            }
+            for (p, x) in prod[g].iter_mut().zip(&dot) {
+                *p *= x;
+            }
+        }
+        for (o, (a, b)) in out[r].iter_mut().zip(prod[0].iter().zip(&prod[1])) {
+            *o = a + b;
+        }
+    }
+    out
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn pending_products_avx2(hist: &[[[f64; MAX_HISTORY]; MAX_CENTRES]; DIMS], f: &Factors, n: usize, len: usize) -> [f64; MAX_HISTORY] {
+    pending_products(hist, f, n, len)
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+unsafe fn pending_products_avx2(hist: &[[[f64; MAX_HISTORY]; MAX_CENTRES]; DIMS], f: &Factors, n: usize, len: usize) -> [f64; MAX_HISTORY] {
+    pending_products(hist, f, n, len)
+}
+
+/// Fold `k` pending updates into one group's weights `w` (`|O|` blocks of
+/// `l = 3|I|` weights, group dimensions `dims`): `w ← scale·w + A·B` with
+/// `A[o][e] = O_e[o]` and `B[e][3i + j] = I_e[i] c_ej`. `B` is laid out in
+/// panels of [`PANEL`] columns, `[panel][e][column]` (zero past `l`), so that
+/// a panel stays in L1 while it is applied to every block.
+#[allow(clippy::too_many_arguments)]
+fn fold_group(
+    kernel: Kernel,
+    w: &mut [f64],
+    n: usize,
+    dims: &[[[f64; MAX_HISTORY]; MAX_CENTRES]],
+    coef: &[[f64; MAX_HISTORY]; 3],
+    k: usize,
+    scale: f64,
+    scratch: &mut [f64],
+) {
+    let outer_dims = dims.len() - INNER_DIMS;
+    let rows = pow(n, outer_dims);
+    let inner = pow(n, INNER_DIMS);
+    let l = 3 * inner;
+    let panels = l.div_ceil(PANEL);
+    let (b, a) = scratch.split_at_mut(panels * PANEL * MAX_HISTORY);
+    let mut fs = [[0.0; MAX_CENTRES]; DIMS_B];
+    let mut outer = [0.0; 256];
+    let mut ivec = [0.0; 1024];
+    let mut row = [0.0; 3 * 1024 + PANEL];
+    for e in 0..k {
+        for (d, f) in dims.iter().enumerate() {
+            fs[d] = std::array::from_fn(|c| f[c][e]);
+        }
+        kron_into(&fs[..outer_dims], n, &mut outer);
+        for o in 0..rows {
+            a[o * k + e] = outer[o];
+        }
+        kron_into(&fs[outer_dims..dims.len()], n, &mut ivec);
+        let c = [coef[0][e], coef[1][e], coef[2][e]];
+        for (i, &x) in ivec[..inner].iter().enumerate() {
+            for j in 0..3 {
+                row[3 * i + j] = x * c[j];
+            }
+        }
+        row[l..panels * PANEL].fill(0.0);
+        for p in 0..panels {
+            b[(p * k + e) * PANEL..(p * k + e + 1) * PANEL].copy_from_slice(&row[p * PANEL..(p + 1) * PANEL]);
+        }
+    }
+    let (a, b) = (&a[..rows * k], &b[..panels * k * PANEL]);
+    match kernel {
+        Kernel::Portable => fold_rows::<false>(w, l, scale, a, k, b),
+        // SAFETY: the kernel is only selected where its features were detected.
+        Kernel::Avx2Fma => unsafe { fold_rows_avx2(w, l, scale, a, k, b) },
+        Kernel::Avx512 => unsafe { avx512::fold_rows(w, l, scale, a, k, b) },
+    }
+}
+
+/// The fold's matrix product, one block (row) at a time per panel (`FUSED`:
+/// fused multiply-add).
+#[inline(always)]
+fn fold_rows<const FUSED: bool>(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
+    let rows = w.len() / l;
+    for p in 0..l.div_ceil(PANEL) {
+        let c0 = p * PANEL;
+        let t = PANEL.min(l - c0);
+        let bp = &b[p * k * PANEL..(p + 1) * k * PANEL];
+        for o in 0..rows {
+            let seg = &mut w[o * l + c0..o * l + c0 + t];
+            let mut acc = [0.0; PANEL];
+            for (x, y) in acc.iter_mut().zip(seg.iter()) {
+                *x = scale * y;
+            }
+            for (&ao, be) in a[o * k..o * k + k].iter().zip(bp.chunks_exact(PANEL)) {
+                for (x, y) in acc.iter_mut().zip(be) {
+                    *x = if FUSED { ao.mul_add(*y, *x) } else { ao * y + *x };
+                }
+            }
+            seg.copy_from_slice(&acc[..t]);
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn fold_rows_avx2(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
+    fold_rows::<true>(w, l, scale, a, k, b)
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+unsafe fn fold_rows_avx2(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
+    fold_rows::<false>(w, l, scale, a, k, b)
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+mod avx512 {
+    pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
+        super::fold_rows::<false>(w, l, scale, a, k, b)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use super::PANEL;
+    use std::arch::x86_64::*;
+
+    /// Blocks per register tile: `2·ROWS` accumulators hide the FMA latency.
+    const ROWS: usize = 6;
+
+    /// [`super::fold_rows`] with AVX-512F, tiles of [`ROWS`] blocks × one panel.
+    ///
+    /// # Safety
+    /// AVX-512F available.
+    #[target_feature(enable = "avx512f")]
+    pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
+        let rows = w.len() / l;
+        assert!(a.len() >= rows * k && b.len() >= l.div_ceil(PANEL) * k * PANEL);
+        let (wp, ap, sv) = (w.as_mut_ptr(), a.as_ptr(), _mm512_set1_pd(scale));
+        for p in 0..l.div_ceil(PANEL) {
+            let c0 = p * PANEL;
+            let t = PANEL.min(l - c0);
+            let masks = [((1u32 << t.min(8)) - 1) as __mmask8, ((1u32 << t.saturating_sub(8)) - 1) as __mmask8];
+            let bp = b.as_ptr().add(p * k * PANEL);
+            let mut o = 0;
+            while o < rows {
+                let tile = wp.add(o * l + c0);
+                let at = ap.add(o * k);
+                match rows - o {
+                    1 => self::tile::<1>(tile, l, masks, sv, at, k, bp),
+                    2 => self::tile::<2>(tile, l, masks, sv, at, k, bp),
+                    3 => self::tile::<3>(tile, l, masks, sv, at, k, bp),
+                    4 => self::tile::<4>(tile, l, masks, sv, at, k, bp),
+                    5 => self::tile::<5>(tile, l, masks, sv, at, k, bp),
+                    _ => self::tile::<ROWS>(tile, l, masks, sv, at, k, bp),
+                }
+                o += ROWS;
+            }
+        }
+    }
+
+    /// `R` blocks (stride `l`) × the panel's `t` columns at `w` (`masks`):
+    /// `w ← scale·w + Σ_e a[r·k + e] b[e]`.
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    unsafe fn tile<const R: usize>(w: *mut f64, l: usize, masks: [__mmask8; 2], scale: __m512d, a: *const f64, k: usize, b: *const f64) {
+        let mut acc = [[_mm512_setzero_pd(); 2]; R];
+        for (r, acc) in acc.iter_mut().enumerate() {
+            let p = w.add(r * l);
+            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(2 * PANEL) as *const i8);
+            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(2 * PANEL + 8) as *const i8);
+            for (v, acc) in acc.iter_mut().enumerate() {
+                *acc = _mm512_mul_pd(scale, _mm512_maskz_loadu_pd(masks[v], p.wrapping_add(8 * v)));
+            }
+        }
+        for e in 0..k {
+            let b0 = _mm512_loadu_pd(b.add(e * PANEL));
+            let b1 = _mm512_loadu_pd(b.add(e * PANEL + 8));
+            for (r, acc) in acc.iter_mut().enumerate() {
+                let x = _mm512_set1_pd(*a.add(r * k + e));
+                acc[0] = _mm512_fmadd_pd(x, b0, acc[0]);
+                acc[1] = _mm512_fmadd_pd(x, b1, acc[1]);
+            }
+        }
+        for (r, acc) in acc.iter().enumerate() {
+            let p = w.add(r * l);
+            for (v, acc) in acc.iter().enumerate() {
+                _mm512_mask_storeu_pd(p.wrapping_add(8 * v), masks[v], *acc);
+            }
+        }
+    }
+}
