@@ -1,0 +1,212 @@
+//! The deferred weight updates (`rbf::Weights`) against the direct kernel
+//! (flat weights, one read-modify-write pass per step): random steps with
+//! `M = 0` spells, capacity changes and a save/restore in the middle of a
+//! history, for every kernel this CPU runs; and the 20 s closed-loop circle.
+
+use gann::rbf::deferred::{HISTORY, MAX_HISTORY};
+use gann::rbf::{Factors, Kernel, Update, Weights};
+use gann::{Controller, Inputs, Params, Rbf};
+use nalgebra::Vector3;
+use plant::{q, qd, Plant, PlantParams};
+use std::f64::consts::PI;
+
+/// xorshift64*: reproducible numbers without a dependency.
+struct Rng(u64);
+
+impl Rng {
+    /// Uniform in `[lo, hi)`.
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let u = (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64;
+        lo + (hi - lo) * u
+    }
+}
+
+fn rbf(centres: usize, kernel: Kernel) -> Option<Rbf> {
+    let mut p = Params::default();
+    p.nn.centres = centres;
+    let mut r = *Controller::new(p).unwrap().rbf();
+    r.set_kernel(kernel).then_some(r)
+}
+
+/// Factors at a random `Z` inside (and a little outside) the grid.
+fn random_factors(rbf: &Rbf, rng: &mut Rng) -> Factors {
+    let z = |axes: &[gann::rbf::Axis], rng: &mut Rng| -> Vec<f64> {
+        axes.iter().map(|a| rng.uniform(a.lo - 0.2 * a.half_width(), a.hi + 0.2 * a.half_width())).collect()
+    };
+    let za: [f64; 6] = z(&rbf.axes_a, rng).try_into().unwrap();
+    let zb: [f64; 9] = z(&rbf.axes_b, rng).try_into().unwrap();
+    rbf.factors(&za, &zb)
+}
+
+fn max_abs(w: &[f64]) -> f64 {
+    w.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+/// `steps` random steps of the deferred and the direct update from the same
+/// random weights. Every 97 steps a spell of `M = 0` (zero gain) of up to 40
+/// steps; at step `steps / 3` the capacity changes (to direct and back); at
+/// `steps / 2` the deferred weights are saved and loaded into a fresh
+/// instance, which must then replay the original bit for bit.
+fn agree(centres: usize, kernel: Kernel, capacity: usize, steps: usize) {
+    let Some(rbf) = rbf(centres, kernel) else { return };
+    let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ (centres * 131 + capacity) as u64);
+    let w0: Vec<f64> = (0..rbf.weight_len()).map(|_| rng.uniform(-0.3, 0.3)).collect();
+    let mut direct = w0.clone();
+    let mut deferred = Weights::zeros(&rbf);
+    deferred.set_capacity(&rbf, capacity);
+    deferred.set(&w0);
+    let mut restored: Option<Weights> = None;
+    let mut zero_until = 0;
+    let mut pending_seen = 0;
+    for k in 0..steps {
+        let f = random_factors(&rbf, &mut rng);
+        let decay = 1.0 - rng.uniform(0.0, 0.05);
+        if k % 97 == 50 {
+            zero_until = k + (rng.uniform(1.0, 40.0) as usize);
+        }
+        let gain = if k < zero_until { Vector3::zeros() } else { Vector3::from_fn(|_, _| rng.uniform(-0.02, 0.02)) };
+        if k == steps / 3 {
+            deferred.set_capacity(&rbf, 0);
+        }
+        if k == steps / 3 + 5 {
+            deferred.set_capacity(&rbf, capacity);
+        }
+        if k == steps / 2 {
+            let pending: Vec<Update> = deferred.pending().collect();
+            let mut fresh = Weights::zeros(&rbf);
+            fresh.set_capacity(&rbf, capacity);
+            fresh.load(deferred.stored(), deferred.scale(), &pending);
+            restored = Some(fresh);
+        }
+        let expect = rbf.output_and_update(&f, &mut direct[..], decay, &gain);
+        let got = rbf.output_and_update(&f, &mut deferred, decay, &gain);
+        pending_seen = pending_seen.max(deferred.pending().count());
+        let scale = expect.norm().max(1e-3);
+        assert!((got - expect).norm() < 1e-11 * scale, "{kernel:?} n={centres} N={capacity} step {k}: {got} vs {expect}");
+        if let Some(r) = &mut restored {
+            let again = rbf.output_and_update(&f, r, decay, &gain);
+            assert_eq!(again, got, "{kernel:?} n={centres} N={capacity} step {k}: the restored weights replay differently");
+        }
+        if k % 211 == 0 || k + 1 == steps {
+            let exact = deferred.folded(&rbf);
+            let d = max_diff(&exact, &direct);
+            assert!(d < 1e-13 * max_abs(&direct), "{kernel:?} n={centres} N={capacity} step {k}: weights off by {d}");
+        }
+    }
+    assert!(restored.is_some());
+    assert_eq!(pending_seen, capacity.saturating_sub(1), "{kernel:?} n={centres}: the history never filled up");
+}
+
+const KERNELS: [Kernel; 3] = [Kernel::Portable, Kernel::Avx2Fma, Kernel::Avx512];
+
+#[test]
+fn deferred_and_direct_updates_agree_over_random_steps() {
+    for kernel in KERNELS {
+        for capacity in [1, 2, 7, HISTORY, MAX_HISTORY] {
+            agree(3, kernel, capacity, 3000);
+        }
+        agree(2, kernel, 5, 2000);
+        agree(4, kernel, HISTORY, 120);
+    }
+}
+
+#[test]
+fn output_without_update_includes_the_pending_updates() {
+    for kernel in KERNELS {
+        let Some(rbf) = rbf(3, kernel) else { continue };
+        let mut rng = Rng(7);
+        let mut w = Weights::zeros(&rbf);
+        let mut direct = vec![0.0; rbf.weight_len()];
+        for _ in 0..HISTORY / 2 {
+            let f = random_factors(&rbf, &mut rng);
+            let g = Vector3::new(0.01, -0.02, 0.005);
+            rbf.output_and_update(&f, &mut direct[..], 0.999, &g);
+            rbf.output_and_update(&f, &mut w, 0.999, &g);
+        }
+        assert!(w.pending().count() > 0);
+        let f = random_factors(&rbf, &mut rng);
+        let (a, b) = (rbf.output(&f, &w), rbf.output(&f, &direct[..]));
+        assert!((a - b).norm() < 1e-12 * b.norm() && b.norm() > 0.0, "{kernel:?}: {a} vs {b}");
+    }
+}
+
+fn circle(t: f64) -> [Vector3<f64>; 3] {
+    let w = 2.0 * PI / 5.0;
+    [
+        Vector3::new(0.65 + 0.1 * (w * t).sin(), 0.12 * (w * t).cos(), 0.0),
+        Vector3::new(0.1 * w * (w * t).cos(), -0.12 * w * (w * t).sin(), 0.0),
+        Vector3::new(-0.1 * w * w * (w * t).sin(), -0.12 * w * w * (w * t).cos(), 0.0),
+    ]
+}
+
+/// The 20 s circle task in closed loop with the plant (1 ms steps): joint
+/// angles, velocities, torques and weight norms of every step.
+fn closed_loop(history: usize, kernel: Kernel) -> Vec<[f64; 24]> {
+    let plant = Plant::new(PlantParams::default()).unwrap();
+    let mut s = plant.initial_state(&Vector3::new(0.55, 0.2, 0.2), &Vector3::zeros()).unwrap();
+    let mut c = Controller::new(Params::default()).unwrap();
+    c.set_update_history(history);
+    assert!(c.rbf_mut().set_kernel(kernel));
+    let h = 1e-3;
+    let mut out = Vec::new();
+    for k in 0..20_000 {
+        let t = k as f64 * h;
+        let [xd, xd_dot, xd_ddot] = circle(t);
+        let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot };
+        let o = c.step(&inputs, t, h).unwrap();
+        let mut row = [0.0; 24];
+        for i in 0..2 {
+            for j in 0..3 {
+                row[12 * i + j] = inputs.q[i][j];
+                row[12 * i + 3 + j] = inputs.qd[i][j];
+                row[12 * i + 6 + j] = o.arms[i].tau[j];
+                row[12 * i + 9 + j] = o.arms[i].weight_norm[j];
+            }
+        }
+        out.push(row);
+        s = plant.advance(&s, &[o.arms[0].tau, o.arms[1].tau], h);
+    }
+    out
+}
+
+/// Largest difference of `b` from `a` over `steps`, each signal relative to
+/// its largest magnitude in `a`.
+fn trajectory_difference(a: &[[f64; 24]], b: &[[f64; 24]], steps: usize) -> f64 {
+    let mut worst: f64 = 0.0;
+    for col in 0..24 {
+        let scale = a.iter().fold(0.0f64, |m, r| m.max(r[col].abs())).max(1e-300);
+        for (x, y) in a[..steps].iter().zip(&b[..steps]) {
+            worst = worst.max((x[col] - y[col]).abs() / scale);
+        }
+    }
+    worst
+}
+
+/// The closed loop amplifies rounding differences from t ≈ 4.5 s on (by
+/// ≈ 10⁷ within 2 s: torque chatter), so today's kernels themselves (AVX-512,
+/// AVX2, portable: the same sums in another order) differ by ≈ 1e-6 over the
+/// 20 s. The deferred updates must agree within 1e-9 while the loop does not
+/// amplify (the first 5 s), and over the 20 s differ no more than 10× as
+/// much as today's kernels differ among themselves.
+#[test]
+fn circle_trajectory_matches_the_direct_kernel() {
+    let best = Kernel::best();
+    let direct = closed_loop(0, best);
+    let deferred = closed_loop(HISTORY, best);
+    assert!(direct[19_999][9] > 0.0, "the weights never adapted");
+    let early = trajectory_difference(&direct, &deferred, 5000);
+    let whole = trajectory_difference(&direct, &deferred, 20_000);
+    println!("20 s circle, deferred vs direct ({best:?}): {early:.2e} over the first 5 s, {whole:.2e} over 20 s");
+    assert!(early < 1e-9, "the deferred updates change the first 5 s of the closed loop by {early:e}");
+    let other = KERNELS.into_iter().find(|&k| k != best && k.available()).expect("the portable kernel");
+    let spread = trajectory_difference(&direct, &closed_loop(0, other), 20_000);
+    println!("20 s circle, direct {other:?} vs direct {best:?}: {spread:.2e}");
+    assert!(whole < 10.0 * spread, "deferred vs direct {whole:e}, today's kernels among themselves {spread:e}");
+}
