@@ -20,6 +20,7 @@
 
 #![allow(clippy::needless_range_loop, clippy::field_reassign_with_default)]
 
+use gann::rbf::deferred::HISTORY;
 use gann::{Arm, Controller, Inputs, Mode, Params};
 use nalgebra::Vector3;
 use plant::{pose, q, qd, Plant, PlantParams};
@@ -36,9 +37,10 @@ fn circle(t: f64) -> [Vector3<f64>; 3] {
     ]
 }
 
-fn quantiles(mut xs: Vec<f64>) -> [f64; 3] {
+/// Minimum, quartiles (µs).
+fn quantiles(mut xs: Vec<f64>) -> [f64; 4] {
     xs.sort_by(f64::total_cmp);
-    [0.25, 0.5, 0.75].map(|p| xs[((xs.len() - 1) as f64 * p) as usize] * 1e6)
+    [0.0, 0.25, 0.5, 0.75].map(|p| xs[((xs.len() - 1) as f64 * p) as usize] * 1e6)
 }
 
 /// A 64-byte aligned buffer of `len` values starting `offset` values after
@@ -343,7 +345,7 @@ fn main() {
         &[inp.q[0][0], inp.q[0][1], inp.q[0][2], 0.1, -0.2, 0.05],
         &[inp.q[0][0], inp.q[0][1], inp.q[0][2], 0.1, 0.2, -0.1, 0.0, 0.1, 0.2],
     );
-    let mut nn_w = [c.weights(Arm::Left).to_vec(), c.weights(Arm::Right).to_vec()];
+    let mut nn_w = [c.weights(Arm::Left), c.weights(Arm::Right)];
 
     let n = 2 * rbf.weight_len();
     let bytes = n * 8;
@@ -367,15 +369,38 @@ fn main() {
     let mut polluted_cursor = 0usize;
     let mut other = vec![1.0f64; 1 << 16];
     let mut other_alone = vec![1.0f64; 1 << 16];
+    // The same step with the updates folded every N steps (N = 0: today's
+    // direct kernel, one read-modify-write pass per step), same inputs.
+    let history_cases: Vec<(usize, Controller)> = [0, 4, 8, 32]
+        .into_iter()
+        .map(|n| {
+            let mut ctl = c.clone();
+            ctl.set_update_history(n);
+            (n, ctl)
+        })
+        .collect();
     let mut cases: Vec<Case> = Vec::new();
     add(
         &mut cases,
-        "controller step, both arms (gann)",
+        &format!("controller step, both arms (gann, N = {HISTORY})"),
         Box::new(|_k| {
             let (t, inputs) = next_inputs();
             black_box(c.step(black_box(inputs), *t, h).unwrap());
         }),
     );
+    for (n, mut ctl) in history_cases {
+        let mut cur = 0usize;
+        let name = if n == 0 { "  step, direct kernel (today's, N = 0)".to_string() } else { format!("  step, deferred, N = {n}") };
+        add(
+            &mut cases,
+            &name,
+            Box::new(move |_k| {
+                cur = (cur + 1) % replay.len();
+                let (t, inputs) = &replay[cur];
+                black_box(ctl.step(black_box(inputs), *t, h).unwrap());
+            }),
+        );
+    }
     add(
         &mut cases,
         "  step + 512 KiB of other traffic",
@@ -405,7 +430,7 @@ fn main() {
         Box::new(|k| {
             let g = Vector3::new(1e-9, -2e-9, 1e-9) * (k % 7) as f64;
             for w in &mut nn_w {
-                black_box(rbf.output_and_update(black_box(&f), w, 0.999_98, &g));
+                black_box(rbf.output_and_update(black_box(&f), &mut w[..], 0.999_98, &g));
             }
         }),
     );
@@ -532,15 +557,20 @@ fn main() {
     );
     let mut medians = Vec::new();
     for case in &cases {
-        let [q25, q50, q75] = quantiles(case.times.clone());
+        let [min, q25, q50, q75] = quantiles(case.times.clone());
         medians.push((case.name.clone(), q50));
-        println!("{:<44} median {q50:6.2} µs  (quartiles {q25:.2} / {q75:.2})", case.name);
+        println!("{:<44} median {q50:6.2} µs  (quartiles {q25:.2} / {q75:.2}, fastest round {min:.2})", case.name);
     }
     let step = medians[0].1;
     for (name, m) in &medians[1..] {
         if name.starts_with("RMW floor") {
             let gbs = 2.0 * bytes as f64 / (m * 1e-6) / 1e9;
             println!("step / {:<38} = {:.2}  (floor moves {gbs:.0} GB/s read + write)", name.trim_start_matches("RMW floor, "), step / m);
+        }
+    }
+    for (name, m) in &medians[1..] {
+        if name.contains("direct kernel") || name.starts_with("read-only") {
+            println!("step / {:<38} = {:.2}", name.trim(), step / m);
         }
     }
     println!("effective bandwidth of the step: {:.1} GB/s (read + write)", 2.0 * bytes as f64 / (step * 1e-6) / 1e9);

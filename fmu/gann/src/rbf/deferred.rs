@@ -54,7 +54,8 @@ pub struct Weights {
     factors: Box<[[[f64; MAX_HISTORY]; MAX_CENTRES]; DIMS]>,
     /// `[j][k]`: `c_kj`.
     coef: [[f64; MAX_HISTORY]; 3],
-    /// The fold's operands: right-hand panels then left-hand matrix.
+    /// The fold's operands: right-hand panels, left-hand matrix, one row of
+    /// the right-hand matrix.
     scratch: Vec<f64>,
 }
 
@@ -74,7 +75,7 @@ impl Weights {
     pub fn zeros(rbf: &Rbf) -> Weights {
         let n = rbf.centres();
         let l = 3 * pow(n, INNER_DIMS);
-        let scratch = l.div_ceil(PANEL) * PANEL * MAX_HISTORY + pow(n, DIMS_B - INNER_DIMS) * MAX_HISTORY;
+        let scratch = l.div_ceil(PANEL) * PANEL * (MAX_HISTORY + 1) + pow(n, DIMS_B - INNER_DIMS) * MAX_HISTORY;
         Weights {
             stored: WeightBuf::zeros(rbf.weight_len()),
             scale: 1.0,
@@ -281,14 +282,15 @@ fn fold_group(
 ) {
     let outer_dims = dims.len() - INNER_DIMS;
     let rows = pow(n, outer_dims);
-    let inner = pow(n, INNER_DIMS);
-    let l = 3 * inner;
+    let l = 3 * pow(n, INNER_DIMS);
     let panels = l.div_ceil(PANEL);
-    let (b, a) = scratch.split_at_mut(panels * PANEL * MAX_HISTORY);
+    let (b, rest) = scratch.split_at_mut(panels * PANEL * MAX_HISTORY);
+    let (a, row) = rest.split_at_mut(pow(n, DIMS_B - INNER_DIMS) * MAX_HISTORY);
+    let row = &mut row[..panels * PANEL];
+    row[l..].fill(0.0);
     let mut fs = [[0.0; MAX_CENTRES]; DIMS_B];
     let mut outer = [0.0; 256];
-    let mut ivec = [0.0; 1024];
-    let mut row = [0.0; 3 * 1024 + PANEL];
+    let mut prefix = [0.0; 256];
     for e in 0..k {
         for (d, f) in dims.iter().enumerate() {
             fs[d] = std::array::from_fn(|c| f[c][e]);
@@ -297,16 +299,19 @@ fn fold_group(
         for o in 0..rows {
             a[o * k + e] = outer[o];
         }
-        kron_into(&fs[outer_dims..dims.len()], n, &mut ivec);
+        // I_e ⊗ c_e = prefix ⊗ (last ⊗ c_e): the inner Kronecker factor
+        // without its last dimension, times a pattern of 3n values.
+        let last = dims.len() - 1;
+        kron_into(&fs[outer_dims..last], n, &mut prefix);
         let c = [coef[0][e], coef[1][e], coef[2][e]];
-        for (i, &x) in ivec[..inner].iter().enumerate() {
-            for j in 0..3 {
-                row[3 * i + j] = x * c[j];
-            }
+        match n {
+            2 => expand::<6>(&prefix[..pow(n, INNER_DIMS - 1)], &fs[last], c, row),
+            3 => expand::<9>(&prefix[..pow(n, INNER_DIMS - 1)], &fs[last], c, row),
+            _ => expand::<12>(&prefix[..pow(n, INNER_DIMS - 1)], &fs[last], c, row),
         }
-        row[l..panels * PANEL].fill(0.0);
-        for p in 0..panels {
-            b[(p * k + e) * PANEL..(p * k + e + 1) * PANEL].copy_from_slice(&row[p * PANEL..(p + 1) * PANEL]);
+        for (p, chunk) in row.chunks_exact(PANEL).enumerate() {
+            let dst: &mut [f64; PANEL] = (&mut b[(p * k + e) * PANEL..(p * k + e + 1) * PANEL]).try_into().unwrap();
+            *dst = chunk.try_into().unwrap();
         }
     }
     let (a, b) = (&a[..rows * k], &b[..panels * k * PANEL]);
@@ -315,6 +320,17 @@ fn fold_group(
         // SAFETY: the kernel is only selected where its features were detected.
         Kernel::Avx2Fma => unsafe { fold_rows_avx2(w, l, scale, a, k, b) },
         Kernel::Avx512 => unsafe { avx512::fold_rows(w, l, scale, a, k, b) },
+    }
+}
+
+/// `row[N·i + 3c + j] = prefix[i]·last[c]·coef[j]` (`N = 3n`).
+#[inline(always)]
+fn expand<const N: usize>(prefix: &[f64], last: &[f64; MAX_CENTRES], coef: [f64; 3], row: &mut [f64]) {
+    let pattern: [f64; N] = std::array::from_fn(|m| last[m / 3] * coef[m % 3]);
+    for (chunk, &v) in row.chunks_exact_mut(N).zip(prefix) {
+        for (o, p) in chunk.iter_mut().zip(&pattern) {
+            *o = v * p;
+        }
     }
 }
 
@@ -338,7 +354,10 @@ fn fold_rows<const FUSED: bool>(w: &mut [f64], l: usize, scale: f64, a: &[f64], 
                     *x = if FUSED { ao.mul_add(*y, *x) } else { ao * y + *x };
                 }
             }
-            seg.copy_from_slice(&acc[..t]);
+            match <&mut [f64; PANEL]>::try_from(&mut *seg) {
+                Ok(full) => *full = acc,
+                Err(_) => seg.copy_from_slice(&acc[..t]),
+            }
         }
     }
 }
