@@ -216,6 +216,10 @@ def test_state_holds_the_weights(at_5s: AtFiveSeconds) -> None:
     n_weights = 2 * 3 * 20412  # two arms, 3 joints, 3^6 + 3^9 RBF nodes
     assert len(data) > 8 * n_weights
     assert len(at_5s.data["plant"]) < 2000
+    # saved in the middle of a history of deferred weight updates (3 coefficients each), which the
+    # replay tests then restore
+    pending_coefficients = u64(data, offsets(data, "controller")["scale_left"] + 8)
+    assert 0 < pending_coefficients and pending_coefficients % 3 == 0
 
 
 @pytest.mark.parametrize("target", ["instantiated", "initialized_otherwise"])
@@ -268,7 +272,7 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
     o["checksum"] = at
     m = o["model"]
     if kind == "controller":  # initialized: version, controller flag, parameters, ...
-        assert struct.unpack_from("<II", data, m) == (1, 1)
+        assert struct.unpack_from("<II", data, m) == (2, 1)
         at = m + 8
         o["params"] = at + 8
         at += 8 + 8 * u64(data, at)
@@ -277,7 +281,8 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
         o["funnel_flag"], at = at, at + 4
         at += 8 + 8 * u64(data, at)  # squared weight norms
         o["weights_left"], at = at + 8, at + 8 + 8 * u64(data, at)
-        o["weights_right"] = at + 8
+        o["weights_right"], at = at + 8, at + 8 + 8 * u64(data, at)
+        o["scale_left"] = at  # then the left arm's pending updates, the right arm's scale and updates
     else:
         o["plant_state"] = m + 8
     return o
@@ -321,7 +326,9 @@ CORRUPTIONS = [
     ("stop_flag_2", ("plant", "controller"), lambda d, o: patch(d, o["stop_flag"], "<I", 2), "stop time flag"),
     ("nan_time", ("plant", "controller"), lambda d, o: patch(d, o["time"], "<d", float("nan")), "non-finite"),
     ("nan_value", ("plant", "controller"), lambda d, o: patch(d, o["values"] + 8, "<d", float("inf")), "non-finite"),
-    ("model_version_2", ("controller",), lambda d, o: patch(d, o["model"], "<I", 2), "GannController state: version 2"),
+    ("model_version_1", ("controller",), lambda d, o: patch(d, o["model"], "<I", 1), "GannController state: version 1"),
+    ("nan_weight_scale", ("controller",), lambda d, o: patch(d, o["scale_left"], "<d", float("nan")),
+     "non-finite numbers"),
     ("funnel_flag_7", ("controller",), lambda d, o: patch(d, o["funnel_flag"], "<I", 7), "funnel flag 7"),
     ("nan_weight", ("controller",), lambda d, o: patch(d, o["weights_right"] + 8 * 4321, "<d", float("nan")),
      "non-finite numbers"),
