@@ -17,7 +17,7 @@ mod layout;
 mod builder;
 
 use builder::Var;
-use layout::{KinLayout, Layout};
+use layout::{KinLayout, Layout, RobustnessLayout};
 use std::fmt::Write;
 
 fn num(x: f64, what: &str) -> String {
@@ -60,7 +60,7 @@ fn write_layout(out: &mut String, l: &Layout, parameters: &[usize]) {
         q, qd, xd, xd_dot, xd_ddot, tau, e, bound_lower, bound_upper, xi, xhat, switch_weight, weight_norm,
         outside_funnel, saturated, outside_nn_domain, near_singular, mode, k1, k2, rho0, rho_inf, a, beta1, beta2,
         k_a, theta, gamma, varpi, fd, nn_centres, nn_q_min, nn_q_max, nn_v_max, nn_width_scale, d1_scale, d2_scale,
-        omega, c0, c1, c2, tau_max, xi_max, kin, parameters: _,
+        omega, c0, c1, c2, tau_max, xi_max, kin, robustness, parameters: _,
     } = l;
     macro_rules! fields {
         ($($f:ident),* $(,)?) => {
@@ -75,6 +75,15 @@ fn write_layout(out: &mut String, l: &Layout, parameters: &[usize]) {
         omega, c0, c1, c2, tau_max, xi_max,
     );
     writeln!(out, "    kin: [{}, {}],", kin_layout(&kin[0]), kin_layout(&kin[1])).unwrap();
+    let RobustnessLayout { object_pose, funnel_relaxation, funnel_relaxing, profile, pose_source, fusion_time, slope_margin } =
+        robustness;
+    writeln!(
+        out,
+        "    robustness: crate::layout::RobustnessLayout {{ object_pose: {object_pose}, funnel_relaxation: {funnel_relaxation}, \
+         funnel_relaxing: {funnel_relaxing}, profile: {profile}, pose_source: {pose_source}, fusion_time: {fusion_time}, \
+         slope_margin: {slope_margin} }},"
+    )
+    .unwrap();
     writeln!(out, "    parameters: &PARAMETERS,\n}};").unwrap();
     writeln!(out, "\n/// All parameter value references, in table order.").unwrap();
     writeln!(out, "pub static PARAMETERS: [usize; {}] = {parameters:?};", parameters.len()).unwrap();

@@ -1,13 +1,17 @@
 //! The bimanual GANN controller: one step of SPEC section 5 for both arms.
 
 use crate::funnel::{self, FunnelBounds};
-use crate::params::{Mode, ParamError, Params, ARM_NAMES};
+use crate::params::{Mode, ParamError, Params, PoseSource, Profile, ARM_NAMES};
 use crate::rbf::{self, Factors, Rbf};
 use crate::robust;
 use crate::switching::Switching;
 use crate::virtual_control::{self, PseudoInverse};
 use nalgebra::Vector3;
 use std::fmt;
+
+/// The step the sampled-data law assumes in [`Controller::evaluate`] (no step
+/// is known there): the default communication step, s.
+pub const NOMINAL_STEP: f64 = 1e-3;
 
 /// Left (`0`) or right (`1`) arm.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -40,6 +44,9 @@ pub struct Inputs {
     pub xd: Vector3<f64>,
     pub xd_dot: Vector3<f64>,
     pub xd_ddot: Vector3<f64>,
+    /// Measured object pose `x_m` (x, y, θ), used when `pose.source` is 1 or 2
+    /// (docs/robustness.md §3).
+    pub object_pose: Vector3<f64>,
 }
 
 impl Default for Inputs {
@@ -50,6 +57,7 @@ impl Default for Inputs {
             xd: Vector3::zeros(),
             xd_dot: Vector3::zeros(),
             xd_ddot: Vector3::zeros(),
+            object_pose: Vector3::zeros(),
         }
     }
 }
@@ -106,6 +114,13 @@ pub struct Outputs {
     /// Per axis and overall: `ξ_k ≥ 1`.
     pub outside_axes: [bool; 3],
     pub outside_funnel: bool,
+    /// Saturation-aware funnel (docs/robustness.md §4): the bounds above are
+    /// those of (9) at the funnel clock `t − t0 − λ`, wider than at `t − t0` by
+    /// `r_k = φ_k(t − t0 − λ) − φ_k(t − t0)` (0 in profile 1).
+    pub funnel_relaxation: Vector3<f64>,
+    /// `step` only: a torque saturated at this step, so the funnel clock does
+    /// not advance over this step (never in profile 1).
+    pub funnel_relaxing: bool,
     /// `step` only: the error has just left the funnel (it was inside at the
     /// previous step). The FMU logs one warning per such entry.
     pub left_funnel_now: bool,
@@ -162,6 +177,11 @@ pub struct DynamicState {
     pub outside_funnel: bool,
     /// Squared column norms `‖Ŵ_ij‖²` (kept up to date without a pass over `Ŵ`).
     pub weight_norm_sq: [Vector3<f64>; 2],
+    /// Funnel lag `λ`, s: the time the funnel clock stood still because a
+    /// torque saturated (docs/robustness.md §4; 0 in profile 1).
+    pub funnel_lag: f64,
+    /// Fused pose only: the low-passed gap `d = x_m − x̂_kin` (docs/robustness.md §3).
+    pub pose_offset: Vector3<f64>,
 }
 
 /// GANN controller of both arms (SPEC section 5). The weights (2 × l × 3
@@ -183,6 +203,8 @@ struct ArmPre {
     j: nalgebra::Matrix3<f64>,
     factors: Factors,
     norm_s_sq: f64,
+    /// The fused pose's offset after this step (the same in both arms' entries).
+    pose_offset: Vector3<f64>,
 }
 
 impl Controller {
@@ -202,6 +224,8 @@ impl Controller {
                 steps: 0,
                 outside_funnel: false,
                 weight_norm_sq: [Vector3::zeros(); 2],
+                funnel_lag: 0.0,
+                pose_offset: Vector3::zeros(),
             },
         })
     }
@@ -276,7 +300,7 @@ impl Controller {
     /// WITHOUT adaptation and WITHOUT the Theorem-1 funnel check (used at
     /// `fmi2ExitInitializationMode`). `&self`: nothing changes.
     pub fn evaluate(&self, inputs: &Inputs, t: f64) -> Result<Outputs, StepError> {
-        let (mut out, pre) = self.prepare(inputs, t)?;
+        let (mut out, pre) = self.prepare(inputs, t, NOMINAL_STEP)?;
         for arm in Arm::BOTH {
             let i = arm.index();
             if self.params.mode.uses_network() {
@@ -303,7 +327,7 @@ impl Controller {
                 return Err(StepError::StepTooLongForAdaptation { h, limit });
             }
         }
-        let (mut out, pre) = self.prepare(inputs, t)?;
+        let (mut out, pre) = self.prepare(inputs, t, h)?;
         if self.state.steps == 0 {
             let inside = (0..3).all(|k| out.bound_lower[k] < out.e[k] && out.e[k] < out.bound_upper[k]);
             if !inside {
@@ -327,6 +351,13 @@ impl Controller {
             }
             self.finish_arm(&mut out, &pre[i], i);
         }
+        if self.params.profile == Profile::Sampled {
+            out.funnel_relaxing = out.arms.iter().any(|a| a.saturated);
+            if out.funnel_relaxing {
+                self.state.funnel_lag += h;
+            }
+        }
+        self.state.pose_offset = pre[0].pose_offset;
         out.left_funnel_now = out.outside_funnel && !self.state.outside_funnel;
         self.state.outside_funnel = out.outside_funnel;
         self.state.steps += 1;
@@ -335,7 +366,7 @@ impl Controller {
 
     /// Everything up to the NN pass: kinematics, funnel, `P`, `σ`, `α`, `α̇`,
     /// `z`, `M`, the robust term and the RBF factors.
-    fn prepare(&self, inp: &Inputs, t: f64) -> Result<(Outputs, [ArmPre; 2]), StepError> {
+    fn prepare(&self, inp: &Inputs, t: f64, h: f64) -> Result<(Outputs, [ArmPre; 2]), StepError> {
         check_inputs(inp, t)?;
         let p = &self.params;
         let transient = p.mode.uses_transient_control();
@@ -349,12 +380,19 @@ impl Controller {
             let (j, jd, _) = kin.object_jacobian_and_rate(&inp.q[i], &inp.qd[i]);
             jac[i] = (j, jd);
         }
-        let xhat = 0.5 * (pose[0] + pose[1]);
+        let kinematic = 0.5 * (pose[0] + pose[1]);
+        let (xhat, pose_offset) = self.pose_estimate(&kinematic, &inp.object_pose, h);
         let e = xhat - inp.xd;
         let e_dot = 0.5 * (jac[0].0 * inp.qd[0] + jac[1].0 * inp.qd[1]) - inp.xd_dot;
 
         // (9)-(11), (15), σ of (19).
-        let b: FunnelBounds = funnel::bounds(&p.funnel, t - self.state.start_time);
+        let elapsed = t - self.state.start_time;
+        let b: FunnelBounds = funnel::bounds(&p.funnel, elapsed - self.state.funnel_lag);
+        let funnel_relaxation = if self.state.funnel_lag > 0.0 {
+            funnel::phi(&p.funnel, elapsed - self.state.funnel_lag) - funnel::phi(&p.funnel, elapsed)
+        } else {
+            Vector3::zeros()
+        };
         let xi = funnel::xi(&e, &b);
         let outside_axes = [xi[0] >= 1.0, xi[1] >= 1.0, xi[2] >= 1.0];
         let (pv, sigma, sigma_dot) = if transient {
@@ -365,7 +403,7 @@ impl Controller {
         };
 
         let mut arms = [empty_arm(); 2];
-        let mut pre = [ArmPre { j: nalgebra::Matrix3::zeros(), factors: self.rbf.factors(&[0.0; 6], &[0.0; 9]), norm_s_sq: 0.0 }; 2];
+        let mut pre = [ArmPre { j: nalgebra::Matrix3::zeros(), factors: self.rbf.factors(&[0.0; 6], &[0.0; 9]), norm_s_sq: 0.0, pose_offset }; 2];
         for i in 0..2 {
             let (q, qd) = (&inp.q[i], &inp.qd[i]);
             let (j, jd) = jac[i];
@@ -389,10 +427,16 @@ impl Controller {
             if p.mode.uses_network() {
                 // (33)
                 a.f_upper = robust::upper_bound(&p.robust, qd, &alpha, &alpha_dot);
-                a.phi_b = robust::phi_b(&a.f_upper, &z, p.varpi);
+                a.phi_b = match p.profile {
+                    Profile::Paper => robust::phi_b(&a.f_upper, &z, p.varpi),
+                    Profile::Sampled => {
+                        let m_diag = p.arms[i].kinematics.mass_matrix(q).diagonal();
+                        robust::phi_b_slope_limited(&a.f_upper, &z, p.varpi, &(p.sampled.slope_margin / h * m_diag))
+                    }
+                };
                 // (24) factors of the two groups.
                 let factors = self.rbf.factors(&rbf::input_a(q, &alpha_dot), &rbf::input_b(q, qd, &alpha));
-                pre[i] = ArmPre { j, factors, norm_s_sq: self.rbf.regressor_norm_sq(&factors) };
+                pre[i] = ArmPre { j, factors, norm_s_sq: self.rbf.regressor_norm_sq(&factors), pose_offset };
             } else {
                 pre[i].j = j;
             }
@@ -418,10 +462,28 @@ impl Controller {
                 sigma,
                 outside_axes,
                 outside_funnel,
+                funnel_relaxation,
+                funnel_relaxing: false,
                 left_funnel_now: false,
             },
             pre,
         ))
+    }
+
+    /// The pose in `e` of (8) (docs/robustness.md §3) and the fused pose's
+    /// offset after this step: kinematics `x̂_kin`; the measurement `x_m`; or
+    /// `x̂_kin + d⁺` with `d⁺ = d + h/(T_f + h) (x_m − x̂_kin − d)` (`d⁺ = x_m − x̂_kin` at the first step).
+    fn pose_estimate(&self, kinematic: &Vector3<f64>, measured: &Vector3<f64>, h: f64) -> (Vector3<f64>, Vector3<f64>) {
+        match self.params.pose_source {
+            PoseSource::Kinematics => (*kinematic, Vector3::zeros()),
+            PoseSource::Measured => (*measured, Vector3::zeros()),
+            PoseSource::Fused => {
+                let gap = measured - kinematic;
+                let d = &self.state.pose_offset;
+                let offset = if self.state.steps == 0 { gap } else { d + h / (self.params.fusion_time + h) * (gap - d) };
+                (kinematic + offset, offset)
+            }
+        }
     }
 
     /// Control law (32) with saturation, once `F̂_i` is known:
@@ -495,6 +557,11 @@ fn check_inputs(inp: &Inputs, t: f64) -> Result<(), StepError> {
             if !v[k].is_finite() {
                 return bad(format!("{name}[{}]", k + 1), v[k]);
             }
+        }
+    }
+    for (k, name) in ["object.x", "object.y", "object.theta"].into_iter().enumerate() {
+        if !inp.object_pose[k].is_finite() {
+            return bad(name.into(), inp.object_pose[k]);
         }
     }
     Ok(())

@@ -44,6 +44,11 @@ pub fn bounds(p: &FunnelParams, t: f64) -> FunnelBounds {
     }
 }
 
+/// `φ_k(t)` of (9) alone.
+pub fn phi(p: &FunnelParams, t: f64) -> Vector3<f64> {
+    Vector3::from_fn(|k, _| (p.rho0[k] - p.rho_inf[k]) * (-p.a[k] * t).exp() + p.rho_inf[k])
+}
+
 /// Transformed error (10)-(11): `ξ_k = e_k/φ_b,k` if `e_k ≥ 0` (h_k = 1),
 /// else `e_k/φ_a,k`. Inside the funnel `0 ≤ ξ_k < 1`; `ξ_k ≥ 1` means axis
 /// `k` is outside.

@@ -44,6 +44,70 @@ impl Mode {
     }
 }
 
+/// Which form of the law runs (docs/robustness.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Profile {
+    /// The sampled-data law: the paper's law with the changes of
+    /// docs/robustness.md §2, which vanish as the step `h → 0`.
+    #[default]
+    Sampled = 0,
+    /// The paper's law (32)-(34) exactly.
+    Paper = 1,
+}
+
+impl Profile {
+    /// The FMI Integer `profile` (0 sampled, 1 paper).
+    pub fn from_index(index: i64) -> Result<Profile, ParamError> {
+        match index {
+            0 => Ok(Profile::Sampled),
+            1 => Ok(Profile::Paper),
+            _ => Err(ParamError::new("profile", index as f64, "0 (sampled-data law) or 1 (the paper's law)")),
+        }
+    }
+
+    pub fn index(self) -> i64 {
+        self as i64
+    }
+
+    /// The largest communication step, s, at which the validation
+    /// (docs/robustness.md §6: 20 s circle, nominal plant, Gauss-Seidel)
+    /// holds the true-pose funnel with this profile.
+    pub fn validated_step(self) -> f64 {
+        match self {
+            Profile::Sampled => 5e-3,
+            Profile::Paper => 1e-3,
+        }
+    }
+}
+
+/// Where the object pose in `e` of (8) comes from (docs/robustness.md §3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum PoseSource {
+    /// `x̂ = ½ (p_1(q_1) + p_2(q_2))`, the rigid-grasp kinematics (1).
+    #[default]
+    Kinematics = 0,
+    /// `x̂ = x_m`, the measured pose (inputs `object.x`, `object.y`, `object.theta`).
+    Measured = 1,
+    /// Kinematics corrected by the low-passed gap to the measurement.
+    Fused = 2,
+}
+
+impl PoseSource {
+    /// The FMI Integer `pose.source` (0 kinematics, 1 measured, 2 fused).
+    pub fn from_index(index: i64) -> Result<PoseSource, ParamError> {
+        match index {
+            0 => Ok(PoseSource::Kinematics),
+            1 => Ok(PoseSource::Measured),
+            2 => Ok(PoseSource::Fused),
+            _ => Err(ParamError::new("pose.source", index as f64, "0 (kinematics), 1 (measured) or 2 (fused)")),
+        }
+    }
+
+    pub fn index(self) -> i64 {
+        self as i64
+    }
+}
+
 /// A parameter that violates its requirement.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParamError {
@@ -119,6 +183,14 @@ pub struct RobustParams {
     pub c2: Vector3<f64>,
 }
 
+/// Parameters of the sampled-data law (docs/robustness.md §2); unused in profile 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SampledParams {
+    /// `g`: the robust term's slope on joint `j` is at most `g m_jj(q) / h`
+    /// (FMI `sampled.slope_margin`, in (0, 1]).
+    pub slope_margin: f64,
+}
+
 /// Per-arm gains and kinematics.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ArmParams {
@@ -139,6 +211,13 @@ pub struct ArmParams {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
     pub mode: Mode,
+    pub profile: Profile,
+    /// Sampled-data law (profile 0), docs/robustness.md §2.
+    pub sampled: SampledParams,
+    /// Source of the object pose in `e` (FMI `pose.source`).
+    pub pose_source: PoseSource,
+    /// Time constant `T_f` of the fused pose's low-pass filter, s (FMI `pose.fusion_time`).
+    pub fusion_time: f64,
     /// `K_1` diagonal of (19) (FMI `K1`).
     pub k1: Vector3<f64>,
     pub funnel: FunnelParams,
@@ -169,6 +248,10 @@ impl Default for Params {
         };
         Params {
             mode: Mode::Gann,
+            profile: Profile::Sampled,
+            sampled: SampledParams { slope_margin: 0.25 },
+            pose_source: PoseSource::Kinematics,
+            fusion_time: 0.05,
             k1: Vector3::new(10.0, 9.0, 9.0),
             funnel: FunnelParams {
                 rho0: Vector3::new(0.2, 0.2, 0.4),
@@ -239,6 +322,11 @@ impl Params {
         each3("beta2", &f.beta2, positive)?;
         positive("k_a", self.k_a)?;
         positive("varpi", self.varpi)?;
+        let g = self.sampled.slope_margin;
+        if !(g > 0.0 && g <= 1.0) {
+            return Err(ParamError::new("sampled.slope_margin", g, "in (0, 1]"));
+        }
+        positive("pose.fusion_time", self.fusion_time)?;
 
         let nn = &self.nn;
         if !(2..=4).contains(&nn.centres) {

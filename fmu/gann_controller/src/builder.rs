@@ -12,7 +12,7 @@
 //! `baxter_right`). The crate's unit tests also include this file, to check
 //! that the statics equal a fresh build.
 
-use crate::layout::{KinLayout, Layout};
+use crate::layout::{KinLayout, Layout, RobustnessLayout};
 use fmi2::{Causality, VarType};
 use gann::Params;
 use kinematics::PlanarArm;
@@ -228,7 +228,8 @@ pub fn build() -> Table {
         kin[i].grip_heading = b.real(&format!("{p}.grip_heading"), Parameter, k.grip_heading, "rad", None,
             &format!("{arm} gripper heading minus object heading"));
     }
-    let parameters: Vec<usize> = (p0..b.vars.len()).collect();
+    let robustness = robustness_variables(&mut b, &d);
+    let parameters: Vec<usize> = (p0..b.vars.len()).filter(|&vr| b.vars[vr].causality == Parameter).collect();
     let layout = Layout {
         q,
         qd,
@@ -274,7 +275,36 @@ pub fn build() -> Table {
         tau_max,
         xi_max,
         kin,
+        robustness,
         parameters: &[], // see `Table::parameters`
     };
     Table { vars: b.vars, layout, parameters }
+}
+
+/// The variables of docs/robustness.md (sampled-data law, measured pose,
+/// saturation-aware funnel), in one block at the end of the table.
+fn robustness_variables(b: &mut Builder, d: &Params) -> RobustnessLayout {
+    use Causality::{Input, Output, Parameter};
+    let object_pose = b.real("object.x", Input, 0.0, "m", None,
+        "Measured object position x (connect the plant's object.x); used in e when pose.source is 1 or 2");
+    b.real("object.y", Input, 0.0, "m", None,
+        "Measured object position y (connect the plant's object.y); used in e when pose.source is 1 or 2");
+    b.real("object.theta", Input, 0.0, "rad", None,
+        "Measured object heading theta (connect the plant's object.theta); used in e when pose.source is 1 or 2");
+    let funnel_relaxation = b.vector("funnel.relaxation", Output, &[0.0; 3], &["m", "m", "rad"], &POSE, POS,
+        "Widening r of the funnel half-width over eq. (9), {c}: the bounds are -beta1 (phi + r), beta2 (phi + r); \
+         r > 0 after torques saturated (profile 0; 0 in profile 1)");
+    let funnel_relaxing = b.boolean("funnel.relaxing", Output,
+        "A torque saturated at this step, so the funnel clock stands still over it (profile 0; never in profile 1)");
+    let profile = b.integer("profile", d.profile.index() as f64, 0.0, 1.0,
+        "Control law: 0 = sampled-data law (robust-term slope limited by the step, saturation-aware funnel; \
+         docs/robustness.md); 1 = the paper's law eqs. (32)-(34) exactly");
+    let pose_source = b.integer("pose.source", d.pose_source.index() as f64, 0.0, 2.0,
+        "Object pose in e: 0 = rigid-grasp kinematics eq. (1); 1 = measured (inputs object.x, object.y, object.theta); \
+         2 = kinematics plus the low-passed gap to the measurement");
+    let fusion_time = b.real("pose.fusion_time", Parameter, d.fusion_time, "s", POS,
+        "Time constant of the low-pass filter of the gap between measured and kinematic pose (pose.source = 2)");
+    let slope_margin = b.scalar("sampled.slope_margin".into(), VarType::Real, Parameter, d.sampled.slope_margin, "", POS, Some(1.0),
+        "g in (0, 1]: in profile 0 the slope of the robust term of eq. (33) on joint j is at most g m_jj(q) / h".into());
+    RobustnessLayout { object_pose, funnel_relaxation, funnel_relaxing, profile, pose_source, fusion_time, slope_margin }
 }

@@ -17,6 +17,21 @@ pub struct KinLayout {
     pub grip_heading: usize,
 }
 
+/// Value references of the robustness additions (docs/robustness.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RobustnessLayout {
+    /// Inputs `object.x`, `object.y`, `object.theta` (consecutive).
+    pub object_pose: usize,
+    /// Outputs `funnel.relaxation[1..3]`, `funnel.relaxing`.
+    pub funnel_relaxation: usize,
+    pub funnel_relaxing: usize,
+    /// Parameters `profile`, `pose.source`, `pose.fusion_time`, `sampled.slope_margin`.
+    pub profile: usize,
+    pub pose_source: usize,
+    pub fusion_time: usize,
+    pub slope_margin: usize,
+}
+
 /// Value reference of the first component of every variable group;
 /// `[usize; 2]` fields are `[left, right]`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -68,6 +83,7 @@ pub struct Layout {
     pub tau_max: usize,
     pub xi_max: usize,
     pub kin: [KinLayout; 2],
+    pub robustness: RobustnessLayout,
     /// All parameter value references, in table order.
     pub parameters: &'static [usize],
 }

@@ -34,7 +34,7 @@ mod variables;
 
 use fmi2::bytes::{Reader, Writer};
 use fmi2::{Log, LogLevel, Model, Unit, Variable};
-use gann::{Arm, Controller, DynamicState, Inputs, Mode, Outputs, Params, StepError};
+use gann::{Arm, Controller, DynamicState, Inputs, Mode, Outputs, Params, PoseSource, Profile, StepError};
 use kinematics::{baxter_left, baxter_right};
 use nalgebra::{Vector2, Vector3};
 pub use layout::{KinLayout, Layout};
@@ -43,10 +43,12 @@ pub use variables::{layout, variables, UNITS};
 /// The model behind the FMU: the controller exists after initialization.
 pub struct GannController {
     controller: Option<Controller>,
+    /// The warning about a step beyond [`Profile::validated_step`] was logged.
+    warned_step: bool,
 }
 
 /// Version of the model part of the serialized FMU state.
-const STATE_VERSION: u32 = 1;
+const STATE_VERSION: u32 = 2;
 
 fn vec3(values: &[f64], first: usize) -> Vector3<f64> {
     Vector3::new(values[first], values[first + 1], values[first + 2])
@@ -106,6 +108,11 @@ impl GannController {
         p.robust.c2 = vec3(values, l.c2);
         p.tau_max = vec3(values, l.tau_max);
         p.xi_max = values[l.xi_max];
+        let r = &l.robustness;
+        p.profile = Profile::from_index(integer(values, r.profile)?).map_err(|e| e.to_string())?;
+        p.pose_source = PoseSource::from_index(integer(values, r.pose_source)?).map_err(|e| e.to_string())?;
+        p.fusion_time = values[r.fusion_time];
+        p.sampled.slope_margin = values[r.slope_margin];
         for (i, base) in [baxter_left(), baxter_right()].into_iter().enumerate() {
             let a = &mut p.arms[i];
             a.k2 = vec3(values, l.k2[i]);
@@ -135,6 +142,7 @@ impl GannController {
             xd: vec3(values, l.xd),
             xd_dot: vec3(values, l.xd_dot),
             xd_ddot: vec3(values, l.xd_ddot),
+            object_pose: vec3(values, l.robustness.object_pose),
         }
     }
 
@@ -155,6 +163,8 @@ impl GannController {
         put3(values, l.xi, &o.xi);
         put3(values, l.xhat, &o.xhat);
         values[l.outside_funnel] = flag(o.outside_funnel);
+        put3(values, l.robustness.funnel_relaxation, &o.funnel_relaxation);
+        values[l.robustness.funnel_relaxing] = flag(o.funnel_relaxing);
     }
 
     /// The controller (after initialization).
@@ -182,7 +192,7 @@ impl Model for GannController {
     }
 
     fn new() -> Self {
-        GannController { controller: None }
+        GannController { controller: None, warned_step: false }
     }
 
     fn initialize(&mut self, values: &mut [f64], start_time: f64, _log: &mut dyn Log) -> Result<(), String> {
@@ -199,6 +209,18 @@ impl Model for GannController {
 
     fn do_step(&mut self, values: &mut [f64], t: f64, h: f64, log: &mut dyn Log) -> Result<(), String> {
         let c = self.controller.as_mut().ok_or("the controller is not initialized")?;
+        let validated = c.params().profile.validated_step();
+        if h > validated && !self.warned_step {
+            self.warned_step = true;
+            log.log(
+                LogLevel::Warning,
+                &format!(
+                    "communication step h = {h} s exceeds {validated} s, the largest step at which profile {} holds the funnel \
+                     in the validation (docs/robustness.md); the funnel guarantee is not validated at this step",
+                    c.params().profile.index()
+                ),
+            );
+        }
         let was_outside = c.dynamic_state().outside_funnel;
         let out = c.step(&Self::inputs_from(values), t, h).map_err(step_error)?;
         Self::write_outputs(values, &out);
@@ -225,7 +247,7 @@ impl Model for GannController {
     /// Layout: version (u32), has-controller flag (u32); then, with a
     /// controller: the parameter values (f64s, table order), start time,
     /// step count (u64), funnel flag (u32), squared weight norms (f64s, 6),
-    /// left and right weights (f64s each).
+    /// funnel lag (f64), fused-pose offset (f64s, 3), left and right weights (f64s each).
     fn serialize(&self, out: &mut Vec<u8>) {
         let mut w = Writer(out);
         w.put_u32(STATE_VERSION);
@@ -244,6 +266,8 @@ impl Model for GannController {
         w.put_u32(s.outside_funnel.into());
         let n2 = [s.weight_norm_sq[0].as_slice(), s.weight_norm_sq[1].as_slice()].concat();
         w.put_f64s(&n2);
+        w.put_f64(s.funnel_lag);
+        w.put_f64s(s.pose_offset.as_slice());
         w.put_f64s(c.weights(Arm::Left));
         w.put_f64s(c.weights(Arm::Right));
     }
@@ -282,18 +306,26 @@ impl Model for GannController {
             x => return Err(bad(format!("funnel flag {x}"))),
         };
         let n2 = r.get_f64s()?;
+        let funnel_lag = r.get_f64()?;
+        let pose_offset = r.get_f64s()?;
         let wl = r.get_f64s()?;
         let wr = r.get_f64s()?;
         r.finish()?;
         if n2.len() != 6 {
             return Err(bad(format!("{} weight norms, expected 6", n2.len())));
         }
+        if pose_offset.len() != 3 {
+            return Err(bad(format!("{} pose offsets, expected 3", pose_offset.len())));
+        }
+        if !(funnel_lag.is_finite() && funnel_lag >= 0.0) {
+            return Err(bad(format!("funnel lag {funnel_lag}, expected finite and >= 0")));
+        }
         params.validate().map_err(|e| bad(e.to_string()))?;
         let n = gann::Rbf::new(&params.nn).weight_len();
         if wl.len() != n || wr.len() != n {
             return Err(bad(format!("weight matrices of {} and {} entries, expected {n}", wl.len(), wr.len())));
         }
-        if !(start_time.is_finite() && n2.iter().chain(&wl).chain(&wr).all(|x| x.is_finite())) {
+        if !(start_time.is_finite() && n2.iter().chain(&wl).chain(&wr).all(|x| x.is_finite()) && pose_offset.iter().all(|x| x.is_finite())) {
             return Err(bad("non-finite numbers".into()));
         }
         // Everything is valid. Reuse the current controller when it was built
@@ -308,6 +340,8 @@ impl Model for GannController {
             steps,
             outside_funnel: outside,
             weight_norm_sq: [Vector3::new(n2[0], n2[1], n2[2]), Vector3::new(n2[3], n2[4], n2[5])],
+            funnel_lag,
+            pose_offset: vec3(&pose_offset, 0),
         };
         c.restore(state, |l, r| {
             l.copy_from_slice(&wl);
@@ -344,6 +378,11 @@ pub fn params_into(p: &Params, values: &mut [f64]) {
     put3(values, l.c2, &p.robust.c2);
     put3(values, l.tau_max, &p.tau_max);
     values[l.xi_max] = p.xi_max;
+    let r = &l.robustness;
+    values[r.profile] = p.profile.index() as f64;
+    values[r.pose_source] = p.pose_source.index() as f64;
+    values[r.fusion_time] = p.fusion_time;
+    values[r.slope_margin] = p.sampled.slope_margin;
     for i in 0..2 {
         let a = &p.arms[i];
         put3(values, l.k2[i], &a.k2);
