@@ -89,7 +89,13 @@ fn variable_names_follow_the_contract() {
     for name in &expected {
         assert!(names.contains(name.as_str()), "missing {name}");
     }
-    // Additions beyond the draft.
+    // Additions beyond the draft: near_singular, and docs/robustness.md's variables.
+    expected.extend(idx("funnel.relaxation", 3));
+    for b in ["object.x", "object.y", "object.theta", "funnel.relaxing", "profile", "pose.source", "pose.fusion_time",
+        "sampled.slope_margin"]
+    {
+        expected.push(b.to_string());
+    }
     let extra: Vec<&&str> = names.iter().filter(|n| !expected.iter().any(|e| e == **n)).collect();
     assert_eq!(extra.len(), 2, "{extra:?}");
     assert!(names.contains("left.near_singular") && names.contains("right.near_singular"));
@@ -100,8 +106,10 @@ fn variable_names_follow_the_contract() {
     assert_eq!(ty("mode"), VarType::Integer);
     assert_eq!(ty("nn.centres"), VarType::Integer);
     assert_eq!(ty("left.saturated"), VarType::Boolean);
+    assert_eq!(ty("profile"), VarType::Integer);
+    assert_eq!(ty("pose.source"), VarType::Integer);
     let input_count = variables().iter().filter(|v| v.causality == Causality::Input).count();
-    assert_eq!(input_count, 21);
+    assert_eq!(input_count, 21 + 3, "q, qd, x_d and derivatives; object.x, object.y, object.theta");
 }
 
 #[test]
