@@ -144,6 +144,11 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
     p.add_argument("--every", type=int, default=10, help="record every n-th communication point")
     p.add_argument("--block", type=float, default=600.0, help="statistics block (s)")
+    p = command("robustness", "funnel on the true pose: step x coupling x plant for both profiles, Monte-Carlo")
+    p.add_argument("--steps", type=float, nargs="+", default=[0.5, 1.0, 2.0, 5.0], help="steps (ms)")
+    p.add_argument("--draws", type=int, default=100, help="Monte-Carlo draws (0: none)")
+    p.add_argument("--seed", type=int, default=10)
+    p.add_argument("--jobs", type=int, default=2, help="worker processes")
     p = sub.add_parser("vartable", help="write docs/variables.md from the model descriptions")
     p.add_argument("--out", type=Path, default=None, help="output file (default: docs/variables.md)")
 
@@ -154,6 +159,10 @@ def main(argv: list[str] | None = None) -> None:
         from . import oracle_ratio
 
         print(oracle_ratio.main(args.steps, args.reps, args.cargo))
+    elif args.command == "robustness":
+        from . import robustness
+
+        print(robustness.main(args.steps, args.duration, args.draws, args.seed, args.jobs, args.out))
     elif args.command in ("container", "soak", "vartable"):
         from . import container, soak, vartable
 

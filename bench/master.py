@@ -11,6 +11,10 @@ Gauss-Seidel order at each communication point t_k = k h, k = 0 .. N-1 (N h = du
 5. set the plant inputs: controller outputs of the same name
 6. plant.doStep(t_k, h)
 
+Jacobi (`Scenario.coupling = "jacobi"`): step 5 moves before step 3 and uses the controller
+outputs of t_{k-1} (at t_0 its initial outputs): both FMUs step from the values of the previous
+communication point, one step of delay in the loop.
+
 At t_N = duration, steps 1-4 run once more so that the last communication point
 is recorded as well; the controller's experiment therefore ends at duration + h.
 
@@ -622,6 +626,9 @@ def cosimulate(
     feed_from_plant(0)
     feed_reference(0)
     controller.exit_initialization_mode()
+    jacobi = scenario.coupling == "jacobi"
+    if jacobi:
+        read_controller(0)  # its initial outputs drive the plant over [t_0, t_1)
 
     report_every = max(1, n_steps // 200)
     times = time.tolist()  # Python floats: no numpy scalar per step
@@ -632,13 +639,16 @@ def cosimulate(
             read_plant(j)
             feed_from_plant(j)
             feed_reference(k)
+        if jacobi and k < n_steps:
+            feed_plant(j - 1 if every == 1 and k else j)  # the controller outputs of t_{k-1}
         controller.do_step(t, h)
         read_controller(j)
         if every > 1 and k % every == 0:
             rec.store(k // every, live)
         if k == n_steps:
             break
-        feed_plant(j)
+        if not jacobi:
+            feed_plant(j)
         plant.do_step(t, h)
         if progress and (k + 1) % report_every == 0:
             progress(report_every)

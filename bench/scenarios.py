@@ -10,6 +10,7 @@ import numpy as np
 
 MODES = {"gann": 0, "u1": 1, "u2": 2}
 """Controller variants: GANN, u1 = no NN, u2 = no NN and no transient control."""
+COUPLINGS = ("gauss-seidel", "jacobi")
 
 
 class Task(Protocol):
@@ -49,10 +50,14 @@ class Scenario:
     plant_params: dict[str, float] = field(default_factory=dict)
     duration: float = 20.0
     step: float = 1e-3
+    coupling: str = "gauss-seidel"
+    """Master algorithm: "gauss-seidel" (controller first, no delay) or "jacobi" (one step of delay)."""
 
     def __post_init__(self) -> None:
         if self.mode not in MODES:
             raise ValueError(f"mode {self.mode!r} is not one of {', '.join(MODES)}")
+        if self.coupling not in COUPLINGS:
+            raise ValueError(f"coupling {self.coupling!r} is not one of {', '.join(COUPLINGS)}")
 
     def plant_parameters(self) -> dict[str, float]:
         (x, y, theta), (vx, vy, omega) = self.x0, self.v0

@@ -107,6 +107,16 @@ SYMBOLS = {
     "GannController:kin.{arm}.link3": "p_{i}(q_{i}), eq. (1)",
     "GannController:kin.{arm}.grasp": "p_{i}(q_{i}), eq. (1)",
     "GannController:kin.{arm}.grip_heading": "p_{i}(q_{i}), eq. (1)",
+    # docs/robustness.md
+    "GannController:object.x": "x_m (1st component of the measured pose)",
+    "GannController:object.y": "x_m (2nd component)",
+    "GannController:object.theta": "x_m (3rd component, θ)",
+    "GannController:funnel.relaxation": "r_k = φ_k(t − λ) − φ_k(t)",
+    "GannController:funnel.relaxing": "λ̇ = 1 (saturated)",
+    "GannController:profile": "-",
+    "GannController:pose.source": "-",
+    "GannController:pose.fusion_time": "T_f",
+    "GannController:sampled.slope_margin": "g",
 }
 ARMS = {"left": "1", "right": "2"}
 CAUSALITIES = ("input", "output", "parameter")

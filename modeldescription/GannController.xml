@@ -13,6 +13,7 @@
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Why a call returned fmi2Error or fmi2Fatal (always reported)"/>
@@ -452,6 +453,39 @@
     <ScalarVariable name="kin.right.grip_heading" valueReference="142" description="right gripper heading minus object heading" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" start="1.5707963267948966"/>
     </ScalarVariable>
+    <ScalarVariable name="object.x" valueReference="143" description="Measured object position x (connect the plant&apos;s object.x); used in e when pose.source is 1 or 2" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.y" valueReference="144" description="Measured object position y (connect the plant&apos;s object.y); used in e when pose.source is 1 or 2" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="object.theta" valueReference="145" description="Measured object heading theta (connect the plant&apos;s object.theta); used in e when pose.source is 1 or 2" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="funnel.relaxation[1]" valueReference="146" description="Widening r of the funnel half-width over eq. (9), x: the bounds are -beta1 (phi + r), beta2 (phi + r); r &gt; 0 after torques saturated (profile 0; 0 in profile 1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="funnel.relaxation[2]" valueReference="147" description="Widening r of the funnel half-width over eq. (9), y: the bounds are -beta1 (phi + r), beta2 (phi + r); r &gt; 0 after torques saturated (profile 0; 0 in profile 1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="funnel.relaxation[3]" valueReference="148" description="Widening r of the funnel half-width over eq. (9), theta: the bounds are -beta1 (phi + r), beta2 (phi + r); r &gt; 0 after torques saturated (profile 0; 0 in profile 1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="funnel.relaxing" valueReference="149" description="A torque saturated at this step, so the funnel clock stands still over it (profile 0; never in profile 1)" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="profile" valueReference="150" description="Control law: 0 = sampled-data law (robust-term slope limited by the step, saturation-aware funnel; docs/robustness.md); 1 = the paper&apos;s law eqs. (32)-(34) exactly" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="pose.source" valueReference="151" description="Object pose in e: 0 = rigid-grasp kinematics eq. (1); 1 = measured (inputs object.x, object.y, object.theta); 2 = kinematics plus the low-passed gap to the measurement" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="pose.fusion_time" valueReference="152" description="Time constant of the low-pass filter of the gap between measured and kinematic pose (pose.source = 2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="sampled.slope_margin" valueReference="153" description="g in (0, 1]: in profile 0 the slope of the robust term of eq. (33) on joint j is at most g m_jj(q) / h" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1" start="0.25"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -491,6 +525,10 @@
       <Unknown index="55" dependencies=""/>
       <Unknown index="56" dependencies=""/>
       <Unknown index="57" dependencies=""/>
+      <Unknown index="147" dependencies=""/>
+      <Unknown index="148" dependencies=""/>
+      <Unknown index="149" dependencies=""/>
+      <Unknown index="150" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="22"/>
@@ -529,6 +567,10 @@
       <Unknown index="55"/>
       <Unknown index="56"/>
       <Unknown index="57"/>
+      <Unknown index="147"/>
+      <Unknown index="148"/>
+      <Unknown index="149"/>
+      <Unknown index="150"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,0 +1,167 @@
+"""Robustness of the funnel guarantee (docs/robustness.md): step x coupling x plant variant for both
+controller profiles, and a Monte-Carlo over plant parameters. Every verdict is on the plant's TRUE
+object pose against the funnel (9) as the paper defines it (without the saturation relaxation).
+
+Runs go through a process pool (`--jobs`); each worker runs the real FMUs through `master.run`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import analysis
+from .master import Result, run
+from .scenarios import Scenario
+
+PROFILES = {0: "sampled-data (default)", 1: "paper"}
+GRASP_STIFFNESS = ("grasp.k_lin", "grasp.k_rot")
+NOMINAL_PLANT = {"object.mass": 0.1, "object.inertia": 1.06e-4, "grasp.k_lin": 2000.0, "grasp.k_rot": 5.0,
+                 "friction.coulomb": (1.0, 1.0, 0.3), "friction.viscous": (0.7, 0.7, 0.7)}
+"""The plant's defaults that the variants scale (object inertia scales with its mass)."""
+
+
+def plant_overrides(coulomb: float = 1.0, viscous: float = 1.0, grasp: float = 1.0, mass: float = 0.1) -> dict[str, float]:
+    """Plant parameters for friction factors, a grasp-stiffness factor and an object mass (kg)."""
+    p = {f"friction.coulomb[{k + 1}]": coulomb * c for k, c in enumerate(NOMINAL_PLANT["friction.coulomb"])}
+    p.update({f"friction.viscous[{k + 1}]": viscous * c for k, c in enumerate(NOMINAL_PLANT["friction.viscous"])})
+    p.update({name: grasp * NOMINAL_PLANT[name] for name in GRASP_STIFFNESS})
+    p["object.mass"] = mass
+    p["object.inertia"] = NOMINAL_PLANT["object.inertia"] * mass / NOMINAL_PLANT["object.mass"]
+    return p
+
+
+VARIANTS = {
+    "nominal": plant_overrides(),
+    "Coulomb x3": plant_overrides(coulomb=3.0),
+    "grasp x0.5": plant_overrides(grasp=0.5),
+    "Coulomb x3, grasp x0.5": plant_overrides(coulomb=3.0, grasp=0.5),
+    "object 0.5 kg": plant_overrides(mass=0.5),
+}
+"""Plant variants of the table. Links x0.7 / x1.3 need the plant's link mass parameters (not in this plant)."""
+
+
+@dataclass(frozen=True)
+class Case:
+    profile: int
+    step: float
+    coupling: str
+    plant: str
+    plant_params: dict[str, float]
+    pose_source: int = 0
+    duration: float = 20.0
+
+    def scenario(self) -> Scenario:
+        return Scenario(name=f"robust_{self.plant}", step=self.step, duration=self.duration, coupling=self.coupling,
+                        controller_params={"profile": self.profile, "pose.source": self.pose_source},
+                        plant_params=self.plant_params)
+
+
+@dataclass(frozen=True)
+class Verdict:
+    case: Case
+    max_ratio: np.ndarray  # true pose against (9), per axis
+    max_ratio_controller: np.ndarray  # the controller's own xi (relaxed bounds)
+    saturated_after_2s: float  # fraction of steps after 2 s with some torque saturated
+    relaxed: float  # largest funnel relaxation over the nominal half-width
+    error: str = ""
+
+    @property
+    def held(self) -> bool:
+        return not self.error and bool(self.max_ratio.max() < 1.0)
+
+
+def torque_smoothness(r: Result, after: float = 2.0) -> tuple[float, float]:
+    """(fraction of steps with some saturated torque, largest RMS over the joints of the torque's second
+    difference, N.m), both over t >= `after`."""
+    late = r.time >= after
+    sat = np.logical_or(r["controller.left.saturated"], r["controller.right.saturated"])[late].mean()
+    tau = np.column_stack([r.stack(f"controller.{s}.tau[{{}}]") for s in analysis.SIDES])[late]
+    return float(sat), float(np.sqrt(np.mean(np.square(np.diff(tau, 2, axis=0)), axis=0)).max())
+
+
+def evaluate(case: Case) -> Verdict:
+    """Run one case on the FMUs; a run the FMUs refuse or that diverges counts as not held."""
+    try:
+        r = run(case.scenario())
+    except Exception as err:  # noqa: BLE001 - a failed run is a result of the table
+        return Verdict(case, np.full(3, np.inf), np.full(3, np.inf), 1.0, np.inf, str(err).splitlines()[0][:120])
+    s = analysis.summarize(r)
+    sat, _ = torque_smoothness(r)
+    _, upper = analysis.funnel(r)
+    relax = (r.stack("controller.funnel.relaxation[{}]") / upper).max()
+    return Verdict(case, s.max_ratio, s.max_ratio_controller, sat, float(relax))
+
+
+def evaluate_all(cases: Sequence[Case], jobs: int) -> list[Verdict]:
+    if jobs <= 1:
+        return [evaluate(c) for c in cases]
+    with ProcessPoolExecutor(jobs) as pool:
+        return list(pool.map(evaluate, cases, chunksize=1))
+
+
+def table_cases(steps_ms: Sequence[float], duration: float) -> list[Case]:
+    return [Case(profile, step * 1e-3, coupling, name, params, duration=duration)
+            for profile in PROFILES for coupling in ("gauss-seidel", "jacobi") for step in steps_ms
+            for name, params in VARIANTS.items()]
+
+
+def table(verdicts: Sequence[Verdict]) -> str:
+    headers = ["profile", "coupling", "step (ms)", "plant", "max abs(e)/bound x / y / theta (true pose)", "held",
+               "saturated after 2 s", "relaxation / bound"]
+    rows = []
+    for v in verdicts:
+        c = v.case
+        ratio = v.error or " / ".join(f"{x:.3f}" for x in v.max_ratio)
+        rows.append([c.profile, c.coupling, f"{c.step * 1e3:g}", c.plant, ratio, "yes" if v.held else "**no**",
+                     f"{v.saturated_after_2s:.1%}", f"{v.relaxed:.3f}"])
+    return analysis.markdown(headers, rows)
+
+
+@dataclass(frozen=True)
+class Draw:
+    coulomb: float
+    viscous: float
+    grasp: float
+    mass: float
+
+    def label(self) -> str:
+        return f"Coulomb x{self.coulomb:.2f}, viscous x{self.viscous:.2f}, grasp x{self.grasp:.2f}, object {self.mass:.3f} kg"
+
+
+def draws(n: int, seed: int) -> list[Draw]:
+    """Uniform draws over the issue's ranges: Coulomb and viscous friction x0-3, grasp stiffness x0.5-2
+    (log-uniform), object 0.05-0.5 kg. (Links x0.7-1.3 need link parameters the plant does not have.)"""
+    rng = np.random.default_rng(seed)
+    return [Draw(float(rng.uniform(0, 3)), float(rng.uniform(0, 3)), float(np.exp(rng.uniform(np.log(0.5), np.log(2)))),
+                 float(rng.uniform(0.05, 0.5))) for _ in range(n)]
+
+
+def monte_carlo(n: int, seed: int, settings: Sequence[tuple[int, float, str]], duration: float, jobs: int) -> str:
+    """Fraction held, worst ratio and worst draw per (profile, step, coupling) setting."""
+    ds = draws(n, seed)
+    cases = [Case(profile, step, coupling, d.label(), plant_overrides(d.coulomb, d.viscous, d.grasp, d.mass),
+                  duration=duration) for profile, step, coupling in settings for d in ds]
+    verdicts = evaluate_all(cases, jobs)
+    rows = []
+    for i, (profile, step, coupling) in enumerate(settings):
+        vs = verdicts[i * n:(i + 1) * n]
+        worst = max(vs, key=lambda v: v.max_ratio.max())
+        rows.append([profile, coupling, f"{step * 1e3:g}", f"{sum(v.held for v in vs)}/{n}",
+                     f"{worst.max_ratio.max():.3f}", worst.case.plant])
+    return analysis.markdown(["profile", "coupling", "step (ms)", "held", "worst max abs(e)/bound", "worst draw"], rows)
+
+
+def main(steps_ms: Sequence[float], duration: float, draws_n: int, seed: int, jobs: int, out: Path) -> str:
+    out.mkdir(parents=True, exist_ok=True)
+    text = (f"# Robustness of the funnel ({duration:g} s circle, true object pose against eq. (9))\n\n"
+            + table(evaluate_all(table_cases(steps_ms, duration), jobs)) + "\n")
+    if draws_n:
+        settings = [(p, s, c) for p in PROFILES for s, c in ((1e-3, "gauss-seidel"), (2e-3, "gauss-seidel"), (1e-3, "jacobi"))]
+        text += f"\n## Monte-Carlo, {draws_n} draws (seed {seed})\n\n" + monte_carlo(draws_n, seed, settings, duration, jobs) + "\n"
+    (out / "robustness.md").write_text(text)
+    return text
