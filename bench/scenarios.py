@@ -69,9 +69,11 @@ class Scenario:
         return {"mode": MODES[self.mode], **self.controller_params}
 
 
-def circle(mode: str = "gann", duration: float = 20.0, step: float = 1e-3) -> Scenario:
-    """The paper's circle task with the paper's parameters (the FMUs' defaults)."""
-    return Scenario(name=f"circle_{mode}", mode=mode, duration=duration, step=step)
+def circle(mode: str = "gann", duration: float = 20.0, step: float = 1e-3, profile: int | None = None) -> Scenario:
+    """The paper's circle task with the paper's parameters (the FMUs' defaults); `profile` 1 runs the
+    paper's law exactly, 0 the sampled-data law (docs/robustness.md), None the controller's default (0)."""
+    params = {} if profile is None else {"profile": profile}
+    return Scenario(name=f"circle_{mode}", mode=mode, duration=duration, step=step, controller_params=params)
 
 
 def global_stability(duration: float = 10.0, step: float = 1e-3) -> Scenario:

@@ -17,14 +17,14 @@ def _require_fmus() -> None:
 
 @pytest.fixture(scope="session")
 def circle_runs() -> dict[str, Result]:
-    """The 20 s circle task with gann, u1 and u2 (1 ms step, the paper's parameters)."""
+    """The 20 s circle task with gann, u1 and u2 (1 ms step, the paper's parameters and its law: profile 1)."""
     _require_fmus()
-    return {mode: run(circle(mode)) for mode in MODES}
+    return {mode: run(circle(mode, profile=1)) for mode in MODES}
 
 
 @pytest.fixture(scope="session")
 def global_run() -> Result:
-    """The global-stability scenario (bench.scenarios.global_stability)."""
+    """The global-stability scenario (bench.scenarios.global_stability), the controller's default profile."""
     _require_fmus()
     return run(global_stability())
 

@@ -365,6 +365,7 @@ class Controller:
         self.fmu.instantiate()
         self.fmu.setupExperiment(startTime=start_time)
         self.fmu.setInteger([self.vr("mode")], [mode])
+        self.fmu.setInteger([self.vr("profile")], [1])  # the oracle is the paper's law
         for name, value in (reals or {}).items():
             self.fmu.setReal([self.vr(name)], [value])
         self.fmu.enterInitializationMode()

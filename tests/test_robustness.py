@@ -1,0 +1,80 @@
+"""The funnel guarantee beyond the bench's one setting (docs/robustness.md), on the real FMUs.
+
+Every verdict is the TRUE object pose from the plant against the funnel (9). Each test also runs
+the same case without the feature it is about (the paper's law, `profile` = 1, or the kinematic
+pose), and checks that the result then differs: the test would fail if the feature were removed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from bench import analysis as a
+from bench.master import Result, run
+from bench.robustness import VARIANTS, Case
+from bench.scenarios import Scenario
+
+TODAY = {"gann": (0.531, 0.482, 0.574), "u1": (0.618, 0.541, 0.640), "u2": (0.785, 1.345, 0.527)}
+"""max |e|/bound (x, y, theta) of the paper's law on the 20 s circle at 1 ms before profile 0 existed."""
+
+
+def true_ratio(r: Result) -> np.ndarray:
+    return a.funnel_ratio(a.true_error(r), *a.funnel(r)).max(axis=0)
+
+
+def run_case(profile: int, step: float, coupling: str, plant: str = "nominal", pose_source: int = 0) -> Result:
+    return run(Case(profile, step, coupling, plant, VARIANTS[plant], pose_source=pose_source).scenario())
+
+
+@pytest.mark.parametrize(("step", "coupling"), [(2e-3, "gauss-seidel"), (1e-3, "jacobi")], ids=["2ms-gs", "1ms-jacobi"])
+def test_sampled_law_holds_the_true_pose_funnel_where_the_paper_law_does_not(circle_runs, step: float, coupling: str):
+    held = true_ratio(run_case(0, step, coupling))
+    assert np.all(held < 1.0), f"profile 0, {step * 1e3:g} ms {coupling}: max |e|/bound {held}"
+    paper = true_ratio(run_case(1, step, coupling))
+    assert paper.max() >= 1.0, f"profile 1 holds here too ({paper}): the test does not exercise profile 0"
+
+
+def test_paper_profile_reproduces_the_numbers_of_the_paper_law(circle_runs: dict[str, Result]):
+    """circle_runs run `profile` = 1 (tests/conftest.py)."""
+    for mode, expected in TODAY.items():
+        got = tuple(round(float(x), 3) for x in true_ratio(circle_runs[mode]))
+        assert got == expected, f"{mode}: {got} != {expected}"
+    default = tuple(round(float(x), 3) for x in true_ratio(run(Scenario(name="default", duration=20.0))))
+    assert default != TODAY["gann"], "the default profile gives the paper law's numbers: profile has no effect"
+
+
+def test_measured_pose_makes_the_controller_error_the_true_error():
+    """Coulomb x3, grasp x0.5: with the kinematic pose the true heading leaves the funnel and the controller
+    does not notice; with pose.source = 1 its e is the true error, so outside_funnel says what happens.
+    (The funnel itself is NOT held with the measured pose in the loop: docs/robustness.md §3.)"""
+    kin = run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", pose_source=0)
+    assert true_ratio(kin).max() >= 1.0 and not kin["controller.outside_funnel"].any()
+    measured = run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", pose_source=1)
+    np.testing.assert_allclose(measured.stack("controller.e[{}]"), a.true_error(measured), rtol=0, atol=1e-12)
+    outside = a.funnel_ratio(a.true_error(measured), *a.controller_bounds(measured)).max(axis=1) >= 1.0
+    np.testing.assert_array_equal(measured["controller.outside_funnel"], outside)
+
+
+def test_saturation_flag_rises_on_an_edge_start_and_the_error_stays_in_the_relaxed_funnel():
+    """x(0) at 0.9 rho0 below x_d(0): the torques saturate at once; profile 0 stops the funnel clock
+    (funnel.relaxing) and reports the widening, and the true error stays inside the bounds it reports."""
+    edge = (0.65 - 0.9 * 0.2, 0.2, 0.2)
+    r = run(Scenario(name="edge", x0=edge, duration=2.0))
+    assert r["controller.funnel.relaxing"][:50].any(), "no relaxation while the start saturates"
+    saturated = r["controller.left.saturated"] | r["controller.right.saturated"]
+    np.testing.assert_array_equal(r["controller.funnel.relaxing"], saturated)
+    ratio = a.funnel_ratio(a.true_error(r), *a.controller_bounds(r)).max(axis=0)
+    assert np.all(ratio < 1.0), f"true error against the reported (relaxed) funnel {ratio}"
+    relaxation = r.stack("controller.funnel.relaxation[{}]")
+    lower, upper = a.funnel(r)
+    np.testing.assert_allclose(r.stack("controller.bound_upper[{}]"), upper + relaxation, rtol=0, atol=1e-12)
+    paper = run(Scenario(name="edge", x0=edge, duration=2.0, controller_params={"profile": 1}))
+    assert paper["controller.left.saturated"].any() and not paper["controller.funnel.relaxing"].any()
+
+
+def test_step_beyond_the_validated_step_warns_once():
+    r = run(Scenario(name="long_step", step=10e-3, duration=0.1))
+    assert r.warnings["controller"] == 1
+    short = run(Scenario(name="short_step", step=5e-3, duration=0.1))
+    assert short.warnings["controller"] == 0
