@@ -268,7 +268,7 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
     o["checksum"] = at
     m = o["model"]
     if kind == "controller":  # initialized: version, controller flag, parameters, ...
-        assert struct.unpack_from("<II", data, m) == (1, 1)
+        assert struct.unpack_from("<II", data, m) == (2, 1)
         at = m + 8
         o["params"] = at + 8
         at += 8 + 8 * u64(data, at)
@@ -276,6 +276,8 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
         o["steps"], at = at, at + 8
         o["funnel_flag"], at = at, at + 4
         at += 8 + 8 * u64(data, at)  # squared weight norms
+        o["funnel_lag"], at = at, at + 8
+        o["pose_offset"], at = at + 8, at + 8 + 8 * u64(data, at)
         o["weights_left"], at = at + 8, at + 8 + 8 * u64(data, at)
         o["weights_right"] = at + 8
     else:
@@ -321,7 +323,10 @@ CORRUPTIONS = [
     ("stop_flag_2", ("plant", "controller"), lambda d, o: patch(d, o["stop_flag"], "<I", 2), "stop time flag"),
     ("nan_time", ("plant", "controller"), lambda d, o: patch(d, o["time"], "<d", float("nan")), "non-finite"),
     ("nan_value", ("plant", "controller"), lambda d, o: patch(d, o["values"] + 8, "<d", float("inf")), "non-finite"),
-    ("model_version_2", ("controller",), lambda d, o: patch(d, o["model"], "<I", 2), "GannController state: version 2"),
+    ("model_version_1", ("controller",), lambda d, o: patch(d, o["model"], "<I", 1), "GannController state: version 1"),
+    ("negative_funnel_lag", ("controller",), lambda d, o: patch(d, o["funnel_lag"], "<d", -1.0), "funnel lag -1"),
+    ("nan_pose_offset", ("controller",), lambda d, o: patch(d, o["pose_offset"] + 8, "<d", float("nan")),
+     "non-finite numbers"),
     ("funnel_flag_7", ("controller",), lambda d, o: patch(d, o["funnel_flag"], "<I", 7), "funnel flag 7"),
     ("nan_weight", ("controller",), lambda d, o: patch(d, o["weights_right"] + 8 * 4321, "<d", float("nan")),
      "non-finite numbers"),
