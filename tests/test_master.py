@@ -109,7 +109,9 @@ def test_coupling_resolves_every_input_of_the_real_fmus():
     plant = read_variables("plant", FMU_DIR / "BimanualPlant.fmu")
     controller = read_variables("controller", FMU_DIR / "GannController.fmu")
     c = couple(plant, controller)
-    assert len(c.controller_from_plant) == 12 and len(c.controller_from_reference) == 9
+    # q, qd of both arms and the measured object pose object.x, object.y, object.theta
+    assert len(c.controller_from_plant) == 12 + 3 and len(c.controller_from_reference) == 9
+    assert c.controller_from_plant[-3:] == ["object.x", "object.y", "object.theta"]
     assert len(c.plant_from_controller) == 6
 
 

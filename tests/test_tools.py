@@ -114,7 +114,9 @@ def test_container_description_couples_by_name(fmu_copies):
                 assert (container.PLANT, n, container.CONTROLLER, n) in links
             n = f"{side}.tau[{k}]"
             assert (container.CONTROLLER, n, container.PLANT, n) in links
-    assert len(links) == 18
+    for n in ("object.x", "object.y", "object.theta"):
+        assert (container.PLANT, n, container.CONTROLLER, n) in links
+    assert len(links) == 18 + 3
     assert [i[0] for i in spec["input"][:9]] == [f"{b}[{k}]" for b in ("xd", "xd_dot", "xd_ddot") for k in (1, 2, 3)]
     assert spec["fmu"] == [container.CONTROLLER, container.PLANT] and spec["sequential"] is True
 
