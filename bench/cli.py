@@ -35,10 +35,11 @@ def cmd_circle(args: argparse.Namespace) -> None:
     out.mkdir(parents=True, exist_ok=True)
     results = {}
     for mode in args.modes:
-        results[mode] = run_with_bar(circle(mode, args.duration, args.step))
+        results[mode] = run_with_bar(circle(mode, args.duration, args.step, args.profile))
         save_run(results[mode], out)
     summaries = [analysis.summarize(r) for r in results.values()]
-    text = (f"# Circle task: {args.duration:g} s, step {args.step * 1e3:g} ms\n\n"
+    law = {None: "controller default", 0: "profile 0, sampled-data law", 1: "profile 1, the paper's law"}[args.profile]
+    text = (f"# Circle task: {args.duration:g} s, step {args.step * 1e3:g} ms ({law})\n\n"
             "Errors are measured on the true object pose from the plant; bounds are the funnel (9).\n\n"
             f"{analysis.markdown(*analysis.tracking_table(summaries))}\n\n"
             f"{analysis.markdown(*analysis.run_table(summaries))}\n")
@@ -126,6 +127,8 @@ def main(argv: list[str] | None = None) -> None:
     p = command("circle", "circle task with gann, u1, u2: results, summary, figures")
     p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
     p.add_argument("--modes", nargs="+", choices=list(MODES), default=list(MODES))
+    p.add_argument("--profile", type=int, choices=[0, 1], default=None,
+                   help="controller law: 0 sampled-data (the FMU default), 1 the paper's (docs/robustness.md)")
     p = command("global", "global-stability scenario (start outside the NN domain)", duration=10.0)
     p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
     p = command("steps", "communication-step study of the gann circle task")

@@ -12,11 +12,17 @@ import pytest
 
 from bench import analysis as a
 from bench.master import Result, run
-from bench.robustness import VARIANTS, Case
-from bench.scenarios import Scenario
+from bench.robustness import VARIANTS, Case, torque_smoothness
+from bench.scenarios import Scenario, circle
 
 TODAY = {"gann": (0.531, 0.482, 0.574), "u1": (0.618, 0.541, 0.640), "u2": (0.785, 1.345, 0.527)}
 """max |e|/bound (x, y, theta) of the paper's law on the 20 s circle at 1 ms before profile 0 existed."""
+
+
+@pytest.fixture(scope="module")
+def default_circle() -> Result:
+    """The 20 s gann circle at 1 ms with the controller's default (profile 0)."""
+    return run(circle("gann"))
 
 
 def true_ratio(r: Result) -> np.ndarray:
@@ -35,13 +41,21 @@ def test_sampled_law_holds_the_true_pose_funnel_where_the_paper_law_does_not(cir
     assert paper.max() >= 1.0, f"profile 1 holds here too ({paper}): the test does not exercise profile 0"
 
 
-def test_paper_profile_reproduces_the_numbers_of_the_paper_law(circle_runs: dict[str, Result]):
+def test_paper_profile_reproduces_the_numbers_of_the_paper_law(circle_runs: dict[str, Result], default_circle: Result):
     """circle_runs run `profile` = 1 (tests/conftest.py)."""
     for mode, expected in TODAY.items():
         got = tuple(round(float(x), 3) for x in true_ratio(circle_runs[mode]))
         assert got == expected, f"{mode}: {got} != {expected}"
-    default = tuple(round(float(x), 3) for x in true_ratio(run(Scenario(name="default", duration=20.0))))
+    default = tuple(round(float(x), 3) for x in true_ratio(default_circle))
     assert default != TODAY["gann"], "the default profile gives the paper law's numbers: profile has no effect"
+
+
+def test_torques_are_smooth_after_the_start(circle_runs: dict[str, Result], default_circle: Result):
+    """After 2 s at 1 ms: saturated < 1 % of the time, RMS of the torque's second difference <= 0.01 N.m
+    (every joint); the paper's law chatters in its M < 1 dips and exceeds it."""
+    saturated, d2 = torque_smoothness(default_circle)
+    assert saturated < 0.01 and d2 <= 0.01, f"saturated {saturated:.2%}, RMS second difference {d2:.4f} N.m"
+    assert torque_smoothness(circle_runs["gann"])[1] > 0.01
 
 
 def test_measured_pose_makes_the_controller_error_the_true_error():

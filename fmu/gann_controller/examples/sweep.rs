@@ -68,6 +68,11 @@ fn main() {
         let e = pose(&s) - xd;
         if std::env::var_os("TRACE").is_some() && k % ((0.02 / h) as usize).max(1) == 0 {
             let kin = 0.5 * (out.arms[0].pose + out.arms[1].pose);
+            let g: Vec<nalgebra::Vector2<f64>> = (0..2).map(|i| { let a = &plant.arms[i]; a.grasp_position(&a.state(&q(&s, i), &qd(&s, i))) }).collect();
+            let nom = plant.arms[1].grasp_point - plant.arms[0].grasp_point;
+            let d = g[1] - g[0];
+            let line = d.y.atan2(d.x) - nom.y.atan2(nom.x);
+            print!("line_gap={:+.5} ", pose(&s).z - line);
             println!("t={t:.3} e_true=({:+.4},{:+.4},{:+.4}) gap=({:+.5},{:+.5},{:+.5}) tauL=({:+.1},{:+.1},{:+.1}) M=({:.2},{:.2})",
                 e.x, e.y, e.z, pose(&s).x - kin.x, pose(&s).y - kin.y, pose(&s).z - kin.z,
                 out.arms[0].tau.x, out.arms[0].tau.y, out.arms[0].tau.z, out.arms[0].switch_weight, out.arms[1].switch_weight);
