@@ -10,39 +10,52 @@ from __future__ import annotations
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 
 import numpy as np
 
 from . import analysis
-from .master import Result, run
+from .master import Result, read_variables, run
+from .package import FMU_DIR
 from .scenarios import Scenario
 
 PROFILES = {0: "sampled-data (default)", 1: "paper"}
-GRASP_STIFFNESS = ("grasp.k_lin", "grasp.k_rot")
-NOMINAL_PLANT = {"object.mass": 0.1, "object.inertia": 1.06e-4, "grasp.k_lin": 2000.0, "grasp.k_rot": 5.0,
-                 "friction.coulomb": (1.0, 1.0, 0.3), "friction.viscous": (0.7, 0.7, 0.7)}
-"""The plant's defaults that the variants scale (object inertia scales with its mass)."""
+SIDES = ("left", "right")
+SCALED = (*(f"friction.{kind}[{k}]" for kind in ("coulomb", "viscous") for k in (1, 2, 3)), "grasp.k_lin", "grasp.k_rot",
+          "object.mass", "object.inertia",
+          *(f"{side}.link{n}.{p}" for side in SIDES for n in (1, 2, 3) for p in ("mass", "inertia")))
+"""Plant parameters the variants scale."""
 
 
-def plant_overrides(coulomb: float = 1.0, viscous: float = 1.0, grasp: float = 1.0, mass: float = 0.1) -> dict[str, float]:
-    """Plant parameters for friction factors, a grasp-stiffness factor and an object mass (kg)."""
-    p = {f"friction.coulomb[{k + 1}]": coulomb * c for k, c in enumerate(NOMINAL_PLANT["friction.coulomb"])}
-    p.update({f"friction.viscous[{k + 1}]": viscous * c for k, c in enumerate(NOMINAL_PLANT["friction.viscous"])})
-    p.update({name: grasp * NOMINAL_PLANT[name] for name in GRASP_STIFFNESS})
-    p["object.mass"] = mass
-    p["object.inertia"] = NOMINAL_PLANT["object.inertia"] * mass / NOMINAL_PLANT["object.mass"]
-    return p
+@cache
+def nominal_plant() -> dict[str, float]:
+    """The plant FMU's start values of the scaled parameters."""
+    start = read_variables("plant", FMU_DIR / "BimanualPlant.fmu").start_values()
+    return {name: float(start[name]) for name in SCALED}
+
+
+def plant_overrides(coulomb: float = 1.0, viscous: float = 1.0, grasp: float = 1.0, mass: float = 0.1,
+                    links: tuple[float, float] = (1.0, 1.0)) -> dict[str, float]:
+    """Plant parameters for friction factors, a grasp-stiffness factor (translational and rotational),
+    an object mass (kg; its inertia scales with it) and a factor on every link mass and inertia per arm."""
+    nominal = nominal_plant()
+    factor = {"friction.coulomb": coulomb, "friction.viscous": viscous, "grasp": grasp,
+              "object": mass / nominal["object.mass"], **dict(zip(SIDES, links))}
+    return {name: value * next(f for prefix, f in factor.items() if name.startswith(prefix))
+            for name, value in nominal.items()}
 
 
 VARIANTS = {
-    "nominal": plant_overrides(),
-    "Coulomb x3": plant_overrides(coulomb=3.0),
-    "grasp x0.5": plant_overrides(grasp=0.5),
-    "Coulomb x3, grasp x0.5": plant_overrides(coulomb=3.0, grasp=0.5),
-    "object 0.5 kg": plant_overrides(mass=0.5),
+    "nominal": {},
+    "Coulomb x3": {"coulomb": 3.0},
+    "grasp x0.5": {"grasp": 0.5},
+    "Coulomb x3, grasp x0.5": {"coulomb": 3.0, "grasp": 0.5},
+    "links x0.7": {"links": (0.7, 0.7)},
+    "links x1.3": {"links": (1.3, 1.3)},
+    "object 0.5 kg": {"mass": 0.5},
 }
-"""Plant variants of the table. Links x0.7 / x1.3 need the plant's link mass parameters (not in this plant)."""
+"""Plant variants of the table, as arguments of `plant_overrides`."""
 
 
 @dataclass(frozen=True)
@@ -105,9 +118,9 @@ def evaluate_all(cases: Sequence[Case], jobs: int) -> list[Verdict]:
 
 
 def table_cases(steps_ms: Sequence[float], duration: float) -> list[Case]:
-    return [Case(profile, step * 1e-3, coupling, name, params, duration=duration)
+    return [Case(profile, step * 1e-3, coupling, name, plant_overrides(**variant), duration=duration)
             for profile in PROFILES for coupling in ("gauss-seidel", "jacobi") for step in steps_ms
-            for name, params in VARIANTS.items()]
+            for name, variant in VARIANTS.items()]
 
 
 def table(verdicts: Sequence[Verdict]) -> str:
@@ -128,23 +141,26 @@ class Draw:
     viscous: float
     grasp: float
     mass: float
+    links: tuple[float, float]
 
     def label(self) -> str:
-        return f"Coulomb x{self.coulomb:.2f}, viscous x{self.viscous:.2f}, grasp x{self.grasp:.2f}, object {self.mass:.3f} kg"
+        return (f"links x{self.links[0]:.2f} / x{self.links[1]:.2f}, object {self.mass:.3f} kg, "
+                f"Coulomb x{self.coulomb:.2f}, viscous x{self.viscous:.2f}, grasp x{self.grasp:.2f}")
 
 
 def draws(n: int, seed: int) -> list[Draw]:
-    """Uniform draws over the issue's ranges: Coulomb and viscous friction x0-3, grasp stiffness x0.5-2
-    (log-uniform), object 0.05-0.5 kg. (Links x0.7-1.3 need link parameters the plant does not have.)"""
+    """Uniform draws over the ranges of docs/robustness.md: link masses and inertias x0.7-1.3 per arm,
+    object 0.05-0.5 kg, Coulomb and viscous friction x0-3, grasp stiffness x0.5-2 (log-uniform)."""
     rng = np.random.default_rng(seed)
     return [Draw(float(rng.uniform(0, 3)), float(rng.uniform(0, 3)), float(np.exp(rng.uniform(np.log(0.5), np.log(2)))),
-                 float(rng.uniform(0.05, 0.5))) for _ in range(n)]
+                 float(rng.uniform(0.05, 0.5)), (float(rng.uniform(0.7, 1.3)), float(rng.uniform(0.7, 1.3))))
+            for _ in range(n)]
 
 
 def monte_carlo(n: int, seed: int, settings: Sequence[tuple[int, float, str]], duration: float, jobs: int) -> str:
     """Fraction held, worst ratio and worst draw per (profile, step, coupling) setting."""
     ds = draws(n, seed)
-    cases = [Case(profile, step, coupling, d.label(), plant_overrides(d.coulomb, d.viscous, d.grasp, d.mass),
+    cases = [Case(profile, step, coupling, d.label(), plant_overrides(d.coulomb, d.viscous, d.grasp, d.mass, d.links),
                   duration=duration) for profile, step, coupling in settings for d in ds]
     verdicts = evaluate_all(cases, jobs)
     rows = []
@@ -160,8 +176,9 @@ def main(steps_ms: Sequence[float], duration: float, draws_n: int, seed: int, jo
     out.mkdir(parents=True, exist_ok=True)
     text = (f"# Robustness of the funnel ({duration:g} s circle, true object pose against eq. (9))\n\n"
             + table(evaluate_all(table_cases(steps_ms, duration), jobs)) + "\n")
-    if draws_n:
-        settings = [(p, s, c) for p in PROFILES for s, c in ((1e-3, "gauss-seidel"), (2e-3, "gauss-seidel"), (1e-3, "jacobi"))]
-        text += f"\n## Monte-Carlo, {draws_n} draws (seed {seed})\n\n" + monte_carlo(draws_n, seed, settings, duration, jobs) + "\n"
     (out / "robustness.md").write_text(text)
+    if draws_n:
+        settings = [(0, 1e-3, "gauss-seidel"), (0, 2e-3, "gauss-seidel"), (0, 1e-3, "jacobi"), (1, 1e-3, "gauss-seidel")]
+        text += f"\n## Monte-Carlo, {draws_n} draws (seed {seed})\n\n" + monte_carlo(draws_n, seed, settings, duration, jobs) + "\n"
+        (out / "robustness.md").write_text(text)
     return text

@@ -12,7 +12,7 @@ import pytest
 
 from bench import analysis as a
 from bench.master import Result, run
-from bench.robustness import VARIANTS, Case, torque_smoothness
+from bench.robustness import VARIANTS, Case, plant_overrides, torque_smoothness
 from bench.scenarios import Scenario, circle
 
 TODAY = {"gann": (0.531, 0.482, 0.574), "u1": (0.618, 0.541, 0.640), "u2": (0.785, 1.345, 0.527)}
@@ -30,7 +30,7 @@ def true_ratio(r: Result) -> np.ndarray:
 
 
 def run_case(profile: int, step: float, coupling: str, plant: str = "nominal", pose_source: int = 0) -> Result:
-    return run(Case(profile, step, coupling, plant, VARIANTS[plant], pose_source=pose_source).scenario())
+    return run(Case(profile, step, coupling, plant, plant_overrides(**VARIANTS[plant]), pose_source=pose_source).scenario())
 
 
 @pytest.mark.parametrize(("step", "coupling"), [(2e-3, "gauss-seidel"), (1e-3, "jacobi")], ids=["2ms-gs", "1ms-jacobi"])
