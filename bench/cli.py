@@ -35,10 +35,11 @@ def cmd_circle(args: argparse.Namespace) -> None:
     out.mkdir(parents=True, exist_ok=True)
     results = {}
     for mode in args.modes:
-        results[mode] = run_with_bar(circle(mode, args.duration, args.step))
+        results[mode] = run_with_bar(circle(mode, args.duration, args.step, args.profile))
         save_run(results[mode], out)
     summaries = [analysis.summarize(r) for r in results.values()]
-    text = (f"# Circle task: {args.duration:g} s, step {args.step * 1e3:g} ms\n\n"
+    law = {None: "controller default", 0: "profile 0, sampled-data law", 1: "profile 1, the paper's law"}[args.profile]
+    text = (f"# Circle task: {args.duration:g} s, step {args.step * 1e3:g} ms ({law})\n\n"
             "Errors are measured on the true object pose from the plant; bounds are the funnel (9).\n\n"
             f"{analysis.markdown(*analysis.tracking_table(summaries))}\n\n"
             f"{analysis.markdown(*analysis.run_table(summaries))}\n")
@@ -126,6 +127,8 @@ def main(argv: list[str] | None = None) -> None:
     p = command("circle", "circle task with gann, u1, u2: results, summary, figures")
     p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
     p.add_argument("--modes", nargs="+", choices=list(MODES), default=list(MODES))
+    p.add_argument("--profile", type=int, choices=[0, 1], default=None,
+                   help="controller law: 0 sampled-data (the FMU default), 1 the paper's (docs/robustness.md)")
     p = command("global", "global-stability scenario (start outside the NN domain)", duration=10.0)
     p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
     p = command("steps", "communication-step study of the gann circle task")
@@ -144,6 +147,11 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
     p.add_argument("--every", type=int, default=10, help="record every n-th communication point")
     p.add_argument("--block", type=float, default=600.0, help="statistics block (s)")
+    p = command("robustness", "funnel on the true pose: step x coupling x plant for both profiles, Monte-Carlo")
+    p.add_argument("--steps", type=float, nargs="+", default=[0.5, 1.0, 2.0, 5.0], help="steps (ms)")
+    p.add_argument("--draws", type=int, default=100, help="Monte-Carlo draws (0: none)")
+    p.add_argument("--seed", type=int, default=10)
+    p.add_argument("--jobs", type=int, default=2, help="worker processes")
     p = sub.add_parser("vartable", help="write docs/variables.md from the model descriptions")
     p.add_argument("--out", type=Path, default=None, help="output file (default: docs/variables.md)")
 
@@ -154,6 +162,10 @@ def main(argv: list[str] | None = None) -> None:
         from . import oracle_ratio
 
         print(oracle_ratio.main(args.steps, args.reps, args.cargo))
+    elif args.command == "robustness":
+        from . import robustness
+
+        print(robustness.main(args.steps, args.duration, args.draws, args.seed, args.jobs, args.out))
     elif args.command in ("container", "soak", "vartable"):
         from . import container, soak, vartable
 

@@ -56,6 +56,17 @@ SYMBOLS = {
     "BimanualPlant:encoder.quantize": "-",
     "BimanualPlant:encoder.bits": "-",
     "BimanualPlant:h_internal": "-",
+    **{f"BimanualPlant:{{arm}}.link{k}.{field}": symbol
+       for k in (1, 2, 3)
+       for field, symbol in (("length", "p_{i}(q_{i}), eq. (1); M_{i}, C_{i}, eq. (2)"),
+                             ("offset", "p_{i}(q_{i}), eq. (1); M_{i}, C_{i}, eq. (2)"),
+                             ("mass", "M_{i}, C_{i}, eq. (2)"),
+                             ("com_along", "M_{i}, C_{i}, eq. (2)"),
+                             ("com_lateral", "M_{i}, C_{i}, eq. (2)"),
+                             ("inertia", "M_{i}, eq. (2)"))},
+    **{f"BimanualPlant:limits.{name}": "- (plant model: joint stops and speed limits)"
+       for name in ("position", "velocity", "q_min", "q_max", "qd_max", "stiffness", "damping",
+                    "velocity_damping")},
     # GannController
     "GannController:{arm}.q": "q_{i}",
     "GannController:{arm}.qd": "q̇_{i}",
@@ -118,6 +129,16 @@ SYMBOLS = {
     "CircleReference:period": "2π/ω of eq. (45)",
     "CircleReference:heading": "θ_d of eq. (45)",
     "CircleReference:shape": "- (eq. (45) is shape 0)",
+    # docs/robustness.md
+    "GannController:object.x": "x_m (1st component of the measured pose)",
+    "GannController:object.y": "x_m (2nd component)",
+    "GannController:object.theta": "x_m (3rd component, θ)",
+    "GannController:funnel.relaxation": "r_k = φ_k(t − λ) − φ_k(t)",
+    "GannController:funnel.relaxing": "λ̇ = 1 (saturated)",
+    "GannController:profile": "-",
+    "GannController:pose.source": "-",
+    "GannController:pose.fusion_time": "T_f",
+    "GannController:sampled.slope_margin": "g",
 }
 ARMS = {"left": "1", "right": "2"}
 CAUSALITIES = ("input", "output", "parameter")

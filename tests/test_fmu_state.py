@@ -278,6 +278,8 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
         o["steps"], at = at, at + 8
         o["funnel_flag"], at = at, at + 4
         at += 8 + 8 * u64(data, at)  # squared weight norms
+        o["funnel_lag"], at = at, at + 8
+        o["pose_offset"], at = at + 8, at + 8 + 8 * u64(data, at)
         o["weights_left"], at = at + 8, at + 8 + 8 * u64(data, at)
         o["weights_right"], at = at + 8, at + 8 + 8 * u64(data, at)
         o["scale_left"] = at  # then the left arm's pending updates, the right arm's scale and updates
@@ -327,6 +329,9 @@ CORRUPTIONS = [
     ("model_version_1", ("controller",), lambda d, o: patch(d, o["model"], "<I", 1), "GannController state: version 1"),
     ("model_version_3", ("controller",), lambda d, o: patch(d, o["model"], "<I", 3), "GannController state: version 3"),
     ("nan_weight_scale", ("controller",), lambda d, o: patch(d, o["scale_left"], "<d", float("nan")),
+     "non-finite numbers"),
+    ("negative_funnel_lag", ("controller",), lambda d, o: patch(d, o["funnel_lag"], "<d", -1.0), "funnel lag -1"),
+    ("nan_pose_offset", ("controller",), lambda d, o: patch(d, o["pose_offset"] + 8, "<d", float("nan")),
      "non-finite numbers"),
     ("funnel_flag_7", ("controller",), lambda d, o: patch(d, o["funnel_flag"], "<I", 7), "funnel flag 7"),
     ("nan_weight", ("controller",), lambda d, o: patch(d, o["weights_right"] + 8 * 4321, "<d", float("nan")),

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="BimanualPlant" instantiationToken="{2bd2d05c-0b1c-7b62-1566-ad0d3580351f}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" author="The GANN bimanual FMU developers" version="0.1.0" copyright="Copyright (c) the GANN bimanual FMU developers" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="BimanualPlant" instantiationToken="{2ab3167f-5c89-4090-a132-bbeb7f256781}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" author="The GANN bimanual FMU developers" version="0.1.0" copyright="Copyright (c) the GANN bimanual FMU developers" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="BimanualPlant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -26,7 +26,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="62" description="Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="112" description="Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)" causality="independent" variability="continuous" unit="s"/>
     <Float64 name="left.tau" valueReference="0" description="Commanded torque of left s0/e1/w1 (saturated to tau_max[k] by the plant)" causality="input" variability="continuous" unit="N.m" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
@@ -89,6 +89,56 @@
     <Float64 name="object.vx0" valueReference="59" description="Initial object velocity along x; the arms start moving with it (dq/dt = J_i^-1 dx/dt)" causality="parameter" variability="fixed" initial="exact" unit="m/s" start="0"/>
     <Float64 name="object.vy0" valueReference="60" description="Initial object velocity along y" causality="parameter" variability="fixed" initial="exact" unit="m/s" start="0"/>
     <Float64 name="object.omega0" valueReference="61" description="Initial object angular velocity about z" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="0"/>
+    <Float64 name="left.link1.length" valueReference="62" description="Link vector of left link 1 (s0 to e1), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="2" start="0.43342"/>
+    <Float64 name="left.link1.offset" valueReference="63" description="Link vector of left link 1, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact" unit="m" min="-1" max="1" start="-0.069"/>
+    <Float64 name="left.link1.mass" valueReference="64" description="Mass of left link 1 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0" max="200" start="13.24024"/>
+    <Float64 name="left.link1.com_along" valueReference="65" description="Centre of mass of left link 1 from joint s0, along the heading" causality="parameter" variability="fixed" initial="exact" unit="m" min="-2" max="2" start="0.15579"/>
+    <Float64 name="left.link1.com_lateral" valueReference="66" description="Centre of mass of left link 1 from joint s0, lateral" causality="parameter" variability="fixed" initial="exact" unit="m" min="-1" max="1" start="0"/>
+    <Float64 name="left.link1.inertia" valueReference="67" description="Inertia of left link 1 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="0" max="50" start="0.367794"/>
+    <Float64 name="left.link2.length" valueReference="68" description="Link vector of left link 2 (e1 to w1), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="2" start="0.37429"/>
+    <Float64 name="left.link2.offset" valueReference="69" description="Link vector of left link 2, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact" unit="m" min="-1" max="1" start="-0.01"/>
+    <Float64 name="left.link2.mass" valueReference="70" description="Mass of left link 2 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0" max="200" start="4.31891"/>
+    <Float64 name="left.link2.com_along" valueReference="71" description="Centre of mass of left link 2 from joint e1, along the heading" causality="parameter" variability="fixed" initial="exact" unit="m" min="-2" max="2" start="0.139"/>
+    <Float64 name="left.link2.com_lateral" valueReference="72" description="Centre of mass of left link 2 from joint e1, lateral" causality="parameter" variability="fixed" initial="exact" unit="m" min="-1" max="1" start="0"/>
+    <Float64 name="left.link2.inertia" valueReference="73" description="Inertia of left link 2 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="0" max="50" start="0.076794"/>
+    <Float64 name="left.link3.length" valueReference="74" description="Link vector of left link 3 (w1 to the grasp point), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="2" start="0.254525"/>
+    <Float64 name="left.link3.offset" valueReference="75" description="Link vector of left link 3, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact" unit="m" min="-1" max="1" start="0"/>
+    <Float64 name="left.link3.mass" valueReference="76" description="Mass of left link 3 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0" max="200" start="2.15237"/>
+    <Float64 name="left.link3.com_along" valueReference="77" description="Centre of mass of left link 3 from joint w1, along the heading" causality="parameter" variability="fixed" initial="exact" unit="m" min="-2" max="2" start="0.08619"/>
+    <Float64 name="left.link3.com_lateral" valueReference="78" description="Centre of mass of left link 3 from joint w1, lateral" causality="parameter" variability="fixed" initial="exact" unit="m" min="-1" max="1" start="-0.00651"/>
+    <Float64 name="left.link3.inertia" valueReference="79" description="Inertia of left link 3 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="0" max="50" start="0.011053"/>
+    <Float64 name="right.link1.length" valueReference="80" description="Link vector of right link 1 (s0 to e1), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="2" start="0.43342"/>
+    <Float64 name="right.link1.offset" valueReference="81" description="Link vector of right link 1, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact" unit="m" min="-1" max="1" start="0.069"/>
+    <Float64 name="right.link1.mass" valueReference="82" description="Mass of right link 1 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0" max="200" start="13.24024"/>
+    <Float64 name="right.link1.com_along" valueReference="83" description="Centre of mass of right link 1 from joint s0, along the heading" causality="parameter" variability="fixed" initial="exact" unit="m" min="-2" max="2" start="0.15579"/>
+    <Float64 name="right.link1.com_lateral" valueReference="84" description="Centre of mass of right link 1 from joint s0, lateral" causality="parameter" variability="fixed" initial="exact" unit="m" min="-1" max="1" start="0"/>
+    <Float64 name="right.link1.inertia" valueReference="85" description="Inertia of right link 1 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="0" max="50" start="0.367794"/>
+    <Float64 name="right.link2.length" valueReference="86" description="Link vector of right link 2 (e1 to w1), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="2" start="0.37429"/>
+    <Float64 name="right.link2.offset" valueReference="87" description="Link vector of right link 2, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact" unit="m" min="-1" max="1" start="0.01"/>
+    <Float64 name="right.link2.mass" valueReference="88" description="Mass of right link 2 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0" max="200" start="4.31891"/>
+    <Float64 name="right.link2.com_along" valueReference="89" description="Centre of mass of right link 2 from joint e1, along the heading" causality="parameter" variability="fixed" initial="exact" unit="m" min="-2" max="2" start="0.139"/>
+    <Float64 name="right.link2.com_lateral" valueReference="90" description="Centre of mass of right link 2 from joint e1, lateral" causality="parameter" variability="fixed" initial="exact" unit="m" min="-1" max="1" start="0"/>
+    <Float64 name="right.link2.inertia" valueReference="91" description="Inertia of right link 2 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="0" max="50" start="0.076794"/>
+    <Float64 name="right.link3.length" valueReference="92" description="Link vector of right link 3 (w1 to the grasp point), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="2" start="0.254525"/>
+    <Float64 name="right.link3.offset" valueReference="93" description="Link vector of right link 3, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact" unit="m" min="-1" max="1" start="0"/>
+    <Float64 name="right.link3.mass" valueReference="94" description="Mass of right link 3 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0" max="200" start="2.15237"/>
+    <Float64 name="right.link3.com_along" valueReference="95" description="Centre of mass of right link 3 from joint w1, along the heading" causality="parameter" variability="fixed" initial="exact" unit="m" min="-2" max="2" start="0.08619"/>
+    <Float64 name="right.link3.com_lateral" valueReference="96" description="Centre of mass of right link 3 from joint w1, lateral" causality="parameter" variability="fixed" initial="exact" unit="m" min="-1" max="1" start="0.00651"/>
+    <Float64 name="right.link3.inertia" valueReference="97" description="Inertia of right link 3 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="0" max="50" start="0.011053"/>
+    <Boolean name="limits.position" valueReference="98" description="Enforce the joint position limits limits.q_min/q_max with a stiff, damped stop (off: no stop)" causality="parameter" variability="fixed" initial="exact" start="false"/>
+    <Boolean name="limits.velocity" valueReference="99" description="Brake joints faster than limits.qd_max (off: no speed limit)" causality="parameter" variability="fixed" initial="exact" start="false"/>
+    <Float64 name="limits.q_min" valueReference="100" description="Lower position limit of s0/e1/w1 (both arms; URDF)" causality="parameter" variability="fixed" initial="exact" unit="rad" start="-1.70168 -0.05 -1.5708">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="limits.q_max" valueReference="103" description="Upper position limit of s0/e1/w1 (both arms; URDF), &gt; limits.q_min[k]" causality="parameter" variability="fixed" initial="exact" unit="rad" start="1.70168 2.618 2.094">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="limits.qd_max" valueReference="106" description="Speed limit of s0/e1/w1 (both arms; URDF), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="rad/s" min="0" start="1.5 1.5 4">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="limits.stiffness" valueReference="109" description="Stiffness of the position stops, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" min="0" max="1000000" start="10000"/>
+    <Float64 name="limits.damping" valueReference="110" description="Damping of the position stops while in contact" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" min="0" max="1000" start="20"/>
+    <Float64 name="limits.velocity_damping" valueReference="111" description="Braking torque per rad/s of speed above limits.qd_max, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" min="0" max="1000" start="100"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="6" dependencies=""/>

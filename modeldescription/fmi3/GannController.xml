@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="GannController" instantiationToken="{677a4490-069b-4876-3e4d-a9208b98509a}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU developers" version="0.1.0" copyright="Copyright (c) the GANN bimanual FMU developers" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="GannController" instantiationToken="{0469e7b8-6b2b-3711-bfba-921d3c92bedf}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU developers" version="0.1.0" copyright="Copyright (c) the GANN bimanual FMU developers" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="GannController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -27,7 +27,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="143" description="Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="154" description="Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)" causality="independent" variability="continuous" unit="s"/>
     <Float64 name="left.q" valueReference="0" description="Measured angle of the left s0/e1/w1, a component of q_1 (arm 1 of the paper), sampled at the communication point" causality="input" variability="continuous" unit="rad" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
@@ -181,6 +181,17 @@
       <Dimension start="2"/>
     </Float64>
     <Float64 name="kin.right.grip_heading" valueReference="142" description="right gripper heading minus object heading" causality="parameter" variability="fixed" initial="exact" unit="rad" start="1.5707963267948966"/>
+    <Float64 name="object.x" valueReference="143" description="Measured object position x (connect the plant&apos;s object.x); used in e when pose.source is 1 or 2" causality="input" variability="continuous" unit="m" start="0"/>
+    <Float64 name="object.y" valueReference="144" description="Measured object position y (connect the plant&apos;s object.y); used in e when pose.source is 1 or 2" causality="input" variability="continuous" unit="m" start="0"/>
+    <Float64 name="object.theta" valueReference="145" description="Measured object heading theta (connect the plant&apos;s object.theta); used in e when pose.source is 1 or 2" causality="input" variability="continuous" unit="rad" start="0"/>
+    <Float64 name="funnel.relaxation" valueReference="146" description="Widening r of the funnel half-width over eq. (9), x/y/theta: the bounds are -beta1 (phi + r), beta2 (phi + r); r &gt; 0 after torques saturated (profile 0; 0 in profile 1)" causality="output" variability="continuous" initial="calculated" min="0">
+      <Dimension start="3"/>
+    </Float64>
+    <Boolean name="funnel.relaxing" valueReference="149" description="A torque saturated at this step, so the funnel clock stands still over it (profile 0; never in profile 1)" causality="output" variability="discrete" initial="calculated"/>
+    <Int32 name="profile" valueReference="150" description="Control law: 0 = sampled-data law (robust-term slope limited by the step, saturation-aware funnel; docs/robustness.md); 1 = the paper&apos;s law eqs. (32)-(34) exactly" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0"/>
+    <Int32 name="pose.source" valueReference="151" description="Object pose in e: 0 = rigid-grasp kinematics eq. (1); 1 = measured (inputs object.x, object.y, object.theta); 2 = kinematics plus the low-passed gap to the measurement" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="0"/>
+    <Float64 name="pose.fusion_time" valueReference="152" description="Time constant of the low-pass filter of the gap between measured and kinematic pose (pose.source = 2)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" start="0.05"/>
+    <Float64 name="sampled.slope_margin" valueReference="153" description="g in (0, 1]: in profile 0 the slope of the robust term of eq. (33) on joint j is at most g m_jj(q) / h" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0.25"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="21" dependencies=""/>
@@ -201,23 +212,27 @@
     <Output valueReference="54" dependencies=""/>
     <Output valueReference="55" dependencies=""/>
     <Output valueReference="56" dependencies=""/>
-    <InitialUnknown valueReference="21" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="24" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="27" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="30" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="33" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="36" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="39" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="42" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="43" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="46" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="47" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="50" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="51" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="52" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="53" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="54" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="55" dependencies="0 3 6 9 12 15 18"/>
-    <InitialUnknown valueReference="56" dependencies="0 3 6 9 12 15 18"/>
+    <Output valueReference="146" dependencies=""/>
+    <Output valueReference="149" dependencies=""/>
+    <InitialUnknown valueReference="21" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="24" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="27" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="30" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="33" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="36" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="39" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="42" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="43" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="46" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="47" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="50" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="51" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="52" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="53" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="54" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="55" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="56" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="146" dependencies="0 3 6 9 12 15 18 143 144 145"/>
+    <InitialUnknown valueReference="149" dependencies="0 3 6 9 12 15 18 143 144 145"/>
   </ModelStructure>
 </fmiModelDescription>

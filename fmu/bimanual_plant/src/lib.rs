@@ -11,7 +11,7 @@ mod variables;
 use fmi2::bytes::{Reader, Writer};
 use fmi2::{Log, Model, Scalar, Variable};
 use nalgebra::Vector3;
-use plant::{pose, q, qd, velocity, Plant, PlantParams, State, ARMS};
+use plant::{link_from_values, pose, q, qd, velocity, JointLimits, Plant, PlantParams, State, ARMS};
 pub use variables::*;
 
 /// The model behind the FMU: parameters, the 18 states, and the encoder setting.
@@ -25,6 +25,9 @@ pub struct BimanualPlant {
 fn vec3(values: &[f64], first: usize) -> Vector3<f64> {
     Vector3::new(values[first], values[first + 1], values[first + 2])
 }
+
+/// Parameters per link, in the order of [`plant::LINK_RANGES`] (the declaration lists them so).
+const LINK_FIELDS: usize = plant::LINK_RANGES.len();
 
 fn put3(values: &mut [f64], first: usize, v: &Vector3<f64>) {
     values[first..first + 3].copy_from_slice(v.as_slice());
@@ -44,6 +47,22 @@ impl BimanualPlant {
             v_coulomb: values[vr!("friction.v_coulomb")],
             tau_max: vec3(values, vr!("tau_max")),
             h_internal: values[vr!("h_internal")],
+            links: ARMS.map(|i| {
+                [0, 1, 2].map(|k| {
+                    let at = vr!("left.link1.length") + LINK_FIELDS * (3 * i + k);
+                    link_from_values(values[at..at + LINK_FIELDS].try_into().expect("six link fields"))
+                })
+            }),
+            limits: JointLimits {
+                position: values[vr!("limits.position")] != 0.0,
+                velocity: values[vr!("limits.velocity")] != 0.0,
+                q_min: vec3(values, vr!("limits.q_min")),
+                q_max: vec3(values, vr!("limits.q_max")),
+                qd_max: vec3(values, vr!("limits.qd_max")),
+                stiffness: values[vr!("limits.stiffness")],
+                damping: values[vr!("limits.damping")],
+                velocity_damping: values[vr!("limits.velocity_damping")],
+            },
         }
     }
 

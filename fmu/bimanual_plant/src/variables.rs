@@ -4,8 +4,8 @@
 //! (one line) and read or write it in `lib.rs` with [`vr!`].
 
 use fmi2::{input, output, param, variable, Causality, VarType, Variable, JOINTS};
-use kinematics::BAXTER_TORQUE_LIMIT;
-use plant::PlantParams;
+use kinematics::{BAXTER_LINKS, BAXTER_POSITION_LIMIT, BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT};
+use plant::{JointLimits, PlantParams};
 use std::f64::consts::PI;
 
 /// Value reference of the first scalar of a variable, checked at compile time.
@@ -60,6 +60,51 @@ pub const VARIABLES: &[Variable] = &[
     param("object.vx0", 1, &["m/s"], |_| 0.0, "Initial object velocity along x; the arms start moving with it (dq/dt = J_i^-1 dx/dt)"),
     param("object.vy0", 1, &["m/s"], |_| 0.0, "Initial object velocity along y"),
     param("object.omega0", 1, &["rad/s"], |_| 0.0, "Initial object angular velocity about z"),
+    // Uncertainty: link geometry and inertia per arm and link (docs/model.md §2), joint limits
+    param("left.link1.length", 1, &["m"], |_| BAXTER_LINKS[0][0].length, "Link vector of left link 1 (s0 to e1), component along the link heading, > 0").min(0.0).max(2.0),
+    param("left.link1.offset", 1, &["m"], |_| BAXTER_LINKS[0][0].offset, "Link vector of left link 1, lateral component (to the left of the heading)").min(-1.0).max(1.0),
+    param("left.link1.mass", 1, &["kg"], |_| BAXTER_LINKS[0][0].mass, "Mass of left link 1 (in M_i of eq. (2)), > 0").min(0.0).max(200.0),
+    param("left.link1.com_along", 1, &["m"], |_| BAXTER_LINKS[0][0].com_along, "Centre of mass of left link 1 from joint s0, along the heading").min(-2.0).max(2.0),
+    param("left.link1.com_lateral", 1, &["m"], |_| BAXTER_LINKS[0][0].com_lateral, "Centre of mass of left link 1 from joint s0, lateral").min(-1.0).max(1.0),
+    param("left.link1.inertia", 1, &["kg.m2"], |_| BAXTER_LINKS[0][0].izz, "Inertia of left link 1 about its centre of mass (z), > 0").min(0.0).max(50.0),
+    param("left.link2.length", 1, &["m"], |_| BAXTER_LINKS[0][1].length, "Link vector of left link 2 (e1 to w1), component along the link heading, > 0").min(0.0).max(2.0),
+    param("left.link2.offset", 1, &["m"], |_| BAXTER_LINKS[0][1].offset, "Link vector of left link 2, lateral component (to the left of the heading)").min(-1.0).max(1.0),
+    param("left.link2.mass", 1, &["kg"], |_| BAXTER_LINKS[0][1].mass, "Mass of left link 2 (in M_i of eq. (2)), > 0").min(0.0).max(200.0),
+    param("left.link2.com_along", 1, &["m"], |_| BAXTER_LINKS[0][1].com_along, "Centre of mass of left link 2 from joint e1, along the heading").min(-2.0).max(2.0),
+    param("left.link2.com_lateral", 1, &["m"], |_| BAXTER_LINKS[0][1].com_lateral, "Centre of mass of left link 2 from joint e1, lateral").min(-1.0).max(1.0),
+    param("left.link2.inertia", 1, &["kg.m2"], |_| BAXTER_LINKS[0][1].izz, "Inertia of left link 2 about its centre of mass (z), > 0").min(0.0).max(50.0),
+    param("left.link3.length", 1, &["m"], |_| BAXTER_LINKS[0][2].length, "Link vector of left link 3 (w1 to the grasp point), component along the link heading, > 0").min(0.0).max(2.0),
+    param("left.link3.offset", 1, &["m"], |_| BAXTER_LINKS[0][2].offset, "Link vector of left link 3, lateral component (to the left of the heading)").min(-1.0).max(1.0),
+    param("left.link3.mass", 1, &["kg"], |_| BAXTER_LINKS[0][2].mass, "Mass of left link 3 (in M_i of eq. (2)), > 0").min(0.0).max(200.0),
+    param("left.link3.com_along", 1, &["m"], |_| BAXTER_LINKS[0][2].com_along, "Centre of mass of left link 3 from joint w1, along the heading").min(-2.0).max(2.0),
+    param("left.link3.com_lateral", 1, &["m"], |_| BAXTER_LINKS[0][2].com_lateral, "Centre of mass of left link 3 from joint w1, lateral").min(-1.0).max(1.0),
+    param("left.link3.inertia", 1, &["kg.m2"], |_| BAXTER_LINKS[0][2].izz, "Inertia of left link 3 about its centre of mass (z), > 0").min(0.0).max(50.0),
+    param("right.link1.length", 1, &["m"], |_| BAXTER_LINKS[1][0].length, "Link vector of right link 1 (s0 to e1), component along the link heading, > 0").min(0.0).max(2.0),
+    param("right.link1.offset", 1, &["m"], |_| BAXTER_LINKS[1][0].offset, "Link vector of right link 1, lateral component (to the left of the heading)").min(-1.0).max(1.0),
+    param("right.link1.mass", 1, &["kg"], |_| BAXTER_LINKS[1][0].mass, "Mass of right link 1 (in M_i of eq. (2)), > 0").min(0.0).max(200.0),
+    param("right.link1.com_along", 1, &["m"], |_| BAXTER_LINKS[1][0].com_along, "Centre of mass of right link 1 from joint s0, along the heading").min(-2.0).max(2.0),
+    param("right.link1.com_lateral", 1, &["m"], |_| BAXTER_LINKS[1][0].com_lateral, "Centre of mass of right link 1 from joint s0, lateral").min(-1.0).max(1.0),
+    param("right.link1.inertia", 1, &["kg.m2"], |_| BAXTER_LINKS[1][0].izz, "Inertia of right link 1 about its centre of mass (z), > 0").min(0.0).max(50.0),
+    param("right.link2.length", 1, &["m"], |_| BAXTER_LINKS[1][1].length, "Link vector of right link 2 (e1 to w1), component along the link heading, > 0").min(0.0).max(2.0),
+    param("right.link2.offset", 1, &["m"], |_| BAXTER_LINKS[1][1].offset, "Link vector of right link 2, lateral component (to the left of the heading)").min(-1.0).max(1.0),
+    param("right.link2.mass", 1, &["kg"], |_| BAXTER_LINKS[1][1].mass, "Mass of right link 2 (in M_i of eq. (2)), > 0").min(0.0).max(200.0),
+    param("right.link2.com_along", 1, &["m"], |_| BAXTER_LINKS[1][1].com_along, "Centre of mass of right link 2 from joint e1, along the heading").min(-2.0).max(2.0),
+    param("right.link2.com_lateral", 1, &["m"], |_| BAXTER_LINKS[1][1].com_lateral, "Centre of mass of right link 2 from joint e1, lateral").min(-1.0).max(1.0),
+    param("right.link2.inertia", 1, &["kg.m2"], |_| BAXTER_LINKS[1][1].izz, "Inertia of right link 2 about its centre of mass (z), > 0").min(0.0).max(50.0),
+    param("right.link3.length", 1, &["m"], |_| BAXTER_LINKS[1][2].length, "Link vector of right link 3 (w1 to the grasp point), component along the link heading, > 0").min(0.0).max(2.0),
+    param("right.link3.offset", 1, &["m"], |_| BAXTER_LINKS[1][2].offset, "Link vector of right link 3, lateral component (to the left of the heading)").min(-1.0).max(1.0),
+    param("right.link3.mass", 1, &["kg"], |_| BAXTER_LINKS[1][2].mass, "Mass of right link 3 (in M_i of eq. (2)), > 0").min(0.0).max(200.0),
+    param("right.link3.com_along", 1, &["m"], |_| BAXTER_LINKS[1][2].com_along, "Centre of mass of right link 3 from joint w1, along the heading").min(-2.0).max(2.0),
+    param("right.link3.com_lateral", 1, &["m"], |_| BAXTER_LINKS[1][2].com_lateral, "Centre of mass of right link 3 from joint w1, lateral").min(-1.0).max(1.0),
+    param("right.link3.inertia", 1, &["kg.m2"], |_| BAXTER_LINKS[1][2].izz, "Inertia of right link 3 about its centre of mass (z), > 0").min(0.0).max(50.0),
+    variable("limits.position", VarType::Boolean, Causality::Parameter, 1, &[], "Enforce the joint position limits limits.q_min/q_max with a stiff, damped stop (off: no stop)"),
+    variable("limits.velocity", VarType::Boolean, Causality::Parameter, 1, &[], "Brake joints faster than limits.qd_max (off: no speed limit)"),
+    param("limits.q_min", 3, &["rad"], |k| BAXTER_POSITION_LIMIT[0][k], "Lower position limit of {c} (both arms; URDF)").labels(&JOINTS),
+    param("limits.q_max", 3, &["rad"], |k| BAXTER_POSITION_LIMIT[1][k], "Upper position limit of {c} (both arms; URDF), > limits.q_min[{k}]").labels(&JOINTS),
+    param("limits.qd_max", 3, &["rad/s"], |k| BAXTER_VELOCITY_LIMIT[k], "Speed limit of {c} (both arms; URDF), > 0").labels(&JOINTS).min(0.0),
+    param("limits.stiffness", 1, &["N.m/rad"], |_| JointLimits::DEFAULT.stiffness, "Stiffness of the position stops, > 0").min(0.0).max(1.0e6),
+    param("limits.damping", 1, &["N.m.s/rad"], |_| JointLimits::DEFAULT.damping, "Damping of the position stops while in contact").min(0.0).max(1.0e3),
+    param("limits.velocity_damping", 1, &["N.m.s/rad"], |_| JointLimits::DEFAULT.velocity_damping, "Braking torque per rad/s of speed above limits.qd_max, > 0").min(0.0).max(1.0e3),
 ];
 
 #[cfg(test)]
@@ -71,5 +116,20 @@ mod tests {
     fn defaults_match_plant_crate() {
         let got = crate::BimanualPlant::params_from(&fmi2::start_values::<crate::BimanualPlant>());
         assert_eq!(got, PlantParams::default());
+    }
+
+    /// The link parameters lie where `params_from` reads them: arm, link, then the fields of
+    /// `plant::LINK_RANGES`, from `left.link1.length` on.
+    #[test]
+    fn link_parameters_in_link_ranges_order() {
+        let first = vr!("left.link1.length");
+        for (i, side) in ["left", "right"].iter().enumerate() {
+            for k in 0..3 {
+                for (f, (field, ..)) in plant::LINK_RANGES.iter().enumerate() {
+                    let vr = first + plant::LINK_RANGES.len() * (3 * i + k) + f;
+                    assert_eq!(fmi2::scalar_name(VARIABLES, vr), format!("{side}.link{}.{field}", k + 1));
+                }
+            }
+        }
     }
 }

@@ -119,4 +119,14 @@ pub const VARIABLES: &[Variable] = &[
     param("kin.right.link3", 2, &["m"], |k| d().arms[1].kinematics.links[2].vector[k], "right link 3 vector to the grasp point in the link's frame, {c}").labels(&LINK),
     param("kin.right.grasp", 2, &["m"], |k| d().arms[1].kinematics.grasp_point[k], "right grasp point in the object frame, {c}").labels(&XY),
     param("kin.right.grip_heading", 1, &["rad"], |_| d().arms[1].kinematics.grip_heading, "right gripper heading minus object heading"),
+    // Robustness additions (docs/robustness.md): measured pose, saturation-aware funnel, profiles
+    input("object.x", 1, &["m"], "Measured object position x (connect the plant's object.x); used in e when pose.source is 1 or 2"),
+    input("object.y", 1, &["m"], "Measured object position y (connect the plant's object.y); used in e when pose.source is 1 or 2"),
+    input("object.theta", 1, &["rad"], "Measured object heading theta (connect the plant's object.theta); used in e when pose.source is 1 or 2"),
+    output("funnel.relaxation", 3, PU, "Widening r of the funnel half-width over eq. (9), {c}: the bounds are -beta1 (phi + r), beta2 (phi + r); r > 0 after torques saturated (profile 0; 0 in profile 1)").labels(&POSE).min(0.0),
+    flag("funnel.relaxing", "A torque saturated at this step, so the funnel clock stands still over it (profile 0; never in profile 1)"),
+    integer("profile", |_| d().profile.index() as f64, "Control law: 0 = sampled-data law (robust-term slope limited by the step, saturation-aware funnel; docs/robustness.md); 1 = the paper's law eqs. (32)-(34) exactly").min(0.0).max(1.0),
+    integer("pose.source", |_| d().pose_source.index() as f64, "Object pose in e: 0 = rigid-grasp kinematics eq. (1); 1 = measured (inputs object.x, object.y, object.theta); 2 = kinematics plus the low-passed gap to the measurement").min(0.0).max(2.0),
+    param("pose.fusion_time", 1, &["s"], |_| d().fusion_time, "Time constant of the low-pass filter of the gap between measured and kinematic pose (pose.source = 2)").min(0.0),
+    param("sampled.slope_margin", 1, &[], |_| d().sampled.slope_margin, "g in (0, 1]: in profile 0 the slope of the robust term of eq. (33) on joint j is at most g m_jj(q) / h").min(0.0).max(1.0),
 ];
