@@ -216,10 +216,38 @@ def test_state_holds_the_weights(at_5s: AtFiveSeconds) -> None:
     n_weights = 2 * 3 * 20412  # two arms, 3 joints, 3^6 + 3^9 RBF nodes
     assert len(data) > 8 * n_weights
     assert len(at_5s.data["plant"]) < 2000
-    # saved in the middle of a history of deferred weight updates (3 coefficients each), which the
-    # replay tests then restore
+    # the deferred weight updates not yet folded (3 coefficients each, at most 16 of them)
     pending_coefficients = u64(data, offsets(data, "controller")["scale_left"] + 8)
-    assert 0 < pending_coefficients and pending_coefficients % 3 == 0
+    assert pending_coefficients % 3 == 0 and pending_coefficients <= 3 * 16
+
+
+def pending_updates(data: bytes) -> int:
+    return u64(data, offsets(data, "controller")["scale_left"] + 8) // 3
+
+
+def test_state_saved_mid_history_replays_bit_identically() -> None:
+    """A controller state taken between two folds of the deferred weight updates (the first
+    communication point after 5 s where updates are pending) restores and replays bit for bit."""
+    loop = circle_loop()
+    try:
+        loop.start()
+        k = K_SAVE
+        loop.advance(k)
+        states = loop.get_states()
+        while pending_updates(loop.serialize(states)["controller"]) == 0:
+            assert k < K_SAVE + 32, "no pending weight update within 32 steps"
+            loop.free_states(states)
+            k += 1
+            loop.advance(k)
+            states = loop.get_states()
+        loop.advance(k + 200)
+        straight = loop.recorded(k, k + 200)
+        loop.set_states(states, k)
+        loop.advance(k + 200)
+        assert_bit_identical(straight, loop.recorded(k, k + 200))
+        loop.free_states(states)
+    finally:
+        loop.free()
 
 
 @pytest.mark.parametrize("target", ["instantiated", "initialized_otherwise"])
