@@ -312,7 +312,7 @@ fn main() {
     for k in 0..4000 {
         let t = k as f64 * h;
         let [xd, xd_dot, xd_ddot] = circle(t);
-        let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot };
+        let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot, ..Inputs::default() };
         let out = c.step(&inputs, t, h).unwrap();
         trajectory.push((t, inputs));
         s = plant.advance(&s, &[out.arms[0].tau, out.arms[1].tau], h);

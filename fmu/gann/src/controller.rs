@@ -1,6 +1,7 @@
 //! The bimanual GANN controller: one step of SPEC section 5 for both arms.
 
 use crate::funnel::{self, FunnelBounds};
+use crate::internal_force::{self, Tracking};
 use crate::params::{Mode, ParamError, Params, ARM_NAMES};
 use crate::rbf::{self, Factors, Rbf};
 use crate::robust;
@@ -40,6 +41,9 @@ pub struct Inputs {
     pub xd: Vector3<f64>,
     pub xd_dot: Vector3<f64>,
     pub xd_ddot: Vector3<f64>,
+    /// Measured grasp wrenches `(F_x, F_y, M_z)` of `[left, right]` (FMI
+    /// `left.f`, `right.f`); used only by the internal-force loop (docs/internal_force.md).
+    pub wrench: [Vector3<f64>; 2],
 }
 
 impl Default for Inputs {
@@ -50,6 +54,7 @@ impl Default for Inputs {
             xd: Vector3::zeros(),
             xd_dot: Vector3::zeros(),
             xd_ddot: Vector3::zeros(),
+            wrench: [Vector3::zeros(); 2],
         }
     }
 }
@@ -109,6 +114,10 @@ pub struct Outputs {
     /// `step` only: the error has just left the funnel (it was inside at the
     /// previous step). The FMU logs one warning per such entry.
     pub left_funnel_now: bool,
+    /// Internal-force loop (docs/internal_force.md): error `f̃ = ½ (F_1 − F_2) − f_d`
+    /// of the measured wrenches and the null-space correction `u` (both 0 when the loop is off).
+    pub force_error: Vector3<f64>,
+    pub force_correction: Vector3<f64>,
 }
 
 /// Why a step was refused. Nothing changed.
@@ -162,6 +171,10 @@ pub struct DynamicState {
     pub outside_funnel: bool,
     /// Squared column norms `‖Ŵ_ij‖²` (kept up to date without a pass over `Ŵ`).
     pub weight_norm_sq: [Vector3<f64>; 2],
+    /// Integrator `v` of the internal-force loop (docs/internal_force.md), N, N, N·m.
+    pub force_integral: Vector3<f64>,
+    /// Internal offset `δ_0` removed from the per-arm errors (docs/internal_force.md), m, m, rad.
+    pub squeeze_offset: Vector3<f64>,
 }
 
 /// GANN controller of both arms (SPEC section 5). The weights (2 × l × 3
@@ -181,6 +194,9 @@ pub struct Controller {
 #[derive(Clone, Copy)]
 struct ArmPre {
     j: nalgebra::Matrix3<f64>,
+    /// Transient control (15) this arm applies: `P` of the shared error, or of
+    /// its own error with per-arm tracking.
+    p: Vector3<f64>,
     factors: Factors,
     norm_s_sq: f64,
 }
@@ -202,6 +218,8 @@ impl Controller {
                 steps: 0,
                 outside_funnel: false,
                 weight_norm_sq: [Vector3::zeros(); 2],
+                force_integral: Vector3::zeros(),
+                squeeze_offset: Vector3::zeros(),
             },
         })
     }
@@ -327,10 +345,28 @@ impl Controller {
             }
             self.finish_arm(&mut out, &pre[i], i);
         }
+        if self.params.tracking == Tracking::PerArm {
+            let (d0, d0_dot) = self.squeeze_offset(&(out.arms[0].pose - out.arms[1].pose));
+            self.state.squeeze_offset = d0 + h * d0_dot;
+        }
+        if self.params.force.feedback {
+            self.state.force_integral = internal_force::integrate(&self.params.force, &self.state.force_integral, &out.force_error, h);
+        }
         out.left_funnel_now = out.outside_funnel && !self.state.outside_funnel;
         self.state.outside_funnel = out.outside_funnel;
         self.state.steps += 1;
         Ok(out)
+    }
+
+    /// `δ_0` and `δ̇_0` of per-arm tracking: `δ̇_0 = (δ − δ_0)/T_δ` with
+    /// `δ = p_1 − p_2`; `δ_0(0) = δ(0)`; `T_δ = 0` means `δ_0 ≡ 0`.
+    fn squeeze_offset(&self, delta: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let t = self.params.offset_time;
+        if t <= 0.0 {
+            return (Vector3::zeros(), Vector3::zeros());
+        }
+        let d0 = if self.state.steps == 0 { *delta } else { self.state.squeeze_offset };
+        (d0, (delta - d0) / t)
     }
 
     /// Everything up to the NN pass: kinematics, funnel, `P`, `σ`, `α`, `α̇`,
@@ -365,12 +401,23 @@ impl Controller {
         };
 
         let mut arms = [empty_arm(); 2];
-        let mut pre = [ArmPre { j: nalgebra::Matrix3::zeros(), factors: self.rbf.factors(&[0.0; 6], &[0.0; 9]), norm_s_sq: 0.0 }; 2];
+        let mut pre = [ArmPre { j: nalgebra::Matrix3::zeros(), p: Vector3::zeros(), factors: self.rbf.factors(&[0.0; 6], &[0.0; 9]), norm_s_sq: 0.0 }; 2];
         for i in 0..2 {
             let (q, qd) = (&inp.q[i], &inp.qd[i]);
             let (j, jd) = jac[i];
             // (19) and its analytic derivative.
             let pi: PseudoInverse = virtual_control::pseudo_inverse(&j, &jd);
+            // Per-arm tracking (docs/internal_force.md): arm i's own error in (15) and (19).
+            let (e, e_dot, p_arm) = match p.tracking {
+                Tracking::Shared => (e, e_dot, pv),
+                Tracking::PerArm => {
+                    let (d0, d0_dot) = self.squeeze_offset(&(pose[0] - pose[1]));
+                    let s = internal_force::arm_sign(i) * 0.5;
+                    let e_i = pose[i] - inp.xd - s * d0;
+                    let p_i = if transient { funnel::transient_control(&e_i, &funnel::xi(&e_i, &b), &b, p.xi_max) } else { Vector3::zeros() };
+                    (e_i, j * qd - inp.xd_dot - s * d0_dot, p_i)
+                }
+            };
             let (alpha, v) = virtual_control::alpha(&pi.pinv, &inp.xd_dot, &p.k1, &sigma, &e);
             let alpha_dot = virtual_control::alpha_dot(&pi, &v, &inp.xd_ddot, &p.k1, &sigma, &sigma_dot, &e, &e_dot);
             // (8)
@@ -392,11 +439,12 @@ impl Controller {
                 a.phi_b = robust::phi_b(&a.f_upper, &z, p.varpi);
                 // (24) factors of the two groups.
                 let factors = self.rbf.factors(&rbf::input_a(q, &alpha_dot), &rbf::input_b(q, qd, &alpha));
-                pre[i] = ArmPre { j, factors, norm_s_sq: self.rbf.regressor_norm_sq(&factors) };
+                pre[i] = ArmPre { j, p: p_arm, factors, norm_s_sq: self.rbf.regressor_norm_sq(&factors) };
             } else {
                 pre[i].j = j;
+                pre[i].p = p_arm;
             }
-            let finite = alpha.iter().chain(alpha_dot.iter()).chain(a.phi_b.iter()).all(|x| x.is_finite()) && m.is_finite();
+            let finite = alpha.iter().chain(alpha_dot.iter()).chain(a.phi_b.iter()).chain(p_arm.iter()).all(|x| x.is_finite()) && m.is_finite();
             if !finite {
                 return Err(StepError::Numerical { what: "the virtual control alpha or its derivative" });
             }
@@ -405,6 +453,12 @@ impl Controller {
             return Err(StepError::Numerical { what: "the tracking error or the transient control P" });
         }
         let outside_funnel = outside_axes.iter().any(|&o| o);
+        let (force_error, force_correction) = if p.force.feedback {
+            let error = internal_force::measured(&inp.wrench) - internal_force::desired([&p.arms[0].fd, &p.arms[1].fd]);
+            (error, internal_force::correction(&p.force, &self.state.force_integral, &error))
+        } else {
+            (Vector3::zeros(), Vector3::zeros())
+        };
         Ok((
             Outputs {
                 arms,
@@ -419,6 +473,8 @@ impl Controller {
                 outside_axes,
                 outside_funnel,
                 left_funnel_now: false,
+                force_error,
+                force_correction,
             },
             pre,
         ))
@@ -426,13 +482,17 @@ impl Controller {
 
     /// Control law (32) with saturation, once `F̂_i` is known:
     /// `τ_i = −K_2i z_i − J_iᵀ P − J_iᵀ f_di − M_i F̂_i − (1 − M_i) Φ^b_i`
-    /// (the last two terms only in mode gann).
+    /// (the last two terms only in mode gann), and with the internal-force loop
+    /// `∓ J_iᵀ u` (docs/internal_force.md).
     fn finish_arm(&self, out: &mut Outputs, pre: &ArmPre, i: usize) {
         let p = &self.params;
         let ap = &p.arms[i];
         let jt = pre.j.transpose();
         let a = &mut out.arms[i];
-        let mut tau = -ap.k2.component_mul(&a.z) - jt * out.p - jt * ap.fd;
+        let mut tau = -ap.k2.component_mul(&a.z) - jt * pre.p - jt * ap.fd;
+        if p.force.feedback {
+            tau -= internal_force::arm_sign(i) * (jt * out.force_correction);
+        }
         if p.mode == Mode::Gann {
             let m = a.switch_weight;
             tau -= m * a.f_hat + (1.0 - m) * a.phi_b;
@@ -490,7 +550,8 @@ fn check_inputs(inp: &Inputs, t: f64) -> Result<(), StepError> {
             }
         }
     }
-    for (name, v) in [("xd", &inp.xd), ("xd_dot", &inp.xd_dot), ("xd_ddot", &inp.xd_ddot)] {
+    let wrenches = [("left.f", &inp.wrench[0]), ("right.f", &inp.wrench[1])];
+    for (name, v) in [("xd", &inp.xd), ("xd_dot", &inp.xd_dot), ("xd_ddot", &inp.xd_ddot)].into_iter().chain(wrenches) {
         for k in 0..3 {
             if !v[k].is_finite() {
                 return bad(format!("{name}[{}]", k + 1), v[k]);

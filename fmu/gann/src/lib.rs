@@ -35,6 +35,7 @@
 
 pub mod controller;
 pub mod funnel;
+pub mod internal_force;
 pub mod params;
 pub mod rbf;
 pub mod robust;
@@ -43,4 +44,5 @@ pub mod virtual_control;
 
 pub use controller::{column_norm_sq, Arm, ArmOutputs, Controller, DynamicState, Inputs, Outputs, StepError};
 pub use params::{ArmParams, FunnelParams, Mode, NnParams, ParamError, Params, RobustParams, SwitchParams, ARM_NAMES};
+pub use internal_force::{ForceLoopParams, Tracking};
 pub use rbf::Rbf;

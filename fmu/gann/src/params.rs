@@ -2,6 +2,7 @@
 //! validation. Error messages name each parameter by its FMI variable name
 //! (docs/variables.md), so the FMU can report them verbatim.
 
+use crate::internal_force::{ForceLoopParams, Tracking};
 use kinematics::{baxter_left, baxter_right, PlanarArm, BAXTER_TORQUE_LIMIT};
 use nalgebra::Vector3;
 use std::fmt;
@@ -155,6 +156,13 @@ pub struct Params {
     pub xi_max: f64,
     /// `[left, right]`.
     pub arms: [ArmParams; 2],
+    /// Internal-force loop (docs/internal_force.md; off by default).
+    pub force: ForceLoopParams,
+    /// Shared or per-arm tracking error (docs/internal_force.md; shared by default).
+    pub tracking: Tracking,
+    /// Time constant `T_δ` of the internal offset `δ_0` removed from the per-arm
+    /// errors, s (FMI `tracking.offset_time`; 0: no offset; docs/internal_force.md).
+    pub offset_time: f64,
 }
 
 impl Default for Params {
@@ -191,6 +199,9 @@ impl Default for Params {
             tau_max: Vector3::from(BAXTER_TORQUE_LIMIT),
             xi_max: 0.999,
             arms: [arm(3.0, baxter_left()), arm(-3.0, baxter_right())],
+            force: ForceLoopParams::default(),
+            tracking: Tracking::Shared,
+            offset_time: 1.0,
         }
     }
 }
@@ -287,7 +298,10 @@ impl Params {
             each3(&format!("{name}.fd"), &arm.fd, finite)?;
             validate_kinematics(&arm.kinematics, name)?;
         }
-        Ok(())
+        if !(self.offset_time.is_finite() && self.offset_time >= 0.0) {
+            return Err(ParamError::new("tracking.offset_time", self.offset_time, "finite and >= 0"));
+        }
+        self.force.validate()
     }
 }
 

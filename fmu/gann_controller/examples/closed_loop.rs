@@ -26,7 +26,7 @@ fn main() {
         let xd = Vector3::new(0.65 + 0.1 * (w * t).sin(), 0.12 * (w * t).cos(), 0.0);
         let xd_dot = Vector3::new(0.1 * w * (w * t).cos(), -0.12 * w * (w * t).sin(), 0.0);
         let xd_ddot = Vector3::new(-0.1 * w * w * (w * t).sin(), -0.12 * w * w * (w * t).cos(), 0.0);
-        let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot };
+        let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot, ..Inputs::default() };
         let out = c.step(&inputs, t, h).unwrap();
         let e = pose(&s) - xd;
         if std::env::var_os("DIAG").is_some() && t > 1.5 {

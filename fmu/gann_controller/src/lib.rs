@@ -135,6 +135,7 @@ impl GannController {
             xd: vec3(values, l.xd),
             xd_dot: vec3(values, l.xd_dot),
             xd_ddot: vec3(values, l.xd_ddot),
+            wrench: [Vector3::zeros(); 2],
         }
     }
 
@@ -308,6 +309,8 @@ impl Model for GannController {
             steps,
             outside_funnel: outside,
             weight_norm_sq: [Vector3::new(n2[0], n2[1], n2[2]), Vector3::new(n2[3], n2[4], n2[5])],
+            force_integral: Vector3::zeros(),
+            squeeze_offset: Vector3::zeros(),
         };
         c.restore(state, |l, r| {
             l.copy_from_slice(&wl);

@@ -1,0 +1,122 @@
+//! Internal-force loop and per-arm tracking (docs/internal_force.md), two
+//! options on top of the paper's law (32), both off by default.
+//!
+//! * **Internal-force loop** (`force.feedback`): the measured grasp wrenches
+//!   `F_1`, `F_2` (inputs `left.f`, `right.f`) give the internal force
+//!   `f̄ = ½ (F_1 − F_2)` (5) (with `D_i = ½ I`), its error against
+//!   `f_d = ½ (f_d1 − f_d2)` is `f̃ = f̄ − f_d`, and a PI law with a clamped
+//!   integrator
+//!
+//!   `u = sat_L(v − K_F,P f̃)`,  `v̇ = −K_F,I f̃`,  `|v_k| ≤ L_k`,
+//!
+//!   adds the wrench pair `(u, −u)` to the commanded internal force, i.e.
+//!   `τ_1 −= J_1ᵀ u` and `τ_2 += J_2ᵀ u`. The pair lies in the null space of
+//!   the grasp map `G = [I I]` (the two pose-conjugate wrenches sum to the
+//!   net force on the object), so it does not accelerate the object; in the
+//!   Lyapunov derivative (36) it adds `−(J_1 z_1 − J_2 z_2)ᵀ u`, zero under
+//!   the rigid grasp of Assumption 1 and bounded by `|u| ≤ L` otherwise.
+//! * **Per-arm tracking** (`tracking = 1`): each arm's virtual control (19)
+//!   and transient control (15) use its own error `e_i = p_i(q_i) − x_d`,
+//!   minus its share `±½ δ_0` of a slow average of the internal offset
+//!   `δ = p_1 − p_2` (`δ̇_0 = (δ − δ_0)/T_δ`), instead of the shared
+//!   `e = x̂ − x_d`: the arms track each other's pose at the fast time scales
+//!   and leave the steady grasp deflection, which carries the squeeze, to the
+//!   force loop.
+
+use crate::params::ParamError;
+use nalgebra::Vector3;
+
+/// Which pose error each arm tracks (FMI Integer `tracking`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Tracking {
+    /// Both arms use `e = x̂ − x_d`, `x̂ = ½ (p_1 + p_2)` (the paper's choice, docs/model.md §5).
+    #[default]
+    Shared = 0,
+    /// Arm `i` uses `e_i = p_i(q_i) − x_d`.
+    PerArm = 1,
+}
+
+impl Tracking {
+    /// The FMI Integer `tracking` (0 shared, 1 per arm).
+    pub fn from_index(index: i64) -> Result<Tracking, ParamError> {
+        match index {
+            0 => Ok(Tracking::Shared),
+            1 => Ok(Tracking::PerArm),
+            _ => Err(ParamError::new("tracking", index as f64, "0 (shared estimate) or 1 (per arm)")),
+        }
+    }
+
+    pub fn index(self) -> i64 {
+        self as i64
+    }
+}
+
+/// Gains of the internal-force loop; components are (x, y, moment) in the
+/// pose-conjugate coordinates of the object (docs/model.md §1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForceLoopParams {
+    /// Loop on (FMI Boolean `force.feedback`); off: law (32) unchanged.
+    pub feedback: bool,
+    /// Proportional gain `K_F,P`, N/N (FMI `force.kp`, ≥ 0).
+    pub kp: Vector3<f64>,
+    /// Integral gain `K_F,I`, 1/s (FMI `force.ki`, ≥ 0).
+    pub ki: Vector3<f64>,
+    /// Bound `L` of the integrator and of the correction `u`, N, N, N·m (FMI `force.limit`, > 0).
+    pub limit: Vector3<f64>,
+}
+
+impl Default for ForceLoopParams {
+    fn default() -> Self {
+        ForceLoopParams {
+            feedback: false,
+            kp: Vector3::new(8.0, 8.0, 8.0),
+            ki: Vector3::new(160.0, 160.0, 160.0),
+            limit: Vector3::new(20.0, 20.0, 5.0),
+        }
+    }
+}
+
+impl ForceLoopParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for k in 0..3 {
+            let name = |p: &str| format!("force.{p}[{}]", k + 1);
+            if !(self.kp[k].is_finite() && self.kp[k] >= 0.0) {
+                return Err(ParamError::new(name("kp"), self.kp[k], "finite and >= 0"));
+            }
+            if !(self.ki[k].is_finite() && self.ki[k] >= 0.0) {
+                return Err(ParamError::new(name("ki"), self.ki[k], "finite and >= 0"));
+            }
+            if !(self.limit[k].is_finite() && self.limit[k] > 0.0) {
+                return Err(ParamError::new(name("limit"), self.limit[k], "finite and > 0"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Measured internal force `f̄ = ½ (F_1 − F_2)` of (5) with `D_1 = D_2 = ½ I`.
+/// The same formula holds for the two grasp wrenches and for the plant's
+/// outputs `f_1`, `f_2 = −f_1`.
+pub fn measured(wrench: &[Vector3<f64>; 2]) -> Vector3<f64> {
+    0.5 * (wrench[0] - wrench[1])
+}
+
+/// Desired internal force `f_d = ½ (f_d1 − f_d2)` (`= f_d1` when `f_d2 = −f_d1`).
+pub fn desired(fd: [&Vector3<f64>; 2]) -> Vector3<f64> {
+    0.5 * (fd[0] - fd[1])
+}
+
+/// Correction `u = sat_L(v − K_F,P f̃)` for the integrator state `v`.
+pub fn correction(p: &ForceLoopParams, v: &Vector3<f64>, error: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::from_fn(|k, _| (v[k] - p.kp[k] * error[k]).clamp(-p.limit[k], p.limit[k]))
+}
+
+/// Integrator after one explicit-Euler step `h` of `v̇ = −K_F,I f̃`, clamped to `±L`.
+pub fn integrate(p: &ForceLoopParams, v: &Vector3<f64>, error: &Vector3<f64>, h: f64) -> Vector3<f64> {
+    Vector3::from_fn(|k, _| (v[k] - h * p.ki[k] * error[k]).clamp(-p.limit[k], p.limit[k]))
+}
+
+/// Sign of arm `i`'s share of the null-space pair `(u, −u)`.
+pub fn arm_sign(i: usize) -> f64 {
+    if i == 0 { 1.0 } else { -1.0 }
+}
