@@ -107,6 +107,15 @@ SYMBOLS = {
     "GannController:kin.{arm}.link3": "p_{i}(q_{i}), eq. (1)",
     "GannController:kin.{arm}.grasp": "p_{i}(q_{i}), eq. (1)",
     "GannController:kin.{arm}.grip_heading": "p_{i}(q_{i}), eq. (1)",
+    # Internal-force loop and per-arm tracking (docs/internal_force.md)
+    "GannController:{arm}.f": "F_oe,{i} (measured), eq. (5)",
+    "GannController:force.correction": "u (internal-force loop)",
+    "GannController:force.feedback": "-",
+    "GannController:force.kp": "K_F,P",
+    "GannController:force.ki": "K_F,I",
+    "GannController:force.limit": "L",
+    "GannController:tracking": "e or e_{i}, eq. (8)",
+    "GannController:tracking.offset_time": "T_δ",
 }
 ARMS = {"left": "1", "right": "2"}
 CAUSALITIES = ("input", "output", "parameter")

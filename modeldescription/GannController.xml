@@ -13,6 +13,7 @@
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Why a call returned fmi2Error or fmi2Fatal (always reported)"/>
@@ -452,6 +453,69 @@
     <ScalarVariable name="kin.right.grip_heading" valueReference="142" description="right gripper heading minus object heading" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" start="1.5707963267948966"/>
     </ScalarVariable>
+    <ScalarVariable name="left.f[1]" valueReference="143" description="Measured grasp wrench of the left arm, x (pose-conjugate: force at the object origin, moment about z): F_oe,1 of a wrist sensor, or the plant&apos;s internal force f_1; used only when force.feedback is true" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.f[2]" valueReference="144" description="Measured grasp wrench of the left arm, y (pose-conjugate: force at the object origin, moment about z): F_oe,1 of a wrist sensor, or the plant&apos;s internal force f_1; used only when force.feedback is true" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.f[3]" valueReference="145" description="Measured grasp wrench of the left arm, moment (pose-conjugate: force at the object origin, moment about z): F_oe,1 of a wrist sensor, or the plant&apos;s internal force f_1; used only when force.feedback is true" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.f[1]" valueReference="146" description="Measured grasp wrench of the right arm, x (pose-conjugate: force at the object origin, moment about z): F_oe,2 of a wrist sensor, or the plant&apos;s internal force f_2; used only when force.feedback is true" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.f[2]" valueReference="147" description="Measured grasp wrench of the right arm, y (pose-conjugate: force at the object origin, moment about z): F_oe,2 of a wrist sensor, or the plant&apos;s internal force f_2; used only when force.feedback is true" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.f[3]" valueReference="148" description="Measured grasp wrench of the right arm, moment (pose-conjugate: force at the object origin, moment about z): F_oe,2 of a wrist sensor, or the plant&apos;s internal force f_2; used only when force.feedback is true" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.correction[1]" valueReference="149" description="Internal-force loop correction u, x: the left arm adds -J_1^T u, the right arm +J_2^T u to eq. (32) (0 when force.feedback is false)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.correction[2]" valueReference="150" description="Internal-force loop correction u, y: the left arm adds -J_1^T u, the right arm +J_2^T u to eq. (32) (0 when force.feedback is false)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.correction[3]" valueReference="151" description="Internal-force loop correction u, moment: the left arm adds -J_1^T u, the right arm +J_2^T u to eq. (32) (0 when force.feedback is false)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.feedback" valueReference="152" description="Internal-force loop on: PI law on f~ = (left.f - right.f)/2 - (f_d1 - f_d2)/2, applied in the null space of the grasp map (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.kp[1]" valueReference="153" description="Proportional gain K_F,P of the internal-force loop, x (N/N, &gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="8"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.kp[2]" valueReference="154" description="Proportional gain K_F,P of the internal-force loop, y (N/N, &gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="8"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.kp[3]" valueReference="155" description="Proportional gain K_F,P of the internal-force loop, moment (N/N, &gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="8"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.ki[1]" valueReference="156" description="Integral gain K_F,I of the internal-force loop, x (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="160"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.ki[2]" valueReference="157" description="Integral gain K_F,I of the internal-force loop, y (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="160"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.ki[3]" valueReference="158" description="Integral gain K_F,I of the internal-force loop, moment (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="160"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.limit[1]" valueReference="159" description="Bound L of the integrator and of the correction u of the internal-force loop, x (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0" start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.limit[2]" valueReference="160" description="Bound L of the integrator and of the correction u of the internal-force loop, y (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0" start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.limit[3]" valueReference="161" description="Bound L of the integrator and of the correction u of the internal-force loop, moment (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tracking" valueReference="162" description="Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tracking.offset_time" valueReference="163" description="Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="1"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -491,6 +555,9 @@
       <Unknown index="55" dependencies=""/>
       <Unknown index="56" dependencies=""/>
       <Unknown index="57" dependencies=""/>
+      <Unknown index="150" dependencies=""/>
+      <Unknown index="151" dependencies=""/>
+      <Unknown index="152" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="22"/>
@@ -529,6 +596,9 @@
       <Unknown index="55"/>
       <Unknown index="56"/>
       <Unknown index="57"/>
+      <Unknown index="150"/>
+      <Unknown index="151"/>
+      <Unknown index="152"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

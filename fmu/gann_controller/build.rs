@@ -17,7 +17,7 @@ mod layout;
 mod builder;
 
 use builder::Var;
-use layout::{KinLayout, Layout};
+use layout::{ForceLayout, KinLayout, Layout};
 use std::fmt::Write;
 
 fn num(x: f64, what: &str) -> String {
@@ -53,6 +53,14 @@ fn kin_layout(k: &KinLayout) -> String {
     )
 }
 
+fn force_layout(f: &ForceLayout) -> String {
+    let ForceLayout { wrench, correction, feedback, kp, ki, limit, tracking, offset_time } = f;
+    format!(
+        "crate::layout::ForceLayout {{ wrench: {wrench:?}, correction: {correction}, feedback: {feedback}, kp: {kp}, \
+         ki: {ki}, limit: {limit}, tracking: {tracking}, offset_time: {offset_time} }}"
+    )
+}
+
 /// `Layout { ... }` with `parameters`; the destructuring is exhaustive, so a
 /// new field of `Layout` must be written here too.
 fn write_layout(out: &mut String, l: &Layout, parameters: &[usize]) {
@@ -60,7 +68,7 @@ fn write_layout(out: &mut String, l: &Layout, parameters: &[usize]) {
         q, qd, xd, xd_dot, xd_ddot, tau, e, bound_lower, bound_upper, xi, xhat, switch_weight, weight_norm,
         outside_funnel, saturated, outside_nn_domain, near_singular, mode, k1, k2, rho0, rho_inf, a, beta1, beta2,
         k_a, theta, gamma, varpi, fd, nn_centres, nn_q_min, nn_q_max, nn_v_max, nn_width_scale, d1_scale, d2_scale,
-        omega, c0, c1, c2, tau_max, xi_max, kin, parameters: _,
+        omega, c0, c1, c2, tau_max, xi_max, kin, force, parameters: _,
     } = l;
     macro_rules! fields {
         ($($f:ident),* $(,)?) => {
@@ -75,6 +83,7 @@ fn write_layout(out: &mut String, l: &Layout, parameters: &[usize]) {
         omega, c0, c1, c2, tau_max, xi_max,
     );
     writeln!(out, "    kin: [{}, {}],", kin_layout(&kin[0]), kin_layout(&kin[1])).unwrap();
+    writeln!(out, "    force: {},", force_layout(force)).unwrap();
     writeln!(out, "    parameters: &PARAMETERS,\n}};").unwrap();
     writeln!(out, "\n/// All parameter value references, in table order.").unwrap();
     writeln!(out, "pub static PARAMETERS: [usize; {}] = {parameters:?};", parameters.len()).unwrap();

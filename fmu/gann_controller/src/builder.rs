@@ -12,7 +12,7 @@
 //! `baxter_right`). The crate's unit tests also include this file, to check
 //! that the statics equal a fresh build.
 
-use crate::layout::{KinLayout, Layout};
+use crate::layout::{ForceLayout, KinLayout, Layout};
 use fmi2::{Causality, VarType};
 use gann::Params;
 use kinematics::PlanarArm;
@@ -228,7 +228,8 @@ pub fn build() -> Table {
         kin[i].grip_heading = b.real(&format!("{p}.grip_heading"), Parameter, k.grip_heading, "rad", None,
             &format!("{arm} gripper heading minus object heading"));
     }
-    let parameters: Vec<usize> = (p0..b.vars.len()).collect();
+    let mut parameters: Vec<usize> = (p0..b.vars.len()).collect();
+    let force = force_variables(&mut b, &d, &mut parameters);
     let layout = Layout {
         q,
         qd,
@@ -274,7 +275,41 @@ pub fn build() -> Table {
         tau_max,
         xi_max,
         kin,
+        force,
         parameters: &[], // see `Table::parameters`
     };
     Table { vars: b.vars, layout, parameters }
+}
+
+/// The variables of the internal-force loop and per-arm tracking
+/// (docs/internal_force.md), after the paper's; their parameters are appended to `parameters`.
+fn force_variables(b: &mut Builder, d: &Params, parameters: &mut Vec<usize>) -> ForceLayout {
+    use Causality::{Input, Output, Parameter};
+    let force_units: &[&'static str] = &["N", "N", "N.m"];
+    let components = ["x", "y", "moment"];
+    let mut wrench = [0; 2];
+    for i in 0..2 {
+        let (arm, n) = (ARM[i], ARM_NO[i]);
+        wrench[i] = b.vector(&format!("{arm}.f"), Input, &[0.0; 3], force_units, &components, None, &format!(
+            "Measured grasp wrench of the {arm} arm, {{c}} (pose-conjugate: force at the object origin, moment about z): F_oe,{n} of a wrist sensor, or the plant's internal force f_{n}; used only when force.feedback is true"));
+    }
+    let correction = b.vector("force.correction", Output, &[0.0; 3], force_units, &components, None,
+        "Internal-force loop correction u, {c}: the left arm adds -J_1^T u, the right arm +J_2^T u to eq. (32) (0 when force.feedback is false)");
+    let f = &d.force;
+    let p0 = b.vars.len();
+    let feedback = b.boolean("force.feedback", Parameter,
+        "Internal-force loop on: PI law on f~ = (left.f - right.f)/2 - (f_d1 - f_d2)/2, applied in the null space of the grasp map (docs/internal_force.md)");
+    b.vars[feedback].start = if f.feedback { 1.0 } else { 0.0 };
+    let kp = b.vector("force.kp", Parameter, f.kp.as_slice(), &[""], &components, POS,
+        "Proportional gain K_F,P of the internal-force loop, {c} (N/N, >= 0)");
+    let ki = b.vector("force.ki", Parameter, f.ki.as_slice(), &["1/s"], &components, POS,
+        "Integral gain K_F,I of the internal-force loop, {c} (>= 0)");
+    let limit = b.vector("force.limit", Parameter, f.limit.as_slice(), force_units, &components, POS,
+        "Bound L of the integrator and of the correction u of the internal-force loop, {c} (> 0)");
+    let tracking = b.integer("tracking", d.tracking.index() as f64, 0.0, 1.0,
+        "Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)");
+    let offset_time = b.real("tracking.offset_time", Parameter, d.offset_time, "s", POS,
+        "Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)");
+    parameters.extend(p0..b.vars.len());
+    ForceLayout { wrench, correction, feedback, kp, ki, limit, tracking, offset_time }
 }

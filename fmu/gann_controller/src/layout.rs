@@ -17,6 +17,23 @@ pub struct KinLayout {
     pub grip_heading: usize,
 }
 
+/// Value references of the internal-force loop and per-arm tracking
+/// (docs/internal_force.md), appended after the paper's variables.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ForceLayout {
+    /// Inputs `left.f[1..3]`, `right.f[1..3]`.
+    pub wrench: [usize; 2],
+    /// Output `force.correction[1..3]`.
+    pub correction: usize,
+    // Parameters
+    pub feedback: usize,
+    pub kp: usize,
+    pub ki: usize,
+    pub limit: usize,
+    pub tracking: usize,
+    pub offset_time: usize,
+}
+
 /// Value reference of the first component of every variable group;
 /// `[usize; 2]` fields are `[left, right]`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -68,6 +85,7 @@ pub struct Layout {
     pub tau_max: usize,
     pub xi_max: usize,
     pub kin: [KinLayout; 2],
+    pub force: ForceLayout,
     /// All parameter value references, in table order.
     pub parameters: &'static [usize],
 }

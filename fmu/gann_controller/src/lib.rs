@@ -34,10 +34,10 @@ mod variables;
 
 use fmi2::bytes::{Reader, Writer};
 use fmi2::{Log, LogLevel, Model, Unit, Variable};
-use gann::{Arm, Controller, DynamicState, Inputs, Mode, Outputs, Params, StepError};
+use gann::{Arm, Controller, DynamicState, Inputs, Mode, Outputs, Params, StepError, Tracking};
 use kinematics::{baxter_left, baxter_right};
 use nalgebra::{Vector2, Vector3};
-pub use layout::{KinLayout, Layout};
+pub use layout::{ForceLayout, KinLayout, Layout};
 pub use variables::{layout, variables, UNITS};
 
 /// The model behind the FMU: the controller exists after initialization.
@@ -46,7 +46,7 @@ pub struct GannController {
 }
 
 /// Version of the model part of the serialized FMU state.
-const STATE_VERSION: u32 = 1;
+const STATE_VERSION: u32 = 2;
 
 fn vec3(values: &[f64], first: usize) -> Vector3<f64> {
     Vector3::new(values[first], values[first + 1], values[first + 2])
@@ -124,6 +124,14 @@ impl GannController {
             kin.grip_heading = values[k.grip_heading];
             a.kinematics = kin;
         }
+        // Internal-force loop and per-arm tracking (docs/internal_force.md).
+        let f = &l.force;
+        p.force.feedback = values[f.feedback] != 0.0;
+        p.force.kp = vec3(values, f.kp);
+        p.force.ki = vec3(values, f.ki);
+        p.force.limit = vec3(values, f.limit);
+        p.tracking = Tracking::from_index(integer(values, f.tracking)?).map_err(|e| e.to_string())?;
+        p.offset_time = values[f.offset_time];
         Ok(p)
     }
 
@@ -135,7 +143,7 @@ impl GannController {
             xd: vec3(values, l.xd),
             xd_dot: vec3(values, l.xd_dot),
             xd_ddot: vec3(values, l.xd_ddot),
-            wrench: [Vector3::zeros(); 2],
+            wrench: [vec3(values, l.force.wrench[0]), vec3(values, l.force.wrench[1])],
         }
     }
 
@@ -156,6 +164,7 @@ impl GannController {
         put3(values, l.xi, &o.xi);
         put3(values, l.xhat, &o.xhat);
         values[l.outside_funnel] = flag(o.outside_funnel);
+        put3(values, l.force.correction, &o.force_correction);
     }
 
     /// The controller (after initialization).
@@ -226,7 +235,8 @@ impl Model for GannController {
     /// Layout: version (u32), has-controller flag (u32); then, with a
     /// controller: the parameter values (f64s, table order), start time,
     /// step count (u64), funnel flag (u32), squared weight norms (f64s, 6),
-    /// left and right weights (f64s each).
+    /// left and right weights (f64s each), the internal-force integrator and
+    /// the per-arm offset `δ_0` (f64s, 6).
     fn serialize(&self, out: &mut Vec<u8>) {
         let mut w = Writer(out);
         w.put_u32(STATE_VERSION);
@@ -247,6 +257,7 @@ impl Model for GannController {
         w.put_f64s(&n2);
         w.put_f64s(c.weights(Arm::Left));
         w.put_f64s(c.weights(Arm::Right));
+        w.put_f64s(&[s.force_integral.as_slice(), s.squeeze_offset.as_slice()].concat());
     }
 
     fn deserialize(&mut self, bytes: &[u8]) -> Result<(), String> {
@@ -285,7 +296,11 @@ impl Model for GannController {
         let n2 = r.get_f64s()?;
         let wl = r.get_f64s()?;
         let wr = r.get_f64s()?;
+        let force = r.get_f64s()?;
         r.finish()?;
+        if force.len() != 6 {
+            return Err(bad(format!("{} internal-force loop states, expected 6", force.len())));
+        }
         if n2.len() != 6 {
             return Err(bad(format!("{} weight norms, expected 6", n2.len())));
         }
@@ -294,7 +309,7 @@ impl Model for GannController {
         if wl.len() != n || wr.len() != n {
             return Err(bad(format!("weight matrices of {} and {} entries, expected {n}", wl.len(), wr.len())));
         }
-        if !(start_time.is_finite() && n2.iter().chain(&wl).chain(&wr).all(|x| x.is_finite())) {
+        if !(start_time.is_finite() && n2.iter().chain(&wl).chain(&wr).chain(&force).all(|x| x.is_finite())) {
             return Err(bad("non-finite numbers".into()));
         }
         // Everything is valid. Reuse the current controller when it was built
@@ -309,8 +324,8 @@ impl Model for GannController {
             steps,
             outside_funnel: outside,
             weight_norm_sq: [Vector3::new(n2[0], n2[1], n2[2]), Vector3::new(n2[3], n2[4], n2[5])],
-            force_integral: Vector3::zeros(),
-            squeeze_offset: Vector3::zeros(),
+            force_integral: Vector3::new(force[0], force[1], force[2]),
+            squeeze_offset: Vector3::new(force[3], force[4], force[5]),
         };
         c.restore(state, |l, r| {
             l.copy_from_slice(&wl);
@@ -362,6 +377,13 @@ pub fn params_into(p: &Params, values: &mut [f64]) {
         values[k.grasp..k.grasp + 2].copy_from_slice(a.kinematics.grasp_point.as_slice());
         values[k.grip_heading] = a.kinematics.grip_heading;
     }
+    let f = &l.force;
+    values[f.feedback] = flag(p.force.feedback);
+    put3(values, f.kp, &p.force.kp);
+    put3(values, f.ki, &p.force.ki);
+    put3(values, f.limit, &p.force.limit);
+    values[f.tracking] = p.tracking.index() as f64;
+    values[f.offset_time] = p.offset_time;
 }
 
 fmi2::export_fmi2!(GannController);

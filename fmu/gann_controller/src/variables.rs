@@ -12,7 +12,7 @@
 use crate::layout::Layout;
 use fmi2::{Unit, Variable};
 
-pub static UNITS: [Unit; 11] = [
+pub static UNITS: [Unit; 12] = [
     Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0 },
     Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1 },
     Unit { name: "m/s", kg: 0, m: 1, s: -1, rad: 0 },
@@ -24,6 +24,7 @@ pub static UNITS: [Unit; 11] = [
     Unit { name: "N", kg: 1, m: 1, s: -2, rad: 0 },
     Unit { name: "N.m", kg: 1, m: 2, s: -2, rad: 0 },
     Unit { name: "N.m.s/rad", kg: 1, m: 2, s: -1, rad: -1 },
+    Unit { name: "s", kg: 0, m: 0, s: 1, rad: 0 },
 ];
 
 // `pub static VARIABLES: [fmi2::Variable; N]` and `pub static LAYOUT: Layout`,

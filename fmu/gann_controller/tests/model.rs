@@ -70,6 +70,8 @@ fn variable_names_follow_the_contract() {
         for b in ["switch_weight", "saturated", "outside_nn_domain", "Theta", "gamma"] {
             expected.push(format!("{arm}.{b}"));
         }
+        // Internal-force loop (docs/internal_force.md).
+        expected.extend(idx(&format!("{arm}.f"), 3));
         for b in ["base", "link1", "link2", "link3", "grasp"] {
             expected.extend(idx(&format!("kin.{arm}.{b}"), 2));
         }
@@ -77,12 +79,13 @@ fn variable_names_follow_the_contract() {
         expected.push(format!("kin.{arm}.grip_heading"));
     }
     for b in ["xd", "xd_dot", "xd_ddot", "e", "bound_lower", "bound_upper", "xi", "xhat", "K1", "rho0", "rho_inf", "a",
-        "beta1", "beta2", "nn.q_min", "nn.q_max", "fU.c0", "fU.c1", "fU.c2", "tau_max"]
+        "beta1", "beta2", "nn.q_min", "nn.q_max", "fU.c0", "fU.c1", "fU.c2", "tau_max", "force.kp", "force.ki",
+        "force.limit", "force.correction"]
     {
         expected.extend(idx(b, 3));
     }
     for b in ["outside_funnel", "mode", "k_a", "varpi", "nn.centres", "nn.v_max", "nn.width_scale", "switch.d1_scale",
-        "switch.d2_scale", "switch.omega", "xi_max"]
+        "switch.d2_scale", "switch.omega", "xi_max", "force.feedback", "tracking", "tracking.offset_time"]
     {
         expected.push(b.to_string());
     }
@@ -100,8 +103,10 @@ fn variable_names_follow_the_contract() {
     assert_eq!(ty("mode"), VarType::Integer);
     assert_eq!(ty("nn.centres"), VarType::Integer);
     assert_eq!(ty("left.saturated"), VarType::Boolean);
+    assert_eq!(ty("force.feedback"), VarType::Boolean);
+    assert_eq!(ty("tracking"), VarType::Integer);
     let input_count = variables().iter().filter(|v| v.causality == Causality::Input).count();
-    assert_eq!(input_count, 21);
+    assert_eq!(input_count, 27);
 }
 
 #[test]
