@@ -1,4 +1,4 @@
-"""`python -m bench <command>`: package, circle, global, steps, timing, oracle-ratio, container, soak, vartable."""
+"""`python -m bench <command>`: package, circle, internal-force, global, steps, timing, oracle-ratio, container, soak, vartable."""
 
 from __future__ import annotations
 
@@ -52,6 +52,18 @@ def cmd_circle(args: argparse.Namespace) -> None:
         paths += [figures.fig8_torques_forces(results, out / "fig8_torques_forces.png"),
                   figures.fig9_joints_weights(results, out / "fig9_joints_weights.png")]
     print("wrote", ", ".join(str(p) for p in [out / "summary.md", out / "summary.csv", *paths]))
+
+
+def cmd_internal_force(args: argparse.Namespace) -> None:
+    """Feed-forward squeeze against the internal-force loop, shared and per-arm tracking, two plants; Fig. 8."""
+    from . import internal_force
+
+    args.out.mkdir(parents=True, exist_ok=True)
+    rows, runs = internal_force.study(run_with_bar, args.duration)
+    text = internal_force.report(rows, args.duration)
+    print(text)
+    (args.out / "internal_force.md").write_text(text)
+    print("wrote", args.out / "internal_force.md", figures.fig8_internal_force(runs, args.out / "fig8_internal_force.png"))
 
 
 def cmd_global(args: argparse.Namespace) -> None:
@@ -126,6 +138,7 @@ def main(argv: list[str] | None = None) -> None:
     p = command("circle", "circle task with gann, u1, u2: results, summary, figures")
     p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
     p.add_argument("--modes", nargs="+", choices=list(MODES), default=list(MODES))
+    command("internal-force", "internal-force loop and per-arm tracking against the feed-forward squeeze, Fig. 8")
     p = command("global", "global-stability scenario (start outside the NN domain)", duration=10.0)
     p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
     p = command("steps", "communication-step study of the gann circle task")
@@ -164,4 +177,4 @@ def main(argv: list[str] | None = None) -> None:
         else:
             print("wrote", vartable.main(args.out))
     else:
-        {"circle": cmd_circle, "global": cmd_global, "steps": cmd_steps, "timing": cmd_timing}[args.command](args)
+        {"circle": cmd_circle, "internal-force": cmd_internal_force, "global": cmd_global, "steps": cmd_steps, "timing": cmd_timing}[args.command](args)

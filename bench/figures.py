@@ -105,6 +105,33 @@ def fig8_torques_forces(results: Mapping[str, Result], path: Path, mode: str = "
     return _save(fig, path)
 
 
+def fig8_internal_force(runs: Mapping[str, Result], path: Path, zoom_from: float = 15.0) -> Path:
+    """Internal force f_1 of the plant against f_d1 for each controller variant (docs/internal_force.md);
+    right column from `zoom_from`."""
+    labels = ("f_1,x (N)", "f_1,y (N)", "m_1,z (N·m)")
+    colours = ("tab:orange", "tab:blue", "tab:green", "tab:purple")
+    fig, axes = plt.subplots(3, 2, figsize=(15, 9), sharex="col", constrained_layout=True,
+                             gridspec_kw={"width_ratios": [1, 2]})
+    for col in range(2):
+        for (name, r), colour in zip(runs.items(), colours):
+            sel = r.time >= (zoom_from if col else 0.0)
+            f = r.stack("plant.left.f[{}]")[sel]
+            for k in range(3):
+                axes[k, col].plot(r.time[sel], f[:, k], color=colour, lw=0.8, label=name)
+        r = next(iter(runs.values()))
+        fd = [r.parameters[f"controller.left.fd[{k + 1}]"] for k in range(3)]
+        for k in range(3):
+            axes[k, col].axhline(fd[k], color="k", ls="--", lw=1.0, label="f_d1")
+            axes[k, col].set(ylabel=labels[k], title=f"({'abc'[k]}) internal force f_1 against f_d1"
+                             + (f", t ≥ {zoom_from:g} s" if col else ""))
+        axes[2, col].set(xlabel="t (s)")
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+    for ax in axes[:, 1]:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    return _save(fig, path)
+
+
 def fig9_joints_weights(results: Mapping[str, Result], path: Path, mode: str = "gann") -> Path:
     """Joint angles q_ij and NN weight norms ||W_ij||."""
     r = results[mode]
