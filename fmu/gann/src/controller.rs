@@ -118,6 +118,8 @@ pub struct Outputs {
     /// of the measured wrenches and the null-space correction `u` (both 0 when the loop is off).
     pub force_error: Vector3<f64>,
     pub force_correction: Vector3<f64>,
+    /// Gate `M̲` of the loop: `min(M_1, M_2)` of (30) in mode gann, 1 in u1/u2 (0 when the loop is off).
+    pub force_gate: f64,
 }
 
 /// Why a step was refused. Nothing changed.
@@ -350,7 +352,8 @@ impl Controller {
             self.state.squeeze_offset = d0 + h * d0_dot;
         }
         if self.params.force.feedback {
-            self.state.force_integral = internal_force::integrate(&self.params.force, &self.state.force_integral, &out.force_error, h);
+            let rate_step = out.force_gate * h;
+            self.state.force_integral = internal_force::integrate(&self.params.force, &self.state.force_integral, &out.force_error, rate_step);
         }
         out.left_funnel_now = out.outside_funnel && !self.state.outside_funnel;
         self.state.outside_funnel = out.outside_funnel;
@@ -453,11 +456,12 @@ impl Controller {
             return Err(StepError::Numerical { what: "the tracking error or the transient control P" });
         }
         let outside_funnel = outside_axes.iter().any(|&o| o);
-        let (force_error, force_correction) = if p.force.feedback {
+        let (force_error, force_correction, force_gate) = if p.force.feedback {
             let error = internal_force::measured(&inp.wrench) - internal_force::desired([&p.arms[0].fd, &p.arms[1].fd]);
-            (error, internal_force::correction(&p.force, &self.state.force_integral, &error))
+            let gate = if p.mode.uses_network() { arms[0].switch_weight.min(arms[1].switch_weight) } else { 1.0 };
+            (error, gate * internal_force::correction(&p.force, &self.state.force_integral, &error), gate)
         } else {
-            (Vector3::zeros(), Vector3::zeros())
+            (Vector3::zeros(), Vector3::zeros(), 0.0)
         };
         Ok((
             Outputs {
@@ -475,6 +479,7 @@ impl Controller {
                 left_funnel_now: false,
                 force_error,
                 force_correction,
+                force_gate,
             },
             pre,
         ))

@@ -7,8 +7,10 @@
 //!   `f_d = ½ (f_d1 − f_d2)` is `f̃ = f̄ − f_d`, and a PI law with a clamped
 //!   integrator
 //!
-//!   `u = sat_L(v − K_F,P f̃)`,  `v̇ = −K_F,I f̃`,  `|v_k| ≤ L_k`,
+//!   `u = M̲ sat_L(v − K_F,P f̃)`,  `v̇ = −M̲ K_F,I f̃`,  `|v_k| ≤ L_k`,
 //!
+//!   gated by `M̲ = min(M_1, M_2)` of the switching (30) in mode gann (1 in
+//!   u1/u2): outside the NN region the robust term (33) acts alone,
 //!   adds the wrench pair `(u, −u)` to the commanded internal force, i.e.
 //!   `τ_1 −= J_1ᵀ u` and `τ_2 += J_2ᵀ u`. The pair lies in the null space of
 //!   the grasp map `G = [I I]` (the two pose-conjugate wrenches sum to the
@@ -111,7 +113,8 @@ pub fn correction(p: &ForceLoopParams, v: &Vector3<f64>, error: &Vector3<f64>) -
     Vector3::from_fn(|k, _| (v[k] - p.kp[k] * error[k]).clamp(-p.limit[k], p.limit[k]))
 }
 
-/// Integrator after one explicit-Euler step `h` of `v̇ = −K_F,I f̃`, clamped to `±L`.
+/// Integrator after one explicit-Euler step `h` of `v̇ = −K_F,I f̃`, clamped to
+/// `±L` (the gate `M̲` of the law enters as `h = M̲ × step`).
 pub fn integrate(p: &ForceLoopParams, v: &Vector3<f64>, error: &Vector3<f64>, h: f64) -> Vector3<f64> {
     Vector3::from_fn(|k, _| (v[k] - h * p.ki[k] * error[k]).clamp(-p.limit[k], p.limit[k]))
 }

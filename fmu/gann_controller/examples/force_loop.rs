@@ -49,7 +49,7 @@ fn main() {
         let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot, wrench: [f1, -f1] };
         let out = c.step(&inputs, t, h).unwrap();
         let e = pose(&s) - xd;
-        if arg.contains_key("trace") && k % 1000 == 0 {
+        if arg.contains_key("trace") && k % (get("trace", 1000.0) as usize) == 0 {
             println!("t={t:4.1} u=({:+.2}, {:+.2}, {:+.3}) f1-fd=({:+.2}, {:+.2}, {:+.3}) |W|=({:.2}, {:.2}) sat=({}, {})", out.force_correction.x,
                 out.force_correction.y, out.force_correction.z, (f1 - fd).x, (f1 - fd).y, (f1 - fd).z,
                 out.arms[0].weight_norm.norm(), out.arms[1].weight_norm.norm(), out.arms[0].saturated, out.arms[1].saturated);
