@@ -5,11 +5,14 @@
 //! `cargo run --release -p gann_controller --example force_loop -- [key=value ...]`
 //! keys: `feedback` (0/1), `tracking` (0/1), `coulomb` (scale of the plant's
 //! Coulomb friction), `kp`, `ki`, `limit` (all three components alike),
-//! `estimate` (0/1: wrench estimated from the joint torques and the rigid model
-//! instead of the measured grasp wrench), `seconds`.
+//! `estimate` (0/1: grasp wrench estimated by a momentum observer from the
+//! joint torques and the rigid arm model instead of measured; `observer` its
+//! gain K_O in 1/s, `tc_model` the scale of the Coulomb friction it assumes,
+//! relative to the default plant's), `seconds`, `trace` (print every n steps).
 
 use gann::{Controller, Inputs, Params, Tracking};
 use nalgebra::Vector3;
+use kinematics::BAXTER_JOINT_DAMPING;
 use plant::{pose, q, qd, Plant, PlantParams};
 use std::f64::consts::PI;
 
@@ -38,6 +41,16 @@ fn main() {
     let w = 2.0 * PI / 5.0;
     let steps = (seconds / h).round() as usize;
     let window = steps.saturating_sub(5000);
+    // Momentum observer r_i = K_O (M_i q̇_i − p̂_i), dp̂_i/dt = τ_i + C_iᵀ q̇_i − friction model + r_i,
+    // so that r_i → J_iᵀ F_oe,i minus the friction the model misses; F̂_i = J_i⁻ᵀ r_i.
+    let estimate = get("estimate", 0.0) != 0.0;
+    let k_o = get("observer", 100.0);
+    let tc_model = PlantParams::default().coulomb * get("tc_model", 0.0);
+    let model_friction = |qd: &Vector3<f64>| {
+        Vector3::from_fn(|j, _| BAXTER_JOINT_DAMPING * qd[j] + tc_model[j] * (qd[j] / PlantParams::default().v_coulomb).tanh())
+    };
+    let mut p_hat = [0, 1].map(|i| plant.arms[i].mass_matrix(&q(&s, i)) * qd(&s, i));
+    let (mut est_err2, mut est_n) = (Vector3::<f64>::zeros(), 0.0);
     let mut worst = Vector3::<f64>::zeros();
     let (mut e2, mut fsum, mut f2, mut n) = (Vector3::<f64>::zeros(), Vector3::<f64>::zeros(), Vector3::<f64>::zeros(), 0.0);
     for k in 0..=steps {
@@ -46,8 +59,24 @@ fn main() {
         let xd_dot = Vector3::new(0.1 * w * (w * t).cos(), -0.12 * w * (w * t).sin(), 0.0);
         let xd_ddot = Vector3::new(-0.1 * w * w * (w * t).sin(), -0.12 * w * w * (w * t).cos(), 0.0);
         let f1 = plant.internal_force(&s);
-        let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot, wrench: [f1, -f1] };
+        let r = [0, 1].map(|i| k_o * (plant.arms[i].mass_matrix(&q(&s, i)) * qd(&s, i) - p_hat[i]));
+        let wrench = if estimate {
+            [0, 1].map(|i| plant.arms[i].object_jacobian(&q(&s, i)).transpose().try_inverse().unwrap() * r[i])
+        } else {
+            [f1, -f1]
+        };
+        if k >= window {
+            let d = 0.5 * (wrench[0] - wrench[1]) - f1;
+            est_err2 += d.component_mul(&d);
+            est_n += 1.0;
+        }
+        let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot, wrench };
         let out = c.step(&inputs, t, h).unwrap();
+        for i in 0..2 {
+            let (qi, qdi) = (q(&s, i), qd(&s, i));
+            let tau = plant.saturate(&out.arms[i].tau);
+            p_hat[i] += h * (tau + plant.arms[i].coriolis_matrix(&qi, &qdi).transpose() * qdi - model_friction(&qdi) + r[i]);
+        }
         let e = pose(&s) - xd;
         if arg.contains_key("trace") && k % (get("trace", 1000.0) as usize) == 0 {
             println!("t={t:4.1} u=({:+.2}, {:+.2}, {:+.3}) f1-fd=({:+.2}, {:+.2}, {:+.3}) |W|=({:.2}, {:.2}) sat=({}, {})", out.force_correction.x,
@@ -71,6 +100,8 @@ fn main() {
     }
     let rms = |x: Vector3<f64>| (x / n).map(f64::sqrt);
     let (fm, fr, er) = (fsum / n, rms(f2), rms(e2));
+    let est = (est_err2 / est_n).map(f64::sqrt);
+    println!("wrench input minus the true internal force, RMS last 5 s: {:.3} / {:.3} / {:.4}", est.x, est.y, est.z);
     println!(
         "f err mean {:+.3} / {:+.3} / {:+.4}  RMS {:.3} / {:.3} / {:.4}  | e RMS {:.3} mm / {:.3} mm / {:.2} mrad | max |e|/bound {:.3} / {:.3} / {:.3}",
         fm.x, fm.y, fm.z, fr.x, fr.y, fr.z, er.x * 1e3, er.y * 1e3, er.z * 1e3, worst.x, worst.y, worst.z

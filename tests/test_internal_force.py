@@ -1,0 +1,84 @@
+"""Internal-force loop and per-arm tracking (docs/internal_force.md) on real co-simulations of the
+two FMUs: 20 s circle task at 1 ms, last 5 s, true object pose, f_1 - f_d1 from the plant."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import pytest
+
+from bench import analysis as a
+from bench import internal_force as study
+from bench.master import Result, run
+from bench.scenarios import Scenario
+
+DEFAULT, COULOMB = study.PLANTS
+FEEDFORWARD, LOOP, PER_ARM = study.VARIANTS
+
+
+@pytest.fixture(scope="session")
+def force_runs(circle_runs: dict[str, Result]) -> dict[tuple[str, str], Result]:
+    """Every controller variant on both plants. The paper's law on the default plant is the circle
+    task's gann run, with force.feedback and tracking set explicitly to their defaults."""
+    runs = {(v, p): run(study.scenario(v, p)) for p in study.PLANTS for v in study.VARIANTS if (v, p) != (FEEDFORWARD, DEFAULT)}
+    off = study.scenario(FEEDFORWARD, DEFAULT)
+    runs[FEEDFORWARD, DEFAULT] = run(Scenario(name=off.name, controller_params={"force.feedback": 0, "tracking": 0}))
+    return runs
+
+
+def rows(force_runs: dict[tuple[str, str], Result]) -> dict[tuple[str, str], study.Row]:
+    return {key: study.measure(r, *key) for key, r in force_runs.items()}
+
+
+def test_loop_off_is_the_papers_law_to_the_bit(force_runs, circle_runs):
+    """force.feedback = false, tracking = 0 give the circle task's gann run exactly, correction 0."""
+    off, gann = force_runs[FEEDFORWARD, DEFAULT], circle_runs["gann"]
+    for name in ("plant.object.x", "plant.object.y", "plant.object.theta", "plant.left.f[2]", "controller.left.tau[1]"):
+        np.testing.assert_array_equal(off[name], gann[name], err_msg=name)
+    assert np.all(off.stack("controller.force.correction[{}]") == 0.0)
+
+
+def test_loop_off_gives_todays_band(force_runs):
+    """Without the loop f_1 - f_d1 on y swings with RMS 1.27 N over the last 5 s (README results)."""
+    r = rows(force_runs)[FEEDFORWARD, DEFAULT]
+    assert 1.2 < r.force_rms[1] < 1.35, f"f_y error RMS {r.force_rms[1]:.3f} N"
+
+
+@pytest.mark.parametrize("variant", [LOOP, PER_ARM])
+@pytest.mark.parametrize("plant,target", [(DEFAULT, 0.3), (COULOMB, 0.5)])
+def test_loop_holds_the_squeeze(force_runs, variant: str, plant: str, target: float):
+    """Internal-force error RMS on y within the issue's target (measured: 0.03 / 0.02 N default,
+    0.08 / 0.05 N with Coulomb x3), and its mean within 0.05 N."""
+    r = rows(force_runs)[variant, plant]
+    assert r.force_rms[1] <= target, f"f_y error RMS {r.force_rms[1]:.3f} N > {target} N"
+    assert abs(r.force_mean[1]) < 0.05, f"f_y error mean {r.force_mean[1]:.3f} N"
+
+
+@pytest.mark.parametrize("variant", [LOOP, PER_ARM])
+@pytest.mark.parametrize("plant", study.PLANTS)
+def test_loop_tracks_no_worse_and_holds_the_funnel(force_runs, variant: str, plant: str):
+    """Tracking RMS per axis no worse than the feed-forward law on the same plant, funnel held."""
+    r, ff = rows(force_runs)[variant, plant], rows(force_runs)[FEEDFORWARD, plant]
+    assert np.all(r.tracking_rms <= ff.tracking_rms), f"RMS {r.tracking_rms} vs feed-forward {ff.tracking_rms}"
+    assert r.funnel_held, f"max |e|/bound {r.max_ratio}"
+
+
+def test_without_the_loop_coulomb_x3_leaves_the_funnel(force_runs):
+    """What the loop repairs: the grasp twist that the shared error cannot see (measured: theta 1.34)."""
+    r = rows(force_runs)[FEEDFORWARD, COULOMB]
+    assert not r.funnel_held and r.max_ratio[2] > 1.0, f"max |e|/bound {r.max_ratio}"
+
+
+def test_per_arm_tracking_with_the_loop_meets_the_reference_run(force_runs):
+    """Issue targets: at or better than 0.43 mm / 0.27 mm / 1.1 mrad (measured 0.32 / 0.24 / 0.51)."""
+    r = rows(force_runs)[PER_ARM, DEFAULT]
+    target = np.array([0.43e-3, 0.27e-3, 1.1e-3])
+    assert np.all(r.tracking_rms <= target), f"RMS {r.tracking_rms} vs {target}"
+
+
+def test_correction_stays_inside_its_bound(force_runs):
+    """|u_k| <= force.limit[k] at every sample (the bound the Lyapunov argument uses)."""
+    for (variant, plant), r in force_runs.items():
+        u = np.abs(r.stack("controller.force.correction[{}]"))
+        limit = a.vector(r, "controller.force.limit[{}]")
+        assert np.all(u <= limit), f"{variant}, {plant}: max |u| {u.max(axis=0)} vs {limit}"
