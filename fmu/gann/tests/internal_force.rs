@@ -1,0 +1,177 @@
+//! The internal-force loop and per-arm tracking (docs/internal_force.md).
+
+#![allow(clippy::field_reassign_with_default)]
+
+use gann::{Controller, Inputs, Mode, Params, Tracking};
+use nalgebra::Vector3;
+
+/// Both arms at the inverse kinematics of `x[i]`, at rest, reference at `xd`.
+fn inputs(params: &Params, x: [Vector3<f64>; 2], xd: Vector3<f64>) -> Inputs {
+    let mut inp = Inputs { xd, ..Inputs::default() };
+    for i in 0..2 {
+        inp.q[i] = params.arms[i].kinematics.inverse_kinematics(&x[i]).expect("reachable");
+    }
+    inp
+}
+
+/// Near the circle's start, the two arms' poses 1 mm apart in y (a squeezed grasp).
+fn squeezed(params: &Params) -> Inputs {
+    let x = Vector3::new(0.65, 0.12, 0.0);
+    inputs(params, [x + Vector3::new(0.0, 0.0005, 0.0), x - Vector3::new(0.0, 0.0005, 0.0)], x + Vector3::new(0.002, -0.001, 0.01))
+}
+
+fn loop_on(mode: Mode) -> Params {
+    let mut p = Params { mode, ..Params::default() };
+    p.force.feedback = true;
+    p
+}
+
+/// A measured internal force `f_d + error` as the two wrench inputs `(f_1, −f_1)`.
+fn with_wrench(mut inp: Inputs, params: &Params, error: Vector3<f64>) -> Inputs {
+    let f1 = params.arms[0].fd + error;
+    inp.wrench = [f1, -f1];
+    inp
+}
+
+#[test]
+fn off_the_wrench_inputs_change_nothing() {
+    let p = Params::default();
+    let c = Controller::new(p).unwrap();
+    let inp = squeezed(&p);
+    let quiet = c.evaluate(&inp, 1.0).unwrap();
+    let loud = c.evaluate(&with_wrench(inp, &p, Vector3::new(4.0, -7.0, 0.5)), 1.0).unwrap();
+    assert_eq!(quiet, loud);
+    assert_eq!(quiet.force_correction, Vector3::zeros());
+}
+
+#[test]
+fn correction_is_a_null_space_pair_of_the_grasp_map() {
+    // u1: no switching in the law, so the gate is 1.
+    let on = loop_on(Mode::U1);
+    let off = Params { mode: Mode::U1, ..Params::default() };
+    let inp = with_wrench(squeezed(&on), &on, Vector3::new(0.3, -0.8, 0.05));
+    let a = Controller::new(on).unwrap().evaluate(&inp, 1.0).unwrap();
+    let b = Controller::new(off).unwrap().evaluate(&inp, 1.0).unwrap();
+    let u = a.force_correction;
+    assert!(u.norm() > 1.0, "u = {u}");
+    let mut net = Vector3::zeros();
+    for i in 0..2 {
+        let j = on.arms[i].kinematics.object_jacobian(&inp.q[i]);
+        let dtau = a.arms[i].tau_unsaturated - b.arms[i].tau_unsaturated;
+        let sign = if i == 0 { -1.0 } else { 1.0 };
+        assert!((dtau - sign * j.transpose() * u).norm() < 1e-12, "arm {i}: {dtau} vs {}", sign * j.transpose() * u);
+        // The pose-conjugate wrench this arm adds.
+        net += j.transpose().try_inverse().unwrap() * dtau;
+    }
+    assert!(net.norm() < 1e-10 * u.norm(), "net wrench on the object {net}");
+}
+
+#[test]
+fn pi_law_with_clamped_integrator() {
+    let p = loop_on(Mode::U1);
+    let f = &p.force;
+    let error = Vector3::new(0.2, -0.5, 0.01);
+    let inp = with_wrench(squeezed(&p), &p, error);
+    let mut c = Controller::new(p).unwrap();
+    let h = 1e-3;
+    let first = c.step(&inp, 0.0, h).unwrap();
+    assert!((first.force_error - error).norm() < 1e-12);
+    assert!((first.force_correction + f.kp.component_mul(&error)).norm() < 1e-12);
+    let v = -h * f.ki.component_mul(&error);
+    assert!((c.dynamic_state().force_integral - v).norm() < 1e-15);
+    let second = c.evaluate(&inp, h).unwrap();
+    assert!((second.force_correction - (v - f.kp.component_mul(&error))).norm() < 1e-12);
+
+    // A huge error: u and the integrator stop at the bound L.
+    let huge = with_wrench(squeezed(&p), &p, Vector3::new(-1e3, 1e3, -1e3));
+    for k in 0..50 {
+        let out = c.step(&huge, (k + 1) as f64 * h, h).unwrap();
+        assert!((0..3).all(|j| out.force_correction[j].abs() <= f.limit[j]));
+    }
+    let out = c.evaluate(&huge, 1.0).unwrap();
+    assert_eq!(out.force_correction, Vector3::new(f.limit.x, -f.limit.y, f.limit.z));
+    assert_eq!(c.dynamic_state().force_integral, Vector3::new(f.limit.x, -f.limit.y, f.limit.z));
+}
+
+#[test]
+fn gann_gates_the_loop_outside_the_nn_region() {
+    // The paper's start at rest: alpha far outside the NN range, M_1 = M_2 = 0.
+    let p = loop_on(Mode::Gann);
+    let x0 = Vector3::new(0.55, 0.2, 0.2);
+    let inp = with_wrench(inputs(&p, [x0, x0], Vector3::new(0.65, 0.12, 0.0)), &p, Vector3::new(1.0, 2.0, 0.1));
+    let mut c = Controller::new(p).unwrap();
+    let out = c.step(&inp, 0.0, 1e-3).unwrap();
+    assert_eq!(out.arms[0].switch_weight.min(out.arms[1].switch_weight), 0.0);
+    assert_eq!(out.force_gate, 0.0);
+    assert_eq!(out.force_correction, Vector3::zeros());
+    assert_eq!(c.dynamic_state().force_integral, Vector3::zeros());
+}
+
+#[test]
+fn per_arm_tracking_uses_each_arms_own_pose() {
+    let mut p = Params { mode: Mode::U1, tracking: Tracking::PerArm, offset_time: 0.0, ..Params::default() };
+    let inp = squeezed(&p);
+    let per_arm = Controller::new(p).unwrap().evaluate(&inp, 1.0).unwrap();
+    // Arm i's virtual control equals the shared law's when both arms sit at p_i.
+    p.tracking = Tracking::Shared;
+    let shared = Controller::new(p).unwrap();
+    for i in 0..2 {
+        let pose = p.arms[i].kinematics.object_pose(&inp.q[i]);
+        let both = inputs(&p, [pose, pose], inp.xd);
+        let o = shared.evaluate(&both, 1.0).unwrap();
+        assert!((o.arms[i].alpha - per_arm.arms[i].alpha).norm() < 1e-9, "arm {i}");
+        assert!((o.arms[i].tau_unsaturated - per_arm.arms[i].tau_unsaturated).norm() < 1e-7, "arm {i}");
+    }
+    let own = Controller::new(p).unwrap().evaluate(&inp, 1.0).unwrap();
+    assert!((own.arms[0].alpha - per_arm.arms[0].alpha).norm() > 1e-4, "the shared law must differ");
+}
+
+#[test]
+fn per_arm_offset_starts_at_the_initial_internal_offset_and_filters() {
+    let p = Params { mode: Mode::U1, tracking: Tracking::PerArm, offset_time: 0.5, ..Params::default() };
+    let shared = Params { tracking: Tracking::Shared, ..p };
+    let inp = squeezed(&p);
+    let delta = p.arms[0].kinematics.object_pose(&inp.q[0]) - p.arms[1].kinematics.object_pose(&inp.q[1]);
+    let mut c = Controller::new(p).unwrap();
+    let h = 1e-3;
+    // δ_0(0) = δ(0): at the first step the per-arm errors equal the shared one.
+    let first = c.step(&inp, 0.0, h).unwrap();
+    let reference = Controller::new(shared).unwrap().step(&inp, 0.0, h).unwrap();
+    for i in 0..2 {
+        assert!((first.arms[i].tau_unsaturated - reference.arms[i].tau_unsaturated).norm() < 1e-9, "arm {i}");
+    }
+    assert!((c.dynamic_state().squeeze_offset - delta).norm() < 1e-15);
+    // Then dδ_0/dt = (δ − δ_0)/T_δ: one step towards a new δ.
+    let x = Vector3::new(0.65, 0.12, 0.0);
+    let moved = inputs(&p, [x, x], inp.xd);
+    c.step(&moved, h, h).unwrap();
+    let expected = delta + h * (Vector3::zeros() - delta) / 0.5;
+    assert!((c.dynamic_state().squeeze_offset - expected).norm() < 1e-9, "{} vs {expected}", c.dynamic_state().squeeze_offset);
+}
+
+#[test]
+fn force_parameters_are_validated_by_name() {
+    let cases: [(fn(&mut Params), &str); 5] = [
+        (|p| p.force.kp.y = -1.0, "force.kp[2]"),
+        (|p| p.force.ki.x = f64::NAN, "force.ki[1]"),
+        (|p| p.force.limit.z = 0.0, "force.limit[3]"),
+        (|p| p.offset_time = -0.1, "tracking.offset_time"),
+        (|p| p.force.kp.z = f64::INFINITY, "force.kp[3]"),
+    ];
+    for (break_it, name) in cases {
+        let mut p = Params::default();
+        break_it(&mut p);
+        assert_eq!(p.validate().unwrap_err().name, name);
+    }
+    assert_eq!(Tracking::from_index(2).unwrap_err().name, "tracking");
+    assert_eq!(Tracking::from_index(1).unwrap(), Tracking::PerArm);
+}
+
+#[test]
+fn non_finite_wrench_inputs_are_refused() {
+    let p = loop_on(Mode::U1);
+    let mut inp = squeezed(&p);
+    inp.wrench[1].y = f64::NAN;
+    let err = Controller::new(p).unwrap().evaluate(&inp, 0.0).unwrap_err();
+    assert!(err.to_string().contains("right.f[2]"), "{err}");
+}
