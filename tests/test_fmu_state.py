@@ -268,7 +268,7 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
     o["checksum"] = at
     m = o["model"]
     if kind == "controller":  # initialized: version, controller flag, parameters, ...
-        assert struct.unpack_from("<II", data, m) == (1, 1)
+        assert struct.unpack_from("<II", data, m) == (2, 1)
         at = m + 8
         o["params"] = at + 8
         at += 8 + 8 * u64(data, at)
@@ -277,7 +277,8 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
         o["funnel_flag"], at = at, at + 4
         at += 8 + 8 * u64(data, at)  # squared weight norms
         o["weights_left"], at = at + 8, at + 8 + 8 * u64(data, at)
-        o["weights_right"] = at + 8
+        o["weights_right"], at = at + 8, at + 8 + 8 * u64(data, at)
+        o["force_loop"] = at + 8  # integrator v and per-arm offset delta_0 (docs/internal_force.md)
     else:
         o["plant_state"] = m + 8
     return o
@@ -312,7 +313,8 @@ CORRUPTIONS = [
     ("flip_value_buffer", ("plant", "controller"), lambda d, o: flip(d, o["values"] + 3), "checksum mismatch"),
     ("flip_plant_state", ("plant",), lambda d, o: flip(d, o["plant_state"] + 5), "checksum mismatch"),
     ("flip_weights_left", ("controller",), lambda d, o: flip(d, o["weights_left"] + 8 * 1000 + 6), "checksum mismatch"),
-    ("flip_weights_right", ("controller",), lambda d, o: flip(d, o["checksum"] - 2), "checksum mismatch"),
+    ("flip_weights_right", ("controller",), lambda d, o: flip(d, o["force_loop"] - 10), "checksum mismatch"),
+    ("flip_force_loop", ("controller",), lambda d, o: flip(d, o["checksum"] - 2), "checksum mismatch"),
     ("flip_checksum", ("plant", "controller"), lambda d, o: flip(d, len(d) - 1), "checksum mismatch"),
     # consistent checksum: the inner checks of the layer and of the models
     ("version_2", ("plant", "controller"), lambda d, o: patch(d, o["version"], "<I", 2), "format version 2"),
@@ -321,9 +323,11 @@ CORRUPTIONS = [
     ("stop_flag_2", ("plant", "controller"), lambda d, o: patch(d, o["stop_flag"], "<I", 2), "stop time flag"),
     ("nan_time", ("plant", "controller"), lambda d, o: patch(d, o["time"], "<d", float("nan")), "non-finite"),
     ("nan_value", ("plant", "controller"), lambda d, o: patch(d, o["values"] + 8, "<d", float("inf")), "non-finite"),
-    ("model_version_2", ("controller",), lambda d, o: patch(d, o["model"], "<I", 2), "GannController state: version 2"),
+    ("model_version_1", ("controller",), lambda d, o: patch(d, o["model"], "<I", 1), "GannController state: version 1"),
     ("funnel_flag_7", ("controller",), lambda d, o: patch(d, o["funnel_flag"], "<I", 7), "funnel flag 7"),
     ("nan_weight", ("controller",), lambda d, o: patch(d, o["weights_right"] + 8 * 4321, "<d", float("nan")),
+     "non-finite numbers"),
+    ("nan_force_integral", ("controller",), lambda d, o: patch(d, o["force_loop"] + 8, "<d", float("nan")),
      "non-finite numbers"),
     ("invalid_parameter_in_model", ("controller",),
      lambda d, o: patch(d, o["params"] + 8 * param_index("rho_inf[1]"), "<d", 0.5), "rho_inf[1] = 0.5"),

@@ -109,7 +109,9 @@ def test_coupling_resolves_every_input_of_the_real_fmus():
     plant = read_variables("plant", FMU_DIR / "BimanualPlant.fmu")
     controller = read_variables("controller", FMU_DIR / "GannController.fmu")
     c = couple(plant, controller)
-    assert len(c.controller_from_plant) == 12 and len(c.controller_from_reference) == 9
+    # q, qd of both arms, and the grasp wrenches left.f, right.f of the internal-force loop
+    assert len(c.controller_from_plant) == 18 and len(c.controller_from_reference) == 9
+    assert {"left.f[2]", "right.f[3]"} <= set(c.controller_from_plant)
     assert len(c.plant_from_controller) == 6
 
 
