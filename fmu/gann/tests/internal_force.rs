@@ -1,6 +1,6 @@
 //! The internal-force loop and per-arm tracking (docs/internal_force.md).
 
-#![allow(clippy::field_reassign_with_default)]
+#![allow(clippy::field_reassign_with_default, clippy::needless_range_loop)]
 
 use gann::{Controller, Inputs, Mode, Params, Tracking};
 use nalgebra::Vector3;
@@ -151,7 +151,8 @@ fn per_arm_offset_starts_at_the_initial_internal_offset_and_filters() {
 
 #[test]
 fn force_parameters_are_validated_by_name() {
-    let cases: [(fn(&mut Params), &str); 5] = [
+    type Breaker = fn(&mut Params);
+    let cases: [(Breaker, &str); 5] = [
         (|p| p.force.kp.y = -1.0, "force.kp[2]"),
         (|p| p.force.ki.x = f64::NAN, "force.ki[1]"),
         (|p| p.force.limit.z = 0.0, "force.limit[3]"),
