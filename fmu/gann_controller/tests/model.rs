@@ -279,6 +279,43 @@ fn serialized_state_round_trips_and_continues_identically() {
     assert!(m.controller().is_none());
 }
 
+/// The internal-force integrator and the per-arm offset (docs/internal_force.md) are part of the
+/// state: a restored model continues bit for bit.
+#[test]
+fn force_loop_state_round_trips() {
+    let l = layout();
+    let mut values = start_values();
+    values[l.mode] = 1.0; // u1: the loop's gate is 1 from the first step
+    values[l.force.feedback] = 1.0;
+    values[l.force.tracking] = 1.0;
+    let mut a = initialized(&mut values);
+    let mut logs = Logs::default();
+    let run = |m: &mut Gc, values: &mut Vec<f64>, from: usize, to: usize, logs: &mut Logs| {
+        for k in from..to {
+            let t = k as f64 * 1e-3;
+            set_inputs(values, Vector3::new(0.55 + 0.01 * t, 0.2 - 0.02 * t, 0.2), t);
+            let f1 = Vector3::new(0.1, 3.0 + 5.0 * t, -0.02);
+            put3(values, l.force.wrench[0], &f1);
+            put3(values, l.force.wrench[1], &-f1);
+            m.do_step(values, t, 1e-3, logs).unwrap();
+        }
+    };
+    run(&mut a, &mut values, 0, 10, &mut logs);
+    let mut bytes = Vec::new();
+    a.serialize(&mut bytes);
+    let saved = a.controller().unwrap().dynamic_state();
+    assert!(saved.force_integral.norm() > 0.0 && saved.squeeze_offset.norm() > 0.0);
+    let saved_values = values.clone();
+    run(&mut a, &mut values, 10, 20, &mut logs);
+    assert!(get3(&values, l.force.correction).norm() > 0.0);
+    let mut b = Gc::new();
+    b.deserialize(&bytes).unwrap();
+    assert_eq!(b.controller().unwrap().dynamic_state(), saved);
+    let mut v = saved_values;
+    run(&mut b, &mut v, 10, 20, &mut logs);
+    assert_eq!(v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), values.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+}
+
 #[test]
 fn corrupt_states_are_rejected_without_change() {
     let mut values = start_values();
