@@ -308,6 +308,7 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
         at += 8 + 8 * u64(data, at)  # squared weight norms
         o["funnel_lag"], at = at, at + 8
         o["pose_offset"], at = at + 8, at + 8 + 8 * u64(data, at)
+        o["force_loop"], at = at + 8, at + 8 + 8 * u64(data, at)  # integrator v, per-arm offset delta_0
         o["weights_left"], at = at + 8, at + 8 + 8 * u64(data, at)
         o["weights_right"], at = at + 8, at + 8 + 8 * u64(data, at)
         o["scale_left"] = at  # then the left arm's pending updates, the right arm's scale and updates
@@ -345,7 +346,9 @@ CORRUPTIONS = [
     ("flip_value_buffer", ("plant", "controller"), lambda d, o: flip(d, o["values"] + 3), "checksum mismatch"),
     ("flip_plant_state", ("plant",), lambda d, o: flip(d, o["plant_state"] + 5), "checksum mismatch"),
     ("flip_weights_left", ("controller",), lambda d, o: flip(d, o["weights_left"] + 8 * 1000 + 6), "checksum mismatch"),
-    ("flip_weights_right", ("controller",), lambda d, o: flip(d, o["checksum"] - 2), "checksum mismatch"),
+    ("flip_weights_right", ("controller",), lambda d, o: flip(d, o["scale_left"] - 10), "checksum mismatch"),
+    ("flip_force_loop", ("controller",), lambda d, o: flip(d, o["force_loop"] + 10), "checksum mismatch"),
+    ("flip_pending_updates", ("controller",), lambda d, o: flip(d, o["checksum"] - 2), "checksum mismatch"),
     ("flip_checksum", ("plant", "controller"), lambda d, o: flip(d, len(d) - 1), "checksum mismatch"),
     # consistent checksum: the inner checks of the layer and of the models
     ("version_2", ("plant", "controller"), lambda d, o: patch(d, o["version"], "<I", 2), "format version 2"),
@@ -366,6 +369,8 @@ CORRUPTIONS = [
      "non-finite numbers"),
     ("invalid_parameter_in_values", ("controller",),
      lambda d, o: patch(d, o["values"] + 8 * value_index("controller", "rho_inf[1]"), "<d", 0.5), "rho_inf[1] = 0.5"),
+    ("nan_force_integral", ("controller",), lambda d, o: patch(d, o["force_loop"] + 8, "<d", float("nan")),
+     "non-finite numbers"),
     ("nan_plant_state", ("plant",), lambda d, o: patch(d, o["plant_state"] + 16, "<d", float("nan")),
      "non-finite"),
     ("invalid_mass_in_values", ("plant",),

@@ -159,7 +159,7 @@ fn closed_loop(history: usize, kernel: Kernel) -> Vec<[f64; 24]> {
     for k in 0..20_000 {
         let t = k as f64 * h;
         let [xd, xd_dot, xd_ddot] = circle(t);
-        let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot };
+        let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot, ..Inputs::default() };
         let o = c.step(&inputs, t, h).unwrap();
         let mut row = [0.0; 24];
         for i in 0..2 {

@@ -34,7 +34,7 @@ use fmi2::bytes::{Reader, Writer};
 use fmi2::{Log, LogLevel, Model, Scalar, Variable};
 use gann::rbf::deferred::MAX_HISTORY;
 use gann::rbf::{Factors, Update, MAX_CENTRES};
-use gann::{Arm, Controller, DynamicState, Inputs, Mode, Outputs, Params, PoseSource, Profile, StepError};
+use gann::{Arm, Controller, DynamicState, Inputs, Mode, Outputs, Params, PoseSource, Profile, StepError, Tracking};
 use kinematics::{baxter_left, baxter_right};
 use nalgebra::{Vector2, Vector3};
 pub use variables::VARIABLES;
@@ -154,6 +154,13 @@ impl GannController {
             kin.grip_heading = values[k.grip_heading];
             a.kinematics = kin;
         }
+        // Internal-force loop and per-arm tracking (docs/internal_force.md).
+        p.force.feedback = values[vr!("force.feedback")] != 0.0;
+        p.force.kp = vec3(values, vr!("force.kp"));
+        p.force.ki = vec3(values, vr!("force.ki"));
+        p.force.limit = vec3(values, vr!("force.limit"));
+        p.tracking = Tracking::from_index(integer(values, vr!("tracking"))?).map_err(|e| e.to_string())?;
+        p.offset_time = values[vr!("tracking.offset_time")];
         Ok(p)
     }
 
@@ -165,6 +172,7 @@ impl GannController {
             xd_dot: vec3(values, vr!("xd_dot")),
             xd_ddot: vec3(values, vr!("xd_ddot")),
             object_pose: vec3(values, vr!("object.x")),
+            wrench: [vec3(values, arms!("f")[0]), vec3(values, arms!("f")[1])],
         }
     }
 
@@ -186,6 +194,7 @@ impl GannController {
         values[vr!("outside_funnel")] = flag(o.outside_funnel);
         put3(values, vr!("funnel.relaxation"), &o.funnel_relaxation);
         values[vr!("funnel.relaxing")] = flag(o.funnel_relaxing);
+        put3(values, vr!("force.correction"), &o.force_correction);
     }
 
     /// The controller (after initialization).
@@ -267,7 +276,8 @@ impl Model for GannController {
     /// Layout: version (u32), has-controller flag (u32); then, with a
     /// controller (whose parameters are the saved values'): start time,
     /// step count (u64), funnel flag (u32), squared weight norms (f64s, 6),
-    /// funnel lag (f64), fused-pose offset (f64s, 3), left and right stored weights (f64s each); then per arm the scalar
+    /// funnel lag (f64), fused-pose offset (f64s, 3), the internal-force
+    /// integrator and the per-arm offset `δ_0` (f64s, 6), left and right stored weights (f64s each); then per arm the scalar
     /// decay (f64), the pending updates' coefficients (f64s, 3 each) and
     /// factors (f64s, 15 × 4 each, `gann::rbf::Factors` a then b).
     fn serialize(&self, out: &mut Vec<u8>) {
@@ -286,6 +296,7 @@ impl Model for GannController {
         w.put_f64s(&n2);
         w.put_f64(s.funnel_lag);
         w.put_f64s(s.pose_offset.as_slice());
+        w.put_f64s(&[s.force_integral.as_slice(), s.squeeze_offset.as_slice()].concat());
         w.put_f64s(c.adaptive_weights(Arm::Left).stored());
         w.put_f64s(c.adaptive_weights(Arm::Right).stored());
         for arm in Arm::BOTH {
@@ -325,6 +336,7 @@ impl Model for GannController {
         let n2 = r.get_f64s()?;
         let funnel_lag = r.get_f64()?;
         let pose_offset = r.get_f64s()?;
+        let force = r.get_f64s()?;
         let wl = r.get_f64s()?;
         let wr = r.get_f64s()?;
         let mut pending = Vec::with_capacity(2);
@@ -337,6 +349,9 @@ impl Model for GannController {
         r.finish()?;
         if n2.len() != 6 {
             return Err(bad(format!("{} weight norms, expected 6", n2.len())));
+        }
+        if force.len() != 6 {
+            return Err(bad(format!("{} internal-force loop states, expected 6", force.len())));
         }
         if pose_offset.len() != 3 {
             return Err(bad(format!("{} pose offsets, expected 3", pose_offset.len())));
@@ -368,7 +383,7 @@ impl Model for GannController {
                 .map(|e| Update { factors: factors_from(&factors[e * FACTOR_VALUES..]), coef: vec3(coef, 3 * e) })
                 .collect();
         }
-        if !(start_time.is_finite() && n2.iter().chain(&wl).chain(&wr).chain(&pose_offset).all(|x| x.is_finite())) {
+        if !(start_time.is_finite() && n2.iter().chain(&wl).chain(&wr).chain(&pose_offset).chain(&force).all(|x| x.is_finite())) {
             return Err(bad("non-finite numbers".into()));
         }
         // Everything is valid. Reuse the current controller when it was built
@@ -385,6 +400,8 @@ impl Model for GannController {
             weight_norm_sq: [Vector3::new(n2[0], n2[1], n2[2]), Vector3::new(n2[3], n2[4], n2[5])],
             funnel_lag,
             pose_offset: vec3(&pose_offset, 0),
+            force_integral: vec3(&force, 0),
+            squeeze_offset: vec3(&force, 3),
         };
         c.restore(state, |l, r| {
             l.load(&wl, pending[0].0, &updates[0]);
@@ -453,6 +470,12 @@ pub fn params_into(p: &Params, values: &mut [f64]) {
         values[k.grasp..k.grasp + 2].copy_from_slice(a.kinematics.grasp_point.as_slice());
         values[k.grip_heading] = a.kinematics.grip_heading;
     }
+    values[vr!("force.feedback")] = flag(p.force.feedback);
+    put3(values, vr!("force.kp"), &p.force.kp);
+    put3(values, vr!("force.ki"), &p.force.ki);
+    put3(values, vr!("force.limit"), &p.force.limit);
+    values[vr!("tracking")] = p.tracking.index() as f64;
+    values[vr!("tracking.offset_time")] = p.offset_time;
 }
 
 fmi2::export_fmi2!(GannController);

@@ -34,6 +34,7 @@ fn d() -> Params {
 const XY: [&str; 2] = ["x", "y"];
 const LINK: [&str; 2] = ["along", "lateral"];
 const PU: &[&str] = &["m", "m", "rad"];
+const FORCE: [&str; 3] = ["x", "y", "moment"];
 
 /// A Boolean output.
 const fn flag(name: &'static str, description: &'static str) -> Variable {
@@ -129,4 +130,14 @@ pub const VARIABLES: &[Variable] = &[
     integer("pose.source", |_| d().pose_source.index() as f64, "Object pose in e: 0 = rigid-grasp kinematics eq. (1); 1 = measured (inputs object.x, object.y, object.theta); 2 = kinematics plus the low-passed gap to the measurement").min(0.0).max(2.0),
     param("pose.fusion_time", 1, &["s"], |_| d().fusion_time, "Time constant of the low-pass filter of the gap between measured and kinematic pose (pose.source = 2)").min(0.0),
     param("sampled.slope_margin", 1, &[], |_| d().sampled.slope_margin, "g in (0, 1]: in profile 0 the slope of the robust term of eq. (33) on joint j is at most g m_jj(q) / h").min(0.0).max(1.0),
+    // Internal-force loop and per-arm tracking (docs/internal_force.md)
+    input("left.f", 3, &["N", "N", "N.m"], "Measured grasp wrench of the left arm, {c} (pose-conjugate: force at the object origin, moment about z): F_oe,1 of a wrist sensor, or the plant's internal force f_1; used only when force.feedback is true").labels(&FORCE),
+    input("right.f", 3, &["N", "N", "N.m"], "Measured grasp wrench of the right arm, {c} (pose-conjugate: force at the object origin, moment about z): F_oe,2 of a wrist sensor, or the plant's internal force f_2; used only when force.feedback is true").labels(&FORCE),
+    output("force.correction", 3, &["N", "N", "N.m"], "Internal-force loop correction u, {c}: the left arm adds -J_1^T u, the right arm +J_2^T u to eq. (32) (0 when force.feedback is false)").labels(&FORCE),
+    variable("force.feedback", VarType::Boolean, Causality::Parameter, 1, &[], "Internal-force loop on: PI law on f~ = (left.f - right.f)/2 - (f_d1 - f_d2)/2, applied in the null space of the grasp map (docs/internal_force.md)").start(|_| if d().force.feedback { 1.0 } else { 0.0 }),
+    param("force.kp", 3, &[], |k| d().force.kp[k], "Proportional gain K_F,P of the internal-force loop, {c} (N/N, >= 0)").labels(&FORCE).min(0.0),
+    param("force.ki", 3, &["1/s"], |k| d().force.ki[k], "Integral gain K_F,I of the internal-force loop, {c} (>= 0)").labels(&FORCE).min(0.0),
+    param("force.limit", 3, &["N", "N", "N.m"], |k| d().force.limit[k], "Bound L of the integrator and of the correction u of the internal-force loop, {c} (> 0)").labels(&FORCE).min(0.0),
+    integer("tracking", |_| d().tracking.index() as f64, "Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)").min(0.0).max(1.0),
+    param("tracking.offset_time", 1, &["s"], |_| d().offset_time, "Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)").min(0.0),
 ];

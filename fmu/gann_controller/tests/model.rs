@@ -70,6 +70,8 @@ fn variable_names_follow_the_contract() {
         for b in ["switch_weight", "saturated", "outside_nn_domain", "Theta", "gamma"] {
             expected.push(format!("{arm}.{b}"));
         }
+        // Internal-force loop (docs/internal_force.md).
+        expected.extend(idx(&format!("{arm}.f"), 3));
         for b in ["base", "link1", "link2", "link3", "grasp"] {
             expected.extend(idx(&format!("kin.{arm}.{b}"), 2));
         }
@@ -77,12 +79,13 @@ fn variable_names_follow_the_contract() {
         expected.push(format!("kin.{arm}.grip_heading"));
     }
     for b in ["xd", "xd_dot", "xd_ddot", "e", "bound_lower", "bound_upper", "xi", "xhat", "K1", "rho0", "rho_inf", "a",
-        "beta1", "beta2", "nn.q_min", "nn.q_max", "fU.c0", "fU.c1", "fU.c2", "tau_max"]
+        "beta1", "beta2", "nn.q_min", "nn.q_max", "fU.c0", "fU.c1", "fU.c2", "tau_max", "force.kp", "force.ki",
+        "force.limit", "force.correction"]
     {
         expected.extend(idx(b, 3));
     }
     for b in ["outside_funnel", "mode", "k_a", "varpi", "nn.centres", "nn.v_max", "nn.width_scale", "switch.d1_scale",
-        "switch.d2_scale", "switch.omega", "xi_max"]
+        "switch.d2_scale", "switch.omega", "xi_max", "force.feedback", "tracking", "tracking.offset_time"]
     {
         expected.push(b.to_string());
     }
@@ -108,8 +111,10 @@ fn variable_names_follow_the_contract() {
     assert_eq!(ty("left.saturated"), VarType::Boolean);
     assert_eq!(ty("profile"), VarType::Integer);
     assert_eq!(ty("pose.source"), VarType::Integer);
+    assert_eq!(ty("force.feedback"), VarType::Boolean);
+    assert_eq!(ty("tracking"), VarType::Integer);
     let input_count: usize = VARIABLES.iter().filter(|v| v.causality == Causality::Input).map(|v| v.size).sum();
-    assert_eq!(input_count, 21 + 3, "q, qd, x_d and derivatives; object.x, object.y, object.theta");
+    assert_eq!(input_count, 21 + 3 + 6, "q, qd, x_d and derivatives; object.x, object.y, object.theta; left.f, right.f");
 }
 
 #[test]
@@ -276,6 +281,42 @@ fn serialized_state_round_trips_and_continues_identically() {
     let mut m = initialized(&mut start_values());
     m.deserialize(&start_values(), &empty).unwrap();
     assert!(m.controller().is_none());
+}
+
+/// The internal-force integrator and the per-arm offset (docs/internal_force.md) are part of the
+/// state: a restored model continues bit for bit.
+#[test]
+fn force_loop_state_round_trips() {
+    let mut values = start_values();
+    values[vr!("mode")] = 1.0; // u1: the loop's gate is 1 from the first step
+    values[vr!("force.feedback")] = 1.0;
+    values[vr!("tracking")] = 1.0;
+    let mut a = initialized(&mut values);
+    let mut logs = Logs::default();
+    let run = |m: &mut Gc, values: &mut Vec<f64>, from: usize, to: usize, logs: &mut Logs| {
+        for k in from..to {
+            let t = k as f64 * 1e-3;
+            set_inputs(values, Vector3::new(0.55 + 0.01 * t, 0.2 - 0.02 * t, 0.2), t);
+            let f1 = Vector3::new(0.1, 3.0 + 5.0 * t, -0.02);
+            put3(values, vr!("left.f"), &f1);
+            put3(values, vr!("right.f"), &-f1);
+            m.do_step(values, t, 1e-3, logs).unwrap();
+        }
+    };
+    run(&mut a, &mut values, 0, 10, &mut logs);
+    let mut bytes = Vec::new();
+    a.serialize(&mut bytes);
+    let saved = a.controller().unwrap().dynamic_state();
+    assert!(saved.force_integral.norm() > 0.0 && saved.squeeze_offset.norm() > 0.0);
+    let saved_values = values.clone();
+    run(&mut a, &mut values, 10, 20, &mut logs);
+    assert!(get3(&values, vr!("force.correction")).norm() > 0.0);
+    let mut b = Gc::new();
+    b.deserialize(&saved_values, &bytes).unwrap();
+    assert_eq!(b.controller().unwrap().dynamic_state(), saved);
+    let mut v = saved_values;
+    run(&mut b, &mut v, 10, 20, &mut logs);
+    assert_eq!(v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), values.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
 }
 
 #[test]
