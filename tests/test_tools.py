@@ -109,12 +109,12 @@ def test_container_description_couples_by_name(fmu_copies):
     links = {(a, b, c, d) for a, b, c, d in spec["link"]}
     for side in ("left", "right"):
         for k in (1, 2, 3):
-            for s in ("q", "qd"):
+            for s in ("q", "qd", "f"):  # f: grasp wrench of the internal-force loop (docs/internal_force.md)
                 n = f"{side}.{s}[{k}]"
                 assert (container.PLANT, n, container.CONTROLLER, n) in links
             n = f"{side}.tau[{k}]"
             assert (container.CONTROLLER, n, container.PLANT, n) in links
-    assert len(links) == 18
+    assert len(links) == 24
     assert [i[0] for i in spec["input"][:9]] == [f"{b}[{k}]" for b in ("xd", "xd_dot", "xd_ddot") for k in (1, 2, 3)]
     assert spec["fmu"] == [container.CONTROLLER, container.PLANT] and spec["sequential"] is True
 
