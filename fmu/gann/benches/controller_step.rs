@@ -8,6 +8,13 @@
 //! All measurements run round-robin (one batch of each per round), so that
 //! the noise of a shared machine hits all of them alike; medians over rounds.
 //!
+//! The step runs with the weight updates deferred (folded every
+//! `rbf::deferred::HISTORY` steps, the default), with N = 4, 8, 32, and with
+//! today's direct kernel (N = 0, one read-modify-write pass per step), each
+//! on its own copy of the controller and the same recorded inputs; the ratios
+//! printed at the end compare the step with the direct kernel and with the
+//! read-only pass.
+//!
 //! Also measured, for information: the NN pass alone, the step without the
 //! network (mode `u1`), the 90 exps of the RBF factors, the step with 512 KiB
 //! of other memory traffic between steps (as a co-simulation host causes),

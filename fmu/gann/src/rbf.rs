@@ -20,6 +20,10 @@
 //! buffers that are never zero-filled (a 24 KiB memset per group and arm
 //! used to cost ≈ 1 µs a step and evicted weights from L1).
 //!
+//! That fused pass is the direct kernel, run on flat weights (`[f64]`). The
+//! controller's weights are [`Weights`], which defer the rank-one updates
+//! and fold them in every N steps ([`deferred`]); both implement [`Adaptive`].
+//!
 //! # Kernels ([`Kernel`], chosen at run time)
 //! * portable (any CPU, `a·b + c`);
 //! * AVX2+FMA: the portable loop compiled for those features (fused

@@ -123,5 +123,5 @@ fn weights_start_a_cache_line_so_that_runs_do_not_depend_on_the_allocator() {
         l.load(&half, 1.0, &[]);
         r.load(&w, 1.0, &[]);
     });
-    assert!(c.weights(Arm::Left).iter().all(|&x| x == 0.5) && c.weights(Arm::Right) == &w[..]);
+    assert!(c.weights(Arm::Left).iter().all(|&x| x == 0.5) && c.weights(Arm::Right) == w);
 }

@@ -165,10 +165,12 @@ impl Weights {
         if self.len == 0 {
             return Vector3::zeros();
         }
+        let (hist, n, len) = (&*self.factors, rbf.centres(), self.len);
         let k = match rbf.kernel() {
-            Kernel::Portable => pending_products(&self.factors, f, rbf.centres(), self.len),
-            // SAFETY: the kernel is only selected where AVX2 and FMA (or AVX-512F, a superset here) were detected.
-            _ => unsafe { pending_products_avx2(&self.factors, f, rbf.centres(), self.len) },
+            Kernel::Portable => pending_products(hist, f, n, len),
+            // SAFETY: the kernels are only selected where their features were detected.
+            Kernel::Avx2Fma => unsafe { vector::pending_products_avx2(hist, f, n, len) },
+            Kernel::Avx512 => unsafe { vector::pending_products_avx512(hist, f, n, len) },
         };
         let mut out = Vector3::zeros();
         for (e, ke) in k[..self.len].iter().enumerate() {
@@ -253,15 +255,20 @@ fn pending_products(hist: &[[[f64; MAX_HISTORY]; MAX_CENTRES]; DIMS], f: &Factor
     out
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn pending_products_avx2(hist: &[[[f64; MAX_HISTORY]; MAX_CENTRES]; DIMS], f: &Factors, n: usize, len: usize) -> [f64; MAX_HISTORY] {
-    pending_products(hist, f, n, len)
-}
+/// [`pending_products`] compiled for the vector kernels' features.
+mod vector {
+    use super::{pending_products, Factors, DIMS, MAX_CENTRES, MAX_HISTORY};
+    type History = [[[f64; MAX_HISTORY]; MAX_CENTRES]; DIMS];
 
-#[cfg(not(target_arch = "x86_64"))]
-unsafe fn pending_products_avx2(hist: &[[[f64; MAX_HISTORY]; MAX_CENTRES]; DIMS], f: &Factors, n: usize, len: usize) -> [f64; MAX_HISTORY] {
-    pending_products(hist, f, n, len)
+    #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2,fma"))]
+    pub unsafe fn pending_products_avx2(hist: &History, f: &Factors, n: usize, len: usize) -> [f64; MAX_HISTORY] {
+        pending_products(hist, f, n, len)
+    }
+
+    #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx512f"))]
+    pub unsafe fn pending_products_avx512(hist: &History, f: &Factors, n: usize, len: usize) -> [f64; MAX_HISTORY] {
+        pending_products(hist, f, n, len)
+    }
 }
 
 /// Fold `k` pending updates into one group's weights `w` (`|O|` blocks of
