@@ -118,35 +118,38 @@ pub(crate) fn typed<M: Model>(vr: u32, ty: VarType) -> Result<Target, String> {
 /// not after initialization; Reals must be finite; declared min/max hold for
 /// Integers and parameters (not for Real inputs, which may overshoot).
 pub(crate) fn check_set(t: Target, state: State, x: f64) -> Result<(), String> {
-    let (var, name, vr) = (t.var, t.name(), t.vr);
+    let (var, name, vr) = (t.var, || t.name(), t.vr);
     match var.causality {
         Causality::Output => {
-            return Err(format!("`{name}` (vr {vr}) is an output and cannot be set"))
+            return Err(format!("`{}` (vr {vr}) is an output and cannot be set", name()))
         }
         Causality::Parameter if state == State::StepComplete => {
             return Err(format!(
-                "`{name}` (vr {vr}) is a parameter and cannot be set after initialization"
+                "`{}` (vr {vr}) is a parameter and cannot be set after initialization",
+                name()
             ))
         }
         _ => {}
     }
     let shown = || fmt_value(var.ty, x);
     if !x.is_finite() {
-        return Err(format!("`{name}` = {} is not a finite number", shown()));
+        return Err(format!("`{}` = {} is not a finite number", name(), shown()));
     }
     if var.ty == VarType::Real && var.causality != Causality::Parameter {
         return Ok(());
     }
     if let Some(min) = var.min.filter(|&min| x < min) {
         return Err(format!(
-            "`{name}` = {} is below its minimum {}",
+            "`{}` = {} is below its minimum {}",
+            name(),
             shown(),
             fmt_value(var.ty, min)
         ));
     }
     if let Some(max) = var.max.filter(|&max| x > max) {
         return Err(format!(
-            "`{name}` = {} is above its maximum {}",
+            "`{}` = {} is above its maximum {}",
+            name(),
             shown(),
             fmt_value(var.ty, max)
         ));

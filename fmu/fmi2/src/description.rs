@@ -7,9 +7,9 @@ use std::collections::HashSet;
 use std::fmt::Write;
 
 /// `author` of every model description.
-pub const AUTHOR: &str = "The GANN bimanual FMU developers";
+pub const AUTHOR: &str = "The GANN bimanual FMU authors";
 /// `copyright` of every model description.
-pub const COPYRIGHT: &str = "Copyright (c) the GANN bimanual FMU developers";
+pub const COPYRIGHT: &str = "Copyright (c) 2026 The GANN bimanual FMU authors";
 /// `license` of every model description (the workspace's licence).
 pub const LICENSE: &str = "MIT";
 
