@@ -152,6 +152,9 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--draws", type=int, default=100, help="Monte-Carlo draws (0: none)")
     p.add_argument("--seed", type=int, default=10)
     p.add_argument("--jobs", type=int, default=2, help="worker processes")
+    p.add_argument("--mc", nargs="+", default=None, metavar="PROFILE,STEP_MS,COUPLING",
+                   help="Monte-Carlo settings (default: 0,1,gauss-seidel 0,2,gauss-seidel 0,1,jacobi 1,1,gauss-seidel)")
+    p.add_argument("--no-table", action="store_true", help="only the Monte-Carlo (written to monte_carlo.md)")
     p = sub.add_parser("vartable", help="write docs/variables.md from the model descriptions")
     p.add_argument("--out", type=Path, default=None, help="output file (default: docs/variables.md)")
 
@@ -165,7 +168,8 @@ def main(argv: list[str] | None = None) -> None:
     elif args.command == "robustness":
         from . import robustness
 
-        print(robustness.main(args.steps, args.duration, args.draws, args.seed, args.jobs, args.out))
+        print(robustness.main(args.steps, args.duration, args.draws, args.seed, args.jobs, args.out,
+                              args.mc or robustness.MC_SETTINGS, not args.no_table))
     elif args.command in ("container", "soak", "vartable"):
         from . import container, soak, vartable
 

@@ -172,13 +172,24 @@ def monte_carlo(n: int, seed: int, settings: Sequence[tuple[int, float, str]], d
     return analysis.markdown(["profile", "coupling", "step (ms)", "held", "worst max abs(e)/bound", "worst draw"], rows)
 
 
-def main(steps_ms: Sequence[float], duration: float, draws_n: int, seed: int, jobs: int, out: Path) -> str:
+MC_SETTINGS = ("0,1,gauss-seidel", "0,2,gauss-seidel", "0,1,jacobi", "1,1,gauss-seidel")
+"""Monte-Carlo settings "profile,step in ms,coupling"."""
+
+
+def parse_setting(text: str) -> tuple[int, float, str]:
+    profile, step_ms, coupling = text.split(",")
+    return int(profile), float(step_ms) * 1e-3, coupling
+
+
+def main(steps_ms: Sequence[float], duration: float, draws_n: int, seed: int, jobs: int, out: Path,
+         mc_settings: Sequence[str] = MC_SETTINGS, table_too: bool = True) -> str:
     out.mkdir(parents=True, exist_ok=True)
-    text = (f"# Robustness of the funnel ({duration:g} s circle, true object pose against eq. (9))\n\n"
-            + table(evaluate_all(table_cases(steps_ms, duration), jobs)) + "\n")
-    (out / "robustness.md").write_text(text)
-    if draws_n:
-        settings = [(0, 1e-3, "gauss-seidel"), (0, 2e-3, "gauss-seidel"), (0, 1e-3, "jacobi"), (1, 1e-3, "gauss-seidel")]
-        text += f"\n## Monte-Carlo, {draws_n} draws (seed {seed})\n\n" + monte_carlo(draws_n, seed, settings, duration, jobs) + "\n"
+    text = f"# Robustness of the funnel ({duration:g} s circle, true object pose against eq. (9))\n\n"
+    if table_too:
+        text += table(evaluate_all(table_cases(steps_ms, duration), jobs)) + "\n"
         (out / "robustness.md").write_text(text)
+    if draws_n:
+        settings = [parse_setting(s) for s in mc_settings]
+        text += f"\n## Monte-Carlo, {draws_n} draws (seed {seed})\n\n" + monte_carlo(draws_n, seed, settings, duration, jobs) + "\n"
+        (out / ("robustness.md" if table_too else "monte_carlo.md")).write_text(text)
     return text
