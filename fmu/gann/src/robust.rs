@@ -28,3 +28,28 @@ pub fn phi_b_slope_limited(f_upper: &Vector3<f64>, z: &Vector3<f64>, varpi: f64,
         f_upper[j] * (f_upper[j] * z[j] / w).tanh()
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slope_limit_bounds_the_slope_and_is_33_below_it() {
+        let f_upper = Vector3::new(2.0, 6.0, 0.5);
+        let (varpi, limit) = (0.1, Vector3::new(1000.0, 20.0, 5.0));
+        let dz = 1e-7;
+        for j in 0..3 {
+            let mut z = Vector3::zeros();
+            z[j] = dz;
+            let slope = phi_b_slope_limited(&f_upper, &z, varpi, &limit)[j] / dz;
+            assert!(slope <= limit[j] * (1.0 + 1e-9), "joint {j}: slope {slope} > {}", limit[j]);
+            // (f^U)²/ϖ = 40, 360, 2.5: the limit binds on joint 2 only.
+            let paper = phi_b(&f_upper, &z, varpi)[j];
+            let limited = phi_b_slope_limited(&f_upper, &z, varpi, &limit)[j];
+            assert_eq!(limited == paper, j != 1, "joint {j}");
+        }
+        let far = Vector3::repeat(10.0);
+        let sat = phi_b_slope_limited(&f_upper, &far, varpi, &limit);
+        assert!((0..3).all(|j| (sat[j] - f_upper[j]).abs() < 1e-6), "the level f^U is kept: {sat}");
+    }
+}
