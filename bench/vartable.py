@@ -56,6 +56,17 @@ SYMBOLS = {
     "BimanualPlant:encoder.quantize": "-",
     "BimanualPlant:encoder.bits": "-",
     "BimanualPlant:h_internal": "-",
+    **{f"BimanualPlant:{{arm}}.link{k}.{field}": symbol
+       for k in (1, 2, 3)
+       for field, symbol in (("length", "p_{i}(q_{i}), eq. (1); M_{i}, C_{i}, eq. (2)"),
+                             ("offset", "p_{i}(q_{i}), eq. (1); M_{i}, C_{i}, eq. (2)"),
+                             ("mass", "M_{i}, C_{i}, eq. (2)"),
+                             ("com_along", "M_{i}, C_{i}, eq. (2)"),
+                             ("com_lateral", "M_{i}, C_{i}, eq. (2)"),
+                             ("inertia", "M_{i}, eq. (2)"))},
+    **{f"BimanualPlant:limits.{name}": "- (plant model: joint stops and speed limits)"
+       for name in ("position", "velocity", "q_min", "q_max", "qd_max", "stiffness", "damping",
+                    "velocity_damping")},
     # GannController
     "GannController:{arm}.q": "q_{i}",
     "GannController:{arm}.qd": "q̇_{i}",

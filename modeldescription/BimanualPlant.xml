@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BimanualPlant" guid="{5b0c7a3e-9d41-4a8e-b2f6-1c3d9e7a5f02}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" generationTool="fmi2-rs" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BimanualPlant" guid="{5b0c7a3e-9d41-4a8e-b2f6-1c3d9e7a5f03}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" generationTool="fmi2-rs" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BimanualPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -211,6 +211,156 @@
     </ScalarVariable>
     <ScalarVariable name="object.omega0" valueReference="61" description="Initial object angular velocity about z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link1.length" valueReference="62" description="Link vector of left link 1 (s0 to e1), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" max="2" start="0.43342"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link1.offset" valueReference="63" description="Link vector of left link 1, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="-0.069"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link1.mass" valueReference="64" description="Mass of left link 1 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" max="200" start="13.24024"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link1.com_along" valueReference="65" description="Centre of mass of left link 1 from joint s0, along the heading" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-2" max="2" start="0.15579"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link1.com_lateral" valueReference="66" description="Centre of mass of left link 1 from joint s0, lateral" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link1.inertia" valueReference="67" description="Inertia of left link 1 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="50" start="0.367794"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link2.length" valueReference="68" description="Link vector of left link 2 (e1 to w1), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" max="2" start="0.37429"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link2.offset" valueReference="69" description="Link vector of left link 2, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="-0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link2.mass" valueReference="70" description="Mass of left link 2 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" max="200" start="4.31891"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link2.com_along" valueReference="71" description="Centre of mass of left link 2 from joint e1, along the heading" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-2" max="2" start="0.139"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link2.com_lateral" valueReference="72" description="Centre of mass of left link 2 from joint e1, lateral" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link2.inertia" valueReference="73" description="Inertia of left link 2 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="50" start="0.076794"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link3.length" valueReference="74" description="Link vector of left link 3 (w1 to the grasp point), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" max="2" start="0.254525"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link3.offset" valueReference="75" description="Link vector of left link 3, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link3.mass" valueReference="76" description="Mass of left link 3 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" max="200" start="2.15237"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link3.com_along" valueReference="77" description="Centre of mass of left link 3 from joint w1, along the heading" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-2" max="2" start="0.08619"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link3.com_lateral" valueReference="78" description="Centre of mass of left link 3 from joint w1, lateral" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="-0.00651"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.link3.inertia" valueReference="79" description="Inertia of left link 3 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="50" start="0.011053"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link1.length" valueReference="80" description="Link vector of right link 1 (s0 to e1), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" max="2" start="0.43342"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link1.offset" valueReference="81" description="Link vector of right link 1, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="0.069"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link1.mass" valueReference="82" description="Mass of right link 1 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" max="200" start="13.24024"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link1.com_along" valueReference="83" description="Centre of mass of right link 1 from joint s0, along the heading" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-2" max="2" start="0.15579"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link1.com_lateral" valueReference="84" description="Centre of mass of right link 1 from joint s0, lateral" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link1.inertia" valueReference="85" description="Inertia of right link 1 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="50" start="0.367794"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link2.length" valueReference="86" description="Link vector of right link 2 (e1 to w1), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" max="2" start="0.37429"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link2.offset" valueReference="87" description="Link vector of right link 2, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link2.mass" valueReference="88" description="Mass of right link 2 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" max="200" start="4.31891"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link2.com_along" valueReference="89" description="Centre of mass of right link 2 from joint e1, along the heading" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-2" max="2" start="0.139"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link2.com_lateral" valueReference="90" description="Centre of mass of right link 2 from joint e1, lateral" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link2.inertia" valueReference="91" description="Inertia of right link 2 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="50" start="0.076794"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link3.length" valueReference="92" description="Link vector of right link 3 (w1 to the grasp point), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" max="2" start="0.254525"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link3.offset" valueReference="93" description="Link vector of right link 3, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link3.mass" valueReference="94" description="Mass of right link 3 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" max="200" start="2.15237"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link3.com_along" valueReference="95" description="Centre of mass of right link 3 from joint w1, along the heading" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-2" max="2" start="0.08619"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link3.com_lateral" valueReference="96" description="Centre of mass of right link 3 from joint w1, lateral" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="0.00651"/>
+    </ScalarVariable>
+    <ScalarVariable name="right.link3.inertia" valueReference="97" description="Inertia of right link 3 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="50" start="0.011053"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.position" valueReference="98" description="Enforce the joint position limits limits.q_min/q_max with a stiff, damped stop (off: no stop)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.velocity" valueReference="99" description="Brake joints faster than limits.qd_max (off: no speed limit)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.q_min[1]" valueReference="100" description="Lower position limit of s0 (both arms; URDF)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="-1.70168"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.q_min[2]" valueReference="101" description="Lower position limit of e1 (both arms; URDF)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="-0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.q_min[3]" valueReference="102" description="Lower position limit of w1 (both arms; URDF)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="-1.5708"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.q_max[1]" valueReference="103" description="Upper position limit of s0 (both arms; URDF), &gt; limits.q_min[1]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="1.70168"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.q_max[2]" valueReference="104" description="Upper position limit of e1 (both arms; URDF), &gt; limits.q_min[2]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="2.618"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.q_max[3]" valueReference="105" description="Upper position limit of w1 (both arms; URDF), &gt; limits.q_min[3]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="2.094"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.qd_max[1]" valueReference="106" description="Speed limit of s0 (both arms; URDF), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.qd_max[2]" valueReference="107" description="Speed limit of e1 (both arms; URDF), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.qd_max[3]" valueReference="108" description="Speed limit of w1 (both arms; URDF), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0" start="4"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.stiffness" valueReference="109" description="Stiffness of the position stops, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" min="0" max="1000000" start="10000"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.damping" valueReference="110" description="Damping of the position stops while in contact" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0" max="1000" start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="limits.velocity_damping" valueReference="111" description="Braking torque per rad/s of speed above limits.qd_max, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0" max="1000" start="100"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -64,9 +64,11 @@ def set_torques(slave: Slave, tau: Mapping[str, np.ndarray]) -> None:
     port.push()
 
 
-def mass_matrix(arm: str, q: np.ndarray) -> np.ndarray:
-    """M(q) = sum_k m_k Jv_k^T Jv_k + I_k Jw_k^T Jw_k, Jv by central differences of the COM positions."""
+def mass_matrix(arm: str, q: np.ndarray, scale: Mapping[str, float] | None = None) -> np.ndarray:
+    """M(q) = sum_k m_k Jv_k^T Jv_k + I_k Jw_k^T Jw_k, Jv by central differences of the COM positions;
+    `scale` multiplies the SPEC link data per field ("mass", "com_along", "com_lateral", "inertia")."""
     kin = ARMS[arm]
+    f = {"mass": 1.0, "com_along": 1.0, "com_lateral": 1.0, "inertia": 1.0, **(scale or {})}
     a = kin.heading_matrix()
 
     def com(qq: np.ndarray, k: int) -> np.ndarray:
@@ -74,14 +76,15 @@ def mass_matrix(arm: str, q: np.ndarray) -> np.ndarray:
         p = np.array(kin.base, float)
         for j in range(k):
             p = p + oracle.rot(psi[j]) @ np.array((kin.link1, kin.link2)[j])
-        return p + oracle.rot(psi[k]) @ np.array(LINK_COM[arm][k])
+        along, lateral = LINK_COM[arm][k]
+        return p + oracle.rot(psi[k]) @ np.array((f["com_along"] * along, f["com_lateral"] * lateral))
 
     h = 1e-6
     m = np.zeros((3, 3))
     for k in range(3):
         jv = np.column_stack([(com(q + h * e, k) - com(q - h * e, k)) / (2 * h) for e in np.eye(3)])
         jw = a[k : k + 1]
-        m += LINK_MASS[k] * jv.T @ jv + LINK_IZZ[k] * jw.T @ jw
+        m += f["mass"] * LINK_MASS[k] * jv.T @ jv + f["inertia"] * LINK_IZZ[k] * jw.T @ jw
     return m
 
 
@@ -109,13 +112,23 @@ def test_rest_stays_put_for_5_s(plant: Slave) -> None:
     assert drift < 1e-12, f"drift {drift:g} over 5 s"
 
 
-def test_constant_torque_gives_spec_initial_acceleration(plant: Slave) -> None:
+# Link parameters changed through the FMU (per field, both arms, all links): the plant's mass
+# matrix must follow them.
+LINK_SCALES = [{}, {"mass": 1.3, "com_along": 0.8, "com_lateral": 1.5, "inertia": 0.7}]
+
+
+@pytest.mark.parametrize("scale", LINK_SCALES, ids=["baxter", "scaled-links"])
+def test_constant_torque_gives_spec_initial_acceleration(plant: Slave, scale: dict[str, float]) -> None:
     """From rest and undeflected, q̈(0) = M(q0)^-1 τ; measured as q̇(h)/h over a 10 µs step.
     Friction and grasp damping are off (both act at first order in h); the grasp spring acts at
     O(h²): about k |J| q̈ h² / 2 ≈ 1e-7 N·m here, far below the 1e-4 relative tolerance."""
-    dissipation_off = {f"friction.{kind}[{k}]": 0.0 for kind in ("viscous", "coulomb") for k in (1, 2, 3)}
-    dissipation_off.update({"grasp.d_lin": 0.0, "grasp.d_rot": 0.0})
-    start(plant, dissipation_off)
+    parameters = {f"friction.{kind}[{k}]": 0.0 for kind in ("viscous", "coulomb") for k in (1, 2, 3)}
+    parameters.update({"grasp.d_lin": 0.0, "grasp.d_rot": 0.0})
+    parameters.update({f"{arm}.link{k + 1}.{field}": factor * value
+                       for arm in ARMS for k in range(3) for field, factor in scale.items()
+                       for value in [{"mass": LINK_MASS[k], "inertia": LINK_IZZ[k],
+                                      "com_along": LINK_COM[arm][k][0], "com_lateral": LINK_COM[arm][k][1]}[field]]})
+    start(plant, parameters)
     q0 = {arm: vec(outputs(plant), f"{arm}.q") for arm in ARMS}
     tau = {"left": np.array([3.0, -2.0, 0.5]), "right": np.array([-2.5, 1.5, -0.4])}
     set_torques(plant, tau)
@@ -123,7 +136,7 @@ def test_constant_torque_gives_spec_initial_acceleration(plant: Slave) -> None:
     plant.do_step(0.0, h)
     out = outputs(plant)
     for arm in ARMS:
-        expected = np.linalg.solve(mass_matrix(arm, q0[arm]), tau[arm])
+        expected = np.linalg.solve(mass_matrix(arm, q0[arm], scale), tau[arm])
         measured = vec(out, f"{arm}.qd") / h
         assert np.allclose(measured, expected, rtol=1e-4, atol=1e-6 * np.abs(expected).max()), (arm, measured, expected)
 
@@ -144,6 +157,41 @@ def test_constant_squeeze_settles_to_internal_force(plant: Slave) -> None:
     assert np.allclose(f1, fd["left"], atol=0.03), f1
     assert np.allclose(vec(out, "right.f"), -f1)
     assert np.allclose(vec(out, "left.tau_applied"), tau["left"])
+
+
+QD_MAX = np.array([1.5, 1.5, 4.0])
+
+
+def elbow_excursion(parameters: Mapping[str, float]) -> tuple[float, float]:
+    """Lowest left elbow angle, and the largest speed of a left joint above its limit (URDF:
+    1.5, 1.5, 4.0 rad/s), over 2 s under −20 N·m on both elbows."""
+    plant = Slave(PLANT_FMU, "plant-limits")
+    try:
+        start(plant, parameters)
+        set_torques(plant, {arm: np.array([0.0, -20.0, 0.0]) for arm in ARMS})
+        lowest, fastest = np.inf, 0.0
+        for k in range(2000):
+            plant.do_step(k * 1e-3, 1e-3)
+            out = outputs(plant)
+            lowest = min(lowest, out["left.q[2]"])
+            fastest = max(fastest, (np.abs(vec(out, "left.qd")) - QD_MAX).max())
+        return lowest, fastest
+    finally:
+        plant.free()
+
+
+def test_joint_limits_are_off_by_default_and_act_when_on() -> None:
+    """The elbow's lower limit is −0.05 rad (URDF). Off (default), −20 N·m drives the elbow far
+    past it and the joints far above their speed limits; with the stop the elbow stays within
+    0.1 rad of the limit (impact; the static penetration is 2 mrad), with the speed brake every
+    joint within 0.5 rad/s of its limit (the brake absorbs the 20 N·m and the grasp's and the
+    other joints' reactions at 100 N·m·s/rad)."""
+    lowest, excess = elbow_excursion({})
+    assert lowest < -1.0 and excess > 5.0, (lowest, excess)
+    lowest, _ = elbow_excursion({"limits.position": True})
+    assert -0.15 < lowest < -0.05, lowest
+    _, excess = elbow_excursion({"limits.velocity": True})
+    assert 0.0 < excess < 0.5, excess
 
 
 def test_nan_torque_is_rejected_and_state_kept(plant: Slave) -> None:
@@ -167,7 +215,8 @@ def test_negative_parameter_is_named(plant: Slave, name: str) -> None:
     assert name in str(err.value)
 
 
-@pytest.mark.parametrize("name", ["grasp.k_lin", "object.mass", "object.inertia"])
+@pytest.mark.parametrize("name", ["grasp.k_lin", "object.mass", "object.inertia", "right.link2.mass", "left.link3.inertia",
+                                  "left.link1.length"])
 def test_zero_parameter_fails_at_exit_initialization(plant: Slave, name: str) -> None:
     plant.setup_experiment(0.0, None)
     plant.set_parameters({name: 0.0})

@@ -11,7 +11,8 @@ mod variables;
 use fmi2::bytes::{Reader, Writer};
 use fmi2::{Log, Model, Unit, Variable};
 use nalgebra::Vector3;
-use plant::{pose, q, qd, velocity, Plant, PlantParams, State, ARMS};
+use kinematics::LinkData;
+use plant::{link_from_values, link_values, pose, q, qd, velocity, JointLimits, Plant, PlantParams, State, ARMS};
 pub use variables::*;
 
 /// The model behind the FMU: parameters, the 18 states, and the encoder setting.
@@ -24,6 +25,37 @@ pub struct BimanualPlant {
 
 fn vec3(values: &[f64], first: usize) -> Vector3<f64> {
     Vector3::new(values[first], values[first + 1], values[first + 2])
+}
+
+/// Both arms' links from `values[first..first + 36]` (arm, link, field order of [`plant::LINK_RANGES`]).
+fn links_from(values: &[f64], first: usize) -> [[LinkData; 3]; 2] {
+    ARMS.map(|i| {
+        [0, 1, 2].map(|k| {
+            let at = first + LINK_FIELDS * (3 * i + k);
+            link_from_values(values[at..at + LINK_FIELDS].try_into().expect("six link fields"))
+        })
+    })
+}
+
+/// The joint limits from `values`, laid out as the FMU's `limits.*` parameters from `first`.
+fn limits_from(values: &[f64], first: usize) -> JointLimits {
+    let at = |vr: usize| vr - P_LIMITS_POSITION + first;
+    JointLimits {
+        position: values[at(P_LIMITS_POSITION)] != 0.0,
+        velocity: values[at(P_LIMITS_VELOCITY)] != 0.0,
+        q_min: vec3(values, at(P_LIMITS_Q_MIN)),
+        q_max: vec3(values, at(P_LIMITS_Q_MAX)),
+        qd_max: vec3(values, at(P_LIMITS_QD_MAX)),
+        stiffness: values[at(P_LIMITS_STIFFNESS)],
+        damping: values[at(P_LIMITS_DAMPING)],
+        velocity_damping: values[at(P_LIMITS_VELOCITY_DAMPING)],
+    }
+}
+
+/// [`limits_from`] inverted: the `limits.*` parameters in value-reference order.
+fn limits_values(l: &JointLimits) -> Vec<f64> {
+    let flags = [f64::from(u8::from(l.position)), f64::from(u8::from(l.velocity))];
+    [&flags, l.q_min.as_slice(), l.q_max.as_slice(), l.qd_max.as_slice(), &[l.stiffness, l.damping, l.velocity_damping]].concat()
 }
 
 fn put3(values: &mut [f64], first: usize, v: &Vector3<f64>) {
@@ -44,6 +76,8 @@ impl BimanualPlant {
             v_coulomb: values[P_V_COULOMB],
             tau_max: vec3(values, P_TAU_MAX),
             h_internal: values[P_H_INTERNAL],
+            links: links_from(values, P_LINKS),
+            limits: limits_from(values, P_LIMITS_POSITION),
         }
     }
 
@@ -74,7 +108,7 @@ impl BimanualPlant {
 
 impl Model for BimanualPlant {
     const MODEL_IDENTIFIER: &'static str = "BimanualPlant";
-    const GUID: &'static str = "{5b0c7a3e-9d41-4a8e-b2f6-1c3d9e7a5f02}";
+    const GUID: &'static str = "{5b0c7a3e-9d41-4a8e-b2f6-1c3d9e7a5f03}";
     const DESCRIPTION: &'static str =
         "Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits";
 
@@ -138,6 +172,8 @@ impl Model for BimanualPlant {
         w.put_f64s(&[p.object_mass, p.object_inertia, p.k_lin, p.d_lin, p.k_rot, p.d_rot, p.v_coulomb, p.h_internal]);
         w.put_f64s(&[p.viscous.as_slice(), p.coulomb.as_slice(), p.tau_max.as_slice()].concat());
         w.put_u32(self.encoder_bits.unwrap_or(0));
+        w.put_f64s(&p.links.iter().flatten().flat_map(link_values).collect::<Vec<_>>());
+        w.put_f64s(&limits_values(&p.limits));
     }
 
     fn deserialize(&mut self, bytes: &[u8]) -> Result<(), String> {
@@ -146,8 +182,11 @@ impl Model for BimanualPlant {
         let scalars = r.get_f64s()?;
         let joints = r.get_f64s()?;
         let bits = r.get_u32()?;
+        let links = r.get_f64s()?;
+        let limits = r.get_f64s()?;
         r.finish()?;
-        if state.len() != 18 || scalars.len() != 8 || joints.len() != 9 {
+        let n_limits = VARIABLES.len() - P_LIMITS_POSITION;
+        if state.len() != 18 || scalars.len() != 8 || joints.len() != 9 || links.len() != 6 * LINK_FIELDS || limits.len() != n_limits {
             return Err("BimanualPlant state has the wrong layout".into());
         }
         let params = PlantParams {
@@ -162,6 +201,8 @@ impl Model for BimanualPlant {
             viscous: vec3(&joints, 0),
             coulomb: vec3(&joints, 3),
             tau_max: vec3(&joints, 6),
+            links: links_from(&links, 0),
+            limits: limits_from(&limits, 0),
         };
         let plant = Plant::new(params).map_err(|e| format!("BimanualPlant state: {e}"))?;
         if !state.iter().all(|x| x.is_finite()) {

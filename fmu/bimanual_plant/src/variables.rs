@@ -2,6 +2,8 @@
 //! description (value reference = index).
 
 use fmi2::{Causality, Unit, VarType, Variable};
+use kinematics::{BAXTER_LINKS, BAXTER_POSITION_LIMIT, BAXTER_VELOCITY_LIMIT};
+use plant::JointLimits;
 
 pub const IN_TAU: usize = 0;
 pub const OUT_Q: usize = 6;
@@ -26,6 +28,18 @@ pub const P_ENCODER_QUANTIZE: usize = 56;
 pub const P_ENCODER_BITS: usize = 57;
 pub const P_H_INTERNAL: usize = 58;
 pub const P_VELOCITY0: usize = 59;
+/// Link parameters: arm (left, right) × link (1..3) × the fields of [`plant::LINK_RANGES`].
+pub const P_LINKS: usize = 62;
+pub const P_LIMITS_POSITION: usize = 98;
+pub const P_LIMITS_VELOCITY: usize = 99;
+pub const P_LIMITS_Q_MIN: usize = 100;
+pub const P_LIMITS_Q_MAX: usize = 103;
+pub const P_LIMITS_QD_MAX: usize = 106;
+pub const P_LIMITS_STIFFNESS: usize = 109;
+pub const P_LIMITS_DAMPING: usize = 110;
+pub const P_LIMITS_VELOCITY_DAMPING: usize = 111;
+/// Number of parameters per link.
+pub const LINK_FIELDS: usize = 6;
 
 const fn var(name: &'static str, causality: Causality, unit: &'static str, description: &'static str) -> Variable {
     Variable { name, ty: VarType::Real, causality, start: 0.0, unit, min: None, max: None, description }
@@ -46,6 +60,84 @@ const fn param(name: &'static str, start: f64, unit: &'static str, min: Option<f
 
 const POS: Option<f64> = Some(0.0);
 
+/// A Boolean parameter, off by default.
+const fn switch(name: &'static str, description: &'static str) -> Variable {
+    Variable { name, ty: VarType::Boolean, causality: Causality::Parameter, start: 0.0, unit: "", min: None, max: None, description }
+}
+
+/// The six parameters of each link, in the order of [`plant::LINK_RANGES`]
+/// (ranges as there; the plant validates them again).
+macro_rules! link_params {
+    ($(($arm:literal, $i:literal, $k:literal, $link:literal, $joint:literal, $to:literal)),* $(,)?) => {
+        [$(
+            param(concat!($arm, ".link", $link, ".length"), BAXTER_LINKS[$i][$k].length, "m", POS, Some(2.0),
+                concat!("Link vector of ", $arm, " link ", $link, " (", $joint, " to ", $to, "), component along the link heading, > 0")),
+            param(concat!($arm, ".link", $link, ".offset"), BAXTER_LINKS[$i][$k].offset, "m", Some(-1.0), Some(1.0),
+                concat!("Link vector of ", $arm, " link ", $link, ", lateral component (to the left of the heading)")),
+            param(concat!($arm, ".link", $link, ".mass"), BAXTER_LINKS[$i][$k].mass, "kg", POS, Some(200.0),
+                concat!("Mass of ", $arm, " link ", $link, " (in M_i of eq. (2)), > 0")),
+            param(concat!($arm, ".link", $link, ".com_along"), BAXTER_LINKS[$i][$k].com_along, "m", Some(-2.0), Some(2.0),
+                concat!("Centre of mass of ", $arm, " link ", $link, " from joint ", $joint, ", along the heading")),
+            param(concat!($arm, ".link", $link, ".com_lateral"), BAXTER_LINKS[$i][$k].com_lateral, "m", Some(-1.0), Some(1.0),
+                concat!("Centre of mass of ", $arm, " link ", $link, " from joint ", $joint, ", lateral")),
+            param(concat!($arm, ".link", $link, ".inertia"), BAXTER_LINKS[$i][$k].izz, "kg.m2", POS, Some(50.0),
+                concat!("Inertia of ", $arm, " link ", $link, " about its centre of mass (z), > 0")),
+        )*]
+    };
+}
+
+const LINKS: [Variable; 36] = link_params![
+    ("left", 0, 0, "1", "s0", "e1"),
+    ("left", 0, 1, "2", "e1", "w1"),
+    ("left", 0, 2, "3", "w1", "the grasp point"),
+    ("right", 1, 0, "1", "s0", "e1"),
+    ("right", 1, 1, "2", "e1", "w1"),
+    ("right", 1, 2, "3", "w1", "the grasp point"),
+];
+
+const DEFAULT_LIMITS: JointLimits = JointLimits::DEFAULT;
+
+const LIMITS: [Variable; 14] = [
+    switch("limits.position", "Enforce the joint position limits limits.q_min/q_max with a stiff, damped stop (off: no stop)"),
+    switch("limits.velocity", "Brake joints faster than limits.qd_max (off: no speed limit)"),
+    param("limits.q_min[1]", BAXTER_POSITION_LIMIT[0][0], "rad", None, None, "Lower position limit of s0 (both arms; URDF)"),
+    param("limits.q_min[2]", BAXTER_POSITION_LIMIT[0][1], "rad", None, None, "Lower position limit of e1 (both arms; URDF)"),
+    param("limits.q_min[3]", BAXTER_POSITION_LIMIT[0][2], "rad", None, None, "Lower position limit of w1 (both arms; URDF)"),
+    param("limits.q_max[1]", BAXTER_POSITION_LIMIT[1][0], "rad", None, None, "Upper position limit of s0 (both arms; URDF), > limits.q_min[1]"),
+    param("limits.q_max[2]", BAXTER_POSITION_LIMIT[1][1], "rad", None, None, "Upper position limit of e1 (both arms; URDF), > limits.q_min[2]"),
+    param("limits.q_max[3]", BAXTER_POSITION_LIMIT[1][2], "rad", None, None, "Upper position limit of w1 (both arms; URDF), > limits.q_min[3]"),
+    param("limits.qd_max[1]", BAXTER_VELOCITY_LIMIT[0], "rad/s", POS, None, "Speed limit of s0 (both arms; URDF), > 0"),
+    param("limits.qd_max[2]", BAXTER_VELOCITY_LIMIT[1], "rad/s", POS, None, "Speed limit of e1 (both arms; URDF), > 0"),
+    param("limits.qd_max[3]", BAXTER_VELOCITY_LIMIT[2], "rad/s", POS, None, "Speed limit of w1 (both arms; URDF), > 0"),
+    param("limits.stiffness", DEFAULT_LIMITS.stiffness, "N.m/rad", POS, Some(1.0e6), "Stiffness of the position stops, > 0"),
+    param("limits.damping", DEFAULT_LIMITS.damping, "N.m.s/rad", POS, Some(1.0e3), "Damping of the position stops while in contact"),
+    param(
+        "limits.velocity_damping",
+        DEFAULT_LIMITS.velocity_damping,
+        "N.m.s/rad",
+        POS,
+        Some(1.0e3),
+        "Braking torque per rad/s of speed above limits.qd_max, > 0",
+    ),
+];
+
+/// `N` variables: `base`, then `links`, then `limits`.
+const fn concat<const N: usize>(base: &[Variable], links: &[Variable], limits: &[Variable]) -> [Variable; N] {
+    let mut out = [base[0]; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = if i < base.len() {
+            base[i]
+        } else if i < base.len() + links.len() {
+            links[i - base.len()]
+        } else {
+            limits[i - base.len() - links.len()]
+        };
+        i += 1;
+    }
+    out
+}
+
 pub static UNITS: [Unit; 14] = [
     Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0 },
     Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1 },
@@ -63,7 +155,7 @@ pub static UNITS: [Unit; 14] = [
     Unit { name: "J", kg: 1, m: 2, s: -2, rad: 0 },
 ];
 
-pub static VARIABLES: [Variable; 62] = [
+const BASE: [Variable; 62] = [
     input("left.tau[1]", "Commanded torque of left s0 (saturated to tau_max[1] by the plant)"),
     input("left.tau[2]", "Commanded torque of left e1 (saturated to tau_max[2] by the plant)"),
     input("left.tau[3]", "Commanded torque of left w1 (saturated to tau_max[3] by the plant)"),
@@ -120,16 +212,7 @@ pub static VARIABLES: [Variable; 62] = [
     param("tau_max[1]", 50.0, "N.m", POS, None, "Torque limit of s0 (both arms), > 0"),
     param("tau_max[2]", 50.0, "N.m", POS, None, "Torque limit of e1 (both arms), > 0"),
     param("tau_max[3]", 15.0, "N.m", POS, None, "Torque limit of w1 (both arms), > 0"),
-    Variable {
-        name: "encoder.quantize",
-        ty: VarType::Boolean,
-        causality: Causality::Parameter,
-        start: 0.0,
-        unit: "",
-        min: None,
-        max: None,
-        description: "Quantize the measured joint angles to the encoder resolution",
-    },
+    switch("encoder.quantize", "Quantize the measured joint angles to the encoder resolution"),
     Variable {
         name: "encoder.bits",
         ty: VarType::Integer,
@@ -145,6 +228,8 @@ pub static VARIABLES: [Variable; 62] = [
     param("object.vy0", 0.0, "m/s", None, None, "Initial object velocity along y"),
     param("object.omega0", 0.0, "rad/s", None, None, "Initial object angular velocity about z"),
 ];
+
+pub static VARIABLES: [Variable; 112] = concat(&BASE, &LINKS, &LIMITS);
 
 #[cfg(test)]
 mod tests {
@@ -173,6 +258,18 @@ mod tests {
         assert_eq!(names(P_VISCOUS, 3)[0], "friction.viscous[1]");
         assert_eq!(names(P_COULOMB, 3)[2], "friction.coulomb[3]");
         assert_eq!(names(P_TAU_MAX, 3)[0], "tau_max[1]");
+        for (i, side) in ["left", "right"].iter().enumerate() {
+            for k in 0..3 {
+                for (f, (what, ..)) in plant::LINK_RANGES.iter().enumerate() {
+                    let vr = P_LINKS + LINK_FIELDS * (3 * i + k) + f;
+                    assert_eq!(VARIABLES[vr].name, format!("{side}.link{}.{what}", k + 1));
+                }
+            }
+        }
+        assert_eq!(P_LINKS + 2 * 3 * LINK_FIELDS, P_LIMITS_POSITION);
+        assert_eq!(names(P_LIMITS_Q_MIN, 3)[0], "limits.q_min[1]");
+        assert_eq!(names(P_LIMITS_Q_MAX, 3)[2], "limits.q_max[3]");
+        assert_eq!(names(P_LIMITS_QD_MAX, 3)[1], "limits.qd_max[2]");
         for (vr, name) in [
             (OUT_ENERGY, "energy"),
             (P_OBJECT_MASS, "object.mass"),
@@ -185,6 +282,11 @@ mod tests {
             (P_ENCODER_QUANTIZE, "encoder.quantize"),
             (P_ENCODER_BITS, "encoder.bits"),
             (P_H_INTERNAL, "h_internal"),
+            (P_LIMITS_POSITION, "limits.position"),
+            (P_LIMITS_VELOCITY, "limits.velocity"),
+            (P_LIMITS_STIFFNESS, "limits.stiffness"),
+            (P_LIMITS_DAMPING, "limits.damping"),
+            (P_LIMITS_VELOCITY_DAMPING, "limits.velocity_damping"),
         ] {
             assert_eq!(VARIABLES[vr].name, name);
         }

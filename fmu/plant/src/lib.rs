@@ -7,7 +7,7 @@
 
 mod params;
 
-pub use params::{ParamError, PlantParams};
+pub use params::{link_from_values, link_values, JointLimits, ParamError, PlantParams, LINK_RANGES};
 
 use kinematics::{baxter_left, baxter_right, cross, perp, rot, wrap_angle, ChainState, IkError, PlanarArm};
 use nalgebra::{SVector, Vector2, Vector3};
@@ -66,10 +66,15 @@ pub struct Plant {
 }
 
 impl Plant {
-    /// A plant with the Baxter arms of SPEC section 2; fails on invalid parameters.
+    /// A plant with the Baxter arms of SPEC section 2, their links replaced by
+    /// `params.links` (`docs/uncertainty.md` §1); fails on invalid parameters.
     pub fn new(params: PlantParams) -> Result<Self, ParamError> {
         params.validate()?;
-        Ok(Plant { arms: [baxter_left(), baxter_right()], params })
+        let mut arms = [baxter_left(), baxter_right()];
+        for (arm, links) in arms.iter_mut().zip(&params.links) {
+            arm.links = links.map(|l| l.link());
+        }
+        Ok(Plant { arms, params })
     }
 
     /// Both arms at the inverse kinematics of `pose`, moving with the object at
@@ -128,6 +133,43 @@ impl Plant {
         Vector3::from_fn(|k, _| p.viscous[k] * qd[k] + p.coulomb[k] * (qd[k] / p.v_coulomb).tanh())
     }
 
+    /// Torque of the joint stops and speed brakes (`docs/uncertainty.md` §2),
+    /// each only where enabled: a one-sided spring-damper `−max(0, k δ + d δ̇)`
+    /// beyond a position limit (penetration δ), and `−c (q̇ − clamp(q̇, ±q̇_max))`
+    /// beyond a speed limit. Zero inside the limits.
+    pub fn limit_torque(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Vector3<f64> {
+        let l = &self.params.limits;
+        Vector3::from_fn(|k, _| {
+            let mut t = 0.0;
+            if l.position {
+                let (above, below) = (q[k] - l.q_max[k], l.q_min[k] - q[k]);
+                if above > 0.0 {
+                    t -= (l.stiffness * above + l.damping * qd[k]).max(0.0);
+                } else if below > 0.0 {
+                    t += (l.stiffness * below - l.damping * qd[k]).max(0.0);
+                }
+            }
+            if l.velocity {
+                t -= l.velocity_damping * (qd[k] - qd[k].clamp(-l.qd_max[k], l.qd_max[k]));
+            }
+            t
+        })
+    }
+
+    /// Elastic energy stored in the position stops of one arm, J (zero when they are off).
+    pub fn stop_energy(&self, q: &Vector3<f64>) -> f64 {
+        let l = &self.params.limits;
+        if !l.position {
+            return 0.0;
+        }
+        (0..3)
+            .map(|k| {
+                let depth = (q[k] - l.q_max[k]).max(l.q_min[k] - q[k]).max(0.0);
+                0.5 * l.stiffness * depth * depth
+            })
+            .sum()
+    }
+
     /// `ṡ` for applied (already saturated) torques: (2) for each arm with the
     /// grasp wrench, (3) for the object (no Coriolis term in world coordinates, G = 0).
     pub fn derivative(&self, s: &State, tau: &[Vector3<f64>; 2]) -> State {
@@ -139,7 +181,10 @@ impl Plant {
             let (m, bias) = self.arms[i].mass_and_bias(&cs);
             let g = self.grasp(i, &cs, s);
             object_force += g.on_object;
-            let rhs = tau[i] - bias - self.friction(&qd) + g.joint_torque;
+            let mut rhs = tau[i] - bias - self.friction(&qd) + g.joint_torque;
+            if self.params.limits.position || self.params.limits.velocity {
+                rhs += self.limit_torque(&q, &qd);
+            }
             // M(q) is positive definite for every finite q; no factor means a non-finite state
             // (a diverging integration): propagate NaN, so the caller sees a non-finite state.
             let Some(chol) = m.cholesky() else {
@@ -191,14 +236,17 @@ impl Plant {
         0.5 * (l.on_gripper_at_object - r.on_gripper_at_object)
     }
 
-    /// Total mechanical energy: links, object and grasp springs, J.
+    /// Total mechanical energy: links, object, grasp springs and joint stops, J.
     pub fn energy(&self, s: &State) -> f64 {
         let p = &self.params;
         let v = velocity(s);
         let object = 0.5 * p.object_mass * (v.x * v.x + v.y * v.y) + 0.5 * p.object_inertia * v.z * v.z;
         let grasps = self.grasps(s);
         object
-            + ARMS.iter().map(|&i| self.arms[i].kinetic_energy(&q(s, i), &qd(s, i)) + grasps[i].energy).sum::<f64>()
+            + ARMS
+                .iter()
+                .map(|&i| self.arms[i].kinetic_energy(&q(s, i), &qd(s, i)) + grasps[i].energy + self.stop_energy(&q(s, i)))
+                .sum::<f64>()
     }
 
     /// Joint angles as a 14-bit (or `bits`) encoder reports them.
