@@ -1,4 +1,5 @@
-"""`python -m bench <command>`: package, circle, global, steps, timing, oracle-ratio, container, soak, vartable."""
+"""`python -m bench <command>`: package, circle, global, steps, timing, oracle-ratio, container, soak, vartable,
+sweep, sweep-report, sweep-bench."""
 
 from __future__ import annotations
 
@@ -147,6 +148,21 @@ def main(argv: list[str] | None = None) -> None:
     p = sub.add_parser("vartable", help="write docs/variables.md from the model descriptions")
     p.add_argument("--out", type=Path, default=None, help="output file (default: docs/variables.md)")
 
+    p = sub.add_parser("sweep", help="run the draws of a sweep SPEC (TOML) on Dask, one Parquet row per draw")
+    p.add_argument("spec", type=Path, help="SPEC file (docs/studies.md)")
+    p.add_argument("--out", type=Path, default=None, help="results dataset (default: results/sweeps/<name>.parquet)")
+    p.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler (default: a LocalCluster)")
+    p.add_argument("--workers", type=int, default=None, help="LocalCluster worker processes (default: one per core)")
+    p.add_argument("--serial", action="store_true", help="run the draws one after the other in this process")
+    p = sub.add_parser("sweep-report", help="PNG + Markdown summary of a sweep's results")
+    p.add_argument("results", type=Path, help="results dataset written by `sweep`")
+    p.add_argument("--out", type=Path, default=None, help="output folder (default: <results>_report)")
+    p = sub.add_parser("sweep-bench", help="sweep throughput on 1 and N workers and the per-run overhead")
+    p.add_argument("--draws", type=int, default=8, help="draws per measurement")
+    p.add_argument("--reps", type=int, default=3, help="interleaved repetitions")
+    p.add_argument("--workers", type=int, default=None, help="workers of the parallel case (default: one per core)")
+    p.add_argument("--duration", type=float, default=20.0, help="simulated time per draw (s)")
+
     args = parser.parse_args(argv)
     if args.command == "package":
         package.main()
@@ -154,6 +170,19 @@ def main(argv: list[str] | None = None) -> None:
         from . import oracle_ratio
 
         print(oracle_ratio.main(args.steps, args.reps, args.cargo))
+    elif args.command in ("sweep", "sweep-report", "sweep-bench"):
+        from . import sweep, sweep_report
+
+        try:
+            if args.command == "sweep":
+                rows = sweep.run(args.spec, args.out, args.scheduler, args.workers, args.serial)
+                print(sweep_report.headline(rows))
+            elif args.command == "sweep-report":
+                print("wrote", ", ".join(str(p) for p in sweep_report.main(args.results, args.out)))
+            else:
+                print(sweep_report.bench(args.draws, args.reps, args.workers, args.duration))
+        except sweep.SpecError as err:
+            raise SystemExit(f"error: {err}") from None
     elif args.command in ("container", "soak", "vartable"):
         from . import container, soak, vartable
 

@@ -27,6 +27,7 @@ import difflib
 import json
 import shutil
 import sys
+import threading
 import time as clock
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from contextlib import ExitStack
@@ -181,7 +182,29 @@ class InputPort:
 
 
 _LIVE: dict[bytes, Slave] = {}
-"""Instantiated slaves by instance name, for the logger."""
+"""Instantiated slaves by instance name, for the logger (the only process-wide state of the
+master; changed only under `_LIVE_LOCK`, so slaves may be created and freed on any thread)."""
+_LIVE_LOCK = threading.Lock()
+
+
+def _register(slave: Slave, name: str, unique: bool) -> str:
+    """Enter `slave` under `name`, or with `unique` under the first free `name`, `name-2`, ...;
+    returns the name. A taken name without `unique` raises ValueError."""
+    with _LIVE_LOCK:
+        candidate, n = name, 1
+        while candidate.encode() in _LIVE:
+            if not unique:
+                raise ValueError(f"an instance named {name!r} already exists: instance names route the log")
+            n += 1
+            candidate = f"{name}-{n}"
+        _LIVE[candidate.encode()] = slave
+        return candidate
+
+
+def _unregister(slave: Slave) -> None:
+    with _LIVE_LOCK:
+        if _LIVE.get(slave.name.encode()) is slave:
+            del _LIVE[slave.name.encode()]
 
 
 def _dispatch(_env, instance: bytes, status: int, category: bytes, message: bytes) -> None:
@@ -211,15 +234,28 @@ class Slave:
     pointers bound once (fmpy's per-call wrapper costs a few µs per call); a status
     above Warning raises `FMUError` with the messages logged during the call, as the
     other calls do through fmpy.
+
+    Instance names route the log, so they are unique in the process: a taken `name` raises
+    ValueError, or with `unique` the instance is named `name-2`, `name-3`, ... instead. Slaves on
+    different threads are independent (each loads its own copy of the library).
     """
 
-    def __init__(self, fmu: Path, name: str, logging_on: bool = True, quiet: Sequence[str] = ("logCalls",)):
-        if name.encode() in _LIVE:
-            raise ValueError(f"an instance named {name!r} already exists: instance names route the log")
-        self.name = name
+    def __init__(self, fmu: Path, name: str, logging_on: bool = True, quiet: Sequence[str] = ("logCalls",),
+                 unique: bool = False):
+        self.messages: list[LogMessage] = []
+        self._instantiated = False
+        self._unzipdir = None
+        self.name = _register(self, name, unique)
+        try:
+            self._open(fmu, logging_on, quiet)
+        except BaseException:
+            self.free()
+            raise
+
+    def _open(self, fmu: Path, logging_on: bool, quiet: Sequence[str]) -> None:
+        name = self.name
         md = read_model_description(str(fmu))
         self.vars = read_variables(name, md)
-        self.messages: list[LogMessage] = []
         self.warnings = 0
         self.call_time = 0.0
         self.outputs = {t: self.vars.names("output", t) for t in TYPES}
@@ -240,7 +276,6 @@ class Slave:
         self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         addLoggerProxy(ctypes.byref(self._callbacks))
-        self._instantiated = False
         self._instantiate(logging_on)
         self._bind_raw()
         if logging_on:
@@ -257,12 +292,10 @@ class Slave:
                 tqdm.write(f"{self.name}: {entry}{suffix}", file=sys.stderr)  # keeps a progress bar intact
 
     def _instantiate(self, logging_on: bool) -> None:
-        _LIVE[self.name.encode()] = self
         try:
             self._fmu.instantiate(callbacks=self._callbacks, loggingOn=logging_on)
         except Exception as err:
             logged = "\n  ".join(map(str, self.messages)) or "(nothing logged)"
-            del _LIVE[self.name.encode()]
             raise FMUError(f"{self.name}: fmi2Instantiate failed ({err}):\n  {logged}") from None
         self._instantiated = True
 
@@ -305,6 +338,18 @@ class Slave:
     @_fmi_call
     def terminate(self) -> None:
         self._fmu.terminate()
+
+    def reset(self) -> None:
+        """fmi2Reset: back to the state after instantiation, for the next run; the messages,
+        warning count and call time start again from zero."""
+        self._reset()
+        self.messages.clear()
+        self.warnings = 0
+        self.call_time = 0.0
+
+    @_fmi_call
+    def _reset(self) -> None:
+        self._fmu.reset()
 
     def do_step(self, t: float, h: float) -> None:
         start, mark = clock.perf_counter(), len(self.messages)
@@ -424,12 +469,14 @@ class Slave:
         return write_row
 
     def free(self) -> None:
-        """Free the instance, unload the library and delete the extracted FMU."""
+        """Free the instance, unload the library and delete the extracted FMU (idempotent)."""
         if self._instantiated:
             self._instantiated = False
             self._fmu.freeInstance()
-            del _LIVE[self.name.encode()]
-        shutil.rmtree(self._unzipdir, ignore_errors=True)
+        _unregister(self)
+        if self._unzipdir:
+            shutil.rmtree(self._unzipdir, ignore_errors=True)
+            self._unzipdir = None
 
 
 @dataclass(frozen=True)
@@ -671,8 +718,8 @@ def run(
 ) -> Result:
     """Instantiate both FMUs from `fmu_dir`, run `scenario`, free the instances (`record_every`: see cosimulate)."""
     with ExitStack() as stack:
-        plant = Slave(fmu_dir / "BimanualPlant.fmu", "plant")
+        plant = Slave(fmu_dir / "BimanualPlant.fmu", "plant", unique=True)
         stack.callback(plant.free)
-        controller = Slave(fmu_dir / "GannController.fmu", "controller")
+        controller = Slave(fmu_dir / "GannController.fmu", "controller", unique=True)
         stack.callback(controller.free)
         return cosimulate(plant, controller, scenario, progress, record_every)

@@ -160,3 +160,44 @@ def test_each_instance_gets_its_own_log_messages():
     finally:
         plant.free()
         controller.free()
+
+
+@needs_fmus
+def test_runs_on_two_threads_equal_serial_runs():
+    """Two `run` calls at once on two threads (each with its own instances and log routing) give
+    the same results, bit for bit, as the same runs one after the other."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from bench.master import run
+
+    scenarios = [Scenario("a", duration=0.5), Scenario("b", duration=0.5, plant_params={"object.mass": 0.3})]
+    serial = [run(s) for s in scenarios]
+    with ThreadPoolExecutor(2) as pool:
+        threaded = list(pool.map(run, scenarios))
+    for one, other in zip(serial, threaded):
+        assert one.signals.keys() == other.signals.keys()
+        for name in one.signals:
+            assert np.array_equal(one[name], other[name]), name
+    assert not np.array_equal(serial[0]["plant.object.x"], serial[1]["plant.object.x"])
+
+
+@needs_fmus
+def test_reset_gives_an_identical_rerun():
+    """fmi2Reset on both instances, then the same scenario again: the same result bit for bit,
+    and the instance's log and counters start from zero."""
+    from bench.master import Slave, cosimulate
+
+    plant = Slave(FMU_DIR / "BimanualPlant.fmu", "plant", unique=True)
+    controller = Slave(FMU_DIR / "GannController.fmu", "controller", unique=True)
+    try:
+        scenario = Scenario("reset", duration=0.5)
+        first = cosimulate(plant, controller, scenario)
+        plant.reset()
+        controller.reset()
+        assert plant.call_time == 0.0 and not plant.messages
+        second = cosimulate(plant, controller, scenario)
+        for name in first.signals:
+            assert np.array_equal(first[name], second[name]), name
+    finally:
+        plant.free()
+        controller.free()

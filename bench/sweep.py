@@ -1,0 +1,531 @@
+"""Parameter sweeps and Monte-Carlo studies of the co-simulation on Dask (`docs/studies.md`).
+
+A SPEC (TOML, or the same as a dict) names a scenario, fixed parameters, the factors to vary and
+the number of draws. `load_spec` checks every name against the two FMUs' model descriptions and
+every range before anything runs. `run(spec)` runs the draws on a dask.distributed cluster (by
+default a LocalCluster with one single-threaded worker process per core) and appends one Parquet
+row per finished draw to a results dataset (a directory of one file per draw); a second `run`
+with the same SPEC skips the draws already there.
+
+Each worker thread keeps one plant and one controller instance and reuses them with fmi2Reset.
+The FMUs reach the workers as bytes (scattered once), never through a shared path.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import itertools
+import json
+import logging
+import math
+import os
+import re
+import tempfile
+import threading
+import time as clock
+import tomllib
+import traceback
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from fmpy import read_model_description
+from tqdm import tqdm
+
+from . import analysis
+from .master import FMUError, Slave, cosimulate
+from .package import FMU_DIR, ROOT
+from .scenarios import MODES, Circle, Scenario
+
+FMUS = {"plant": "BimanualPlant.fmu", "controller": "GannController.fmu"}
+TASKS = {"circle": Circle}
+"""Reference tasks by SPEC name."""
+COUPLINGS = ("gauss-seidel",)
+"""Coupling orders of the master (bench/master.py)."""
+DISTRIBUTIONS = ("values", "uniform", "normal", "log_uniform")
+METRICS = ("max_ratio", "held", "rms", "saturated", "internal_force", "outside_nn")
+"""Metric groups a SPEC may select; all by default. `held` needs `max_ratio`."""
+RESULTS = ROOT / "results" / "sweeps"
+
+
+class SpecError(ValueError):
+    """A SPEC that cannot run: the message names the field."""
+
+
+@dataclass(frozen=True)
+class Factor:
+    """One varied quantity: a drawn number applied to one or more parameters (`scale`: as a
+    factor on each parameter's default, else as its value)."""
+
+    name: str
+    parameters: tuple[str, ...]
+    distribution: str
+    args: tuple[Any, ...]
+    scale: bool
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A checked SPEC. Parameter names carry the prefix `plant.` or `controller.`."""
+
+    name: str
+    task: str
+    duration: float
+    step: float
+    coupling: str
+    mode: str
+    x0: tuple[float, float, float]
+    v0: tuple[float, float, float]
+    fixed: dict[str, Any]
+    factors: tuple[Factor, ...]
+    draws: int
+    seed: int
+    metrics: tuple[str, ...]
+    defaults: dict[str, float] = field(repr=False, compare=False)
+
+    @property
+    def grid(self) -> list[tuple[Any, ...]]:
+        """The Cartesian product of the grid factors' values (one empty point without grid factors)."""
+        return list(itertools.product(*(f.args for f in self.factors if f.distribution == "values")))
+
+    @property
+    def n_draws(self) -> int:
+        return len(self.grid) * self.draws
+
+    @property
+    def digest(self) -> str:
+        """Hash of everything that determines a draw's result except `draws` (so more draws of the
+        same SPEC extend its results)."""
+        content = {k: v for k, v in self.__dict__.items() if k not in ("draws", "defaults", "name")}
+        text = json.dumps(content, sort_keys=True, default=lambda o: o.__dict__)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class Draw:
+    """One run of a sweep: its index, the factor values drawn and the parameters they give."""
+
+    index: int
+    seed: int
+    factors: dict[str, Any]
+    plant: dict[str, Any]
+    controller: dict[str, Any]
+
+
+def parameter_names(fmu_dir: Path = FMU_DIR) -> dict[str, float]:
+    """Every settable parameter of both FMUs, `plant.<name>` / `controller.<name>`, with its start value."""
+    names = {}
+    for prefix, file in FMUS.items():
+        path = fmu_dir / file
+        if not path.exists():
+            raise SpecError(f"{path} is missing: run ./run build")
+        for v in read_model_description(str(path), validate=False).modelVariables:
+            if v.causality == "parameter":
+                start = {"true": 1.0, "false": 0.0}.get(str(v.start).lower(), v.start)
+                names[f"{prefix}.{v.name}"] = float(start)
+    return names
+
+
+def _glob(pattern: str) -> re.Pattern[str]:
+    """`*` any run of characters, `?` one character; everything else literal (so `coulomb[*]`
+    matches `coulomb[1]` .. `coulomb[3]`)."""
+    return re.compile("".join(".*" if c == "*" else "." if c == "?" else re.escape(c) for c in pattern))
+
+
+def _hint(name: str, known: Iterable[str]) -> str:
+    close = difflib.get_close_matches(name, list(known), n=3, cutoff=0.5)
+    return f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+
+
+def _number(where: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise SpecError(f"{where} = {value!r} must be a finite number")
+    return float(value)
+
+
+def _pair(where: str, value: Any) -> tuple[float, float]:
+    if not isinstance(value, list) or len(value) != 2:
+        raise SpecError(f"{where} = {value!r} must be a list of two numbers")
+    return _number(f"{where}[0]", value[0]), _number(f"{where}[1]", value[1])
+
+
+def _factor(i: int, entry: Any, known: Mapping[str, float]) -> Factor:
+    where = f"vary[{i}]"
+    if not isinstance(entry, dict):
+        raise SpecError(f"{where} must be a table ([[vary]])")
+    unknown = set(entry) - {"name", "parameters", "scale", *DISTRIBUTIONS}
+    if unknown:
+        raise SpecError(f"{where}: unknown key(s) {', '.join(sorted(unknown))}")
+    patterns = entry.get("parameters")
+    if isinstance(patterns, str):
+        patterns = [patterns]
+    if not patterns or not all(isinstance(p, str) for p in patterns):
+        raise SpecError(f"{where}.parameters must name at least one parameter (a name or a list; * and ? match)")
+    matched: list[str] = []
+    for pattern in patterns:
+        regex = _glob(pattern)
+        hits = sorted(n for n in known if regex.fullmatch(n))
+        if not hits:
+            raise SpecError(f"{where}.parameters: {pattern!r} is no parameter of the FMUs{_hint(pattern, known)}")
+        matched += [h for h in hits if h not in matched]
+    kinds = [d for d in DISTRIBUTIONS if d in entry]
+    if len(kinds) != 1:
+        raise SpecError(f"{where} needs exactly one of {', '.join(DISTRIBUTIONS)} (has {', '.join(kinds) or 'none'})")
+    kind = kinds[0]
+    value = entry[kind]
+    at = f"{where}.{kind}"
+    if kind == "values":
+        if not isinstance(value, list) or not value:
+            raise SpecError(f"{at} must be a non-empty list")
+        args = tuple(v if isinstance(v, bool) else _number(f"{at}[{j}]", v) for j, v in enumerate(value))
+    else:
+        lo, hi = _pair(at, value)
+        if kind == "normal":
+            if hi <= 0:
+                raise SpecError(f"{at} = [mean, sd] needs sd > 0 (got {hi:g})")
+        elif lo >= hi:
+            raise SpecError(f"{at} = [{lo:g}, {hi:g}] is an empty range: the first bound must be below the second")
+        elif kind == "log_uniform" and lo <= 0:
+            raise SpecError(f"{at} = [{lo:g}, {hi:g}] needs positive bounds")
+        args = (lo, hi)
+    scale = entry.get("scale", False)
+    if not isinstance(scale, bool):
+        raise SpecError(f"{where}.scale must be true or false")
+    name = entry.get("name", patterns[0])
+    if not isinstance(name, str) or not name:
+        raise SpecError(f"{where}.name must be a non-empty string")
+    return Factor(name, tuple(matched), kind, args, scale)
+
+
+def _triple(where: str, value: Any) -> tuple[float, float, float]:
+    if not isinstance(value, list) or len(value) != 3:
+        raise SpecError(f"{where} = {value!r} must be a list of three numbers")
+    return tuple(_number(f"{where}[{k}]", v) for k, v in enumerate(value))  # type: ignore[return-value]
+
+
+def load_spec(spec: Path | str | Mapping[str, Any], fmu_dir: Path = FMU_DIR) -> Spec:
+    """Parse and check a SPEC (a TOML file or its content as a dict); raises SpecError naming the field."""
+    if isinstance(spec, (str, Path)):
+        path = Path(spec)
+        try:
+            raw = tomllib.loads(path.read_text())
+        except (OSError, tomllib.TOMLDecodeError) as err:
+            raise SpecError(f"{path}: {err}") from None
+        default_name = path.stem
+    else:
+        raw, default_name = dict(spec), "sweep"
+    unknown = set(raw) - {"name", "scenario", "fixed", "vary", "draws", "seed", "metrics"}
+    if unknown:
+        raise SpecError(f"unknown top-level key(s) {', '.join(sorted(unknown))}")
+    known = parameter_names(fmu_dir)
+
+    scenario = raw.get("scenario", {})
+    if not isinstance(scenario, dict):
+        raise SpecError("[scenario] must be a table")
+    extra = set(scenario) - {"task", "duration", "step", "coupling", "mode", "profile", "x0", "v0"}
+    if extra:
+        raise SpecError(f"scenario: unknown key(s) {', '.join(sorted(extra))}")
+    task = scenario.get("task", "circle")
+    if task not in TASKS:
+        raise SpecError(f"scenario.task = {task!r} is not one of {', '.join(TASKS)}")
+    duration = _number("scenario.duration", scenario.get("duration", 20.0))
+    step = _number("scenario.step", scenario.get("step", 1e-3))
+    if step <= 0 or duration <= 0 or abs(round(duration / step) * step - duration) > 1e-9 * duration:
+        raise SpecError(f"scenario.duration = {duration:g} s must be a positive whole number of scenario.step = {step:g} s")
+    coupling = scenario.get("coupling", "gauss-seidel")
+    if coupling not in COUPLINGS:
+        raise SpecError(f"scenario.coupling = {coupling!r} is not one of {', '.join(COUPLINGS)}")
+    mode = scenario.get("mode", "gann")
+    if mode not in MODES:
+        raise SpecError(f"scenario.mode = {mode!r} is not one of {', '.join(MODES)}")
+    x0 = _triple("scenario.x0", scenario.get("x0", list(Scenario("").x0)))
+    v0 = _triple("scenario.v0", scenario.get("v0", list(Scenario("").v0)))
+
+    fixed_raw = raw.get("fixed", {})
+    if not isinstance(fixed_raw, dict):
+        raise SpecError("[fixed] must be a table of parameter = value")
+    fixed = dict(fixed_raw)
+    if "profile" in scenario:
+        fixed["controller.profile"] = scenario["profile"]
+    for name, value in fixed.items():
+        if name not in known:
+            raise SpecError(f"fixed: {name!r} is no parameter of the FMUs{_hint(name, known)}")
+        if not isinstance(value, bool):
+            _number(f"fixed.{name}", value)
+
+    vary = raw.get("vary", [])
+    if not isinstance(vary, list):
+        raise SpecError("vary must be an array of tables ([[vary]])")
+    factors = tuple(_factor(i, entry, known) for i, entry in enumerate(vary))
+    names = [f.name for f in factors]
+    if len(set(names)) != len(names):
+        raise SpecError(f"vary: factor names must differ (got {names}); give each a name")
+    owners: dict[str, str] = {}
+    for f in factors:
+        for p in f.parameters:
+            if p in owners or p in fixed:
+                raise SpecError(f"vary[{names.index(f.name)}]: {p} is also set by {owners.get(p, 'fixed')}")
+            owners[p] = f.name
+
+    draws = raw.get("draws", 1)
+    if isinstance(draws, bool) or not isinstance(draws, int) or draws < 1:
+        raise SpecError(f"draws = {draws!r} must be a positive whole number")
+    seed = raw.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise SpecError(f"seed = {seed!r} must be a non-negative whole number")
+    metrics = raw.get("metrics", list(METRICS))
+    if not isinstance(metrics, list) or not metrics:
+        raise SpecError("metrics must be a non-empty list")
+    for m in metrics:
+        if m not in METRICS:
+            raise SpecError(f"metrics: {m!r} is not one of {', '.join(METRICS)}{_hint(str(m), METRICS)}")
+    if "held" in metrics and "max_ratio" not in metrics:
+        raise SpecError("metrics: 'held' needs 'max_ratio'")
+    name = raw.get("name", default_name)
+    if not isinstance(name, str) or not name or "/" in name:
+        raise SpecError(f"name = {name!r} must be a non-empty string without '/'")
+    return Spec(name, task, duration, step, coupling, mode, x0, v0, fixed, factors, draws, seed, tuple(metrics), known)
+
+
+def _sample(f: Factor, rng: np.random.Generator) -> float:
+    lo, hi = f.args
+    if f.distribution == "uniform":
+        return float(rng.uniform(lo, hi))
+    if f.distribution == "normal":
+        return float(rng.normal(lo, hi))
+    return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
+
+
+def draws(spec: Spec) -> list[Draw]:
+    """Every draw of the SPEC in index order: grid point g, replicate r -> index g * draws + r.
+    Random factors come from the stream numpy.random.default_rng([seed, index]), so a draw does not
+    depend on how many there are or where it runs."""
+    out = []
+    for g, point in enumerate(spec.grid):
+        for r in range(spec.draws):
+            index = g * spec.draws + r
+            rng = np.random.default_rng([spec.seed, index])
+            grid = iter(point)
+            values = {f.name: next(grid) if f.distribution == "values" else _sample(f, rng) for f in spec.factors}
+            params: dict[str, Any] = dict(spec.fixed)
+            for f in spec.factors:
+                for p in f.parameters:
+                    params[p] = values[f.name] * spec.defaults[p] if f.scale else values[f.name]
+            split = {prefix: {k.split(".", 1)[1]: v for k, v in params.items() if k.startswith(prefix + ".")}
+                     for prefix in FMUS}
+            out.append(Draw(index, spec.seed, values, split["plant"], split["controller"]))
+    return out
+
+
+def scenario(spec: Spec, draw: Draw) -> Scenario:
+    return Scenario(
+        name=f"{spec.name}#{draw.index}", task=TASKS[spec.task](), x0=spec.x0, v0=spec.v0, mode=spec.mode,
+        controller_params=draw.controller, plant_params=draw.plant, duration=spec.duration, step=spec.step,
+    )
+
+
+# --- worker side ---------------------------------------------------------------------------------
+
+_LOCAL = threading.local()
+"""Per worker thread: the FMU bytes' digest, a directory holding them, and the two slaves."""
+
+
+def _slaves(fmus: Mapping[str, bytes]) -> tuple[Slave, Slave, float]:
+    """This thread's plant and controller, reset for a new run (created on first use or when the FMUs
+    change), and the seconds that took."""
+    start = clock.perf_counter()
+    digest = hashlib.sha256(b"".join(fmus[k] for k in FMUS)).hexdigest()
+    cached = getattr(_LOCAL, "slaves", None)
+    if cached and cached[0] == digest:
+        plant, controller = cached[2], cached[3]
+        plant.reset()
+        controller.reset()
+    else:
+        _drop_slaves()
+        folder = tempfile.TemporaryDirectory(prefix="sweep-fmus-")
+        paths = {}
+        for key, file in FMUS.items():
+            paths[key] = Path(folder.name) / file
+            paths[key].write_bytes(fmus[key])
+        plant = Slave(paths["plant"], "plant", unique=True)
+        try:
+            controller = Slave(paths["controller"], "controller", unique=True)
+        except BaseException:
+            plant.free()
+            raise
+        _LOCAL.slaves = (digest, folder, plant, controller)
+    return plant, controller, clock.perf_counter() - start
+
+
+def _drop_slaves() -> None:
+    cached = getattr(_LOCAL, "slaves", None)
+    _LOCAL.slaves = None
+    if cached:
+        cached[2].free()
+        cached[3].free()
+        cached[1].cleanup()
+
+
+def metrics(result, selected: Sequence[str]) -> dict[str, Any]:
+    """The row's metric columns of one recorded run (analysis.summarize on the true pose)."""
+    s = analysis.summarize(result)
+    row: dict[str, Any] = {}
+    axes = analysis.AXES
+    if "max_ratio" in selected:
+        row.update({f"max_ratio_{a}": float(v) for a, v in zip(axes, s.max_ratio)})
+        row["worst_ratio"] = float(s.max_ratio.max())
+    if "held" in selected:
+        row["held"] = bool(np.all(s.max_ratio < 1.0))
+    if "rms" in selected:
+        row.update({f"rms_last_{a}": float(v) for a, v in zip(axes, s.last_rms)})
+    if "saturated" in selected:
+        row["saturated"] = float(s.saturated.max())
+    if "internal_force" in selected:
+        row.update({f"force_rms_{a}": float(v) for a, v in zip(("x", "y", "m"), s.force_rms)})
+        row.update({f"force_mean_{a}": float(v) for a, v in zip(("x", "y", "m"), s.force_mean)})
+    if "outside_nn" in selected:
+        row["outside_nn"] = float(s.outside_nn.max())
+    return row
+
+
+def run_draw(spec: Spec, draw: Draw, fmus: Mapping[str, bytes]) -> dict[str, Any]:
+    """Run one draw on this thread's instances; a failure is a row with status 'error' and the message."""
+    start = clock.perf_counter()
+    row: dict[str, Any] = {"draw": draw.index, "seed": draw.seed, "spec": spec.digest}
+    row.update({f"factor.{k}": v for k, v in draw.factors.items()})
+    row.update({f"plant.{k}": v for k, v in draw.plant.items()})
+    row.update({f"controller.{k}": v for k, v in draw.controller.items()})
+    setup = simulate = 0.0
+    try:
+        plant, controller, setup = _slaves(fmus)
+        t0 = clock.perf_counter()
+        result = cosimulate(plant, controller, scenario(spec, draw))
+        simulate = clock.perf_counter() - t0
+        row.update(metrics(result, spec.metrics))
+        row.update(status="ok", error="")
+    except (FMUError, ValueError, ArithmeticError) as err:
+        _drop_slaves()  # an instance after an error is not reused
+        row.update(status="error", error=str(err).strip() or type(err).__name__)
+    except Exception as err:  # noqa: BLE001 -- any failure of one draw is that draw's row
+        _drop_slaves()
+        row.update(status="error", error="".join(traceback.format_exception_only(err)).strip())
+    row.update(setup_time=setup, sim_time=simulate, wall_time=clock.perf_counter() - start,
+               worker=f"{os.uname().nodename}:{os.getpid()}")
+    return row
+
+
+# --- master side ---------------------------------------------------------------------------------
+
+
+def results_path(spec: Spec, out: Path | None = None) -> Path:
+    return out if out is not None else RESULTS / f"{spec.name}.parquet"
+
+
+def read_results(path: Path) -> pd.DataFrame:
+    """All rows of a results dataset, sorted by draw (empty without rows)."""
+    files = sorted(path.glob("draw-*.parquet")) if path.is_dir() else []
+    if not files:
+        return pd.DataFrame()
+    return pd.concat([pd.read_parquet(f) for f in files], ignore_index=True).sort_values("draw", ignore_index=True)
+
+
+def _append(path: Path, row: Mapping[str, Any]) -> None:
+    """Write one row as `draw-NNNNNN.parquet`, atomically (a crash leaves no partial file)."""
+    target = path / f"draw-{row['draw']:06d}.parquet"
+    tmp = target.with_suffix(".tmp")
+    pd.DataFrame([row]).to_parquet(tmp, index=False)
+    os.replace(tmp, target)
+
+
+def _pending(spec: Spec, path: Path) -> tuple[list[Draw], int]:
+    """The draws not in the results yet, and how many are; refuses results of another SPEC."""
+    done = read_results(path)
+    if not done.empty:
+        other = set(done["spec"]) - {spec.digest}
+        if other:
+            raise SpecError(f"{path} holds results of a different SPEC (hash {sorted(other)[0]}, this one "
+                            f"{spec.digest}): give another output path or delete it")
+    finished = set(done["draw"]) if not done.empty else set()
+    return [d for d in draws(spec) if d.index not in finished], len(finished)
+
+
+def fmu_bytes(fmu_dir: Path = FMU_DIR) -> dict[str, bytes]:
+    return {key: (fmu_dir / file).read_bytes() for key, file in FMUS.items()}
+
+
+def _killed_row(spec: Spec, draw: Draw, err: BaseException) -> dict[str, Any]:
+    """The row of a draw whose task Dask gave up on (its workers died each time)."""
+    row: dict[str, Any] = {"draw": draw.index, "seed": draw.seed, "spec": spec.digest}
+    row.update({f"factor.{k}": v for k, v in draw.factors.items()})
+    row.update({f"plant.{k}": v for k, v in draw.plant.items()})
+    row.update({f"controller.{k}": v for k, v in draw.controller.items()})
+    row.update(status="killed", error=f"{type(err).__name__}: {err}", setup_time=0.0, sim_time=0.0, wall_time=0.0,
+               worker="")
+    return row
+
+
+def run(
+    spec: Spec | Path | str | Mapping[str, Any],
+    out: Path | None = None,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    serial: bool = False,
+    fmu_dir: Path = FMU_DIR,
+    progress: bool = True,
+) -> pd.DataFrame:
+    """Run every draw of `spec` not yet in the results at `out` (default results/sweeps/<name>.parquet)
+    and return all rows. `scheduler`: address of an existing Dask scheduler; else a LocalCluster of
+    `workers` (default: one per core) single-threaded worker processes; `serial`: in this process."""
+    spec = spec if isinstance(spec, Spec) else load_spec(spec, fmu_dir)
+    path = results_path(spec, out)
+    path.mkdir(parents=True, exist_ok=True)
+    todo, n_done = _pending(spec, path)
+    fmus = fmu_bytes(fmu_dir)
+    failed = 0
+    with tqdm(total=spec.n_draws, initial=n_done, desc=spec.name, unit="run", disable=not progress) as bar:
+        def finished(row: Mapping[str, Any]) -> None:
+            nonlocal failed
+            _append(path, row)
+            failed += row["status"] != "ok"
+            bar.set_postfix(failed=failed)
+            bar.update()
+
+        if serial:
+            for draw in todo:
+                finished(run_draw(spec, draw, fmus))
+            _drop_slaves()
+        elif todo:
+            _run_on_dask(spec, todo, fmus, scheduler, workers, finished)
+    return read_results(path)
+
+
+def _run_on_dask(spec: Spec, todo: Sequence[Draw], fmus: Mapping[str, bytes], scheduler: str | None,
+                 workers: int | None, finished) -> None:
+    from distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if scheduler is None:
+        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=logging.ERROR)
+        client = Client(cluster)
+    else:
+        client = Client(scheduler)
+    try:
+        shared = client.scatter(dict(fmus), broadcast=True, hash=False)
+        futures = {client.submit(run_draw, spec, d, shared, key=f"{spec.name}-{spec.digest}-{d.index}", pure=False): d
+                   for d in todo}
+        for future in as_completed(futures):
+            draw = futures[future]
+            try:
+                row = future.result()
+            except Exception as err:  # noqa: BLE001 -- e.g. KilledWorker: the draw becomes a 'killed' row
+                row = _killed_row(spec, draw, err)
+            finished(row)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
