@@ -392,13 +392,19 @@ def metrics(result, selected: Sequence[str]) -> dict[str, Any]:
     return row
 
 
-def run_draw(spec: Spec, draw: Draw, fmus: Mapping[str, bytes]) -> dict[str, Any]:
-    """Run one draw on this thread's instances; a failure is a row with status 'error' and the message."""
-    start = clock.perf_counter()
+def _row_head(spec: Spec, draw: Draw) -> dict[str, Any]:
+    """The columns of a row that say which draw it is: index, seed, SPEC hash, factors, parameters."""
     row: dict[str, Any] = {"draw": draw.index, "seed": draw.seed, "spec": spec.digest}
     row.update({f"factor.{k}": v for k, v in draw.factors.items()})
     row.update({f"plant.{k}": v for k, v in draw.plant.items()})
     row.update({f"controller.{k}": v for k, v in draw.controller.items()})
+    return row
+
+
+def run_draw(spec: Spec, draw: Draw, fmus: Mapping[str, bytes]) -> dict[str, Any]:
+    """Run one draw on this thread's instances; a failure is a row with status 'error' and the message."""
+    start = clock.perf_counter()
+    row = _row_head(spec, draw)
     setup = simulate = 0.0
     try:
         plant, controller, setup = _slaves(fmus)
@@ -459,10 +465,7 @@ def fmu_bytes(fmu_dir: Path = FMU_DIR) -> dict[str, bytes]:
 
 def _killed_row(spec: Spec, draw: Draw, err: BaseException) -> dict[str, Any]:
     """The row of a draw whose task Dask gave up on (its workers died each time)."""
-    row: dict[str, Any] = {"draw": draw.index, "seed": draw.seed, "spec": spec.digest}
-    row.update({f"factor.{k}": v for k, v in draw.factors.items()})
-    row.update({f"plant.{k}": v for k, v in draw.plant.items()})
-    row.update({f"controller.{k}": v for k, v in draw.controller.items()})
+    row = _row_head(spec, draw)
     row.update(status="killed", error=f"{type(err).__name__}: {err}", setup_time=0.0, sim_time=0.0, wall_time=0.0,
                worker="")
     return row

@@ -36,6 +36,11 @@ def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float]:
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
+def spearman(a: pd.Series, b: pd.Series) -> float:
+    """Spearman's rank correlation: Pearson's on the ranks (ties get their mean rank)."""
+    return float(a.rank().corr(b.rank()))
+
+
 def factor_columns(rows: pd.DataFrame) -> list[str]:
     return [c for c in rows.columns if c.startswith("factor.")]
 
@@ -81,7 +86,7 @@ def against_factors(ok: pd.DataFrame, factors: list[str], path: Path) -> Path:
     fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.3 * rows), squeeze=False)
     held = ok["held"] if "held" in ok else ok["worst_ratio"] < 1.0
     for ax, column in zip(axes.flat, factors):
-        rho = ok[column].corr(ok["worst_ratio"], method="spearman")
+        rho = spearman(ok[column], ok["worst_ratio"])
         ax.scatter(ok.loc[held, column], ok.loc[held, "worst_ratio"], s=12, color="tab:blue", label="held")
         ax.scatter(ok.loc[~held, column], ok.loc[~held, "worst_ratio"], s=14, color="tab:red", marker="x",
                    label="left the funnel")
@@ -115,7 +120,7 @@ def main(results: Path, out: Path | None = None) -> list[Path]:
         if factors:
             paths.append(against_factors(ok, factors, out / "ratio_vs_factors.png"))
             corr = [[_label(c), f"{ok[c].min():.3g} - {ok[c].max():.3g}",
-                     f"{ok[c].corr(ok['worst_ratio'], method='spearman'):+.2f}"] for c in factors]
+                     f"{spearman(ok[c], ok['worst_ratio']):+.2f}"] for c in factors]
             lines += ["![ratio against factors](ratio_vs_factors.png)", "",
                       markdown(["factor", "range drawn", "Spearman with the worst ratio"], corr), ""]
         worst = ok.sort_values("worst_ratio", ascending=False).head(WORST)
