@@ -403,7 +403,7 @@ def _row_head(spec: Spec, draw: Draw) -> dict[str, Any]:
 
 def run_draw(spec: Spec, draw: Draw, fmus: Mapping[str, bytes]) -> dict[str, Any]:
     """Run one draw on this thread's instances; a failure is a row with status 'error' and the message."""
-    start = clock.perf_counter()
+    start, started = clock.perf_counter(), clock.time()
     row = _row_head(spec, draw)
     setup = simulate = 0.0
     try:
@@ -419,8 +419,8 @@ def run_draw(spec: Spec, draw: Draw, fmus: Mapping[str, bytes]) -> dict[str, Any
     except Exception as err:  # noqa: BLE001 -- any failure of one draw is that draw's row
         _drop_slaves()
         row.update(status="error", error="".join(traceback.format_exception_only(err)).strip())
-    row.update(setup_time=setup, sim_time=simulate, wall_time=clock.perf_counter() - start,
-               worker=f"{os.uname().nodename}:{os.getpid()}")
+    row.update(setup_time=setup, sim_time=simulate, wall_time=clock.perf_counter() - start, started=started,
+               ended=clock.time(), worker=f"{os.uname().nodename}:{os.getpid()}")
     return row
 
 
@@ -467,7 +467,7 @@ def _killed_row(spec: Spec, draw: Draw, err: BaseException) -> dict[str, Any]:
     """The row of a draw whose task Dask gave up on (its workers died each time)."""
     row = _row_head(spec, draw)
     row.update(status="killed", error=f"{type(err).__name__}: {err}", setup_time=0.0, sim_time=0.0, wall_time=0.0,
-               worker="")
+               started=math.nan, ended=math.nan, worker="")
     return row
 
 

@@ -152,7 +152,7 @@ def bench(n_draws: int = 8, reps: int = 3, workers: int | None = None, duration:
                                       "uniform": [0.05, 0.5]}]})
     draws = sweep.draws(spec)
     throughput: dict[str, list[float]] = {"1 worker": [], f"{workers} workers": []}
-    rows, writes, first_setup = [], [], []
+    rows, writes, first_setup, gaps = [], [], [], []
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
                       silence_logs=logging.ERROR) as cluster, Client(cluster) as client, \
             tempfile.TemporaryDirectory() as tmp:
@@ -173,10 +173,12 @@ def bench(n_draws: int = 8, reps: int = 3, workers: int | None = None, duration:
                     if case == "1 worker":
                         rows.append(row)
                 throughput[case].append(n_draws / (clock.perf_counter() - start))
+                if case == "1 worker":
+                    done = sorted(rows[-n_draws:], key=lambda r: r["started"])
+                    gaps += [b["started"] - a["ended"] for a, b in zip(done, done[1:])]
     sim = statistics.median(r["sim_time"] for r in rows)
     reset = statistics.median(r["setup_time"] for r in rows)
     worker_side = statistics.median(r["wall_time"] - r["sim_time"] - r["setup_time"] for r in rows)
-    per_draw = 1.0 / statistics.median(throughput["1 worker"])
     write = statistics.median(writes)
     speedup = statistics.median(throughput[f"{workers} workers"]) / statistics.median(throughput["1 worker"])
     table = [[case, f"{statistics.median(v):.3f}", f"{min(v):.3f}", f"{max(v):.3f}"] for case, v in throughput.items()]
@@ -187,7 +189,8 @@ def bench(n_draws: int = 8, reps: int = 3, workers: int | None = None, duration:
         ["fmi2Reset of both (every later draw)", f"{reset * 1e3:.2f}", f"{reset / sim:.2%}"],
         ["metrics and row on the worker", f"{worker_side * 1e3:.2f}", f"{worker_side / sim:.2%}"],
         ["Parquet row write on the client", f"{write * 1e3:.2f}", f"{write / sim:.2%} (overlaps the next run)"],
-        ["wall per draw on 1 worker minus simulation", f"{(per_draw - sim) * 1e3:.1f}", f"{(per_draw - sim) / sim:.2%}"],
+        ["worker idle between two queued draws (scheduling)", f"{statistics.median(gaps) * 1e3:.2f}",
+         f"{statistics.median(gaps) / sim:.2%}"],
     ]
     return (f"sweep-bench: {n_draws} draws of the {duration:g} s gann circle per measurement, {reps} interleaved "
             f"repetitions, LocalCluster of {workers} single-threaded worker processes\n\n"

@@ -26,7 +26,7 @@ pytestmark = pytest.mark.skipif(
     not all((FMU_DIR / f).exists() for f in sweep.FMUS.values()), reason="FMUs not built: run ./run build"
 )
 
-TIMING = ["setup_time", "sim_time", "wall_time", "worker"]
+TIMING = ["setup_time", "sim_time", "wall_time", "started", "ended", "worker"]
 
 
 def small_spec(draws: int = 3, duration: float = 0.5, **extra) -> dict:
