@@ -158,7 +158,7 @@ def test_dask_cluster_survives_a_killed_worker(tmp_path: Path) -> None:
             _wait_for(lambda: len(client.scheduler_info()["workers"]) == 2, 120, "the workers did not connect")
 
         out = tmp_path / "cluster.parquet"
-        spec = small_spec(8, duration=3.0)
+        spec = small_spec(8, duration=10.0)  # long enough that the kill lands before the last draw
         outcome: dict = {}
         sweep_thread = threading.Thread(
             target=lambda: outcome.update(rows=sweep.run(spec, out=out, scheduler=address, progress=False)))
