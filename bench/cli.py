@@ -10,16 +10,16 @@ from pathlib import Path
 from tqdm import tqdm
 
 from . import analysis, figures, package
-from .master import Result, run
+from .master import FMI_VERSIONS, Result, run
 from .scenarios import MODES, Scenario, circle, global_stability
 
 
-def run_with_bar(scenario: Scenario) -> Result:
-    """Run one scenario with a tqdm progress bar."""
+def run_with_bar(scenario: Scenario, fmi: int = 2) -> Result:
+    """Run one scenario on the FMUs of FMI version `fmi` with a tqdm progress bar."""
     with tqdm(total=round(scenario.duration / scenario.step), desc=scenario.name, unit="step", unit_scale=True,
               leave=False) as bar:
-        result = run(scenario, progress=bar.update)
-    print(f"{scenario.name}: {scenario.duration:g} s simulated in {result.wall_time:.2f} s "
+        result = run(scenario, progress=bar.update, fmi=fmi)
+    print(f"{scenario.name} (FMI {fmi}): {scenario.duration:g} s simulated in {result.wall_time:.2f} s "
           f"(real-time factor {result.real_time_factor:.1f})")
     return result
 
@@ -35,7 +35,7 @@ def cmd_circle(args: argparse.Namespace) -> None:
     out.mkdir(parents=True, exist_ok=True)
     results = {}
     for mode in args.modes:
-        results[mode] = run_with_bar(circle(mode, args.duration, args.step))
+        results[mode] = run_with_bar(circle(mode, args.duration, args.step), args.fmi)
         save_run(results[mode], out)
     summaries = [analysis.summarize(r) for r in results.values()]
     text = (f"# Circle task: {args.duration:g} s, step {args.step * 1e3:g} ms\n\n"
@@ -57,7 +57,7 @@ def cmd_circle(args: argparse.Namespace) -> None:
 def cmd_global(args: argparse.Namespace) -> None:
     """Start outside the NN domain with the error inside the funnel; plot the recovery."""
     args.out.mkdir(parents=True, exist_ok=True)
-    r = run_with_bar(global_stability(args.duration, args.step))
+    r = run_with_bar(global_stability(args.duration, args.step), args.fmi)
     save_run(r, args.out)
     g = analysis.global_metrics(r)
     rows = [[side, f"{g.switch_initial[i]:.3f}", f"{g.switch_min[i]:.3f}", f"{g.back_in_domain[i]:.3f}",
@@ -72,7 +72,7 @@ def cmd_steps(args: argparse.Namespace) -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     rows = []
     for step_ms in args.steps:
-        r = run_with_bar(circle("gann", args.duration, step_ms * 1e-3))
+        r = run_with_bar(circle("gann", args.duration, step_ms * 1e-3), args.fmi)
         s = analysis.summarize(r)
         rows.append([f"{step_ms:g}", *(f"{x:.3f}" for x in s.max_ratio), "yes" if s.max_ratio.max() < 1 else "no",
                      f"{s.max_ratio_controller.max():.3f}", *(f"{x:.2e}" for x in s.last_max),
@@ -92,7 +92,7 @@ def cmd_timing(args: argparse.Namespace) -> None:
     whole, walls, plant, controller = [], [], [], []
     for _ in range(args.runs):
         start = time.perf_counter()
-        r = run_with_bar(circle("gann", args.duration, args.step))
+        r = run_with_bar(circle("gann", args.duration, args.step), args.fmi)
         whole.append(time.perf_counter() - start)
         walls.append(r.wall_time)
         plant.append(r.fmu_time["plant"])
@@ -116,11 +116,15 @@ def main(argv: list[str] | None = None) -> None:
     sub = parser.add_subparsers(dest="command", required=True)
     sub.add_parser("package", help="package the release builds as FMUs in build/fmus/")
 
-    def command(name: str, help_: str, duration: float = 20.0, out: bool = True) -> argparse.ArgumentParser:
+    def command(name: str, help_: str, duration: float = 20.0, out: bool = True,
+                fmi: bool = True) -> argparse.ArgumentParser:
         p = sub.add_parser(name, help=help_)
         p.add_argument("--duration", type=float, default=duration, help="simulated time (s)")
         if out:
             p.add_argument("--out", type=Path, default=Path("results"), help="output folder")
+        if fmi:
+            p.add_argument("--fmi", type=int, choices=FMI_VERSIONS, default=2,
+                           help="FMI version of the FMUs (2: build/fmus, 3: build/fmus/fmi3)")
         return p
 
     p = command("circle", "circle task with gann, u1, u2: results, summary, figures")
@@ -139,7 +143,7 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--reps", type=int, default=5, help="fresh FMU instances replaying them")
     p.add_argument("--cargo", action="store_true", help="also run `cargo bench -p gann` for the step without FMU")
 
-    p = command("container", "container FMU of controller + plant (fmucontainer) against the bench")
+    p = command("container", "container FMU of controller + plant (fmucontainer) against the bench", fmi=False)
     p = command("soak", "one hour of the gann circle task: funnel, weights, finiteness per block", duration=3600.0)
     p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
     p.add_argument("--every", type=int, default=10, help="record every n-th communication point")
@@ -160,7 +164,7 @@ def main(argv: list[str] | None = None) -> None:
         if args.command == "container":
             print(container.report(args.duration, args.out))
         elif args.command == "soak":
-            raise SystemExit(0 if soak.main(args.duration, args.step, args.every, args.block, args.out) else 1)
+            raise SystemExit(0 if soak.main(args.duration, args.step, args.every, args.block, args.out, args.fmi) else 1)
         else:
             print("wrote", vartable.main(args.out))
     else:

@@ -538,7 +538,7 @@ class Recorder:
 def _row_reader(slave, recorder: Recorder, fmu: str) -> Callable[[int], None]:
     """`read(k)`: the outputs of `slave` into row k of `recorder` (`Slave.row_reader`, or
     `read(rows)` for other objects with the Slave interface, such as the tests' fakes)."""
-    if isinstance(slave, Slave):
+    if hasattr(slave, "row_reader"):
         return slave.row_reader({t: recorder.arrays[fmu, t] for t in recorder.outputs[fmu]})
     return lambda k: slave.read(recorder.rows(fmu, k))
 
@@ -546,7 +546,7 @@ def _row_reader(slave, recorder: Recorder, fmu: str) -> Callable[[int], None]:
 def _row_writer(slave, names: Sequence[str], source: np.ndarray, columns: np.ndarray) -> Callable[[int], None]:
     """`write(k)`: the inputs `names` of `slave` from `source[k, columns]` (`Slave.row_writer`, or an
     input port for other objects with the Slave interface)."""
-    if isinstance(slave, Slave):
+    if hasattr(slave, "row_writer"):
         return slave.row_writer(names, source, columns)
     port, cols = slave.input_port(names), np.asarray(columns, dtype=np.intp)
 
@@ -663,16 +663,39 @@ def cosimulate(
     )
 
 
+FMI_VERSIONS = (2, 3)
+
+
+def fmu_folder(fmi: int = 2) -> Path:
+    """Where `./run build` puts the FMUs of FMI version `fmi`."""
+    if fmi not in FMI_VERSIONS:
+        raise ValueError(f"FMI version {fmi} is not one of {FMI_VERSIONS}")
+    return FMU_DIR if fmi == 2 else FMU_DIR / "fmi3"
+
+
+def open_slave(fmu: Path, name: str, fmi: int = 2, **kwargs) -> Slave:
+    """A `Slave` (FMI 2.0) or a `bench.fmi3_binding.Slave3` (FMI 3.0, same interface) of `fmu`."""
+    if fmi == 3:
+        from .fmi3_binding import Slave3
+
+        return Slave3(fmu, name, **kwargs)
+    fmu_folder(fmi)
+    return Slave(fmu, name, **kwargs)
+
+
 def run(
     scenario: Scenario,
-    fmu_dir: Path = FMU_DIR,
+    fmu_dir: Path | None = None,
     progress: Callable[[int], None] | None = None,
     record_every: int = 1,
+    fmi: int = 2,
 ) -> Result:
-    """Instantiate both FMUs from `fmu_dir`, run `scenario`, free the instances (`record_every`: see cosimulate)."""
+    """Instantiate both FMUs of FMI version `fmi` from `fmu_dir` (default: `fmu_folder(fmi)`), run
+    `scenario`, free the instances (`record_every`: see cosimulate)."""
+    fmu_dir = fmu_folder(fmi) if fmu_dir is None else fmu_dir
     with ExitStack() as stack:
-        plant = Slave(fmu_dir / "BimanualPlant.fmu", "plant")
+        plant = open_slave(fmu_dir / "BimanualPlant.fmu", "plant", fmi)
         stack.callback(plant.free)
-        controller = Slave(fmu_dir / "GannController.fmu", "controller")
+        controller = open_slave(fmu_dir / "GannController.fmu", "controller", fmi)
         stack.callback(controller.free)
         return cosimulate(plant, controller, scenario, progress, record_every)

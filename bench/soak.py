@@ -113,10 +113,10 @@ def report(r: Result, every: int, block: float = BLOCK) -> tuple[bool, str]:
     return ok, text
 
 
-def main(duration: float, step: float, every: int, block: float, out: Path) -> bool:
+def main(duration: float, step: float, every: int, block: float, out: Path, fmi: int = 2) -> bool:
     scenario = circle("gann", duration, step)
     with tqdm(total=round(duration / step), desc="soak", unit="step", unit_scale=True, mininterval=5) as bar:
-        r = run(scenario, progress=bar.update, record_every=every)
+        r = run(scenario, progress=bar.update, record_every=every, fmi=fmi)
     ok, text = report(r, every, block)
     print(text)
     out.mkdir(parents=True, exist_ok=True)

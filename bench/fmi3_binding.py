@@ -1,0 +1,342 @@
+"""FMI 3.0 co-simulation binding of the bench: `Slave3`, with the interface of `bench.master.Slave`.
+
+The bench addresses variables by scalar name (`left.q[1]`, the FMI 2.0 names). An FMI 3.0 FMU
+declares `left.q` as one Float64 array of 3 with one value reference; here every array element
+gets its scalar name `left.q[k]` (k = 1 .. n, row-major for more dimensions) and the master's type
+groups: Float64 -> "Real", Int32 / Int64 / Enumeration -> "Integer", Boolean -> "Boolean".
+
+Arrays are read and written whole (FMI 3.0 sets all elements of an array variable at once):
+the Real outputs are fetched with one fmi3GetFloat64 call whose values land in the row in
+value-reference order, and a row writer accepts only names that cover complete arrays, in
+element order. Parameters set element-wise are merged into the array's current value first.
+
+As in `bench.master.Slave`, the per-step calls go through ctypes function pointers bound once;
+a status above Warning raises `FMUError` with the messages the FMU logged during the call.
+Each instance gets its own log callback (FMI 3.0 passes no instance name, so no routing is needed).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import shutil
+import time as clock
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi3 import FMU3Slave
+from fmpy.model_description import ModelDescription
+
+from .master import DTYPES, STATUS, TYPES, FMUError, LogMessage, Variable, Variables, _fmi_call
+
+FMI3_TYPES = {
+    "Float64": ("Real", "Float64", ctypes.c_double),
+    "Int32": ("Integer", "Int32", ctypes.c_int32),
+    "Int64": ("Integer", "Int64", ctypes.c_int64),
+    "Enumeration": ("Integer", "Int64", ctypes.c_int64),
+    "Boolean": ("Boolean", "Boolean", ctypes.c_bool),
+}
+"""FMI 3.0 type -> (bench type group, name of the get/set functions, C element type)."""
+MAX_PRINTED_WARNINGS = 5
+
+
+@dataclass(frozen=True)
+class Element:
+    """Scalar `name` = element `index` of the array variable `vr` of `size` elements and FMI type `fmi_type`."""
+
+    name: str
+    vr: int
+    index: int
+    size: int
+    fmi_type: str
+
+
+def _shape(variable) -> list[int]:
+    shape = []
+    for d in variable.dimensions:
+        if d.start is None:
+            raise ValueError(f"{variable.name}: dimensions set by a structural parameter are not supported")
+        shape.append(int(d.start))
+    return shape
+
+
+def _element_names(name: str, shape: list[int]) -> list[str]:
+    """`name[i,j,...]` with 1-based indices in row-major order; `name` itself for a scalar."""
+    if not shape:
+        return [name]
+    return [f"{name}[{','.join(str(i + 1) for i in idx)}]" for idx in np.ndindex(*shape)]
+
+
+def scalar_table(instance: str, md: ModelDescription) -> tuple[Variables, dict[str, Element]]:
+    """The scalar variable table of an FMI 3.0 model description (array elements by their scalar
+    names, starts split per element) and the element map."""
+    scalars, elements = [], {}
+    for v in md.modelVariables:
+        if v.type not in FMI3_TYPES:
+            continue
+        shape = _shape(v)
+        names = _element_names(v.name, shape)
+        starts = v.start.split() if v.start is not None else [None] * len(names)
+        if len(starts) == 1 and len(names) > 1:
+            starts = starts * len(names)
+        if len(starts) != len(names):
+            raise ValueError(f"{instance}: {v.name} has {len(starts)} start values for {len(names)} elements")
+        group = FMI3_TYPES[v.type][0]
+        for i, (n, s) in enumerate(zip(names, starts)):
+            scalars.append(Variable(n, v.valueReference, group, v.causality, s))
+            elements[n] = Element(n, v.valueReference, i, len(names), FMI3_TYPES[v.type][1])
+    return Variables(instance, scalars), elements
+
+
+def read_variables3(instance: str, fmu: Path | ModelDescription) -> Variables:
+    """The scalar variable table of an FMI 3.0 FMU, as `bench.master.read_variables` for FMI 2.0."""
+    md = fmu if isinstance(fmu, ModelDescription) else read_model_description(str(fmu))
+    return scalar_table(instance, md)[0]
+
+
+@dataclass
+class _OutputGroup:
+    """The outputs of one FMI get function within one bench type: vrs, values, and where they go in the row."""
+
+    function: str
+    vrs: np.ndarray
+    n_values: int
+    positions: np.ndarray
+    buffer: ctypes.Array | None
+
+
+class Slave3:
+    """One FMI 3.0 co-simulation instance on fmpy's FMU3Slave, addressed by scalar names (see the
+    module docstring); the interface of `bench.master.Slave`."""
+
+    def __init__(self, fmu: Path, name: str, logging_on: bool = True, quiet: Sequence[str] = ("logCalls",)):
+        self.name = name
+        md = read_model_description(str(fmu))
+        if not md.fmiVersion.startswith("3."):
+            raise ValueError(f"{fmu}: FMI {md.fmiVersion}, not 3.0")
+        self.vars, self._elements = scalar_table(name, md)
+        self.messages: list[LogMessage] = []
+        self.warnings = 0
+        self.call_time = 0.0
+        self._start, self._stop = 0.0, None
+        self.outputs = {t: self.vars.names("output", t) for t in TYPES}
+        self._check_outputs_whole()
+        self._unzipdir = extract(str(fmu))
+        self._fmu = FMU3Slave(
+            guid=md.guid, modelIdentifier=md.coSimulation.modelIdentifier, unzipDirectory=self._unzipdir,
+            instanceName=name,
+        )
+        self._instantiated = False
+        try:
+            self._fmu.instantiate(loggingOn=logging_on, logMessage=self._log)
+        except Exception as err:
+            logged = "\n  ".join(map(str, self.messages)) or "(nothing logged)"
+            raise FMUError(f"{self.name}: fmi3InstantiateCoSimulation failed ({err}):\n  {logged}") from None
+        self._instantiated = True
+        self._bind_raw()
+        self._groups = {t: self._output_groups(t) for t in TYPES}
+        if logging_on:
+            self._set_debug_logging([c.name for c in md.logCategories if c.name not in quiet])
+
+    def _check_outputs_whole(self) -> None:
+        for names in self.outputs.values():
+            self._arrays(names)  # raises unless whole arrays in element order
+
+    def _log(self, _env, status: int, category: bytes, message: bytes) -> None:
+        entry = LogMessage(status, (category or b"").decode(errors="replace"), (message or b"").decode(errors="replace"))
+        self.messages.append(entry)
+        if status == 1:
+            self.warnings += 1
+            if self.warnings <= MAX_PRINTED_WARNINGS:
+                from tqdm import tqdm
+
+                tqdm.write(f"{self.name}: {entry}")
+
+    def _bind_raw(self) -> None:
+        dll, vp, size = self._fmu.dll, ctypes.c_void_p, ctypes.c_size_t
+
+        def bind(name: str, *argtypes):
+            function = dll[name]
+            function.argtypes, function.restype = argtypes, ctypes.c_int
+            return function
+
+        self._instance = self._fmu.component
+        self._c_do_step = bind("fmi3DoStep", vp, ctypes.c_double, ctypes.c_double, ctypes.c_bool, vp, vp, vp, vp)
+        self._flags = (ctypes.c_bool(), ctypes.c_bool(), ctypes.c_bool(), ctypes.c_double())
+        self._flag_ptrs = tuple(ctypes.addressof(f) for f in self._flags)
+        kinds = {k for _, k, _ in FMI3_TYPES.values()}
+        self._c_get = {k: bind(f"fmi3Get{k}", vp, vp, size, vp, size) for k in kinds}
+        self._c_set = {k: bind(f"fmi3Set{k}", vp, vp, size, vp, size) for k in kinds}
+
+    def _arrays(self, names: Sequence[str]) -> list[tuple[int, int, str]]:
+        """(vr, size, fmi type) of the arrays that `names` cover completely and in element order."""
+        arrays, k = [], 0
+        while k < len(names):
+            head = self._element(names[k])
+            run = [self._element(n) for n in names[k:k + head.size]]
+            if [(e.vr, e.index) for e in run] != [(head.vr, i) for i in range(head.size)]:
+                raise ValueError(f"{self.name}: {names[k]!r} does not start a whole array in element order "
+                                 "(FMI 3.0 arrays are exchanged whole)")
+            arrays.append((head.vr, head.size, head.fmi_type))
+            k += head.size
+        return arrays
+
+    def _element(self, name: str) -> Element:
+        self.vars.resolve([name], ("input", "output", "parameter", "local", "calculatedParameter",
+                                   "independent", "structuralParameter"))
+        return self._elements[name]
+
+    def _output_groups(self, type_: str) -> list[_OutputGroup]:
+        names = self.outputs[type_]
+        groups = []
+        for kind in dict.fromkeys(self._elements[n].fmi_type for n in names):
+            positions = np.array([i for i, n in enumerate(names) if self._elements[n].fmi_type == kind], dtype=np.intp)
+            arrays = self._arrays([names[i] for i in positions])
+            vrs = np.array([vr for vr, _, _ in arrays], dtype=np.uint32)
+            direct = type_ == "Real" and len(positions) == len(names)  # one call straight into the row
+            buffer = None if direct else (dict((k, c) for _, k, c in FMI3_TYPES.values())[kind] * len(positions))()
+            groups.append(_OutputGroup(kind, vrs, len(positions), positions, buffer))
+        return groups
+
+    def _failed(self, function: str, status: int, mark: int) -> FMUError:
+        logged = "\n  ".join(map(str, self.messages[mark:])) or "(nothing logged)"
+        name = STATUS[status] if 0 <= status < len(STATUS) else str(status)
+        return FMUError(f"{self.name}: {function} returned {name}:\n  {logged}")
+
+    @_fmi_call
+    def _set_debug_logging(self, categories: list[str]) -> None:
+        self._fmu.setDebugLogging(True, categories)
+
+    def setup_experiment(self, start: float, stop: float | None) -> None:
+        """FMI 3.0 has no setupExperiment: the times go to fmi3EnterInitializationMode."""
+        self._start, self._stop = start, stop
+
+    @_fmi_call
+    def enter_initialization_mode(self) -> None:
+        self._fmu.enterInitializationMode(startTime=self._start, stopTime=self._stop)
+
+    @_fmi_call
+    def exit_initialization_mode(self) -> None:
+        self._fmu.exitInitializationMode()
+
+    @_fmi_call
+    def terminate(self) -> None:
+        self._fmu.terminate()
+
+    def do_step(self, t: float, h: float) -> None:
+        start, mark = clock.perf_counter(), len(self.messages)
+        status = self._c_do_step(self._instance, t, h, True, *self._flag_ptrs)
+        self.call_time += clock.perf_counter() - start
+        if status > 1:
+            raise self._failed("fmi3DoStep", status, mark)
+        if self._flags[1].value:
+            raise FMUError(f"{self.name}: fmi3DoStep at t = {t} asks to terminate the simulation")
+
+    def _call(self, table: dict, kind: str, vrs: np.ndarray, values, n_values: int, what: str) -> None:
+        start, mark = clock.perf_counter(), len(self.messages)
+        status = table[kind](self._instance, vrs.ctypes.data, len(vrs), values, n_values)
+        self.call_time += clock.perf_counter() - start
+        if status > 1:
+            raise self._failed(f"fmi3{what}{kind}", status, mark)
+
+    def _get_array(self, vr: int, size: int, kind: str) -> list:
+        ctype = next(c for _, k, c in FMI3_TYPES.values() if k == kind)
+        buffer = (ctype * size)()
+        self._call(self._c_get, kind, np.array([vr], dtype=np.uint32), buffer, size, "Get")
+        return list(buffer)
+
+    def set_parameters(self, values: Mapping[str, float | int | bool]) -> None:
+        """Set parameters (or inputs' start values) by scalar name; arrays set in part keep their other elements."""
+        arrays: dict[int, tuple[str, list]] = {}
+        for var, value in zip(self.vars.resolve(list(values), ("parameter", "input")), values.values()):
+            e = self._elements[var.name]
+            if e.vr not in arrays:
+                current = self._get_array(e.vr, e.size, e.fmi_type) if e.size > 1 else [None]
+                arrays[e.vr] = (e.fmi_type, current)
+            arrays[e.vr][1][e.index] = value
+        for kind in dict.fromkeys(k for k, _ in arrays.values()):
+            vrs = [vr for vr, (k, _) in arrays.items() if k == kind]
+            flat = [x for vr in vrs for x in arrays[vr][1]]
+            ctype = next(c for _, k, c in FMI3_TYPES.values() if k == kind)
+            convert = {"Float64": float, "Boolean": bool}.get(kind, int)
+            buffer = (ctype * len(flat))(*[convert(x) for x in flat])
+            self._call(self._c_set, kind, np.array(vrs, dtype=np.uint32), buffer, len(flat), "Set")
+
+    def read(self, rows: Mapping[str, np.ndarray]) -> None:
+        """Write all outputs into `rows[type]` (contiguous rows of the types' dtypes)."""
+        self.row_reader({t: row.reshape(1, -1) for t, row in rows.items()})(0)
+
+    def row_reader(self, arrays: Mapping[str, np.ndarray]) -> Callable[[int], None]:
+        """`read_row(k)`: all outputs into row k of `arrays[type]` ((rows, n_outputs) arrays of the
+        types' dtypes); the Real outputs go straight into the row, the others through a typed buffer."""
+        calls = []
+        for type_, array in arrays.items():
+            n = len(self.outputs[type_])
+            if array.dtype != DTYPES[type_] or array.ndim != 2 or array.shape[1] != n or not array.flags.c_contiguous:
+                raise ValueError(f"{self.name}: {type_} outputs need a C-contiguous (rows, {n}) array")
+            for g in self._groups[type_]:
+                head = (self._c_get[g.function], g, g.vrs.ctypes.data, len(g.vrs))
+                if g.buffer is None:
+                    calls.append((*head, array.ctypes.data, array.strides[0], None, array))
+                else:
+                    calls.append((*head, ctypes.addressof(g.buffer), 0, np.ctypeslib.as_array(g.buffer), array))
+        n_rows = min((len(a) for a in arrays.values()), default=0)
+        instance, messages, perf_counter = self._instance, self.messages, clock.perf_counter
+
+        def read_row(k: int) -> None:
+            if not 0 <= k < n_rows:
+                raise IndexError(f"row {k} of {n_rows}")
+            start, mark = perf_counter(), len(messages)
+            try:
+                for function, g, vrs, n_vrs, base, stride, buffered, array in calls:
+                    status = function(instance, vrs, n_vrs, base + k * stride, g.n_values)
+                    if status > 1:
+                        raise self._failed(f"fmi3Get{g.function}", status, mark)
+                    if buffered is not None:
+                        array[k, g.positions] = buffered
+            finally:
+                self.call_time += perf_counter() - start
+
+        return read_row
+
+    def row_writer(self, names: Sequence[str], source: np.ndarray, columns: Sequence[int]) -> Callable[[int], None]:
+        """`write_row(k)`: set the Float64 inputs `names` (whole arrays, in element order) to
+        `source[k, columns]` in one fmi3SetFloat64 call (in place where the columns are consecutive)."""
+        names = list(names)
+        self.vars.resolve(names, "input")
+        arrays = self._arrays(names)
+        if any(kind != "Float64" for _, _, kind in arrays):
+            raise ValueError(f"{self.name}: row writers set Float64 inputs only")
+        vrs = np.array([vr for vr, _, _ in arrays], dtype=np.uint32)
+        cols = np.asarray(columns, dtype=np.intp)
+        if source.dtype != np.float64 or source.ndim != 2 or len(cols) != len(names):
+            raise ValueError(f"{self.name}: a float64 (rows, columns) source with one column per input is needed")
+        n, n_rows = len(names), len(source)
+        in_place = source.flags.c_contiguous and n > 0 and bool(np.all(cols == cols[0] + np.arange(n)))
+        buffer = None if in_place else np.zeros(n)
+        base, stride = (source.ctypes.data + int(cols[0]) * 8, source.strides[0]) if in_place else (buffer.ctypes.data, 0)
+        set_float64, instance, vr_ptr, n_vrs = self._c_set["Float64"], self._instance, vrs.ctypes.data, len(vrs)
+        messages, perf_counter = self.messages, clock.perf_counter
+
+        def write_row(k: int) -> None:
+            if not 0 <= k < n_rows:
+                raise IndexError(f"row {k} of {n_rows}")
+            if buffer is not None:
+                np.take(source[k], cols, out=buffer)
+            start, mark = perf_counter(), len(messages)
+            status = set_float64(instance, vr_ptr, n_vrs, base + k * stride, n)
+            self.call_time += perf_counter() - start
+            if status > 1:
+                raise self._failed("fmi3SetFloat64", status, mark)
+
+        write_row.keep = (vrs, source, cols, buffer)  # type: ignore[attr-defined]
+        return write_row
+
+    def free(self) -> None:
+        """Free the instance, unload the library and delete the extracted FMU."""
+        if self._instantiated:
+            self._instantiated = False
+            self._fmu.freeInstance()
+        shutil.rmtree(self._unzipdir, ignore_errors=True)
