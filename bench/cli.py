@@ -1,4 +1,4 @@
-"""`python -m bench <command>`: package, circle, global, steps, timing, oracle-ratio, container, soak, vartable."""
+"""`python -m bench <command>`: package, ssp, circle, global, steps, timing, oracle-ratio, container, soak, vartable."""
 
 from __future__ import annotations
 
@@ -115,6 +115,7 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m bench", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     sub.add_parser("package", help="package the release builds as FMUs in build/fmus/")
+    sub.add_parser("ssp", help="write the circle task as an SSP 1.0 archive, build/ssp/GannCircle.ssp")
 
     def command(name: str, help_: str, duration: float = 20.0, out: bool = True,
                 fmi: bool = True) -> argparse.ArgumentParser:
@@ -154,6 +155,10 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     if args.command == "package":
         package.main()
+    elif args.command == "ssp":
+        from . import ssp
+
+        ssp.main()
     elif args.command == "oracle-ratio":
         from . import oracle_ratio
 
