@@ -175,7 +175,7 @@ def fmpy_standalone(model: str, bench: Result, scenario: Scenario, fmi: int = 2)
     table = simulate_fmu(str(fmu), start_time=0.0, stop_time=scenario.duration, output_interval=scenario.step,
                          input=_input_table(bench.time, inputs, fmi),
                          start_values=_start_values(model_parameters(model, scenario), fmi, fmu),
-                         output=None, logger=logger if fmi == 2 else None)
+                         output=None, logger=logger)
     wall = clock.perf_counter() - start
     if fmi == 2:
         _restore_bench_logger()

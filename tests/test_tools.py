@@ -126,6 +126,19 @@ def sequential(fmu_copies) -> Path:
     return fmu
 
 
+def test_container_build_reports_no_errors(fmu_copies):
+    """fmucontainer sees `left.q[1..3]` as an FMI-2 array aggregate `left.q` and refuses to expose such
+    an aggregate in an FMI 2.0 container: auto-wiring (auto_input / auto_output) tries to and logs 20
+    'Cannot expose FMI-2 array aggregate' errors; the description exposes the scalar elements by
+    explicit rules, so the build logs no error and no warning but the initialization loop's."""
+    _, log = container.build(fmu_copies, "GannBimanualLog")
+    lines = [ln for ln in log.splitlines() if ln.strip()]
+    assert not [ln for ln in lines if ln.startswith(("ERROR", "CRITICAL"))], log
+    assert [ln for ln in lines if ln.startswith("WARNING")] == [
+        "WARNING  | Loop of links through the embedded FMU 'GannController.fmu': it is initialized without the "
+        "values its inputs get from the loop."], log
+
+
 def test_container_passes_the_checks_too(sequential):
     assert fmpy_validate(sequential) == []
     assert fmutool_check(sequential) == []

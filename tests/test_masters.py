@@ -1,0 +1,132 @@
+"""Third-party masters run the FMUs as the bench does (bench/masters.py, docs/tools.md).
+
+Tolerances, and why:
+
+* STANDALONE = 1e-9 (outputs in their units): one FMU driven by fmpy's simulate_fmu or fmi-sim with
+  the inputs the bench fed it. Same binary, same input values at the same communication points;
+  the masters interpolate their input tables linearly, which at the sample times reproduces the
+  samples up to one rounding (1e-16 relative), and the plant integrates that open loop.
+* FMI_VERSIONS = 1e-12 (m, rad): the bench on the FMI 3.0 FMUs against the FMI 2.0 ones; the same
+  model code behind both layers, so the trajectories agree to round-off.
+* LIBCOSIM = 1e-12 (m, rad): libcosim from the SSP against `jacobi_run`, the same Jacobi coupling
+  in the bench's loop with libcosim's communication points (integer nanoseconds / 1e9; with t = k h
+  instead the Jacobi loop, which chatters at 1 ms, drifts by up to 1e-2 rad in 20 s: sensitivity to
+  round-off, not a different coupling).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from bench import masters, ssp
+from bench.master import fmu_folder, run
+from bench.package import FMU_DIR
+from bench.scenarios import circle
+
+STANDALONE = 1e-9
+FMI_VERSIONS = 1e-12
+LIBCOSIM = 1e-12
+DURATION = 20.0
+SCENARIO = circle("gann", DURATION)
+ERROR_STATUS = 2
+"""fmpy log status from which a message is a failure (Discard and above)."""
+
+
+def _require(fmi: int, model: str):
+    path = fmu_folder(fmi) / f"{model}.fmu"
+    if not (FMU_DIR / "GannController.fmu").is_file():
+        pytest.skip("FMUs not built: run `./run build` first")
+    assert path.is_file(), f"{path} is missing: `./run build` writes it"
+    return path
+
+
+@pytest.fixture(scope="module")
+def bench_runs():
+    """The gann circle task in the bench on the FMI 2.0 and the FMI 3.0 FMUs."""
+    _require(2, "GannController")
+    _require(3, "GannController")
+    return {fmi: run(SCENARIO, fmi=fmi) for fmi in (2, 3)}
+
+
+@pytest.fixture(scope="module")
+def ssp_file(tmp_path_factory):
+    for model in masters.MODELS:
+        _require(2, model)
+    return ssp.build(out=tmp_path_factory.mktemp("ssp") / "GannCircle.ssp", scenario=SCENARIO)
+
+
+def test_fmi3_bench_run_equals_fmi2(bench_runs):
+    a, b = bench_runs[2], bench_runs[3]
+    assert np.array_equal(a.time, b.time)
+    d = masters.pose_difference(masters.bench_pose(b), masters.bench_pose(a))
+    assert max(d.values()) <= FMI_VERSIONS, d
+    taus = [n for n in a.signals if n.startswith("controller.") and ".tau[" in n]
+    assert taus and max(np.abs(a[n] - b[n]).max() for n in taus) <= 1e3 * FMI_VERSIONS  # N.m
+
+
+@pytest.mark.parametrize("fmi", (2, 3))
+@pytest.mark.parametrize("model", masters.MODELS)
+def test_fmpy_simulate_fmu_standalone(bench_runs, model, fmi):
+    _require(fmi, model)
+    a = masters.fmpy_standalone(model, bench_runs[fmi], SCENARIO, fmi)
+    _, expected = masters.standalone_io(model, bench_runs[fmi])
+    assert set(a.max_difference) == set(expected), "outputs the standalone run did not record"
+    assert a.worst <= STANDALONE, sorted(a.max_difference.items(), key=lambda x: -x[1])[:5]
+    assert not [m for m in a.messages if int(m[1]) >= ERROR_STATUS], a.messages
+
+
+def test_ssp_connects_every_input(ssp_file):
+    from fmpy.ssp.ssd import read_ssd
+
+    d = read_ssd(str(ssp_file))  # validates against the SSP 1.0 schema
+    components = {c.name: c for c in d.system.elements}
+    assert list(components) == [name for name, _ in ssp.COMPONENTS]
+    ends = {(c.endElement, c.endConnector) for c in d.system.connections}
+    for comp in components.values():
+        for connector in comp.connectors:
+            if connector.kind == "input":
+                assert (comp.name, connector.name) in ends, f"{comp.name}.{connector.name} is not connected"
+    assert ("controller", "xd[1]") in ends and ("plant", "left.tau[3]") in ends
+    plant_params = {p.name: p.value for b in components["plant"].parameterBindings for s in b.parameterValues
+                    for p in s.parameters}
+    assert float(plant_params["object.x0"]) == SCENARIO.x0[0]
+
+
+def test_libcosim_runs_the_ssp_as_the_bench_jacobi_loop(ssp_file):
+    a, pose = masters.libcosim_agreement(ssp_file, SCENARIO)
+    assert len(pose["time"]) >= round(DURATION / SCENARIO.step)
+    assert a.worst <= LIBCOSIM, a.max_difference
+    assert not [m for m in a.messages if "error" in m.lower() or "fatal" in m.lower()], a.messages
+
+
+def test_libcosim_coupling_is_not_the_bench_gauss_seidel(ssp_file, bench_runs):
+    """libcosim's Jacobi order is a different coupling from the bench's Gauss-Seidel one: same loop
+    at first, apart after the first chattering burst (a check that the comparison above can see)."""
+    got, _, _ = masters.libcosim_run(ssp_file, SCENARIO)
+    d = masters.pose_difference(got, masters.bench_pose(bench_runs[2]))
+    assert max(d.values()) > 1e-4, d
+    early = {k: v[:50] for k, v in got.items()}
+    bench_early = {k: v[:50] for k, v in masters.bench_pose(bench_runs[2]).items()}
+    assert max(masters.pose_difference(early, bench_early).values()) < 1e-3
+
+
+def test_fmpy_simulate_ssp_stops_at_its_zero_first_exchange(ssp_file):
+    """fmpy 0.3.32's simulate_ssp writes 0.0 into every connected input before each component's
+    first doStep (docs/tools.md): the controller sees q = 0, x_d = 0 and refuses the first step
+    because e(t0) is outside the funnel. If fmpy ever feeds the initial values, this test fails
+    and the SSP should be compared with the bench's Jacobi loop instead."""
+    result, error = masters.fmpy_ssp(ssp_file, circle("gann", 0.01))
+    assert result is None, "simulate_ssp ran: compare it with masters.jacobi_run"
+    assert "fmi2DoStep" in error, error
+
+
+@pytest.mark.parametrize("model", masters.MODELS)
+def test_fmi_sim_standalone(bench_runs, model):
+    _require(2, model)
+    exe = masters.fmi_sim()
+    assert exe is not None, "build/tools/bin/fmi-sim is missing: `./run test` installs it (cargo install fmi-sim)"
+    a = masters.fmi_sim_standalone(model, bench_runs[2], SCENARIO, exe)
+    _, expected = masters.standalone_io(model, bench_runs[2])
+    assert set(a.max_difference) == set(expected), "outputs fmi-sim did not record"
+    assert a.worst <= STANDALONE, sorted(a.max_difference.items(), key=lambda x: -x[1])[:5]
