@@ -255,66 +255,79 @@ def libcosim_times(scenario: Scenario) -> np.ndarray:
     return (np.arange(n + 1, dtype=np.int64) * round(scenario.step * 1e9)) / 1e9
 
 
-def jacobi_run(scenario: Scenario, fmu_dir: Path = FMU_DIR, time: np.ndarray | None = None) -> dict[str, np.ndarray]:
+def jacobi_run(scenario: Scenario, fmu_dir: Path = FMU_DIR, time: np.ndarray | None = None,
+               reference_fmu: bool = False) -> dict[str, np.ndarray]:
     """The plant's object pose at `time` (default t_k = k h) under a Jacobi coupling of the bench's
-    FMUs, in libcosim's order (module docstring). The step from t_k is t_{k+1} - t_k."""
-    plant = open_slave(fmu_dir / "BimanualPlant.fmu", "jacobi_plant", logging_on=False)
-    controller = open_slave(fmu_dir / "GannController.fmu", "jacobi_controller", logging_on=False)
-    try:
+    FMUs, in libcosim's order (module docstring); the step from t_k is t_{k+1} - t_k. x_d comes from
+    the scenario's task or, with `reference_fmu`, from the CircleReference FMU stepped in the loop
+    (its outputs after the step from t_k are x_d(t_{k+1}))."""
+    with contextlib.ExitStack() as stack:
+        def slave(model: str):
+            s = open_slave(fmu_dir / f"{model}.fmu", f"jacobi_{model}", logging_on=False)
+            stack.callback(s.free)
+            return s
+
+        plant, controller = slave("BimanualPlant"), slave("GannController")
+        reference = slave("CircleReference") if reference_fmu else None
         c = couple(plant.vars, controller.vars)
         n = round(scenario.duration / scenario.step)
         time = np.arange(n + 1) * scenario.step if time is None else time
         times = time.tolist()
-        reference = np.column_stack(scenario.task.reference(time))
-        ref = [reference[:, REFERENCE.index(r)] for r in c.controller_from_reference]
+        task = np.column_stack(scenario.task.reference(time))
+        task_cols = [REFERENCE.index(r) for r in c.controller_from_reference]
         plant_out = np.zeros((1, len(plant.outputs["Real"])))
         ctrl_out = np.zeros((1, len(controller.outputs["Real"])))
         rows = {t: np.zeros((1, len(controller.outputs[t])), dtype=np.int32) for t in ("Integer", "Boolean")}
         read_plant = plant.row_reader({"Real": plant_out})
         read_ctrl = controller.row_reader({"Real": ctrl_out, **rows})
+        if reference is not None:
+            ref_out = np.zeros((1, len(reference.outputs["Real"])))
+            read_reference = reference.row_reader({"Real": ref_out})
+            ref_cols = [reference.outputs["Real"].index(r) for r in c.controller_from_reference]
         p_cols = [plant.outputs["Real"].index(x) for x in c.controller_from_plant]
         t_cols = [controller.outputs["Real"].index(x) for x in c.plant_from_controller]
         pose = [plant.outputs["Real"].index(x) for x in POSE]
-        ctrl_in, plant_in = controller.input_port(c.controller_from_plant + c.controller_from_reference), \
-            plant.input_port(c.plant_from_controller)
+        ctrl_in = controller.input_port(c.controller_from_plant + c.controller_from_reference)
+        plant_in = plant.input_port(c.plant_from_controller)
         n_from_plant = len(p_cols)
 
-        def feed(k: int) -> None:
+        def exchange(k: int) -> None:
+            """Outputs after step k - 1 (or initialization) to the inputs of step k."""
+            read_plant(0)
+            read_ctrl(0)
             ctrl_in.values[:n_from_plant] = plant_out[0, p_cols]
-            ctrl_in.values[n_from_plant:] = [r[k] for r in ref]
+            if reference is None:
+                ctrl_in.values[n_from_plant:] = task[k, task_cols]
+            else:
+                read_reference(0)
+                ctrl_in.values[n_from_plant:] = ref_out[0, ref_cols]
             ctrl_in.push()
+            plant_in.values[:] = ctrl_out[0, t_cols]
+            plant_in.push()
+            record[k] = plant_out[0, pose]
+
+        from .ssp import reference_parameters
 
         record = np.zeros((n + 1, 3))
-        for s in (plant, controller):
+        slaves = [s for s in (reference, controller, plant) if s is not None]
+        for s in slaves:
             s.setup_experiment(0.0, scenario.duration)
         plant.set_parameters(scenario.plant_parameters())
         controller.set_parameters(scenario.controller_parameters())
-        plant.enter_initialization_mode()
-        controller.enter_initialization_mode()
-        read_plant(0)
-        feed(0)
-        plant.exit_initialization_mode()
-        controller.exit_initialization_mode()
-        read_plant(0)
-        read_ctrl(0)
-        feed(0)
-        plant_in.values[:] = ctrl_out[0, t_cols]
-        plant_in.push()
-        record[0] = plant_out[0, pose]
+        if reference is not None:
+            reference.set_parameters(reference_parameters(scenario.task))
+        for s in slaves:
+            s.enter_initialization_mode()
+        exchange(0)  # libcosim's initial-value iterations: the controller leaves initialization with y(t_0)
+        for s in slaves:
+            s.exit_initialization_mode()
+        exchange(0)
         for k in range(n):
             h = times[k + 1] - times[k]
-            controller.do_step(times[k], h)
-            plant.do_step(times[k], h)
-            read_plant(0)
-            read_ctrl(0)
-            feed(k + 1)
-            plant_in.values[:] = ctrl_out[0, t_cols]
-            plant_in.push()
-            record[k + 1] = plant_out[0, pose]
+            for s in slaves:
+                s.do_step(times[k], h)
+            exchange(k + 1)
         return {"time": time, **{p: record[:, j] for j, p in enumerate(POSE)}}
-    finally:
-        plant.free()
-        controller.free()
 
 
 @contextlib.contextmanager
@@ -384,14 +397,15 @@ def bench_pose(result: Result) -> dict[str, np.ndarray]:
 
 def libcosim_agreement(ssp: Path, scenario: Scenario) -> tuple[Agreement, dict[str, np.ndarray]]:
     got, log, wall = libcosim_run(ssp, scenario)
-    want = jacobi_run(scenario, time=libcosim_times(scenario))
+    want = jacobi_run(scenario, time=libcosim_times(scenario), reference_fmu=True)
     return Agreement("OSP libcosim (libcosimpy), SSP", "object pose vs bench Jacobi coupling",
                      pose_difference(got, want), log, wall), got
 
 
-def fmpy_ssp(ssp: Path, scenario: Scenario) -> tuple[np.ndarray | None, str]:
+def fmpy_ssp(ssp: Path, scenario: Scenario) -> tuple[np.ndarray | None, str, list[str]]:
     """fmpy's simulate_ssp on the SSP with the SSD's parameter sets passed as its `parameter_set`
-    (fmpy applies no ParameterBinding by itself): (result or None, the error it stopped with)."""
+    (fmpy applies no ParameterBinding by itself): (result or None, the error it stopped with, the
+    lines fmpy and the FMUs printed)."""
     from fmpy.ssp.simulation import simulate_ssp
     from fmpy.ssp.ssd import ParameterSet, read_ssd
 
@@ -404,13 +418,16 @@ def fmpy_ssp(ssp: Path, scenario: Scenario) -> tuple[np.ndarray | None, str]:
                     p.name = f"{component.name}.{p.name}"
                     p.value = {"true": 1.0, "false": 0.0}.get(p.value, p.value)
                     parameters.parameters.append(p)
-    try:
-        return simulate_ssp(str(ssp), stop_time=scenario.duration, step_size=scenario.step,
-                            parameter_set=parameters), ""
-    except Exception as err:  # the FMU's status, reported by fmpy
-        return None, f"{type(err).__name__}: {err}"
-    finally:
-        _restore_bench_logger()
+    result, error = None, ""
+    with captured_fds() as log:
+        try:
+            result = simulate_ssp(str(ssp), stop_time=scenario.duration, step_size=scenario.step,
+                                  parameter_set=parameters)
+        except Exception as err:  # the FMU's status, as fmpy reports it
+            error = f"{type(err).__name__}: {err}"
+        finally:
+            _restore_bench_logger()
+    return result, error, log
 
 
 # ----------------------------------------------------------------------------------------------
@@ -447,8 +464,8 @@ def report(duration: float = 20.0, out: Path = Path("results")) -> str:
     path = ssp_module.build(scenario=scenario)
     agreement, _ = libcosim_agreement(path, scenario)
     rows.append(agreement)
-    _, error = fmpy_ssp(path, scenario)
-    rows.append(Agreement("fmpy simulate_ssp", "stops at the first step" if error else "ran", {}, [error]))
+    _, error, log = fmpy_ssp(path, scenario)
+    rows.append(Agreement("fmpy simulate_ssp", "stops at the first step" if error else "ran", {}, [error, *log]))
     lines = [f"# Third-party masters against the bench (gann circle, {duration:g} s, h = 1 ms)\n",
              "| master | what | max abs difference | wall (s) |", "|---|---|---|---|"]
     for a in rows:
