@@ -241,27 +241,29 @@ class Slave3:
         if status > 1:
             raise self._failed(f"fmi3{what}{kind}", status, mark)
 
-    def _get_array(self, vr: int, size: int, kind: str) -> list:
-        ctype = next(c for _, k, c in FMI3_TYPES.values() if k == kind)
-        buffer = (ctype * size)()
-        self._call(self._c_get, kind, np.array([vr], dtype=np.uint32), buffer, size, "Get")
-        return list(buffer)
+    def _start_array(self, vr: int) -> list:
+        """Start values of all elements of array `vr` (the getters are not allowed before initialization)."""
+        names = [n for n, e in self._elements.items() if e.vr == vr]
+        starts = [self.vars.by_name[n].start for n in names]
+        if None in starts:
+            raise ValueError(f"{self.name}: {names[0]} has no start value to complete the array")
+        return [{"true": 1, "false": 0}.get(x, x) for x in starts]
 
     def set_parameters(self, values: Mapping[str, float | int | bool]) -> None:
-        """Set parameters (or inputs' start values) by scalar name; arrays set in part keep their other elements."""
+        """Set parameters (or inputs' start values) by scalar name; the other elements of an array set
+        in part keep their start values."""
         arrays: dict[int, tuple[str, list]] = {}
         for var, value in zip(self.vars.resolve(list(values), ("parameter", "input")), values.values()):
             e = self._elements[var.name]
             if e.vr not in arrays:
-                current = self._get_array(e.vr, e.size, e.fmi_type) if e.size > 1 else [None]
-                arrays[e.vr] = (e.fmi_type, current)
+                arrays[e.vr] = (e.fmi_type, self._start_array(e.vr) if e.size > 1 else [None])
             arrays[e.vr][1][e.index] = value
         for kind in dict.fromkeys(k for k, _ in arrays.values()):
             vrs = [vr for vr, (k, _) in arrays.items() if k == kind]
             flat = [x for vr in vrs for x in arrays[vr][1]]
             ctype = next(c for _, k, c in FMI3_TYPES.values() if k == kind)
-            convert = {"Float64": float, "Boolean": bool}.get(kind, int)
-            buffer = (ctype * len(flat))(*[convert(x) for x in flat])
+            numbers = [float(x) if kind == "Float64" else int(float(x)) for x in flat]  # starts are strings
+            buffer = (ctype * len(flat))(*numbers)
             self._call(self._c_set, kind, np.array(vrs, dtype=np.uint32), buffer, len(flat), "Set")
 
     def read(self, rows: Mapping[str, np.ndarray]) -> None:

@@ -41,12 +41,22 @@ def _require(fmi: int, model: str):
     return path
 
 
+class BenchRuns(dict):
+    """The gann circle task in the bench, by FMI version, run on first use (FMI 2.0: the session's run)."""
+
+    def __init__(self, circle_runs):
+        super().__init__()
+        self.circle_runs = circle_runs
+
+    def __missing__(self, fmi: int):
+        _require(fmi, "GannController")
+        self[fmi] = self.circle_runs["gann"] if fmi == 2 else run(SCENARIO, fmi=fmi)
+        return self[fmi]
+
+
 @pytest.fixture(scope="module")
-def bench_runs():
-    """The gann circle task in the bench on the FMI 2.0 and the FMI 3.0 FMUs."""
-    _require(2, "GannController")
-    _require(3, "GannController")
-    return {fmi: run(SCENARIO, fmi=fmi) for fmi in (2, 3)}
+def bench_runs(circle_runs):
+    return BenchRuns(circle_runs)
 
 
 @pytest.fixture(scope="module")
@@ -116,9 +126,10 @@ def test_fmpy_simulate_ssp_stops_at_its_zero_first_exchange(ssp_file):
     first doStep (docs/tools.md): the controller sees q = 0, x_d = 0 and refuses the first step
     because e(t0) is outside the funnel. If fmpy ever feeds the initial values, this test fails
     and the SSP should be compared with the bench's Jacobi loop instead."""
-    result, error = masters.fmpy_ssp(ssp_file, circle("gann", 0.01))
+    result, error, log = masters.fmpy_ssp(ssp_file, circle("gann", 0.01))
     assert result is None, "simulate_ssp ran: compare it with masters.jacobi_run"
     assert "fmi2DoStep" in error, error
+    assert any("initial tracking error e(0)" in line and "not strictly inside the funnel" in line for line in log), log
 
 
 @pytest.mark.parametrize("model", masters.MODELS)
