@@ -1,4 +1,4 @@
-"""`python -m bench <command>`: package, ssp, circle, global, steps, timing, oracle-ratio, container, soak, vartable."""
+"""`python -m bench <command>`: package, ssp, circle, global, steps, timing, oracle-ratio, container, masters, soak, vartable."""
 
 from __future__ import annotations
 
@@ -145,6 +145,8 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--cargo", action="store_true", help="also run `cargo bench -p gann` for the step without FMU")
 
     p = command("container", "container FMU of controller + plant (fmucontainer) against the bench", fmi=False)
+    p = command("masters", "every third-party master (fmpy, fmucontainer, libcosim, fmi-sim) against the bench",
+                fmi=False)
     p = command("soak", "one hour of the gann circle task: funnel, weights, finiteness per block", duration=3600.0)
     p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
     p.add_argument("--every", type=int, default=10, help="record every n-th communication point")
@@ -163,10 +165,12 @@ def main(argv: list[str] | None = None) -> None:
         from . import oracle_ratio
 
         print(oracle_ratio.main(args.steps, args.reps, args.cargo))
-    elif args.command in ("container", "soak", "vartable"):
-        from . import container, soak, vartable
+    elif args.command in ("container", "masters", "soak", "vartable"):
+        from . import container, masters, soak, vartable
 
-        if args.command == "container":
+        if args.command == "masters":
+            print(masters.report(args.duration, args.out))
+        elif args.command == "container":
             print(container.report(args.duration, args.out))
         elif args.command == "soak":
             raise SystemExit(0 if soak.main(args.duration, args.step, args.every, args.block, args.out, args.fmi) else 1)
