@@ -20,6 +20,8 @@ reference the libcosim run is compared with.
 from __future__ import annotations
 
 import contextlib
+import csv
+import io
 import os
 import shutil
 import subprocess
@@ -214,12 +216,13 @@ def fmi_sim_standalone(model: str, bench: Result, scenario: Scenario, exe: Path)
     with tempfile.TemporaryDirectory() as tmp:
         args = [str(exe), "--model", str(fmu)]
         if inputs:
-            csv = Path(tmp) / "input.csv"
+            table = Path(tmp) / "input.csv"
             names = list(inputs)
             data = np.column_stack([bench.time] + [inputs[n] for n in names])
             header = ",".join(["time"] + [f'"{n}"' for n in names])
-            np.savetxt(csv, data, delimiter=",", header=header, comments="", fmt="%.17g")
-            args += ["--input-file", str(csv)]
+            # every number with an exponent: fmi-sim infers each column's type from its first rows
+            np.savetxt(table, data, delimiter=",", header=header, comments="", fmt="%.17e")
+            args += ["--input-file", str(table)]
         out = Path(tmp) / "output.csv"
         args += ["--output-file", str(out), "co-simulation", "-s", "0", "-f", repr(scenario.duration),
                  "--step", repr(scenario.step), "-n", str(round(scenario.duration / scenario.step))]
@@ -239,9 +242,13 @@ def _literal(value: float) -> str:
 
 
 def _read_csv(path: Path) -> dict[str, np.ndarray]:
-    with path.open() as f:
-        header = [h.strip().strip('"') for h in f.readline().split(",")]
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    """Columns of fmi-sim's output CSV by name (Booleans as 0 / 1)."""
+    with path.open(newline="") as f:
+        rows = list(csv.reader(f))
+    header = [h.strip() for h in rows[0]]
+    booleans = {"true": 1.0, "false": 0.0}
+    values = [[booleans[x] if x in booleans else float(x) for x in row] for row in rows[1:] if row]
+    data = np.array(values, dtype=float)
     return {name: data[:, j] for j, name in enumerate(header)}
 
 
@@ -331,26 +338,28 @@ def jacobi_run(scenario: Scenario, fmu_dir: Path = FMU_DIR, time: np.ndarray | N
 
 
 @contextlib.contextmanager
-def captured_fds() -> Iterator[list[str]]:
-    """Everything written to file descriptors 1 and 2 meanwhile (C libraries' logs), as lines."""
+def captured_output() -> Iterator[list[str]]:
+    """Everything printed meanwhile, as lines: by C libraries to file descriptors 1 and 2, and by
+    Python code to sys.stdout / sys.stderr (whatever those are, e.g. pytest's capture)."""
     lines: list[str] = []
+    text = io.StringIO()
     sys.stdout.flush()
     sys.stderr.flush()
     saved = [os.dup(1), os.dup(2)]
-    with tempfile.TemporaryFile(mode="w+b") as sink:
+    with tempfile.TemporaryFile(mode="w+b") as sink, contextlib.redirect_stdout(text), \
+            contextlib.redirect_stderr(text):
         os.dup2(sink.fileno(), 1)
         os.dup2(sink.fileno(), 2)
         try:
             yield lines
         finally:
-            sys.stdout.flush()
-            sys.stderr.flush()
             os.dup2(saved[0], 1)
             os.dup2(saved[1], 2)
             for fd in saved:
                 os.close(fd)
             sink.seek(0)
             lines.extend(sink.read().decode(errors="replace").splitlines())
+            lines.extend(text.getvalue().splitlines())
 
 
 def libcosim_run(ssp: Path, scenario: Scenario) -> tuple[dict[str, np.ndarray], list[str], float]:
@@ -362,7 +371,7 @@ def libcosim_run(ssp: Path, scenario: Scenario) -> tuple[dict[str, np.ndarray], 
     from libcosimpy.CosimObserver import CosimObserver
 
     n = round(scenario.duration / scenario.step)
-    with captured_fds() as log:
+    with captured_output() as log:
         log_output_level(CosimLogLevel.WARNING)
         start = clock.perf_counter()
         execution = CosimExecution.from_ssp_file(str(ssp))
@@ -419,7 +428,7 @@ def fmpy_ssp(ssp: Path, scenario: Scenario) -> tuple[np.ndarray | None, str, lis
                     p.value = {"true": 1.0, "false": 0.0}.get(p.value, p.value)
                     parameters.parameters.append(p)
     result, error = None, ""
-    with captured_fds() as log:
+    with captured_output() as log:
         try:
             result = simulate_ssp(str(ssp), stop_time=scenario.duration, step_size=scenario.step,
                                   parameter_set=parameters)

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bench import masters, ssp
+from bench import analysis, masters, ssp
 from bench.master import fmu_folder, run
 from bench.package import FMU_DIR
 from bench.scenarios import circle
@@ -111,14 +111,18 @@ def test_libcosim_runs_the_ssp_as_the_bench_jacobi_loop(ssp_file):
 
 
 def test_libcosim_coupling_is_not_the_bench_gauss_seidel(ssp_file, bench_runs):
-    """libcosim's Jacobi order is a different coupling from the bench's Gauss-Seidel one: same loop
-    at first, apart after the first chattering burst (a check that the comparison above can see)."""
+    """libcosim's Jacobi order is a different loop from the bench's Gauss-Seidel one, and at 1 ms the
+    marginal one (README, "Coupling order"): the heading error leaves the funnel, which it never does
+    in the bench; so the exact agreement above is with the right reference, not a vacuous one."""
     got, _, _ = masters.libcosim_run(ssp_file, SCENARIO)
-    d = masters.pose_difference(got, masters.bench_pose(bench_runs[2]))
-    assert max(d.values()) > 1e-4, d
-    early = {k: v[:50] for k, v in got.items()}
-    bench_early = {k: v[:50] for k, v in masters.bench_pose(bench_runs[2]).items()}
-    assert max(masters.pose_difference(early, bench_early).values()) < 1e-3
+    bench = bench_runs[2]
+    n = len(got["time"])
+    assert max(masters.pose_difference(got, masters.bench_pose(bench)).values()) > 1e-3
+    e = np.column_stack([got[p] for p in masters.POSE]) - SCENARIO.task.reference(got["time"])[0]
+    lower, upper = (x[:n] for x in analysis.funnel(bench))
+    ratio = analysis.funnel_ratio(e, lower, upper).max(axis=0)
+    assert ratio[2] > 1 and ratio[:2].max() < 1, ratio
+    assert analysis.funnel_ratio(analysis.true_error(bench), *analysis.funnel(bench)).max() < 1
 
 
 def test_fmpy_simulate_ssp_stops_at_its_zero_first_exchange(ssp_file):
