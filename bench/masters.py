@@ -214,7 +214,7 @@ def fmi_sim_standalone(model: str, bench: Result, scenario: Scenario, exe: Path)
     fmu = FMU_DIR / f"{model}.fmu"
     inputs, expected = standalone_io(model, bench)
     with tempfile.TemporaryDirectory() as tmp:
-        args = [str(exe), "--model", str(fmu)]
+        args = [str(exe), "-q", "--model", str(fmu)]
         if inputs:
             table = Path(tmp) / "input.csv"
             names = list(inputs)
@@ -228,9 +228,13 @@ def fmi_sim_standalone(model: str, bench: Result, scenario: Scenario, exe: Path)
                  "--step", repr(scenario.step), "-n", str(round(scenario.duration / scenario.step))]
         args += [f"--init-values={k}={_literal(v)}" for k, v in model_parameters(model, scenario).items()]
         start = clock.perf_counter()
-        proc = subprocess.run(args, capture_output=True, text=True, check=False, env={**os.environ, "RUST_LOG": "warn"})
+        proc = subprocess.run(args, capture_output=True, text=True, check=False)
         wall = clock.perf_counter() - start
-        messages = [line for line in (proc.stdout + proc.stderr).splitlines() if line.strip()]
+        lines = [line for line in (proc.stdout + proc.stderr).splitlines() if line.strip()]
+        # fmi-sim 0.7.0 prints one such line per recorded row (a println! in its FMI 2 recorder)
+        recorded = [line for line in lines if line.startswith("Recorded outputs at time ")]
+        messages = [line for line in lines if line not in recorded]
+        messages.append(f"({len(recorded)} lines 'Recorded outputs at time <t>', fmi-sim's per-row print)")
         if proc.returncode != 0 or not out.is_file():
             raise RuntimeError(f"fmi-sim failed (exit code {proc.returncode}): {' '.join(args)}\n" + "\n".join(messages))
         got = _read_csv(out)

@@ -145,3 +145,4 @@ def test_fmi_sim_standalone(bench_runs, model):
     _, expected = masters.standalone_io(model, bench_runs[2])
     assert set(a.max_difference) == set(expected), "outputs fmi-sim did not record"
     assert a.worst <= STANDALONE, sorted(a.max_difference.items(), key=lambda x: -x[1])[:5]
+    assert a.messages == [f"({len(bench_runs[2].time)} lines 'Recorded outputs at time <t>', fmi-sim's per-row print)"]
