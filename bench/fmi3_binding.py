@@ -281,9 +281,13 @@ class Slave3:
             for g in self._groups[type_]:
                 head = (self._c_get[g.function], g, g.vrs.ctypes.data, len(g.vrs))
                 if g.buffer is None:
-                    calls.append((*head, array.ctypes.data, array.strides[0], None, array))
+                    calls.append((*head, array.ctypes.data, array.strides[0], None, None, array))
                 else:
-                    calls.append((*head, ctypes.addressof(g.buffer), 0, np.ctypeslib.as_array(g.buffer), array))
+                    first = int(g.positions[0])
+                    run = g.positions.tolist() == list(range(first, first + len(g.positions)))
+                    columns = slice(first, first + len(g.positions)) if run else g.positions  # a slice is faster
+                    calls.append((*head, ctypes.addressof(g.buffer), 0, np.ctypeslib.as_array(g.buffer), columns,
+                                  array))
         n_rows = min((len(a) for a in arrays.values()), default=0)
         instance, messages, perf_counter = self._instance, self.messages, clock.perf_counter
 
@@ -292,12 +296,12 @@ class Slave3:
                 raise IndexError(f"row {k} of {n_rows}")
             start, mark = perf_counter(), len(messages)
             try:
-                for function, g, vrs, n_vrs, base, stride, buffered, array in calls:
+                for function, g, vrs, n_vrs, base, stride, buffered, columns, array in calls:
                     status = function(instance, vrs, n_vrs, base + k * stride, g.n_values)
                     if status > 1:
                         raise self._failed(f"fmi3Get{g.function}", status, mark)
                     if buffered is not None:
-                        array[k, g.positions] = buffered
+                        array[k, columns] = buffered
             finally:
                 self.call_time += perf_counter() - start
 
