@@ -34,10 +34,17 @@ def plant_overrides(plant: str, fmu_dir: Path = FMU_DIR) -> dict[str, float]:
     return {f"friction.coulomb[{k}]": COULOMB_SCALE * start[f"friction.coulomb[{k}]"] for k in (1, 2, 3)}
 
 
-def scenario(variant: str, plant: str, duration: float = 20.0, step: float = 1e-3, fmu_dir: Path = FMU_DIR) -> Scenario:
+PROFILE = 1
+"""The study measures the loop on the paper's law (`profile` = 1, docs/model.md §7), whose squeeze
+band the issue's targets are stated against."""
+
+
+def scenario(variant: str, plant: str, duration: float = 20.0, step: float = 1e-3, fmu_dir: Path = FMU_DIR,
+             profile: int = PROFILE) -> Scenario:
     """The paper's circle task with one variant of the controller on one plant."""
     name = f"circle_{variant}_{plant}".replace(" + ", "_").replace(" ", "_").replace("-", "_")
-    return Scenario(name=name, controller_params=dict(VARIANTS[variant]), plant_params=plant_overrides(plant, fmu_dir),
+    params = {"profile": profile, **VARIANTS[variant]}
+    return Scenario(name=name, controller_params=params, plant_params=plant_overrides(plant, fmu_dir),
                     duration=duration, step=step)
 
 

@@ -608,6 +608,20 @@ def _row_writer(slave, names: Sequence[str], source: np.ndarray, columns: np.nda
     return write
 
 
+def check_shared_parameters(parameters: Mapping[str, float]) -> None:
+    """Parameters that both FMUs declare under one name (the torque limits `tau_max[k]`) describe
+    one physical quantity: raise ValueError, naming each, unless they have the same value."""
+    differ = [
+        f"{name} = {parameters['plant.' + name]:g} in the plant, {parameters[key]:g} in the controller"
+        for key in parameters
+        if key.startswith("controller.")
+        and (name := key.removeprefix("controller.")) in {k.removeprefix("plant.") for k in parameters if k.startswith("plant.")}
+        and parameters["plant." + name] != parameters[key]
+    ]
+    if differ:
+        raise ValueError("parameters shared by both FMUs must agree: " + "; ".join(differ))
+
+
 def cosimulate(
     plant: Slave,
     controller: Slave,
@@ -660,6 +674,7 @@ def cosimulate(
     parameters.update(
         {f"controller.{k}": float(v) for k, v in {**controller.vars.start_values(), **controller_params}.items()}
     )
+    check_shared_parameters(parameters)
 
     start = clock.perf_counter()
     plant.setup_experiment(0.0, duration)

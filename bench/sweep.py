@@ -39,12 +39,11 @@ from tqdm import tqdm
 from . import analysis
 from .master import FMUError, Slave, cosimulate
 from .package import FMU_DIR, ROOT
-from .scenarios import MODES, Circle, Scenario
+from .scenarios import COUPLINGS, MODES, Circle, Scenario
 
 FMUS = {"plant": "BimanualPlant.fmu", "controller": "GannController.fmu"}
 TASKS = {"circle": Circle}
 """Reference tasks by SPEC name."""
-COUPLINGS = ("gauss-seidel",)
 """Coupling orders of the master (bench/master.py)."""
 DISTRIBUTIONS = ("values", "uniform", "normal", "log_uniform")
 METRICS = ("max_ratio", "held", "rms", "saturated", "internal_force", "outside_nn")
@@ -325,6 +324,7 @@ def scenario(spec: Spec, draw: Draw) -> Scenario:
     return Scenario(
         name=f"{spec.name}#{draw.index}", task=TASKS[spec.task](), x0=spec.x0, v0=spec.v0, mode=spec.mode,
         controller_params=draw.controller, plant_params=draw.plant, duration=spec.duration, step=spec.step,
+        coupling=spec.coupling,
     )
 
 

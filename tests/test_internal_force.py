@@ -22,7 +22,8 @@ def force_runs(circle_runs: dict[str, Result]) -> dict[tuple[str, str], Result]:
     task's gann run, with force.feedback and tracking set explicitly to their defaults."""
     runs = {(v, p): run(study.scenario(v, p)) for p in study.PLANTS for v in study.VARIANTS if (v, p) != (FEEDFORWARD, DEFAULT)}
     off = study.scenario(FEEDFORWARD, DEFAULT)
-    runs[FEEDFORWARD, DEFAULT] = run(Scenario(name=off.name, controller_params={"force.feedback": 0, "tracking": 0}))
+    params = {"profile": study.PROFILE, "force.feedback": 0, "tracking": 0}
+    runs[FEEDFORWARD, DEFAULT] = run(Scenario(name=off.name, controller_params=params))
     return runs
 
 

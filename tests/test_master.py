@@ -6,9 +6,22 @@ import numpy as np
 import pytest
 from fakes import ARM, REF, TAU, FakeController, FakePlant, closed_loop
 
-from bench.master import REFERENCE, Result, UnknownVariable, Variable, Variables, couple, cosimulate, read_variables
+from dataclasses import replace
+
+from bench.master import (
+    REFERENCE,
+    Result,
+    UnknownVariable,
+    Variable,
+    Variables,
+    check_shared_parameters,
+    cosimulate,
+    couple,
+    read_variables,
+    run,
+)
 from bench.package import FMU_DIR
-from bench.scenarios import Scenario
+from bench.scenarios import Scenario, circle
 
 
 def fake_run(duration: float = 0.05, step: float = 1e-3) -> tuple[Result, FakePlant, FakeController]:
@@ -204,3 +217,13 @@ def test_reset_gives_an_identical_rerun():
     finally:
         plant.free()
         controller.free()
+
+
+def test_shared_parameters_must_agree() -> None:
+    """tau_max[k] exists in both FMUs: a run that sets it in one only is refused before it starts."""
+    check_shared_parameters({"plant.tau_max[1]": 50.0, "controller.tau_max[1]": 50.0, "plant.object.mass": 0.1})
+    with pytest.raises(ValueError, match=r"tau_max\[3\] = 15 in the plant, 10 in the controller"):
+        check_shared_parameters({"plant.tau_max[3]": 15.0, "controller.tau_max[3]": 10.0})
+    scenario = replace(circle("gann", duration=0.01), controller_params={"tau_max[2]": 40.0})
+    with pytest.raises(ValueError, match=r"tau_max\[2\] = 50 in the plant, 40 in the controller"):
+        run(scenario)

@@ -28,7 +28,7 @@ STANDALONE = 1e-9
 FMI_VERSIONS = 1e-12
 LIBCOSIM = 1e-12
 DURATION = 20.0
-SCENARIO = circle("gann", DURATION)
+SCENARIO = circle("gann", DURATION, profile=1)  # the session's bench run (conftest.circle_runs): the paper's law
 ERROR_STATUS = 2
 """fmpy log status from which a message is a failure (Discard and above)."""
 
@@ -123,6 +123,20 @@ def test_libcosim_coupling_is_not_the_bench_gauss_seidel(ssp_file, bench_runs):
     ratio = analysis.funnel_ratio(e, lower, upper).max(axis=0)
     assert ratio[2] > 1 and ratio[:2].max() < 1, ratio
     assert analysis.funnel_ratio(analysis.true_error(bench), *analysis.funnel(bench)).max() < 1
+
+
+def test_libcosim_holds_the_funnel_with_the_sampled_data_law(tmp_path):
+    """The controller's default law (profile 0, docs/model.md §7) holds the true-pose funnel under
+    libcosim's Jacobi coupling at 1 ms, where the paper's law (above) lets the heading leave it."""
+    scenario = circle("gann", DURATION)
+    path = ssp.build(out=tmp_path / "GannCircle.ssp", scenario=scenario)
+    got, _, _ = masters.libcosim_run(path, scenario)
+    e = np.column_stack([got[p] for p in masters.POSE]) - scenario.task.reference(got["time"])[0]
+    bench = run(scenario)
+    n = min(len(got["time"]), len(bench.time))
+    lower, upper = (x[:n] for x in analysis.funnel(bench))
+    ratio = analysis.funnel_ratio(e[:n], lower, upper).max(axis=0)
+    assert ratio.max() < 1, ratio
 
 
 def test_fmpy_simulate_ssp_stops_at_its_zero_first_exchange(ssp_file):
