@@ -1,4 +1,4 @@
-"""Tasks and scenarios of the bench (SPEC section 6)."""
+"""Tasks and scenarios of the bench (docs/model.md §6)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Independent numpy reference ("oracle") for one communication step of the GannController FMU.
 
-Written only from /work/shared/SPEC.md (sections 1, 2, 3, 5, 6), the paper (section III) and
+Written only from docs/model.md (§1, §2, §3, §5, §6), the paper (section III) and
 the variable-name contract (now docs/variables.md), without looking at the Rust sources, so that the FMU can be checked against a
 second, independent reading of the control law. It favours the plainest formula over speed:
 
@@ -34,7 +34,7 @@ Vec = np.ndarray  # a 1-D float array
 
 
 # --------------------------------------------------------------------------------------------
-# Kinematics (SPEC section 2 and 3)
+# Kinematics (docs/model.md §2 and 3)
 # --------------------------------------------------------------------------------------------
 
 
@@ -103,8 +103,8 @@ RIGHT = ArmKinematics(
     grip_heading=+np.pi / 2,
 )
 
-#: Joint angles at the circle's centre (0.65, 0, 0) quoted by SPEC section 2 (3 decimals).
-SPEC_CENTRE_JOINTS = {"left": np.array([0.140, 1.664, 0.833]), "right": np.array([-0.140, 1.664, 0.833])}
+#: Joint angles at the circle's centre (0.65, 0, 0) quoted by docs/model.md §2 (3 decimals).
+CENTRE_JOINTS = {"left": np.array([0.140, 1.664, 0.833]), "right": np.array([-0.140, 1.664, 0.833])}
 
 
 def headings(kin: ArmKinematics, q: Vec) -> Vec:
@@ -173,7 +173,7 @@ def _v(*values: float):
 
 @dataclass
 class OracleParams:
-    """Controller parameters; defaults are those of SPEC section 5 (listed in docs/variables.md)."""
+    """Controller parameters; defaults are those of docs/model.md §5 (listed in docs/variables.md)."""
 
     mode: int = 0  # 0 gann, 1 u1 (no NN, no robust term, no adaptation), 2 u2 (u1 and P = 0, sigma = 0)
     K1: Vec = _v(10.0, 9.0, 9.0)
@@ -232,7 +232,7 @@ class RbfGroup:
 
 
 def make_rbf(params: OracleParams) -> list[RbfGroup]:
-    """Group A = (q, alpha_dot), group B = (q, qd, alpha) (paper section IV; SPEC 5.9)."""
+    """Group A = (q, alpha_dot), group B = (q, qd, alpha) (paper section IV; docs/model.md §5.9)."""
     lo, hi = params.z_ranges()
     n = params.nn_centres
     groups = []
@@ -294,7 +294,7 @@ class OracleInputs:
 
 
 # --------------------------------------------------------------------------------------------
-# The control law (SPEC section 5, items 1-13)
+# The control law (docs/model.md §5, items 1-13)
 # --------------------------------------------------------------------------------------------
 
 
@@ -325,9 +325,9 @@ def funnel(params: OracleParams, t: float) -> Funnel:
 
 
 def transformed_error(params: OracleParams, fun: Funnel, e: Vec) -> tuple[Vec, Vec, bool]:
-    """xi (10)-(11) (unclamped), transient control P (15) in the SPEC 5.4 form, outside-funnel flag.
+    """xi (10)-(11) (unclamped), transient control P (15) in the docs/model.md §5.4 form, outside-funnel flag.
 
-    Outside the funnel (xi >= 1) P uses xi clamped to xi_max (SPEC 5.4); the returned xi (the FMU
+    Outside the funnel (xi >= 1) P uses xi clamped to xi_max (docs/model.md §5.4); the returned xi (the FMU
     output `xi`) is the unclamped value, so that it shows how far outside the error is.
     """
     side = np.where(e >= 0, fun.upper, -fun.lower)  # |varphi| on e's side
@@ -462,7 +462,7 @@ def step(params: OracleParams, state: OracleState, inp: OracleInputs, t: float, 
 
 
 # --------------------------------------------------------------------------------------------
-# The circle task (SPEC section 6)
+# The circle task (docs/model.md §6)
 # --------------------------------------------------------------------------------------------
 
 

@@ -1,6 +1,6 @@
 """GannController FMU against the independent numpy oracle (tests/oracle.py).
 
-Part (a) checks the oracle itself (no FMU needed): forward kinematics against the joint angles SPEC
+Part (a) checks the oracle itself (no FMU needed): forward kinematics against the joint angles docs/model.md §2
 section 2 quotes, J against complex-step derivatives, dJ/dt, d(J^+)/dt and sigma_dot against finite
 differences, P odd and 0 at e = 0, alpha_dot against finite differences of alpha along a smooth
 consistent trajectory, the RBF regressor (direct formula) against its Kronecker factorisation, the
@@ -48,19 +48,19 @@ ATOL = 1e-12
 
 
 def random_joints(rng: np.random.Generator, arm: str, spread: float = 0.3) -> np.ndarray:
-    return o.SPEC_CENTRE_JOINTS[arm] + rng.uniform(-spread, spread, 3)
+    return o.CENTRE_JOINTS[arm] + rng.uniform(-spread, spread, 3)
 
 
 @pytest.mark.parametrize("arm", o.ARMS)
 def test_fk_matches_spec_circle_centre(arm: str) -> None:
     kin = o.OracleParams().arm(arm, "kin")
     centre = np.array([0.65, 0.0, 0.0])
-    q = o.inverse_kinematics(kin, centre, o.SPEC_CENTRE_JOINTS[arm])
-    # SPEC quotes 3 decimals: the IK solution must round to them.
-    np.testing.assert_allclose(q, o.SPEC_CENTRE_JOINTS[arm], atol=5e-4)
+    q = o.inverse_kinematics(kin, centre, o.CENTRE_JOINTS[arm])
+    # docs/model.md §2 quotes 3 decimals: the IK solution must round to them.
+    np.testing.assert_allclose(q, o.CENTRE_JOINTS[arm], atol=5e-4)
     np.testing.assert_allclose(o.object_pose(kin, q), centre, atol=1e-13)
     # and the quoted angles themselves give the centre to within their rounding (|J| ~ 1 m/rad)
-    np.testing.assert_allclose(o.object_pose(kin, o.SPEC_CENTRE_JOINTS[arm]), centre, atol=2e-3)
+    np.testing.assert_allclose(o.object_pose(kin, o.CENTRE_JOINTS[arm]), centre, atol=2e-3)
 
 
 def test_fk_arms_are_mirror_images() -> None:
@@ -80,7 +80,7 @@ def test_grasp_points_of_both_arms_coincide_with_object_frame() -> None:
     grasp_points, grip_headings = [], []
     for arm in o.ARMS:
         kin = o.OracleParams().arm(arm, "kin")
-        q = o.inverse_kinematics(kin, pose, o.SPEC_CENTRE_JOINTS[arm])
+        q = o.inverse_kinematics(kin, pose, o.CENTRE_JOINTS[arm])
         psi = o.headings(kin, q)
         g = np.asarray(kin.base) + sum(o.rot(p) @ np.asarray(link) for p, link in zip(psi, (kin.link1, kin.link2, kin.link3)))
         grasp_points.append(g)
@@ -151,7 +151,7 @@ def test_transient_control_is_odd_and_zero_at_zero() -> None:
         assert not outside
         np.testing.assert_allclose(pc_m, -pc, rtol=1e-15)  # beta1 = beta2: P is odd
         np.testing.assert_allclose(xi_m, xi, rtol=1e-15)
-        # the SPEC 5.4 form equals the paper's (15) xi^2 / ((1 - xi^2) e) away from e = 0
+        # the docs/model.md §5.4 form equals the paper's (15) xi^2 / ((1 - xi^2) e) away from e = 0
         np.testing.assert_allclose(pc, xi**2 / ((1 - xi**2) * e), rtol=1e-13)
         assert np.all(pc * e > 0)  # P pushes e back to 0
     # outside the funnel: P from xi clamped to xi_max, finite, flagged; xi itself reported unclamped
@@ -167,7 +167,7 @@ def smooth_trajectory(t: float) -> tuple[dict, dict]:
     amp = {"left": np.array([0.05, 0.08, -0.06]), "right": np.array([-0.04, 0.07, 0.05])}
     freq = {"left": np.array([1.3, 2.1, 2.9]), "right": np.array([1.7, 2.5, 3.3])}
     phase = {"left": np.array([0.2, 1.0, 2.0]), "right": np.array([0.5, 1.5, 2.5])}
-    q = {a: o.SPEC_CENTRE_JOINTS[a] + amp[a] * np.sin(freq[a] * t + phase[a]) for a in o.ARMS}
+    q = {a: o.CENTRE_JOINTS[a] + amp[a] * np.sin(freq[a] * t + phase[a]) for a in o.ARMS}
     qd = {a: amp[a] * freq[a] * np.cos(freq[a] * t + phase[a]) for a in o.ARMS}
     return q, qd
 
@@ -291,7 +291,7 @@ def make_inputs(rng: np.random.Generator, t: float, regime: int, q_guess: dict |
     regime 1: moderate (often 0 < M < 1), regime 2: large (mostly M = 0).
     """
     p = o.OracleParams()
-    q_guess = q_guess or o.SPEC_CENTRE_JOINTS
+    q_guess = q_guess or o.CENTRE_JOINTS
     xd, xd_dot, xd_ddot = o.circle_reference(t)
     fun = o.funnel(p, t)
     err_scale = (0.02, 0.1, 0.5)[regime]
@@ -512,7 +512,7 @@ def test_funnel_time_counts_from_start_time(fmu_path: Path) -> None:
 
 
 def test_outside_funnel_is_clamped_flagged_and_finite(fmu_path: Path) -> None:
-    """SPEC 5.4: once e leaves the funnel, P uses xi clamped to xi_max, outputs stay finite and
+    """docs/model.md §5.4: once e leaves the funnel, P uses xi clamped to xi_max, outputs stay finite and
     outside_funnel is raised. The torque limit is lifted (tau_max = 1e9 on both sides) so that the
     clamped P is visible in the torques instead of being hidden by the saturation. The first step is
     inside the funnel (the FMU refuses an initial error outside the funnel, Theorem 1)."""
@@ -529,7 +529,7 @@ def test_outside_funnel_is_clamped_flagged_and_finite(fmu_path: Path) -> None:
             phi = o.funnel(params, t).phi
             # step 0 inside; then x and y beyond the lower bound, theta inside
             offset = rng.uniform(-0.3, 0.3, 3) * phi if k == 0 else np.array([-1.05, -1.2, 0.5]) * phi
-            q = {a: o.inverse_kinematics(params.arm(a, "kin"), xd + offset, o.SPEC_CENTRE_JOINTS[a]) for a in o.ARMS}
+            q = {a: o.inverse_kinematics(params.arm(a, "kin"), xd + offset, o.CENTRE_JOINTS[a]) for a in o.ARMS}
             qd = {a: rng.uniform(-0.3, 0.3, 3) for a in o.ARMS}
             inp = o.OracleInputs(q["left"], qd["left"], q["right"], qd["right"], xd, xd_dot, xd_ddot)
             run.fmu.append(ctrl.do_step(t, H, inp.fmu_values()))

@@ -1,4 +1,4 @@
-"""The paper's claims (SPEC section 6) on real co-simulations of the two FMUs.
+"""The paper's claims (docs/model.md §6) on real co-simulations of the two FMUs.
 
 Every tracking error here is the TRUE object pose from the plant minus x_d, compared with
 the funnel (9); the controller's own estimate e is not used for the claims.

@@ -1,6 +1,6 @@
 """BimanualPlant through fmpy: initial pose, rest, initial acceleration, squeeze, bad input.
 
-The expectations are computed here from SPEC sections 2-4 (numpy, finite differences of an
+The expectations are computed here from docs/model.md §2–§4 (numpy, finite differences of an
 independent forward kinematics in tests/oracle.py), not from the Rust code.
 """
 
@@ -20,7 +20,7 @@ PLANT_FMU = FMU_DIR / "BimanualPlant.fmu"
 X0 = np.array([0.55, 0.2, 0.2])
 ARMS = {"left": oracle.LEFT, "right": oracle.RIGHT}
 
-# SPEC section 2, lumped links: mass (kg), COM (along, lateral) from the proximal axis (m), Izz (kg m^2).
+# docs/model.md §2, lumped links: mass (kg), COM (along, lateral) from the proximal axis (m), Izz (kg m^2).
 LINK_MASS = (13.24024, 4.31891, 2.15237)
 LINK_IZZ = (0.367794, 0.076794, 0.011053)
 LINK_COM = {"left": ((0.15579, 0.0), (0.13900, 0.0), (0.08619, -0.00651)),
@@ -66,7 +66,7 @@ def set_torques(slave: Slave, tau: Mapping[str, np.ndarray]) -> None:
 
 def mass_matrix(arm: str, q: np.ndarray, scale: Mapping[str, float] | None = None) -> np.ndarray:
     """M(q) = sum_k m_k Jv_k^T Jv_k + I_k Jw_k^T Jw_k, Jv by central differences of the COM positions;
-    `scale` multiplies the SPEC link data per field ("mass", "com_along", "com_lateral", "inertia")."""
+    `scale` multiplies the Baxter link data of docs/model.md §2 per field ("mass", "com_along", "com_lateral", "inertia")."""
     kin = ARMS[arm]
     f = {"mass": 1.0, "com_along": 1.0, "com_lateral": 1.0, "inertia": 1.0, **(scale or {})}
     a = kin.heading_matrix()
@@ -95,7 +95,7 @@ def test_initializes_at_ik_pose_undeflected(plant: Slave) -> None:
     for arm, kin in ARMS.items():
         q = vec(out, f"{arm}.q")
         assert np.allclose(oracle.object_pose(kin, q), X0, atol=1e-12), arm
-        assert q[1] > 0, "elbow branch of SPEC section 2"
+        assert q[1] > 0, "elbow branch of docs/model.md §2"
         assert np.all(vec(out, f"{arm}.qd") == 0)
         assert np.allclose(vec(out, f"{arm}.f"), 0, atol=1e-9)
     assert out["energy"] == pytest.approx(0, abs=1e-12)

@@ -1,4 +1,4 @@
-//! The bimanual GANN controller: one step of SPEC section 5 for both arms.
+//! The bimanual GANN controller: one step of docs/model.md §5 for both arms.
 
 use crate::funnel::{self, FunnelBounds};
 use crate::internal_force::{self, Tracking};
@@ -102,7 +102,7 @@ pub struct ArmOutputs {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Outputs {
     pub arms: [ArmOutputs; 2],
-    /// Shared object pose estimate `x̂ = ½ (p_1(q_1) + p_2(q_2))` (SPEC 5.1).
+    /// Shared object pose estimate `x̂ = ½ (p_1(q_1) + p_2(q_2))` (docs/model.md §5.1).
     pub xhat: Vector3<f64>,
     /// `e = x̂ − x_d` (8) and `ė = ½ Σ J_i q̇_i − ẋ_d`.
     pub e: Vector3<f64>,
@@ -199,7 +199,7 @@ pub struct DynamicState {
     pub squeeze_offset: Vector3<f64>,
 }
 
-/// GANN controller of both arms (SPEC section 5). The weights (2 × l × 3
+/// GANN controller of both arms (docs/model.md §5). The weights (2 × l × 3
 /// doubles, cache-line aligned, with their deferred updates: [`rbf::Weights`])
 /// are allocated once in [`Controller::new`]; `step` and `evaluate`
 /// do not allocate (except for an error message).
@@ -427,7 +427,7 @@ impl Controller {
         let p = &self.params;
         let transient = p.mode.uses_transient_control();
 
-        // SPEC 5.1: shared pose estimate and error.
+        // docs/model.md §5.1: shared pose estimate and error.
         let mut pose = [Vector3::zeros(); 2];
         let mut jac = [(nalgebra::Matrix3::zeros(), nalgebra::Matrix3::zeros()); 2];
         for i in 0..2 {

@@ -1,11 +1,11 @@
 //! Global adaptive neural-network (GANN) control of a bimanual robot: the
 //! controller of Yang et al., "Neural Control of Bimanual Robots with
 //! Guaranteed Global Stability and Motion Precision" (IEEE TII 2017),
-//! section III, as fixed by SPEC section 5. Pure Rust, no FFI.
+//! section III, as fixed by docs/model.md §5. Pure Rust, no FFI.
 //!
 //! One [`Controller`] drives both planar 3-joint arms that hold one object:
 //!
-//! 1. shared pose estimate `x̂ = ½ (p_1(q_1) + p_2(q_2))`, `e = x̂ − x_d` (SPEC 5.1);
+//! 1. shared pose estimate `x̂ = ½ (p_1(q_1) + p_2(q_2))`, `e = x̂ − x_d` (docs/model.md §5.1);
 //! 2. funnel (9), transformed error (10)-(11), transient control (15) — [`funnel`];
 //! 3. virtual control (19) and its analytic derivative — [`virtual_control`];
 //! 4. RBF network (23)-(24) with two input groups, Kronecker regressor — [`rbf`];

@@ -1,4 +1,4 @@
-//! Controller parameters, their paper defaults (SPEC section 5) and their
+//! Controller parameters, their paper defaults (docs/model.md §5) and their
 //! validation. Error messages name each parameter by its FMI variable name
 //! (docs/variables.md), so the FMU can report them verbatim.
 
@@ -148,7 +148,7 @@ pub struct FunnelParams {
     pub beta2: Vector3<f64>,
 }
 
-/// RBF network grid (23)-(24) of SPEC 5.9.
+/// RBF network grid (23)-(24) of docs/model.md §5.9.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NnParams {
     /// Centres per input dimension (FMI `nn.centres`, 2..=4).
@@ -162,7 +162,7 @@ pub struct NnParams {
     pub width_scale: f64,
 }
 
-/// Switching functions (30)-(31), SPEC 5.10.
+/// Switching functions (30)-(31), docs/model.md §5.10.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SwitchParams {
     /// `d1` = `d1_scale` × half-width of the input's NN range (FMI `switch.d1_scale`).
@@ -208,7 +208,7 @@ pub struct ArmParams {
 }
 
 /// Everything the controller needs. `Default` gives the paper's values
-/// (SPEC section 5).
+/// (docs/model.md §5).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
     pub mode: Mode,

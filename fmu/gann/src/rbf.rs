@@ -1,5 +1,5 @@
 //! Gaussian RBF network (23)-(24) with the two input groups of the paper's
-//! experiment (SPEC 5.9): group A = `(q, α̇)` ∈ R⁶ and group B = `(q, q̇, α)` ∈ R⁹,
+//! experiment (docs/model.md §5.9): group A = `(q, α̇)` ∈ R⁶ and group B = `(q, q̇, α)` ∈ R⁹,
 //! `n` centres per dimension on a tensor grid (`n⁶ + n⁹` nodes; 20412 for n = 3).
 //!
 //! # Regressor as a Kronecker product
@@ -316,7 +316,7 @@ fn kron_into(factors: &[[f64; MAX_CENTRES]], n: usize, out: &mut [f64]) -> usize
 }
 
 impl Rbf {
-    /// The grid of SPEC 5.9 from the `nn.*` parameters (validated).
+    /// The grid of docs/model.md §5.9 from the `nn.*` parameters (validated).
     pub fn new(nn: &NnParams) -> Rbf {
         let n = nn.centres;
         let q = |k: usize| Axis::new(nn.q_min[k], nn.q_max[k], n, nn.width_scale);

@@ -1,4 +1,4 @@
-//! Robust term `Φ^b_i` of (33) with the known bound `F^U_i` (SPEC 5.11).
+//! Robust term `Φ^b_i` of (33) with the known bound `F^U_i` (docs/model.md §5.11).
 
 use crate::params::RobustParams;
 use nalgebra::Vector3;
@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 /// `0 ≤ |z| − z tanh(z/ϖ) ≤ κ ϖ` for all `z` and `ϖ > 0`.
 pub const KAPPA: f64 = 0.2785;
 
-/// Known bound of `|f_ij(Z_i)|` (SPEC 5.11, the paper leaves it open):
+/// Known bound of `|f_ij(Z_i)|` (docs/model.md §5.11, the paper leaves it open):
 /// `f^U_j = c0_j + c1_j ‖α̇‖ + c2_j ‖q̇‖ ‖α‖`.
 pub fn upper_bound(p: &RobustParams, qd: &Vector3<f64>, alpha: &Vector3<f64>, alpha_dot: &Vector3<f64>) -> Vector3<f64> {
     let (na, nqa) = (alpha_dot.norm(), qd.norm() * alpha.norm());

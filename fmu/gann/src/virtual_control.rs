@@ -76,7 +76,7 @@ pub fn alpha(
 }
 
 /// Time derivative of (19): `α̇_i = d(J_i⁺)/dt v + J_i⁺ v̇`,
-/// `v̇ = ẍ_d − (K1 + σ) ė − σ̇ e`, with `ė = ½ Σ J_i q̇_i − ẋ_d` (SPEC 5.1).
+/// `v̇ = ẍ_d − (K1 + σ) ė − σ̇ e`, with `ė = ½ Σ J_i q̇_i − ẋ_d` (docs/model.md §5.1).
 #[allow(clippy::too_many_arguments)]
 pub fn alpha_dot(
     pi: &PseudoInverse,

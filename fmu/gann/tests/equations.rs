@@ -1,4 +1,4 @@
-//! One test (or a few) per equation of the controller (paper section III, SPEC 5).
+//! One test (or a few) per equation of the controller (paper section III, docs/model.md §5).
 
 #![allow(clippy::needless_range_loop, clippy::field_reassign_with_default)]
 

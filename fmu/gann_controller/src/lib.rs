@@ -1,5 +1,5 @@
 //! The FMU `GannController`: wiring of the [`gann`] crate (the GANN
-//! bimanual controller of paper section III / SPEC section 5) to the FMI 2.0
+//! bimanual controller of paper section III / docs/model.md §5) to the FMI 2.0
 //! co-simulation layer [`fmi2`].
 //!
 //! # Semantics: a sampled controller

@@ -1,4 +1,4 @@
-//! Baxter data of SPEC section 2 (from baxter_description's URDF), in the
+//! Baxter data of docs/model.md §2 (from baxter_description's URDF), in the
 //! horizontal-plane pose of the paper's experiment.
 
 use crate::chain::{Link, PlanarArm};

@@ -1,5 +1,5 @@
 //! Planar kinematics and dynamics of a 3-joint serial arm that holds an object
-//! rigidly (paper eq. (1)-(2), SPEC sections 2-3).
+//! rigidly (paper eq. (1)-(2), docs/model.md §2–§3).
 //!
 //! Angles are absolute link headings `psi_k = psi_0 + sum_{j<=k} s_j q_j`. Every
 //! quantity is computed from one [`ChainState`], so the plant and the

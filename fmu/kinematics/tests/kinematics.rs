@@ -1,4 +1,4 @@
-//! Kinematics and dynamics against SPEC data, finite differences and the
+//! Kinematics and dynamics against the Baxter data of docs/model.md §2, finite differences and the
 //! Lagrangian.
 
 use kinematics::{baxter_left, baxter_right, PlanarArm};
@@ -11,7 +11,7 @@ fn arms() -> [PlanarArm; 2] {
     [baxter_left(), baxter_right()]
 }
 
-/// Points of the circle task (45) of SPEC section 6.
+/// Points of the circle task (45) of docs/model.md §6.
 fn circle(n: usize) -> impl Iterator<Item = Vector3<f64>> {
     (0..n).map(move |i| {
         let t = 5.0 * i as f64 / n as f64;
@@ -40,10 +40,10 @@ fn spec_pose_at_circle_centre() {
     let centre = Vector3::new(0.65, 0.0, 0.0);
     let ql = baxter_left().inverse_kinematics(&centre).unwrap();
     let qr = baxter_right().inverse_kinematics(&centre).unwrap();
-    // SPEC section 2 gives these to three decimals.
+    // docs/model.md §2 gives these to three decimals.
     for (q, want) in [(ql, [0.140, 1.664, 0.833]), (qr, [-0.140, 1.664, 0.833])] {
         for k in 0..3 {
-            assert!((q[k] - want[k]).abs() < 1.5e-3, "q = {q:?}, SPEC {want:?}");
+            assert!((q[k] - want[k]).abs() < 1.5e-3, "q = {q:?}, docs/model.md §2: {want:?}");
         }
     }
 }

@@ -1,5 +1,5 @@
 //! The bimanual plant: arm dynamics (2) with friction and torque limits, the
-//! object dynamics (3), and a stiff compliant grasp (SPEC section 3) that makes
+//! object dynamics (3), and a stiff compliant grasp (docs/model.md §3) that makes
 //! the internal force (5) physical.
 //!
 //! State apart from the system (as in Drake): [`Plant`] holds parameters and
@@ -66,7 +66,7 @@ pub struct Plant {
 }
 
 impl Plant {
-    /// A plant with the Baxter arms of SPEC section 2, their links replaced by
+    /// A plant with the Baxter arms of docs/model.md §2, their links replaced by
     /// `params.links` (`docs/uncertainty.md` §1); fails on invalid parameters.
     pub fn new(params: PlantParams) -> Result<Self, ParamError> {
         params.validate()?;
@@ -101,7 +101,7 @@ impl Plant {
         tau.zip_map(&self.params.tau_max, |t, m| t.clamp(-m, m))
     }
 
-    /// Spring-damper between gripper `i` and its grasp frame on the object (SPEC 3).
+    /// Spring-damper between gripper `i` and its grasp frame on the object (docs/model.md §3).
     pub fn grasp(&self, i: usize, cs: &ChainState, s: &State) -> Grasp {
         let arm = &self.arms[i];
         let p = &self.params;
@@ -127,7 +127,7 @@ impl Plant {
         }
     }
 
-    /// Joint friction `b q̇ + τ_c tanh(q̇ / v_c)` (SPEC 4).
+    /// Joint friction `b q̇ + τ_c tanh(q̇ / v_c)` (docs/model.md §4).
     pub fn friction(&self, qd: &Vector3<f64>) -> Vector3<f64> {
         let p = &self.params;
         Vector3::from_fn(|k, _| p.viscous[k] * qd[k] + p.coulomb[k] * (qd[k] / p.v_coulomb).tanh())

@@ -1,4 +1,4 @@
-//! Plant parameters (SPEC sections 3-4, `docs/uncertainty.md`) and their validation.
+//! Plant parameters (docs/model.md §3–§4, `docs/uncertainty.md`) and their validation.
 
 use kinematics::{LinkData, BAXTER_JOINT_DAMPING, BAXTER_LINKS, BAXTER_POSITION_LIMIT, BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT};
 use nalgebra::Vector3;
