@@ -16,6 +16,7 @@
 #![allow(clippy::missing_safety_doc)] // the section above covers every function
 
 use crate::description::{fmt_value, validate_variables};
+use crate::guards;
 use crate::ffi::*;
 use crate::instance::{call, check, outcome, Instance, Snapshot, State};
 use crate::log::{Category, Logger};
@@ -28,10 +29,11 @@ const INST: u8 = State::Instantiated as u8;
 const INIT: u8 = State::InitializationMode as u8;
 const STEP: u8 = State::StepComplete as u8;
 const TERM: u8 = State::Terminated as u8;
-/// Every state but fatal.
+const ERR: u8 = State::Error as u8;
+/// Every state but error and fatal.
 const LIVE: u8 = INST | INIT | STEP | TERM;
 /// States that allow `fmi2Get{Real,Integer,Boolean,String}`.
-const GET: u8 = INIT | STEP | TERM;
+const GET: u8 = INIT | STEP | TERM | ERR;
 /// States that allow `fmi2Set{Real,Integer,Boolean,String}`.
 const SET: u8 = INST | INIT | STEP;
 
@@ -128,6 +130,7 @@ fn check_set(var: &Variable, vr: u32, state: State, x: f64) -> Result<(), String
     if !x.is_finite() {
         return Err(format!("`{name}` = {} is not a finite number", shown()));
     }
+    guards::boolean_value(var, vr, x)?;
     if var.ty == VarType::Real && var.causality != Causality::Parameter {
         return Ok(());
     }
@@ -221,11 +224,6 @@ unsafe fn strings<M: Model>(
     }
 }
 
-/// Tolerance of time comparisons at `t`.
-fn time_tolerance(t: f64) -> f64 {
-    1e-9 * t.abs().max(1.0) + 1e-12
-}
-
 pub fn get_types_platform() -> fmi2String {
     c"default".as_ptr()
 }
@@ -245,13 +243,14 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi2Status {
     let args = format_args!("loggingOn = {logging_on}, nCategories = {n_categories}");
     unsafe {
-        call::<M>(c, "fmi2SetDebugLogging", LIVE, args, |inst| {
+        call::<M>(c, "fmi2SetDebugLogging", LIVE | ERR, args, |inst| {
+            let logging_on = guards::boolean_arg("loggingOn", logging_on)?;
             let names = slice(categories, n_categories, "categories")?
                 .iter()
                 .enumerate()
                 .map(|(i, &p)| c_str(p, &format!("categories[{i}]")))
                 .collect::<Result<Vec<_>, _>>()?;
-            inst.log.set_debug_logging(logging_on != 0, &names)?;
+            inst.log.set_debug_logging(logging_on, &names)?;
             Ok(fmi2OK)
         })
     }
@@ -267,7 +266,7 @@ pub unsafe fn instantiate<M: Model>(
     guid: fmi2String,
     _resource_location: fmi2String,
     functions: *const fmi2CallbackFunctions,
-    _visible: fmi2Boolean,
+    visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
     let Some(functions) = (unsafe { functions.as_ref() }) else {
@@ -289,6 +288,8 @@ pub unsafe fn instantiate<M: Model>(
         if fmu_type != fmi2CoSimulation {
             return Err(format!("fmuType = {fmu_type}: this FMU supports only fmi2CoSimulation ({fmi2CoSimulation})"));
         }
+        guards::boolean_arg("visible", visible)?;
+        guards::boolean_arg("loggingOn", logging_on)?;
         let guid = unsafe { c_str(guid, "fmuGUID")? };
         if guid != M::GUID {
             return Err(format!(
@@ -314,11 +315,12 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
 }
 
 /// Records `startTime` (finite) and `stopTime` if defined (finite and
-/// greater than `startTime`); the tolerance is not used.
+/// greater than `startTime`); the tolerance, if defined, must be finite and
+/// > 0 but is not used.
 pub unsafe fn setup_experiment<M: Model>(
     c: fmi2Component,
-    _tolerance_defined: fmi2Boolean,
-    _tolerance: fmi2Real,
+    tolerance_defined: fmi2Boolean,
+    tolerance: fmi2Real,
     start_time: fmi2Real,
     stop_time_defined: fmi2Boolean,
     stop_time: fmi2Real,
@@ -327,6 +329,8 @@ pub unsafe fn setup_experiment<M: Model>(
     let args = format_args!("startTime = {start_time:?}, stopTime = {stop:?}");
     unsafe {
         call::<M>(c, "fmi2SetupExperiment", INST, args, |inst| {
+            guards::tolerance(guards::boolean_arg("toleranceDefined", tolerance_defined)?, tolerance)?;
+            guards::boolean_arg("stopTimeDefined", stop_time_defined)?;
             if !start_time.is_finite() {
                 return Err(format!("startTime = {start_time:?} is not finite"));
             }
@@ -365,9 +369,8 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
             INIT,
             format_args!(""),
             |inst| {
+                inst.guarded_initialize()?;
                 let run = &mut inst.run;
-                inst.model
-                    .initialize(&mut run.values, run.start_time, &mut inst.log)?;
                 (run.time, run.state) = (run.start_time, State::StepComplete);
                 Ok(fmi2OK)
             },
@@ -388,7 +391,7 @@ pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
 /// logging settings.
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2Reset", LIVE, format_args!(""), |inst| {
+        call::<M>(c, "fmi2Reset", LIVE | ERR, format_args!(""), |inst| {
             inst.reset();
             Ok(fmi2OK)
         })
@@ -473,7 +476,7 @@ pub unsafe fn set_integer<M: Model>(
     }
 }
 
-/// Any nonzero value is true.
+/// Only `fmi2True` and `fmi2False`.
 pub unsafe fn set_boolean<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -486,7 +489,7 @@ pub unsafe fn set_boolean<M: Model>(
             "fmi2SetBoolean",
             VarType::Boolean,
             (vr, nvr, value),
-            |b| f64::from(u8::from(b != 0)),
+            f64::from,
         )
     }
 }
@@ -522,7 +525,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2SetFMUstate", LIVE, format_args!(""), |inst| {
+        call::<M>(c, "fmi2SetFMUstate", LIVE | ERR, format_args!(""), |inst| {
             inst.restore(&Snapshot::from_ptr::<M>(state)?.bytes)?;
             Ok(fmi2OK)
         })
@@ -532,7 +535,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 /// Frees `*state` and sets it to null; a null `*state` is ignored.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2FreeFMUstate", LIVE, format_args!(""), |_| {
+        call::<M>(c, "fmi2FreeFMUstate", LIVE | ERR, format_args!(""), |_| {
             let slot = target(state, "FMUstate")?;
             if !slot.is_null() {
                 Snapshot::free::<M>(*slot)?;
@@ -552,7 +555,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
         call::<M>(
             c,
             "fmi2SerializedFMUstateSize",
-            LIVE,
+            LIVE | ERR,
             format_args!(""),
             |_| {
                 let bytes = &Snapshot::from_ptr::<M>(state)?.bytes;
@@ -574,7 +577,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
         call::<M>(
             c,
             "fmi2SerializeFMUstate",
-            LIVE,
+            LIVE | ERR,
             format_args!("size = {size}"),
             |_| {
                 let bytes = &Snapshot::from_ptr::<M>(state)?.bytes;
@@ -603,7 +606,7 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
         call::<M>(
             c,
             "fmi2DeSerializeFMUstate",
-            LIVE,
+            LIVE | ERR,
             format_args!("size = {size}"),
             |_| {
                 let bytes = slice(serialized.cast::<u8>(), size, "serializedState")?;
@@ -693,24 +696,22 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
 }
 
 /// Steps from `t` (the current time, within `1e-9·max(1,|t|) + 1e-12`) to
-/// `t + h` (`h > 0`, not beyond a defined stop time by more than that
-/// tolerance). If the model fails, nothing changes.
+/// `t + h` (`h` longer than that tolerance, not beyond a defined stop time by
+/// more than it). If the model fails, nothing changes; if it leaves an output
+/// non-finite, the outputs are put back and the instance enters state error.
 pub unsafe fn do_step<M: Model>(
     c: fmi2Component,
     t: fmi2Real,
     h: fmi2Real,
-    _no_set_prior_state: fmi2Boolean,
+    no_set_prior_state: fmi2Boolean,
 ) -> fmi2Status {
     let args = format_args!("currentCommunicationPoint = {t:?}, communicationStepSize = {h:?}");
     unsafe {
         call::<M>(c, "fmi2DoStep", STEP, args, |inst| {
+            guards::boolean_arg("noSetFMUStatePriorToCurrentPoint", no_set_prior_state)?;
+            guards::step_size(t, h)?;
             let run = &mut inst.run;
-            if !(h.is_finite() && h > 0.0) {
-                return Err(format!(
-                    "communicationStepSize = {h:?} must be finite and > 0"
-                ));
-            }
-            if !(t.is_finite() && (t - run.time).abs() <= time_tolerance(t)) {
+            if !(t.is_finite() && (t - run.time).abs() <= guards::time_tolerance(t)) {
                 return Err(format!(
                     "currentCommunicationPoint = {t:?} differs from the FMU's time {:?}",
                     run.time
@@ -718,15 +719,15 @@ pub unsafe fn do_step<M: Model>(
             }
             if let Some(stop) = run
                 .stop_time
-                .filter(|&stop| t + h > stop + time_tolerance(stop))
+                .filter(|&stop| t + h > stop + guards::time_tolerance(stop))
             {
                 return Err(format!(
                     "the step ends at t + h = {:?}, after stopTime = {stop:?}",
                     t + h
                 ));
             }
-            inst.model.do_step(&mut run.values, t, h, &mut inst.log)?;
-            run.time = t + h;
+            inst.guarded_step(t, h)?;
+            inst.run.time = t + h;
             Ok(fmi2OK)
         })
     }
@@ -763,7 +764,7 @@ unsafe fn status<M: Model, T>(
     available: impl FnOnce(f64) -> Option<T>,
 ) -> fmi2Status {
     unsafe {
-        call::<M>(c, name, STEP | TERM, format_args!("s = {kind}"), |inst| {
+        call::<M>(c, name, STEP | TERM | ERR, format_args!("s = {kind}"), |inst| {
             let known = usize::try_from(kind).ok().and_then(|k| STATUS_KINDS.get(k));
             let (kind_name, why) = known.ok_or_else(|| format!("unknown status kind {kind}"))?;
             let out = target(value, "value")?;

@@ -2,6 +2,7 @@
 //! function on it, and the serialized FMU state.
 
 use crate::bytes::{fnv1a64, Reader, Writer};
+use crate::guards;
 use crate::ffi::{fmi2Component, fmi2FMUstate, fmi2Status};
 use crate::log::Logger;
 use crate::model::Model;
@@ -12,10 +13,12 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// The FMI 2.0 co-simulation states that can occur. `stepInProgress` and
 /// `stepCanceled` need an asynchronous `fmi2DoStep`; `stepFailed` follows an
-/// `fmi2Discard` from `fmi2DoStep`, which this layer never returns; `error`
-/// is never entered because a call that returns `fmi2Error` changes nothing
-/// (so the instance stays usable where the standard would only allow reset,
-/// restore, get or free).
+/// `fmi2Discard` from `fmi2DoStep`, which this layer never returns. A call
+/// that returns `fmi2Error` changes nothing (so the instance stays usable
+/// where the standard would only allow reset, restore, get or free), with
+/// one exception: `error` is entered when a model's `do_step` succeeded but
+/// left an output non-finite (a breach of the [`Model`] contract that the
+/// layer cannot undo, see [`Instance::guarded_step`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum State {
     Instantiated = 1,
@@ -24,6 +27,8 @@ pub(crate) enum State {
     Terminated = 8,
     /// After a panic: only `fmi2FreeInstance` is allowed.
     Fatal = 16,
+    /// After a step left an output non-finite: reset, restore, get, free.
+    Error = 32,
 }
 
 impl State {
@@ -49,6 +54,7 @@ impl fmt::Display for State {
             State::StepComplete => "stepComplete",
             State::Terminated => "terminated",
             State::Fatal => "fatal",
+            State::Error => "error",
         })
     }
 }
@@ -105,6 +111,8 @@ pub(crate) struct Instance<M: Model> {
     pub(crate) run: Run,
     pub(crate) model: M,
     pub(crate) log: Logger,
+    /// The values before the current `fmi2DoStep` (allocated once).
+    prior: Vec<f64>,
 }
 
 /// Compiles only if instances may move between threads.
@@ -119,6 +127,7 @@ impl<M: Model> Instance<M> {
             run: Run::new::<M>(),
             model,
             log,
+            prior: vec![0.0; M::variables().len()],
         };
         Box::into_raw(Box::new(inst)).cast()
     }
@@ -151,6 +160,41 @@ impl<M: Model> Instance<M> {
     pub(crate) fn reset(&mut self) {
         self.model = M::new();
         self.run = Run::new::<M>();
+    }
+
+    /// [`Model::initialize`] under the output guard: if it succeeds but
+    /// leaves an output non-finite, the whole instance is put back as it was
+    /// (a save and restore: initialization happens once) and the guard's
+    /// message is the error.
+    pub(crate) fn guarded_initialize(&mut self) -> Result<(), String> {
+        let before = self.save();
+        let run = &mut self.run;
+        self.model.initialize(&mut run.values, run.start_time, &mut self.log)?;
+        if let Err(message) = guards::non_finite_output::<M>(&self.run.values, false) {
+            self.restore(&before)
+                .map_err(|e| format!("{message}; restoring the instance failed: {e}"))?;
+            return Err(message);
+        }
+        Ok(())
+    }
+
+    /// [`Model::do_step`] under the output guard. The model must return
+    /// `Err` rather than write a non-finite output; if it does not, the
+    /// outputs are put back, but its internal state has advanced and a
+    /// per-step snapshot of it would cost as much as the step, so the
+    /// instance enters state error (reset, restore, get, free).
+    pub(crate) fn guarded_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        self.prior.copy_from_slice(&self.run.values);
+        self.model.do_step(&mut self.run.values, t, h, &mut self.log)?;
+        if let Err(message) = guards::non_finite_output::<M>(&self.run.values, true) {
+            self.run.values.copy_from_slice(&self.prior);
+            self.run.state = State::Error;
+            return Err(format!(
+                "{message}; the model cannot undo the step: the instance is in state error \
+                 (fmi2Reset, fmi2SetFMUstate, fmi2Get* and fmi2FreeInstance are allowed)"
+            ));
+        }
+        Ok(())
     }
 
     /// The serialized FMU state, laid out as the crate doc describes.
@@ -240,7 +284,10 @@ fn decode<M: Model>(bytes: &[u8]) -> Result<(Run, &[u8]), String> {
     let model = r.get_bytes()?;
     r.finish()?;
     let stop_time = match stop_defined {
-        0 => None,
+        0 => {
+            guards::unused_field("stop time", stop)?;
+            None
+        }
         1 => Some(stop),
         _ => return corrupt("stop time flag"),
     };

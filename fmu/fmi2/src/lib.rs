@@ -76,6 +76,7 @@ pub mod api;
 pub mod bytes;
 mod description;
 pub mod ffi;
+mod guards;
 mod instance;
 mod log;
 mod model;

@@ -21,7 +21,9 @@ fn normal_run_matches_the_exact_solution() {
     let fmu = Fmu::new(false);
     assert_eq!(fmu.state(), "instantiated");
     assert_eq!(fmu.set_real(T, 0.25), OK);
-    assert_eq!(fmu.set_boolean(EXACT, 7), OK, "any nonzero is true");
+    assert_eq!(fmu.set_boolean(EXACT, 7), ERROR, "only fmi2True and fmi2False");
+    assert!(fmu.last_error().contains("`exact` (vr 4) = 7 is neither fmi2True (1) nor fmi2False (0)"));
+    assert_eq!(fmu.set_boolean(EXACT, fmi2True), OK);
     assert_eq!(fmu.set_real(U, 1.0), OK);
     assert_eq!(fmu.setup(0.0, Some(1.0)), OK);
     assert_eq!(unsafe { fmi2EnterInitializationMode(fmu.c) }, OK);

@@ -258,7 +258,17 @@ impl Fmu {
             (false, true, false) => "instantiated",
             (true, true, false) => "initializationMode",
             (true, true, true) => "stepComplete",
-            (true, false, true) => "terminated",
+            (true, false, true) => {
+                // terminated and error differ in fmi2GetFMUstate only
+                let mut s = null_mut();
+                match unsafe { fmi2GetFMUstate(self.c, &mut s) } {
+                    OK => {
+                        self.free_state(s);
+                        "terminated"
+                    }
+                    _ => "error",
+                }
+            }
             (false, false, false) => "fatal",
             other => panic!("no state allows {other:?}"),
         }

@@ -3,6 +3,7 @@
 
 mod calls;
 mod description;
+mod fuzz;
 mod guards;
 mod harness;
 mod lag;

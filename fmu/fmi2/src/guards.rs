@@ -1,0 +1,128 @@
+//! Model-independent guards of the layer (docs/reliability.md): argument
+//! checks that hold for every model, and the output invariant — no call
+//! returns `fmi2OK` or `fmi2Warning` while an output is non-finite.
+//!
+//! Each guard is one small function with a one-line call site in `api.rs` or
+//! `instance.rs`. The cargo feature `negative-control` breaks exactly one of
+//! them, [`non_finite_output`], so that the fuzz tests can show they catch
+//! a missing guard (`tests/negative_control.rs`); never enable it otherwise.
+
+use crate::description::fmt_value;
+use crate::ffi::{fmi2Boolean, fmi2False, fmi2True};
+use crate::model::{Causality, Model, VarType, Variable};
+
+/// An `fmi2Boolean` argument `name`: only `fmi2True` (1) and `fmi2False` (0).
+pub(crate) fn boolean_arg(name: &str, b: fmi2Boolean) -> Result<bool, String> {
+    match b {
+        b if b == fmi2True => Ok(true),
+        b if b == fmi2False => Ok(false),
+        _ => Err(format!(
+            "{name} = {b} is neither fmi2True (1) nor fmi2False (0)"
+        )),
+    }
+}
+
+/// The value `x` (an `fmi2Boolean` as `f64`) set to Boolean variable `var`:
+/// only 0 or 1.
+pub(crate) fn boolean_value(var: &Variable, vr: u32, x: f64) -> Result<(), String> {
+    if var.ty == VarType::Boolean && x != 0.0 && x != 1.0 {
+        return Err(format!(
+            "`{}` (vr {vr}) = {x} is neither fmi2True (1) nor fmi2False (0)",
+            var.name
+        ));
+    }
+    Ok(())
+}
+
+/// `fmi2SetupExperiment`'s tolerance, if defined: finite and > 0.
+pub(crate) fn tolerance(defined: bool, tolerance: f64) -> Result<(), String> {
+    if defined && !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(format!(
+            "tolerance = {tolerance:?} is defined but not a finite number > 0"
+        ));
+    }
+    Ok(())
+}
+
+/// Tolerance of time comparisons at `t`: communication points closer than
+/// this are the same point.
+pub(crate) fn time_tolerance(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0) + 1e-12
+}
+
+/// The communication step size `h` at `t`: finite and longer than the time
+/// tolerance at `t` (so `t + h` is a new communication point; in particular
+/// `t + h > t`).
+pub(crate) fn step_size(t: f64, h: f64) -> Result<(), String> {
+    if !(h.is_finite() && h > 0.0) {
+        return Err(format!(
+            "communicationStepSize = {h:?} must be finite and > 0"
+        ));
+    }
+    let min = time_tolerance(t);
+    if h <= min {
+        return Err(format!(
+            "communicationStepSize = {h:?} is not longer than the time resolution {min:?} s at t = {t:?} \
+             (1e-9 max(1, |t|) + 1e-12 s): t + h would be the same communication point"
+        ));
+    }
+    Ok(())
+}
+
+/// An unused `f64` field of a serialized state (the stop time when none is
+/// defined) must hold the `0.0` the writer puts there.
+pub(crate) fn unused_field(what: &str, x: f64) -> Result<(), String> {
+    if x.to_bits() != 0 {
+        return Err(format!(
+            "serialized FMU state corrupt: unused {what} holds {x:?} instead of 0"
+        ));
+    }
+    Ok(())
+}
+
+/// The output invariant: `Err` naming the first non-finite output of
+/// `values` and what led there — the inputs of largest magnitude after a
+/// step (`after_step`), the parameters furthest from their start values after
+/// initialization.
+pub(crate) fn non_finite_output<M: Model>(values: &[f64], after_step: bool) -> Result<(), String> {
+    if cfg!(feature = "negative-control") {
+        return Ok(());
+    }
+    let vars = M::variables();
+    let Some((vr, var)) = vars
+        .iter()
+        .enumerate()
+        .find(|(vr, v)| v.causality == Causality::Output && !values[*vr].is_finite())
+    else {
+        return Ok(());
+    };
+    let (causality, ranking) = match after_step {
+        true => (Causality::Input, "inputs of largest magnitude"),
+        false => (Causality::Parameter, "parameters furthest from their start values"),
+    };
+    let distance = |v: &Variable, x: f64| match causality {
+        Causality::Input => x.abs(),
+        _ => (x - v.start).abs() / v.start.abs().max(f64::MIN_POSITIVE),
+    };
+    let mut suspects: Vec<(f64, usize)> = vars
+        .iter()
+        .enumerate()
+        .filter(|(i, v)| v.causality == causality && values[*i] != v.start)
+        .map(|(i, v)| (distance(v, values[i]), i))
+        .collect();
+    suspects.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let named: Vec<String> = suspects
+        .iter()
+        .take(3)
+        .map(|&(_, i)| format!("`{}` = {}", vars[i].name, fmt_value(vars[i].ty, values[i])))
+        .collect();
+    let cause = match named.is_empty() {
+        true => format!("all {} are at their start values", ranking.split(' ').next().unwrap_or("")),
+        false => format!("{ranking}: {}", named.join(", ")),
+    };
+    Err(format!(
+        "output `{}` (vr {vr}) = {} is not finite: the computation overflowed ({cause})",
+        var.name,
+        fmt_value(var.ty, values[vr])
+    ))
+}
