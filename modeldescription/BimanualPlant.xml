@@ -138,61 +138,61 @@
       <Real unit="J"/>
     </ScalarVariable>
     <ScalarVariable name="object.x0" valueReference="37" description="Initial object position x; joints start at its inverse kinematics" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.55"/>
+      <Real unit="m" min="-2" max="2" start="0.55"/>
     </ScalarVariable>
     <ScalarVariable name="object.y0" valueReference="38" description="Initial object position y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.2"/>
+      <Real unit="m" min="-2" max="2" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="object.theta0" valueReference="39" description="Initial object heading" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="object.mass" valueReference="40" description="Object mass (M_o of eq. (3)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" start="0.1"/>
+      <Real unit="kg" min="0.001" max="10" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="object.inertia" valueReference="41" description="Object inertia about z (M_o of eq. (3)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" start="0.000106"/>
+      <Real unit="kg.m2" min="1e-7" max="1" start="0.000106"/>
     </ScalarVariable>
     <ScalarVariable name="grasp.k_lin" valueReference="42" description="Grasp translational stiffness, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" min="0" start="2000"/>
+      <Real unit="N/m" min="1" max="1000000" start="2000"/>
     </ScalarVariable>
     <ScalarVariable name="grasp.d_lin" valueReference="43" description="Grasp translational damping" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" min="0" start="20"/>
+      <Real unit="N.s/m" min="0" max="10000" start="20"/>
     </ScalarVariable>
     <ScalarVariable name="grasp.k_rot" valueReference="44" description="Grasp rotational stiffness, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m/rad" min="0" start="5"/>
+      <Real unit="N.m/rad" min="0.001" max="10000" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="grasp.d_rot" valueReference="45" description="Grasp rotational damping" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="0.05"/>
+      <Real unit="N.m.s/rad" min="0" max="100" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="friction.viscous[1]" valueReference="46" description="Viscous friction b of s0 (both arms)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="0.7"/>
+      <Real unit="N.m.s/rad" min="0" max="100" start="0.7"/>
     </ScalarVariable>
     <ScalarVariable name="friction.viscous[2]" valueReference="47" description="Viscous friction b of e1 (both arms)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="0.7"/>
+      <Real unit="N.m.s/rad" min="0" max="100" start="0.7"/>
     </ScalarVariable>
     <ScalarVariable name="friction.viscous[3]" valueReference="48" description="Viscous friction b of w1 (both arms)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="0.7"/>
+      <Real unit="N.m.s/rad" min="0" max="100" start="0.7"/>
     </ScalarVariable>
     <ScalarVariable name="friction.coulomb[1]" valueReference="49" description="Coulomb friction tau_c of s0: tau_c tanh(qd/v_coulomb)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="1"/>
+      <Real unit="N.m" min="0" max="100" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="friction.coulomb[2]" valueReference="50" description="Coulomb friction tau_c of e1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="1"/>
+      <Real unit="N.m" min="0" max="100" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="friction.coulomb[3]" valueReference="51" description="Coulomb friction tau_c of w1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="0.3"/>
+      <Real unit="N.m" min="0" max="100" start="0.3"/>
     </ScalarVariable>
     <ScalarVariable name="friction.v_coulomb" valueReference="52" description="Velocity scale of the smoothed Coulomb friction, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0" start="0.01"/>
+      <Real unit="rad/s" min="0.0001" max="10" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[1]" valueReference="53" description="Torque limit of s0 (both arms), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="50"/>
+      <Real unit="N.m" min="0.001" max="1000" start="50"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[2]" valueReference="54" description="Torque limit of e1 (both arms), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="50"/>
+      <Real unit="N.m" min="0.001" max="1000" start="50"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[3]" valueReference="55" description="Torque limit of w1 (both arms), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="15"/>
+      <Real unit="N.m" min="0.001" max="1000" start="15"/>
     </ScalarVariable>
     <ScalarVariable name="encoder.quantize" valueReference="56" description="Quantize the measured joint angles to the encoder resolution" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
@@ -204,13 +204,13 @@
       <Real unit="s" min="1e-6" max="0.01" start="0.00025"/>
     </ScalarVariable>
     <ScalarVariable name="object.vx0" valueReference="59" description="Initial object velocity along x; the arms start moving with it (dq/dt = J_i^-1 dx/dt)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0"/>
+      <Real unit="m/s" min="-10" max="10" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="object.vy0" valueReference="60" description="Initial object velocity along y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0"/>
+      <Real unit="m/s" min="-10" max="10" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="object.omega0" valueReference="61" description="Initial object angular velocity about z" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" min="-20" max="20" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -126,8 +126,16 @@ impl Model for BimanualPlant {
         if !next.iter().all(|x| x.is_finite()) {
             return Err(format!("the plant state became non-finite in the step from t = {t} s to {} s", t + h));
         }
-        self.state = next;
-        self.write_outputs(values);
+        // The outputs of the new state, checked before anything changes.
+        let mut out = [0.0; VARIABLES.len()];
+        out.copy_from_slice(values);
+        let prev = std::mem::replace(&mut self.state, next);
+        self.write_outputs(&mut out);
+        if let Some(message) = fmi2::non_finite_output_message::<Self>(&out, true) {
+            self.state = prev;
+            return Err(format!("in the step from t = {t} s to {} s, {message}", t + h));
+        }
+        values.copy_from_slice(&out);
         Ok(())
     }
 
@@ -147,6 +155,9 @@ impl Model for BimanualPlant {
         let joints = r.get_f64s()?;
         let bits = r.get_u32()?;
         r.finish()?;
+        if bits > 31 {
+            return Err(format!("BimanualPlant state: encoder resolution {bits} bits, at most 31 (0: not quantized)"));
+        }
         if state.len() != 18 || scalars.len() != 8 || joints.len() != 9 {
             return Err("BimanualPlant state has the wrong layout".into());
         }

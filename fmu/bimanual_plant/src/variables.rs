@@ -2,6 +2,8 @@
 //! description (value reference = index).
 
 use fmi2::{Causality, Unit, VarType, Variable};
+use plant::range;
+use std::ops::RangeInclusive;
 
 pub const IN_TAU: usize = 0;
 pub const OUT_Q: usize = 6;
@@ -39,12 +41,11 @@ const fn output(name: &'static str, unit: &'static str, description: &'static st
     var(name, Causality::Output, unit, description)
 }
 
-/// A Real parameter with its default and range.
-const fn param(name: &'static str, start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>, description: &'static str) -> Variable {
+/// A Real parameter with its default and declared range.
+const fn param(name: &'static str, start: f64, unit: &'static str, range: RangeInclusive<f64>, description: &'static str) -> Variable {
+    let (min, max) = (Some(*range.start()), Some(*range.end()));
     Variable { name, ty: VarType::Real, causality: Causality::Parameter, start, unit, min, max, description }
 }
-
-const POS: Option<f64> = Some(0.0);
 
 pub static UNITS: [Unit; 14] = [
     Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0 },
@@ -101,25 +102,25 @@ pub static VARIABLES: [Variable; 62] = [
     output("right.tau_applied[2]", "N.m", "Torque applied at right e1 after saturation"),
     output("right.tau_applied[3]", "N.m", "Torque applied at right w1 after saturation"),
     output("energy", "J", "Kinetic energy of arms and object plus elastic energy of the grasps"),
-    param("object.x0", 0.55, "m", None, None, "Initial object position x; joints start at its inverse kinematics"),
-    param("object.y0", 0.2, "m", None, None, "Initial object position y"),
-    param("object.theta0", 0.2, "rad", Some(-std::f64::consts::PI), Some(std::f64::consts::PI), "Initial object heading"),
-    param("object.mass", 0.1, "kg", POS, None, "Object mass (M_o of eq. (3)), > 0"),
-    param("object.inertia", 1.06e-4, "kg.m2", POS, None, "Object inertia about z (M_o of eq. (3)), > 0"),
-    param("grasp.k_lin", 2000.0, "N/m", POS, None, "Grasp translational stiffness, > 0"),
-    param("grasp.d_lin", 20.0, "N.s/m", POS, None, "Grasp translational damping"),
-    param("grasp.k_rot", 5.0, "N.m/rad", POS, None, "Grasp rotational stiffness, > 0"),
-    param("grasp.d_rot", 0.05, "N.m.s/rad", POS, None, "Grasp rotational damping"),
-    param("friction.viscous[1]", 0.7, "N.m.s/rad", POS, None, "Viscous friction b of s0 (both arms)"),
-    param("friction.viscous[2]", 0.7, "N.m.s/rad", POS, None, "Viscous friction b of e1 (both arms)"),
-    param("friction.viscous[3]", 0.7, "N.m.s/rad", POS, None, "Viscous friction b of w1 (both arms)"),
-    param("friction.coulomb[1]", 1.0, "N.m", POS, None, "Coulomb friction tau_c of s0: tau_c tanh(qd/v_coulomb)"),
-    param("friction.coulomb[2]", 1.0, "N.m", POS, None, "Coulomb friction tau_c of e1"),
-    param("friction.coulomb[3]", 0.3, "N.m", POS, None, "Coulomb friction tau_c of w1"),
-    param("friction.v_coulomb", 0.01, "rad/s", POS, None, "Velocity scale of the smoothed Coulomb friction, > 0"),
-    param("tau_max[1]", 50.0, "N.m", POS, None, "Torque limit of s0 (both arms), > 0"),
-    param("tau_max[2]", 50.0, "N.m", POS, None, "Torque limit of e1 (both arms), > 0"),
-    param("tau_max[3]", 15.0, "N.m", POS, None, "Torque limit of w1 (both arms), > 0"),
+    param("object.x0", 0.55, "m", range::POSITION0, "Initial object position x; joints start at its inverse kinematics"),
+    param("object.y0", 0.2, "m", range::POSITION0, "Initial object position y"),
+    param("object.theta0", 0.2, "rad", range::HEADING0, "Initial object heading"),
+    param("object.mass", 0.1, "kg", range::MASS, "Object mass (M_o of eq. (3)), > 0"),
+    param("object.inertia", 1.06e-4, "kg.m2", range::INERTIA, "Object inertia about z (M_o of eq. (3)), > 0"),
+    param("grasp.k_lin", 2000.0, "N/m", range::K_LIN, "Grasp translational stiffness, > 0"),
+    param("grasp.d_lin", 20.0, "N.s/m", range::D_LIN, "Grasp translational damping"),
+    param("grasp.k_rot", 5.0, "N.m/rad", range::K_ROT, "Grasp rotational stiffness, > 0"),
+    param("grasp.d_rot", 0.05, "N.m.s/rad", range::D_ROT, "Grasp rotational damping"),
+    param("friction.viscous[1]", 0.7, "N.m.s/rad", range::VISCOUS, "Viscous friction b of s0 (both arms)"),
+    param("friction.viscous[2]", 0.7, "N.m.s/rad", range::VISCOUS, "Viscous friction b of e1 (both arms)"),
+    param("friction.viscous[3]", 0.7, "N.m.s/rad", range::VISCOUS, "Viscous friction b of w1 (both arms)"),
+    param("friction.coulomb[1]", 1.0, "N.m", range::COULOMB, "Coulomb friction tau_c of s0: tau_c tanh(qd/v_coulomb)"),
+    param("friction.coulomb[2]", 1.0, "N.m", range::COULOMB, "Coulomb friction tau_c of e1"),
+    param("friction.coulomb[3]", 0.3, "N.m", range::COULOMB, "Coulomb friction tau_c of w1"),
+    param("friction.v_coulomb", 0.01, "rad/s", range::V_COULOMB, "Velocity scale of the smoothed Coulomb friction, > 0"),
+    param("tau_max[1]", 50.0, "N.m", range::TAU_MAX, "Torque limit of s0 (both arms), > 0"),
+    param("tau_max[2]", 50.0, "N.m", range::TAU_MAX, "Torque limit of e1 (both arms), > 0"),
+    param("tau_max[3]", 15.0, "N.m", range::TAU_MAX, "Torque limit of w1 (both arms), > 0"),
     Variable {
         name: "encoder.quantize",
         ty: VarType::Boolean,
@@ -140,10 +141,10 @@ pub static VARIABLES: [Variable; 62] = [
         max: Some(31.0),
         description: "Encoder resolution in bits per turn (Baxter: 14)",
     },
-    param("h_internal", 0.25e-3, "s", Some(1e-6), Some(0.01), "Longest internal RK4 step; each communication step is split into equal substeps"),
-    param("object.vx0", 0.0, "m/s", None, None, "Initial object velocity along x; the arms start moving with it (dq/dt = J_i^-1 dx/dt)"),
-    param("object.vy0", 0.0, "m/s", None, None, "Initial object velocity along y"),
-    param("object.omega0", 0.0, "rad/s", None, None, "Initial object angular velocity about z"),
+    param("h_internal", 0.25e-3, "s", range::H_INTERNAL, "Longest internal RK4 step; each communication step is split into equal substeps"),
+    param("object.vx0", 0.0, "m/s", range::VELOCITY0, "Initial object velocity along x; the arms start moving with it (dq/dt = J_i^-1 dx/dt)"),
+    param("object.vy0", 0.0, "m/s", range::VELOCITY0, "Initial object velocity along y"),
+    param("object.omega0", 0.0, "rad/s", range::OMEGA0, "Initial object angular velocity about z"),
 ];
 
 #[cfg(test)]

@@ -81,48 +81,79 @@ pub(crate) fn unused_field(what: &str, x: f64) -> Result<(), String> {
 }
 
 /// The output invariant: `Err` naming the first non-finite output of
-/// `values` and what led there — the inputs of largest magnitude after a
-/// step (`after_step`), the parameters furthest from their start values after
-/// initialization.
+/// `values` and what led there (see [`non_finite_output_message`]).
 pub(crate) fn non_finite_output<M: Model>(values: &[f64], after_step: bool) -> Result<(), String> {
     if cfg!(feature = "negative-control") {
         return Ok(());
     }
+    match non_finite_output_message::<M>(values, after_step) {
+        Some(message) => Err(message),
+        None => Ok(()),
+    }
+}
+
+/// If an output in `values` is non-finite: a message naming it and what led
+/// there — the inputs of largest magnitude after a step (`after_step`), else
+/// the parameters furthest from their start values. Models use it to refuse
+/// a step before they commit it.
+pub fn non_finite_output_message<M: Model>(values: &[f64], after_step: bool) -> Option<String> {
     let vars = M::variables();
-    let Some((vr, var)) = vars
+    let (vr, var) = vars
         .iter()
         .enumerate()
-        .find(|(vr, v)| v.causality == Causality::Output && !values[*vr].is_finite())
-    else {
-        return Ok(());
-    };
-    let (causality, ranking) = match after_step {
+        .find(|(vr, v)| v.causality == Causality::Output && !values[*vr].is_finite())?;
+    Some(format!(
+        "output `{}` (vr {vr}) = {} is not finite: the computation overflowed ({})",
+        var.name,
+        fmt_value(var.ty, values[vr]),
+        suspects::<M>(values, after_step)
+    ))
+}
+
+/// The inputs of largest magnitude (`inputs`), or the parameters furthest
+/// (relatively) from their start values: the likely causes of an overflow.
+pub fn suspects<M: Model>(values: &[f64], inputs: bool) -> String {
+    let vars = M::variables();
+    let (causality, ranking) = match inputs {
         true => (Causality::Input, "inputs of largest magnitude"),
         false => (Causality::Parameter, "parameters furthest from their start values"),
     };
-    let distance = |v: &Variable, x: f64| match causality {
-        Causality::Input => x.abs(),
-        _ => (x - v.start).abs() / v.start.abs().max(f64::MIN_POSITIVE),
+    let distance = |v: &Variable, x: f64| match inputs {
+        true => x.abs(),
+        false => (x - v.start).abs() / v.start.abs().max(f64::MIN_POSITIVE),
     };
-    let mut suspects: Vec<(f64, usize)> = vars
+    let mut ranked: Vec<(f64, usize)> = vars
         .iter()
         .enumerate()
         .filter(|(i, v)| v.causality == causality && values[*i] != v.start)
         .map(|(i, v)| (distance(v, values[i]), i))
         .collect();
-    suspects.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let named: Vec<String> = suspects
+    ranked.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let named: Vec<String> = ranked
         .iter()
         .take(3)
         .map(|&(_, i)| format!("`{}` = {}", vars[i].name, fmt_value(vars[i].ty, values[i])))
         .collect();
-    let cause = match named.is_empty() {
-        true => format!("all {} are at their start values", ranking.split(' ').next().unwrap_or("")),
+    match named.is_empty() {
+        true => format!("all {} are at their start values", if inputs { "inputs" } else { "parameters" }),
         false => format!("{ranking}: {}", named.join(", ")),
-    };
-    Err(format!(
-        "output `{}` (vr {vr}) = {} is not finite: the computation overflowed ({cause})",
-        var.name,
-        fmt_value(var.ty, values[vr])
-    ))
+    }
+}
+
+/// The values of a restored value buffer: parameters within their declared
+/// min/max, Integers whole, Booleans 0 or 1 (what setting them ensures).
+pub(crate) fn declared_values<M: Model>(values: &[f64]) -> Result<(), String> {
+    for (var, &x) in M::variables().iter().zip(values) {
+        let whole = var.ty == VarType::Real || x.fract() == 0.0;
+        let boolean = var.ty != VarType::Boolean || x == 0.0 || x == 1.0;
+        let ranged = var.causality == Causality::Parameter || var.ty == VarType::Integer;
+        let inside = !ranged || (var.min.is_none_or(|m| x >= m) && var.max.is_none_or(|m| x <= m));
+        if !(whole && boolean && inside) {
+            return Err(format!(
+                "serialized FMU state corrupt: `{}` = {x:?} is not a value it can be set to",
+                var.name
+            ));
+        }
+    }
+    Ok(())
 }

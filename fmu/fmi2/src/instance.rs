@@ -223,8 +223,9 @@ impl<M: Model> Instance<M> {
 
     /// Restores what [`Self::save`] wrote; on `Err` nothing has changed.
     pub(crate) fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
-        let (run, model) = decode::<M>(bytes)?;
+        let (mut run, model) = decode::<M>(bytes)?;
         self.model.deserialize(model)?;
+        self.model.refresh_outputs(&mut run.values);
         self.run = run;
         Ok(())
     }
@@ -306,6 +307,7 @@ fn decode<M: Model>(bytes: &[u8]) -> Result<(Run, &[u8]), String> {
     {
         return corrupt("non-finite time or value");
     }
+    guards::declared_values::<M>(&values)?;
     Ok((
         Run {
             state,

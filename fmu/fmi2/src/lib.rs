@@ -82,6 +82,7 @@ mod log;
 mod model;
 
 pub use description::{model_description, validate_variables};
+pub use guards::{non_finite_output_message, suspects};
 pub use instance::{last_error, FORMAT_VERSION};
 pub use log::LOG_CATEGORIES;
 pub use model::*;

@@ -108,6 +108,12 @@ pub trait Model: Send + Sized + 'static {
     fn serialize(&self, out: &mut Vec<u8>);
 
     /// Restore what `serialize` wrote. Validate everything before changing
-    /// anything.
+    /// anything. Only primary state belongs in the bytes: anything derived
+    /// from it (norms, cached factors) is recomputed here, never read.
     fn deserialize(&mut self, bytes: &[u8]) -> Result<(), String>;
+
+    /// After a successful `deserialize`: rewrite the outputs in the restored
+    /// value buffer that are functions of the model's state alone, so that
+    /// they agree with it.
+    fn refresh_outputs(&self, _values: &mut [f64]) {}
 }

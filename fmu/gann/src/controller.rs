@@ -260,11 +260,13 @@ impl Controller {
 
     /// Restore a saved state: `fill` receives the left and right weight
     /// buffers (length [`Rbf::weight_len`]) to overwrite. The caller must
-    /// have validated its data first (this cannot fail).
+    /// have validated its data first (this cannot fail). The weight norms are
+    /// derived: they are recomputed from the weights, `state.weight_norm_sq`
+    /// is ignored.
     pub fn restore(&mut self, state: DynamicState, fill: impl FnOnce(&mut [f64], &mut [f64])) {
         let [l, r] = &mut self.weights;
         fill(&mut l[..], &mut r[..]);
-        self.state = state;
+        self.state = DynamicState { weight_norm_sq: [column_norm_sq(l), column_norm_sq(r)], ..state };
     }
 
     /// Column norms `‖Ŵ_ij‖` of arm `i`.
@@ -310,6 +312,9 @@ impl Controller {
                 return Err(StepError::InitialErrorOutsideFunnel { e: out.e, lower: out.bound_lower, upper: out.bound_upper });
             }
         }
+        if self.params.mode.uses_network() {
+            self.check_nn_bound(&out, &pre, h)?;
+        }
         // From here on the step cannot fail.
         for arm in Arm::BOTH {
             let i = arm.index();
@@ -331,6 +336,23 @@ impl Controller {
         self.state.outside_funnel = out.outside_funnel;
         self.state.steps += 1;
         Ok(out)
+    }
+
+    /// The NN pass of `step` stays finite: by Cauchy–Schwarz `|F̂_ij| ≤
+    /// ‖Ŵ_ij‖ ‖S_i‖` and every updated weight is at most `‖Ŵ_ij‖ + |g_ij|
+    /// ‖S_i‖` (gain `g = h Θ M z`, decay ≤ 1), so both bounds below
+    /// [`NN_BOUND`] guarantee it before any weight changes.
+    fn check_nn_bound(&self, out: &Outputs, pre: &[ArmPre; 2], h: f64) -> Result<(), StepError> {
+        for i in 0..2 {
+            let s = pre[i].norm_s_sq.sqrt();
+            let gain = (h * self.params.arms[i].theta * out.arms[i].switch_weight) * out.arms[i].z;
+            let w = self.weight_norm(Arm::BOTH[i]);
+            let fits = (0..3).all(|j| w[j] * s < NN_BOUND && w[j] + gain[j].abs() * s < NN_BOUND);
+            if !fits {
+                return Err(StepError::Numerical { what: "the NN output or the weight update (34) (weights or z too large)" });
+            }
+        }
+        Ok(())
     }
 
     /// Everything up to the NN pass: kinematics, funnel, `P`, `σ`, `α`, `α̇`,
@@ -401,8 +423,8 @@ impl Controller {
                 return Err(StepError::Numerical { what: "the virtual control alpha or its derivative" });
             }
         }
-        if !pv.iter().chain(e.iter()).chain(e_dot.iter()).all(|x| x.is_finite()) {
-            return Err(StepError::Numerical { what: "the tracking error or the transient control P" });
+        if !pv.iter().chain(e.iter()).chain(e_dot.iter()).chain(xi.iter()).all(|x| x.is_finite()) {
+            return Err(StepError::Numerical { what: "the tracking error, its transform xi or the transient control P" });
         }
         let outside_funnel = outside_axes.iter().any(|&o| o);
         Ok((
@@ -463,6 +485,10 @@ fn empty_arm() -> ArmOutputs {
         pseudo_inverse_svd: false,
     }
 }
+
+/// Bound on `‖Ŵ_ij‖ ‖S_i‖` below which the NN pass cannot overflow (the sums
+/// of the pass stay below it; f64 reaches 1.8e308).
+pub const NN_BOUND: f64 = 1e300;
 
 /// Squared column norms of a flat node-major weight matrix.
 pub fn column_norm_sq(w: &[f64]) -> Vector3<f64> {

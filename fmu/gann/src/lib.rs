@@ -42,5 +42,5 @@ pub mod switching;
 pub mod virtual_control;
 
 pub use controller::{column_norm_sq, Arm, ArmOutputs, Controller, DynamicState, Inputs, Outputs, StepError};
-pub use params::{ArmParams, FunnelParams, Mode, NnParams, ParamError, Params, RobustParams, SwitchParams, ARM_NAMES};
+pub use params::{range, ArmParams, FunnelParams, Mode, NnParams, ParamError, Params, RobustParams, SwitchParams, ARM_NAMES};
 pub use rbf::Rbf;

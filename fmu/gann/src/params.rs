@@ -4,7 +4,65 @@
 
 use kinematics::{baxter_left, baxter_right, PlanarArm, BAXTER_TORQUE_LIMIT};
 use nalgebra::Vector3;
+use std::f64::consts::TAU;
 use std::fmt;
+use std::ops::RangeInclusive;
+
+/// The declared range (FMI `min` / `max`, both inclusive) of every Real
+/// parameter, in its FMI unit: the one definition used by the variable table
+/// and by [`Params::validate`]. Each is physically meaningful for a planar
+/// Baxter arm pair and keeps every intermediate result of a step finite
+/// (docs/reliability.md, "Declared ranges").
+pub mod range {
+    use super::*;
+    type R = RangeInclusive<f64>;
+    /// `K1`, 1/s: error convergence rate of (19).
+    pub const K1: R = 1e-2..=1e3;
+    /// `left.K2`, `right.K2`, N·m·s/rad: joint velocity gain of (32).
+    pub const K2: R = 1e-2..=1e4;
+    /// `rho0`, m or rad: initial funnel half-width of (9).
+    pub const RHO0: R = 1e-4..=10.0;
+    /// `rho_inf`, m or rad: final funnel half-width of (9) (< `rho0`).
+    pub const RHO_INF: R = 1e-5..=1.0;
+    /// `a`, 1/s: funnel convergence rate of (9).
+    pub const A: R = 1e-3..=100.0;
+    /// `beta1`, `beta2`: funnel asymmetry of (9).
+    pub const BETA: R = 1e-2..=100.0;
+    /// `k_a`, 1/s²: offset of σ in (19).
+    pub const K_A: R = 1e-6..=1e4;
+    /// `left.Theta`, `right.Theta`: adaptation gain of (34).
+    pub const THETA: R = 1e-6..=1e4;
+    /// `left.gamma`, `right.gamma`: leakage of (34).
+    pub const GAMMA: R = 1e-6..=1e3;
+    /// `varpi`: smoothing of the robust term (33).
+    pub const VARPI: R = 1e-6..=1e3;
+    /// `left.fd`, `right.fd`, N or N·m: desired internal force of (32).
+    pub const FD: R = -1e3..=1e3;
+    /// `nn.q_min`, `nn.q_max`, rad: joint-angle range of the RBF grid.
+    pub const NN_Q: R = -TAU..=TAU;
+    /// `nn.v_max`, rad/s: range of the velocity-like NN inputs.
+    pub const NN_V_MAX: R = 1e-2..=100.0;
+    /// `nn.width_scale`: Gaussian width per centre spacing, (24).
+    pub const NN_WIDTH_SCALE: R = 0.1..=10.0;
+    /// `switch.d1_scale`, `switch.d2_scale`: switching band of (31).
+    pub const SWITCH_SCALE: R = 1e-2..=100.0;
+    /// `switch.omega`: exponent of (31).
+    pub const SWITCH_OMEGA: R = 1.0..=100.0;
+    /// `fU.c0`, N·m: constant part of the known bound (33).
+    pub const C0: R = 1e-3..=1e3;
+    /// `fU.c1`, `fU.c2`: velocity parts of the known bound (33).
+    pub const C12: R = 0.0..=1e3;
+    /// `tau_max`, N·m: joint torque limit.
+    pub const TAU_MAX: R = 1e-3..=1e3;
+    /// `xi_max`: clamp of ξ in (15), inside (0, 1).
+    pub const XI_MAX: R = 1e-3..=0.999_999;
+    /// `kin.*.base`, `kin.*.link*`, m: the arm's geometry in the base frame.
+    pub const KIN_LENGTH: R = -2.0..=2.0;
+    /// `kin.*.grasp`, m: grasp point in the object frame.
+    pub const KIN_GRASP: R = -1.0..=1.0;
+    /// `kin.*.heading_offset`, `kin.*.grip_heading`, rad.
+    pub const KIN_ANGLE: R = -TAU..=TAU;
+}
 
 /// Which controller runs (paper Fig. 7).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -198,21 +256,18 @@ impl Default for Params {
 /// FMI prefix of arm `i`.
 pub const ARM_NAMES: [&str; 2] = ["left", "right"];
 
-fn finite(name: &str, v: f64) -> Result<(), ParamError> {
-    if v.is_finite() { Ok(()) } else { Err(ParamError::new(name, v, "finite")) }
+/// `v` within the declared range `r` of parameter `name`.
+fn within(name: &str, v: f64, r: &RangeInclusive<f64>) -> Result<(), ParamError> {
+    if r.contains(&v) {
+        Ok(())
+    } else {
+        Err(ParamError::new(name, v, format!("in its declared range [{}, {}]", r.start(), r.end())))
+    }
 }
 
-fn positive(name: &str, v: f64) -> Result<(), ParamError> {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(ParamError::new(name, v, "finite and > 0")) }
-}
-
-fn nonnegative(name: &str, v: f64) -> Result<(), ParamError> {
-    if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(ParamError::new(name, v, "finite and >= 0")) }
-}
-
-fn each3(name: &str, v: &Vector3<f64>, check: fn(&str, f64) -> Result<(), ParamError>) -> Result<(), ParamError> {
+fn each3(name: &str, v: &Vector3<f64>, r: &RangeInclusive<f64>) -> Result<(), ParamError> {
     for k in 0..3 {
-        check(&format!("{name}[{}]", k + 1), v[k])?;
+        within(&format!("{name}[{}]", k + 1), v[k], r)?;
     }
     Ok(())
 }
@@ -221,10 +276,10 @@ impl Params {
     /// Check every parameter (used at `fmi2ExitInitializationMode`). The error
     /// names the first offending parameter by its FMI name, with its value.
     pub fn validate(&self) -> Result<(), ParamError> {
-        each3("K1", &self.k1, positive)?;
+        each3("K1", &self.k1, &range::K1)?;
         let f = &self.funnel;
-        each3("rho0", &f.rho0, positive)?;
-        each3("rho_inf", &f.rho_inf, positive)?;
+        each3("rho0", &f.rho0, &range::RHO0)?;
+        each3("rho_inf", &f.rho_inf, &range::RHO_INF)?;
         for k in 0..3 {
             if f.rho_inf[k] >= f.rho0[k] {
                 return Err(ParamError::new(
@@ -234,18 +289,18 @@ impl Params {
                 ));
             }
         }
-        each3("a", &f.a, positive)?;
-        each3("beta1", &f.beta1, positive)?;
-        each3("beta2", &f.beta2, positive)?;
-        positive("k_a", self.k_a)?;
-        positive("varpi", self.varpi)?;
+        each3("a", &f.a, &range::A)?;
+        each3("beta1", &f.beta1, &range::BETA)?;
+        each3("beta2", &f.beta2, &range::BETA)?;
+        within("k_a", self.k_a, &range::K_A)?;
+        within("varpi", self.varpi, &range::VARPI)?;
 
         let nn = &self.nn;
         if !(2..=4).contains(&nn.centres) {
             return Err(ParamError::new("nn.centres", nn.centres as f64, "an integer in 2..=4"));
         }
-        each3("nn.q_min", &nn.q_min, finite)?;
-        each3("nn.q_max", &nn.q_max, finite)?;
+        each3("nn.q_min", &nn.q_min, &range::NN_Q)?;
+        each3("nn.q_max", &nn.q_max, &range::NN_Q)?;
         for k in 0..3 {
             if nn.q_min[k] >= nn.q_max[k] {
                 return Err(ParamError::new(
@@ -255,12 +310,12 @@ impl Params {
                 ));
             }
         }
-        positive("nn.v_max", nn.v_max)?;
-        positive("nn.width_scale", nn.width_scale)?;
+        within("nn.v_max", nn.v_max, &range::NN_V_MAX)?;
+        within("nn.width_scale", nn.width_scale, &range::NN_WIDTH_SCALE)?;
 
         let s = &self.switch;
-        positive("switch.d1_scale", s.d1_scale)?;
-        positive("switch.d2_scale", s.d2_scale)?;
+        within("switch.d1_scale", s.d1_scale, &range::SWITCH_SCALE)?;
+        within("switch.d2_scale", s.d2_scale, &range::SWITCH_SCALE)?;
         if s.d1_scale >= s.d2_scale {
             return Err(ParamError::new(
                 "switch.d1_scale",
@@ -268,23 +323,19 @@ impl Params {
                 format!("< switch.d2_scale = {}", s.d2_scale),
             ));
         }
-        if !(s.omega.is_finite() && s.omega >= 1.0) {
-            return Err(ParamError::new("switch.omega", s.omega, "finite and >= 1"));
-        }
+        within("switch.omega", s.omega, &range::SWITCH_OMEGA)?;
 
-        each3("fU.c0", &self.robust.c0, positive)?;
-        each3("fU.c1", &self.robust.c1, nonnegative)?;
-        each3("fU.c2", &self.robust.c2, nonnegative)?;
-        each3("tau_max", &self.tau_max, positive)?;
-        if !(self.xi_max > 0.0 && self.xi_max < 1.0) {
-            return Err(ParamError::new("xi_max", self.xi_max, "in the open interval (0, 1)"));
-        }
+        each3("fU.c0", &self.robust.c0, &range::C0)?;
+        each3("fU.c1", &self.robust.c1, &range::C12)?;
+        each3("fU.c2", &self.robust.c2, &range::C12)?;
+        each3("tau_max", &self.tau_max, &range::TAU_MAX)?;
+        within("xi_max", self.xi_max, &range::XI_MAX)?;
 
         for (arm, name) in self.arms.iter().zip(ARM_NAMES) {
-            each3(&format!("{name}.K2"), &arm.k2, positive)?;
-            positive(&format!("{name}.Theta"), arm.theta)?;
-            positive(&format!("{name}.gamma"), arm.gamma)?;
-            each3(&format!("{name}.fd"), &arm.fd, finite)?;
+            each3(&format!("{name}.K2"), &arm.k2, &range::K2)?;
+            within(&format!("{name}.Theta"), arm.theta, &range::THETA)?;
+            within(&format!("{name}.gamma"), arm.gamma, &range::GAMMA)?;
+            each3(&format!("{name}.fd"), &arm.fd, &range::FD)?;
             validate_kinematics(&arm.kinematics, name)?;
         }
         Ok(())
@@ -293,19 +344,19 @@ impl Params {
 
 fn validate_kinematics(k: &PlanarArm, arm: &str) -> Result<(), ParamError> {
     let p = format!("kin.{arm}");
-    finite(&format!("{p}.base[1]"), k.base.x)?;
-    finite(&format!("{p}.base[2]"), k.base.y)?;
-    finite(&format!("{p}.heading_offset"), k.heading_offset)?;
+    within(&format!("{p}.base[1]"), k.base.x, &range::KIN_LENGTH)?;
+    within(&format!("{p}.base[2]"), k.base.y, &range::KIN_LENGTH)?;
+    within(&format!("{p}.heading_offset"), k.heading_offset, &range::KIN_ANGLE)?;
     for (l, link) in k.links.iter().enumerate() {
         let n = format!("{p}.link{}", l + 1);
-        finite(&format!("{n}[1]"), link.vector.x)?;
-        finite(&format!("{n}[2]"), link.vector.y)?;
+        within(&format!("{n}[1]"), link.vector.x, &range::KIN_LENGTH)?;
+        within(&format!("{n}[2]"), link.vector.y, &range::KIN_LENGTH)?;
         if link.vector.norm() == 0.0 {
             return Err(ParamError::new(format!("{n}[1]"), link.vector.x, format!("such that {n} is a non-zero vector")));
         }
     }
-    finite(&format!("{p}.grasp[1]"), k.grasp_point.x)?;
-    finite(&format!("{p}.grasp[2]"), k.grasp_point.y)?;
-    finite(&format!("{p}.grip_heading"), k.grip_heading)?;
+    within(&format!("{p}.grasp[1]"), k.grasp_point.x, &range::KIN_GRASP)?;
+    within(&format!("{p}.grasp[2]"), k.grasp_point.y, &range::KIN_GRASP)?;
+    within(&format!("{p}.grip_heading"), k.grip_heading, &range::KIN_ANGLE)?;
     Ok(())
 }

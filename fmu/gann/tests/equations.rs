@@ -479,7 +479,7 @@ fn torque_saturation_is_flagged() {
             }
         }
     }
-    p.tau_max = Vector3::repeat(1e6);
+    p.tau_max = Vector3::repeat(*gann::range::TAU_MAX.end());
     let o = Controller::new(p).unwrap().evaluate(&inp, 0.0).unwrap();
     assert!(!o.arms[0].saturated && !o.arms[1].saturated);
     assert_eq!(o.arms[0].tau, o.arms[0].tau_unsaturated);

@@ -20,10 +20,11 @@
 //! * Outside the funnel the outputs stay finite, `outside_funnel` is true,
 //!   and one warning (`logWarning`) is logged per exit; returning inside is
 //!   logged as `logInfo`.
-//! * The FMU state holds the parameters the controller was built with, the
-//!   step count, the funnel flag, the running weight norms and both weight
-//!   matrices (`fmi2::bytes`); a state is validated completely before
-//!   anything changes.
+//! * The FMU state holds the primary state only: the parameters the
+//!   controller was built with, the step count, the funnel flag and both
+//!   weight matrices (`fmi2::bytes`); the weight norms (and the outputs
+//!   `*.weight_norm`) are recomputed from the weights on restore. A state is
+//!   validated completely before anything changes.
 
 #![allow(non_snake_case)] // the library is named after the FMU's modelIdentifier
 
@@ -46,7 +47,7 @@ pub struct GannController {
 }
 
 /// Version of the model part of the serialized FMU state.
-const STATE_VERSION: u32 = 1;
+const STATE_VERSION: u32 = 2;
 
 fn vec3(values: &[f64], first: usize) -> Vector3<f64> {
     Vector3::new(values[first], values[first + 1], values[first + 2])
@@ -163,8 +164,13 @@ impl GannController {
     }
 }
 
-fn step_error(e: StepError) -> String {
-    e.to_string()
+/// The message of a refused step; an overflow also names the inputs that
+/// led there.
+fn step_error(e: StepError, values: &[f64]) -> String {
+    match e {
+        StepError::Numerical { .. } => format!("{e} ({})", fmi2::suspects::<GannController>(values, true)),
+        _ => e.to_string(),
+    }
 }
 
 impl Model for GannController {
@@ -191,7 +197,7 @@ impl Model for GannController {
         controller.set_start_time(start_time);
         let out = controller
             .evaluate(&Self::inputs_from(values), start_time)
-            .map_err(|e| format!("initial outputs: {}", step_error(e)))?;
+            .map_err(|e| format!("initial outputs: {}", step_error(e, values)))?;
         Self::write_outputs(values, &out);
         self.controller = Some(controller);
         Ok(())
@@ -200,7 +206,7 @@ impl Model for GannController {
     fn do_step(&mut self, values: &mut [f64], t: f64, h: f64, log: &mut dyn Log) -> Result<(), String> {
         let c = self.controller.as_mut().ok_or("the controller is not initialized")?;
         let was_outside = c.dynamic_state().outside_funnel;
-        let out = c.step(&Self::inputs_from(values), t, h).map_err(step_error)?;
+        let out = c.step(&Self::inputs_from(values), t, h).map_err(|e| step_error(e, values))?;
         Self::write_outputs(values, &out);
         if out.left_funnel_now {
             let axes: Vec<&str> = (0..3).filter(|&k| out.outside_axes[k]).map(|k| ["x", "y", "theta"][k]).collect();
@@ -224,8 +230,8 @@ impl Model for GannController {
 
     /// Layout: version (u32), has-controller flag (u32); then, with a
     /// controller: the parameter values (f64s, table order), start time,
-    /// step count (u64), funnel flag (u32), squared weight norms (f64s, 6),
-    /// left and right weights (f64s each).
+    /// step count (u64), funnel flag (u32), left and right weights (f64s
+    /// each). Nothing derived: the weight norms are recomputed on restore.
     fn serialize(&self, out: &mut Vec<u8>) {
         let mut w = Writer(out);
         w.put_u32(STATE_VERSION);
@@ -242,8 +248,6 @@ impl Model for GannController {
         w.put_f64(s.start_time);
         w.put_u64(s.steps);
         w.put_u32(s.outside_funnel.into());
-        let n2 = [s.weight_norm_sq[0].as_slice(), s.weight_norm_sq[1].as_slice()].concat();
-        w.put_f64s(&n2);
         w.put_f64s(c.weights(Arm::Left));
         w.put_f64s(c.weights(Arm::Right));
     }
@@ -281,20 +285,22 @@ impl Model for GannController {
             1 => true,
             x => return Err(bad(format!("funnel flag {x}"))),
         };
-        let n2 = r.get_f64s()?;
         let wl = r.get_f64s()?;
         let wr = r.get_f64s()?;
         r.finish()?;
-        if n2.len() != 6 {
-            return Err(bad(format!("{} weight norms, expected 6", n2.len())));
-        }
         params.validate().map_err(|e| bad(e.to_string()))?;
         let n = gann::Rbf::new(&params.nn).weight_len();
         if wl.len() != n || wr.len() != n {
             return Err(bad(format!("weight matrices of {} and {} entries, expected {n}", wl.len(), wr.len())));
         }
-        if !(start_time.is_finite() && n2.iter().chain(&wl).chain(&wr).all(|x| x.is_finite())) {
+        if !(start_time.is_finite() && wl.iter().chain(&wr).all(|x| x.is_finite())) {
             return Err(bad("non-finite numbers".into()));
+        }
+        for (arm, w) in [("left", &wl), ("right", &wr)] {
+            let norm = gann::column_norm_sq(w).map(f64::sqrt);
+            if let Some(j) = (0..3).find(|&j| !(norm[j] < gann::controller::NN_BOUND)) {
+                return Err(bad(format!("the {arm} weight column {} has norm {:e}, beyond {:e}", j + 1, norm[j], gann::controller::NN_BOUND)));
+            }
         }
         // Everything is valid. Reuse the current controller when it was built
         // with the same parameters (no allocation).
@@ -307,7 +313,7 @@ impl Model for GannController {
             start_time,
             steps,
             outside_funnel: outside,
-            weight_norm_sq: [Vector3::new(n2[0], n2[1], n2[2]), Vector3::new(n2[3], n2[4], n2[5])],
+            weight_norm_sq: [Vector3::zeros(); 2], // recomputed by `restore`
         };
         c.restore(state, |l, r| {
             l.copy_from_slice(&wl);
@@ -315,6 +321,15 @@ impl Model for GannController {
         });
         self.controller = Some(c);
         Ok(())
+    }
+
+    /// The outputs `*.weight_norm` from the restored weights.
+    fn refresh_outputs(&self, values: &mut [f64]) {
+        if let Some(c) = &self.controller {
+            for arm in Arm::BOTH {
+                put3(values, layout().weight_norm[arm.index()], &c.weight_norm(arm));
+            }
+        }
     }
 }
 

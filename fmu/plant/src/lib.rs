@@ -7,7 +7,7 @@
 
 mod params;
 
-pub use params::{ParamError, PlantParams};
+pub use params::{range, ParamError, PlantParams};
 
 use kinematics::{baxter_left, baxter_right, cross, perp, rot, wrap_angle, ChainState, IkError, PlanarArm};
 use nalgebra::{SVector, Vector2, Vector3};

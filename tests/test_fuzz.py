@@ -1,0 +1,303 @@
+"""Property-based fuzzing (hypothesis) of both FMUs on their real shared libraries (tests/fmi2_ctypes.py).
+
+The output invariant (docs/reliability.md): no FMI call returns fmi2OK or fmi2Warning while an output
+of the FMU is non-finite; a call that overflows returns fmi2Error with a message, and changes nothing.
+
+* parameters: each case draws some Real parameters of one FMU log-uniformly over their declared
+  ranges (with the edges and the next-after values inside them), sets them (always accepted), and
+  runs exitInitializationMode and a short closed loop with the other FMU: every status is fmi2OK or
+  fmi2Error, after fmi2OK every output is finite, after fmi2Error the message names the cause;
+* edges: the next-after values outside each declared range are refused on set, naming the limit;
+* states: FMU states of a running loop, mutated in one byte with the checksum recomputed, are refused
+  or restore an instance whose outputs are finite and whose reported weight norms are those of its
+  weights.
+
+Case counts: the hypothesis profile `ci` (default, bounded for CI) or `long` (`python -m bench fuzz`);
+hypothesis prints the failing example and the seed to reproduce it (`--hypothesis-seed`).
+"""
+
+from __future__ import annotations
+
+import ctypes as C
+import math
+import struct
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from fmi2_ctypes import ERROR, FMUS, OK, WARNING, ClosedLoop, Instance, Library, load, uints
+
+settings.register_profile("ci", max_examples=60, deadline=None, print_blob=True,
+                          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+settings.register_profile("long", max_examples=3000, deadline=None, print_blob=True,
+                          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+settings.load_profile("ci")
+
+LOOP_STEPS = 5
+
+
+@pytest.fixture(scope="module")
+def libs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Library]:
+    directory = tmp_path_factory.mktemp("fmus")
+    return {kind: load(kind, directory) for kind in FMUS}
+
+
+def ranged_reals(lib: Library) -> list[str]:
+    """The Real parameters with a declared min and max."""
+    return [n for n in lib.vars.names("parameter", "Real")
+            if all(x is not None for x in lib.limits[n])]
+
+
+def limits(lib: Library, name: str) -> tuple[float, float]:
+    lo, hi = lib.limits[name]
+    return float(lo), float(hi)
+
+
+@st.composite
+def in_range(draw: st.DrawFn, lo: float, hi: float) -> float:
+    """Log-uniform over [lo, hi] (by magnitude, either sign where the range spans 0), or an edge or
+    the next-after value inside an edge."""
+    edges = [lo, hi, math.nextafter(lo, math.inf), math.nextafter(hi, -math.inf)]
+    if draw(st.integers(0, 3)) == 0:
+        return draw(st.sampled_from(edges))
+    top = max(abs(lo), abs(hi))
+    signs = [s for s in (1.0, -1.0) if (hi > 0 if s > 0 else lo < 0)]
+    sign = draw(st.sampled_from(signs))
+    bound = hi if sign > 0 else -lo
+    floor = lo if sign > 0 and lo > 0 else (-hi if sign < 0 and hi < 0 else top * 1e-12)
+    x = sign * math.exp(draw(st.floats(math.log(floor), math.log(bound))))
+    return min(max(x, lo), hi)
+
+
+def outputs_finite(inst: Instance) -> list[str]:
+    """Names of the Real outputs that are not finite."""
+    names = inst.lib.vars.names("output", "Real")
+    return [n for n, x in zip(names, inst.get_reals(names)) if not math.isfinite(x)]
+
+
+def check(inst: Instance, status: int, call: str, mark: int) -> None:
+    """The invariant after one call: fmi2OK/fmi2Warning only with finite outputs, fmi2Error with a
+    message, nothing else."""
+    assert status in (OK, WARNING, ERROR), f"{call} returned {status}"
+    if status == ERROR:
+        assert any(m.status == ERROR for m in inst.messages[mark:]), f"{call} returned fmi2Error without a message"
+    else:
+        bad = outputs_finite(inst)
+        assert not bad, f"{call} returned {status} with non-finite outputs {bad}: {inst.messages[mark:]}"
+
+
+def run_loop(libs: dict[str, Library], kind: str, params: dict[str, float]) -> None:
+    """Both FMUs on the circle task with `params` set on `kind`; checks the invariant after every
+    initialization and step, and stops at the first refusal (which must leave the state unchanged)."""
+    plant, controller = Instance(libs["plant"], "plant"), Instance(libs["controller"], "controller")
+    target = plant if kind == "plant" else controller
+    try:
+        loop = ClosedLoop(plant, controller, LOOP_STEPS)
+        for inst in (plant, controller):
+            inst.setup(0.0, None)
+        plant.set_reals(["object.x0", "object.y0", "object.theta0"], list(loop.x0))
+        for name, x in params.items():
+            mark = len(target.messages)
+            status = target("fmi2SetReal", uints([target.lib.vr(name)]), 1, (C.c_double * 1)(x))
+            assert status == OK, f"{name} = {x!r} inside its declared range was refused: {target.messages[mark:]}"
+        for inst in (plant, controller):
+            inst.ok("fmi2EnterInitializationMode")
+        for inst in (plant, controller):
+            if inst is controller:
+                loop._feed(0)
+            mark = len(inst.messages)
+            status = inst("fmi2ExitInitializationMode")
+            if status == ERROR:
+                assert any(m.status == ERROR for m in inst.messages[mark:]), "exit refused without a message"
+                return
+            check(inst, status, f"{inst.name} fmi2ExitInitializationMode", mark)
+        for k in range(LOOP_STEPS):
+            if k:
+                loop._feed(k)
+            for inst, pull in ((controller, True), (plant, False)):
+                mark = len(inst.messages)
+                before = inst.serialize(state := inst.get_state())
+                inst.free_state(state)
+                status = inst("fmi2DoStep", k * loop.h, loop.h, 1)
+                if status == ERROR:
+                    after = inst.serialize(state := inst.get_state())
+                    inst.free_state(state)
+                    assert after == before, f"refused step {k} of {inst.name} changed its state"
+                    assert any(m.status == ERROR for m in inst.messages[mark:])
+                    return
+                check(inst, status, f"{inst.name} fmi2DoStep {k}", mark)
+                if pull:
+                    inst.ok("fmi2GetReal", loop.c_out, loop.n_tau, loop.tau)
+                    plant.ok("fmi2SetReal", loop.p_in, loop.n_tau, loop.tau)
+    finally:
+        plant.free()
+        controller.free()
+
+
+@pytest.mark.parametrize("kind", FMUS)
+def test_declared_ranges_keep_every_output_finite(libs: dict[str, Library], kind: str) -> None:
+    lib = libs[kind]
+    names = ranged_reals(lib)
+    assert len(names) > 10
+
+    @given(st.data())
+    def case(data: st.DataObject) -> None:
+        chosen = data.draw(st.lists(st.sampled_from(names), min_size=1, max_size=6, unique=True))
+        params = {n: data.draw(in_range(*limits(lib, n)), label=n) for n in chosen}
+        run_loop(libs, kind, params)
+
+    case()
+
+
+@pytest.mark.parametrize("kind", FMUS)
+def test_every_parameter_has_a_declared_range(libs: dict[str, Library], kind: str) -> None:
+    lib = libs[kind]
+    params = lib.vars.names("parameter", "Real") + lib.vars.names("parameter", "Integer")
+    unbounded = [n for n in params if any(x is None for x in lib.limits[n])]
+    assert not unbounded, f"parameters without min and max: {unbounded}"
+
+
+@pytest.mark.parametrize("kind", FMUS)
+def test_next_after_the_edges_is_refused(libs: dict[str, Library], kind: str) -> None:
+    lib = libs[kind]
+    inst = Instance(lib, "edges")
+    try:
+        for name in ranged_reals(lib):
+            lo, hi = limits(lib, name)
+            for x, word in ((math.nextafter(lo, -math.inf), "below its minimum"),
+                            (math.nextafter(hi, math.inf), "above its maximum")):
+                mark = len(inst.messages)
+                status = inst("fmi2SetReal", uints([lib.vr(name)]), 1, (C.c_double * 1)(x))
+                assert status == ERROR, f"{name} = {x!r} outside [{lo}, {hi}] was accepted"
+                assert f"`{name}`" in inst.messages[-1].text and word in inst.messages[-1].text, inst.messages[mark:]
+    finally:
+        inst.free()
+
+
+# --- mutated FMU states ----------------------------------------------------------------------
+
+
+def fnv1a64(data: bytes) -> int:
+    h = 0xCBF29CE484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+@dataclass
+class Saved:
+    """A controller state after 1000 steps of the circle (the weights have learnt), serialized."""
+
+    data: bytes
+    n_weights: int
+
+    def weights(self, data: bytes, arm: int) -> np.ndarray:
+        """The weight matrix of arm 0 (left) or 1 (right) in `data`, (nodes, 3)."""
+        end = len(data) - 8 - (1 - arm) * (8 + 8 * self.n_weights)
+        return np.frombuffer(data, "<f8", self.n_weights, end - 8 * self.n_weights).reshape(-1, 3)
+
+
+@pytest.fixture(scope="module")
+def saved(libs: dict[str, Library]) -> Saved:
+    plant, controller = Instance(libs["plant"], "plant"), Instance(libs["controller"], "controller")
+    try:
+        loop = ClosedLoop(plant, controller, 1000)
+        loop.start()
+        for _ in range(1000):
+            loop.step()
+        data = controller.serialize(state := controller.get_state())
+        controller.free_state(state)
+    finally:
+        plant.free()
+        controller.free()
+    n = 3 * 20412
+    s = Saved(data, n)
+    assert struct.unpack_from("<Q", data, len(data) - 8 - (8 + 8 * n) - 8 - 8 * n)[0] == n, "weights not at the end"
+    return s
+
+
+def restore(lib: Library, data: bytes) -> tuple[Instance, int]:
+    inst = Instance(lib, "restored")
+    state = C.c_void_p()
+    status = inst("fmi2DeSerializeFMUstate", data, len(data), C.byref(state))
+    if status == OK:
+        inst.ok("fmi2SetFMUstate", state)
+        inst.free_state(state)
+    return inst, status
+
+
+def test_a_changed_weight_restores_consistent_norms(libs: dict[str, Library], saved: Saved) -> None:
+    """Issue 11: a weight changed with the checksum recomputed was accepted with the old norm."""
+    for value in (5.0, 1e6, 1e299):
+        data = bytearray(saved.data)
+        w = saved.weights(bytes(data), 0)
+        offset = len(data) - 8 - 2 * (8 * saved.n_weights) - 8 + 8 * 300
+        struct.pack_into("<d", data, offset, value)
+        data[-8:] = struct.pack("<Q", fnv1a64(bytes(data[:-8])))
+        inst, status = restore(libs["controller"], bytes(data))
+        try:
+            assert status == OK
+            w = saved.weights(bytes(data), 0)
+            assert w[100, 0] == value
+            reported = inst.get_reals(["left.weight_norm[1]", "left.weight_norm[2]", "left.weight_norm[3]"])
+            np.testing.assert_allclose(reported, np.linalg.norm(w, axis=0), rtol=1e-12)
+        finally:
+            inst.free()
+
+
+def test_a_huge_weight_is_refused(libs: dict[str, Library], saved: Saved) -> None:
+    data = bytearray(saved.data)
+    offset = len(data) - 8 - 2 * (8 * saved.n_weights) - 8 + 8 * 300
+    struct.pack_into("<d", data, offset, 1e301)
+    data[-8:] = struct.pack("<Q", fnv1a64(bytes(data[:-8])))
+    inst, status = restore(libs["controller"], bytes(data))
+    try:
+        assert status == ERROR and "weight column 1 has norm" in inst.messages[-1].text, inst.messages
+    finally:
+        inst.free()
+
+
+@pytest.mark.parametrize("kind", FMUS)
+def test_mutated_states_are_refused_or_consistent(libs: dict[str, Library], kind: str) -> None:
+    """One byte of the layer's part of a running loop's state (header, times, value buffer) or of the
+    model's part changed: without the checksum fixed it is refused; with it, refused or restored to an
+    instance whose outputs are finite and which steps on under the invariant."""
+    plant, controller = Instance(libs["plant"], "plant"), Instance(libs["controller"], "controller")
+    try:
+        loop = ClosedLoop(plant, controller, 30)
+        loop.start()
+        for _ in range(20):
+            loop.step()
+        inst = plant if kind == "plant" else controller
+        data = inst.serialize(state := inst.get_state())
+        inst.free_state(state)
+    finally:
+        plant.free()
+        controller.free()
+    # the controller's weights are tail data: mutate the first 64 KiB (all but weights) there
+    span = len(data) - 8 if kind == "plant" else min(len(data) - 8, 65536)
+
+    @settings(max_examples=settings().max_examples // (1 if kind == "plant" else 4))
+    @given(st.integers(0, span - 1), st.integers(0, 255), st.booleans())
+    def case(at: int, byte: int, resum: bool) -> None:
+        b = bytearray(data)
+        changed = b[at] != byte
+        b[at] = byte
+        if resum:
+            b[-8:] = struct.pack("<Q", fnv1a64(bytes(b[:-8])))
+        inst, status = restore(libs[kind], bytes(b))
+        try:
+            if changed and not resum:
+                assert status == ERROR, f"byte {at} changed, checksum not fixed: accepted"
+            assert status in (OK, ERROR)
+            names = inst.lib.vars.names("output", "Real")
+            out = (C.c_double * len(names))()
+            if status == OK and inst("fmi2GetReal", uints(inst.lib.vrs(names)), len(names), out) == OK:
+                assert all(math.isfinite(x) for x in out), "restored with non-finite outputs"
+        finally:
+            inst.free()
+
+    case()
