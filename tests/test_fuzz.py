@@ -231,7 +231,7 @@ def restore(lib: Library, data: bytes) -> tuple[Instance, int]:
 
 def test_a_changed_weight_restores_consistent_norms(libs: dict[str, Library], saved: Saved) -> None:
     """Issue 11: a weight changed with the checksum recomputed was accepted with the old norm."""
-    for value in (5.0, 1e6, 1e299):
+    for value in (5.0, 1e6, 1e149):
         data = bytearray(saved.data)
         w = saved.weights(bytes(data), 0)
         offset = len(data) - 8 - 2 * (8 * saved.n_weights) - 8 + 8 * 300
@@ -239,7 +239,7 @@ def test_a_changed_weight_restores_consistent_norms(libs: dict[str, Library], sa
         data[-8:] = struct.pack("<Q", fnv1a64(bytes(data[:-8])))
         inst, status = restore(libs["controller"], bytes(data))
         try:
-            assert status == OK
+            assert status == OK, inst.messages
             w = saved.weights(bytes(data), 0)
             assert w[100, 0] == value
             reported = inst.get_reals(["left.weight_norm[1]", "left.weight_norm[2]", "left.weight_norm[3]"])
@@ -251,7 +251,7 @@ def test_a_changed_weight_restores_consistent_norms(libs: dict[str, Library], sa
 def test_a_huge_weight_is_refused(libs: dict[str, Library], saved: Saved) -> None:
     data = bytearray(saved.data)
     offset = len(data) - 8 - 2 * (8 * saved.n_weights) - 8 + 8 * 300
-    struct.pack_into("<d", data, offset, 1e301)
+    struct.pack_into("<d", data, offset, 1e151)
     data[-8:] = struct.pack("<Q", fnv1a64(bytes(data[:-8])))
     inst, status = restore(libs["controller"], bytes(data))
     try:

@@ -486,9 +486,10 @@ fn empty_arm() -> ArmOutputs {
     }
 }
 
-/// Bound on `‖Ŵ_ij‖ ‖S_i‖` below which the NN pass cannot overflow (the sums
-/// of the pass stay below it; f64 reaches 1.8e308).
-pub const NN_BOUND: f64 = 1e300;
+/// Bound on `‖Ŵ_ij‖` and `‖Ŵ_ij‖ ‖S_i‖` below which the NN pass and the
+/// squared norms `‖Ŵ_ij‖²` (outputs `*.weight_norm`) cannot overflow (f64
+/// reaches 1.8e308).
+pub const NN_BOUND: f64 = 1e150;
 
 /// Squared column norms of a flat node-major weight matrix.
 pub fn column_norm_sq(w: &[f64]) -> Vector3<f64> {
