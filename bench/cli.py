@@ -1,4 +1,4 @@
-"""`python -m bench <command>`: package, circle, global, steps, timing, oracle-ratio, container, soak, vartable."""
+"""`python -m bench <command>`: package, circle, global, steps, timing, oracle-ratio, container, soak, fuzz, vartable."""
 
 from __future__ import annotations
 
@@ -144,12 +144,19 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--step", type=float, default=1e-3, help="communication step (s)")
     p.add_argument("--every", type=int, default=10, help="record every n-th communication point")
     p.add_argument("--block", type=float, default=600.0, help="statistics block (s)")
+    p = sub.add_parser("fuzz", help="long run of the fuzz tests (layer call sequences, both FMUs, negative control)")
+    p.add_argument("--cases", type=int, default=100_000, help="call-sequence cases of the layer fuzz")
+    p.add_argument("--seed", type=int, default=None, help="fixed seed (default: drawn, printed on failure)")
     p = sub.add_parser("vartable", help="write docs/variables.md from the model descriptions")
     p.add_argument("--out", type=Path, default=None, help="output file (default: docs/variables.md)")
 
     args = parser.parse_args(argv)
     if args.command == "package":
         package.main()
+    elif args.command == "fuzz":
+        from . import fuzz
+
+        raise SystemExit(0 if fuzz.main(args.cases, args.seed) else 1)
     elif args.command == "oracle-ratio":
         from . import oracle_ratio
 

@@ -3,10 +3,18 @@
 from __future__ import annotations
 
 import pytest
+from hypothesis import HealthCheck, settings
 
 from bench.master import Result, run
 from bench.package import FMU_DIR
 from bench.scenarios import MODES, circle, global_stability
+
+
+# tests/test_fuzz.py: bounded for CI, or long (`python -m bench fuzz`, --hypothesis-profile=long)
+for _name, _examples in (("ci", 60), ("long", 3000)):
+    settings.register_profile(_name, max_examples=_examples, deadline=None, print_blob=True,
+                              suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+settings.load_profile("ci")
 
 
 def _require_fmus() -> None:

@@ -12,7 +12,8 @@ of the FMU is non-finite; a call that overflows returns fmi2Error with a message
   or restore an instance whose outputs are finite and whose reported weight norms are those of its
   weights.
 
-Case counts: the hypothesis profile `ci` (default, bounded for CI) or `long` (`python -m bench fuzz`);
+Case counts: the hypothesis profile `ci` (default, bounded for CI) or `long` (`python -m bench fuzz`),
+both registered in conftest.py;
 hypothesis prints the failing example and the seed to reproduce it (`--hypothesis-seed`).
 """
 
@@ -25,16 +26,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fmi2_ctypes import ERROR, FMUS, OK, WARNING, ClosedLoop, Instance, Library, load, uints
-
-settings.register_profile("ci", max_examples=60, deadline=None, print_blob=True,
-                          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
-settings.register_profile("long", max_examples=3000, deadline=None, print_blob=True,
-                          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
-settings.load_profile("ci")
 
 LOOP_STEPS = 5
 

@@ -709,7 +709,6 @@ pub unsafe fn do_step<M: Model>(
     unsafe {
         call::<M>(c, "fmi2DoStep", STEP, args, |inst| {
             guards::boolean_arg("noSetFMUStatePriorToCurrentPoint", no_set_prior_state)?;
-            guards::step_size(t, h)?;
             let run = &mut inst.run;
             if !(t.is_finite() && (t - run.time).abs() <= guards::time_tolerance(t)) {
                 return Err(format!(
@@ -717,6 +716,7 @@ pub unsafe fn do_step<M: Model>(
                     run.time
                 ));
             }
+            guards::step_size(t, h)?;
             if let Some(stop) = run
                 .stop_time
                 .filter(|&stop| t + h > stop + guards::time_tolerance(stop))
