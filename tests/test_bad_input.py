@@ -442,7 +442,7 @@ def fmt(x: float, type_: str) -> str:
 
 
 def exit_initialization_cases(kind: str) -> Iterator[Case]:
-    """Parameters the layer accepts but exitInitializationMode refuses; the instance stays in
+    """Parameter combinations the layer accepts but exitInitializationMode refuses; the instance stays in
     initializationMode, the parameters are put back and the next exit succeeds."""
     if kind == "controller":
         checks = [({f"rho_inf[{k}]": v}, (f"rho_inf[{k}] = {fmt(v, 'Real')}", f"< rho0[{k}] = {fmt(r0, 'Real')}"))
@@ -453,20 +453,11 @@ def exit_initialization_cases(kind: str) -> Iterator[Case]:
             ({"switch.d2_scale": 0.5}, ("switch.d1_scale = 1", "< switch.d2_scale = 0.5")),
             ({"nn.q_min[2]": 3.0}, ("nn.q_min[2] = 3", "< nn.q_max[2] = 2.61")),
             ({"nn.q_max[3]": -2.0}, ("nn.q_min[3] = -1.57", "< nn.q_max[3] = -2")),
-            ({"xi_max": 1.0}, ("xi_max = 1", "open interval (0, 1)")),
-            ({"xi_max": 0.0}, ("xi_max = 0", "open interval (0, 1)")),
             ({"kin.left.link2[1]": 0.0, "kin.left.link2[2]": 0.0}, ("kin.left.link2", "non-zero vector")),
             ({"kin.right.link1[1]": 0.0, "kin.right.link1[2]": 0.0}, ("kin.right.link1", "non-zero vector")),
         ]
-        checks += [({p: 0.0}, (f"parameter {p} = 0 is invalid", "> 0"))
-                   for p in ("K1[1]", "left.K2[3]", "right.K2[1]", "rho0[3]", "rho_inf[1]", "a[2]", "beta1[1]",
-                             "beta2[3]", "k_a", "left.Theta", "right.gamma", "varpi", "nn.v_max", "nn.width_scale",
-                             "switch.d1_scale", "fU.c0[2]", "tau_max[3]")]
-    else:
-        checks = [({p: 0.0}, (f"parameter {p} = 0 is invalid", "positive"))
-                  for p in ("object.mass", "object.inertia", "grasp.k_lin", "grasp.k_rot", "friction.v_coulomb",
-                            "tau_max[2]")]
-        checks += [({"object.x0": 1.6}, ("object.x0, object.y0, object.theta0) = (1.6, 0.2, 0.2)", "not reachable")),
+    else:  # single values outside the declared ranges are refused on set (parameter-*-below-min)
+        checks = [({"object.x0": 1.6}, ("object.x0, object.y0, object.theta0) = (1.6, 0.2, 0.2)", "not reachable")),
                    ({"object.y0": -1.5}, ("(0.55, -1.5, 0.2)", "not reachable"))]
     for values, text in checks:
         names = list(values)
@@ -569,10 +560,10 @@ def divergence_cases(kind: str) -> Iterator[Case]:
     """Legal values whose step cannot be computed: fmi2Error (not fmi2Fatal) and nothing changes."""
     if kind == "plant":
         def stiff(i: Instance, _) -> int:  # RK4 at h_internal = 0.25 ms is unstable for this grasp
-            i.set_reals(["grasp.k_lin"], [1e8])
+            i.set_reals(["grasp.k_lin", "object.mass"], [1e6, 1e-3])
             set_inputs(i, dict(zip(VARS[kind].names("input"), TAU)))
             i.ok("fmi2ExitInitializationMode")
-            for _ in range(10):  # grows for a step or two, then overflows
+            for _ in range(200):  # grows for some steps, then overflows
                 before = i.outputs()
                 status = i("fmi2DoStep", i.time, H, 1)
                 if status != OK:
@@ -745,7 +736,7 @@ def test_reset_then_new_run_equals_fresh_instance(kind: str, state: str, libs: d
         used.set_reals([r["real_par"]], [r["other"]])
         if state == "failed-initialization":
             used.ok("fmi2EnterInitializationMode")
-            used.set_reals([{"plant": "object.mass", "controller": "xi_max"}[kind]], [0.0])
+            used.set_reals(*{"plant": (["object.x0"], [1.6]), "controller": (["rho_inf[1]"], [0.3])}[kind])
             assert used("fmi2ExitInitializationMode") == ERROR
         elif state != "instantiated":
             used.ok("fmi2EnterInitializationMode")

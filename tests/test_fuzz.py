@@ -9,8 +9,8 @@ of the FMU is non-finite; a call that overflows returns fmi2Error with a message
   fmi2Error, after fmi2OK every output is finite, after fmi2Error the message names the cause;
 * edges: the next-after values outside each declared range are refused on set, naming the limit;
 * states: FMU states of a running loop, mutated in one byte with the checksum recomputed, are refused
-  or restore an instance whose outputs are finite and whose reported weight norms are those of its
-  weights.
+  or restore an instance whose outputs are finite; a changed weight whose running norm no longer
+  agrees is refused.
 
 Case counts: the hypothesis profile `ci` (default, bounded for CI) or `long` (`python -m bench fuzz`),
 both registered in conftest.py;
@@ -224,31 +224,36 @@ def restore(lib: Library, data: bytes) -> tuple[Instance, int]:
     return inst, status
 
 
-def test_a_changed_weight_restores_consistent_norms(libs: dict[str, Library], saved: Saved) -> None:
-    """Issue 11: a weight changed with the checksum recomputed was accepted with the old norm."""
-    for value in (5.0, 1e6, 1e149):
-        data = bytearray(saved.data)
-        w = saved.weights(bytes(data), 0)
-        offset = len(data) - 8 - 2 * (8 * saved.n_weights) - 8 + 8 * 300
-        struct.pack_into("<d", data, offset, value)
-        data[-8:] = struct.pack("<Q", fnv1a64(bytes(data[:-8])))
-        inst, status = restore(libs["controller"], bytes(data))
+def changed_weight(saved: Saved, value: float) -> bytes:
+    """`saved` with left weight (node 100, column 1) set to `value` and the checksum recomputed."""
+    data = bytearray(saved.data)
+    struct.pack_into("<d", data, len(data) - 16 - 16 * saved.n_weights + 8 * 300, value)
+    data[-8:] = struct.pack("<Q", fnv1a64(bytes(data[:-8])))
+    assert saved.weights(bytes(data), 0)[100, 0] == value
+    return bytes(data)
+
+
+def test_a_changed_weight_is_refused_or_restores_consistent_norms(libs: dict[str, Library], saved: Saved) -> None:
+    """Issue 11: a weight changed with the checksum recomputed was accepted with the old norm. Now the
+    running norm must agree with the weights (GannController::NORM_AGREEMENT, 1e-6 relative), and the
+    reported weight norms are those of the weights."""
+    w = saved.weights(saved.data, 0)
+    for value, accepted in ((5.0, False), (1e6, False), (w[100, 0] * (1 + 1e-9), True)):
+        inst, status = restore(libs["controller"], changed_weight(saved, value))
         try:
+            if not accepted:
+                assert status == ERROR and "disagrees with the norm" in inst.messages[-1].text, inst.messages
+                continue
             assert status == OK, inst.messages
-            w = saved.weights(bytes(data), 0)
-            assert w[100, 0] == value
             reported = inst.get_reals(["left.weight_norm[1]", "left.weight_norm[2]", "left.weight_norm[3]"])
-            np.testing.assert_allclose(reported, np.linalg.norm(w, axis=0), rtol=1e-12)
+            w = saved.weights(changed_weight(saved, value), 0)
+            np.testing.assert_allclose(reported, np.linalg.norm(w, axis=0), rtol=1e-6)
         finally:
             inst.free()
 
 
 def test_a_huge_weight_is_refused(libs: dict[str, Library], saved: Saved) -> None:
-    data = bytearray(saved.data)
-    offset = len(data) - 8 - 2 * (8 * saved.n_weights) - 8 + 8 * 300
-    struct.pack_into("<d", data, offset, 1e151)
-    data[-8:] = struct.pack("<Q", fnv1a64(bytes(data[:-8])))
-    inst, status = restore(libs["controller"], bytes(data))
+    inst, status = restore(libs["controller"], changed_weight(saved, 1e151))
     try:
         assert status == ERROR and "weight column 1 has norm" in inst.messages[-1].text, inst.messages
     finally:

@@ -168,13 +168,11 @@ def test_negative_parameter_is_named(plant: Slave, name: str) -> None:
 
 
 @pytest.mark.parametrize("name", ["grasp.k_lin", "object.mass", "object.inertia"])
-def test_zero_parameter_fails_at_exit_initialization(plant: Slave, name: str) -> None:
+def test_zero_parameter_is_refused_on_set(plant: Slave, name: str) -> None:
     plant.setup_experiment(0.0, None)
-    plant.set_parameters({name: 0.0})
-    plant.enter_initialization_mode()
     with pytest.raises(FMUError) as err:
-        plant.exit_initialization_mode()
-    assert name in str(err.value) and "positive" in str(err.value)
+        plant.set_parameters({name: 0.0})
+    assert name in str(err.value) and "below its minimum" in str(err.value)
 
 
 def test_unreachable_initial_pose_is_reported(plant: Slave) -> None:

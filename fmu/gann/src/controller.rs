@@ -260,13 +260,12 @@ impl Controller {
 
     /// Restore a saved state: `fill` receives the left and right weight
     /// buffers (length [`Rbf::weight_len`]) to overwrite. The caller must
-    /// have validated its data first (this cannot fail). The weight norms are
-    /// derived: they are recomputed from the weights, `state.weight_norm_sq`
-    /// is ignored.
+    /// have validated its data first (this cannot fail), including that
+    /// `state.weight_norm_sq` agrees with the weights.
     pub fn restore(&mut self, state: DynamicState, fill: impl FnOnce(&mut [f64], &mut [f64])) {
         let [l, r] = &mut self.weights;
         fill(&mut l[..], &mut r[..]);
-        self.state = DynamicState { weight_norm_sq: [column_norm_sq(l), column_norm_sq(r)], ..state };
+        self.state = state;
     }
 
     /// Column norms `‖Ŵ_ij‖` of arm `i`.

@@ -20,11 +20,13 @@
 //! * Outside the funnel the outputs stay finite, `outside_funnel` is true,
 //!   and one warning (`logWarning`) is logged per exit; returning inside is
 //!   logged as `logInfo`.
-//! * The FMU state holds the primary state only: the parameters the
-//!   controller was built with, the step count, the funnel flag and both
-//!   weight matrices (`fmi2::bytes`); the weight norms (and the outputs
-//!   `*.weight_norm`) are recomputed from the weights on restore. A state is
-//!   validated completely before anything changes.
+//! * The FMU state holds the parameters the controller was built with, the
+//!   step count, the funnel flag, the running weight norms and both weight
+//!   matrices (`fmi2::bytes`). The running norms are kept (a recomputed norm
+//!   differs from the running one in the last bits, and a restored run must
+//!   replay bit-identically) but must agree with the norms of the weights
+//!   ([`NORM_AGREEMENT`]); the outputs `*.weight_norm` are rewritten from
+//!   them. A state is validated completely before anything changes.
 
 #![allow(non_snake_case)] // the library is named after the FMU's modelIdentifier
 
@@ -47,7 +49,12 @@ pub struct GannController {
 }
 
 /// Version of the model part of the serialized FMU state.
-const STATE_VERSION: u32 = 2;
+const STATE_VERSION: u32 = 1;
+
+/// Largest relative difference between a restored running weight norm and
+/// the norm of the restored weights (the running update (34) accumulates
+/// about 1e-16 per step; a soak hour stays below 1e-12).
+pub const NORM_AGREEMENT: f64 = 1e-6;
 
 fn vec3(values: &[f64], first: usize) -> Vector3<f64> {
     Vector3::new(values[first], values[first + 1], values[first + 2])
@@ -230,8 +237,8 @@ impl Model for GannController {
 
     /// Layout: version (u32), has-controller flag (u32); then, with a
     /// controller: the parameter values (f64s, table order), start time,
-    /// step count (u64), funnel flag (u32), left and right weights (f64s
-    /// each). Nothing derived: the weight norms are recomputed on restore.
+    /// step count (u64), funnel flag (u32), squared running weight norms
+    /// (f64s, 6), left and right weights (f64s each).
     fn serialize(&self, out: &mut Vec<u8>) {
         let mut w = Writer(out);
         w.put_u32(STATE_VERSION);
@@ -248,6 +255,8 @@ impl Model for GannController {
         w.put_f64(s.start_time);
         w.put_u64(s.steps);
         w.put_u32(s.outside_funnel.into());
+        let n2 = [s.weight_norm_sq[0].as_slice(), s.weight_norm_sq[1].as_slice()].concat();
+        w.put_f64s(&n2);
         w.put_f64s(c.weights(Arm::Left));
         w.put_f64s(c.weights(Arm::Right));
     }
@@ -285,21 +294,35 @@ impl Model for GannController {
             1 => true,
             x => return Err(bad(format!("funnel flag {x}"))),
         };
+        let n2 = r.get_f64s()?;
         let wl = r.get_f64s()?;
         let wr = r.get_f64s()?;
         r.finish()?;
+        if n2.len() != 6 {
+            return Err(bad(format!("{} weight norms, expected 6", n2.len())));
+        }
         params.validate().map_err(|e| bad(e.to_string()))?;
         let n = gann::Rbf::new(&params.nn).weight_len();
         if wl.len() != n || wr.len() != n {
             return Err(bad(format!("weight matrices of {} and {} entries, expected {n}", wl.len(), wr.len())));
         }
-        if !(start_time.is_finite() && wl.iter().chain(&wr).all(|x| x.is_finite())) {
+        if !(start_time.is_finite() && n2.iter().chain(&wl).chain(&wr).all(|x| x.is_finite())) {
             return Err(bad("non-finite numbers".into()));
         }
-        for (arm, w) in [("left", &wl), ("right", &wr)] {
+        for (i, (arm, w)) in [("left", &wl), ("right", &wr)].into_iter().enumerate() {
             let norm = gann::column_norm_sq(w).map(f64::sqrt);
-            if let Some(j) = (0..3).find(|&j| !(norm[j] < gann::controller::NN_BOUND)) {
-                return Err(bad(format!("the {arm} weight column {} has norm {:e}, beyond {:e}", j + 1, norm[j], gann::controller::NN_BOUND)));
+            for j in 0..3 {
+                if !(norm[j] < gann::controller::NN_BOUND) {
+                    return Err(bad(format!("the {arm} weight column {} has norm {:e}, beyond {:e}", j + 1, norm[j], gann::controller::NN_BOUND)));
+                }
+                let running = n2[3 * i + j].max(0.0).sqrt();
+                if !((running - norm[j]).abs() <= NORM_AGREEMENT * norm[j].max(running)) {
+                    return Err(bad(format!(
+                        "the running norm {running:e} of the {arm} weight column {} disagrees with the norm {:e} of its weights",
+                        j + 1,
+                        norm[j]
+                    )));
+                }
             }
         }
         // Everything is valid. Reuse the current controller when it was built
@@ -313,7 +336,7 @@ impl Model for GannController {
             start_time,
             steps,
             outside_funnel: outside,
-            weight_norm_sq: [Vector3::zeros(); 2], // recomputed by `restore`
+            weight_norm_sq: [Vector3::new(n2[0], n2[1], n2[2]), Vector3::new(n2[3], n2[4], n2[5])],
         };
         c.restore(state, |l, r| {
             l.copy_from_slice(&wl);
@@ -323,7 +346,7 @@ impl Model for GannController {
         Ok(())
     }
 
-    /// The outputs `*.weight_norm` from the restored weights.
+    /// The outputs `*.weight_norm` from the restored (checked) norms.
     fn refresh_outputs(&self, values: &mut [f64]) {
         if let Some(c) = &self.controller {
             for arm in Arm::BOTH {
