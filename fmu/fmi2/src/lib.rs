@@ -23,14 +23,18 @@
 //! | initializationMode | SetDebugLogging, ExitInitializationMode, Get*, Set*, Reset, FMU state functions |
 //! | stepComplete | SetDebugLogging, DoStep, Terminate, Get*, Set* (inputs only), Get*Status, Reset, FMU state functions |
 //! | terminated | SetDebugLogging, Get*, Get*Status, Reset, FMU state functions |
+//! | error (a step left an output non-finite) | SetDebugLogging, Get*, Get*Status, Reset, FMU state functions but GetFMUstate |
 //! | fatal (after a panic) | only `fmi2FreeInstance` |
+//!
+//! The same table as data: `fmi2_state_machine.txt` (read by the fuzz tests).
 //!
 //! Parameters can be set in instantiated and initializationMode, inputs
 //! also in stepComplete, outputs never. A call that returns `fmi2Error`
 //! (bad argument, illegal call, a failed `Model::initialize` / `do_step` /
 //! `deserialize`) changes nothing, so the instance stays usable: the
-//! standard's `error` state is not entered (a conforming importer resets or
-//! frees it anyway). `stepFailed`, `stepInProgress` and `stepCanceled` need
+//! standard's `error` state is entered only when a model's `do_step`
+//! succeeds but leaves an output non-finite (docs/reliability.md: the layer's
+//! output guard; no call returns `fmi2OK` with a non-finite output). `stepFailed`, `stepInProgress` and `stepCanceled` need
 //! `fmi2Discard` / `fmi2Pending` from `fmi2DoStep`, which never happen. The
 //! unsupported functions (directional derivatives, input and output
 //! derivatives, `fmi2CancelStep`) return `fmi2Error` saying so.
@@ -53,8 +57,10 @@
 //!   Integer values always; Real inputs only for finiteness (they may leave
 //!   their nominal range). Relations between parameters are the model's to
 //!   check, with messages naming parameter and value.
-//! * `do_step` gets `t` (the current time, checked) and `h > 0`; `initialize`,
-//!   `do_step` and `deserialize` must be atomic: on `Err` nothing changed.
+//! * `do_step` gets `t` (the current time, checked) and `h` longer than the
+//!   time resolution at `t`; `initialize`, `do_step` and `deserialize` must be
+//!   atomic: on `Err` nothing changed. They must return `Err` rather than
+//!   leave an output non-finite (the layer checks: [`non_finite_output_message`]).
 //! * `serialize` / `deserialize` cover the model's internal state only; use
 //!   [`bytes::Writer`] / [`bytes::Reader`]. `deserialize` is also run on a
 //!   fresh `Model::new()` to validate bytes in `fmi2DeSerializeFMUstate`.
@@ -65,7 +71,8 @@
 //!
 //! `"FMI2RS"`, format version ([`FORMAT_VERSION`], u32), total length
 //! (u64), GUID (length-prefixed), machine state (u32), start time, stop time
-//! (u32 flag, f64), current time, the value buffer (length-prefixed f64s),
+//! (u32 flag, f64; 0 when undefined), current time, the value buffer
+//! (length-prefixed f64s; parameters within min/max, Booleans 0/1),
 //! the model's bytes (length-prefixed), then the FNV-1a 64 checksum of all
 //! that. Integers little-endian, `f64` bit-exact. Truncated, padded,
 //! corrupted, other-version or other-GUID bytes are refused.

@@ -443,3 +443,76 @@ fn logging_on_at_instantiation_enables_everything() {
         (fmi2OK, "initialized with T = 1, y = 0")
     );
 }
+
+// ---------------------------------------------------------------- issue 11: the smaller gaps
+
+#[test]
+fn a_defined_tolerance_must_be_finite_and_positive() {
+    let fmu = Fmu::new(false);
+    for tol in [f64::NAN, -1.0, 0.0, f64::INFINITY] {
+        let status = unsafe { fmi2SetupExperiment(fmu.c, fmi2True, tol, 0.0, fmi2False, 0.0) };
+        fmu.assert_error(status, &format!("tolerance = {tol:?} is defined but not a finite number > 0"));
+    }
+    let ignored = unsafe { fmi2SetupExperiment(fmu.c, fmi2False, f64::NAN, 0.0, fmi2False, 0.0) };
+    assert_eq!(ignored, OK, "an undefined tolerance is not looked at");
+    assert_eq!(unsafe { fmi2SetupExperiment(fmu.c, fmi2True, 1e-6, 0.0, fmi2False, 0.0) }, OK);
+}
+
+#[test]
+fn booleans_other_than_true_and_false_are_refused() {
+    let fmu = Fmu::new(false);
+    for b in [2, -1, i32::MAX] {
+        fmu.assert_error(fmu.set_boolean(EXACT, b), &format!("`exact` (vr 4) = {b} is neither fmi2True (1) nor fmi2False (0)"));
+        let status = unsafe { fmi2SetupExperiment(fmu.c, b, 1e-6, 0.0, fmi2False, 0.0) };
+        fmu.assert_error(status, &format!("toleranceDefined = {b} is neither"));
+    }
+    let fmu = Fmu::started(None);
+    let status = unsafe { fmi2DoStep(fmu.c, 0.0, 0.1, 2) };
+    fmu.assert_error(status, "noSetFMUStatePriorToCurrentPoint = 2 is neither");
+    assert_eq!(fmu.time(), 0.0);
+}
+
+#[test]
+fn a_step_that_does_not_advance_time_is_refused() {
+    let fmu = Fmu::started(None);
+    assert_eq!(fmu.step(0.0, 0.005), OK);
+    let before = fmu.serialize(fmu.save());
+    for h in [5e-324, 1e-15, 1e-12, 1.001e-9] {
+        fmu.assert_error(fmu.step(0.005, h), "is not longer than the time resolution");
+    }
+    assert_eq!(fmu.serialize(fmu.save()), before, "refused steps changed nothing");
+    assert_eq!(fmu.step(0.005, 1.1e-9), OK, "just above the resolution");
+}
+
+#[test]
+fn an_unused_stop_time_must_be_zero() {
+    let fmu = Fmu::new(false);
+    let bytes = fmu.serialize(fmu.save());
+    // magic 6, version 4, length 8, GUID (8 + n), machine state 4, start time 8, stop flag 4
+    let at = 18 + 8 + Lag::GUID.len() + 4 + 8 + 4;
+    for bad in [f64::NAN, f64::INFINITY, 1.0] {
+        let mut b = bytes.clone();
+        b[at..at + 8].copy_from_slice(&bad.to_le_bytes());
+        let n = b.len() - 8;
+        let sum = fmi2::bytes::fnv1a64(&b[..n]);
+        b[n..].copy_from_slice(&sum.to_le_bytes());
+        let mut slot = null_mut();
+        fmu.assert_error(fmu.deserialize(&b, &mut slot), &format!("unused stop time holds {bad:?} instead of 0"));
+    }
+}
+
+#[test]
+fn a_step_with_a_non_finite_output_enters_state_error() {
+    // y0 and u so large that u - y overflows: the lag's Euler step writes y = inf
+    let fmu = Fmu::new(false);
+    assert_eq!(fmu.set_real(Y0, -f64::MAX), OK);
+    assert_eq!(fmu.set_real(U, f64::MAX), OK);
+    assert_eq!(fmu.setup(0.0, None), OK);
+    fmu.initialize();
+    fmu.assert_error(fmu.step(0.0, 0.1), "output `y` (vr 2) = inf is not finite");
+    assert!(fmu.last_error().contains("inputs of largest magnitude: `u` = 1.7976931348623157e308"), "{}", fmu.last_error());
+    assert_eq!(fmu.state(), "error");
+    assert_eq!(fmu.get_real(Y), -f64::MAX, "the outputs are those before the step");
+    assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
+    assert_eq!(fmu.state(), "instantiated");
+}
