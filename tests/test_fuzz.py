@@ -23,6 +23,7 @@ import ctypes as C
 import math
 import struct
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -297,6 +298,99 @@ def test_mutated_states_are_refused_or_consistent(libs: dict[str, Library], kind
             out = (C.c_double * len(names))()
             if status == OK and inst("fmi2GetReal", uints(inst.lib.vrs(names)), len(names), out) == OK:
                 assert all(math.isfinite(x) for x in out), "restored with non-finite outputs"
+        finally:
+            inst.free()
+
+    case()
+
+
+# --- random call sequences on the real FMUs --------------------------------------------------
+
+MACHINE_FILE = Path(__file__).resolve().parent.parent / "fmu" / "fmi2" / "fmi2_state_machine.txt"
+
+
+def machine() -> dict[str, dict[str, str]]:
+    """fmi2_state_machine.txt: function -> {state: state after fmi2OK}."""
+    table: dict[str, dict[str, str]] = {}
+    for line in MACHINE_FILE.read_text().splitlines():
+        if line.strip() and not line.startswith("#"):
+            name, *states = line.split()
+            table[name] = dict(s.split(">") if ">" in s else (s, s) for s in states)
+    return table
+
+
+EXTREMES = [math.nan, math.inf, -math.inf, 0.0, -0.0, 5e-324, 1e-300, 1e300, -1e308, 1.7976931348623157e308]
+reals = st.one_of(st.floats(-10, 10), st.sampled_from(EXTREMES), st.floats(allow_nan=True, allow_infinity=True))
+calls = st.one_of(
+    st.tuples(st.just("fmi2SetupExperiment"), st.sampled_from([0, 1, 2]), reals),
+    st.tuples(st.just("fmi2EnterInitializationMode")),
+    st.tuples(st.just("fmi2ExitInitializationMode")),
+    st.tuples(st.just("fmi2Terminate")),
+    st.tuples(st.just("fmi2Reset")),
+    st.tuples(st.just("fmi2SetReal"), st.integers(0, 10_000), reals),
+    st.tuples(st.just("fmi2SetBoolean"), st.integers(0, 10_000), st.sampled_from([0, 1, 2, -1])),
+    st.tuples(st.just("fmi2DoStep"), st.sampled_from([1e-3, 1e-2, 5e-324, 1e-12, -1e-3, math.nan]), st.just(0)),
+    st.tuples(st.just("fmi2DoStep"), st.just(1e-3), st.just(0)),
+)
+
+
+@pytest.mark.parametrize("kind", FMUS)
+def test_random_call_sequences_follow_the_machine_and_the_invariant(libs: dict[str, Library], kind: str) -> None:
+    """Random calls with random arguments on a real FMU: a call outside its states is refused, an
+    fmi2OK moves the state as the machine says, after fmi2OK every output is finite, and a refused
+    call leaves the outputs and the time as they were."""
+    lib, table = libs[kind], machine()
+    vars_ = [(v.name, v.vr, v.causality, v.type) for v in lib.vars.by_name.values()]
+    out_names = lib.vars.names("output", "Real")
+    out_vrs = uints(lib.vrs(out_names))
+
+    def observe(inst: Instance) -> tuple[bytes, float] | None:
+        out, t = (C.c_double * len(out_names))(), C.c_double()
+        if inst("fmi2GetReal", out_vrs, len(out_names), out) != OK:
+            return None
+        inst("fmi2GetRealStatus", 2, C.byref(t))  # fmi2LastSuccessfulTime, where allowed
+        return bytes(out), t.value
+
+    @settings(max_examples=max(10, settings().max_examples // 2))
+    @given(st.lists(calls, min_size=1, max_size=25))
+    def case(ops: list[tuple]) -> None:
+        inst = Instance(lib, "fuzz")
+        state, time = "instantiated", 0.0
+        try:
+            for op in ops:
+                name, args, key = op[0], (), op[0]
+                if name == "fmi2SetupExperiment":
+                    args = (op[1], op[2], 0.0, 0, 0.0)
+                elif name in ("fmi2SetReal", "fmi2SetBoolean"):
+                    vname, vr, causality, type_ = vars_[op[1] % len(vars_)]
+                    key = f"{name}:{'parameter' if causality == 'parameter' else 'input'}"
+                    value = (C.c_double * 1)(op[2]) if name == "fmi2SetReal" else (C.c_int * 1)(op[2])
+                    args = (uints([vr]), 1, value)
+                elif name == "fmi2DoStep":
+                    args = (time, op[1], 1)
+                before = observe(inst)
+                mark = len(inst.messages)
+                status = inst(name, *args)
+                allowed = table[key].get(state)
+                assert status in (OK, WARNING, ERROR), f"{op}: status {status}"
+                if status == ERROR:
+                    assert any(m.status == ERROR for m in inst.messages[mark:]), f"{op}: fmi2Error without a message"
+                    assert observe(inst) == before, f"{op} was refused but changed the outputs or the time"
+                    continue
+                assert allowed is not None, f"{op} returned {status} in state {state}"
+                if name == "fmi2SetupExperiment":
+                    assert op[1] in (0, 1) and (op[1] == 0 or (math.isfinite(op[2]) and op[2] > 0)), f"{op} accepted"
+                if name == "fmi2SetBoolean":
+                    assert op[2] in (0, 1), f"{op} accepted"
+                if name == "fmi2DoStep":
+                    assert op[1] > 1e-9, f"{op} accepted"
+                    time += op[1]
+                state = allowed
+                if name == "fmi2Reset":
+                    time = 0.0
+                names = [n for n, x in zip(out_names, np.frombuffer(observe(inst)[0], "<f8"))
+                         if not math.isfinite(x)] if observe(inst) else []
+                assert not names, f"{op} returned {status} with non-finite outputs {names}"
         finally:
             inst.free()
 
