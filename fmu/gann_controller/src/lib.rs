@@ -312,11 +312,11 @@ impl Model for GannController {
         for (i, (arm, w)) in [("left", &wl), ("right", &wr)].into_iter().enumerate() {
             let norm = gann::column_norm_sq(w).map(f64::sqrt);
             for j in 0..3 {
-                if !(norm[j] < gann::controller::NN_BOUND) {
+                if norm[j] >= gann::controller::NN_BOUND {
                     return Err(bad(format!("the {arm} weight column {} has norm {:e}, beyond {:e}", j + 1, norm[j], gann::controller::NN_BOUND)));
                 }
                 let running = n2[3 * i + j].max(0.0).sqrt();
-                if !((running - norm[j]).abs() <= NORM_AGREEMENT * norm[j].max(running)) {
+                if (running - norm[j]).abs() > NORM_AGREEMENT * norm[j].max(running) {
                     return Err(bad(format!(
                         "the running norm {running:e} of the {arm} weight column {} disagrees with the norm {:e} of its weights",
                         j + 1,
