@@ -1,5 +1,5 @@
 """`python -m bench <command>`: package, ssp, circle, internal-force, global, steps, timing, robustness,
-oracle-ratio, container, masters, soak, vartable, sweep, sweep-report, sweep-bench."""
+oracle-ratio, container, masters, soak, vartable, sweep, sweep-report, sweep-bench, fuzz."""
 
 from __future__ import annotations
 
@@ -176,6 +176,9 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--mc", nargs="+", default=None, metavar="PROFILE,STEP_MS,COUPLING",
                    help="Monte-Carlo settings (default: 0,1,gauss-seidel 0,2,gauss-seidel 0,1,jacobi 1,1,gauss-seidel)")
     p.add_argument("--no-table", action="store_true", help="only the Monte-Carlo (written to monte_carlo.md)")
+    p = sub.add_parser("fuzz", help="long run of the fuzz tests (layer call sequences, both FMUs, negative control)")
+    p.add_argument("--cases", type=int, default=100_000, help="call-sequence cases of the layer fuzz")
+    p.add_argument("--seed", type=int, default=None, help="fixed seed (default: drawn, printed on failure)")
     p = sub.add_parser("vartable", help="write docs/variables.md from the model descriptions")
     p.add_argument("--out", type=Path, default=None, help="output file (default: docs/variables.md)")
 
@@ -201,6 +204,10 @@ def main(argv: list[str] | None = None) -> None:
         from . import ssp
 
         ssp.main()
+    elif args.command == "fuzz":
+        from . import fuzz
+
+        raise SystemExit(0 if fuzz.main(args.cases, args.seed) else 1)
     elif args.command == "oracle-ratio":
         from . import oracle_ratio
 

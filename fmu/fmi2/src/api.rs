@@ -16,6 +16,7 @@
 #![allow(clippy::missing_safety_doc)] // the section above covers every function
 
 use crate::description::{fmt_value, validate_variables};
+use crate::guards;
 use crate::ffi::*;
 use crate::instance::{call, call_api, check, outcome, Api, Instance, Run, Snapshot, State};
 use crate::log::{Category, Logger};
@@ -28,10 +29,11 @@ pub(crate) const INST: u8 = State::Instantiated as u8;
 pub(crate) const INIT: u8 = State::InitializationMode as u8;
 pub(crate) const STEP: u8 = State::StepComplete as u8;
 pub(crate) const TERM: u8 = State::Terminated as u8;
-/// Every state but fatal.
+pub(crate) const ERR: u8 = State::Error as u8;
+/// Every state but error and fatal.
 pub(crate) const LIVE: u8 = INST | INIT | STEP | TERM;
 /// States that allow `fmi2Get{Real,Integer,Boolean,String}`.
-pub(crate) const GET: u8 = INIT | STEP | TERM;
+pub(crate) const GET: u8 = INIT | STEP | TERM | ERR;
 /// States that allow `fmi2Set{Real,Integer,Boolean,String}`.
 pub(crate) const SET: u8 = INST | INIT | STEP;
 
@@ -87,7 +89,7 @@ pub(crate) struct Target {
 }
 
 impl Target {
-    fn name(&self) -> String {
+    pub(crate) fn name(&self) -> String {
         self.var.scalar_name(self.k)
     }
 }
@@ -135,6 +137,7 @@ pub(crate) fn check_set(t: Target, state: State, x: f64) -> Result<(), String> {
     if !x.is_finite() {
         return Err(format!("`{}` = {} is not a finite number", name(), shown()));
     }
+    guards::boolean_value(var, &name(), vr, x)?;
     if var.ty == VarType::Real && var.causality != Causality::Parameter {
         return Ok(());
     }
@@ -230,11 +233,6 @@ unsafe fn strings<M: Model>(
     }
 }
 
-/// Tolerance of time comparisons at `t`.
-pub(crate) fn time_tolerance(t: f64) -> f64 {
-    1e-9 * t.abs().max(1.0) + 1e-12
-}
-
 pub fn get_types_platform() -> fmi2String {
     c"default".as_ptr()
 }
@@ -269,13 +267,14 @@ pub(crate) unsafe fn set_debug_logging_as<M: Model>(
         call_api::<M>(
             api,
             c,
-            name, LIVE, args, |inst| {
+            name, LIVE | ERR, args, |inst| {
+            let logging_on = guards::boolean_arg("loggingOn", logging_on)?;
             let names = slice(categories, n_categories, "categories")?
                 .iter()
                 .enumerate()
                 .map(|(i, &p)| c_str(p, &format!("categories[{i}]")))
                 .collect::<Result<Vec<_>, _>>()?;
-            inst.log.set_debug_logging(logging_on != 0, &names)?;
+            inst.log.set_debug_logging(logging_on, &names)?;
             Ok(fmi2OK)
         })
     }
@@ -291,7 +290,7 @@ pub unsafe fn instantiate<M: Model>(
     guid: fmi2String,
     _resource_location: fmi2String,
     functions: *const fmi2CallbackFunctions,
-    _visible: fmi2Boolean,
+    visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
     let Some(functions) = (unsafe { functions.as_ref() }) else {
@@ -313,6 +312,8 @@ pub unsafe fn instantiate<M: Model>(
         if fmu_type != fmi2CoSimulation {
             return Err(format!("fmuType = {fmu_type}: this FMU supports only fmi2CoSimulation ({fmi2CoSimulation})"));
         }
+        guards::boolean_arg("visible", visible)?;
+        guards::boolean_arg("loggingOn", logging_on)?;
         let guid = unsafe { c_str(guid, "fmuGUID")? };
         validate_variables::<M>()?;
         let own = crate::guid::<M>();
@@ -351,11 +352,12 @@ pub(crate) fn set_times(run: &mut Run, start: f64, stop: Option<f64>) -> Result<
 }
 
 /// Records `startTime` (finite) and `stopTime` if defined (finite and
-/// greater than `startTime`); the tolerance is not used.
+/// greater than `startTime`); the tolerance, if defined, must be finite and
+/// > 0 but is not used.
 pub unsafe fn setup_experiment<M: Model>(
     c: fmi2Component,
-    _tolerance_defined: fmi2Boolean,
-    _tolerance: fmi2Real,
+    tolerance_defined: fmi2Boolean,
+    tolerance: fmi2Real,
     start_time: fmi2Real,
     stop_time_defined: fmi2Boolean,
     stop_time: fmi2Real,
@@ -364,6 +366,8 @@ pub unsafe fn setup_experiment<M: Model>(
     let args = format_args!("startTime = {start_time:?}, stopTime = {stop:?}");
     unsafe {
         call::<M>(c, "fmi2SetupExperiment", INST, args, |inst| {
+            guards::tolerance(guards::boolean_arg("toleranceDefined", tolerance_defined)?, tolerance)?;
+            guards::boolean_arg("stopTimeDefined", stop_time_defined)?;
             set_times(&mut inst.run, start_time, stop)?;
             Ok(fmi2OK)
         })
@@ -405,9 +409,8 @@ pub(crate) unsafe fn exit_initialization_mode_as<M: Model>(
             INIT,
             format_args!(""),
             |inst| {
+                inst.guarded_initialize()?;
                 let run = &mut inst.run;
-                inst.model
-                    .initialize(&mut run.values, run.start_time, &mut inst.log)?;
                 (run.time, run.state) = (run.start_time, State::StepComplete);
                 Ok(fmi2OK)
             },
@@ -452,7 +455,7 @@ pub(crate) unsafe fn reset_as<M: Model>(
         call_api::<M>(
             api,
             c,
-            name, LIVE, format_args!(""), |inst| {
+            name, LIVE | ERR, format_args!(""), |inst| {
             inst.reset();
             Ok(fmi2OK)
         })
@@ -537,7 +540,7 @@ pub unsafe fn set_integer<M: Model>(
     }
 }
 
-/// Any nonzero value is true.
+/// Only `fmi2True` and `fmi2False`.
 pub unsafe fn set_boolean<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -550,7 +553,7 @@ pub unsafe fn set_boolean<M: Model>(
             "fmi2SetBoolean",
             VarType::Boolean,
             (vr, nvr, value),
-            |b| f64::from(u8::from(b != 0)),
+            f64::from,
         )
     }
 }
@@ -610,7 +613,7 @@ pub(crate) unsafe fn set_fmu_state_as<M: Model>(
         call_api::<M>(
             api,
             c,
-            name, LIVE, format_args!(""), |inst| {
+            name, LIVE | ERR, format_args!(""), |inst| {
             inst.restore(&Snapshot::from_ptr::<M>(state)?.bytes)?;
             Ok(fmi2OK)
         })
@@ -632,7 +635,7 @@ pub(crate) unsafe fn free_fmu_state_as<M: Model>(
         call_api::<M>(
             api,
             c,
-            name, LIVE, format_args!(""), |_| {
+            name, LIVE | ERR, format_args!(""), |_| {
             let slot = target(state, "FMUstate")?;
             if !slot.is_null() {
                 Snapshot::free::<M>(*slot)?;
@@ -664,7 +667,7 @@ pub(crate) unsafe fn serialized_fmu_state_size_as<M: Model>(
             api,
             c,
             name,
-            LIVE,
+            LIVE | ERR,
             format_args!(""),
             |_| {
                 let bytes = &Snapshot::from_ptr::<M>(state)?.bytes;
@@ -699,7 +702,7 @@ pub(crate) unsafe fn serialize_fmu_state_as<M: Model>(
             api,
             c,
             name,
-            LIVE,
+            LIVE | ERR,
             format_args!("size = {size}"),
             |_| {
                 let bytes = &Snapshot::from_ptr::<M>(state)?.bytes;
@@ -741,7 +744,7 @@ pub(crate) unsafe fn de_serialize_fmu_state_as<M: Model>(
             api,
             c,
             name,
-            LIVE,
+            LIVE | ERR,
             format_args!("size = {size}"),
             |inst| {
                 let bytes = slice(serialized.cast::<u8>(), size, "serializedState")?;
@@ -835,15 +838,16 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
 }
 
 /// Steps from `t` (the current time, within `1e-9·max(1,|t|) + 1e-12`) to
-/// `t + h` (`h > 0`, not beyond a defined stop time by more than that
-/// tolerance). If the model fails, nothing changes.
+/// `t + h` (`h` longer than that tolerance, not beyond a defined stop time by
+/// more than it). If the model fails, nothing changes; if it leaves an output
+/// non-finite, the outputs are put back and the instance enters state error.
 pub unsafe fn do_step<M: Model>(
     c: fmi2Component,
     t: fmi2Real,
     h: fmi2Real,
-    _no_set_prior_state: fmi2Boolean,
+    no_set_prior_state: fmi2Boolean,
 ) -> fmi2Status {
-    unsafe { do_step_as::<M>(Api::Fmi2, "fmi2DoStep", c, t, h, _no_set_prior_state) }
+    unsafe { do_step_as::<M>(Api::Fmi2, "fmi2DoStep", c, t, h, no_set_prior_state) }
 }
 
 /// [`do_step`] for the C API `api`, as function `name`.
@@ -853,7 +857,7 @@ pub(crate) unsafe fn do_step_as<M: Model>(
     c: fmi2Component,
     t: fmi2Real,
     h: fmi2Real,
-    _no_set_prior_state: fmi2Boolean
+    no_set_prior_state: fmi2Boolean
 ) -> fmi2Status {
     let args = format_args!("currentCommunicationPoint = {t:?}, communicationStepSize = {h:?}");
     unsafe {
@@ -861,29 +865,26 @@ pub(crate) unsafe fn do_step_as<M: Model>(
             api,
             c,
             name, STEP, args, |inst| {
+            guards::boolean_arg("noSetFMUStatePriorToCurrentPoint", no_set_prior_state)?;
             let run = &mut inst.run;
-            if !(h.is_finite() && h > 0.0) {
-                return Err(format!(
-                    "communicationStepSize = {h:?} must be finite and > 0"
-                ));
-            }
-            if !(t.is_finite() && (t - run.time).abs() <= time_tolerance(t)) {
+            if !(t.is_finite() && (t - run.time).abs() <= guards::time_tolerance(t)) {
                 return Err(format!(
                     "currentCommunicationPoint = {t:?} differs from the FMU's time {:?}",
                     run.time
                 ));
             }
+            guards::step_size(t, h)?;
             if let Some(stop) = run
                 .stop_time
-                .filter(|&stop| t + h > stop + time_tolerance(stop))
+                .filter(|&stop| t + h > stop + guards::time_tolerance(stop))
             {
                 return Err(format!(
                     "the step ends at t + h = {:?}, after stopTime = {stop:?}",
                     t + h
                 ));
             }
-            inst.model.do_step(&mut run.values, t, h, &mut inst.log)?;
-            run.time = t + h;
+            inst.guarded_step(t, h)?;
+            inst.run.time = t + h;
             Ok(fmi2OK)
         })
     }
@@ -920,7 +921,7 @@ unsafe fn status<M: Model, T>(
     available: impl FnOnce(f64) -> Option<T>,
 ) -> fmi2Status {
     unsafe {
-        call::<M>(c, name, STEP | TERM, format_args!("s = {kind}"), |inst| {
+        call::<M>(c, name, STEP | TERM | ERR, format_args!("s = {kind}"), |inst| {
             let known = usize::try_from(kind).ok().and_then(|k| STATUS_KINDS.get(k));
             let (kind_name, why) = known.ok_or_else(|| format!("unknown status kind {kind}"))?;
             let out = target(value, "value")?;
