@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BimanualPlant" guid="{2ab3167f-5c89-4090-a132-bbeb7f256781}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BimanualPlant" guid="{532ef345-1b9d-bd2c-2b66-b4fb00fe4ef8}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BimanualPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -138,61 +138,61 @@
       <Real unit="J"/>
     </ScalarVariable>
     <ScalarVariable name="object.x0" valueReference="37" description="Initial object position x; joints start at its inverse kinematics" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.55"/>
+      <Real unit="m" min="-2" max="2" start="0.55"/>
     </ScalarVariable>
     <ScalarVariable name="object.y0" valueReference="38" description="Initial object position y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.2"/>
+      <Real unit="m" min="-2" max="2" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="object.theta0" valueReference="39" description="Initial object heading" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="object.mass" valueReference="40" description="Object mass (M_o of eq. (3)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" start="0.1"/>
+      <Real unit="kg" min="0.001" max="10" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="object.inertia" valueReference="41" description="Object inertia about z (M_o of eq. (3)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" start="0.000106"/>
+      <Real unit="kg.m2" min="1e-7" max="1" start="0.000106"/>
     </ScalarVariable>
     <ScalarVariable name="grasp.k_lin" valueReference="42" description="Grasp translational stiffness, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" min="0" start="2000"/>
+      <Real unit="N/m" min="1" max="1000000" start="2000"/>
     </ScalarVariable>
     <ScalarVariable name="grasp.d_lin" valueReference="43" description="Grasp translational damping" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" min="0" start="20"/>
+      <Real unit="N.s/m" min="0" max="10000" start="20"/>
     </ScalarVariable>
     <ScalarVariable name="grasp.k_rot" valueReference="44" description="Grasp rotational stiffness, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m/rad" min="0" start="5"/>
+      <Real unit="N.m/rad" min="0.001" max="10000" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="grasp.d_rot" valueReference="45" description="Grasp rotational damping" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="0.05"/>
+      <Real unit="N.m.s/rad" min="0" max="100" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="friction.viscous[1]" valueReference="46" description="Viscous friction b of s0 (both arms)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="0.7"/>
+      <Real unit="N.m.s/rad" min="0" max="100" start="0.7"/>
     </ScalarVariable>
     <ScalarVariable name="friction.viscous[2]" valueReference="47" description="Viscous friction b of e1 (both arms)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="0.7"/>
+      <Real unit="N.m.s/rad" min="0" max="100" start="0.7"/>
     </ScalarVariable>
     <ScalarVariable name="friction.viscous[3]" valueReference="48" description="Viscous friction b of w1 (both arms)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="0.7"/>
+      <Real unit="N.m.s/rad" min="0" max="100" start="0.7"/>
     </ScalarVariable>
     <ScalarVariable name="friction.coulomb[1]" valueReference="49" description="Coulomb friction tau_c of s0: tau_c tanh(qd/v_coulomb)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="1"/>
+      <Real unit="N.m" min="0" max="100" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="friction.coulomb[2]" valueReference="50" description="Coulomb friction tau_c of e1: tau_c tanh(qd/v_coulomb)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="1"/>
+      <Real unit="N.m" min="0" max="100" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="friction.coulomb[3]" valueReference="51" description="Coulomb friction tau_c of w1: tau_c tanh(qd/v_coulomb)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="0.3"/>
+      <Real unit="N.m" min="0" max="100" start="0.3"/>
     </ScalarVariable>
     <ScalarVariable name="friction.v_coulomb" valueReference="52" description="Velocity scale of the smoothed Coulomb friction, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0" start="0.01"/>
+      <Real unit="rad/s" min="0.0001" max="10" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[1]" valueReference="53" description="Torque limit of s0 (both arms), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="50"/>
+      <Real unit="N.m" min="0.001" max="1000" start="50"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[2]" valueReference="54" description="Torque limit of e1 (both arms), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="50"/>
+      <Real unit="N.m" min="0.001" max="1000" start="50"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[3]" valueReference="55" description="Torque limit of w1 (both arms), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="15"/>
+      <Real unit="N.m" min="0.001" max="1000" start="15"/>
     </ScalarVariable>
     <ScalarVariable name="encoder.quantize" valueReference="56" description="Quantize the measured joint angles to the encoder resolution" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
@@ -204,22 +204,22 @@
       <Real unit="s" min="1e-6" max="0.01" start="0.00025"/>
     </ScalarVariable>
     <ScalarVariable name="object.vx0" valueReference="59" description="Initial object velocity along x; the arms start moving with it (dq/dt = J_i^-1 dx/dt)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0"/>
+      <Real unit="m/s" min="-10" max="10" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="object.vy0" valueReference="60" description="Initial object velocity along y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0"/>
+      <Real unit="m/s" min="-10" max="10" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="object.omega0" valueReference="61" description="Initial object angular velocity about z" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" start="0"/>
+      <Real unit="rad/s" min="-20" max="20" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="left.link1.length" valueReference="62" description="Link vector of left link 1 (s0 to e1), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="2" start="0.43342"/>
+      <Real unit="m" min="0.001" max="2" start="0.43342"/>
     </ScalarVariable>
     <ScalarVariable name="left.link1.offset" valueReference="63" description="Link vector of left link 1, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1" max="1" start="-0.069"/>
     </ScalarVariable>
     <ScalarVariable name="left.link1.mass" valueReference="64" description="Mass of left link 1 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" max="200" start="13.24024"/>
+      <Real unit="kg" min="0.001" max="200" start="13.24024"/>
     </ScalarVariable>
     <ScalarVariable name="left.link1.com_along" valueReference="65" description="Centre of mass of left link 1 from joint s0, along the heading" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-2" max="2" start="0.15579"/>
@@ -228,16 +228,16 @@
       <Real unit="m" min="-1" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="left.link1.inertia" valueReference="67" description="Inertia of left link 1 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="50" start="0.367794"/>
+      <Real unit="kg.m2" min="1e-6" max="50" start="0.367794"/>
     </ScalarVariable>
     <ScalarVariable name="left.link2.length" valueReference="68" description="Link vector of left link 2 (e1 to w1), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="2" start="0.37429"/>
+      <Real unit="m" min="0.001" max="2" start="0.37429"/>
     </ScalarVariable>
     <ScalarVariable name="left.link2.offset" valueReference="69" description="Link vector of left link 2, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1" max="1" start="-0.01"/>
     </ScalarVariable>
     <ScalarVariable name="left.link2.mass" valueReference="70" description="Mass of left link 2 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" max="200" start="4.31891"/>
+      <Real unit="kg" min="0.001" max="200" start="4.31891"/>
     </ScalarVariable>
     <ScalarVariable name="left.link2.com_along" valueReference="71" description="Centre of mass of left link 2 from joint e1, along the heading" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-2" max="2" start="0.139"/>
@@ -246,16 +246,16 @@
       <Real unit="m" min="-1" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="left.link2.inertia" valueReference="73" description="Inertia of left link 2 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="50" start="0.076794"/>
+      <Real unit="kg.m2" min="1e-6" max="50" start="0.076794"/>
     </ScalarVariable>
     <ScalarVariable name="left.link3.length" valueReference="74" description="Link vector of left link 3 (w1 to the grasp point), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="2" start="0.254525"/>
+      <Real unit="m" min="0.001" max="2" start="0.254525"/>
     </ScalarVariable>
     <ScalarVariable name="left.link3.offset" valueReference="75" description="Link vector of left link 3, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="left.link3.mass" valueReference="76" description="Mass of left link 3 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" max="200" start="2.15237"/>
+      <Real unit="kg" min="0.001" max="200" start="2.15237"/>
     </ScalarVariable>
     <ScalarVariable name="left.link3.com_along" valueReference="77" description="Centre of mass of left link 3 from joint w1, along the heading" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-2" max="2" start="0.08619"/>
@@ -264,16 +264,16 @@
       <Real unit="m" min="-1" max="1" start="-0.00651"/>
     </ScalarVariable>
     <ScalarVariable name="left.link3.inertia" valueReference="79" description="Inertia of left link 3 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="50" start="0.011053"/>
+      <Real unit="kg.m2" min="1e-6" max="50" start="0.011053"/>
     </ScalarVariable>
     <ScalarVariable name="right.link1.length" valueReference="80" description="Link vector of right link 1 (s0 to e1), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="2" start="0.43342"/>
+      <Real unit="m" min="0.001" max="2" start="0.43342"/>
     </ScalarVariable>
     <ScalarVariable name="right.link1.offset" valueReference="81" description="Link vector of right link 1, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1" max="1" start="0.069"/>
     </ScalarVariable>
     <ScalarVariable name="right.link1.mass" valueReference="82" description="Mass of right link 1 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" max="200" start="13.24024"/>
+      <Real unit="kg" min="0.001" max="200" start="13.24024"/>
     </ScalarVariable>
     <ScalarVariable name="right.link1.com_along" valueReference="83" description="Centre of mass of right link 1 from joint s0, along the heading" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-2" max="2" start="0.15579"/>
@@ -282,16 +282,16 @@
       <Real unit="m" min="-1" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="right.link1.inertia" valueReference="85" description="Inertia of right link 1 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="50" start="0.367794"/>
+      <Real unit="kg.m2" min="1e-6" max="50" start="0.367794"/>
     </ScalarVariable>
     <ScalarVariable name="right.link2.length" valueReference="86" description="Link vector of right link 2 (e1 to w1), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="2" start="0.37429"/>
+      <Real unit="m" min="0.001" max="2" start="0.37429"/>
     </ScalarVariable>
     <ScalarVariable name="right.link2.offset" valueReference="87" description="Link vector of right link 2, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1" max="1" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="right.link2.mass" valueReference="88" description="Mass of right link 2 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" max="200" start="4.31891"/>
+      <Real unit="kg" min="0.001" max="200" start="4.31891"/>
     </ScalarVariable>
     <ScalarVariable name="right.link2.com_along" valueReference="89" description="Centre of mass of right link 2 from joint e1, along the heading" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-2" max="2" start="0.139"/>
@@ -300,16 +300,16 @@
       <Real unit="m" min="-1" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="right.link2.inertia" valueReference="91" description="Inertia of right link 2 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="50" start="0.076794"/>
+      <Real unit="kg.m2" min="1e-6" max="50" start="0.076794"/>
     </ScalarVariable>
     <ScalarVariable name="right.link3.length" valueReference="92" description="Link vector of right link 3 (w1 to the grasp point), component along the link heading, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="2" start="0.254525"/>
+      <Real unit="m" min="0.001" max="2" start="0.254525"/>
     </ScalarVariable>
     <ScalarVariable name="right.link3.offset" valueReference="93" description="Link vector of right link 3, lateral component (to the left of the heading)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="right.link3.mass" valueReference="94" description="Mass of right link 3 (in M_i of eq. (2)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" max="200" start="2.15237"/>
+      <Real unit="kg" min="0.001" max="200" start="2.15237"/>
     </ScalarVariable>
     <ScalarVariable name="right.link3.com_along" valueReference="95" description="Centre of mass of right link 3 from joint w1, along the heading" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-2" max="2" start="0.08619"/>
@@ -318,7 +318,7 @@
       <Real unit="m" min="-1" max="1" start="0.00651"/>
     </ScalarVariable>
     <ScalarVariable name="right.link3.inertia" valueReference="97" description="Inertia of right link 3 about its centre of mass (z), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="50" start="0.011053"/>
+      <Real unit="kg.m2" min="1e-6" max="50" start="0.011053"/>
     </ScalarVariable>
     <ScalarVariable name="limits.position" valueReference="98" description="Enforce the joint position limits limits.q_min/q_max with a stiff, damped stop (off: no stop)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
@@ -327,40 +327,40 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="limits.q_min[1]" valueReference="100" description="Lower position limit of s0 (both arms; URDF)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="-1.70168"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="-1.70168"/>
     </ScalarVariable>
     <ScalarVariable name="limits.q_min[2]" valueReference="101" description="Lower position limit of e1 (both arms; URDF)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="-0.05"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="-0.05"/>
     </ScalarVariable>
     <ScalarVariable name="limits.q_min[3]" valueReference="102" description="Lower position limit of w1 (both arms; URDF)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="-1.5708"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="-1.5708"/>
     </ScalarVariable>
     <ScalarVariable name="limits.q_max[1]" valueReference="103" description="Upper position limit of s0 (both arms; URDF), &gt; limits.q_min[1]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="1.70168"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="1.70168"/>
     </ScalarVariable>
     <ScalarVariable name="limits.q_max[2]" valueReference="104" description="Upper position limit of e1 (both arms; URDF), &gt; limits.q_min[2]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="2.618"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="2.618"/>
     </ScalarVariable>
     <ScalarVariable name="limits.q_max[3]" valueReference="105" description="Upper position limit of w1 (both arms; URDF), &gt; limits.q_min[3]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="2.094"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="2.094"/>
     </ScalarVariable>
     <ScalarVariable name="limits.qd_max[1]" valueReference="106" description="Speed limit of s0 (both arms; URDF), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0" start="1.5"/>
+      <Real unit="rad/s" min="0.001" max="100" start="1.5"/>
     </ScalarVariable>
     <ScalarVariable name="limits.qd_max[2]" valueReference="107" description="Speed limit of e1 (both arms; URDF), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0" start="1.5"/>
+      <Real unit="rad/s" min="0.001" max="100" start="1.5"/>
     </ScalarVariable>
     <ScalarVariable name="limits.qd_max[3]" valueReference="108" description="Speed limit of w1 (both arms; URDF), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0" start="4"/>
+      <Real unit="rad/s" min="0.001" max="100" start="4"/>
     </ScalarVariable>
     <ScalarVariable name="limits.stiffness" valueReference="109" description="Stiffness of the position stops, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m/rad" min="0" max="1000000" start="10000"/>
+      <Real unit="N.m/rad" min="1" max="1000000" start="10000"/>
     </ScalarVariable>
     <ScalarVariable name="limits.damping" valueReference="110" description="Damping of the position stops while in contact" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0" max="1000" start="20"/>
     </ScalarVariable>
     <ScalarVariable name="limits.velocity_damping" valueReference="111" description="Braking torque per rad/s of speed above limits.qd_max, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" max="1000" start="100"/>
+      <Real unit="N.m.s/rad" min="0.001" max="1000" start="100"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

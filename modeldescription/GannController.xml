@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{d74e1b6b-6559-277d-d1cd-0288bb974a46}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{65fb2efb-10c0-703a-ef30-d26a1c536195}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GannController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -202,259 +202,259 @@
       <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="K1[1]" valueReference="58" description="K_1 diagonal, eq. (19), x" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0" start="10"/>
+      <Real unit="1/s" min="0.01" max="1000" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="K1[2]" valueReference="59" description="K_1 diagonal, eq. (19), y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0" start="9"/>
+      <Real unit="1/s" min="0.01" max="1000" start="9"/>
     </ScalarVariable>
     <ScalarVariable name="K1[3]" valueReference="60" description="K_1 diagonal, eq. (19), theta" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0" start="9"/>
+      <Real unit="1/s" min="0.01" max="1000" start="9"/>
     </ScalarVariable>
     <ScalarVariable name="left.K2[1]" valueReference="61" description="K_21 diagonal, eq. (32), left s0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="9"/>
+      <Real unit="N.m.s/rad" min="0.01" max="10000" start="9"/>
     </ScalarVariable>
     <ScalarVariable name="left.K2[2]" valueReference="62" description="K_21 diagonal, eq. (32), left e1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="4.5"/>
+      <Real unit="N.m.s/rad" min="0.01" max="10000" start="4.5"/>
     </ScalarVariable>
     <ScalarVariable name="left.K2[3]" valueReference="63" description="K_21 diagonal, eq. (32), left w1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="1.2"/>
+      <Real unit="N.m.s/rad" min="0.01" max="10000" start="1.2"/>
     </ScalarVariable>
     <ScalarVariable name="right.K2[1]" valueReference="64" description="K_22 diagonal, eq. (32), right s0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="9"/>
+      <Real unit="N.m.s/rad" min="0.01" max="10000" start="9"/>
     </ScalarVariable>
     <ScalarVariable name="right.K2[2]" valueReference="65" description="K_22 diagonal, eq. (32), right e1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="4.5"/>
+      <Real unit="N.m.s/rad" min="0.01" max="10000" start="4.5"/>
     </ScalarVariable>
     <ScalarVariable name="right.K2[3]" valueReference="66" description="K_22 diagonal, eq. (32), right w1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="1.2"/>
+      <Real unit="N.m.s/rad" min="0.01" max="10000" start="1.2"/>
     </ScalarVariable>
     <ScalarVariable name="rho0[1]" valueReference="67" description="rho_0 of the performance function phi, eq. (9), x (m, m, rad)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.2"/>
+      <Real unit="m" min="0.0001" max="10" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="rho0[2]" valueReference="68" description="rho_0 of the performance function phi, eq. (9), y (m, m, rad)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.2"/>
+      <Real unit="m" min="0.0001" max="10" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="rho0[3]" valueReference="69" description="rho_0 of the performance function phi, eq. (9), theta (m, m, rad)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" min="0" start="0.4"/>
+      <Real unit="rad" min="0.0001" max="10" start="0.4"/>
     </ScalarVariable>
     <ScalarVariable name="rho_inf[1]" valueReference="70" description="rho_inf of eq. (9), x (0 &lt; rho_inf &lt; rho0; m, m, rad)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.012"/>
+      <Real unit="m" min="1e-5" max="1" start="0.012"/>
     </ScalarVariable>
     <ScalarVariable name="rho_inf[2]" valueReference="71" description="rho_inf of eq. (9), y (0 &lt; rho_inf &lt; rho0; m, m, rad)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.012"/>
+      <Real unit="m" min="1e-5" max="1" start="0.012"/>
     </ScalarVariable>
     <ScalarVariable name="rho_inf[3]" valueReference="72" description="rho_inf of eq. (9), theta (0 &lt; rho_inf &lt; rho0; m, m, rad)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" min="0" start="0.025"/>
+      <Real unit="rad" min="1e-5" max="1" start="0.025"/>
     </ScalarVariable>
     <ScalarVariable name="a[1]" valueReference="73" description="Convergence rate a of eq. (9), x" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0" start="2.5"/>
+      <Real unit="1/s" min="0.001" max="100" start="2.5"/>
     </ScalarVariable>
     <ScalarVariable name="a[2]" valueReference="74" description="Convergence rate a of eq. (9), y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0" start="2.5"/>
+      <Real unit="1/s" min="0.001" max="100" start="2.5"/>
     </ScalarVariable>
     <ScalarVariable name="a[3]" valueReference="75" description="Convergence rate a of eq. (9), theta" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0" start="2.5"/>
+      <Real unit="1/s" min="0.001" max="100" start="2.5"/>
     </ScalarVariable>
     <ScalarVariable name="beta1[1]" valueReference="76" description="beta_1 of phi_a = -beta_1 phi, eq. (9), x" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1"/>
+      <Real min="0.01" max="100" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="beta1[2]" valueReference="77" description="beta_1 of phi_a = -beta_1 phi, eq. (9), y" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1"/>
+      <Real min="0.01" max="100" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="beta1[3]" valueReference="78" description="beta_1 of phi_a = -beta_1 phi, eq. (9), theta" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1"/>
+      <Real min="0.01" max="100" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="beta2[1]" valueReference="79" description="beta_2 of phi_b = beta_2 phi, eq. (9), x" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1"/>
+      <Real min="0.01" max="100" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="beta2[2]" valueReference="80" description="beta_2 of phi_b = beta_2 phi, eq. (9), y" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1"/>
+      <Real min="0.01" max="100" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="beta2[3]" valueReference="81" description="beta_2 of phi_b = beta_2 phi, eq. (9), theta" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1"/>
+      <Real min="0.01" max="100" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="k_a" valueReference="82" description="k_a of sigma_k = sqrt((dphi_a/phi_a)^2 + (dphi_b/phi_b)^2 + k_a), eq. (19)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" min="0" start="0.1"/>
+      <Real unit="1/s2" min="1e-6" max="10000" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="left.Theta" valueReference="83" description="Adaptation gain Theta_1 (Theta_1 = diag(Theta), scalar) of eq. (34), left arm" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="2"/>
+      <Real min="1e-6" max="10000" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="left.gamma" valueReference="84" description="Leakage gamma_1 of the adaptation law eq. (34), left arm" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="0.01"/>
+      <Real min="1e-6" max="1000" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="right.Theta" valueReference="85" description="Adaptation gain Theta_2 (Theta_2 = diag(Theta), scalar) of eq. (34), right arm" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="2"/>
+      <Real min="1e-6" max="10000" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="right.gamma" valueReference="86" description="Leakage gamma_2 of the adaptation law eq. (34), right arm" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="0.01"/>
+      <Real min="1e-6" max="1000" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="varpi" valueReference="87" description="varpi of the robust term Phi^b = f^U tanh(f^U z / varpi), eq. (33)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.rad/s" min="0" start="0.1"/>
+      <Real unit="N.m.rad/s" min="1e-6" max="1000" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="left.fd[1]" valueReference="88" description="Desired internal force f_d1 of eq. (32), x (object coordinates; N, N, N.m)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" start="0"/>
+      <Real unit="N" min="-1000" max="1000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="left.fd[2]" valueReference="89" description="Desired internal force f_d1 of eq. (32), y (object coordinates; N, N, N.m)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" start="3"/>
+      <Real unit="N" min="-1000" max="1000" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="left.fd[3]" valueReference="90" description="Desired internal force f_d1 of eq. (32), theta (object coordinates; N, N, N.m)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" start="0"/>
+      <Real unit="N.m" min="-1000" max="1000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="right.fd[1]" valueReference="91" description="Desired internal force f_d2 of eq. (32), x (object coordinates; N, N, N.m)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" start="0"/>
+      <Real unit="N" min="-1000" max="1000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="right.fd[2]" valueReference="92" description="Desired internal force f_d2 of eq. (32), y (object coordinates; N, N, N.m)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" start="-3"/>
+      <Real unit="N" min="-1000" max="1000" start="-3"/>
     </ScalarVariable>
     <ScalarVariable name="right.fd[3]" valueReference="93" description="Desired internal force f_d2 of eq. (32), theta (object coordinates; N, N, N.m)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" start="0"/>
+      <Real unit="N.m" min="-1000" max="1000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="nn.centres" valueReference="94" description="RBF centres per input dimension, eqs. (23)-(24): n^6 + n^9 nodes per arm (20412 for n = 3)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="2" max="4" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="nn.q_min[1]" valueReference="95" description="Lower end of the NN range (first centre) of the joint angle s0, both arms" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="-1.7"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="-1.7"/>
     </ScalarVariable>
     <ScalarVariable name="nn.q_min[2]" valueReference="96" description="Lower end of the NN range (first centre) of the joint angle e1, both arms" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="-1.05"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="-1.05"/>
     </ScalarVariable>
     <ScalarVariable name="nn.q_min[3]" valueReference="97" description="Lower end of the NN range (first centre) of the joint angle w1, both arms" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="-1.57"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="-1.57"/>
     </ScalarVariable>
     <ScalarVariable name="nn.q_max[1]" valueReference="98" description="Upper end of the NN range (last centre) of the joint angle s0, both arms" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="1.7"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="1.7"/>
     </ScalarVariable>
     <ScalarVariable name="nn.q_max[2]" valueReference="99" description="Upper end of the NN range (last centre) of the joint angle e1, both arms" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="2.61"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="2.61"/>
     </ScalarVariable>
     <ScalarVariable name="nn.q_max[3]" valueReference="100" description="Upper end of the NN range (last centre) of the joint angle w1, both arms" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="2.09"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="2.09"/>
     </ScalarVariable>
     <ScalarVariable name="nn.v_max" valueReference="101" description="NN range [-v_max, v_max] of every velocity-like input (dq/dt, alpha, dalpha/dt)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0" start="1.5"/>
+      <Real unit="rad/s" min="0.01" max="100" start="1.5"/>
     </ScalarVariable>
     <ScalarVariable name="nn.width_scale" valueReference="102" description="Gaussian width vartheta of eq. (24) = centre spacing x width_scale" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1"/>
+      <Real min="0.1" max="10" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="switch.d1_scale" valueReference="103" description="d_1 of eq. (31) = d1_scale x half-width of each input&apos;s NN range (&lt; d2_scale)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1"/>
+      <Real min="0.01" max="100" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="switch.d2_scale" valueReference="104" description="d_2 of eq. (31) = d2_scale x half-width of each input&apos;s NN range" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="1.5"/>
+      <Real min="0.01" max="100" start="1.5"/>
     </ScalarVariable>
     <ScalarVariable name="switch.omega" valueReference="105" description="omega of eq. (31) (&gt;= 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="1" start="1"/>
+      <Real min="1" max="100" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="fU.c0[1]" valueReference="106" description="c0 (&gt; 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint s0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="2"/>
+      <Real unit="N.m" min="0.001" max="1000" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="fU.c0[2]" valueReference="107" description="c0 (&gt; 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint e1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="2"/>
+      <Real unit="N.m" min="0.001" max="1000" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="fU.c0[3]" valueReference="108" description="c0 (&gt; 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint w1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="2"/>
+      <Real unit="N.m" min="0.001" max="1000" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="fU.c1[1]" valueReference="109" description="c1 (&gt;= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint s0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s2/rad" min="0" start="1"/>
+      <Real unit="N.m.s2/rad" min="0" max="1000" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="fU.c1[2]" valueReference="110" description="c1 (&gt;= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint e1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s2/rad" min="0" start="1"/>
+      <Real unit="N.m.s2/rad" min="0" max="1000" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="fU.c1[3]" valueReference="111" description="c1 (&gt;= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint w1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s2/rad" min="0" start="1"/>
+      <Real unit="N.m.s2/rad" min="0" max="1000" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="fU.c2[1]" valueReference="112" description="c2 (&gt;= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint s0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s2/rad2" min="0" start="1"/>
+      <Real unit="N.m.s2/rad2" min="0" max="1000" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="fU.c2[2]" valueReference="113" description="c2 (&gt;= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint e1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s2/rad2" min="0" start="1"/>
+      <Real unit="N.m.s2/rad2" min="0" max="1000" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="fU.c2[3]" valueReference="114" description="c2 (&gt;= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint w1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s2/rad2" min="0" start="1"/>
+      <Real unit="N.m.s2/rad2" min="0" max="1000" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[1]" valueReference="115" description="Joint torque limit of s0 (both arms): the torque of eq. (32) is saturated to +-tau_max" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="50"/>
+      <Real unit="N.m" min="0.001" max="1000" start="50"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[2]" valueReference="116" description="Joint torque limit of e1 (both arms): the torque of eq. (32) is saturated to +-tau_max" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="50"/>
+      <Real unit="N.m" min="0.001" max="1000" start="50"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[3]" valueReference="117" description="Joint torque limit of w1 (both arms): the torque of eq. (32) is saturated to +-tau_max" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="15"/>
+      <Real unit="N.m" min="0.001" max="1000" start="15"/>
     </ScalarVariable>
     <ScalarVariable name="xi_max" valueReference="118" description="Largest xi used in eq. (15) (0 &lt; xi_max &lt; 1): outside the funnel xi is clamped to it" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" max="1" start="0.999"/>
+      <Real min="0.001" max="0.999999" start="0.999"/>
     </ScalarVariable>
     <ScalarVariable name="kin.left.base[1]" valueReference="119" description="Position of the left s0 axis in the base frame, x (controller&apos;s kinematics p_1(q), eq. (1))" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.064027"/>
+      <Real unit="m" min="-2" max="2" start="0.064027"/>
     </ScalarVariable>
     <ScalarVariable name="kin.left.base[2]" valueReference="120" description="Position of the left s0 axis in the base frame, y (controller&apos;s kinematics p_1(q), eq. (1))" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.259027"/>
+      <Real unit="m" min="-2" max="2" start="0.259027"/>
     </ScalarVariable>
     <ScalarVariable name="kin.left.heading_offset" valueReference="121" description="Heading psi_0 of the left link 1 at s0 = 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="0.7853981633974483"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="0.7853981633974483"/>
     </ScalarVariable>
     <ScalarVariable name="kin.left.link1[1]" valueReference="122" description="left link 1 vector to the e1 axis in the link&apos;s frame, along" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.43342"/>
+      <Real unit="m" min="-2" max="2" start="0.43342"/>
     </ScalarVariable>
     <ScalarVariable name="kin.left.link1[2]" valueReference="123" description="left link 1 vector to the e1 axis in the link&apos;s frame, lateral" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="-0.069"/>
+      <Real unit="m" min="-2" max="2" start="-0.069"/>
     </ScalarVariable>
     <ScalarVariable name="kin.left.link2[1]" valueReference="124" description="left link 2 vector to the w1 axis in the link&apos;s frame, along" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.37429"/>
+      <Real unit="m" min="-2" max="2" start="0.37429"/>
     </ScalarVariable>
     <ScalarVariable name="kin.left.link2[2]" valueReference="125" description="left link 2 vector to the w1 axis in the link&apos;s frame, lateral" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="-0.01"/>
+      <Real unit="m" min="-2" max="2" start="-0.01"/>
     </ScalarVariable>
     <ScalarVariable name="kin.left.link3[1]" valueReference="126" description="left link 3 vector to the grasp point in the link&apos;s frame, along" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.254525"/>
+      <Real unit="m" min="-2" max="2" start="0.254525"/>
     </ScalarVariable>
     <ScalarVariable name="kin.left.link3[2]" valueReference="127" description="left link 3 vector to the grasp point in the link&apos;s frame, lateral" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real unit="m" min="-2" max="2" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="kin.left.grasp[1]" valueReference="128" description="left grasp point in the object frame, x" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real unit="m" min="-1" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="kin.left.grasp[2]" valueReference="129" description="left grasp point in the object frame, y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.05"/>
+      <Real unit="m" min="-1" max="1" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="kin.left.grip_heading" valueReference="130" description="left gripper heading minus object heading" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="-1.5707963267948966"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="-1.5707963267948966"/>
     </ScalarVariable>
     <ScalarVariable name="kin.right.base[1]" valueReference="131" description="Position of the right s0 axis in the base frame, x (controller&apos;s kinematics p_2(q), eq. (1))" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.064027"/>
+      <Real unit="m" min="-2" max="2" start="0.064027"/>
     </ScalarVariable>
     <ScalarVariable name="kin.right.base[2]" valueReference="132" description="Position of the right s0 axis in the base frame, y (controller&apos;s kinematics p_2(q), eq. (1))" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="-0.259027"/>
+      <Real unit="m" min="-2" max="2" start="-0.259027"/>
     </ScalarVariable>
     <ScalarVariable name="kin.right.heading_offset" valueReference="133" description="Heading psi_0 of the right link 1 at s0 = 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="-0.7853981633974483"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="-0.7853981633974483"/>
     </ScalarVariable>
     <ScalarVariable name="kin.right.link1[1]" valueReference="134" description="right link 1 vector to the e1 axis in the link&apos;s frame, along" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.43342"/>
+      <Real unit="m" min="-2" max="2" start="0.43342"/>
     </ScalarVariable>
     <ScalarVariable name="kin.right.link1[2]" valueReference="135" description="right link 1 vector to the e1 axis in the link&apos;s frame, lateral" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.069"/>
+      <Real unit="m" min="-2" max="2" start="0.069"/>
     </ScalarVariable>
     <ScalarVariable name="kin.right.link2[1]" valueReference="136" description="right link 2 vector to the w1 axis in the link&apos;s frame, along" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.37429"/>
+      <Real unit="m" min="-2" max="2" start="0.37429"/>
     </ScalarVariable>
     <ScalarVariable name="kin.right.link2[2]" valueReference="137" description="right link 2 vector to the w1 axis in the link&apos;s frame, lateral" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.01"/>
+      <Real unit="m" min="-2" max="2" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="kin.right.link3[1]" valueReference="138" description="right link 3 vector to the grasp point in the link&apos;s frame, along" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.254525"/>
+      <Real unit="m" min="-2" max="2" start="0.254525"/>
     </ScalarVariable>
     <ScalarVariable name="kin.right.link3[2]" valueReference="139" description="right link 3 vector to the grasp point in the link&apos;s frame, lateral" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real unit="m" min="-2" max="2" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="kin.right.grasp[1]" valueReference="140" description="right grasp point in the object frame, x" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real unit="m" min="-1" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="kin.right.grasp[2]" valueReference="141" description="right grasp point in the object frame, y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="-0.05"/>
+      <Real unit="m" min="-1" max="1" start="-0.05"/>
     </ScalarVariable>
     <ScalarVariable name="kin.right.grip_heading" valueReference="142" description="right gripper heading minus object heading" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="1.5707963267948966"/>
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="1.5707963267948966"/>
     </ScalarVariable>
     <ScalarVariable name="object.x" valueReference="143" description="Measured object position x (connect the plant&apos;s object.x); used in e when pose.source is 1 or 2" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
@@ -484,10 +484,10 @@
       <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="pose.fusion_time" valueReference="152" description="Time constant of the low-pass filter of the gap between measured and kinematic pose (pose.source = 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0.05"/>
+      <Real unit="s" min="0.0001" max="100" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="sampled.slope_margin" valueReference="153" description="g in (0, 1]: in profile 0 the slope of the robust term of eq. (33) on joint j is at most g m_jj(q) / h" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" max="1" start="0.25"/>
+      <Real min="0.001" max="1" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="left.f[1]" valueReference="154" description="Measured grasp wrench of the left arm, x (pose-conjugate: force at the object origin, moment about z): F_oe,1 of a wrist sensor, or the plant&apos;s internal force f_1; used only when force.feedback is true" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
@@ -520,37 +520,37 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="force.kp[1]" valueReference="164" description="Proportional gain K_F,P of the internal-force loop, x (N/N, &gt;= 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="8"/>
+      <Real min="0" max="100" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="force.kp[2]" valueReference="165" description="Proportional gain K_F,P of the internal-force loop, y (N/N, &gt;= 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="8"/>
+      <Real min="0" max="100" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="force.kp[3]" valueReference="166" description="Proportional gain K_F,P of the internal-force loop, moment (N/N, &gt;= 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="8"/>
+      <Real min="0" max="100" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="force.ki[1]" valueReference="167" description="Integral gain K_F,I of the internal-force loop, x (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0" start="160"/>
+      <Real unit="1/s" min="0" max="10000" start="160"/>
     </ScalarVariable>
     <ScalarVariable name="force.ki[2]" valueReference="168" description="Integral gain K_F,I of the internal-force loop, y (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0" start="160"/>
+      <Real unit="1/s" min="0" max="10000" start="160"/>
     </ScalarVariable>
     <ScalarVariable name="force.ki[3]" valueReference="169" description="Integral gain K_F,I of the internal-force loop, moment (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0" start="160"/>
+      <Real unit="1/s" min="0" max="10000" start="160"/>
     </ScalarVariable>
     <ScalarVariable name="force.limit[1]" valueReference="170" description="Bound L of the integrator and of the correction u of the internal-force loop, x (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="0" start="20"/>
+      <Real unit="N" min="0.001" max="1000" start="20"/>
     </ScalarVariable>
     <ScalarVariable name="force.limit[2]" valueReference="171" description="Bound L of the integrator and of the correction u of the internal-force loop, y (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="0" start="20"/>
+      <Real unit="N" min="0.001" max="1000" start="20"/>
     </ScalarVariable>
     <ScalarVariable name="force.limit[3]" valueReference="172" description="Bound L of the integrator and of the correction u of the internal-force loop, moment (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="5"/>
+      <Real unit="N.m" min="0.001" max="1000" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="tracking" valueReference="173" description="Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="tracking.offset_time" valueReference="174" description="Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="1"/>
+      <Real unit="s" min="0" max="100" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
