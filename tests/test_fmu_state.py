@@ -374,7 +374,7 @@ CORRUPTIONS = [
     ("nan_plant_state", ("plant",), lambda d, o: patch(d, o["plant_state"] + 16, "<d", float("nan")),
      "non-finite"),
     ("invalid_mass_in_values", ("plant",),
-     lambda d, o: patch(d, o["values"] + 8 * value_index("plant", "object.mass"), "<d", -1.0), "object.mass = -1"),
+     lambda d, o: patch(d, o["values"] + 8 * value_index("plant", "object.mass"), "<d", -1.0), "`object.mass` = -1.0 is not a value it can be set to"),
 ]
 
 

@@ -185,34 +185,59 @@ def fnv1a64(data: bytes) -> int:
 
 @dataclass
 class Saved:
-    """A controller state after 1000 steps of the circle (the weights have learnt), serialized."""
+    """A controller state of the circle after at least 1000 steps (the weights have learnt), serialized
+    when no left weight update is pending, so that the stored left weights are the weights
+    (rbf::Weights)."""
 
     data: bytes
     n_weights: int
+    offset: int  # of the left weights' length prefix
 
     def weights(self, data: bytes, arm: int) -> np.ndarray:
         """The weight matrix of arm 0 (left) or 1 (right) in `data`, (nodes, 3)."""
-        end = len(data) - 8 - (1 - arm) * (8 + 8 * self.n_weights)
-        return np.frombuffer(data, "<f8", self.n_weights, end - 8 * self.n_weights).reshape(-1, 3)
+        start = self.offset + 8 + arm * (8 + 8 * self.n_weights)
+        return np.frombuffer(data, "<f8", self.n_weights, start).reshape(-1, 3)
+
+
+def weights_offset(data: bytes, n: int) -> int:
+    """Offset of the left weights' length prefix: two length-`n` f64 arrays in a row."""
+    prefix = struct.pack("<Q", n)
+    at = data.find(prefix)
+    while at >= 0 and data[at + 8 + 8 * n:at + 16 + 8 * n] != prefix:
+        at = data.find(prefix, at + 1)
+    assert at >= 0, "no weight matrices in the state"
+    return at
+
+
+def left_folded(data: bytes, offset: int, n: int) -> bool:
+    """The left arm has no pending updates and no scalar decay (model layout: after the weights, per arm
+    the decay and the pending coefficients and factors as length-prefixed f64s)."""
+    scale, n_coef = struct.unpack_from("<dQ", data, offset + 2 * (8 + 8 * n))
+    return scale == 1.0 and n_coef == 0
 
 
 @pytest.fixture(scope="module")
 def saved(libs: dict[str, Library]) -> Saved:
     plant, controller = Instance(libs["plant"], "plant"), Instance(libs["controller"], "controller")
+    n = 3 * 20412
     try:
-        loop = ClosedLoop(plant, controller, 1000)
+        loop = ClosedLoop(plant, controller, 1100)
         loop.start()
         for _ in range(1000):
             loop.step()
-        data = controller.serialize(state := controller.get_state())
-        controller.free_state(state)
+        for _ in range(64):
+            data = controller.serialize(state := controller.get_state())
+            controller.free_state(state)
+            offset = weights_offset(data, n)
+            if left_folded(data, offset, n):
+                break
+            loop.step()
+        else:
+            raise AssertionError("the weight updates were never folded")
     finally:
         plant.free()
         controller.free()
-    n = 3 * 20412
-    s = Saved(data, n)
-    assert struct.unpack_from("<Q", data, len(data) - 8 - (8 + 8 * n) - 8 - 8 * n)[0] == n, "weights not at the end"
-    return s
+    return Saved(data, n, offset)
 
 
 def restore(lib: Library, data: bytes) -> tuple[Instance, int]:
@@ -228,7 +253,7 @@ def restore(lib: Library, data: bytes) -> tuple[Instance, int]:
 def changed_weight(saved: Saved, value: float) -> bytes:
     """`saved` with left weight (node 100, column 1) set to `value` and the checksum recomputed."""
     data = bytearray(saved.data)
-    struct.pack_into("<d", data, len(data) - 16 - 16 * saved.n_weights + 8 * 300, value)
+    struct.pack_into("<d", data, saved.offset + 8 + 8 * 300, value)
     data[-8:] = struct.pack("<Q", fnv1a64(bytes(data[:-8])))
     assert saved.weights(bytes(data), 0)[100, 0] == value
     return bytes(data)

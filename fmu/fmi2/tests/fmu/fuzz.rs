@@ -225,7 +225,8 @@ fn guard(op: &Op, now: &Tracked) -> Option<&'static str> {
 }
 
 fn var_of(vr: u32) -> Option<fmi2::Variable> {
-    <Lag as fmi2::Model>::variables().get(vr as usize).copied()
+    let s = <Lag as fmi2::Model>::scalars().get(vr as usize)?;
+    Some(<Lag as fmi2::Model>::VARIABLES[s.var as usize])
 }
 
 /// The machine's name of the call (`:parameter` / `:input` for setters).

@@ -488,7 +488,7 @@ fn an_unused_stop_time_must_be_zero() {
     let fmu = Fmu::new(false);
     let bytes = fmu.serialize(fmu.save());
     // magic 6, version 4, length 8, GUID (8 + n), machine state 4, start time 8, stop flag 4
-    let at = 18 + 8 + Lag::GUID.len() + 4 + 8 + 4;
+    let at = 18 + 8 + fmi2::guid::<Lag>().len() + 4 + 8 + 4;
     for bad in [f64::NAN, f64::INFINITY, 1.0] {
         let mut b = bytes.clone();
         b[at..at + 8].copy_from_slice(&bad.to_le_bytes());
