@@ -113,15 +113,45 @@ fn instantiate_me() -> fmi3Instance {
     unsafe { fmi3InstantiateModelExchange(c"m".as_ptr(), token.as_ptr(), null(), 0, 0, null_mut(), None) }
 }
 
+/// Co-simulation instance with this FMU's token and the flags `visible`, `eventModeUsed`.
+fn instantiate_flags(visible: u8, event_mode_used: u8) -> fmi3Instance {
+    let token = CString::new(fmi2::guid::<Cr>()).unwrap();
+    unsafe {
+        fmi3InstantiateCoSimulation(c"r".as_ptr(), token.as_ptr(), null(), visible, 0, event_mode_used, 0, null(), 0, null_mut(), None, None)
+    }
+}
+
 #[test]
 fn event_mode_and_intermediate_variables_are_refused() {
+    assert!(instantiate_flags(0, 1).is_null());
     let token = CString::new(fmi2::guid::<Cr>()).unwrap();
-    let c = unsafe {
-        fmi3InstantiateCoSimulation(c"r".as_ptr(), token.as_ptr(), null(), 0, 0, 1, 0, null(), 0, null_mut(), None, None)
-    };
-    assert!(c.is_null());
     let c = unsafe {
         fmi3InstantiateCoSimulation(c"r".as_ptr(), token.as_ptr(), null(), 0, 0, 0, 0, [0u32].as_ptr(), 1, null_mut(), None, None)
     };
     assert!(c.is_null());
+}
+
+/// The layer's argument guards hold for FMI 3.0 too: a C `bool` argument
+/// other than 0 or 1, a defined tolerance that is not finite and > 0; each
+/// refused with the argument named, the instance unchanged.
+#[test]
+fn boolean_and_tolerance_arguments_are_guarded() {
+    assert!(instantiate_flags(2, 0).is_null());
+    let c = instantiate(&fmi2::guid::<Cr>());
+    unsafe {
+        assert_eq!(fmi3EnterInitializationMode(c, 2, 1e-6, 0.0, 0, 0.0), fmi2Error);
+        assert!(last_error(c).contains("toleranceDefined = 2 is neither true (1) nor false (0)"), "{}", last_error(c));
+        assert_eq!(fmi3EnterInitializationMode(c, 1, f64::NAN, 0.0, 0, 0.0), fmi2Error);
+        assert!(last_error(c).contains("tolerance = NaN is defined but not a finite number > 0"), "{}", last_error(c));
+        assert_eq!(fmi3EnterInitializationMode(c, 0, 0.0, 0.0, 7, 1.0), fmi2Error);
+        assert!(last_error(c).contains("stopTimeDefined = 7 is neither"), "{}", last_error(c));
+        // Unchanged: still instantiated, so initialization can start.
+        assert_eq!(fmi3EnterInitializationMode(c, 1, 1e-6, 0.0, 0, 0.0), fmi2OK);
+        assert_eq!(fmi3ExitInitializationMode(c), fmi2OK);
+        let (mut a, mut b, mut e, mut last) = (9u8, 9u8, 9u8, f64::NAN);
+        assert_eq!(fmi3DoStep(c, 0.0, 1e-3, 3, &mut a, &mut b, &mut e, &mut last), fmi2Error);
+        assert!(last_error(c).contains("noSetFMUStatePriorToCurrentPoint = 3 is neither"), "{}", last_error(c));
+        assert_eq!(step(c, 0.0, 1e-3), (fmi2OK, 1e-3));
+        fmi3FreeInstance(c);
+    }
 }
