@@ -147,8 +147,16 @@ impl Model for BimanualPlant {
         if !next.iter().all(|x| x.is_finite()) {
             return Err(format!("the plant state became non-finite in the step from t = {t} s to {} s", t + h));
         }
-        self.state = next;
-        self.write_outputs(values);
+        // The outputs of the new state, checked before anything changes.
+        let mut out = [0.0; fmi2::scalar_count(VARIABLES)];
+        out.copy_from_slice(values);
+        let prev = std::mem::replace(&mut self.state, next);
+        self.write_outputs(&mut out);
+        if let Some(message) = fmi2::non_finite_output_message::<Self>(&out, true) {
+            self.state = prev;
+            return Err(format!("in the step from t = {t} s to {} s, {message}", t + h));
+        }
+        values.copy_from_slice(&out);
         Ok(())
     }
 

@@ -25,6 +25,7 @@ use crate::api::{
     c_str, check_set, slice, slice_mut, typed, unsupported, variable, GET, INST, LIVE, SET,
 };
 use crate::ffi::*;
+use crate::guards;
 use crate::instance::{call_api, outcome, Api, Instance, State};
 use crate::log::Logger;
 use crate::model::{Model, VarType, Variable};
@@ -162,10 +163,10 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     instance_name: fmi3String,
     token: fmi3String,
     _resource_path: fmi3String,
-    _visible: fmi3Boolean,
+    visible: fmi3Boolean,
     logging_on: fmi3Boolean,
     event_mode_used: fmi3Boolean,
-    _early_return_allowed: fmi3Boolean,
+    early_return_allowed: fmi3Boolean,
     _required_intermediate: *const u32,
     n_required_intermediate: usize,
     env: fmi3InstanceEnvironment,
@@ -183,7 +184,10 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         if instance_name.is_null() {
             return Err("instanceName is a null pointer".to_string());
         }
-        if event_mode_used != 0 {
+        guards::boolean_arg("visible", visible.into())?;
+        guards::boolean_arg("loggingOn", logging_on.into())?;
+        guards::boolean_arg("earlyReturnAllowed", early_return_allowed.into())?;
+        if guards::boolean_arg("eventModeUsed", event_mode_used.into())? {
             return Err("eventModeUsed = true, but this FMU has no event mode (hasEventMode=\"false\")".into());
         }
         if n_required_intermediate != 0 {
@@ -245,7 +249,7 @@ pub unsafe fn set_debug_logging<M: Model>(
             API,
             "fmi3SetDebugLogging",
             c,
-            i32::from(logging_on != 0),
+            i32::from(logging_on),
             n,
             categories,
         )
@@ -253,11 +257,12 @@ pub unsafe fn set_debug_logging<M: Model>(
 }
 
 /// Records `startTime` (finite) and `stopTime` if defined (finite and
-/// greater), then enters initialization mode; the tolerance is not used.
+/// greater), then enters initialization mode; the tolerance, if defined,
+/// must be finite and > 0 but is not used.
 pub unsafe fn enter_initialization_mode<M: Model>(
     c: fmi3Instance,
-    _tolerance_defined: fmi3Boolean,
-    _tolerance: f64,
+    tolerance_defined: fmi3Boolean,
+    tolerance: f64,
     start_time: f64,
     stop_time_defined: fmi3Boolean,
     stop_time: f64,
@@ -266,6 +271,8 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     let args = format_args!("startTime = {start_time:?}, stopTime = {stop:?}");
     unsafe {
         call_api::<M>(API, c, "fmi3EnterInitializationMode", INST, args, |inst| {
+            guards::tolerance(guards::boolean_arg("toleranceDefined", tolerance_defined.into())?, tolerance)?;
+            guards::boolean_arg("stopTimeDefined", stop_time_defined.into())?;
             crate::api::set_times(&mut inst.run, start_time, stop)?;
             inst.run.state = State::InitializationMode;
             Ok(fmi2OK)
@@ -333,9 +340,9 @@ pub unsafe fn set_float64<M: Model>(c: fmi3Instance, vr: *const u32, nvr: usize,
 pub unsafe fn set_int32<M: Model>(c: fmi3Instance, vr: *const u32, nvr: usize, v: *const i32, n: usize) -> fmi3Status {
     unsafe { set::<M, _>(c, "fmi3SetInt32", VarType::Integer, (vr, nvr, v, n), f64::from) }
 }
-/// Any nonzero byte is true.
+/// Only `false` (0) and `true` (1): other bytes are not a C `bool`.
 pub unsafe fn set_boolean<M: Model>(c: fmi3Instance, vr: *const u32, nvr: usize, v: *const u8, n: usize) -> fmi3Status {
-    unsafe { set::<M, _>(c, "fmi3SetBoolean", VarType::Boolean, (vr, nvr, v, n), |b| f64::from(u8::from(b != 0))) }
+    unsafe { set::<M, _>(c, "fmi3SetBoolean", VarType::Boolean, (vr, nvr, v, n), f64::from) }
 }
 
 /// The FMU state functions, as FMI 2.0's.

@@ -2,6 +2,7 @@
 //! function on it, and the serialized FMU state.
 
 use crate::bytes::{fnv1a64, Reader, Writer};
+use crate::guards;
 use crate::ffi::{fmi2Component, fmi2FMUstate, fmi2Status};
 use crate::log::Logger;
 use crate::description::guid;
@@ -13,10 +14,12 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// The FMI 2.0 co-simulation states that can occur. `stepInProgress` and
 /// `stepCanceled` need an asynchronous `fmi2DoStep`; `stepFailed` follows an
-/// `fmi2Discard` from `fmi2DoStep`, which this layer never returns; `error`
-/// is never entered because a call that returns `fmi2Error` changes nothing
-/// (so the instance stays usable where the standard would only allow reset,
-/// restore, get or free).
+/// `fmi2Discard` from `fmi2DoStep`, which this layer never returns. A call
+/// that returns `fmi2Error` changes nothing (so the instance stays usable
+/// where the standard would only allow reset, restore, get or free), with
+/// one exception: `error` is entered when a model's `do_step` succeeded but
+/// left an output non-finite (a breach of the [`Model`] contract that the
+/// layer cannot undo, see [`Instance::guarded_step`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum State {
     Instantiated = 1,
@@ -25,6 +28,8 @@ pub(crate) enum State {
     Terminated = 8,
     /// After a panic: only `fmi2FreeInstance` is allowed.
     Fatal = 16,
+    /// After a step left an output non-finite: reset, restore, get, free.
+    Error = 32,
 }
 
 impl State {
@@ -50,6 +55,7 @@ impl fmt::Display for State {
             State::StepComplete => "stepComplete",
             State::Terminated => "terminated",
             State::Fatal => "fatal",
+            State::Error => "error",
         })
     }
 }
@@ -127,6 +133,8 @@ pub(crate) struct Instance<M: Model> {
     pub(crate) log: Logger,
     /// [`guid`] of `M`, computed once at instantiation.
     pub(crate) guid: String,
+    /// The values before the current `fmi2DoStep` (allocated once).
+    prior: Vec<f64>,
 }
 
 /// Compiles only if instances may move between threads.
@@ -142,6 +150,7 @@ impl<M: Model> Instance<M> {
             model,
             log,
             guid: guid::<M>(),
+            prior: vec![0.0; M::scalars().len()],
         };
         Box::into_raw(Box::new(inst)).cast()
     }
@@ -177,6 +186,41 @@ impl<M: Model> Instance<M> {
         self.run = Run::new::<M>();
     }
 
+    /// [`Model::initialize`] under the output guard: if it succeeds but
+    /// leaves an output non-finite, the whole instance is put back as it was
+    /// (a save and restore: initialization happens once) and the guard's
+    /// message is the error.
+    pub(crate) fn guarded_initialize(&mut self) -> Result<(), String> {
+        let before = self.save();
+        let run = &mut self.run;
+        self.model.initialize(&mut run.values, run.start_time, &mut self.log)?;
+        if let Err(message) = guards::non_finite_output::<M>(&self.run.values, false) {
+            self.restore(&before)
+                .map_err(|e| format!("{message}; restoring the instance failed: {e}"))?;
+            return Err(message);
+        }
+        Ok(())
+    }
+
+    /// [`Model::do_step`] under the output guard. The model must return
+    /// `Err` rather than write a non-finite output; if it does not, the
+    /// outputs are put back, but its internal state has advanced and a
+    /// per-step snapshot of it would cost as much as the step, so the
+    /// instance enters state error (reset, restore, get, free).
+    pub(crate) fn guarded_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        self.prior.copy_from_slice(&self.run.values);
+        self.model.do_step(&mut self.run.values, t, h, &mut self.log)?;
+        if let Err(message) = guards::non_finite_output::<M>(&self.run.values, true) {
+            self.run.values.copy_from_slice(&self.prior);
+            self.run.state = State::Error;
+            return Err(format!(
+                "{message}; the model cannot undo the step: the instance is in state error \
+                 (reset, set FMU state, get and free instance are allowed)"
+            ));
+        }
+        Ok(())
+    }
+
     /// The serialized FMU state, laid out as the crate doc describes.
     pub(crate) fn save(&self) -> Vec<u8> {
         let mut model = Vec::new();
@@ -203,8 +247,9 @@ impl<M: Model> Instance<M> {
 
     /// Restores what [`Self::save`] wrote; on `Err` nothing has changed.
     pub(crate) fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
-        let (run, model) = decode::<M>(bytes, &self.guid)?;
+        let (mut run, model) = decode::<M>(bytes, &self.guid)?;
         self.model.deserialize(&run.values, model)?;
+        self.model.refresh_outputs(&mut run.values);
         self.run = run;
         Ok(())
     }
@@ -263,7 +308,10 @@ fn decode<'a, M: Model>(bytes: &'a [u8], this_guid: &str) -> Result<(Run, &'a [u
     let model = r.get_bytes()?;
     r.finish()?;
     let stop_time = match stop_defined {
-        0 => None,
+        0 => {
+            guards::unused_field("stop time", stop)?;
+            None
+        }
         1 => Some(stop),
         _ => return corrupt("stop time flag"),
     };
@@ -282,6 +330,7 @@ fn decode<'a, M: Model>(bytes: &'a [u8], this_guid: &str) -> Result<(Run, &'a [u
     {
         return corrupt("non-finite time or value");
     }
+    guards::declared_values::<M>(&values)?;
     Ok((
         Run {
             state,

@@ -150,6 +150,10 @@ impl Variable {
     pub const fn max(self, max: f64) -> Self {
         Variable { max: Some(max), ..self }
     }
+    /// `min` and `max` from a declared range (both inclusive).
+    pub const fn range(self, r: &std::ops::RangeInclusive<f64>) -> Self {
+        Variable { min: Some(*r.start()), max: Some(*r.end()), ..self }
+    }
     pub const fn labels(self, labels: &'static [&'static str]) -> Self {
         Variable { labels, ..self }
     }
@@ -391,6 +395,13 @@ pub trait Model: Send + Sized + 'static {
 
     /// Restore what `serialize` wrote; `values` is the value buffer saved
     /// with it (parameters included). Validate everything before changing
-    /// anything.
+    /// anything. Only primary state belongs in the bytes: anything derived
+    /// from it (norms, cached factors) is recomputed here or checked
+    /// against it, never trusted.
     fn deserialize(&mut self, values: &[f64], bytes: &[u8]) -> Result<(), String>;
+
+    /// After a successful `deserialize`: rewrite the outputs in the restored
+    /// value buffer that are functions of the model's state alone, so that
+    /// they agree with it.
+    fn refresh_outputs(&self, _values: &mut [f64]) {}
 }

@@ -25,7 +25,7 @@
 //!   and leave the steady grasp deflection, which carries the squeeze, to the
 //!   force loop.
 
-use crate::params::ParamError;
+use crate::params::{each3, range, ParamError};
 use nalgebra::Vector3;
 
 /// Which pose error each arm tracks (FMI Integer `tracking`).
@@ -80,19 +80,9 @@ impl Default for ForceLoopParams {
 
 impl ForceLoopParams {
     pub fn validate(&self) -> Result<(), ParamError> {
-        for k in 0..3 {
-            let name = |p: &str| format!("force.{p}[{}]", k + 1);
-            if !(self.kp[k].is_finite() && self.kp[k] >= 0.0) {
-                return Err(ParamError::new(name("kp"), self.kp[k], "finite and >= 0"));
-            }
-            if !(self.ki[k].is_finite() && self.ki[k] >= 0.0) {
-                return Err(ParamError::new(name("ki"), self.ki[k], "finite and >= 0"));
-            }
-            if !(self.limit[k].is_finite() && self.limit[k] > 0.0) {
-                return Err(ParamError::new(name("limit"), self.limit[k], "finite and > 0"));
-            }
-        }
-        Ok(())
+        each3("force.kp", &self.kp, &range::FORCE_KP)?;
+        each3("force.ki", &self.ki, &range::FORCE_KI)?;
+        each3("force.limit", &self.limit, &range::FORCE_LIMIT)
     }
 }
 

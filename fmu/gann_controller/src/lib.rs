@@ -24,7 +24,11 @@
 //!   step count, the funnel flag, the running weight norms and both weight
 //!   matrices as the controller holds them (stored part, scalar decay and the
 //!   pending rank-one updates, so that a restored state replays bit for bit;
-//!   `fmi2::bytes`); a state is validated completely before anything changes.
+//!   `fmi2::bytes`). The running norms are kept (a recomputed norm differs
+//!   from the running one in the last bits) but must agree with the norms of
+//!   the exact (folded) weights ([`NORM_AGREEMENT`]); the outputs
+//!   `*.weight_norm` are rewritten from them. A state is validated completely
+//!   before anything changes.
 
 #![allow(non_snake_case)] // the library is named after the FMU's modelIdentifier
 
@@ -74,6 +78,11 @@ pub struct GannController {
 
 /// Version of the model part of the serialized FMU state.
 const STATE_VERSION: u32 = 2;
+
+/// Largest relative difference between a restored running weight norm and
+/// the norm of the restored weights (the running update (34) accumulates
+/// about 1e-16 per step; a soak hour stays below 1e-12).
+pub const NORM_AGREEMENT: f64 = 1e-6;
 
 fn vec3(values: &[f64], first: usize) -> Vector3<f64> {
     Vector3::new(values[first], values[first + 1], values[first + 2])
@@ -203,8 +212,13 @@ impl GannController {
     }
 }
 
-fn step_error(e: StepError) -> String {
-    e.to_string()
+/// The message of a refused step; an overflow also names the inputs that
+/// led there.
+fn step_error(e: StepError, values: &[f64]) -> String {
+    match e {
+        StepError::Numerical { .. } => format!("{e} ({})", fmi2::suspects::<GannController>(values, true)),
+        _ => e.to_string(),
+    }
 }
 
 impl Model for GannController {
@@ -230,7 +244,7 @@ impl Model for GannController {
         controller.set_start_time(start_time);
         let out = controller
             .evaluate(&Self::inputs_from(values), start_time)
-            .map_err(|e| format!("initial outputs: {}", step_error(e)))?;
+            .map_err(|e| format!("initial outputs: {}", step_error(e, values)))?;
         Self::write_outputs(values, &out);
         self.controller = Some(controller);
         Ok(())
@@ -251,7 +265,7 @@ impl Model for GannController {
             );
         }
         let was_outside = c.dynamic_state().outside_funnel;
-        let out = c.step(&Self::inputs_from(values), t, h).map_err(step_error)?;
+        let out = c.step(&Self::inputs_from(values), t, h).map_err(|e| step_error(e, values))?;
         Self::write_outputs(values, &out);
         if out.left_funnel_now {
             let axes: Vec<&str> = (0..3).filter(|&k| out.outside_axes[k]).map(|k| ["x", "y", "theta"][k]).collect();
@@ -275,7 +289,7 @@ impl Model for GannController {
 
     /// Layout: version (u32), has-controller flag (u32); then, with a
     /// controller (whose parameters are the saved values'): start time,
-    /// step count (u64), funnel flag (u32), squared weight norms (f64s, 6),
+    /// step count (u64), funnel flag (u32), squared running weight norms (f64s, 6),
     /// funnel lag (f64), fused-pose offset (f64s, 3), the internal-force
     /// integrator and the per-arm offset `δ_0` (f64s, 6), left and right stored weights (f64s each); then per arm the scalar
     /// decay (f64), the pending updates' coefficients (f64s, 3 each) and
@@ -360,7 +374,8 @@ impl Model for GannController {
             return Err(bad(format!("funnel lag {funnel_lag}, expected finite and >= 0")));
         }
         params.validate().map_err(|e| bad(e.to_string()))?;
-        let n = gann::Rbf::new(&params.nn).weight_len();
+        let rbf = gann::Rbf::new(&params.nn);
+        let n = rbf.weight_len();
         if wl.len() != n || wr.len() != n {
             return Err(bad(format!("weight matrices of {} and {} entries, expected {n}", wl.len(), wr.len())));
         }
@@ -386,6 +401,24 @@ impl Model for GannController {
         if !(start_time.is_finite() && n2.iter().chain(&wl).chain(&wr).chain(&pose_offset).chain(&force).all(|x| x.is_finite())) {
             return Err(bad("non-finite numbers".into()));
         }
+        for (i, (arm, stored)) in [("left", &wl), ("right", &wr)].into_iter().enumerate() {
+            let mut exact = gann::rbf::Weights::zeros(&rbf);
+            exact.load(stored, pending[i].0, &updates[i]);
+            let norm = gann::column_norm_sq(&exact.folded(&rbf)).map(f64::sqrt);
+            for j in 0..3 {
+                if norm[j] >= gann::controller::NN_BOUND {
+                    return Err(bad(format!("the {arm} weight column {} has norm {:e}, beyond {:e}", j + 1, norm[j], gann::controller::NN_BOUND)));
+                }
+                let running = n2[3 * i + j].max(0.0).sqrt();
+                if (running - norm[j]).abs() > NORM_AGREEMENT * norm[j].max(running) {
+                    return Err(bad(format!(
+                        "the running norm {running:e} of the {arm} weight column {} disagrees with the norm {:e} of its weights",
+                        j + 1,
+                        norm[j]
+                    )));
+                }
+            }
+        }
         // Everything is valid. Reuse the current controller when it was built
         // with the same parameters (no allocation).
         let reuse = self.controller.as_ref().is_some_and(|c| *c.params() == params);
@@ -409,6 +442,15 @@ impl Model for GannController {
         });
         self.controller = Some(c);
         Ok(())
+    }
+
+    /// The outputs `*.weight_norm` from the restored (checked) norms.
+    fn refresh_outputs(&self, values: &mut [f64]) {
+        if let Some(c) = &self.controller {
+            for arm in Arm::BOTH {
+                put3(values, arms!("weight_norm")[arm.index()], &c.weight_norm(arm));
+            }
+        }
     }
 }
 

@@ -2,6 +2,69 @@
 
 use kinematics::{LinkData, BAXTER_JOINT_DAMPING, BAXTER_LINKS, BAXTER_POSITION_LIMIT, BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT};
 use nalgebra::Vector3;
+use std::ops::RangeInclusive;
+
+/// The declared range (FMI `min` / `max`, both inclusive) of every Real
+/// parameter of the plant, SI units: the one definition used by the FMU's
+/// variable table and by [`PlantParams::validate`] (docs/reliability.md,
+/// "Declared ranges").
+pub mod range {
+    use super::RangeInclusive;
+    use std::f64::consts::PI;
+    type R = RangeInclusive<f64>;
+    /// `object.x0`, `object.y0`, m: where two Baxter arms can hold an object.
+    pub const POSITION0: R = -2.0..=2.0;
+    /// `object.theta0`, rad.
+    pub const HEADING0: R = -PI..=PI;
+    /// `object.vx0`, `object.vy0`, m/s: above any speed Baxter's joints reach.
+    pub const VELOCITY0: R = -10.0..=10.0;
+    /// `object.omega0`, rad/s.
+    pub const OMEGA0: R = -20.0..=20.0;
+    /// `object.mass`, kg: a gram to twice Baxter's two-arm payload.
+    pub const MASS: R = 1e-3..=10.0;
+    /// `object.inertia`, kg·m².
+    pub const INERTIA: R = 1e-7..=1.0;
+    /// `grasp.k_lin`, N/m.
+    pub const K_LIN: R = 1.0..=1e6;
+    /// `grasp.d_lin`, N·s/m.
+    pub const D_LIN: R = 0.0..=1e4;
+    /// `grasp.k_rot`, N·m/rad.
+    pub const K_ROT: R = 1e-3..=1e4;
+    /// `grasp.d_rot`, N·m·s/rad.
+    pub const D_ROT: R = 0.0..=100.0;
+    /// `friction.viscous`, N·m·s/rad.
+    pub const VISCOUS: R = 0.0..=100.0;
+    /// `friction.coulomb`, N·m.
+    pub const COULOMB: R = 0.0..=100.0;
+    /// `friction.v_coulomb`, rad/s.
+    pub const V_COULOMB: R = 1e-4..=10.0;
+    /// `tau_max`, N·m.
+    pub const TAU_MAX: R = 1e-3..=1e3;
+    /// `h_internal`, s: the RK4 step.
+    pub const H_INTERNAL: R = 1e-6..=1e-2;
+    /// `*.link*.length`, m: along-heading component of a link vector.
+    pub const LINK_LENGTH: R = 1e-3..=2.0;
+    /// `*.link*.offset`, m: lateral component of a link vector.
+    pub const LINK_OFFSET: R = -1.0..=1.0;
+    /// `*.link*.mass`, kg.
+    pub const LINK_MASS: R = 1e-3..=200.0;
+    /// `*.link*.com_along`, m.
+    pub const LINK_COM_ALONG: R = -2.0..=2.0;
+    /// `*.link*.com_lateral`, m.
+    pub const LINK_COM_LATERAL: R = -1.0..=1.0;
+    /// `*.link*.inertia`, kg·m² about the centre of mass.
+    pub const LINK_INERTIA: R = 1e-6..=50.0;
+    /// `limits.q_min`, `limits.q_max`, rad: one turn either way.
+    pub const Q_LIMIT: R = -2.0 * PI..=2.0 * PI;
+    /// `limits.qd_max`, rad/s.
+    pub const QD_MAX: R = 1e-3..=100.0;
+    /// `limits.stiffness`, N·m/rad: position stop.
+    pub const STOP_STIFFNESS: R = 1.0..=1e6;
+    /// `limits.damping`, N·m·s/rad: position stop in contact.
+    pub const STOP_DAMPING: R = 0.0..=1e3;
+    /// `limits.velocity_damping`, N·m·s/rad: braking above `limits.qd_max`.
+    pub const VELOCITY_DAMPING: R = 1e-3..=1e3;
+}
 
 /// Joint position stops and speed limits (`docs/uncertainty.md` §2), both off by default.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -100,15 +163,14 @@ impl Default for PlantParams {
     }
 }
 
-/// Range of a link parameter: `(FMI name suffix, minimum, maximum, minimum allowed)`.
-/// Mass, inertia and length must be strictly above their minimum, zero.
-pub const LINK_RANGES: [(&str, f64, f64, bool); 6] = [
-    ("length", 0.0, 2.0, false),
-    ("offset", -1.0, 1.0, true),
-    ("mass", 0.0, 200.0, false),
-    ("com_along", -2.0, 2.0, true),
-    ("com_lateral", -1.0, 1.0, true),
-    ("inertia", 0.0, 50.0, false),
+/// Declared range of each link parameter: `(FMI name suffix, range)`.
+pub const LINK_RANGES: [(&str, RangeInclusive<f64>); 6] = [
+    ("length", range::LINK_LENGTH),
+    ("offset", range::LINK_OFFSET),
+    ("mass", range::LINK_MASS),
+    ("com_along", range::LINK_COM_ALONG),
+    ("com_lateral", range::LINK_COM_LATERAL),
+    ("inertia", range::LINK_INERTIA),
 ];
 
 /// The values of one link in the order of [`LINK_RANGES`].
@@ -143,30 +205,32 @@ fn check(name: &str, value: f64, ok: bool, requirement: &str) -> Result<(), Para
     }
 }
 
+/// `value` within the declared range `range`.
+fn within(name: &str, value: f64, range: &RangeInclusive<f64>) -> Result<(), ParamError> {
+    let requirement = format!("in its declared range [{}, {}]", range.start(), range.end());
+    check(name, value, range.contains(&value), &requirement)
+}
+
 impl PlantParams {
-    /// Every parameter finite and physical; names as in the FMU.
+    /// Every parameter within its declared range ([`range`]); names as in the FMU.
     pub fn validate(&self) -> Result<(), ParamError> {
-        const POS: &str = "positive";
-        const NONNEG: &str = "non-negative";
-        check("object.mass", self.object_mass, self.object_mass > 0.0, POS)?;
-        check("object.inertia", self.object_inertia, self.object_inertia > 0.0, POS)?;
-        check("grasp.k_lin", self.k_lin, self.k_lin > 0.0, POS)?;
-        check("grasp.d_lin", self.d_lin, self.d_lin >= 0.0, NONNEG)?;
-        check("grasp.k_rot", self.k_rot, self.k_rot > 0.0, POS)?;
-        check("grasp.d_rot", self.d_rot, self.d_rot >= 0.0, NONNEG)?;
+        within("object.mass", self.object_mass, &range::MASS)?;
+        within("object.inertia", self.object_inertia, &range::INERTIA)?;
+        within("grasp.k_lin", self.k_lin, &range::K_LIN)?;
+        within("grasp.d_lin", self.d_lin, &range::D_LIN)?;
+        within("grasp.k_rot", self.k_rot, &range::K_ROT)?;
+        within("grasp.d_rot", self.d_rot, &range::D_ROT)?;
         for k in 0..3 {
-            check(&format!("friction.viscous[{}]", k + 1), self.viscous[k], self.viscous[k] >= 0.0, NONNEG)?;
-            check(&format!("friction.coulomb[{}]", k + 1), self.coulomb[k], self.coulomb[k] >= 0.0, NONNEG)?;
-            check(&format!("tau_max[{}]", k + 1), self.tau_max[k], self.tau_max[k] > 0.0, POS)?;
+            within(&format!("friction.viscous[{}]", k + 1), self.viscous[k], &range::VISCOUS)?;
+            within(&format!("friction.coulomb[{}]", k + 1), self.coulomb[k], &range::COULOMB)?;
+            within(&format!("tau_max[{}]", k + 1), self.tau_max[k], &range::TAU_MAX)?;
         }
-        check("friction.v_coulomb", self.v_coulomb, self.v_coulomb > 0.0, POS)?;
-        check("h_internal", self.h_internal, self.h_internal > 0.0 && self.h_internal <= 0.01, "in (0, 0.01] s")?;
+        within("friction.v_coulomb", self.v_coulomb, &range::V_COULOMB)?;
+        within("h_internal", self.h_internal, &range::H_INTERNAL)?;
         for (side, links) in ["left", "right"].iter().zip(&self.links) {
             for (k, link) in links.iter().enumerate() {
-                for ((what, lo, hi, closed), v) in LINK_RANGES.iter().zip(link_values(link)) {
-                    let ok = (if *closed { v >= *lo } else { v > *lo }) && v <= *hi;
-                    let requirement = if *closed { format!("in [{lo}, {hi}]") } else { format!("positive and at most {hi}") };
-                    check(&format!("{side}.link{}.{what}", k + 1), v, ok, &requirement)?;
+                for ((what, r), v) in LINK_RANGES.iter().zip(link_values(link)) {
+                    within(&format!("{side}.link{}.{what}", k + 1), v, r)?;
                 }
             }
         }
@@ -177,12 +241,13 @@ impl PlantParams {
 impl JointLimits {
     fn validate(&self) -> Result<(), ParamError> {
         for k in 0..3 {
+            within(&format!("limits.q_min[{}]", k + 1), self.q_min[k], &range::Q_LIMIT)?;
+            within(&format!("limits.q_max[{}]", k + 1), self.q_max[k], &range::Q_LIMIT)?;
             check(&format!("limits.q_min[{}]", k + 1), self.q_min[k], self.q_min[k] < self.q_max[k], "below limits.q_max")?;
-            check(&format!("limits.q_max[{}]", k + 1), self.q_max[k], true, "finite")?;
-            check(&format!("limits.qd_max[{}]", k + 1), self.qd_max[k], self.qd_max[k] > 0.0, "positive")?;
+            within(&format!("limits.qd_max[{}]", k + 1), self.qd_max[k], &range::QD_MAX)?;
         }
-        check("limits.stiffness", self.stiffness, self.stiffness > 0.0, "positive")?;
-        check("limits.damping", self.damping, self.damping >= 0.0, "non-negative")?;
-        check("limits.velocity_damping", self.velocity_damping, self.velocity_damping > 0.0, "positive")
+        within("limits.stiffness", self.stiffness, &range::STOP_STIFFNESS)?;
+        within("limits.damping", self.damping, &range::STOP_DAMPING)?;
+        within("limits.velocity_damping", self.velocity_damping, &range::VELOCITY_DAMPING)
     }
 }
