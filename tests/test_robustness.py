@@ -7,6 +7,8 @@ pose), and checks that the result then differs: the test would fail if the featu
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -68,6 +70,19 @@ def test_measured_pose_makes_the_controller_error_the_true_error():
     np.testing.assert_allclose(measured.stack("controller.e[{}]"), a.true_error(measured), rtol=0, atol=1e-12)
     outside = a.funnel_ratio(a.true_error(measured), *a.controller_bounds(measured)).max(axis=1) >= 1.0
     np.testing.assert_array_equal(measured["controller.outside_funnel"], outside)
+
+
+def test_force_loop_holds_the_funnel_under_friction_and_a_soft_grasp():
+    """Coulomb x3, grasp x0.5, default law: the true heading leaves the funnel with the kinematic pose
+    (the twist in the grasp, docs/robustness.md section 1); with the grasp wrenches connected and the
+    internal-force loop on (docs/internal_force.md) the true-pose funnel holds on every axis."""
+    case = Case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", plant_overrides(**VARIANTS["Coulomb x3, grasp x0.5"]))
+    without = true_ratio(run(case.scenario()))
+    assert without.max() >= 1.0, f"the funnel holds without the loop ({without}): the test does not exercise it"
+    scenario = case.scenario()
+    scenario = replace(scenario, controller_params={**scenario.controller_params, "force.feedback": 1})
+    held = true_ratio(run(scenario))
+    assert np.all(held < 1.0), f"force loop on: max |e|/bound {held}"
 
 
 def test_saturation_flag_rises_on_an_edge_start_and_the_error_stays_in_the_relaxed_funnel():
