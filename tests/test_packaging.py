@@ -144,7 +144,7 @@ def test_packaging_is_repeatable_and_reads_fmu_lib_dir(tmp_path, monkeypatch):
     libs = tmp_path / "libs"
     libs.mkdir()
     model = MODELS[2]
-    shutil.copy(package.shared_library(model, ROOT / "target" / "release"), libs)
+    shutil.copy(package.shared_library(model), libs)  # the build's FMU_LIB_DIR (./run exports it)
     monkeypatch.setenv("FMU_LIB_DIR", str(libs))
     assert package.shared_library(model) == libs / f"lib{model}.so"
     a = package.package(model, 3, tmp_path / "a").read_bytes()
