@@ -21,7 +21,7 @@ import pytest
 
 from bench import analysis, masters, ssp
 from bench.master import fmu_folder, run
-from bench.package import FMU_DIR
+from bench.package import FMU_DIR, ROOT
 from bench.scenarios import circle
 
 STANDALONE = 1e-9
@@ -153,6 +153,9 @@ def test_fmpy_simulate_ssp_stops_at_its_zero_first_exchange(ssp_file):
 @pytest.mark.parametrize("model", masters.MODELS)
 def test_fmi_sim_standalone(bench_runs, model):
     _require(2, model)
+    unavailable = ROOT / "build" / "tools" / "fmi-sim.unavailable"
+    if unavailable.is_file():
+        pytest.skip(f"fmi-sim could not be built here: {unavailable.read_text().strip()}")
     exe = masters.fmi_sim()
     assert exe is not None, "build/tools/bin/fmi-sim is missing: `./run test` installs it (cargo install fmi-sim)"
     a = masters.fmi_sim_standalone(model, bench_runs[2], SCENARIO, exe)
