@@ -29,7 +29,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi3 import FMU3Slave
 from fmpy.model_description import ModelDescription
 
-from .master import DTYPES, STATUS, TYPES, FMUError, LogMessage, Variable, Variables, _fmi_call
+from .master import DTYPES, TYPES, FMUError, LogMessage, Slave, Variable, Variables, _fmi_call
 
 FMI3_TYPES = {
     "Float64": ("Real", "Float64", ctypes.c_double),
@@ -39,7 +39,6 @@ FMI3_TYPES = {
     "Boolean": ("Boolean", "Boolean", ctypes.c_bool),
 }
 """FMI 3.0 type -> (bench type group, name of the get/set functions, C element type)."""
-MAX_PRINTED_WARNINGS = 5
 
 
 @dataclass(frozen=True)
@@ -145,14 +144,8 @@ class Slave3:
             self._arrays(names)  # raises unless whole arrays in element order
 
     def _log(self, _env, status: int, category: bytes, message: bytes) -> None:
-        entry = LogMessage(status, (category or b"").decode(errors="replace"), (message or b"").decode(errors="replace"))
-        self.messages.append(entry)
-        if status == 1:
-            self.warnings += 1
-            if self.warnings <= MAX_PRINTED_WARNINGS:
-                from tqdm import tqdm
-
-                tqdm.write(f"{self.name}: {entry}")
+        """The FMI 3.0 logger of this instance: kept and printed as the FMI 2.0 slave does."""
+        Slave._keep(self, status, category, message)
 
     def _bind_raw(self) -> None:
         dll, vp, size = self._fmu.dll, ctypes.c_void_p, ctypes.c_size_t
@@ -200,10 +193,7 @@ class Slave3:
             groups.append(_OutputGroup(kind, vrs, len(positions), positions, buffer))
         return groups
 
-    def _failed(self, function: str, status: int, mark: int) -> FMUError:
-        logged = "\n  ".join(map(str, self.messages[mark:])) or "(nothing logged)"
-        name = STATUS[status] if 0 <= status < len(STATUS) else str(status)
-        return FMUError(f"{self.name}: {function} returned {name}:\n  {logged}")
+    _failed = Slave._failed
 
     @_fmi_call
     def _set_debug_logging(self, categories: list[str]) -> None:

@@ -286,7 +286,11 @@ class Slave:
             self._set_debug_logging([c.name for c in md.logCategories if c.name not in quiet])
 
     def _log(self, _env, _instance, status: int, category: bytes, message: bytes) -> None:
-        """Keep a message of this instance; print the first warnings."""
+        """The FMI 2.0 logger of this instance: [`_keep`]."""
+        self._keep(status, category, message)
+
+    def _keep(self, status: int, category: bytes, message: bytes) -> None:
+        """Keep a message of this instance; print the first warnings (shared with the FMI 3.0 binding)."""
         entry = LogMessage(status, (category or b"").decode(errors="replace"), (message or b"").decode(errors="replace"))
         self.messages.append(entry)
         if status == 1:
