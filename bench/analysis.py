@@ -53,6 +53,22 @@ def internal_force_error(r: Result) -> np.ndarray:
     return r.stack("plant.left.f[{}]") - vector(r, "controller.left.fd[{}]")
 
 
+def weight_norms(r: Result) -> np.ndarray:
+    """‖Ŵ_ij‖ (N·m), (n, 6): left s0, e1, w1, then right."""
+    return np.column_stack([r.stack(f"controller.{side}.weight_norm[{{}}]") for side in SIDES])
+
+
+def weight_change(r: Result, window: float = LAST) -> np.ndarray:
+    """(‖Ŵ‖(t) − ‖Ŵ‖(t − window)) / ‖Ŵ‖(t), (n, 6); nan for t < window and where ‖Ŵ‖(t) = 0."""
+    w = weight_norms(r)
+    before = np.searchsorted(r.time, r.time - window - 1e-9)
+    change = np.full_like(w, np.nan)
+    valid = r.time >= r.time[0] + window - 1e-9
+    diff = w[valid] - w[before[valid]]
+    change[valid] = np.divide(diff, w[valid], out=np.full_like(diff, np.nan), where=w[valid] > 0)
+    return change
+
+
 def last(r: Result, seconds: float = LAST) -> np.ndarray:
     """Mask of the samples in the last `seconds` of the run."""
     return r.time >= r.time[-1] - seconds - 1e-9
@@ -94,7 +110,7 @@ def summarize(r: Result, window: float = LAST) -> Summary:
     ratio = funnel_ratio(e, lower, upper)
     end = last(r, window)
     f = internal_force_error(r)
-    w = np.column_stack([r.stack(f"controller.{side}.weight_norm[{{}}]") for side in SIDES])
+    w = weight_norms(r)
     w_start = w[np.argmax(end)]
     return Summary(
         mode=r.mode,

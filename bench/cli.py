@@ -49,7 +49,7 @@ def cmd_circle(args: argparse.Namespace) -> None:
     analysis.write_summary_csv(out / "summary.csv", summaries)
     paths = [figures.fig6_tracking(results, out / "fig6_tracking.png"),
              figures.fig7_errors(results, out / "fig7_errors.png"),
-             figures.fig7_errors(results, out / "fig7_errors_steady.png", t_from=analysis.LAST)]
+             figures.fig7_errors_steady(results, out / "fig7_errors_steady.png")]
     if "gann" in results:
         paths += [figures.fig8_torques_forces(results, out / "fig8_torques_forces.png"),
                   figures.fig9_joints_weights(results, out / "fig9_joints_weights.png")]
