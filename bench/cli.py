@@ -1,5 +1,5 @@
 """`python -m bench <command>`: package, ssp, circle, internal-force, global, steps, timing, robustness,
-oracle-ratio, container, masters, soak, vartable, sweep, sweep-report, sweep-bench, fuzz."""
+oracle-ratio, container, masters, soak, reference-results, vartable, sweep, sweep-report, sweep-bench, fuzz."""
 
 from __future__ import annotations
 
@@ -179,6 +179,8 @@ def main(argv: list[str] | None = None) -> None:
     p = sub.add_parser("fuzz", help="long run of the fuzz tests (layer call sequences, both FMUs, negative control)")
     p.add_argument("--cases", type=int, default=100_000, help="call-sequence cases of the layer fuzz")
     p.add_argument("--seed", type=int, default=None, help="fixed seed (default: drawn, printed on failure)")
+    p = sub.add_parser("reference-results", help="write docs/reference/<Model>.csv, the decimated default circle run")
+    p.add_argument("--out", type=Path, default=None, help="output folder (default: docs/reference)")
     p = sub.add_parser("vartable", help="write docs/variables.md from the model descriptions")
     p.add_argument("--out", type=Path, default=None, help="output file (default: docs/variables.md)")
 
@@ -208,6 +210,10 @@ def main(argv: list[str] | None = None) -> None:
         from . import fuzz
 
         raise SystemExit(0 if fuzz.main(args.cases, args.seed) else 1)
+    elif args.command == "reference-results":
+        from . import reference_results
+
+        print("wrote", ", ".join(str(p) for p in reference_results.main(args.out)))
     elif args.command == "oracle-ratio":
         from . import oracle_ratio
 

@@ -20,6 +20,7 @@ import html
 import os
 import platform
 import subprocess
+import sys
 import zipfile
 from pathlib import Path
 from xml.etree import ElementTree
@@ -29,6 +30,8 @@ FMU_DIR = ROOT / "build" / "fmus"
 FMU3_DIR = FMU_DIR / "fmi3"
 MODELS = ("BimanualPlant", "GannController", "CircleReference")
 LICENSE = ROOT / "LICENSE"
+REFERENCE_DIR = ROOT / "docs" / "reference"
+"""The decimated reference result of each FMU, `<Model>.csv` (`python -m bench reference-results`)."""
 PAPER = ("C. Yang, Y. Jiang, Z. Li, W. He, C.-Y. Su, “Neural Control of Bimanual Robots with Guaranteed Global "
          "Stability and Motion Precision”, IEEE Transactions on Industrial Informatics 13(3), 2017.")
 COUPLING = {
@@ -45,6 +48,27 @@ COUPLING = {
                        "(t+h) and at the start time after initialization, so a master reading them after a step "
                        "sees x_d(t_k) at t_k. Connect them to the GannController inputs of the same names.",
 }
+REFERENCE_RESULT = """<h2>Reference result</h2>
+<p><a href="reference_result.csv">reference_result.csv</a> holds this FMU's inputs and outputs every 50 ms
+(t = 0 … 19.95 s, 400 rows) of the default circle task: BimanualPlant, GannController and CircleReference with
+every parameter at its default, 20 s, fixed communication step h = 1 ms. Header: <code>name (unit)</code> with
+the FMI 2.0 scalar names (in FMI 3.0, <code>left.q[1]</code> is element 1 of the array <code>left.q</code>);
+Booleans are 0 / 1.</p>
+<p><b>Master, step, order.</b> At each communication point t: read every output at t; set GannController's
+inputs (BimanualPlant's q, dq/dt and the other outputs of the same names, CircleReference's x_d, dx_d/dt,
+d2x_d/dt2); doStep(t, h) of GannController; set BimanualPlant's torque inputs from GannController's new outputs;
+doStep(t, h) of BimanualPlant and of CircleReference (Gauss–Seidel, controller first). A Jacobi master, or
+another step, gives another trajectory, not round-off.</p>
+<p><b>What a row holds.</b> Row t: the inputs set before doStep(t, h); for BimanualPlant and CircleReference the
+outputs at t (read before that doStep; at t = 0 after initialization); for GannController the outputs read after
+its doStep(t, h), the torque it holds over [t, t + h) (a tool that records outputs at the end of each step shows
+them at t + h).</p>
+<p><b>Cross-check.</b> Record the same columns at the rows' times and compare each with
+|yours − reference| ≤ 1e-8 × (largest |value| of the column in the CSV; 1 for a column that is 0 throughout).
+The FMI 2.0 and 3.0 FMUs give the same numbers bit for bit; the RBF kernel a CPU selects (portable, AVX2, AVX-512)
+changes them by at most 7.1e-10 of a column's scale, and a 1e-7 relative change of the object's mass by 1.6e-7
+(docs/reference.md in the source repository).</p>
+"""
 ELF_MACHINES = {3: "x86", 62: "x86_64", 183: "aarch64"}
 
 
@@ -115,8 +139,9 @@ def declared_description(lib: Path, fmi_version: int, generated: str | None) -> 
     return buf.value.decode()
 
 
-def documentation(xml: str, fmi_version: int) -> str:
-    """documentation/index.html: interface, parameters with units and ranges, coupling, paper reference."""
+def documentation(xml: str, fmi_version: int, reference_result: bool = True) -> str:
+    """documentation/index.html: interface, parameters with units and ranges, coupling, the reference result
+    (if `reference_result`), paper reference."""
     root = ElementTree.fromstring(xml)
     model = root.get("modelName", "")
     rows: dict[str, list[str]] = {"input": [], "output": [], "parameter": []}
@@ -151,7 +176,7 @@ def documentation(xml: str, fmi_version: int) -> str:
 (<a href="licenses/license.txt">licenses/license.txt</a>). Generated from the variable declaration of the binary.</p>
 <h2>Coupling</h2>
 <p>{html.escape(COUPLING[model])}</p>
-<h2>Reference</h2>
+{REFERENCE_RESULT if reference_result else ""}<h2>Reference</h2>
 <p>{html.escape(PAPER)}</p>
 {sections}</body></html>
 """
@@ -165,6 +190,10 @@ def package(model: str, fmi_version: int = 2, out_dir: Path | None = None, targe
     out_dir = out_dir or (FMU_DIR if fmi_version == 2 else FMU3_DIR)
     generated = generation_date()
     xml = declared_description(lib, fmi_version, generated)
+    reference = REFERENCE_DIR / f"{model}.csv"
+    if not reference.is_file():
+        print(f"warning: {reference} is missing (`python -m bench reference-results` writes it): "
+              f"{model}.fmu has no reference result", file=sys.stderr)
     out_dir.mkdir(parents=True, exist_ok=True)
     fmu = out_dir / f"{model}.fmu"
     tmp = fmu.with_suffix(f".{os.getpid()}.tmp")  # unique: concurrent builds must not share it
@@ -178,8 +207,10 @@ def package(model: str, fmi_version: int = 2, out_dir: Path | None = None, targe
             z.writestr(info, data)
         put("modelDescription.xml", xml.encode())
         put(f"binaries/{platform_folder(fmi_version, lib)}/{model}{lib.suffix}", lib.read_bytes())
-        put("documentation/index.html", documentation(xml, fmi_version).encode())
+        put("documentation/index.html", documentation(xml, fmi_version, reference.is_file()).encode())
         put("documentation/licenses/license.txt", LICENSE.read_bytes())
+        if reference.is_file():
+            put("documentation/reference_result.csv", reference.read_bytes())
     tmp.replace(fmu)
     return fmu
 

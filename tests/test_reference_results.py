@@ -1,0 +1,70 @@
+"""Today's build reproduces the committed reference results docs/reference/<Model>.csv (docs/reference.md).
+
+Each FMU's CSV is compared column by column: |run − CSV| / (largest |value| of the column) must stay within
+`reference_results.TOLERANCE` (1e-8), set from the measured difference between the RBF kernels a CI machine
+may select (at most 7.1e-10) with a margin for other round-off. A negative control shows that the comparison
+fails for a 1e-6 relative change of one plant parameter. The packaged FMUs carry the same files.
+"""
+
+from __future__ import annotations
+
+import zipfile
+from dataclasses import replace
+
+import pytest
+
+from bench import reference_results
+from bench.master import fmu_folder, run
+from bench.package import FMU3_DIR, FMU_DIR, REFERENCE_DIR
+from bench.scenarios import circle
+
+
+@pytest.fixture(scope="module")
+def tables() -> dict[str, reference_results.Table]:
+    if not (FMU_DIR / "GannController.fmu").exists():
+        pytest.skip("FMUs not built: run `./run build` first")
+    return {t.model: t for t in reference_results.compute()}
+
+
+def out_of_tolerance(table: reference_results.Table) -> dict[str, float]:
+    deviation = reference_results.deviation(table, REFERENCE_DIR / f"{table.model}.csv")
+    return {name: d for name, d in deviation.items() if d > reference_results.TOLERANCE}
+
+
+@pytest.mark.parametrize("model", reference_results.MODELS)
+def test_todays_build_matches_the_committed_reference(tables, model):
+    table = tables[model]
+    assert len(table.time) == 400 and table.time[-1] == pytest.approx(19.95)
+    assert {c.causality for c in table.columns} == ({"output"} if model == "CircleReference" else {"input", "output"})
+    assert out_of_tolerance(table) == {}
+
+
+def test_the_controller_sees_the_reference_fmu_and_the_plant_sees_the_controller(tables):
+    """The coupling the CSVs document: the controller's x_d inputs are CircleReference's outputs, the
+    plant's torque inputs the controller's outputs, the controller's q inputs the plant's outputs (same rows)."""
+    plant, controller, reference = (tables[m] for m in reference_results.MODELS)
+    for name in ("xd[1]", "xd[2]", "xd_dot[1]", "xd_ddot[2]"):
+        assert abs(controller.column(name) - reference.column(name)).max() < 1e-12, name
+    for name in ("left.tau[1]", "right.tau[3]", "left.q[2]", "right.qd[3]", "object.theta", "left.f[2]"):
+        assert (plant.column(name) == controller.column(name)).all(), name
+
+
+def test_a_small_parameter_change_is_out_of_tolerance():
+    """Negative control: object mass × (1 + 1e-6) moves the closed loop by ≈ 1.6e-6 of a column's scale."""
+    if not (FMU_DIR / "GannController.fmu").exists():
+        pytest.skip("FMUs not built: run `./run build` first")
+    scenario = replace(circle("gann", reference_results.DURATION, reference_results.STEP),
+                       plant_params={"object.mass": 0.1 * (1 + 1e-6)})
+    plant, controller = reference_results.closed_loop_tables(run(scenario), fmu_folder(2))
+    assert out_of_tolerance(plant) and out_of_tolerance(controller)
+
+
+@pytest.mark.parametrize("folder", [FMU_DIR, FMU3_DIR], ids=["fmi2", "fmi3"])
+@pytest.mark.parametrize("model", reference_results.MODELS)
+def test_each_fmu_carries_its_reference_result(folder, model):
+    fmu = folder / f"{model}.fmu"
+    if not fmu.exists():
+        pytest.skip(f"{fmu} not built: run `./run build` first")
+    with zipfile.ZipFile(fmu) as z:
+        assert z.read("documentation/reference_result.csv") == (REFERENCE_DIR / f"{model}.csv").read_bytes()
+        assert 'href="reference_result.csv"' in z.read("documentation/index.html").decode()
