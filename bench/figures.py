@@ -36,6 +36,13 @@ def _save(fig: plt.Figure, path: Path) -> Path:
     return path
 
 
+def _time_axes(fig: plt.Figure) -> None:
+    """Label every x axis that has no label yet as time: each panel shows its units."""
+    for ax in fig.axes:
+        if not ax.get_xlabel():
+            ax.set_xlabel("t (s)")
+
+
 def _letters() -> Iterator[str]:
     """Panel letters (a), (b), ... in reading order, one per call of next()."""
     return (f"({chr(ord('a') + i)})" for i in count())
@@ -114,8 +121,8 @@ def fig7_errors(results: Mapping[str, Result], path: Path, zoom_from: float = 2.
             _exit_marker(zoom, r, k, sel)
             zoom.set(ylabel=ERROR_LABELS[k], ylim=(-1.15 * reach, 1.15 * reach), xlim=(zoom_from, r.time[-1]),
                      title=f"{panels[2 * k + 1, j]} {mode}: {ERROR_NAMES[k]}, t ≥ {zoom_from:g} s (zoom)")
-            zoom.set_xlabel("t (s)")
         axes[0, j].legend(loc="upper right", fontsize=7)
+    _time_axes(fig)
     fig.suptitle("Object tracking error against the prescribed funnel (9); true e from the plant's object pose")
     return _save(fig, path)
 
@@ -123,7 +130,7 @@ def fig7_errors(results: Mapping[str, Result], path: Path, zoom_from: float = 2.
 def fig7_errors_steady(results: Mapping[str, Result], path: Path, seconds: float = LAST) -> Path:
     """The last `seconds` of every run: true e, the controller's e and the funnel at the scale of ρ∞."""
     n = len(results)
-    fig, axes = plt.subplots(3, n, figsize=(4.8 * n + 0.5, 8.5), sharex=True, constrained_layout=True, squeeze=False)
+    fig, axes = plt.subplots(3, n, figsize=(4.8 * n + 0.5, 9), constrained_layout=True, squeeze=False)
     letters = _letters()
     panels = {(k, j): next(letters) for k in range(3) for j in range(n)}
     for j, (mode, r) in enumerate(results.items()):
@@ -132,8 +139,8 @@ def fig7_errors_steady(results: Mapping[str, Result], path: Path, seconds: float
             reach = _error_panel(ax, r, k, last(r, seconds))
             ax.set(ylabel=ERROR_LABELS[k], ylim=(-1.15 * reach, 1.15 * reach),
                    title=f"{panels[k, j]} {mode}: {ERROR_NAMES[k]}, last {seconds:g} s")
-        axes[2, j].set_xlabel("t (s)")
         axes[0, j].legend(loc="best", fontsize=7)
+    _time_axes(fig)
     fig.suptitle(f"Steady state: tracking error over the last {seconds:g} s, true e against the controller's e")
     return _save(fig, path)
 
@@ -175,13 +182,12 @@ def fig8_torques_forces(results: Mapping[str, Result], path: Path, modes: Sequen
             _fig8_row(early, r, row, r.time <= split)
             _fig8_row(later, r, row, r.time >= split)
             early.set(ylabel=unit, xlim=(0.0, split), title=f"{next(letters)} {mode}, t ≤ {split:g} s")
-            later.set(xlim=(split, r.time[-1]), title=f"{next(letters)} {mode}: {what}, t ≥ {split:g} s")
+            later.set(ylabel=unit, xlim=(split, r.time[-1]), title=f"{next(letters)} {mode}: {what}, t ≥ {split:g} s")
             if j:
                 later.sharey(axes[row, 1])
         for ax in axes[row, 1::2]:
             ax.autoscale(axis="y")
-    for ax in axes[-1]:
-        ax.set_xlabel("t (s)")
+    _time_axes(fig)
     for ax in axes.flat:
         ax.grid(alpha=0.3)
     for ax in axes[:, -1]:
@@ -194,8 +200,7 @@ def fig8_internal_force(runs: Mapping[str, Result], path: Path, zoom_from: float
     right column from `zoom_from`."""
     labels = ("f_1,x (N)", "f_1,y (N)", "m_1,z (N·m)")
     colours = ("tab:orange", "tab:blue", "tab:green", "tab:purple")
-    fig, axes = plt.subplots(3, 2, figsize=(15, 9), sharex="col", constrained_layout=True,
-                             gridspec_kw={"width_ratios": [1, 2]})
+    fig, axes = plt.subplots(3, 2, figsize=(15, 9.5), constrained_layout=True, gridspec_kw={"width_ratios": [1, 2]})
     letters = _letters()
     for k in range(3):
         for col in range(2):
@@ -206,8 +211,7 @@ def fig8_internal_force(runs: Mapping[str, Result], path: Path, zoom_from: float
             axes[k, col].axhline(fd, color="k", ls="--", lw=1.0, label="f_d1")
             axes[k, col].set(ylabel=labels[k], title=f"{next(letters)} internal force f_1 against f_d1"
                              + (f", t ≥ {zoom_from:g} s" if col else ""))
-    for ax in axes[2]:
-        ax.set_xlabel("t (s)")
+    _time_axes(fig)
     for ax in axes.flat:
         ax.grid(alpha=0.3)
     for ax in axes[:, 1]:
@@ -221,7 +225,7 @@ def fig9_joints_weights(results: Mapping[str, Result], path: Path, mode: str = "
     r = results[mode]
     w = weight_norms(r)
     change = weight_change(r, window)
-    fig, axes = plt.subplots(3, 1, figsize=(11, 10.5), sharex=True, constrained_layout=True)
+    fig, axes = plt.subplots(3, 1, figsize=(11, 11), constrained_layout=True)
     for i, (side, ls) in enumerate(zip(SIDES, ("-", "--"))):
         for k in range(3):
             c = 3 * i + k
@@ -233,13 +237,15 @@ def fig9_joints_weights(results: Mapping[str, Result], path: Path, mode: str = "
     axes[0].set(ylabel="joint angle (rad)", title=f"(a) {mode}: joint angles q of both arms")
     axes[1].set(ylabel="‖Ŵ‖ (N·m)", title=f"(b) {mode}: NN weight norms ‖Ŵ_ij‖ (column j of Ŵ_i, eq. (34))")
     leak = min(r.parameters[f"controller.{side}.Theta"] * r.parameters[f"controller.{side}.gamma"] for side in SIDES)
-    axes[2].text(0.99, 0.97, f"over the last {window:g} s ‖Ŵ‖ changed by {np.nanmin(change[-1]):+.1%} … "
-                 f"{np.nanmax(change[-1]):+.1%}; the leakage of (34) acts with time constant "
-                 f"1/(Θγ) = {1 / leak:g} s,\nso a {r.time[-1] - r.time[0]:g} s run shows the approach; "
-                 "`./run soak` checks the settling over an hour",
-                 transform=axes[2].transAxes, fontsize=8, va="top", ha="right",
+    low, high, run_length = np.nanmin(change[-1]), np.nanmax(change[-1]), r.time[-1] - r.time[0]
+    axes[2].text(0.01, 0.97, f"over the last {window:g} s ‖Ŵ‖ changed\nby {low:+.1%} … {high:+.1%}; "
+                 f"the leakage\nof (34) acts with time constant\n1/(Θγ) = {1 / leak:g} s: a {run_length:g} s run\n"
+                 "shows the approach; `./run soak`\nchecks the settling over an hour",
+                 transform=axes[2].transAxes, fontsize=8, va="top", ha="left",
                  bbox=dict(boxstyle="round", facecolor="white", alpha=0.85, edgecolor="0.7"))
-    axes[2].set(xlabel="t (s)", ylabel="|Δ‖Ŵ‖| / ‖Ŵ‖",
+    _time_axes(fig)
+    axes[2].set_xlim(axes[0].get_xlim())
+    axes[2].set(ylabel="|Δ‖Ŵ‖| / ‖Ŵ‖",
                 title=f"(c) {mode}: relative change of ‖Ŵ_ij‖ over the previous {window:g} s")
     for ax in axes:
         ax.legend(**LEGEND_RIGHT)
