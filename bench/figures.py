@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .analysis import (  # noqa: E402
-    AXES, LAST, SIDES, controller_bounds, funnel, funnel_ratio, last, true_error, vector, weight_change, weight_norms,
+    LAST, SIDES, controller_bounds, funnel, funnel_ratio, last, true_error, vector, weight_change, weight_norms,
 )
 from .master import Result  # noqa: E402
 
@@ -21,9 +21,10 @@ COLOURS = {"gann": "tab:blue", "u1": "tab:orange", "u2": "tab:green"}
 JOINT_COLOURS = ("tab:blue", "tab:orange", "tab:green")
 JOINTS = ("s0", "e1", "w1")
 """Joint names of each planar Baxter arm (docs/model.md §2), in the order of the FMU vectors [1..3]."""
+AXIS_NAMES = ("x", "y", "θ")
 AXIS_LABELS = ("x (m)", "y (m)", "θ (rad)")
+ERROR_NAMES = tuple(f"e_{a}" for a in AXIS_NAMES)
 ERROR_LABELS = ("e_x (m)", "e_y (m)", "e_θ (rad)")
-ERROR_NAMES = ("e_x", "e_y", "e_θ")
 BOUND = dict(color="tab:red", ls="--", lw=1.0)
 CONTROLLER_E = dict(color="k", ls=(0, (5, 2, 1, 2)), lw=0.9)
 """Style of the controller's own e (its rigid-grasp estimate x̂ − x_d), against the true e drawn solid."""
@@ -59,7 +60,7 @@ def fig6_tracking(results: Mapping[str, Result], path: Path) -> Path:
             ax.plot(r.time, pose[:, k], color=COLOURS.get(mode), lw=1.0, label=mode)
         ax.plot(ref.time, xd[:, k], "k--", lw=1.0, label="x_d", zorder=5)
         ax.set(xlabel="t (s)", ylabel=AXIS_LABELS[k],
-               title=f"({'abc'[k]}) object {('x', 'y', 'θ')[k]} (plant) against x_d")
+               title=f"({'abc'[k]}) object {AXIS_NAMES[k]} (plant) against x_d")
         ax.grid(alpha=0.3)
     axes[1, 0].legend(loc="upper right", fontsize=9)
     ax = axes[1, 1]
@@ -262,7 +263,7 @@ def global_figure(r: Result, path: Path) -> Path:
         ax.plot(r.time, r[f"controller.{side}.switch_weight"], ls=ls, label=f"M_{side}")
     ax.fill_between(r.time, 0, 1, where=r["controller.left.outside_nn_domain"], color="0.5", alpha=0.2,
                     label="left outside NN domain")
-    ax.set(xlabel="t (s)", ylabel="M_i", title="(a) switching weight", ylim=(-0.05, 1.05), xlim=(0, 2))
+    ax.set(xlabel="t (s)", ylabel="M_i (-)", title="(a) switching weight M_i of (31)", ylim=(-0.05, 1.05), xlim=(0, 2))
     ax.legend(loc="lower right", fontsize=8)
     ax = axes[0, 1]
     for side, ls in zip(SIDES, ("-", "--")):
@@ -272,23 +273,23 @@ def global_figure(r: Result, path: Path) -> Path:
     for y, style, label in ((v_max, ":", "NN range (d1)"), (d2 * v_max, "-.", "M = 0 beyond (d2)")):
         ax.axhline(y, color="k", lw=0.8, ls=style, label=label)
         ax.axhline(-y, color="k", lw=0.8, ls=style)
-    ax.set(xlabel="t (s)", ylabel="rad/s", title="(b) joint velocities", xlim=(0, 2))
+    ax.set(xlabel="t (s)", ylabel="q̇ (rad/s)", title="(b) joint velocities", xlim=(0, 2))
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     lower, upper = funnel(r)
     e = true_error(r)
     ax = axes[1, 0]
     ratio = funnel_ratio(e, lower, upper)
     for k in range(3):
-        ax.plot(r.time, ratio[:, k], color=JOINT_COLOURS[k], lw=1.0, label=f"ξ_{AXES[k]}")
+        ax.plot(r.time, ratio[:, k], color=JOINT_COLOURS[k], lw=1.0, label=f"ξ_{AXIS_NAMES[k]}")
     ax.axhline(1.0, **BOUND, label="funnel edge")
-    ax.set(xlabel="t (s)", ylabel="|e| / bound", title="(c) true error relative to the funnel", ylim=(0, 1.1))
+    ax.set(xlabel="t (s)", ylabel="|e| / bound (-)", title="(c) true error relative to the funnel", ylim=(0, 1.1))
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     ax = axes[1, 1]
-    ax.plot(r.time, e[:, 0], color=JOINT_COLOURS[0], lw=1.0, label="true e_x")
-    ax.plot(r.time, r["controller.e[1]"], color="0.3", lw=0.8, ls=":", label="controller e_x")
-    ax.plot(r.time, upper[:, 0], **BOUND, label="funnel")
+    ax.plot(r.time, e[:, 0], color=JOINT_COLOURS[0], lw=1.3, label="true e_x (plant pose − x_d)")
+    ax.plot(r.time, r["controller.e[1]"], **CONTROLLER_E, label="controller's e_x (its output e)")
+    ax.plot(r.time, upper[:, 0], **BOUND, label="funnel (9)")
     ax.plot(r.time, lower[:, 0], **BOUND)
-    ax.set(xlabel="t (s)", ylabel="m", title="(d) x error: true pose vs the controller's estimate",
+    ax.set(xlabel="t (s)", ylabel="e_x (m)", title="(d) x error: true pose vs the controller's estimate",
            ylim=(-3 * upper[-1, 0], 3 * upper[-1, 0]))
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     for ax in axes.flat:
