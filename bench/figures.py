@@ -105,23 +105,33 @@ def _exit_marker(ax: plt.Axes, r: Result, k: int, sel: np.ndarray) -> None:
                     fontsize=8, color="tab:red")
 
 
+def _error_grid(rows: int, n: int, height: float) -> tuple[plt.Figure, np.ndarray, dict[tuple[int, int], str]]:
+    """A rows × n grid of error panels and their letters in reading order."""
+    fig, axes = plt.subplots(rows, n, figsize=(4.8 * n + 0.5, height), constrained_layout=True, squeeze=False)
+    letters = _letters()
+    return fig, axes, {(row, j): next(letters) for row in range(rows) for j in range(n)}
+
+
+def _scaled_error_panel(ax: plt.Axes, r: Result, k: int, sel: np.ndarray, title: str) -> None:
+    """An error panel over `sel` whose scale is set by what it draws (the steady funnel, not ρ0)."""
+    reach = _error_panel(ax, r, k, sel)
+    ax.set(ylabel=ERROR_LABELS[k], ylim=(-1.15 * reach, 1.15 * reach), xlim=(r.time[sel][0], r.time[sel][-1]),
+           title=title)
+
+
 def fig7_errors(results: Mapping[str, Result], path: Path, zoom_from: float = 2.0) -> Path:
     """Tracking errors in the funnel, one column per mode: per axis a row for the whole run and a row from
     `zoom_from` on, scaled to the steady funnel, so that ρ∞ and an exit from the funnel are visible."""
-    n = len(results)
-    fig, axes = plt.subplots(6, n, figsize=(4.8 * n + 0.5, 15), constrained_layout=True, squeeze=False)
-    letters = _letters()
-    panels = {(row, j): next(letters) for row in range(6) for j in range(n)}
+    fig, axes, panels = _error_grid(6, len(results), 15)
     for j, (mode, r) in enumerate(results.items()):
         for k in range(3):
             whole, zoom = axes[2 * k, j], axes[2 * k + 1, j]
             _error_panel(whole, r, k, r.time >= 0.0)
             whole.set(ylabel=ERROR_LABELS[k], title=f"{panels[2 * k, j]} {mode}: {ERROR_NAMES[k]}, whole run")
             sel = r.time >= zoom_from
-            reach = _error_panel(zoom, r, k, sel)
+            _scaled_error_panel(zoom, r, k, sel,
+                                f"{panels[2 * k + 1, j]} {mode}: {ERROR_NAMES[k]}, t ≥ {zoom_from:g} s (zoom)")
             _exit_marker(zoom, r, k, sel)
-            zoom.set(ylabel=ERROR_LABELS[k], ylim=(-1.15 * reach, 1.15 * reach), xlim=(zoom_from, r.time[-1]),
-                     title=f"{panels[2 * k + 1, j]} {mode}: {ERROR_NAMES[k]}, t ≥ {zoom_from:g} s (zoom)")
         axes[0, j].legend(loc="upper right", fontsize=7)
     _time_axes(fig)
     fig.suptitle("Object tracking error against the prescribed funnel (9); true e from the plant's object pose")
@@ -130,16 +140,11 @@ def fig7_errors(results: Mapping[str, Result], path: Path, zoom_from: float = 2.
 
 def fig7_errors_steady(results: Mapping[str, Result], path: Path, seconds: float = LAST) -> Path:
     """The last `seconds` of every run: true e, the controller's e and the funnel at the scale of ρ∞."""
-    n = len(results)
-    fig, axes = plt.subplots(3, n, figsize=(4.8 * n + 0.5, 9), constrained_layout=True, squeeze=False)
-    letters = _letters()
-    panels = {(k, j): next(letters) for k in range(3) for j in range(n)}
+    fig, axes, panels = _error_grid(3, len(results), 9)
     for j, (mode, r) in enumerate(results.items()):
         for k in range(3):
-            ax = axes[k, j]
-            reach = _error_panel(ax, r, k, last(r, seconds))
-            ax.set(ylabel=ERROR_LABELS[k], ylim=(-1.15 * reach, 1.15 * reach),
-                   title=f"{panels[k, j]} {mode}: {ERROR_NAMES[k]}, last {seconds:g} s")
+            _scaled_error_panel(axes[k, j], r, k, last(r, seconds),
+                                f"{panels[k, j]} {mode}: {ERROR_NAMES[k]}, last {seconds:g} s")
         axes[0, j].legend(loc="best", fontsize=7)
     _time_axes(fig)
     fig.suptitle(f"Steady state: tracking error over the last {seconds:g} s, true e against the controller's e")
@@ -246,7 +251,7 @@ def fig9_joints_weights(results: Mapping[str, Result], path: Path, mode: str = "
                  bbox=dict(boxstyle="round", facecolor="white", alpha=0.85, edgecolor="0.7"))
     _time_axes(fig)
     axes[2].set_xlim(axes[0].get_xlim())
-    axes[2].set(ylabel="|Δ‖Ŵ‖| / ‖Ŵ‖",
+    axes[2].set(ylabel="|Δ‖Ŵ‖| / ‖Ŵ‖ (-)",
                 title=f"(c) {mode}: relative change of ‖Ŵ_ij‖ over the previous {window:g} s")
     for ax in axes:
         ax.legend(**LEGEND_RIGHT)
