@@ -55,8 +55,11 @@ from fmpy import simulate_fmu
 from fmpy.fmi2 import fmi2CallbackFunctions
 from fmpy.logging import addLoggerProxy
 
-from . import analysis, master
-from .master import REFERENCE, Result, couple, read_variables, run
+from . import analysis, fmi2_binding
+from .coupling import REFERENCE, couple
+from .master import run
+from .recording import Result
+from .variables import read_variables
 from .package import FMU_DIR
 from .scenarios import Scenario, circle
 
@@ -158,7 +161,7 @@ def simulate(
         )
     finally:
         bench_logger = fmi2CallbackFunctions()
-        bench_logger.logger = master._LOGGER
+        bench_logger.logger = fmi2_binding._LOGGER
         addLoggerProxy(ctypes.byref(bench_logger))
 
 

@@ -29,7 +29,9 @@ from fmpy import extract, read_model_description
 from fmpy.fmi3 import FMU3Slave
 from fmpy.model_description import ModelDescription
 
-from .master import DTYPES, TYPES, FMUError, LogMessage, Slave, Variable, Variables, _fmi_call
+from .fmi2_binding import Slave
+from .slave import FMUError, LogMessage, _fmi_call
+from .variables import DTYPES, TYPES, Variable, Variables
 
 FMI3_TYPES = {
     "Float64": ("Real", "Float64", ctypes.c_double),

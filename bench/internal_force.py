@@ -11,7 +11,8 @@ from pathlib import Path
 import numpy as np
 
 from . import analysis
-from .master import Result, read_variables
+from .recording import Result
+from .variables import read_variables
 from .package import FMU_DIR
 from .scenarios import Scenario
 

@@ -34,7 +34,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .master import REFERENCE, Result, couple, fmu_folder, open_slave, run
+from .coupling import REFERENCE, couple
+from .master import fmu_folder, open_slave, run
+from .recording import Result
 from .package import FMU_DIR, ROOT
 from .scenarios import Scenario, circle
 
@@ -192,10 +194,10 @@ def _restore_bench_logger() -> None:
     from fmpy.fmi2 import fmi2CallbackFunctions
     from fmpy.logging import addLoggerProxy
 
-    from . import master
+    from . import fmi2_binding
 
     callbacks = fmi2CallbackFunctions()
-    callbacks.logger = master._LOGGER
+    callbacks.logger = fmi2_binding._LOGGER
     addLoggerProxy(ctypes.byref(callbacks))
 
 

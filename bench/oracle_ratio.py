@@ -25,7 +25,8 @@ from pathlib import Path
 import numpy as np
 
 from . import analysis
-from .master import Slave, run
+from .fmi2_binding import Slave
+from .master import run
 from .package import FMU_DIR
 from .scenarios import circle
 

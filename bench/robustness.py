@@ -16,7 +16,9 @@ from pathlib import Path
 import numpy as np
 
 from . import analysis
-from .master import Result, read_variables, run
+from .master import run
+from .recording import Result
+from .variables import read_variables
 from .package import FMU_DIR
 from .scenarios import Scenario
 

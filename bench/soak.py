@@ -17,7 +17,8 @@ import numpy as np
 from tqdm import tqdm
 
 from . import analysis
-from .master import Result, run
+from .master import run
+from .recording import Result
 from .scenarios import circle
 
 BLOCK = 600.0

@@ -32,7 +32,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
-from .master import Variables, couple, read_variables
+from .coupling import couple
+from .variables import Variables, read_variables
 from .package import FMU_DIR, ROOT
 from .scenarios import Circle, Scenario, circle
 

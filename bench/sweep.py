@@ -37,7 +37,9 @@ from fmpy import read_model_description
 from tqdm import tqdm
 
 from . import analysis
-from .master import FMUError, Slave, cosimulate
+from .fmi2_binding import Slave
+from .master import cosimulate
+from .slave import FMUError
 from .package import FMU_DIR, ROOT
 from .scenarios import COUPLINGS, MODES, Circle, Scenario
 

@@ -5,7 +5,8 @@ from __future__ import annotations
 import pytest
 from hypothesis import HealthCheck, settings
 
-from bench.master import Result, run
+from bench.master import run
+from bench.recording import Result
 from bench.package import FMU_DIR
 from bench.scenarios import MODES, circle, global_stability
 

@@ -11,7 +11,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from bench.master import TYPES, InputPort, Variable, Variables
+from bench.slave import InputPort
+from bench.variables import TYPES, Variable, Variables
 
 ARM = [f"{side}.{s}[{k}]" for side in ("left", "right") for s in ("q", "qd") for k in (1, 2, 3)]
 TAU = [f"{side}.tau[{k}]" for side in ("left", "right") for k in (1, 2, 3)]

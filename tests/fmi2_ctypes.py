@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from bench.master import REFERENCE, Variables, couple, read_variables
+from bench.coupling import REFERENCE, couple
+from bench.variables import Variables, read_variables
 from bench.package import FMU_DIR
 from bench.scenarios import Circle
 

@@ -22,7 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from bench.master import REFERENCE, couple, read_variables
+from bench.coupling import REFERENCE, couple
+from bench.variables import read_variables
 from bench.package import FMU_DIR
 from fmi2_ctypes import (CS, DISCARD, DO_STEP_STATUS, ERROR, FMUS, LAST_SUCCESSFUL_TIME, ME, OK, PENDING_STATUS,
                          PROTOTYPES, TERMINATED, Instance, Library, circle_reference, closed_loop, doubles, ints, load, uints)

@@ -12,7 +12,7 @@ import oracle
 import pytest
 
 from bench import analysis as a
-from bench.master import Result
+from bench.recording import Result
 
 
 def test_controller_reports_the_funnel_of_eq_9(circle_runs: dict[str, Result]):

@@ -16,7 +16,7 @@ import pytest
 from fmpy.fmi3 import _FMU3
 
 from bench.fmi3_binding import Slave3
-from bench.master import FMUError
+from bench.slave import FMUError
 
 TOY = Path(__file__).parent / "fmi3_toy"
 

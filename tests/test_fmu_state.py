@@ -22,7 +22,11 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2FMUstate
 
-from bench.master import REFERENCE, FMUError, Recorder, Slave, couple, run
+from bench.coupling import REFERENCE, couple
+from bench.fmi2_binding import Slave
+from bench.master import run
+from bench.recording import Recorder
+from bench.slave import FMUError
 from bench.package import FMU_DIR
 from bench.scenarios import Scenario, circle
 
@@ -381,7 +385,7 @@ CORRUPTIONS = [
 def value_index(kind: str, name: str) -> int:
     """Value reference of a variable: its position in the saved value buffer (the models read their
     parameters from there when a state is restored)."""
-    from bench.master import read_variables
+    from bench.variables import read_variables
 
     return read_variables(kind, FMUS[kind]).by_name[name].vr
 

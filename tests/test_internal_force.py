@@ -9,7 +9,8 @@ import pytest
 
 from bench import analysis as a
 from bench import internal_force as study
-from bench.master import Result, run
+from bench.master import run
+from bench.recording import Result
 from bench.scenarios import Scenario
 
 DEFAULT, COULOMB = study.PLANTS

@@ -8,18 +8,10 @@ from fakes import ARM, REF, TAU, FakeController, FakePlant, closed_loop
 
 from dataclasses import replace
 
-from bench.master import (
-    REFERENCE,
-    Result,
-    UnknownVariable,
-    Variable,
-    Variables,
-    check_shared_parameters,
-    cosimulate,
-    couple,
-    read_variables,
-    run,
-)
+from bench.coupling import REFERENCE, check_shared_parameters, couple
+from bench.master import cosimulate, run
+from bench.recording import Result
+from bench.variables import UnknownVariable, Variable, Variables, read_variables
 from bench.package import FMU_DIR
 from bench.scenarios import Scenario, circle
 
@@ -154,7 +146,8 @@ def test_unknown_parameter_of_a_real_fmu_is_a_clear_error():
 
 @needs_fmus
 def test_fmu_errors_carry_the_logged_message():
-    from bench.master import FMUError, run
+    from bench.master import run
+    from bench.slave import FMUError
 
     with pytest.raises(FMUError, match="not strictly inside the funnel"):
         run(Scenario("outside", x0=(0.3, 0.2, 0.2), duration=0.01))
@@ -163,7 +156,8 @@ def test_fmu_errors_carry_the_logged_message():
 @needs_fmus
 def test_each_instance_gets_its_own_log_messages():
     """fmpy's varargs logger proxy is process-wide; the master routes messages by instance name."""
-    from bench.master import FMUError, Slave
+    from bench.fmi2_binding import Slave
+    from bench.slave import FMUError
 
     plant = Slave(FMU_DIR / "BimanualPlant.fmu", "plant")
     controller = Slave(FMU_DIR / "GannController.fmu", "controller")
@@ -201,7 +195,8 @@ def test_runs_on_two_threads_equal_serial_runs():
 def test_reset_gives_an_identical_rerun():
     """fmi2Reset on both instances, then the same scenario again: the same result bit for bit,
     and the instance's log and counters start from zero."""
-    from bench.master import Slave, cosimulate
+    from bench.fmi2_binding import Slave
+    from bench.master import cosimulate
 
     plant = Slave(FMU_DIR / "BimanualPlant.fmu", "plant", unique=True)
     controller = Slave(FMU_DIR / "GannController.fmu", "controller", unique=True)

@@ -11,7 +11,8 @@ from collections.abc import Iterator, Mapping
 import numpy as np
 import pytest
 
-from bench.master import FMUError, Slave
+from bench.fmi2_binding import Slave
+from bench.slave import FMUError
 from bench.package import FMU_DIR
 
 import oracle

@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from bench import analysis as a
-from bench.master import Result, run
+from bench.master import run
+from bench.recording import Result
 from bench.robustness import VARIANTS, Case, plant_overrides, torque_smoothness
 from bench.scenarios import Scenario, circle
 
