@@ -41,7 +41,6 @@ chatter and the heading error leave the funnel.
 
 from __future__ import annotations
 
-import ctypes
 import json
 import shutil
 import subprocess
@@ -52,10 +51,8 @@ from pathlib import Path
 
 import numpy as np
 from fmpy import simulate_fmu
-from fmpy.fmi2 import fmi2CallbackFunctions
-from fmpy.logging import addLoggerProxy
 
-from . import analysis, fmi2_binding
+from . import analysis
 from .coupling import REFERENCE, couple
 from .master import run
 from .recording import Result
@@ -136,9 +133,7 @@ def simulate(
 
     The communication step is the scenario's (fmpy steps at its `output_interval`); the parameters
     of the scenario are set as start values of the container's `plant.*` / `controller.*` parameters.
-    The container's log messages (status, category, message) go to `log`. fmpy's varargs logger
-    proxy has one process-wide target: the call points it at its own logger, then back at the
-    bench's (`bench.master`), so that no instance ever logs into a freed callback.
+    The container's log messages (status, category, message) go to `log`.
     """
     start = {f"plant.{k}": v for k, v in scenario.plant_parameters().items()}
     start.update({f"controller.{k}": v for k, v in scenario.controller_parameters().items()})
@@ -148,21 +143,16 @@ def simulate(
         text = [(x or b"").decode(errors="replace") for x in (category, message)]
         messages.append((int(status), *text))
 
-    try:
-        return simulate_fmu(
-            str(fmu),
-            start_time=0.0,
-            stop_time=scenario.duration,
-            output_interval=scenario.step,
-            input=reference_input(scenario),
-            start_values=start,
-            output=outputs,
-            logger=logger,
-        )
-    finally:
-        bench_logger = fmi2CallbackFunctions()
-        bench_logger.logger = fmi2_binding._LOGGER
-        addLoggerProxy(ctypes.byref(bench_logger))
+    return simulate_fmu(
+        str(fmu),
+        start_time=0.0,
+        stop_time=scenario.duration,
+        output_interval=scenario.step,
+        input=reference_input(scenario),
+        start_values=start,
+        output=outputs,
+        logger=logger,
+    )
 
 
 def to_result(table: np.ndarray, scenario: Scenario, fmu_dir: Path = FMU_DIR) -> Result:

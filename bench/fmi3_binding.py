@@ -1,4 +1,4 @@
-"""FMI 3.0 co-simulation binding of the bench: `Slave3`, with the interface of `bench.master.Slave`.
+"""FMI 3.0 co-simulation binding of the bench: `Slave3`, with the interface of `bench.fmi2_binding.Slave`.
 
 The bench addresses variables by scalar name (`left.q[1]`, the FMI 2.0 names). An FMI 3.0 FMU
 declares `left.q` as one Float64 array of 3 with one value reference; here every array element
@@ -10,28 +10,26 @@ the Real outputs are fetched with one fmi3GetFloat64 call whose values land in t
 value-reference order, and a row writer accepts only names that cover complete arrays, in
 element order. Parameters set element-wise are merged into the array's current value first.
 
-As in `bench.master.Slave`, the per-step calls go through ctypes function pointers bound once;
-a status above Warning raises `FMUError` with the messages the FMU logged during the call.
-Each instance gets its own log callback (FMI 3.0 passes no instance name, so no routing is needed).
+What both bindings share (messages, failures, row readers and writers, ...) is
+`bench.slave.BaseSlave`; each instance gets its own log callback (fmi3LogMessageCallback is not
+variadic).
 """
 
 from __future__ import annotations
 
 import ctypes
-import shutil
-import time as clock
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import numpy as np
-from fmpy import extract, read_model_description
+from fmpy import read_model_description
 from fmpy.fmi3 import FMU3Slave
 from fmpy.model_description import ModelDescription
 
-from .fmi2_binding import Slave
-from .slave import FMUError, LogMessage, _fmi_call
-from .variables import DTYPES, TYPES, Variable, Variables
+from .slave import BaseSlave, FMUError, Getter, fmi_call
+from .variables import TYPES, Variable, Variables
 
 FMI3_TYPES = {
     "Float64": ("Real", "Float64", ctypes.c_double),
@@ -92,7 +90,7 @@ def scalar_table(instance: str, md: ModelDescription) -> tuple[Variables, dict[s
 
 
 def read_variables3(instance: str, fmu: Path | ModelDescription) -> Variables:
-    """The scalar variable table of an FMI 3.0 FMU, as `bench.master.read_variables` for FMI 2.0."""
+    """The scalar variable table of an FMI 3.0 FMU, as `bench.variables.read_variables` for FMI 2.0."""
     md = fmu if isinstance(fmu, ModelDescription) else read_model_description(str(fmu))
     return scalar_table(instance, md)[0]
 
@@ -108,46 +106,30 @@ class _OutputGroup:
     buffer: ctypes.Array | None
 
 
-class Slave3:
+class Slave3(BaseSlave):
     """One FMI 3.0 co-simulation instance on fmpy's FMU3Slave, addressed by scalar names (see the
-    module docstring); the interface of `bench.master.Slave`."""
+    module docstring); the interface of `bench.fmi2_binding.Slave` without its FMI 2.0 extras."""
 
-    def __init__(self, fmu: Path, name: str, logging_on: bool = True, quiet: Sequence[str] = ("logCalls",)):
-        self.name = name
-        md = read_model_description(str(fmu))
+    def _variable_table(self, fmu: Path, md: ModelDescription) -> Variables:
         if not md.fmiVersion.startswith("3."):
             raise ValueError(f"{fmu}: FMI {md.fmiVersion}, not 3.0")
-        self.vars, self._elements = scalar_table(name, md)
-        self.messages: list[LogMessage] = []
-        self.warnings = 0
-        self.call_time = 0.0
         self._start, self._stop = 0.0, None
-        self.outputs = {t: self.vars.names("output", t) for t in TYPES}
-        self._check_outputs_whole()
-        self._unzipdir = extract(str(fmu))
-        self._fmu = FMU3Slave(
-            guid=md.guid, modelIdentifier=md.coSimulation.modelIdentifier, unzipDirectory=self._unzipdir,
-            instanceName=name,
-        )
-        self._instantiated = False
-        try:
-            self._fmu.instantiate(loggingOn=logging_on, logMessage=self._log)
-        except Exception as err:
-            logged = "\n  ".join(map(str, self.messages)) or "(nothing logged)"
-            raise FMUError(f"{self.name}: fmi3InstantiateCoSimulation failed ({err}):\n  {logged}") from None
-        self._instantiated = True
-        self._bind_raw()
-        self._groups = {t: self._output_groups(t) for t in TYPES}
-        if logging_on:
-            self._set_debug_logging([c.name for c in md.logCategories if c.name not in quiet])
-
-    def _check_outputs_whole(self) -> None:
-        for names in self.outputs.values():
-            self._arrays(names)  # raises unless whole arrays in element order
+        table, self._elements = scalar_table(self.name, md)
+        return table
 
     def _log(self, _env, status: int, category: bytes, message: bytes) -> None:
-        """The FMI 3.0 logger of this instance: kept and printed as the FMI 2.0 slave does."""
-        Slave._keep(self, status, category, message)
+        """The FMI 3.0 logger of this instance."""
+        self._keep(status, category, message)
+
+    def _instantiate(self, md: ModelDescription, logging_on: bool) -> FMU3Slave:
+        fmu = FMU3Slave(guid=md.guid, modelIdentifier=md.coSimulation.modelIdentifier,
+                        unzipDirectory=self._unzipdir, instanceName=self.name)
+        try:
+            fmu.instantiate(loggingOn=logging_on, logMessage=self._log)
+        except Exception as err:
+            fmu.freeLibrary()
+            raise self._instantiate_failed("fmi3InstantiateCoSimulation", err) from None
+        return fmu
 
     def _bind_raw(self) -> None:
         dll, vp, size = self._fmu.dll, ctypes.c_void_p, ctypes.c_size_t
@@ -164,6 +146,7 @@ class Slave3:
         kinds = {k for _, k, _ in FMI3_TYPES.values()}
         self._c_get = {k: bind(f"fmi3Get{k}", vp, vp, size, vp, size) for k in kinds}
         self._c_set = {k: bind(f"fmi3Set{k}", vp, vp, size, vp, size) for k in kinds}
+        self._groups = {t: self._output_groups(t) for t in TYPES}  # raises unless whole arrays in element order
 
     def _arrays(self, names: Sequence[str]) -> list[tuple[int, int, str]]:
         """(vr, size, fmi type) of the arrays that `names` cover completely and in element order."""
@@ -195,43 +178,18 @@ class Slave3:
             groups.append(_OutputGroup(kind, vrs, len(positions), positions, buffer))
         return groups
 
-    _failed = Slave._failed
-
-    @_fmi_call
-    def _set_debug_logging(self, categories: list[str]) -> None:
-        self._fmu.setDebugLogging(True, categories)
-
     def setup_experiment(self, start: float, stop: float | None) -> None:
         """FMI 3.0 has no setupExperiment: the times go to fmi3EnterInitializationMode."""
         self._start, self._stop = start, stop
 
-    @_fmi_call
+    @fmi_call
     def enter_initialization_mode(self) -> None:
         self._fmu.enterInitializationMode(startTime=self._start, stopTime=self._stop)
 
-    @_fmi_call
-    def exit_initialization_mode(self) -> None:
-        self._fmu.exitInitializationMode()
-
-    @_fmi_call
-    def terminate(self) -> None:
-        self._fmu.terminate()
-
     def do_step(self, t: float, h: float) -> None:
-        start, mark = clock.perf_counter(), len(self.messages)
-        status = self._c_do_step(self._instance, t, h, True, *self._flag_ptrs)
-        self.call_time += clock.perf_counter() - start
-        if status > 1:
-            raise self._failed("fmi3DoStep", status, mark)
+        self._raw("fmi3DoStep", self._c_do_step, self._instance, t, h, True, *self._flag_ptrs)
         if self._flags[1].value:
             raise FMUError(f"{self.name}: fmi3DoStep at t = {t} asks to terminate the simulation")
-
-    def _call(self, table: dict, kind: str, vrs: np.ndarray, values, n_values: int, what: str) -> None:
-        start, mark = clock.perf_counter(), len(self.messages)
-        status = table[kind](self._instance, vrs.ctypes.data, len(vrs), values, n_values)
-        self.call_time += clock.perf_counter() - start
-        if status > 1:
-            raise self._failed(f"fmi3{what}{kind}", status, mark)
 
     def _start_array(self, vr: int) -> list:
         """Start values of all elements of array `vr` (the getters are not allowed before initialization)."""
@@ -241,11 +199,10 @@ class Slave3:
             raise ValueError(f"{self.name}: {names[0]} has no start value to complete the array")
         return [{"true": 1, "false": 0}.get(x, x) for x in starts]
 
-    def set_parameters(self, values: Mapping[str, float | int | bool]) -> None:
-        """Set parameters (or inputs' start values) by scalar name; the other elements of an array set
-        in part keep their start values."""
+    def _set_values(self, pairs: list[tuple[Variable, float | int | bool]]) -> None:
+        """By scalar name; the other elements of an array set in part keep their start values."""
         arrays: dict[int, tuple[str, list]] = {}
-        for var, value in zip(self.vars.resolve(list(values), ("parameter", "input")), values.values()):
+        for var, value in pairs:
             e = self._elements[var.name]
             if e.vr not in arrays:
                 arrays[e.vr] = (e.fmi_type, self._start_array(e.vr) if e.size > 1 else [None])
@@ -255,86 +212,42 @@ class Slave3:
             flat = [x for vr in vrs for x in arrays[vr][1]]
             ctype = next(c for _, k, c in FMI3_TYPES.values() if k == kind)
             numbers = [float(x) if kind == "Float64" else int(float(x)) for x in flat]  # starts are strings
-            buffer = (ctype * len(flat))(*numbers)
-            self._call(self._c_set, kind, np.array(vrs, dtype=np.uint32), buffer, len(flat), "Set")
+            buffer, vr_array = (ctype * len(flat))(*numbers), np.array(vrs, dtype=np.uint32)
+            self._raw(f"fmi3Set{kind}", self._c_set[kind], self._instance, vr_array.ctypes.data, len(vrs), buffer,
+                      len(flat))
 
-    def read(self, rows: Mapping[str, np.ndarray]) -> None:
-        """Write all outputs into `rows[type]` (contiguous rows of the types' dtypes)."""
-        self.row_reader({t: row.reshape(1, -1) for t, row in rows.items()})(0)
+    def _getters(self, type_: str, array: np.ndarray) -> list[Getter]:
+        """One get call per FMI type among the outputs of `type_`: the Real outputs straight into the
+        row, the others through a typed buffer."""
+        calls: list[Getter] = []
+        for g in self._groups[type_]:
+            get = partial(_array_call, self._c_get[g.function], self._instance, g.vrs.ctypes.data, len(g.vrs), g.n_values)
+            if g.buffer is None:
+                calls.append((get, f"fmi3Get{g.function}", array.ctypes.data, array.strides[0], None))
+                continue
+            first = int(g.positions[0])
+            run = g.positions.tolist() == list(range(first, first + len(g.positions)))
+            columns = slice(first, first + len(g.positions)) if run else g.positions  # a slice is faster
+            buffered = np.ctypeslib.as_array(g.buffer)
 
-    def row_reader(self, arrays: Mapping[str, np.ndarray]) -> Callable[[int], None]:
-        """`read_row(k)`: all outputs into row k of `arrays[type]` ((rows, n_outputs) arrays of the
-        types' dtypes); the Real outputs go straight into the row, the others through a typed buffer."""
-        calls = []
-        for type_, array in arrays.items():
-            n = len(self.outputs[type_])
-            if array.dtype != DTYPES[type_] or array.ndim != 2 or array.shape[1] != n or not array.flags.c_contiguous:
-                raise ValueError(f"{self.name}: {type_} outputs need a C-contiguous (rows, {n}) array")
-            for g in self._groups[type_]:
-                head = (self._c_get[g.function], g, g.vrs.ctypes.data, len(g.vrs))
-                if g.buffer is None:
-                    calls.append((*head, array.ctypes.data, array.strides[0], None, None, array))
-                else:
-                    first = int(g.positions[0])
-                    run = g.positions.tolist() == list(range(first, first + len(g.positions)))
-                    columns = slice(first, first + len(g.positions)) if run else g.positions  # a slice is faster
-                    calls.append((*head, ctypes.addressof(g.buffer), 0, np.ctypeslib.as_array(g.buffer), columns,
-                                  array))
-        n_rows = min((len(a) for a in arrays.values()), default=0)
-        instance, messages, perf_counter = self._instance, self.messages, clock.perf_counter
+            def copy(k: int, array=array, columns=columns, buffered=buffered) -> None:
+                array[k, columns] = buffered
 
-        def read_row(k: int) -> None:
-            if not 0 <= k < n_rows:
-                raise IndexError(f"row {k} of {n_rows}")
-            start, mark = perf_counter(), len(messages)
-            try:
-                for function, g, vrs, n_vrs, base, stride, buffered, columns, array in calls:
-                    status = function(instance, vrs, n_vrs, base + k * stride, g.n_values)
-                    if status > 1:
-                        raise self._failed(f"fmi3Get{g.function}", status, mark)
-                    if buffered is not None:
-                        array[k, columns] = buffered
-            finally:
-                self.call_time += perf_counter() - start
+            calls.append((get, f"fmi3Get{g.function}", ctypes.addressof(g.buffer), 0, copy))
+        return calls
 
-        return read_row
-
-    def row_writer(self, names: Sequence[str], source: np.ndarray, columns: Sequence[int]) -> Callable[[int], None]:
-        """`write_row(k)`: set the Float64 inputs `names` (whole arrays, in element order) to
-        `source[k, columns]` in one fmi3SetFloat64 call (in place where the columns are consecutive)."""
-        names = list(names)
+    def _real_setter(self, names: list[str]) -> tuple[Callable[[int], int], str, object]:
+        """The Float64 inputs `names` (whole arrays, in element order) in one fmi3SetFloat64 call."""
         self.vars.resolve(names, "input")
         arrays = self._arrays(names)
         if any(kind != "Float64" for _, _, kind in arrays):
             raise ValueError(f"{self.name}: row writers set Float64 inputs only")
         vrs = np.array([vr for vr, _, _ in arrays], dtype=np.uint32)
-        cols = np.asarray(columns, dtype=np.intp)
-        if source.dtype != np.float64 or source.ndim != 2 or len(cols) != len(names):
-            raise ValueError(f"{self.name}: a float64 (rows, columns) source with one column per input is needed")
-        n, n_rows = len(names), len(source)
-        in_place = source.flags.c_contiguous and n > 0 and bool(np.all(cols == cols[0] + np.arange(n)))
-        buffer = None if in_place else np.zeros(n)
-        base, stride = (source.ctypes.data + int(cols[0]) * 8, source.strides[0]) if in_place else (buffer.ctypes.data, 0)
-        set_float64, instance, vr_ptr, n_vrs = self._c_set["Float64"], self._instance, vrs.ctypes.data, len(vrs)
-        messages, perf_counter = self.messages, clock.perf_counter
+        call = partial(_array_call, self._c_set["Float64"], self._instance, vrs.ctypes.data, len(vrs), len(names))
+        return call, "fmi3SetFloat64", vrs
 
-        def write_row(k: int) -> None:
-            if not 0 <= k < n_rows:
-                raise IndexError(f"row {k} of {n_rows}")
-            if buffer is not None:
-                np.take(source[k], cols, out=buffer)
-            start, mark = perf_counter(), len(messages)
-            status = set_float64(instance, vr_ptr, n_vrs, base + k * stride, n)
-            self.call_time += perf_counter() - start
-            if status > 1:
-                raise self._failed("fmi3SetFloat64", status, mark)
 
-        write_row.keep = (vrs, source, cols, buffer)  # type: ignore[attr-defined]
-        return write_row
-
-    def free(self) -> None:
-        """Free the instance, unload the library and delete the extracted FMU."""
-        if self._instantiated:
-            self._instantiated = False
-            self._fmu.freeInstance()
-        shutil.rmtree(self._unzipdir, ignore_errors=True)
+def _array_call(function, instance, vrs: int, n_vrs: int, n_values: int, address: int) -> int:
+    """`function(instance, vrs, n_vrs, values at address, n_values)`: the argument order of the
+    fmi3Get/Set functions, with the values' address last (for functools.partial)."""
+    return function(instance, vrs, n_vrs, address, n_values)

@@ -167,7 +167,6 @@ def open_slave(fmu: Path, name: str, fmi: int = 2, **kwargs) -> Slave:
     if fmi == 3:
         from .fmi3_binding import Slave3
 
-        kwargs.pop("unique", None)  # its logger is per instance: names need not be unique
         return Slave3(fmu, name, **kwargs)
     fmu_folder(fmi)
     return Slave(fmu, name, **kwargs)
@@ -184,8 +183,8 @@ def run(
     `scenario`, free the instances (`record_every`: see cosimulate)."""
     fmu_dir = fmu_folder(fmi) if fmu_dir is None else fmu_dir
     with ExitStack() as stack:
-        plant = open_slave(fmu_dir / "BimanualPlant.fmu", "plant", fmi, unique=True)
+        plant = open_slave(fmu_dir / "BimanualPlant.fmu", "plant", fmi)
         stack.callback(plant.free)
-        controller = open_slave(fmu_dir / "GannController.fmu", "controller", fmi, unique=True)
+        controller = open_slave(fmu_dir / "GannController.fmu", "controller", fmi)
         stack.callback(controller.free)
         return cosimulate(plant, controller, scenario, progress, record_every)

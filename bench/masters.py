@@ -181,24 +181,8 @@ def fmpy_standalone(model: str, bench: Result, scenario: Scenario, fmi: int = 2)
                          start_values=_start_values(model_parameters(model, scenario), fmi, fmu),
                          output=None, logger=logger)
     wall = clock.perf_counter() - start
-    if fmi == 2:
-        _restore_bench_logger()
     return Agreement(f"fmpy simulate_fmu, FMI {fmi}", model, compare_outputs(_scalar_columns(table), expected),
                      messages, wall)
-
-
-def _restore_bench_logger() -> None:
-    """Point fmpy's process-wide varargs logger proxy back at the bench's (see bench/container.py)."""
-    import ctypes
-
-    from fmpy.fmi2 import fmi2CallbackFunctions
-    from fmpy.logging import addLoggerProxy
-
-    from . import fmi2_binding
-
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2_binding._LOGGER
-    addLoggerProxy(ctypes.byref(callbacks))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -440,8 +424,6 @@ def fmpy_ssp(ssp: Path, scenario: Scenario) -> tuple[np.ndarray | None, str, lis
                                   parameter_set=parameters)
         except Exception as err:  # the FMU's status, as fmpy reports it
             error = f"{type(err).__name__}: {err}"
-        finally:
-            _restore_bench_logger()
     return result, error, log
 
 

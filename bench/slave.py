@@ -1,20 +1,37 @@
-"""What the bench's FMI bindings share: the call-failure error, the kept log messages, the timed
-fmpy call, and a port for Real inputs."""
+"""What the bench's two FMI bindings share (`bench.fmi2_binding.Slave`, `bench.fmi3_binding.Slave3`).
+
+`BaseSlave` holds one co-simulation instance addressed by scalar variable names: it keeps the
+instance's log messages (its own callback, no routing through process-wide state), reports a
+failed call with the messages logged during it, times every FMI call, sets parameters by name,
+and reads outputs into / writes inputs from rows of preallocated arrays. A binding supplies the
+variable table, the instantiation, the raw function pointers of the per-step calls and the few
+calls whose signatures differ between FMI 2.0 and 3.0.
+
+The per-step calls (`do_step`, and the closures of `row_reader` and `row_writer`) call the
+library's functions directly through ctypes function pointers bound once (fmpy's per-call wrapper
+costs a few µs per call); a status above Warning raises `FMUError` with the messages logged during
+the call, as the other calls do through fmpy.
+"""
 
 from __future__ import annotations
 
 import ctypes
+import shutil
+import sys
 import time as clock
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import wraps
-from typing import TYPE_CHECKING
+from pathlib import Path
+from typing import Any
 
 import numpy as np
+from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
+from fmpy.model_description import ModelDescription
+from tqdm import tqdm
 
-if TYPE_CHECKING:
-    from .fmi2_binding import Slave
+from .variables import DTYPES, TYPES, Variable, Variables
 
 STATUS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
 MAX_PRINTED_WARNINGS = 5
@@ -35,7 +52,7 @@ class LogMessage:
         return f"[{STATUS[self.status] if self.status < len(STATUS) else self.status}] {self.category}: {self.message}"
 
 
-def _fmi_call(method):
+def fmi_call(method):
     """Time the call and turn fmpy's FMICallException into an FMUError with the logged messages."""
 
     @wraps(method)
@@ -44,21 +61,211 @@ def _fmi_call(method):
         try:
             return method(self, *args)
         except FMICallException as err:
-            logged = "\n  ".join(map(str, self.messages[mark:])) or "(nothing logged)"
-            raise FMUError(f"{self.name}: {err.function} returned {STATUS[err.status]}:\n  {logged}") from None
+            raise FMUError(f"{self.name}: {err.function} returned {STATUS[err.status]}:\n  {self._logged(mark)}") from None
         finally:
             self.call_time += clock.perf_counter() - start
 
     return wrapper
 
 
+Getter = tuple[Callable[[int], int], str, int, int, Callable[[int], None] | None]
+"""One get call of a row reader: (call(address) -> status, FMI function name, address of row 0,
+row stride in bytes, copy(k) from a typed buffer into row k or None)."""
+
+
+class BaseSlave:
+    """One co-simulation instance on fmpy, addressed by variable names; see the module docstring.
+
+    `outputs[type]` lists the outputs of each type in value-reference order; `read()` fetches all
+    of them. `call_time` accumulates the time spent in FMI calls. With `logging_on` the FMU logs
+    every declared category except `quiet` (by default its per-call trace `logCalls`); errors are
+    logged in any case. Each instance owns its logger callback, so slaves on different threads are
+    independent (each also loads its own copy of the library) and names need not be unique.
+    """
+
+    def __init__(self, fmu: Path, name: str, logging_on: bool = True, quiet: Sequence[str] = ("logCalls",)):
+        self.name = name
+        self.messages: list[LogMessage] = []
+        self.warnings = 0
+        self.call_time = 0.0
+        self._instantiated = False
+        self._unzipdir: str | None = None
+        try:
+            md = read_model_description(str(fmu))
+            self.vars = self._variable_table(fmu, md)
+            self.outputs = {t: self.vars.names("output", t) for t in TYPES}
+            self._unzipdir = extract(str(fmu))
+            self._fmu = self._instantiate(md, logging_on)
+            self._instantiated = True
+            self._bind_raw()
+            if logging_on:
+                self._set_debug_logging([c.name for c in md.logCategories if c.name not in quiet])
+        except BaseException:
+            self.free()
+            raise
+
+    # -- what a binding supplies -----------------------------------------------------------------
+
+    def _variable_table(self, fmu: Path, md: ModelDescription) -> Variables:
+        raise NotImplementedError
+
+    def _instantiate(self, md: ModelDescription, logging_on: bool) -> Any:
+        """The instantiated fmpy slave (its logger: `_keep`)."""
+        raise NotImplementedError
+
+    def _bind_raw(self) -> None:
+        """The ctypes function pointers of the per-step calls (our own objects: fmpy's are left alone)."""
+        raise NotImplementedError
+
+    def _getters(self, type_: str, array: np.ndarray) -> list[Getter]:
+        """The get calls that fill a row of `array` with the outputs of `type_`."""
+        raise NotImplementedError
+
+    def _real_setter(self, names: list[str]) -> tuple[Callable[[int], int], str, object]:
+        """(set(address) -> status for len(names) doubles at address, FMI function name, objects to
+        keep alive) for the Real inputs `names`; unknown names raise."""
+        raise NotImplementedError
+
+    def _set_values(self, pairs: list[tuple[Variable, float | int | bool]]) -> None:
+        """Set the resolved parameters or inputs `pairs`."""
+        raise NotImplementedError
+
+    # -- messages and failures -------------------------------------------------------------------
+
+    def _keep(self, status: int, category: bytes | None, message: bytes | None) -> None:
+        """Keep a message of this instance; print the first warnings."""
+        entry = LogMessage(status, (category or b"").decode(errors="replace"), (message or b"").decode(errors="replace"))
+        self.messages.append(entry)
+        if status == 1:
+            self.warnings += 1
+            if self.warnings <= MAX_PRINTED_WARNINGS:
+                suffix = " (further warnings are counted, not printed)" if self.warnings == MAX_PRINTED_WARNINGS else ""
+                tqdm.write(f"{self.name}: {entry}{suffix}", file=sys.stderr)  # keeps a progress bar intact
+
+    def _logged(self, mark: int = 0) -> str:
+        """The messages logged since `mark`, one per line, for an error message."""
+        return "\n  ".join(map(str, self.messages[mark:])) or "(nothing logged)"
+
+    def _instantiate_failed(self, function: str, err: Exception) -> FMUError:
+        return FMUError(f"{self.name}: {function} failed ({err}):\n  {self._logged()}")
+
+    def _failed(self, function: str, status: int, mark: int) -> FMUError:
+        """The error of a raw call that returned `status` (> Warning); `mark`: messages before the call."""
+        name = STATUS[status] if 0 <= status < len(STATUS) else str(status)
+        return FMUError(f"{self.name}: {function} returned {name}:\n  {self._logged(mark)}")
+
+    def _raw(self, function: str, call: Callable[..., int], *args) -> None:
+        """`call(*args)` timed; a status above Warning raises `FMUError` named after `function`."""
+        start, mark = clock.perf_counter(), len(self.messages)
+        status = call(*args)
+        self.call_time += clock.perf_counter() - start
+        if status > 1:
+            raise self._failed(function, status, mark)
+
+    # -- the calls both versions make alike ------------------------------------------------------
+
+    @fmi_call
+    def _set_debug_logging(self, categories: list[str]) -> None:
+        self._fmu.setDebugLogging(True, categories)
+
+    @fmi_call
+    def exit_initialization_mode(self) -> None:
+        self._fmu.exitInitializationMode()
+
+    @fmi_call
+    def terminate(self) -> None:
+        self._fmu.terminate()
+
+    def set_parameters(self, values: Mapping[str, float | int | bool]) -> None:
+        """Set parameters (or inputs' start values) by name."""
+        self._set_values(list(zip(self.vars.resolve(list(values), ("parameter", "input")), values.values())))
+
+    def read(self, rows: Mapping[str, np.ndarray]) -> None:
+        """Write all outputs into `rows[type]` (contiguous rows of the types' dtypes)."""
+        for type_, row in rows.items():
+            if row.ndim != 1 or not row.flags.c_contiguous:
+                raise ValueError(f"{self.name}: {type_} outputs need a contiguous row")
+        self.row_reader({t: row.reshape(1, -1) for t, row in rows.items()})(0)
+
+    def row_reader(self, arrays: Mapping[str, np.ndarray]) -> Callable[[int], None]:
+        """`read_row(k)`: all outputs into row k of `arrays[type]` (C-contiguous (rows, n_outputs)
+        arrays of the type's dtype, kept alive by the closure), without per-call dictionaries or
+        ctypes pointer objects (the addresses are computed)."""
+        calls: list[Getter] = []
+        for type_, array in arrays.items():
+            n = len(self.outputs[type_])
+            if n == 0:
+                continue
+            if array.dtype != DTYPES[type_] or array.ndim != 2 or array.shape[1] != n or not array.flags.c_contiguous:
+                raise ValueError(f"{self.name}: {type_} outputs need a C-contiguous (rows, {n}) array")
+            calls.extend(self._getters(type_, array))
+        n_rows = min((len(a) for a in arrays.values()), default=0)
+        messages, perf_counter = self.messages, clock.perf_counter
+
+        def read_row(k: int) -> None:
+            if not 0 <= k < n_rows:
+                raise IndexError(f"row {k} of {n_rows}")
+            start, mark = perf_counter(), len(messages)
+            try:
+                for get, function, base, stride, copy in calls:
+                    status = get(base + k * stride)
+                    if status > 1:
+                        raise self._failed(function, status, mark)
+                    if copy is not None:
+                        copy(k)
+            finally:
+                self.call_time += perf_counter() - start
+
+        read_row.keep = arrays  # type: ignore[attr-defined]
+        return read_row
+
+    def row_writer(self, names: Sequence[str], source: np.ndarray, columns: Sequence[int]) -> Callable[[int], None]:
+        """`write_row(k)`: set the Real inputs `names` to `source[k, columns]` in one set call.
+        Where `columns` is a run of consecutive columns of a C-contiguous float64 `source`, the FMU
+        reads them in place; otherwise they are gathered into a buffer first."""
+        names = list(names)
+        set_values, function, keep = self._real_setter(names)
+        cols = np.asarray(columns, dtype=np.intp)
+        if source.dtype != np.float64 or source.ndim != 2 or len(cols) != len(names):
+            raise ValueError(f"{self.name}: a float64 (rows, columns) source with one column per input is needed")
+        n, n_rows = len(names), len(source)
+        in_place = source.flags.c_contiguous and n > 0 and bool(np.all(cols == cols[0] + np.arange(n)))
+        buffer = None if in_place else np.zeros(n)
+        base, stride = (source.ctypes.data + int(cols[0]) * 8, source.strides[0]) if in_place else (buffer.ctypes.data, 0)
+        messages, perf_counter = self.messages, clock.perf_counter
+
+        def write_row(k: int) -> None:
+            if not 0 <= k < n_rows:
+                raise IndexError(f"row {k} of {n_rows}")
+            if buffer is not None:
+                np.take(source[k], cols, out=buffer)
+            start, mark = perf_counter(), len(messages)
+            status = set_values(base + k * stride)
+            self.call_time += perf_counter() - start
+            if status > 1:
+                raise self._failed(function, status, mark)
+
+        write_row.keep = (keep, source, cols, buffer)  # type: ignore[attr-defined]
+        return write_row
+
+    def free(self) -> None:
+        """Free the instance, unload the library and delete the extracted FMU (idempotent)."""
+        if self._instantiated:
+            self._instantiated = False
+            self._fmu.freeInstance()
+        if self._unzipdir:
+            shutil.rmtree(self._unzipdir, ignore_errors=True)
+            self._unzipdir = None
+
+
 class InputPort:
     """Values for a fixed list of Real inputs, resolved once to value references.
 
-    Fill `values` in place, then `push()` sends them in one fmi2SetReal call.
+    Fill `values` in place, then `push()` sends them in one `set_real` call of `slave` (an object
+    with `vars` and `set_real(vrs, n, values)`, such as `bench.fmi2_binding.Slave`).
     """
 
-    def __init__(self, slave: Slave, names: Sequence[str]):
+    def __init__(self, slave, names: Sequence[str]):
         self.names = list(names)
         self.values = np.zeros(len(self.names))
         vrs = np.array([v.vr for v in slave.vars.resolve(self.names, "input")], dtype=np.uint32)

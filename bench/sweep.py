@@ -353,9 +353,9 @@ def _slaves(fmus: Mapping[str, bytes]) -> tuple[Slave, Slave, float]:
         for key, file in FMUS.items():
             paths[key] = Path(folder.name) / file
             paths[key].write_bytes(fmus[key])
-        plant = Slave(paths["plant"], "plant", unique=True)
+        plant = Slave(paths["plant"], "plant")
         try:
-            controller = Slave(paths["controller"], "controller", unique=True)
+            controller = Slave(paths["controller"], "controller")
         except BaseException:
             plant.free()
             raise

@@ -155,21 +155,23 @@ def test_fmu_errors_carry_the_logged_message():
 
 @needs_fmus
 def test_each_instance_gets_its_own_log_messages():
-    """fmpy's varargs logger proxy is process-wide; the master routes messages by instance name."""
+    """Each slave owns its logger callback: a message reaches the instance that logged it only,
+    also when another instance has the same name."""
     from bench.fmi2_binding import Slave
     from bench.slave import FMUError
 
     plant = Slave(FMU_DIR / "BimanualPlant.fmu", "plant")
     controller = Slave(FMU_DIR / "GannController.fmu", "controller")
+    twin = Slave(FMU_DIR / "BimanualPlant.fmu", "plant")
     try:
-        with pytest.raises(ValueError, match="already exists"):
-            Slave(FMU_DIR / "BimanualPlant.fmu", "plant")
         with pytest.raises(FMUError, match=r"plant: fmi2DoStep returned Error:\n  \[Error\] .*not allowed"):
             plant.do_step(0.0, 1e-3)
-        assert not any("not allowed" in m.message for m in controller.messages)
+        assert any("not allowed" in m.message for m in plant.messages)
+        assert not any("not allowed" in m.message for m in controller.messages + twin.messages)
     finally:
         plant.free()
         controller.free()
+        twin.free()
 
 
 @needs_fmus
@@ -198,8 +200,8 @@ def test_reset_gives_an_identical_rerun():
     from bench.fmi2_binding import Slave
     from bench.master import cosimulate
 
-    plant = Slave(FMU_DIR / "BimanualPlant.fmu", "plant", unique=True)
-    controller = Slave(FMU_DIR / "GannController.fmu", "controller", unique=True)
+    plant = Slave(FMU_DIR / "BimanualPlant.fmu", "plant")
+    controller = Slave(FMU_DIR / "GannController.fmu", "controller")
     try:
         scenario = Scenario("reset", duration=0.5)
         first = cosimulate(plant, controller, scenario)
