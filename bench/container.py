@@ -54,6 +54,7 @@ from fmpy import simulate_fmu
 
 from . import analysis
 from .coupling import REFERENCE, couple
+from .fmi2_binding import restore_fmpy_logger
 from .master import run
 from .recording import Result
 from .variables import read_variables
@@ -133,7 +134,8 @@ def simulate(
 
     The communication step is the scenario's (fmpy steps at its `output_interval`); the parameters
     of the scenario are set as start values of the container's `plant.*` / `controller.*` parameters.
-    The container's log messages (status, category, message) go to `log`.
+    The container's log messages (status, category, message) go to `log` (through fmpy's varargs
+    logger proxy, pointed back at fmpy's printer afterwards: `restore_fmpy_logger`).
     """
     start = {f"plant.{k}": v for k, v in scenario.plant_parameters().items()}
     start.update({f"controller.{k}": v for k, v in scenario.controller_parameters().items()})
@@ -143,16 +145,19 @@ def simulate(
         text = [(x or b"").decode(errors="replace") for x in (category, message)]
         messages.append((int(status), *text))
 
-    return simulate_fmu(
-        str(fmu),
-        start_time=0.0,
-        stop_time=scenario.duration,
-        output_interval=scenario.step,
-        input=reference_input(scenario),
-        start_values=start,
-        output=outputs,
-        logger=logger,
-    )
+    try:
+        return simulate_fmu(
+            str(fmu),
+            start_time=0.0,
+            stop_time=scenario.duration,
+            output_interval=scenario.step,
+            input=reference_input(scenario),
+            start_values=start,
+            output=outputs,
+            logger=logger,
+        )
+    finally:
+        restore_fmpy_logger()
 
 
 def to_result(table: np.ndarray, scenario: Scenario, fmu_dir: Path = FMU_DIR) -> Result:

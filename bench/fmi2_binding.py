@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 from fmpy import calloc, free
+from fmpy.fmi1 import printLogMessage
 from fmpy.fmi2 import (
     FMU2Slave,
     fmi2CallbackAllocateMemoryTYPE,
@@ -25,6 +26,7 @@ from fmpy.fmi2 import (
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
 )
+from fmpy.logging import addLoggerProxy
 from fmpy.model_description import ModelDescription
 
 from .slave import BaseSlave, Getter, InputPort, fmi_call
@@ -33,6 +35,17 @@ from .variables import TYPES, Variable, Variables, read_variables
 LOGGER = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p,
                           ctypes.c_void_p)
 """fmi2CallbackLogger with the format's one argument (the text of "%s") as a sixth parameter."""
+_FMPY_PRINTER = fmi2CallbackLoggerTYPE(printLogMessage)
+
+
+def restore_fmpy_logger() -> None:
+    """Point fmpy's process-wide varargs logger proxy back at fmpy's own printer. fmpy's
+    `simulate_fmu(logger=...)` (FMI 2.0) leaves the proxy calling that logger after it returns and
+    the logger is gone; every later fmpy instance on fmpy's default callbacks (simulate_ssp's
+    components, for one) logs through the proxy."""
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = _FMPY_PRINTER
+    addLoggerProxy(ctypes.byref(callbacks))
 
 
 class Slave(BaseSlave):

@@ -35,6 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from .coupling import REFERENCE, couple
+from .fmi2_binding import restore_fmpy_logger
 from .master import fmu_folder, open_slave, run
 from .recording import Result
 from .package import FMU_DIR, ROOT
@@ -181,6 +182,8 @@ def fmpy_standalone(model: str, bench: Result, scenario: Scenario, fmi: int = 2)
                          start_values=_start_values(model_parameters(model, scenario), fmi, fmu),
                          output=None, logger=logger)
     wall = clock.perf_counter() - start
+    if fmi == 2:
+        restore_fmpy_logger()
     return Agreement(f"fmpy simulate_fmu, FMI {fmi}", model, compare_outputs(_scalar_columns(table), expected),
                      messages, wall)
 
