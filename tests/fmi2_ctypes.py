@@ -4,8 +4,8 @@
 fmi2 prototype; `Instance` is one fmi2Component with its own logger callback collecting messages.
 The logger is variadic in C (`logger(env, name, status, category, message, ...)`); the FMUs always
 call it as `(..., "%s", text)`, so a CFUNCTYPE with the five fixed arguments plus one char* reads it.
-`ClosedLoop` couples a plant and a controller instance like bench.master.cosimulate (same
-Gauss-Seidel order, same name coupling via bench.master.couple).
+An `Instance` also has the slave interface that bench.coupling.CoSimulation steps (each call
+asserting fmi2OK); `ClosedLoop` runs a plant and a controller instance in that loop, the bench's.
 """
 
 from __future__ import annotations
@@ -17,10 +17,11 @@ from pathlib import Path
 
 import numpy as np
 
-from bench.coupling import REFERENCE, couple
-from bench.variables import Variables, read_variables
+from bench.coupling import CoSimulation
 from bench.package import FMU_DIR
-from bench.scenarios import Circle
+from bench.scenarios import Scenario
+from bench.slave import InputPort
+from bench.variables import TYPES, Variables, read_variables
 
 OK, WARNING, DISCARD, ERROR, FATAL, PENDING = range(6)
 ME, CS = 0, 1
@@ -93,6 +94,7 @@ class Library:
         self.guid: str = md.guid
         self.identifier: str = md.coSimulation.modelIdentifier
         self.limits = {v.name: (v.min, v.max) for v in md.modelVariables}
+        self.outputs = {t: self.vars.names("output", t) for t in TYPES}
         self.path = directory / "binaries" / "linux64" / f"{self.identifier}.so"
         self.dll = C.CDLL(str(self.path))
         for name, (restype, argtypes) in PROTOTYPES.items():
@@ -199,7 +201,7 @@ class Instance:
         self.ok("fmi2DoStep", self.time, h, 1)
         self.time += h
 
-    def outputs(self) -> bytes:
+    def output_bytes(self) -> bytes:
         """Every output, bit-exact: the Reals' bytes, then the Integers' and Booleans'."""
         out = b""
         for type_, ctype, getter in (("Real", C.c_double, "fmi2GetReal"), ("Integer", C.c_int, "fmi2GetInteger"),
@@ -232,60 +234,83 @@ class Instance:
         self.ok("fmi2FreeFMUstate", C.byref(state))
 
 
-def circle_reference(times: np.ndarray) -> np.ndarray:
-    """(len(times), 9): x_d, xd_dot, xd_ddot of the circle task in REFERENCE order."""
-    return np.column_stack(Circle().reference(times))
+    # -- the slave interface of bench.slave.BaseSlave that bench.coupling.CoSimulation uses --------
+
+    @property
+    def vars(self) -> Variables:
+        return self.lib.vars
+
+    @property
+    def outputs(self) -> dict[str, list[str]]:
+        return self.lib.outputs
+
+    def setup_experiment(self, start: float, stop: float | None) -> None:
+        self.setup(start, stop)
+
+    def set_parameters(self, values: dict[str, float]) -> None:
+        """One set call per parameter, each asserting fmi2OK."""
+        for var, x in zip(self.lib.vars.resolve(list(values), ("parameter", "input")), values.values()):
+            mark = len(self.messages)
+            call, value = ("fmi2SetReal", doubles([x])) if var.type == "Real" else (f"fmi2Set{var.type}", ints([int(x)]))
+            status = self(call, uints([var.vr]), 1, value)
+            assert status == OK, f"{self.name}: {var.name} = {x!r} was refused: {self.messages[mark:]}"
+
+    def enter_initialization_mode(self) -> None:
+        self.ok("fmi2EnterInitializationMode")
+
+    def exit_initialization_mode(self) -> None:
+        self.ok("fmi2ExitInitializationMode")
+
+    def do_step(self, t: float, h: float) -> None:
+        self.ok("fmi2DoStep", t, h, 1)
+        self.time = t + h
+
+    def terminate(self) -> None:
+        self.ok("fmi2Terminate")
+
+    def read(self, rows: dict[str, np.ndarray]) -> None:
+        """All outputs into `rows[type]` (contiguous float64 / int32 rows)."""
+        for type_, row in rows.items():
+            names = self.lib.outputs[type_]
+            if names:
+                pointer = row.ctypes.data_as(REALS if type_ == "Real" else INTS)
+                self.ok(f"fmi2Get{type_}", uints(self.lib.vrs(names)), len(names), pointer)
+
+    def set_real(self, vrs, n: int, values) -> None:
+        self.ok("fmi2SetReal", vrs, n, values)
+
+    def input_port(self, names: list[str]) -> InputPort:
+        return InputPort(self, names)
+
+
+X0 = (0.55, 0.2, 0.2)
+"""The object's initial pose of the closed loops (the bench's default)."""
 
 
 class ClosedLoop:
-    """Instantiated `plant` + `controller` on the circle task with steps of `h`, coupled like
-    bench.master.cosimulate (the plant starts at the object pose `x0`)."""
+    """Instantiated `plant` + `controller` on the circle task with steps of `h`, set up without a stop
+    time, in the bench's loop (the plant starts at the object pose `x0`; `parameters[kind]`: further
+    parameters of the plant or the controller)."""
 
     def __init__(self, plant: Instance, controller: Instance, n_steps: int, h: float = 1e-3,
-                 x0: tuple[float, float, float] = (0.55, 0.2, 0.2)):
-        self.plant, self.controller, self.h, self.x0, self.k = plant, controller, h, x0, 0
-        cp = couple(plant.lib.vars, controller.lib.vars)
-        ref_names = cp.controller_from_reference
-        self.ref = circle_reference(np.arange(n_steps + 1) * h)[:, [REFERENCE.index(n) for n in ref_names]]
-        self.c_in = uints(controller.lib.vrs(cp.controller_from_plant + ref_names))
-        self.n_from_plant = len(cp.controller_from_plant)
-        self.n_in = self.n_from_plant + len(ref_names)
-        self.p_out = uints(plant.lib.vrs(cp.controller_from_plant))
-        self.c_out, self.p_in = uints(controller.lib.vrs(cp.plant_from_controller)), uints(plant.lib.vrs(cp.plant_from_controller))
-        self.n_tau = len(cp.plant_from_controller)
-        self.values, self.tau = (C.c_double * self.n_in)(), (C.c_double * self.n_tau)()
-
-    def _feed(self, k: int) -> None:
-        self.plant.ok("fmi2GetReal", self.p_out, self.n_from_plant, self.values)
-        self.values[self.n_from_plant:] = list(self.ref[k])
-        self.controller.ok("fmi2SetReal", self.c_in, self.n_in, self.values)
+                 x0: tuple[float, float, float] = X0, parameters: dict[str, dict[str, float]] | None = None):
+        self.plant, self.controller = plant, controller
+        parameters = parameters or {}
+        scenario = Scenario("closed_loop", x0=x0, duration=n_steps * h, step=h,
+                            plant_params=parameters.get("plant", {}), controller_params=parameters.get("controller", {}))
+        self.sim = CoSimulation(plant, controller, scenario, stop_time=False)
 
     def start(self) -> None:
-        plant, controller = self.plant, self.controller
-        for inst in (plant, controller):
-            inst.setup(0.0, None)
-        plant.set_reals(["object.x0", "object.y0", "object.theta0"], list(self.x0))
-        for inst in (plant, controller):
-            inst.ok("fmi2EnterInitializationMode")
-        plant.ok("fmi2ExitInitializationMode")
-        self._feed(0)
-        controller.ok("fmi2ExitInitializationMode")
+        self.sim.start()
 
     def step(self) -> bytes:
-        """One communication step; the outputs of both FMUs afterwards (see Instance.outputs)."""
-        k, h = self.k, self.h
-        if k:
-            self._feed(k)
-        self.controller.ok("fmi2DoStep", k * h, h, 1)
-        self.controller.ok("fmi2GetReal", self.c_out, self.n_tau, self.tau)
-        self.plant.ok("fmi2SetReal", self.p_in, self.n_tau, self.tau)
-        self.plant.ok("fmi2DoStep", k * h, h, 1)
-        self.k += 1
-        return self.plant.outputs() + self.controller.outputs()
+        """One communication step; the outputs of both FMUs afterwards (see Instance.output_bytes)."""
+        self.sim.step()
+        return self.plant.output_bytes() + self.controller.output_bytes()
 
 
 def closed_loop(plant: Instance, controller: Instance, n_steps: int, h: float = 1e-3,
-                x0: tuple[float, float, float] = (0.55, 0.2, 0.2), barrier=None) -> list[bytes]:
+                x0: tuple[float, float, float] = X0, barrier=None) -> list[bytes]:
     """`n_steps` of a ClosedLoop; the outputs after every step. `barrier.wait()` (if given) runs
     between initialization and the first step."""
     loop = ClosedLoop(plant, controller, n_steps, h, x0)

@@ -25,8 +25,9 @@ import pytest
 from bench.coupling import REFERENCE, couple
 from bench.variables import read_variables
 from bench.package import FMU_DIR
+from bench.scenarios import Circle
 from fmi2_ctypes import (CS, DISCARD, DO_STEP_STATUS, ERROR, FMUS, LAST_SUCCESSFUL_TIME, ME, OK, PENDING_STATUS,
-                         PROTOTYPES, TERMINATED, Instance, Library, circle_reference, closed_loop, doubles, ints, load, uints)
+                         PROTOTYPES, TERMINATED, Instance, Library, closed_loop, doubles, ints, load, uints)
 
 H = 1e-3
 STOP = 100.0
@@ -75,7 +76,7 @@ def inputs(libs: dict[str, Library]) -> dict[str, dict[str, float]]:
         controller = dict(zip(cp.controller_from_plant, plant.get_reals(cp.controller_from_plant)))
     finally:
         plant.free()
-    reference = circle_reference(np.zeros(1))[0]
+    reference = np.column_stack(Circle().reference(np.zeros(1)))[0]
     controller.update((n, reference[REFERENCE.index(n)]) for n in cp.controller_from_reference)
     return {"plant": dict(zip(cp.plant_from_controller, TAU)), "controller": controller}
 
@@ -105,7 +106,7 @@ def drive(inst: Instance, state: str, values: dict[str, float]) -> None:
 
 def continuation(inst: Instance, state: str, values: dict[str, float]) -> list[bytes]:
     """From `state` on to three steps of stepComplete; every output on the way."""
-    record = [inst.outputs()] if state in GETTABLE else []
+    record = [inst.output_bytes()] if state in GETTABLE else []
     if state == "terminated":
         inst.ok("fmi2Reset")
         state = "instantiated"
@@ -116,11 +117,11 @@ def continuation(inst: Instance, state: str, values: dict[str, float]) -> list[b
     if state == "initializationMode":
         set_inputs(inst, values)
         inst.ok("fmi2ExitInitializationMode")
-        record.append(inst.outputs())
+        record.append(inst.output_bytes())
     for _ in range(3):
         set_inputs(inst, values)
         inst.step(H)
-        record.append(inst.outputs())
+        record.append(inst.output_bytes())
     return record
 
 
@@ -565,10 +566,10 @@ def divergence_cases(kind: str) -> Iterator[Case]:
             set_inputs(i, dict(zip(VARS[kind].names("input"), TAU)))
             i.ok("fmi2ExitInitializationMode")
             for _ in range(200):  # grows for some steps, then overflows
-                before = i.outputs()
+                before = i.output_bytes()
                 status = i("fmi2DoStep", i.time, H, 1)
                 if status != OK:
-                    assert i.outputs() == before
+                    assert i.output_bytes() == before
                     return status
                 i.time += H
             return status
@@ -791,11 +792,11 @@ def test_huge_step_is_refused_and_changes_nothing(h: float, libs: dict[str, Libr
     try:
         closed_loop(plant, controller, 500)  # non-zero weights
         for inst, text in ((plant, "internal steps of h_internal"), (controller, "too long for the explicit Euler step")):
-            before = inst.outputs()
+            before = inst.output_bytes()
             mark = len(inst.messages)
             assert inst("fmi2DoStep", 0.5, h, 1) == ERROR
             assert any(text in m.text for m in inst.messages[mark:]), inst.messages[mark:]
-            assert inst.outputs() == before
+            assert inst.output_bytes() == before
             inst.ok("fmi2DoStep", 0.5, H, 1)
         state = controller.get_state()
         data = controller.serialize(state)

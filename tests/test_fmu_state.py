@@ -1,19 +1,15 @@
 """FMU state and communication steps of both FMUs, through fmpy on the real FMUs, on the gann circle task.
 
-`Loop` steps controller + plant one communication point at a time with the coupling and the
-Gauss-Seidel order of bench.master.cosimulate, built from bench.master's Slave, couple,
-InputPort and Recorder (test_loop_is_the_bench_master checks that it reproduces bench.master.run
-bit for bit). FMU states are taken at a communication point k, after the plant step to t_k and
-before the controller samples the plant at t_k.
+`Loop` steps controller + plant one communication point at a time with the bench's loop,
+bench.coupling.CoSimulation, on bench.fmi2_binding's Slave (test_loop_is_the_bench_master checks
+that it reproduces bench.master.run bit for bit). FMU states are taken at a communication point
+k, after the plant step to t_k and before the controller samples the plant at t_k.
 
 Comparisons are bit-identical (bytes of every recorded output of both FMUs, weight norms included).
-Instance names are unique per Loop (bench.master routes the FMUs' messages by instance name).
 """
 
 from __future__ import annotations
 
-import itertools
-import struct
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -22,13 +18,13 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2FMUstate
 
-from bench.coupling import REFERENCE, couple
+from bench.coupling import CoSimulation
 from bench.fmi2_binding import Slave
 from bench.master import run
-from bench.recording import Recorder
-from bench.slave import FMUError
 from bench.package import FMU_DIR
 from bench.scenarios import Scenario, circle
+from bench.slave import FMUError
+from fmu_state_layout import flip, offsets, patch, pending_coefficients
 
 FMUS = {"plant": FMU_DIR / "BimanualPlant.fmu", "controller": FMU_DIR / "GannController.fmu"}
 H = 1e-3
@@ -38,68 +34,26 @@ WEIGHT_NORMS = [f"controller.{arm}.weight_norm[{j}]" for arm in ("left", "right"
 LAST_SUCCESSFUL_TIME = 2
 
 
-_serial = itertools.count()
-
-
 class Loop:
-    """Plant + controller on the communication points `times`, steps `steps[k]` from `times[k]`."""
+    """Plant + controller on the communication points `times` (default: the scenario's), steps
+    `steps[k]` from `times[k]`, set up without a stop time."""
 
-    def __init__(self, scenario: Scenario, times: np.ndarray, steps: np.ndarray):
-        self.scenario, self.times, self.steps, self.k = scenario, times, steps, 0
-        n = next(_serial)
-        self.plant = Slave(FMUS["plant"], f"plant{n}", logging_on=False)
-        self.controller = Slave(FMUS["controller"], f"controller{n}", logging_on=False)
+    def __init__(self, scenario: Scenario, times: np.ndarray | None = None, steps: np.ndarray | None = None):
+        self.plant = Slave(FMUS["plant"], "plant", logging_on=False)
+        self.controller = Slave(FMUS["controller"], "controller", logging_on=False)
         self.slaves = {"plant": self.plant, "controller": self.controller}
-        c = couple(self.plant.vars, self.controller.vars)
-        reference = np.column_stack(scenario.task.reference(times))
-        self.reference = reference[:, [REFERENCE.index(n) for n in c.controller_from_reference]]
-        self.rec = Recorder(len(times), {"plant": self.plant.outputs, "controller": self.controller.outputs})
-        self.controller_in = self.controller.input_port(c.controller_from_plant + c.controller_from_reference)
-        self.plant_in = self.plant.input_port(c.plant_from_controller)
-        self.n_from_plant = len(c.controller_from_plant)
-        self.from_plant = np.array([self.plant.outputs["Real"].index(n) for n in c.controller_from_plant])
-        self.from_controller = np.array([self.controller.outputs["Real"].index(n) for n in c.plant_from_controller])
-
-    @classmethod
-    def fixed(cls, scenario: Scenario) -> Loop:
-        n = round(scenario.duration / scenario.step)
-        return cls(scenario, np.arange(n + 1) * scenario.step, np.full(n, scenario.step))
+        self.sim = CoSimulation(self.plant, self.controller, scenario, times=times, steps=steps, stop_time=False)
+        self.times = self.sim.times
 
     def start(self) -> None:
-        """Initialization as in bench.master.cosimulate."""
-        self.plant.setup_experiment(0.0, None)
-        self.controller.setup_experiment(0.0, None)
-        self.plant.set_parameters(self.scenario.plant_parameters())
-        self.controller.set_parameters(self.scenario.controller_parameters())
-        self.plant.enter_initialization_mode()
-        self.controller.enter_initialization_mode()
-        self.plant.exit_initialization_mode()
-        self.plant.read(self.rec.rows("plant", 0))
-        self._feed(0)
-        self.controller.exit_initialization_mode()
-
-    def _feed(self, k: int) -> None:
-        values = self.controller_in.values
-        np.take(self.rec.arrays["plant", "Real"][k], self.from_plant, out=values[: self.n_from_plant])
-        values[self.n_from_plant :] = self.reference[k]
-        self.controller_in.push()
+        self.sim.start()
 
     def advance(self, k_end: int) -> None:
-        """Communication points self.k .. k_end - 1: record both FMUs there and step on to t_k_end."""
-        for k in range(self.k, k_end):
-            t, h = self.times[k], self.steps[k]
-            if k:
-                self.plant.read(self.rec.rows("plant", k))
-                self._feed(k)
-            self.controller.do_step(t, h)
-            self.controller.read(self.rec.rows("controller", k))
-            np.take(self.rec.arrays["controller", "Real"][k], self.from_controller, out=self.plant_in.values)
-            self.plant_in.push()
-            self.plant.do_step(t, h)
-        self.k = k_end
+        """Communication points k .. k_end - 1: record both FMUs there and step on to t_k_end."""
+        self.sim.advance(k_end)
 
     def recorded(self, k0: int, k1: int) -> dict[str, np.ndarray]:
-        return {name: signal[k0:k1].copy() for name, signal in self.rec.signals().items()}
+        return {name: signal[k0:k1].copy() for name, signal in self.sim.recorder.signals().items()}
 
     # FMU states of both slaves, through fmpy's FMU2Slave
     def get_states(self) -> dict[str, fmi2FMUstate]:
@@ -108,7 +62,7 @@ class Loop:
     def set_states(self, states: dict[str, fmi2FMUstate], k: int) -> None:
         for kind, s in self.slaves.items():
             s._fmu.setFMUstate(states[kind])
-        self.k = k
+        self.sim.k = k
 
     def free_states(self, states: dict[str, fmi2FMUstate]) -> None:
         for kind, s in self.slaves.items():
@@ -135,7 +89,7 @@ def assert_bit_identical(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> 
 
 
 def circle_loop() -> Loop:
-    return Loop.fixed(circle("gann", duration=K_END * H, step=H))
+    return Loop(circle("gann", duration=K_END * H, step=H))
 
 
 @dataclass
@@ -182,7 +136,7 @@ def restored(at_5s: AtFiveSeconds) -> Iterator[tuple[Loop, dict[str, fmi2FMUstat
 def test_loop_is_the_bench_master() -> None:
     scenario = circle("gann", duration=0.3, step=H)
     master = run(scenario)
-    loop = Loop.fixed(scenario)
+    loop = Loop(scenario)
     try:
         loop.start()
         loop.advance(len(loop.times) - 1)
@@ -221,12 +175,8 @@ def test_state_holds_the_weights(at_5s: AtFiveSeconds) -> None:
     assert len(data) > 8 * n_weights
     assert len(at_5s.data["plant"]) < 2000
     # the deferred weight updates not yet folded (3 coefficients each, at most 16 of them)
-    pending_coefficients = u64(data, offsets(data, "controller")["scale_left"] + 8)
-    assert pending_coefficients % 3 == 0 and pending_coefficients <= 3 * 16
-
-
-def pending_updates(data: bytes) -> int:
-    return u64(data, offsets(data, "controller")["scale_left"] + 8) // 3
+    pending = pending_coefficients(data)
+    assert pending % 3 == 0 and pending <= 3 * 16
 
 
 def test_state_saved_mid_history_replays_bit_identically() -> None:
@@ -238,7 +188,7 @@ def test_state_saved_mid_history_replays_bit_identically() -> None:
         k = K_SAVE
         loop.advance(k)
         states = loop.get_states()
-        while pending_updates(loop.serialize(states)["controller"]) == 0:
+        while pending_coefficients(loop.serialize(states)["controller"]) // 3 == 0:
             assert k < K_SAVE + 32, "no pending weight update within 32 steps"
             loop.free_states(states)
             k += 1
@@ -262,7 +212,7 @@ def test_serialized_state_continues_in_new_instances(at_5s: AtFiveSeconds, targe
     loop = circle_loop()
     try:
         if target == "initialized_otherwise":
-            loop.scenario = Scenario("other", x0=(0.6, 0.1, 0.1), mode="u1", controller_params={"K1[1]": 5.0})
+            loop.sim.scenario = Scenario("other", x0=(0.6, 0.1, 0.1), mode="u1", controller_params={"K1[1]": 5.0})
             loop.start()
             loop.advance(3)
         states = loop.deserialize(at_5s.data)
@@ -276,63 +226,6 @@ def test_serialized_state_continues_in_new_instances(at_5s: AtFiveSeconds, targe
 
 
 # --- refused FMU state bytes ------------------------------------------------------------------
-
-
-def fnv1a64(data: bytes) -> int:
-    h = 0xCBF29CE484222325
-    for b in data:
-        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
-    return h
-
-
-def u64(data: bytes, at: int) -> int:
-    return struct.unpack_from("<Q", data, at)[0]
-
-
-def offsets(data: bytes, kind: str) -> dict[str, int]:
-    """Byte offsets of the fields of a serialized state (layout of fmu/fmi2/src/lib.rs), and of the
-    model part's fields (GannController: fmu/gann_controller/src/lib.rs; BimanualPlant: plant state)."""
-    o = {"version": 6, "length": 10}
-    at = 18
-    at += 8 + u64(data, at)  # GUID
-    o["machine_state"], at = at, at + 4
-    o["start"], at = at, at + 8
-    o["stop_flag"], at = at, at + 4 + 8
-    o["time"], at = at, at + 8
-    o["values"], at = at + 8, at + 8 + 8 * u64(data, at)
-    o["model"], at = at + 8, at + 8 + u64(data, at)
-    o["checksum"] = at
-    m = o["model"]
-    if kind == "controller":  # initialized: version, controller flag, start time, ... (parameters: in the values)
-        assert struct.unpack_from("<II", data, m) == (2, 1)
-        at = m + 8
-        o["model_start"], at = at, at + 8
-        o["steps"], at = at, at + 8
-        o["funnel_flag"], at = at, at + 4
-        at += 8 + 8 * u64(data, at)  # squared weight norms
-        o["funnel_lag"], at = at, at + 8
-        o["pose_offset"], at = at + 8, at + 8 + 8 * u64(data, at)
-        o["force_loop"], at = at + 8, at + 8 + 8 * u64(data, at)  # integrator v, per-arm offset delta_0
-        o["weights_left"], at = at + 8, at + 8 + 8 * u64(data, at)
-        o["weights_right"], at = at + 8, at + 8 + 8 * u64(data, at)
-        o["scale_left"] = at  # then the left arm's pending updates, the right arm's scale and updates
-    else:
-        o["plant_state"] = m + 8
-    return o
-
-
-def patch(data: bytes, at: int, fmt: str, value, fix_checksum: bool = True) -> bytes:
-    out = bytearray(data)
-    struct.pack_into(fmt, out, at, value)
-    if fix_checksum:
-        struct.pack_into("<Q", out, len(out) - 8, fnv1a64(out[:-8]))
-    return bytes(out)
-
-
-def flip(data: bytes, at: int) -> bytes:
-    out = bytearray(data)
-    out[at] ^= 0x10
-    return bytes(out)
 
 
 # (name, FMUs it applies to, bad bytes from the good ones, expected text in the error message)

@@ -31,6 +31,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fmi2_ctypes import ERROR, FMUS, OK, WARNING, ClosedLoop, Instance, Library, load, uints
+from fmu_state_layout import left_folded, offsets, u64, with_checksum
 
 LOOP_STEPS = 5
 
@@ -85,49 +86,48 @@ def check(inst: Instance, status: int, call: str, mark: int) -> None:
         assert not bad, f"{call} returned {status} with non-finite outputs {bad}: {inst.messages[mark:]}"
 
 
+class Refused(Exception):
+    """A call returned fmi2Error, with a message and the instance unchanged: the loop stops there."""
+
+
+class Watched(Instance):
+    """An instance whose exitInitializationMode and doStep, as the closed loop calls them, are
+    checked against the invariant; a refusal (which must leave the state as it was) raises Refused."""
+
+    def exit_initialization_mode(self) -> None:
+        mark = len(self.messages)
+        status = self("fmi2ExitInitializationMode")
+        if status == ERROR:
+            assert any(m.status == ERROR for m in self.messages[mark:]), "exit refused without a message"
+            raise Refused
+        check(self, status, f"{self.name} fmi2ExitInitializationMode", mark)
+
+    def do_step(self, t: float, h: float) -> None:
+        mark = len(self.messages)
+        before = self.serialize(state := self.get_state())
+        self.free_state(state)
+        status = self("fmi2DoStep", t, h, 1)
+        if status == ERROR:
+            after = self.serialize(state := self.get_state())
+            self.free_state(state)
+            assert after == before, f"refused step at t = {t} of {self.name} changed its state"
+            assert any(m.status == ERROR for m in self.messages[mark:])
+            raise Refused
+        check(self, status, f"{self.name} fmi2DoStep at t = {t}", mark)
+        self.time = t + h
+
+
 def run_loop(libs: dict[str, Library], kind: str, params: dict[str, float]) -> None:
-    """Both FMUs on the circle task with `params` set on `kind`; checks the invariant after every
-    initialization and step, and stops at the first refusal (which must leave the state unchanged)."""
-    plant, controller = Instance(libs["plant"], "plant"), Instance(libs["controller"], "controller")
-    target = plant if kind == "plant" else controller
+    """Both FMUs on the circle task with `params` set on `kind` (each must be accepted); checks the
+    invariant after every initialization and step, and stops at the first refusal (which must leave
+    the state unchanged)."""
+    plant, controller = Watched(libs["plant"], "plant"), Watched(libs["controller"], "controller")
     try:
-        loop = ClosedLoop(plant, controller, LOOP_STEPS)
-        for inst in (plant, controller):
-            inst.setup(0.0, None)
-        plant.set_reals(["object.x0", "object.y0", "object.theta0"], list(loop.x0))
-        for name, x in params.items():
-            mark = len(target.messages)
-            status = target("fmi2SetReal", uints([target.lib.vr(name)]), 1, (C.c_double * 1)(x))
-            assert status == OK, f"{name} = {x!r} inside its declared range was refused: {target.messages[mark:]}"
-        for inst in (plant, controller):
-            inst.ok("fmi2EnterInitializationMode")
-        for inst in (plant, controller):
-            if inst is controller:
-                loop._feed(0)
-            mark = len(inst.messages)
-            status = inst("fmi2ExitInitializationMode")
-            if status == ERROR:
-                assert any(m.status == ERROR for m in inst.messages[mark:]), "exit refused without a message"
-                return
-            check(inst, status, f"{inst.name} fmi2ExitInitializationMode", mark)
-        for k in range(LOOP_STEPS):
-            if k:
-                loop._feed(k)
-            for inst, pull in ((controller, True), (plant, False)):
-                mark = len(inst.messages)
-                before = inst.serialize(state := inst.get_state())
-                inst.free_state(state)
-                status = inst("fmi2DoStep", k * loop.h, loop.h, 1)
-                if status == ERROR:
-                    after = inst.serialize(state := inst.get_state())
-                    inst.free_state(state)
-                    assert after == before, f"refused step {k} of {inst.name} changed its state"
-                    assert any(m.status == ERROR for m in inst.messages[mark:])
-                    return
-                check(inst, status, f"{inst.name} fmi2DoStep {k}", mark)
-                if pull:
-                    inst.ok("fmi2GetReal", loop.c_out, loop.n_tau, loop.tau)
-                    plant.ok("fmi2SetReal", loop.p_in, loop.n_tau, loop.tau)
+        loop = ClosedLoop(plant, controller, LOOP_STEPS, parameters={kind: params})
+        loop.start()
+        loop.sim.advance(LOOP_STEPS)
+    except Refused:
+        pass
     finally:
         plant.free()
         controller.free()
@@ -176,13 +176,6 @@ def test_next_after_the_edges_is_refused(libs: dict[str, Library], kind: str) ->
 # --- mutated FMU states ----------------------------------------------------------------------
 
 
-def fnv1a64(data: bytes) -> int:
-    h = 0xCBF29CE484222325
-    for b in data:
-        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
-    return h
-
-
 @dataclass
 class Saved:
     """A controller state of the circle after at least 1000 steps (the weights have learnt), serialized
@@ -191,29 +184,11 @@ class Saved:
 
     data: bytes
     n_weights: int
-    offset: int  # of the left weights' length prefix
 
     def weights(self, data: bytes, arm: int) -> np.ndarray:
         """The weight matrix of arm 0 (left) or 1 (right) in `data`, (nodes, 3)."""
-        start = self.offset + 8 + arm * (8 + 8 * self.n_weights)
+        start = offsets(data, "controller")["weights_left" if arm == 0 else "weights_right"]
         return np.frombuffer(data, "<f8", self.n_weights, start).reshape(-1, 3)
-
-
-def weights_offset(data: bytes, n: int) -> int:
-    """Offset of the left weights' length prefix: two length-`n` f64 arrays in a row."""
-    prefix = struct.pack("<Q", n)
-    at = data.find(prefix)
-    while at >= 0 and data[at + 8 + 8 * n:at + 16 + 8 * n] != prefix:
-        at = data.find(prefix, at + 1)
-    assert at >= 0, "no weight matrices in the state"
-    return at
-
-
-def left_folded(data: bytes, offset: int, n: int) -> bool:
-    """The left arm has no pending updates and no scalar decay (model layout: after the weights, per arm
-    the decay and the pending coefficients and factors as length-prefixed f64s)."""
-    scale, n_coef = struct.unpack_from("<dQ", data, offset + 2 * (8 + 8 * n))
-    return scale == 1.0 and n_coef == 0
 
 
 @pytest.fixture(scope="module")
@@ -228,8 +203,7 @@ def saved(libs: dict[str, Library]) -> Saved:
         for _ in range(64):
             data = controller.serialize(state := controller.get_state())
             controller.free_state(state)
-            offset = weights_offset(data, n)
-            if left_folded(data, offset, n):
+            if left_folded(data):
                 break
             loop.step()
         else:
@@ -237,7 +211,9 @@ def saved(libs: dict[str, Library]) -> Saved:
     finally:
         plant.free()
         controller.free()
-    return Saved(data, n, offset)
+    o = offsets(data, "controller")
+    assert u64(data, o["weights_left"] - 8) == u64(data, o["weights_right"] - 8) == n, "no weight matrices in the state"
+    return Saved(data, n)
 
 
 def restore(lib: Library, data: bytes) -> tuple[Instance, int]:
@@ -253,10 +229,10 @@ def restore(lib: Library, data: bytes) -> tuple[Instance, int]:
 def changed_weight(saved: Saved, value: float) -> bytes:
     """`saved` with left weight (node 100, column 1) set to `value` and the checksum recomputed."""
     data = bytearray(saved.data)
-    struct.pack_into("<d", data, saved.offset + 8 + 8 * 300, value)
-    data[-8:] = struct.pack("<Q", fnv1a64(bytes(data[:-8])))
-    assert saved.weights(bytes(data), 0)[100, 0] == value
-    return bytes(data)
+    struct.pack_into("<d", data, offsets(saved.data, "controller")["weights_left"] + 8 * 300, value)
+    data = with_checksum(data)
+    assert saved.weights(data, 0)[100, 0] == value
+    return data
 
 
 def test_a_changed_weight_is_refused_or_restores_consistent_norms(libs: dict[str, Library], saved: Saved) -> None:
@@ -312,9 +288,7 @@ def test_mutated_states_are_refused_or_consistent(libs: dict[str, Library], kind
         b = bytearray(data)
         changed = b[at] != byte
         b[at] = byte
-        if resum:
-            b[-8:] = struct.pack("<Q", fnv1a64(bytes(b[:-8])))
-        inst, status = restore(libs[kind], bytes(b))
+        inst, status = restore(libs[kind], with_checksum(b) if resum else bytes(b))
         try:
             if changed and not resum:
                 assert status == ERROR, f"byte {at} changed, checksum not fixed: accepted"
