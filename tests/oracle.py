@@ -25,6 +25,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from bench.scenarios import Circle
+
 ARMS = ("left", "right")
 
 #: `<arm>.weight_norm[j]` is ||W_ij|| after the Euler update of the step (True) or before (False).
@@ -467,10 +469,7 @@ def step(params: OracleParams, state: OracleState, inp: OracleInputs, t: float, 
 
 
 def circle_reference(t: float) -> tuple[Vec, Vec, Vec]:
-    """x_d(t) = (0.65 + 0.1 sin(w t), 0.12 cos(w t), 0), w = 2 pi / 5, with analytic derivatives."""
-    w = 2.0 * np.pi / 5.0
-    s, c = np.sin(w * t), np.cos(w * t)
-    xd = np.array([0.65 + 0.1 * s, 0.12 * c, 0.0])
-    xd_dot = np.array([0.1 * w * c, -0.12 * w * s, 0.0])
-    xd_ddot = np.array([-0.1 * w * w * s, -0.12 * w * w * c, 0.0])
-    return xd, xd_dot, xd_ddot
+    """x_d, ẋ_d, ẍ_d of the circle task at the time t: the bench's eq. (45), bench.scenarios.Circle
+    (the reference is an input of the controller, not part of the law this oracle re-derives)."""
+    xd, xd_dot, xd_ddot = Circle().reference(np.array([t], dtype=float))
+    return xd[0], xd_dot[0], xd_ddot[0]

@@ -32,6 +32,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from bench.scenarios import Circle
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import oracle as o  # noqa: E402
 
@@ -54,7 +56,7 @@ def random_joints(rng: np.random.Generator, arm: str, spread: float = 0.3) -> np
 @pytest.mark.parametrize("arm", o.ARMS)
 def test_fk_matches_spec_circle_centre(arm: str) -> None:
     kin = o.OracleParams().arm(arm, "kin")
-    centre = np.array([0.65, 0.0, 0.0])
+    centre = np.array([*Circle().centre, Circle().theta])
     q = o.inverse_kinematics(kin, centre, o.CENTRE_JOINTS[arm])
     # docs/model.md §2 quotes 3 decimals: the IK solution must round to them.
     np.testing.assert_allclose(q, o.CENTRE_JOINTS[arm], atol=5e-4)

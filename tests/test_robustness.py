@@ -16,7 +16,7 @@ from bench import analysis as a
 from bench.master import run
 from bench.recording import Result
 from bench.robustness import VARIANTS, Case, plant_overrides, torque_smoothness
-from bench.scenarios import Scenario, circle
+from bench.scenarios import Circle, Scenario, circle
 
 TODAY = {"gann": (0.531, 0.482, 0.574), "u1": (0.618, 0.541, 0.640), "u2": (0.785, 1.345, 0.527)}
 """max |e|/bound (x, y, theta) of the paper's law on the 20 s circle at 1 ms before profile 0 existed."""
@@ -89,7 +89,7 @@ def test_force_loop_holds_the_funnel_under_friction_and_a_soft_grasp():
 def test_saturation_flag_rises_on_an_edge_start_and_the_error_stays_in_the_relaxed_funnel():
     """x(0) at 0.9 rho0 below x_d(0): the torques saturate at once; profile 0 stops the funnel clock
     (funnel.relaxing) and reports the widening, and the true error stays inside the bounds it reports."""
-    edge = (0.65 - 0.9 * 0.2, 0.2, 0.2)
+    edge = (Circle().centre[0] - 0.9 * 0.2, 0.2, 0.2)  # x_d(0) starts at the centre in x
     r = run(Scenario(name="edge", x0=edge, duration=2.0))
     assert r["controller.funnel.relaxing"][:50].any(), "no relaxation while the start saturates"
     saturated = r["controller.left.saturated"] | r["controller.right.saturated"]
