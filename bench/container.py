@@ -1,7 +1,7 @@
 """The two FMUs as one FMU: an fmu-manipulation-toolbox container, checked against the bench.
 
 `description()` writes the container description (fmucontainer's JSON format) from the two
-model descriptions, by variable name, with the same coupling as `bench.master.couple`:
+model descriptions, by variable name, with the same coupling as `bench.coupling.couple`:
 
 * every controller input that is a plant output (`left.q[k]`, `left.qd[k]`, ...) is linked
   to that plant output, every plant input (`left.tau[k]`, ...) to the controller output of
@@ -23,7 +23,7 @@ ones; the controller comes first, so at each communication point t the container
     controller inputs <- plant outputs y(t), x_d(t);  controller.doStep(t, h) -> tau(t)
     plant inputs <- tau(t);                            plant.doStep(t, h)      -> y(t + h)
 
-which is the bench's order exactly (bench/master.py). The container's outputs at t are then
+which is the bench's order exactly (bench/coupling.py). The container's outputs at t are then
 the plant's outputs at t and the controller's outputs of the step that started at t - h (the
 torque held over [t - h, t)): controller signals are shifted by one sample against the bench's.
 

@@ -5,7 +5,7 @@ Contents:
 * `SystemStructure.ssd` (SSP 1.0): one system of three components, `reference`
   (CircleReference.fmu), `controller` (GannController.fmu), `plant` (BimanualPlant.fmu), the
   FMI 2.0 FMUs under `resources/`;
-* the connections, by variable name as in `bench.master.couple`: `reference.xd[k]`,
+* the connections, by variable name as in `bench.coupling.couple`: `reference.xd[k]`,
   `xd_dot[k]`, `xd_ddot[k]` -> the controller's inputs of the same name; every plant output of the
   name of a controller input -> that input (`left.q[k]`, `left.qd[k]`, ...); every controller
   output of the name of a plant input -> that input (`left.tau[k]`, ...);

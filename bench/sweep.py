@@ -46,7 +46,7 @@ from .scenarios import COUPLINGS, MODES, Circle, Scenario
 FMUS = {"plant": "BimanualPlant.fmu", "controller": "GannController.fmu"}
 TASKS = {"circle": Circle}
 """Reference tasks by SPEC name."""
-"""Coupling orders of the master (bench/master.py)."""
+"""Coupling orders of the master (bench/coupling.py)."""
 DISTRIBUTIONS = ("values", "uniform", "normal", "log_uniform")
 METRICS = ("max_ratio", "held", "rms", "saturated", "internal_force", "outside_nn")
 """Metric groups a SPEC may select; all by default. `held` needs `max_ratio`."""

@@ -1,4 +1,4 @@
-"""Pure-Python stand-ins with the interface of `bench.master.Slave`, for testing the master alone.
+"""Pure-Python stand-ins with the slave interface of `bench.slave.BaseSlave`, for testing the master alone.
 
 FakePlant: every joint a unit inertia, qd += tau h, q += qd h (semi-implicit Euler);
 `clock` outputs the plant's time. FakeController: tau = -kp (q - q_ref) - kd qd with

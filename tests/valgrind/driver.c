@@ -7,7 +7,7 @@
  * `cycles`: both libraries are dlopen'ed once and stay loaded (memory a library keeps for the
  * whole process is then "still reachable", not a leak); each cycle instantiates both (and one refused instantiation),
  * sets up, initializes, runs <controller steps> of the closed loop on the circle task (the coupling
- * of bench/master.py), continues the plant alone up to <plant steps>, makes a series of refused calls
+ * of bench/coupling.py), continues the plant alone up to <plant steps>, makes a series of refused calls
  * (each must return fmi2Error and log a message), takes both FMU states, serializes them, deserializes
  * them (fresh and into a reused state), restores and steps again, refuses corrupted bytes, frees
  * everything; every 10th cycle also resets and re-initializes. Any unexpected status exits 1.
