@@ -55,6 +55,9 @@ class Slave(BaseSlave):
     references), and `reset` (fmi2Reset).
     """
 
+    fmpy_class = FMU2Slave
+    instantiate_function = "fmi2Instantiate"
+
     def _variable_table(self, fmu: Path, md: ModelDescription) -> Variables:
         return read_variables(self.name, md)
 
@@ -62,30 +65,16 @@ class Slave(BaseSlave):
         """The logger of this instance: the text of a "%s" message, or the message as it is."""
         self._keep(status, category, ctypes.string_at(text) if message == b"%s" and text else message)
 
-    def _instantiate(self, md: ModelDescription, logging_on: bool) -> FMU2Slave:
-        fmu = FMU2Slave(guid=md.guid, modelIdentifier=md.coSimulation.modelIdentifier,
-                        unzipDirectory=self._unzipdir, instanceName=self.name)
+    def _instantiate_fmu(self, fmu: FMU2Slave, logging_on: bool) -> None:
         self._logger = LOGGER(self._log)  # kept alive as long as the instance
         self._callbacks = fmi2CallbackFunctions()
         self._callbacks.logger = ctypes.cast(self._logger, fmi2CallbackLoggerTYPE)
         self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        try:
-            fmu.instantiate(callbacks=self._callbacks, loggingOn=logging_on)
-        except Exception as err:
-            fmu.freeLibrary()
-            raise self._instantiate_failed("fmi2Instantiate", err) from None
-        return fmu
+        fmu.instantiate(callbacks=self._callbacks, loggingOn=logging_on)
 
     def _bind_raw(self) -> None:
-        dll, vp, size = self._fmu.dll, ctypes.c_void_p, ctypes.c_size_t
-
-        def bind(name: str, *argtypes):
-            function = dll[name]  # a new function pointer object (attribute access would share fmpy's)
-            function.argtypes, function.restype = argtypes, ctypes.c_int
-            return function
-
-        self._component = self._fmu.component
+        bind, vp, size = self._bind, ctypes.c_void_p, ctypes.c_size_t
         self._c_do_step = bind("fmi2DoStep", vp, ctypes.c_double, ctypes.c_double, ctypes.c_int)
         self._c_set_real = bind("fmi2SetReal", vp, vp, size, vp)
         self._c_get = {t: bind(f"fmi2Get{t}", vp, vp, size, vp) for t in TYPES}

@@ -110,10 +110,15 @@ class Slave3(BaseSlave):
     """One FMI 3.0 co-simulation instance on fmpy's FMU3Slave, addressed by scalar names (see the
     module docstring); the interface of `bench.fmi2_binding.Slave` without its FMI 2.0 extras."""
 
+    fmpy_class = FMU3Slave
+    instantiate_function = "fmi3InstantiateCoSimulation"
+    _start: float = 0.0
+    _stop: float | None = None
+    """The experiment's times, passed to fmi3EnterInitializationMode."""
+
     def _variable_table(self, fmu: Path, md: ModelDescription) -> Variables:
         if not md.fmiVersion.startswith("3."):
             raise ValueError(f"{fmu}: FMI {md.fmiVersion}, not 3.0")
-        self._start, self._stop = 0.0, None
         table, self._elements = scalar_table(self.name, md)
         return table
 
@@ -121,25 +126,11 @@ class Slave3(BaseSlave):
         """The FMI 3.0 logger of this instance."""
         self._keep(status, category, message)
 
-    def _instantiate(self, md: ModelDescription, logging_on: bool) -> FMU3Slave:
-        fmu = FMU3Slave(guid=md.guid, modelIdentifier=md.coSimulation.modelIdentifier,
-                        unzipDirectory=self._unzipdir, instanceName=self.name)
-        try:
-            fmu.instantiate(loggingOn=logging_on, logMessage=self._log)
-        except Exception as err:
-            fmu.freeLibrary()
-            raise self._instantiate_failed("fmi3InstantiateCoSimulation", err) from None
-        return fmu
+    def _instantiate_fmu(self, fmu: FMU3Slave, logging_on: bool) -> None:
+        fmu.instantiate(loggingOn=logging_on, logMessage=self._log)
 
     def _bind_raw(self) -> None:
-        dll, vp, size = self._fmu.dll, ctypes.c_void_p, ctypes.c_size_t
-
-        def bind(name: str, *argtypes):
-            function = dll[name]
-            function.argtypes, function.restype = argtypes, ctypes.c_int
-            return function
-
-        self._instance = self._fmu.component
+        bind, vp, size = self._bind, ctypes.c_void_p, ctypes.c_size_t
         self._c_do_step = bind("fmi3DoStep", vp, ctypes.c_double, ctypes.c_double, ctypes.c_bool, vp, vp, vp, vp)
         self._flags = (ctypes.c_bool(), ctypes.c_bool(), ctypes.c_bool(), ctypes.c_double())
         self._flag_ptrs = tuple(ctypes.addressof(f) for f in self._flags)
@@ -187,7 +178,7 @@ class Slave3(BaseSlave):
         self._fmu.enterInitializationMode(startTime=self._start, stopTime=self._stop)
 
     def do_step(self, t: float, h: float) -> None:
-        self._raw("fmi3DoStep", self._c_do_step, self._instance, t, h, True, *self._flag_ptrs)
+        self._raw("fmi3DoStep", self._c_do_step, self._component, t, h, True, *self._flag_ptrs)
         if self._flags[1].value:
             raise FMUError(f"{self.name}: fmi3DoStep at t = {t} asks to terminate the simulation")
 
@@ -213,7 +204,7 @@ class Slave3(BaseSlave):
             ctype = next(c for _, k, c in FMI3_TYPES.values() if k == kind)
             numbers = [float(x) if kind == "Float64" else int(float(x)) for x in flat]  # starts are strings
             buffer, vr_array = (ctype * len(flat))(*numbers), np.array(vrs, dtype=np.uint32)
-            self._raw(f"fmi3Set{kind}", self._c_set[kind], self._instance, vr_array.ctypes.data, len(vrs), buffer,
+            self._raw(f"fmi3Set{kind}", self._c_set[kind], self._component, vr_array.ctypes.data, len(vrs), buffer,
                       len(flat))
 
     def _getters(self, type_: str, array: np.ndarray) -> list[Getter]:
@@ -221,7 +212,7 @@ class Slave3(BaseSlave):
         row, the others through a typed buffer."""
         calls: list[Getter] = []
         for g in self._groups[type_]:
-            get = partial(_array_call, self._c_get[g.function], self._instance, g.vrs.ctypes.data, len(g.vrs), g.n_values)
+            get = partial(_array_call, self._c_get[g.function], self._component, g.vrs.ctypes.data, len(g.vrs), g.n_values)
             if g.buffer is None:
                 calls.append((get, f"fmi3Get{g.function}", array.ctypes.data, array.strides[0], None))
                 continue
@@ -243,7 +234,7 @@ class Slave3(BaseSlave):
         if any(kind != "Float64" for _, _, kind in arrays):
             raise ValueError(f"{self.name}: row writers set Float64 inputs only")
         vrs = np.array([vr for vr, _, _ in arrays], dtype=np.uint32)
-        call = partial(_array_call, self._c_set["Float64"], self._instance, vrs.ctypes.data, len(vrs), len(names))
+        call = partial(_array_call, self._c_set["Float64"], self._component, vrs.ctypes.data, len(vrs), len(names))
         return call, "fmi3SetFloat64", vrs
 
 

@@ -97,6 +97,7 @@ class BaseSlave:
             self._unzipdir = extract(str(fmu))
             self._fmu = self._instantiate(md, logging_on)
             self._instantiated = True
+            self._component = self._fmu.component
             self._bind_raw()
             if logging_on:
                 self._set_debug_logging([c.name for c in md.logCategories if c.name not in quiet])
@@ -106,15 +107,20 @@ class BaseSlave:
 
     # -- what a binding supplies -----------------------------------------------------------------
 
+    fmpy_class: type
+    """fmpy's slave class of the FMI version."""
+    instantiate_function: str
+    """The FMI function that instantiates, for the error message."""
+
     def _variable_table(self, fmu: Path, md: ModelDescription) -> Variables:
         raise NotImplementedError
 
-    def _instantiate(self, md: ModelDescription, logging_on: bool) -> Any:
-        """The instantiated fmpy slave (its logger: `_keep`)."""
+    def _instantiate_fmu(self, fmu: Any, logging_on: bool) -> None:
+        """Instantiate the fmpy slave `fmu` with this instance's logger (`_keep`)."""
         raise NotImplementedError
 
     def _bind_raw(self) -> None:
-        """The ctypes function pointers of the per-step calls (our own objects: fmpy's are left alone)."""
+        """The ctypes function pointers of the per-step calls (`_bind`)."""
         raise NotImplementedError
 
     def _getters(self, type_: str, array: np.ndarray) -> list[Getter]:
@@ -129,6 +135,24 @@ class BaseSlave:
     def _set_values(self, pairs: list[tuple[Variable, float | int | bool]]) -> None:
         """Set the resolved parameters or inputs `pairs`."""
         raise NotImplementedError
+
+    def _instantiate(self, md: ModelDescription, logging_on: bool) -> Any:
+        """The instantiated fmpy slave."""
+        fmu = self.fmpy_class(guid=md.guid, modelIdentifier=md.coSimulation.modelIdentifier,
+                              unzipDirectory=self._unzipdir, instanceName=self.name)
+        try:
+            self._instantiate_fmu(fmu, logging_on)
+        except Exception as err:
+            fmu.freeLibrary()
+            raise FMUError(f"{self.name}: {self.instantiate_function} failed ({err}):\n  {self._logged()}") from None
+        return fmu
+
+    def _bind(self, name: str, *argtypes) -> Callable[..., int]:
+        """The library's function `name` returning a status, as our own function pointer object
+        (item access makes a new one; attribute access would share fmpy's and its argtypes)."""
+        function = self._fmu.dll[name]
+        function.argtypes, function.restype = argtypes, ctypes.c_int
+        return function
 
     # -- messages and failures -------------------------------------------------------------------
 
@@ -145,9 +169,6 @@ class BaseSlave:
     def _logged(self, mark: int = 0) -> str:
         """The messages logged since `mark`, one per line, for an error message."""
         return "\n  ".join(map(str, self.messages[mark:])) or "(nothing logged)"
-
-    def _instantiate_failed(self, function: str, err: Exception) -> FMUError:
-        return FMUError(f"{self.name}: {function} failed ({err}):\n  {self._logged()}")
 
     def _failed(self, function: str, status: int, mark: int) -> FMUError:
         """The error of a raw call that returned `status` (> Warning); `mark`: messages before the call."""
