@@ -19,6 +19,7 @@ import ctypes
 import shutil
 import sys
 import time as clock
+from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import wraps
@@ -73,7 +74,7 @@ Getter = tuple[Callable[[int], int], str, int, int, Callable[[int], None] | None
 row stride in bytes, copy(k) from a typed buffer into row k or None)."""
 
 
-class BaseSlave:
+class BaseSlave(ABC):
     """One co-simulation instance on fmpy, addressed by variable names; see the module docstring.
 
     `outputs[type]` lists the outputs of each type in value-reference order; `read()` fetches all
@@ -112,29 +113,42 @@ class BaseSlave:
     instantiate_function: str
     """The FMI function that instantiates, for the error message."""
 
+    @abstractmethod
     def _variable_table(self, fmu: Path, md: ModelDescription) -> Variables:
-        raise NotImplementedError
+        """The scalar variable table of the FMU."""
 
+    @abstractmethod
     def _instantiate_fmu(self, fmu: Any, logging_on: bool) -> None:
         """Instantiate the fmpy slave `fmu` with this instance's logger (`_keep`)."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _bind_raw(self) -> None:
         """The ctypes function pointers of the per-step calls (`_bind`)."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _getters(self, type_: str, array: np.ndarray) -> list[Getter]:
         """The get calls that fill a row of `array` with the outputs of `type_`."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _real_setter(self, names: list[str]) -> tuple[Callable[[int], int], str, object]:
         """(set(address) -> status for len(names) doubles at address, FMI function name, objects to
         keep alive) for the Real inputs `names`; unknown names raise."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _set_values(self, pairs: list[tuple[Variable, float | int | bool]]) -> None:
         """Set the resolved parameters or inputs `pairs`."""
-        raise NotImplementedError
+
+    @abstractmethod
+    def setup_experiment(self, start: float, stop: float | None) -> None:
+        """The experiment's start and stop time (None: no stop time)."""
+
+    @abstractmethod
+    def enter_initialization_mode(self) -> None:
+        """Enter initialization mode."""
+
+    @abstractmethod
+    def do_step(self, t: float, h: float) -> None:
+        """The step from the communication point `t` to t + h."""
 
     def _instantiate(self, md: ModelDescription, logging_on: bool) -> Any:
         """The instantiated fmpy slave."""
