@@ -71,16 +71,16 @@ def couple(plant: Variables, controller: Variables) -> Coupling:
 
 
 def _row_reader(slave, recorder: Recorder, fmu: str) -> Callable[[int], None]:
-    """`read(k)`: the outputs of `slave` into row k of `recorder` (`Slave.row_reader`, or
-    `read(rows)` for other objects with the Slave interface, such as the tests' fakes)."""
+    """`read(k)`: the outputs of `slave` into row k of `recorder` (`row_reader` of a bench slave,
+    or `read(rows)` of other objects with the slave interface: the tests' fakes and raw instances)."""
     if hasattr(slave, "row_reader"):
         return slave.row_reader({t: recorder.arrays[fmu, t] for t in recorder.outputs[fmu]})
     return lambda k: slave.read(recorder.rows(fmu, k))
 
 
 def _row_writer(slave, names: Sequence[str], source: np.ndarray, columns: np.ndarray) -> Callable[[int], None]:
-    """`write(k)`: the inputs `names` of `slave` from `source[k, columns]` (`Slave.row_writer`, or an
-    input port for other objects with the Slave interface)."""
+    """`write(k)`: the inputs `names` of `slave` from `source[k, columns]` (`row_writer` of a bench
+    slave, or an input port of other objects with the slave interface)."""
     if hasattr(slave, "row_writer"):
         return slave.row_writer(names, source, columns)
     port, cols = slave.input_port(names), np.asarray(columns, dtype=np.intp)

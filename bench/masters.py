@@ -13,8 +13,9 @@ Coupled runs (the object pose of the plant): fmucontainer's container (bench/con
 SSP build/ssp/GannCircle.ssp under OSP libcosim. libcosim's fixed-step algorithm is Jacobi: all
 components step from the values of the previous communication point, so the plant integrates over
 [t_k, t_k + h) the torque the controller computed at t_{k-1} (over [t_0, t_1): the controller's
-output after initialization). `jacobi_run` is that coupling in the bench's own loop, the
-reference the libcosim run is compared with.
+output after initialization). `jacobi_run` re-enacts libcosim's algorithm (its initialization,
+its communication points, the CircleReference FMU as a third component) on the bench's slaves:
+the reference the libcosim run is compared with.
 """
 
 from __future__ import annotations
