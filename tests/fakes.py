@@ -120,14 +120,19 @@ class FakeController(FakeSlave):
         self.v["sample_time"] = t
 
 
-def closed_loop(time: np.ndarray, xd: np.ndarray, kp: float = 40.0, kd: float = 12.0) -> np.ndarray:
-    """The fakes' closed loop written out directly: left.q[1..3] at every time of `time`."""
+def closed_loop(time: np.ndarray, xd: np.ndarray, kp: float = 40.0, kd: float = 12.0,
+                jacobi: bool = False) -> np.ndarray:
+    """The fakes' closed loop written out directly: left.q[1..3] at every time of `time`. Gauss-Seidel:
+    the plant integrates the torque sampled at t_k; `jacobi`: the one of t_{k-1} (at t_0: the
+    controller's initial output, the same formula at t_0)."""
     h = time[1] - time[0]
     q, qd = np.array([0.1, 0.2, 0.3]), np.zeros(3)
+    previous = -kp * (q - xd[0]) - kd * qd
     out = np.empty((len(time), 3))
     for k in range(len(time)):
         out[k] = q
         tau = -kp * (q - xd[k]) - kd * qd
-        qd = qd + tau * h
+        qd = qd + (previous if jacobi else tau) * h
         q = q + qd * h
+        previous = tau
     return out

@@ -72,6 +72,19 @@ def test_gauss_seidel_order_and_initialization():
     assert controller.stop_time == pytest.approx(0.2 + 1e-3) and plant.stop_time == pytest.approx(0.2)
 
 
+@pytest.mark.parametrize("record_every", [1, 5])
+def test_jacobi_order_delays_the_torque_by_one_step(record_every: int):
+    """Jacobi: the plant integrates the torque the controller sampled one communication point
+    earlier; recording every 5th point keeps exactly those rows of the full run."""
+    scenario = Scenario("fake", duration=0.2, step=1e-3, coupling="jacobi")
+    result = cosimulate(FakePlant(), FakeController(), scenario, record_every=record_every)
+    time = np.arange(201) * 1e-3
+    xd = np.column_stack(scenario.task.reference(time))[:, :3]
+    expected = closed_loop(time, xd, jacobi=True)[::record_every]
+    np.testing.assert_allclose(result.stack("plant.left.q[{}]"), expected, rtol=1e-12)
+    assert not np.allclose(expected, closed_loop(time, xd)[::record_every], rtol=1e-6)  # the delay shows
+
+
 def test_reference_is_the_circle_with_consistent_derivatives():
     result, _, _ = fake_run(duration=1.0, step=1e-3)
     xd, xd_dot, xd_ddot = (result.stack(f"reference.{b}[{{}}]") for b in ("xd", "xd_dot", "xd_ddot"))
