@@ -1,7 +1,7 @@
 """The two FMUs as one FMU: an fmu-manipulation-toolbox container, checked against the bench.
 
 `description()` writes the container description (fmucontainer's JSON format) from the two
-model descriptions, by variable name, with the same coupling as `bench.master.couple`:
+model descriptions, by variable name, with the same coupling as `bench.coupling.couple`:
 
 * every controller input that is a plant output (`left.q[k]`, `left.qd[k]`, ...) is linked
   to that plant output, every plant input (`left.tau[k]`, ...) to the controller output of
@@ -23,7 +23,7 @@ ones; the controller comes first, so at each communication point t the container
     controller inputs <- plant outputs y(t), x_d(t);  controller.doStep(t, h) -> tau(t)
     plant inputs <- tau(t);                            plant.doStep(t, h)      -> y(t + h)
 
-which is the bench's order exactly (bench/master.py). The container's outputs at t are then
+which is the bench's order exactly (bench/coupling.py). The container's outputs at t are then
 the plant's outputs at t and the controller's outputs of the step that started at t - h (the
 torque held over [t - h, t)): controller signals are shifted by one sample against the bench's.
 
@@ -41,7 +41,6 @@ chatter and the heading error leave the funnel.
 
 from __future__ import annotations
 
-import ctypes
 import json
 import shutil
 import subprocess
@@ -52,11 +51,13 @@ from pathlib import Path
 
 import numpy as np
 from fmpy import simulate_fmu
-from fmpy.fmi2 import fmi2CallbackFunctions
-from fmpy.logging import addLoggerProxy
 
-from . import analysis, master
-from .master import REFERENCE, Result, couple, read_variables, run
+from . import analysis
+from .coupling import REFERENCE, couple
+from .fmi2_binding import restore_fmpy_logger
+from .master import run
+from .recording import Result
+from .variables import read_variables
 from .package import FMU_DIR
 from .scenarios import Scenario, circle
 
@@ -133,9 +134,8 @@ def simulate(
 
     The communication step is the scenario's (fmpy steps at its `output_interval`); the parameters
     of the scenario are set as start values of the container's `plant.*` / `controller.*` parameters.
-    The container's log messages (status, category, message) go to `log`. fmpy's varargs logger
-    proxy has one process-wide target: the call points it at its own logger, then back at the
-    bench's (`bench.master`), so that no instance ever logs into a freed callback.
+    The container's log messages (status, category, message) go to `log` (through fmpy's varargs
+    logger proxy, pointed back at fmpy's printer afterwards: `restore_fmpy_logger`).
     """
     start = {f"plant.{k}": v for k, v in scenario.plant_parameters().items()}
     start.update({f"controller.{k}": v for k, v in scenario.controller_parameters().items()})
@@ -157,9 +157,7 @@ def simulate(
             logger=logger,
         )
     finally:
-        bench_logger = fmi2CallbackFunctions()
-        bench_logger.logger = master._LOGGER
-        addLoggerProxy(ctypes.byref(bench_logger))
+        restore_fmpy_logger()
 
 
 def to_result(table: np.ndarray, scenario: Scenario, fmu_dir: Path = FMU_DIR) -> Result:

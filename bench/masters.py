@@ -13,8 +13,9 @@ Coupled runs (the object pose of the plant): fmucontainer's container (bench/con
 SSP build/ssp/GannCircle.ssp under OSP libcosim. libcosim's fixed-step algorithm is Jacobi: all
 components step from the values of the previous communication point, so the plant integrates over
 [t_k, t_k + h) the torque the controller computed at t_{k-1} (over [t_0, t_1): the controller's
-output after initialization). `jacobi_run` is that coupling in the bench's own loop, the
-reference the libcosim run is compared with.
+output after initialization). `jacobi_run` re-enacts libcosim's algorithm (its initialization,
+its communication points, the CircleReference FMU as a third component) on the bench's slaves:
+the reference the libcosim run is compared with.
 """
 
 from __future__ import annotations
@@ -34,7 +35,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .master import REFERENCE, Result, couple, fmu_folder, open_slave, run
+from .coupling import REFERENCE, couple
+from .fmi2_binding import restore_fmpy_logger
+from .master import fmu_folder, open_slave, run
+from .recording import Result
 from .package import FMU_DIR, ROOT
 from .scenarios import Scenario, circle
 
@@ -180,23 +184,9 @@ def fmpy_standalone(model: str, bench: Result, scenario: Scenario, fmi: int = 2)
                          output=None, logger=logger)
     wall = clock.perf_counter() - start
     if fmi == 2:
-        _restore_bench_logger()
+        restore_fmpy_logger()
     return Agreement(f"fmpy simulate_fmu, FMI {fmi}", model, compare_outputs(_scalar_columns(table), expected),
                      messages, wall)
-
-
-def _restore_bench_logger() -> None:
-    """Point fmpy's process-wide varargs logger proxy back at the bench's (see bench/container.py)."""
-    import ctypes
-
-    from fmpy.fmi2 import fmi2CallbackFunctions
-    from fmpy.logging import addLoggerProxy
-
-    from . import master
-
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = master._LOGGER
-    addLoggerProxy(ctypes.byref(callbacks))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -438,8 +428,6 @@ def fmpy_ssp(ssp: Path, scenario: Scenario) -> tuple[np.ndarray | None, str, lis
                                   parameter_set=parameters)
         except Exception as err:  # the FMU's status, as fmpy reports it
             error = f"{type(err).__name__}: {err}"
-        finally:
-            _restore_bench_logger()
     return result, error, log
 
 

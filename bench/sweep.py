@@ -37,14 +37,16 @@ from fmpy import read_model_description
 from tqdm import tqdm
 
 from . import analysis
-from .master import FMUError, Slave, cosimulate
+from .fmi2_binding import Slave
+from .master import cosimulate
+from .slave import FMUError
 from .package import FMU_DIR, ROOT
 from .scenarios import COUPLINGS, MODES, Circle, Scenario
 
 FMUS = {"plant": "BimanualPlant.fmu", "controller": "GannController.fmu"}
 TASKS = {"circle": Circle}
 """Reference tasks by SPEC name."""
-"""Coupling orders of the master (bench/master.py)."""
+"""Coupling orders of the master (bench/coupling.py)."""
 DISTRIBUTIONS = ("values", "uniform", "normal", "log_uniform")
 METRICS = ("max_ratio", "held", "rms", "saturated", "internal_force", "outside_nn")
 """Metric groups a SPEC may select; all by default. `held` needs `max_ratio`."""
@@ -351,9 +353,9 @@ def _slaves(fmus: Mapping[str, bytes]) -> tuple[Slave, Slave, float]:
         for key, file in FMUS.items():
             paths[key] = Path(folder.name) / file
             paths[key].write_bytes(fmus[key])
-        plant = Slave(paths["plant"], "plant", unique=True)
+        plant = Slave(paths["plant"], "plant")
         try:
-            controller = Slave(paths["controller"], "controller", unique=True)
+            controller = Slave(paths["controller"], "controller")
         except BaseException:
             plant.free()
             raise

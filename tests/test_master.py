@@ -8,18 +8,10 @@ from fakes import ARM, REF, TAU, FakeController, FakePlant, closed_loop
 
 from dataclasses import replace
 
-from bench.master import (
-    REFERENCE,
-    Result,
-    UnknownVariable,
-    Variable,
-    Variables,
-    check_shared_parameters,
-    cosimulate,
-    couple,
-    read_variables,
-    run,
-)
+from bench.coupling import REFERENCE, check_shared_parameters, couple
+from bench.master import cosimulate, run
+from bench.recording import Result
+from bench.variables import UnknownVariable, Variable, Variables, read_variables
 from bench.package import FMU_DIR
 from bench.scenarios import Scenario, circle
 
@@ -78,6 +70,19 @@ def test_gauss_seidel_order_and_initialization():
     assert plant.calls == ["setup", "enter", "exit", "terminate"]
     assert controller.calls == ["setup", "enter", "exit", "terminate"]
     assert controller.stop_time == pytest.approx(0.2 + 1e-3) and plant.stop_time == pytest.approx(0.2)
+
+
+@pytest.mark.parametrize("record_every", [1, 5])
+def test_jacobi_order_delays_the_torque_by_one_step(record_every: int):
+    """Jacobi: the plant integrates the torque the controller sampled one communication point
+    earlier; recording every 5th point keeps exactly those rows of the full run."""
+    scenario = Scenario("fake", duration=0.2, step=1e-3, coupling="jacobi")
+    result = cosimulate(FakePlant(), FakeController(), scenario, record_every=record_every)
+    time = np.arange(201) * 1e-3
+    xd = np.column_stack(scenario.task.reference(time))[:, :3]
+    expected = closed_loop(time, xd, jacobi=True)[::record_every]
+    np.testing.assert_allclose(result.stack("plant.left.q[{}]"), expected, rtol=1e-12)
+    assert not np.allclose(expected, closed_loop(time, xd)[::record_every], rtol=1e-6)  # the delay shows
 
 
 def test_reference_is_the_circle_with_consistent_derivatives():
@@ -154,7 +159,8 @@ def test_unknown_parameter_of_a_real_fmu_is_a_clear_error():
 
 @needs_fmus
 def test_fmu_errors_carry_the_logged_message():
-    from bench.master import FMUError, run
+    from bench.master import run
+    from bench.slave import FMUError
 
     with pytest.raises(FMUError, match="not strictly inside the funnel"):
         run(Scenario("outside", x0=(0.3, 0.2, 0.2), duration=0.01))
@@ -162,20 +168,23 @@ def test_fmu_errors_carry_the_logged_message():
 
 @needs_fmus
 def test_each_instance_gets_its_own_log_messages():
-    """fmpy's varargs logger proxy is process-wide; the master routes messages by instance name."""
-    from bench.master import FMUError, Slave
+    """Each slave owns its logger callback: a message reaches the instance that logged it only,
+    also when another instance has the same name."""
+    from bench.fmi2_binding import Slave
+    from bench.slave import FMUError
 
     plant = Slave(FMU_DIR / "BimanualPlant.fmu", "plant")
     controller = Slave(FMU_DIR / "GannController.fmu", "controller")
+    twin = Slave(FMU_DIR / "BimanualPlant.fmu", "plant")
     try:
-        with pytest.raises(ValueError, match="already exists"):
-            Slave(FMU_DIR / "BimanualPlant.fmu", "plant")
         with pytest.raises(FMUError, match=r"plant: fmi2DoStep returned Error:\n  \[Error\] .*not allowed"):
             plant.do_step(0.0, 1e-3)
-        assert not any("not allowed" in m.message for m in controller.messages)
+        assert any("not allowed" in m.message for m in plant.messages)
+        assert not any("not allowed" in m.message for m in controller.messages + twin.messages)
     finally:
         plant.free()
         controller.free()
+        twin.free()
 
 
 @needs_fmus
@@ -201,10 +210,11 @@ def test_runs_on_two_threads_equal_serial_runs():
 def test_reset_gives_an_identical_rerun():
     """fmi2Reset on both instances, then the same scenario again: the same result bit for bit,
     and the instance's log and counters start from zero."""
-    from bench.master import Slave, cosimulate
+    from bench.fmi2_binding import Slave
+    from bench.master import cosimulate
 
-    plant = Slave(FMU_DIR / "BimanualPlant.fmu", "plant", unique=True)
-    controller = Slave(FMU_DIR / "GannController.fmu", "controller", unique=True)
+    plant = Slave(FMU_DIR / "BimanualPlant.fmu", "plant")
+    controller = Slave(FMU_DIR / "GannController.fmu", "controller")
     try:
         scenario = Scenario("reset", duration=0.5)
         first = cosimulate(plant, controller, scenario)
