@@ -57,7 +57,8 @@ from fmpy.logging import addLoggerProxy
 
 from . import analysis, master
 from .master import REFERENCE, Result, couple, read_variables, run
-from .package import FMU_DIR
+from .overrides import Overrides
+from .paths import fmu_folder
 from .scenarios import Scenario, circle
 
 PLANT, CONTROLLER = "BimanualPlant.fmu", "GannController.fmu"
@@ -65,7 +66,7 @@ NAME = "GannBimanual"
 STEP = 1e-3
 
 
-def description(fmu_dir: Path = FMU_DIR, name: str = NAME, sequential: bool = True, step: float = STEP) -> dict:
+def description(fmu_dir: Path, name: str = NAME, sequential: bool = True, step: float = STEP) -> dict:
     """fmucontainer's JSON description of controller + plant (see the module docstring)."""
     plant = read_variables("plant", fmu_dir / PLANT)
     controller = read_variables("controller", fmu_dir / CONTROLLER)
@@ -100,7 +101,7 @@ def fmucontainer() -> list[str]:
     return [str(exe)] if exe.is_file() else [sys.executable, "-m", "fmu_manipulation_toolbox.cli.fmucontainer"]
 
 
-def build(fmu_dir: Path = FMU_DIR, name: str = NAME, sequential: bool = True, step: float = STEP) -> tuple[Path, str]:
+def build(fmu_dir: Path, name: str = NAME, sequential: bool = True, step: float = STEP) -> tuple[Path, str]:
     """Write `<fmu_dir>/<name>.json` and build `<fmu_dir>/<name>.fmu` from it; returns the FMU and the tool's log."""
     spec = fmu_dir / f"{name}.json"
     spec.write_text(json.dumps(description(fmu_dir, name, sequential, step), indent=2) + "\n")
@@ -162,7 +163,7 @@ def simulate(
         addLoggerProxy(ctypes.byref(bench_logger))
 
 
-def to_result(table: np.ndarray, scenario: Scenario, fmu_dir: Path = FMU_DIR) -> Result:
+def to_result(table: np.ndarray, scenario: Scenario, fmu_dir: Path) -> Result:
     """The container's record as a bench `Result` on t_0 .. t_{N-1}, aligned with the bench's.
 
     The plant's outputs at row k are at t_k; the controller's outputs at row k + 1 are those of
@@ -221,9 +222,12 @@ def _summary_cells(s: analysis.Summary) -> list[str]:
             _vec(s.saturated, ".3f")]
 
 
-def report(duration: float = 20.0, out: Path = Path("results"), fmu_dir: Path = FMU_DIR) -> str:
-    """Build the container (and its Jacobi variant in a temporary folder), run both and the bench, compare."""
-    scenario = circle("gann", duration, STEP)
+def report(duration: float = 20.0, out: Path = Path("results"), fmu_dir: Path | None = None,
+           overrides: Overrides = Overrides()) -> str:
+    """Build the container in `fmu_dir` (default: the FMU folder) and its Jacobi variant in a temporary
+    folder, run both and the bench, compare."""
+    fmu_dir = fmu_folder() if fmu_dir is None else fmu_dir
+    scenario = overrides.apply(circle("gann", duration, STEP))
     fmu, _ = build(fmu_dir)
     print(f"built {fmu} from {fmu.with_suffix('.json')}")
     bench = run(scenario, fmu_dir)

@@ -12,7 +12,7 @@ import numpy as np
 
 from . import analysis
 from .master import Result, read_variables
-from .package import FMU_DIR
+from .paths import fmu_path
 from .scenarios import Scenario
 
 VARIANTS: dict[str, dict[str, float]] = {
@@ -26,11 +26,11 @@ COULOMB_SCALE = 3.0
 PLANTS = ("default", f"Coulomb x{COULOMB_SCALE:g}")
 
 
-def plant_overrides(plant: str, fmu_dir: Path = FMU_DIR) -> dict[str, float]:
+def plant_overrides(plant: str, fmu_dir: Path | None = None) -> dict[str, float]:
     """Plant parameter overrides: none, or every friction.coulomb[k] times COULOMB_SCALE (from the FMU's defaults)."""
     if plant == PLANTS[0]:
         return {}
-    start = read_variables("plant", fmu_dir / "BimanualPlant.fmu").start_values()
+    start = read_variables("plant", fmu_path("BimanualPlant", 2, fmu_dir)).start_values()
     return {f"friction.coulomb[{k}]": COULOMB_SCALE * start[f"friction.coulomb[{k}]"] for k in (1, 2, 3)}
 
 
@@ -39,7 +39,7 @@ PROFILE = 1
 band the issue's targets are stated against."""
 
 
-def scenario(variant: str, plant: str, duration: float = 20.0, step: float = 1e-3, fmu_dir: Path = FMU_DIR,
+def scenario(variant: str, plant: str, duration: float = 20.0, step: float = 1e-3, fmu_dir: Path | None = None,
              profile: int = PROFILE) -> Scenario:
     """The paper's circle task with one variant of the controller on one plant."""
     name = f"circle_{variant}_{plant}".replace(" + ", "_").replace(" ", "_").replace("-", "_")

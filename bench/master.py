@@ -53,7 +53,7 @@ from fmpy.fmi2 import (
     fmi2CallbackLoggerTYPE,
 )
 
-from .package import FMU_DIR
+from .paths import FMI_VERSIONS, fmu_folder, fmu_path
 from .scenarios import Scenario
 
 TYPES = ("Real", "Integer", "Boolean")
@@ -739,16 +739,6 @@ def cosimulate(
     )
 
 
-FMI_VERSIONS = (2, 3)
-
-
-def fmu_folder(fmi: int = 2) -> Path:
-    """Where `./run build` puts the FMUs of FMI version `fmi`."""
-    if fmi not in FMI_VERSIONS:
-        raise ValueError(f"FMI version {fmi} is not one of {FMI_VERSIONS}")
-    return FMU_DIR if fmi == 2 else FMU_DIR / "fmi3"
-
-
 def open_slave(fmu: Path, name: str, fmi: int = 2, **kwargs) -> Slave:
     """A `Slave` (FMI 2.0) or a `bench.fmi3_binding.Slave3` (FMI 3.0, same interface) of `fmu`."""
     if fmi == 3:
@@ -769,10 +759,9 @@ def run(
 ) -> Result:
     """Instantiate both FMUs of FMI version `fmi` from `fmu_dir` (default: `fmu_folder(fmi)`), run
     `scenario`, free the instances (`record_every`: see cosimulate)."""
-    fmu_dir = fmu_folder(fmi) if fmu_dir is None else fmu_dir
     with ExitStack() as stack:
-        plant = open_slave(fmu_dir / "BimanualPlant.fmu", "plant", fmi, unique=True)
+        plant = open_slave(fmu_path("BimanualPlant", fmi, fmu_dir), "plant", fmi, unique=True)
         stack.callback(plant.free)
-        controller = open_slave(fmu_dir / "GannController.fmu", "controller", fmi, unique=True)
+        controller = open_slave(fmu_path("GannController", fmi, fmu_dir), "controller", fmi, unique=True)
         stack.callback(controller.free)
         return cosimulate(plant, controller, scenario, progress, record_every)

@@ -35,7 +35,9 @@ from pathlib import Path
 import numpy as np
 
 from .master import REFERENCE, Result, couple, fmu_folder, open_slave, run
-from .package import FMU_DIR, ROOT
+from .overrides import Overrides
+from .package import ROOT
+from .paths import fmu_path
 from .scenarios import Scenario, circle
 
 POSE = ("object.x", "object.y", "object.theta")
@@ -165,7 +167,7 @@ def fmpy_standalone(model: str, bench: Result, scenario: Scenario, fmi: int = 2)
     """fmpy's simulate_fmu on `model` with the bench's inputs (see the module docstring)."""
     from fmpy import simulate_fmu
 
-    fmu = fmu_folder(fmi) / f"{model}.fmu"
+    fmu = fmu_path(model, fmi)
     inputs, expected = standalone_io(model, bench)
     messages: list[str] = []
 
@@ -211,7 +213,7 @@ def fmi_sim() -> Path | None:
 
 def fmi_sim_standalone(model: str, bench: Result, scenario: Scenario, exe: Path) -> Agreement:
     """rust-fmi's fmi-sim, co-simulation, on the FMI 2.0 `model` with the bench's inputs as a CSV file."""
-    fmu = FMU_DIR / f"{model}.fmu"
+    fmu = fmu_path(model)
     inputs, expected = standalone_io(model, bench)
     with tempfile.TemporaryDirectory() as tmp:
         args = [str(exe), "-q", "--model", str(fmu)]
@@ -266,7 +268,7 @@ def libcosim_times(scenario: Scenario) -> np.ndarray:
     return (np.arange(n + 1, dtype=np.int64) * round(scenario.step * 1e9)) / 1e9
 
 
-def jacobi_run(scenario: Scenario, fmu_dir: Path = FMU_DIR, time: np.ndarray | None = None,
+def jacobi_run(scenario: Scenario, fmu_dir: Path | None = None, time: np.ndarray | None = None,
                reference_fmu: bool = False) -> dict[str, np.ndarray]:
     """The plant's object pose at `time` (default t_k = k h) under a Jacobi coupling of the bench's
     FMUs, in libcosim's order (module docstring); the step from t_k is t_{k+1} - t_k. x_d comes from
@@ -274,7 +276,7 @@ def jacobi_run(scenario: Scenario, fmu_dir: Path = FMU_DIR, time: np.ndarray | N
     (its outputs after the step from t_k are x_d(t_{k+1}))."""
     with contextlib.ExitStack() as stack:
         def slave(model: str):
-            s = open_slave(fmu_dir / f"{model}.fmu", f"jacobi_{model}", logging_on=False)
+            s = open_slave(fmu_path(model, 2, fmu_dir), f"jacobi_{model}", logging_on=False)
             stack.callback(s.free)
             return s
 
@@ -447,11 +449,11 @@ def fmpy_ssp(ssp: Path, scenario: Scenario) -> tuple[np.ndarray | None, str, lis
 # report
 
 
-def report(duration: float = 20.0, out: Path = Path("results")) -> str:
-    """Every master on the gann circle task against the bench: results/masters.md."""
+def report(duration: float = 20.0, out: Path = Path("results"), overrides: Overrides = Overrides()) -> str:
+    """Every master on the gann circle task (with `overrides`) against the bench: `out`/masters.md."""
     from . import container, ssp as ssp_module
 
-    scenario = circle("gann", duration)
+    scenario = overrides.apply(circle("gann", duration))
     bench = {2: run(scenario, fmi=2)}
     if (fmu_folder(3) / "GannController.fmu").is_file():
         bench[3] = run(scenario, fmi=3)
@@ -462,10 +464,10 @@ def report(duration: float = 20.0, out: Path = Path("results")) -> str:
                 rows.append(fmpy_standalone(model, bench[fmi], scenario, fmi))
     exe = fmi_sim()
     if exe is not None:
-        rows += [fmi_sim_standalone(m, bench[2], scenario, exe) for m in MODELS if (FMU_DIR / f"{m}.fmu").is_file()]
+        rows += [fmi_sim_standalone(m, bench[2], scenario, exe) for m in MODELS if (fmu_folder(2) / f"{m}.fmu").is_file()]
     with tempfile.TemporaryDirectory() as tmp:
         for name in (container.PLANT, container.CONTROLLER):
-            shutil.copy(FMU_DIR / name, Path(tmp) / name)
+            shutil.copy(fmu_folder(2) / name, Path(tmp) / name)
         fmu, build_log = container.build(Path(tmp))
         logged: list = []
         c = container.to_result(container.simulate(fmu, scenario, log=logged), scenario, Path(tmp))
@@ -474,11 +476,11 @@ def report(duration: float = 20.0, out: Path = Path("results")) -> str:
                               dict(zip(POSE, map(float, d.error))),
                               [ln for ln in build_log.splitlines() if not ln.startswith("INFO")]
                               + [f"[{m[0]}] {m[1]}: {m[2]}" for m in logged]))
-    path = ssp_module.build(scenario=scenario)
-    agreement, _ = libcosim_agreement(path, scenario)
-    rows.append(agreement)
-    _, error, log = fmpy_ssp(path, scenario)
-    rows.append(Agreement("fmpy simulate_ssp", "stops at the first step" if error else "ran", {}, [error, *log]))
+        path = ssp_module.build(out=Path(tmp) / ssp_module.SSP_NAME, scenario=scenario)  # build/ssp stays as built
+        agreement, _ = libcosim_agreement(path, scenario)
+        rows.append(agreement)
+        _, error, log = fmpy_ssp(path, scenario)
+        rows.append(Agreement("fmpy simulate_ssp", "stops at the first step" if error else "ran", {}, [error, *log]))
     lines = [f"# Third-party masters against the bench (gann circle, {duration:g} s, h = 1 ms)\n",
              "| master | what | max abs difference | wall (s) |", "|---|---|---|---|"]
     for a in rows:

@@ -26,7 +26,7 @@ import numpy as np
 
 from . import analysis
 from .master import Slave, run
-from .package import FMU_DIR
+from .paths import fmu_path
 from .scenarios import circle
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -111,7 +111,7 @@ def main(n_steps: int = 200, reps: int = 5, cargo: bool = False) -> str:
     values = np.column_stack([r[f"plant.{n}"] if n in INPUTS else r[f"reference.{n}"] for n in names])[:n_steps]
     values = np.ascontiguousarray(values)
 
-    fmu, fmu_outputs = fmu_steps(FMU_DIR / "GannController.fmu", values, names, h, reps)
+    fmu, fmu_outputs = fmu_steps(fmu_path("GannController"), values, names, h, reps)
 
     params = o.OracleParams(mode=0)
     state = o.OracleState.initial(params)

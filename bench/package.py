@@ -24,9 +24,9 @@ import zipfile
 from pathlib import Path
 from xml.etree import ElementTree
 
+from .paths import fmu_folder
+
 ROOT = Path(__file__).resolve().parent.parent
-FMU_DIR = ROOT / "build" / "fmus"
-FMU3_DIR = FMU_DIR / "fmi3"
 MODELS = ("BimanualPlant", "GannController", "CircleReference")
 LICENSE = ROOT / "LICENSE"
 PAPER = ("C. Yang, Y. Jiang, Z. Li, W. He, C.-Y. Su, “Neural Control of Bimanual Robots with Guaranteed Global "
@@ -46,6 +46,13 @@ COUPLING = {
                        "sees x_d(t_k) at t_k. Connect them to the GannController inputs of the same names.",
 }
 ELF_MACHINES = {3: "x86", 62: "x86_64", 183: "aarch64"}
+
+
+def __getattr__(name: str) -> Path:
+    """`FMU_DIR` and `FMU3_DIR` (for the tests): the FMU folders of `bench.paths`, resolved when read."""
+    if name in ("FMU_DIR", "FMU3_DIR"):
+        return fmu_folder(2 if name == "FMU_DIR" else 3)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def machine(lib: Path | None = None) -> str:
@@ -162,7 +169,7 @@ def package(model: str, fmi_version: int = 2, out_dir: Path | None = None, targe
     lib = shared_library(model, target)
     if not lib.is_file():
         raise FileNotFoundError(f"{lib} is missing: run `cargo build --release` first")
-    out_dir = out_dir or (FMU_DIR if fmi_version == 2 else FMU3_DIR)
+    out_dir = out_dir or fmu_folder(fmi_version)
     generated = generation_date()
     xml = declared_description(lib, fmi_version, generated)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -188,4 +195,9 @@ def main() -> None:
     for version in (2, 3):
         for model in MODELS:
             fmu = package(model, version)
-            print(f"{fmu.relative_to(ROOT)}  {fmu.stat().st_size / 1024:.0f} KiB")
+            print(f"{shown(fmu)}  {fmu.stat().st_size / 1024:.0f} KiB")
+
+
+def shown(path: Path) -> Path:
+    """`path` relative to the current folder where it lies inside it."""
+    return path.relative_to(Path.cwd()) if path.is_relative_to(Path.cwd()) else path

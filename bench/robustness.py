@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 
@@ -17,7 +17,8 @@ import numpy as np
 
 from . import analysis
 from .master import Result, read_variables, run
-from .package import FMU_DIR
+from .overrides import Overrides
+from .paths import fmu_path
 from .scenarios import Scenario
 
 PROFILES = {0: "sampled-data (default)", 1: "paper"}
@@ -31,7 +32,7 @@ SCALED = (*(f"friction.{kind}[{k}]" for kind in ("coulomb", "viscous") for k in 
 @cache
 def nominal_plant() -> dict[str, float]:
     """The plant FMU's start values of the scaled parameters."""
-    start = read_variables("plant", FMU_DIR / "BimanualPlant.fmu").start_values()
+    start = read_variables("plant", fmu_path("BimanualPlant")).start_values()
     return {name: float(start[name]) for name in SCALED}
 
 
@@ -67,11 +68,13 @@ class Case:
     plant_params: dict[str, float]
     pose_source: int = 0
     duration: float = 20.0
+    base: Overrides = field(default_factory=Overrides)
+    """The `--set` values the case's own settings are applied on top of."""
 
     def scenario(self) -> Scenario:
-        return Scenario(name=f"robust_{self.plant}", step=self.step, duration=self.duration, coupling=self.coupling,
+        return self.base.apply(Scenario(name=f"robust_{self.plant}", step=self.step, duration=self.duration, coupling=self.coupling,
                         controller_params={"profile": self.profile, "pose.source": self.pose_source},
-                        plant_params=self.plant_params)
+                        plant_params=self.plant_params))
 
 
 @dataclass(frozen=True)
@@ -117,8 +120,8 @@ def evaluate_all(cases: Sequence[Case], jobs: int) -> list[Verdict]:
         return list(pool.map(evaluate, cases, chunksize=1))
 
 
-def table_cases(steps_ms: Sequence[float], duration: float) -> list[Case]:
-    return [Case(profile, step * 1e-3, coupling, name, plant_overrides(**variant), duration=duration)
+def table_cases(steps_ms: Sequence[float], duration: float, base: Overrides = Overrides()) -> list[Case]:
+    return [Case(profile, step * 1e-3, coupling, name, plant_overrides(**variant), duration=duration, base=base)
             for profile in PROFILES for coupling in ("gauss-seidel", "jacobi") for step in steps_ms
             for name, variant in VARIANTS.items()]
 
@@ -157,11 +160,12 @@ def draws(n: int, seed: int) -> list[Draw]:
             for _ in range(n)]
 
 
-def monte_carlo(n: int, seed: int, settings: Sequence[tuple[int, float, str]], duration: float, jobs: int) -> str:
+def monte_carlo(n: int, seed: int, settings: Sequence[tuple[int, float, str]], duration: float, jobs: int,
+                base: Overrides = Overrides()) -> str:
     """Fraction held, worst ratio and worst draw per (profile, step, coupling) setting."""
     ds = draws(n, seed)
     cases = [Case(profile, step, coupling, d.label(), plant_overrides(d.coulomb, d.viscous, d.grasp, d.mass, d.links),
-                  duration=duration) for profile, step, coupling in settings for d in ds]
+                  duration=duration, base=base) for profile, step, coupling in settings for d in ds]
     verdicts = evaluate_all(cases, jobs)
     rows = []
     for i, (profile, step, coupling) in enumerate(settings):
@@ -182,14 +186,14 @@ def parse_setting(text: str) -> tuple[int, float, str]:
 
 
 def main(steps_ms: Sequence[float], duration: float, draws_n: int, seed: int, jobs: int, out: Path,
-         mc_settings: Sequence[str] = MC_SETTINGS, table_too: bool = True) -> str:
+         mc_settings: Sequence[str] = MC_SETTINGS, table_too: bool = True, base: Overrides = Overrides()) -> str:
     out.mkdir(parents=True, exist_ok=True)
     text = f"# Robustness of the funnel ({duration:g} s circle, true object pose against eq. (9))\n\n"
     if table_too:
-        text += table(evaluate_all(table_cases(steps_ms, duration), jobs)) + "\n"
+        text += table(evaluate_all(table_cases(steps_ms, duration, base), jobs)) + "\n"
         (out / "robustness.md").write_text(text)
     if draws_n:
         settings = [parse_setting(s) for s in mc_settings]
-        text += f"\n## Monte-Carlo, {draws_n} draws (seed {seed})\n\n" + monte_carlo(draws_n, seed, settings, duration, jobs) + "\n"
+        text += f"\n## Monte-Carlo, {draws_n} draws (seed {seed})\n\n" + monte_carlo(draws_n, seed, settings, duration, jobs, base) + "\n"
         (out / ("robustness.md" if table_too else "monte_carlo.md")).write_text(text)
     return text

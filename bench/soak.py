@@ -18,10 +18,28 @@ from tqdm import tqdm
 
 from . import analysis
 from .master import Result, run
+from .overrides import Overrides
 from .scenarios import circle
 
 BLOCK = 600.0
 """Length (s) of a statistics block."""
+WEIGHT_GROWTH = 1.05
+"""Largest ratio of the weight norms' maximum in the last block to that in the block before."""
+PASS, FAIL, NOT_RUN = "PASS", "FAIL", "NOT RUN"
+INCOMPLETE = "INCOMPLETE"
+"""The overall verdict when no check failed but some did not run."""
+
+
+@dataclass(frozen=True)
+class Check:
+    """One check of the soak: its status (PASS, FAIL or NOT RUN) and what it measured or why it did not run."""
+
+    name: str
+    status: str
+    detail: str
+
+    def __str__(self) -> str:
+        return f"- {self.status}: {self.name}: {self.detail}"
 
 
 @dataclass(frozen=True)
@@ -79,47 +97,57 @@ def table(bs: list[Block]) -> str:
     return analysis.markdown(headers, rows)
 
 
-def verdict(r: Result, bs: list[Block]) -> tuple[bool, list[str]]:
-    """Pass/fail and the lines saying why."""
+def checks(r: Result, bs: list[Block]) -> list[Check]:
+    """The soak's checks on the run `r` and its blocks `bs`."""
     bad = non_finite(r)
-    held = max(float(b.max_ratio.max()) for b in bs)
     where = ", ".join(f"{k} from t = {t:g} s" for k, t in bad.items())
-    lines = [f"- non-finite samples: {where or 'none'}",
-             f"- funnel (9) on the true object pose: max abs(e)/bound = {held:.3f} over the whole run "
-             f"({'held' if held < 1 else 'VIOLATED'})"]
-    ok = not bad and held < 1
-    if len(bs) >= 2:
+    held = max(float(b.max_ratio.max()) for b in bs)
+    out = [Check("non-finite samples", FAIL if bad else PASS, where or "none"),
+           Check("funnel (9) on the true object pose", PASS if held < 1 else FAIL,
+                 f"max abs(e)/bound = {held:.3f} over the whole run")]
+    name = f"weight norms bounded (max in the last block / max in the block before <= {WEIGHT_GROWTH:g})"
+    if len(bs) < 2:
+        out.append(Check(name, NOT_RUN, f"needs two statistics blocks; the run has one "
+                                        f"({float(r.time[-1]):g} s simulated, blocks of {bs[0].end - bs[0].start:g} s)"))
+    else:
         last, before = bs[-1].weight_max, bs[-2].weight_max
         growth = np.divide(last, before, out=np.where(last > 0, np.inf, 1.0), where=before > 0)
-        bounded = bool(np.all(growth <= 1.05))
-        lines.append("- weight norms: max in the last block / max in the block before = "
-                     + " / ".join(f"{g:.4f}" for g in growth)
-                     + (" (bounded: <= 1.05)" if bounded else " (STILL GROWING)"))
-        ok = ok and bounded
-    warnings = sum(r.warnings.values())
-    lines.append(f"- FMU warnings over all steps (the controller warns at every funnel exit of its own e): {warnings}")
-    return ok, lines
+        out.append(Check(name, PASS if np.all(growth <= WEIGHT_GROWTH) else FAIL,
+                         " / ".join(f"{g:.4f}" for g in growth)))
+    return out
 
 
-def report(r: Result, every: int, block: float = BLOCK) -> tuple[bool, str]:
+def overall(cs: list[Check]) -> str:
+    """PASS only if every check ran and passed; FAIL if one failed; else INCOMPLETE."""
+    statuses = {c.status for c in cs}
+    return FAIL if FAIL in statuses else INCOMPLETE if NOT_RUN in statuses else PASS
+
+
+def report(r: Result, every: int, block: float = BLOCK) -> tuple[str, str]:
+    """(overall verdict, Markdown report) of the soak run `r`."""
     bs = blocks(r, block)
-    ok, lines = verdict(r, bs)
+    cs = checks(r, bs)
+    result = overall(cs)
     n_steps = round(float(r.time[-1]) / (float(r.time[1] - r.time[0]) / every))
+    warnings = sum(r.warnings.values())
     text = (f"# Soak: gann circle task, {r.time[-1] / 3600:g} h simulated ({n_steps} steps)\n\n"
             f"Recorded every {every}th communication point ({len(r.time)} samples); errors on the true object pose "
             f"from the plant, bounds from (9). Wall time {r.wall_time:.0f} s (real-time factor "
-            f"{r.real_time_factor:.1f}).\n\n" + table(bs) + "\n\n" + "\n".join(lines) + "\n\n"
-            + f"Result: {'PASS' if ok else 'FAIL'}\n")
-    return ok, text
+            f"{r.real_time_factor:.1f}).\n\n" + table(bs) + "\n\n" + "\n".join(map(str, cs)) + "\n"
+            f"- FMU warnings over all steps (the controller warns at every funnel exit of its own e): {warnings}\n\n"
+            f"Result: {result}" + (" (a check did not run)" if result == INCOMPLETE else "") + "\n")
+    return result, text
 
 
-def main(duration: float, step: float, every: int, block: float, out: Path, fmi: int = 2) -> bool:
-    scenario = circle("gann", duration, step)
+def main(duration: float, step: float, every: int, block: float, out: Path, fmi: int = 2,
+         overrides: Overrides = Overrides()) -> str:
+    """Run the soak, write `out`/soak.md; returns the overall verdict (PASS, FAIL or INCOMPLETE)."""
+    scenario = overrides.apply(circle("gann", duration, step))
     with tqdm(total=round(duration / step), desc="soak", unit="step", unit_scale=True, mininterval=5) as bar:
         r = run(scenario, progress=bar.update, record_every=every, fmi=fmi)
-    ok, text = report(r, every, block)
+    result, text = report(r, every, block)
     print(text)
     out.mkdir(parents=True, exist_ok=True)
     (out / "soak.md").write_text(text)
     print("wrote", out / "soak.md")
-    return ok
+    return result

@@ -33,11 +33,11 @@ from pathlib import Path
 from xml.etree import ElementTree as ET
 
 from .master import Variables, couple, read_variables
-from .package import FMU_DIR, ROOT
+from .package import shown
+from .paths import fmu_path, ssp_folder
 from .scenarios import Circle, Scenario, circle
 
-SSP_DIR = ROOT / "build" / "ssp"
-SSP_FILE = SSP_DIR / "GannCircle.ssp"
+SSP_NAME = "GannCircle.ssp"
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
     "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
@@ -153,13 +153,12 @@ def ssd(scenario: Scenario, tables: dict[str, Variables], links: list[Connection
     return _xml(root)
 
 
-def build(fmu_dir: Path = FMU_DIR, out: Path = SSP_FILE, scenario: Scenario | None = None) -> Path:
-    """Write the SSP of `scenario` (default: the gann circle task) from the FMI 2.0 FMUs in `fmu_dir`."""
+def build(fmu_dir: Path | None = None, out: Path | None = None, scenario: Scenario | None = None) -> Path:
+    """Write the SSP of `scenario` (default: the gann circle task) from the FMI 2.0 FMUs in `fmu_dir`
+    (default: the FMU folder of `bench.paths`) to `out` (default: GannCircle.ssp in `paths.ssp_folder()`)."""
     scenario = scenario or circle("gann")
-    fmus = {component: fmu_dir / f"{model}.fmu" for component, model in COMPONENTS}
-    missing = [str(p) for p in fmus.values() if not p.is_file()]
-    if missing:
-        raise FileNotFoundError(f"{', '.join(missing)} missing: run `./run build` first")
+    out = out or ssp_folder() / SSP_NAME
+    fmus = {component: fmu_path(model, 2, fmu_dir) for component, model in COMPONENTS}
     tables = {component: read_variables(component, path) for component, path in fmus.items()}
     links = connections(tables["reference"], tables["controller"], tables["plant"])
     values = parameter_values(scenario, tables)
@@ -176,5 +175,5 @@ def build(fmu_dir: Path = FMU_DIR, out: Path = SSP_FILE, scenario: Scenario | No
 
 def main() -> None:
     path = build()
-    print(f"{path.relative_to(ROOT)}  {path.stat().st_size / 1024:.0f} KiB")
+    print(f"{shown(path)}  {path.stat().st_size / 1024:.0f} KiB")
 

@@ -38,7 +38,7 @@ from tqdm import tqdm
 
 from . import analysis
 from .master import FMUError, Slave, cosimulate
-from .package import FMU_DIR, ROOT
+from .paths import MissingFMU, fmu_path
 from .scenarios import COUPLINGS, MODES, Circle, Scenario
 
 FMUS = {"plant": "BimanualPlant.fmu", "controller": "GannController.fmu"}
@@ -48,7 +48,7 @@ TASKS = {"circle": Circle}
 DISTRIBUTIONS = ("values", "uniform", "normal", "log_uniform")
 METRICS = ("max_ratio", "held", "rms", "saturated", "internal_force", "outside_nn")
 """Metric groups a SPEC may select; all by default. `held` needs `max_ratio`."""
-RESULTS = ROOT / "results" / "sweeps"
+RESULTS = Path("results") / "sweeps"
 
 
 class SpecError(ValueError):
@@ -115,13 +115,14 @@ class Draw:
     controller: dict[str, Any]
 
 
-def parameter_names(fmu_dir: Path = FMU_DIR) -> dict[str, float]:
+def parameter_names(fmu_dir: Path | None = None) -> dict[str, float]:
     """Every settable parameter of both FMUs, `plant.<name>` / `controller.<name>`, with its start value."""
     names = {}
     for prefix, file in FMUS.items():
-        path = fmu_dir / file
-        if not path.exists():
-            raise SpecError(f"{path} is missing: run ./run build")
+        try:
+            path = fmu_path(Path(file).stem, 2, fmu_dir)
+        except MissingFMU as err:
+            raise SpecError(str(err)) from None
         for v in read_model_description(str(path), validate=False).modelVariables:
             if v.causality == "parameter":
                 start = {"true": 1.0, "false": 0.0}.get(str(v.start).lower(), v.start)
@@ -206,7 +207,7 @@ def _triple(where: str, value: Any) -> tuple[float, float, float]:
     return tuple(_number(f"{where}[{k}]", v) for k, v in enumerate(value))  # type: ignore[return-value]
 
 
-def load_spec(spec: Path | str | Mapping[str, Any], fmu_dir: Path = FMU_DIR) -> Spec:
+def load_spec(spec: Path | str | Mapping[str, Any], fmu_dir: Path | None = None) -> Spec:
     """Parse and check a SPEC (a TOML file or its content as a dict); raises SpecError naming the field."""
     if isinstance(spec, (str, Path)):
         path = Path(spec)
@@ -459,8 +460,8 @@ def _pending(spec: Spec, path: Path) -> tuple[list[Draw], int]:
     return [d for d in draws(spec) if d.index not in finished], len(finished)
 
 
-def fmu_bytes(fmu_dir: Path = FMU_DIR) -> dict[str, bytes]:
-    return {key: (fmu_dir / file).read_bytes() for key, file in FMUS.items()}
+def fmu_bytes(fmu_dir: Path | None = None) -> dict[str, bytes]:
+    return {key: fmu_path(Path(file).stem, 2, fmu_dir).read_bytes() for key, file in FMUS.items()}
 
 
 def _killed_row(spec: Spec, draw: Draw, err: BaseException) -> dict[str, Any]:
@@ -477,10 +478,10 @@ def run(
     scheduler: str | None = None,
     workers: int | None = None,
     serial: bool = False,
-    fmu_dir: Path = FMU_DIR,
+    fmu_dir: Path | None = None,
     progress: bool = True,
 ) -> pd.DataFrame:
-    """Run every draw of `spec` not yet in the results at `out` (default results/sweeps/<name>.parquet)
+    """Run every draw of `spec` not yet in the results at `out` (default results/sweeps/<name>.parquet in the current folder)
     and return all rows. `scheduler`: address of an existing Dask scheduler; else a LocalCluster of
     `workers` (default: one per core) single-threaded worker processes; `serial`: in this process."""
     spec = spec if isinstance(spec, Spec) else load_spec(spec, fmu_dir)

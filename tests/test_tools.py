@@ -204,5 +204,5 @@ def test_soak_statistics_on_a_short_run():
     assert soak.non_finite(r) == {}
     r.signals["plant.object.x"][50] = np.nan
     assert soak.non_finite(r) == {"plant.object.x": float(r.time[50])}
-    ok, text = soak.report(r, 10, 0.5)
-    assert not ok and "plant.object.x from t = 0.5 s" in text
+    result, text = soak.report(r, 10, 0.5)
+    assert result == soak.FAIL and "plant.object.x from t = 0.5 s" in text

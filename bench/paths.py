@@ -1,0 +1,60 @@
+"""Where the bench finds the FMUs: the one resolution every command and module goes through.
+
+The FMU folder is, in this order: the `--fmus DIR` option of `gann-bench` (which sets the
+environment variable below, so worker processes see it too), `$GANN_BENCH_FMUS`, the `build/fmus`
+of the checkout the bench runs from (`python -m bench` or an editable install), else `build/fmus`
+in the current folder. FMI 2.0 FMUs lie in that folder, FMI 3.0 ones in its `fmi3/`, the SSP in the
+`ssp/` folder beside it (`build/ssp/GannCircle.ssp` of a checkout).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+ENV = "GANN_BENCH_FMUS"
+"""Environment variable naming the FMU folder."""
+FMI_VERSIONS = (2, 3)
+PACKAGE = Path(__file__).resolve().parent
+CHECKOUT = PACKAGE.parent if (PACKAGE.parent / "Cargo.toml").is_file() and (PACKAGE.parent / "fmu").is_dir() else None
+"""The repository the bench is imported from, or None for an installed copy."""
+
+
+class MissingFMU(FileNotFoundError):
+    """An FMU the command needs is not in the FMU folder."""
+
+    def __str__(self) -> str:
+        return str(self.args[0])
+
+
+def use_fmus(folder: Path) -> None:
+    """Make `folder` the FMU folder of this process and of the processes it starts (`--fmus`)."""
+    os.environ[ENV] = str(Path(folder).resolve())
+
+
+def fmu_folder(fmi: int = 2) -> Path:
+    """The folder of the FMUs of FMI version `fmi` (see the module docstring)."""
+    if fmi not in FMI_VERSIONS:
+        raise ValueError(f"FMI version {fmi} is not one of {FMI_VERSIONS}")
+    if os.environ.get(ENV):
+        root = Path(os.environ[ENV])
+    elif CHECKOUT is not None:
+        root = CHECKOUT / "build" / "fmus"
+    else:
+        root = Path.cwd() / "build" / "fmus"
+    return root if fmi == 2 else root / "fmi3"
+
+
+def ssp_folder() -> Path:
+    """Where `gann-bench ssp` writes GannCircle.ssp: `ssp/` beside the FMU folder."""
+    return fmu_folder(2).parent / "ssp"
+
+
+def fmu_path(model: str, fmi: int = 2, folder: Path | None = None) -> Path:
+    """`<folder>/<model>.fmu` (default folder: `fmu_folder(fmi)`); `MissingFMU` if it is not there."""
+    folder = fmu_folder(fmi) if folder is None else folder
+    path = folder / f"{model}.fmu"
+    if not path.is_file():
+        raise MissingFMU(f"{model}.fmu not found in {folder}: run `./run build`, or pass --fmus DIR "
+                         f"(or set {ENV}) naming the folder of the FMUs")
+    return path
