@@ -44,30 +44,23 @@ class Formatter(argparse.RawDescriptionHelpFormatter):
         self._action_max_length = 22  # room for the longest sub-command name at its deeper indent
 
 
-def _number(text: str, what: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be {what} (got {text})")
-    return value
+def positive(unit: str) -> Callable[[str], float]:
+    """A type: a finite number > 0 of `unit`s."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        if not math.isfinite(value) or value <= 0:
+            raise argparse.ArgumentTypeError(f"must be a positive number of {unit} (got {text})")
+        return value
+
+    parse.__name__ = f"positive number of {unit}"
+    return parse
 
 
-def positive_seconds(text: str) -> float:
-    """A finite time > 0 in seconds."""
-    value = _number(text, "a positive number of seconds")
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"must be a positive number of seconds (got {text})")
-    return value
-
-
-def positive_milliseconds(text: str) -> float:
-    """A finite time > 0 in milliseconds."""
-    value = _number(text, "a positive number of milliseconds")
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"must be a positive number of milliseconds (got {text})")
-    return value
+positive_seconds, positive_milliseconds = positive("seconds"), positive("milliseconds")
 
 
 def whole(minimum: int) -> Callable[[str], int]:
@@ -114,7 +107,7 @@ def assignment(text: str) -> str:
 
 
 def whole_steps(fail: Callable[[str], NoReturn], duration: float, step: float, step_option: str) -> None:
-    """`duration` must be a whole number of `step`s (the master's grid, docs/model.md §6)."""
+    """`duration` must be a whole number of `step`s: the master's communication grid (bench/master.py)."""
     n = round(duration / step)
     if n < 1 or abs(n * step - duration) > 1e-9 * max(duration, 1.0):
         fail(f"--duration {duration:g} s must be a whole number of {step_option} {step:g} s steps")
