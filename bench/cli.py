@@ -113,8 +113,9 @@ def whole_steps(fail: Callable[[str], NoReturn], duration: float, step: float, s
         fail(f"--duration {duration:g} s must be a whole number of {step_option} {step:g} s steps")
 
 
-def check(args: argparse.Namespace, fail: Callable[[str], NoReturn]) -> None:
-    """Checks across options and against the FMUs, before anything runs (sets `args.overrides`)."""
+def check(args: argparse.Namespace, fail: Callable[[str], NoReturn], with_fmus: bool = True) -> None:
+    """Checks across options and, `with_fmus`, against the FMUs, before anything runs (sets
+    `args.overrides`)."""
     if args.command in IN_CHECKOUT and paths.CHECKOUT is None:
         fail(f"needs the repository checkout, this bench is installed in {paths.PACKAGE.parent} "
              "(run `python -m bench` or an editable install from the repository)")
@@ -132,7 +133,7 @@ def check(args: argparse.Namespace, fail: Callable[[str], NoReturn]) -> None:
         steps = round(args.duration / args.step)
         if steps % args.every:
             fail(f"--every {args.every} must divide the {steps} communication steps of --duration / --step")
-    if args.command in SIMULATING:
+    if args.command in SIMULATING and with_fmus:
         from .overrides import parse
 
         fmi = getattr(args, "fmi", 2)
@@ -405,6 +406,9 @@ def parser() -> tuple[Parser, dict[str, Parser]]:
                  "FMI 3.0 FMUs in its fmi3/")
     main_parser = Parser(prog=PROG, description=__doc__, formatter_class=Formatter)
     main_parser.add_argument("--fmus", type=Path, metavar="DIR", help=fmus_help)
+    main_parser.add_argument("--check", action="store_true",
+                             help="only check the command's options and exit; without the FMUs, the checks of --set "
+                                  "and of the FMU folder wait for the run (./run checks before it builds)")
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--fmus", type=Path, metavar="DIR", default=argparse.SUPPRESS, help=fmus_help)
     sub = main_parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -505,6 +509,11 @@ def main(argv: list[str] | None = None) -> None:
     from .overrides import OverrideError
 
     try:
+        if args.check:
+            fmi = getattr(args, "fmi", 2)
+            built = all((paths.fmu_folder(fmi) / f"{m}.fmu").is_file() for m in ("BimanualPlant", "GannController"))
+            check(args, command.error, with_fmus=built)
+            return
         check(args, command.error)
         out = args.out if args.command in SIMULATING and hasattr(args, "out") else None
         with output_folder(out, command.error):

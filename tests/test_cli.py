@@ -225,7 +225,7 @@ def _tree_state(folder: Path) -> dict[str, float]:
 
 
 @pytest.mark.skipif(not (ROOT / ".venv" / "bin" / "gann-bench").is_file(), reason="./run has not set up .venv yet")
-def test_run_help_lists_every_sub_command_and_builds_nothing():
+def test_run_help_lists_every_sub_command_and_builds_nothing_nor_before_a_bad_option():
     before = _tree_state(ROOT / "build"), _tree_state(ROOT / "target")
     env = {**os.environ, "PATH": f"{ROOT / '.venv' / 'bin'}:/usr/bin:/bin"}  # no cargo: a build would fail
     assert shutil.which("cargo", path=env["PATH"]) is None
@@ -237,6 +237,8 @@ def test_run_help_lists_every_sub_command_and_builds_nothing():
         assert set(subs) | {"circle", "test", "build", "help"} <= listed, set(subs) - listed
     p = subprocess.run([str(ROOT / "run"), "circle", "--help"], env=env, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0 and "--set FMU.NAME=VALUE" in p.stdout, p.stderr
+    p = subprocess.run([str(ROOT / "run"), "circle", "--step", "-1"], env=env, capture_output=True, text=True, timeout=300)
+    assert_one_line_error(p, "circle", "--step must be a positive number of seconds (got -1)")  # before any build
     assert (_tree_state(ROOT / "build"), _tree_state(ROOT / "target")) == before
 
 
