@@ -57,7 +57,7 @@ from fmpy.logging import addLoggerProxy
 
 from . import analysis, master
 from .master import REFERENCE, Result, couple, read_variables, run
-from .overrides import Overrides
+from .overrides import NO_OVERRIDES, Overrides
 from .paths import fmu_folder
 from .scenarios import Scenario, circle
 
@@ -223,7 +223,7 @@ def _summary_cells(s: analysis.Summary) -> list[str]:
 
 
 def report(duration: float = 20.0, out: Path = Path("results"), fmu_dir: Path | None = None,
-           overrides: Overrides = Overrides()) -> str:
+           overrides: Overrides = NO_OVERRIDES) -> str:
     """Build the container in `fmu_dir` (default: the FMU folder) and its Jacobi variant in a temporary
     folder, run both and the bench, compare."""
     fmu_dir = fmu_folder() if fmu_dir is None else fmu_dir

@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from .master import REFERENCE, Result, couple, fmu_folder, open_slave, run
-from .overrides import Overrides
+from .overrides import NO_OVERRIDES, Overrides
 from .package import ROOT
 from .paths import fmu_path
 from .scenarios import Scenario, circle
@@ -449,7 +449,7 @@ def fmpy_ssp(ssp: Path, scenario: Scenario) -> tuple[np.ndarray | None, str, lis
 # report
 
 
-def report(duration: float = 20.0, out: Path = Path("results"), overrides: Overrides = Overrides()) -> str:
+def report(duration: float = 20.0, out: Path = Path("results"), overrides: Overrides = NO_OVERRIDES) -> str:
     """Every master on the gann circle task (with `overrides`) against the bench: `out`/masters.md."""
     from . import container, ssp as ssp_module
 

@@ -68,6 +68,10 @@ class Overrides:
             controller_params={**self.controller, **scenario.controller_params})
 
 
+NO_OVERRIDES = Overrides()
+"""No `--set`: the FMUs' start values and the task's defaults."""
+
+
 def split(text: str) -> tuple[str, str, str]:
     """`fmu.NAME=VALUE` -> (fmu, NAME, VALUE text); OverrideError if the form is wrong."""
     name, sep, value = text.partition("=")

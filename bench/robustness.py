@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
@@ -17,7 +17,7 @@ import numpy as np
 
 from . import analysis
 from .master import Result, read_variables, run
-from .overrides import Overrides
+from .overrides import NO_OVERRIDES, Overrides
 from .paths import fmu_path
 from .scenarios import Scenario
 
@@ -68,7 +68,7 @@ class Case:
     plant_params: dict[str, float]
     pose_source: int = 0
     duration: float = 20.0
-    base: Overrides = field(default_factory=Overrides)
+    base: Overrides = NO_OVERRIDES
     """The `--set` values the case's own settings are applied on top of."""
 
     def scenario(self) -> Scenario:
@@ -120,7 +120,7 @@ def evaluate_all(cases: Sequence[Case], jobs: int) -> list[Verdict]:
         return list(pool.map(evaluate, cases, chunksize=1))
 
 
-def table_cases(steps_ms: Sequence[float], duration: float, base: Overrides = Overrides()) -> list[Case]:
+def table_cases(steps_ms: Sequence[float], duration: float, base: Overrides = NO_OVERRIDES) -> list[Case]:
     return [Case(profile, step * 1e-3, coupling, name, plant_overrides(**variant), duration=duration, base=base)
             for profile in PROFILES for coupling in ("gauss-seidel", "jacobi") for step in steps_ms
             for name, variant in VARIANTS.items()]
@@ -161,7 +161,7 @@ def draws(n: int, seed: int) -> list[Draw]:
 
 
 def monte_carlo(n: int, seed: int, settings: Sequence[tuple[int, float, str]], duration: float, jobs: int,
-                base: Overrides = Overrides()) -> str:
+                base: Overrides = NO_OVERRIDES) -> str:
     """Fraction held, worst ratio and worst draw per (profile, step, coupling) setting."""
     ds = draws(n, seed)
     cases = [Case(profile, step, coupling, d.label(), plant_overrides(d.coulomb, d.viscous, d.grasp, d.mass, d.links),
@@ -186,7 +186,7 @@ def parse_setting(text: str) -> tuple[int, float, str]:
 
 
 def main(steps_ms: Sequence[float], duration: float, draws_n: int, seed: int, jobs: int, out: Path,
-         mc_settings: Sequence[str] = MC_SETTINGS, table_too: bool = True, base: Overrides = Overrides()) -> str:
+         mc_settings: Sequence[str] = MC_SETTINGS, table_too: bool = True, base: Overrides = NO_OVERRIDES) -> str:
     out.mkdir(parents=True, exist_ok=True)
     text = f"# Robustness of the funnel ({duration:g} s circle, true object pose against eq. (9))\n\n"
     if table_too:

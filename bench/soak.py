@@ -18,7 +18,7 @@ from tqdm import tqdm
 
 from . import analysis
 from .master import Result, run
-from .overrides import Overrides
+from .overrides import NO_OVERRIDES, Overrides
 from .scenarios import circle
 
 BLOCK = 600.0
@@ -140,7 +140,7 @@ def report(r: Result, every: int, block: float = BLOCK) -> tuple[str, str]:
 
 
 def main(duration: float, step: float, every: int, block: float, out: Path, fmi: int = 2,
-         overrides: Overrides = Overrides()) -> str:
+         overrides: Overrides = NO_OVERRIDES) -> str:
     """Run the soak, write `out`/soak.md; returns the overall verdict (PASS, FAIL or INCOMPLETE)."""
     scenario = overrides.apply(circle("gann", duration, step))
     with tqdm(total=round(duration / step), desc="soak", unit="step", unit_scale=True, mininterval=5) as bar:
