@@ -291,3 +291,25 @@ def test_pip_install_gives_a_working_gann_bench_outside_the_repository(tmp_path)
     p = subprocess.run([str(gann_bench), "timing", "--duration", "0.01", "--runs", "1"], cwd=work,
                        env={**env, paths.ENV: str(FMUS)}, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0 and "1 runs" in p.stdout, p.stderr
+
+
+def test_set_values_are_parsed_by_type_including_enumerations():
+    """No FMU of the project declares an Enumeration; the parser takes an item's name or value."""
+    from types import SimpleNamespace
+
+    from bench.overrides import OverrideError, parse_value
+
+    items = [SimpleNamespace(name="circle", value="0"), SimpleNamespace(name="line", value="1")]
+    shape = SimpleNamespace(type="Enumeration", declaredType=SimpleNamespace(items=items, min=None, max=None),
+                            min=None, max=None, unit=None)
+    assert (parse_value("x.shape", shape, "line"), parse_value("x.shape", shape, "0")) == (1, 0)
+    with pytest.raises(OverrideError, match=r"x.shape = 5 is no item of its enumeration \(0 circle, 1 line\)"):
+        parse_value("x.shape", shape, "5")
+    with pytest.raises(OverrideError, match="x.shape needs an item of its enumeration"):
+        parse_value("x.shape", shape, "square")
+    flag = SimpleNamespace(type="Boolean", declaredType=None, min=None, max=None, unit=None)
+    assert [parse_value("x.flag", flag, t) for t in ("true", "False", "1", "0")] == [True, False, True, False]
+    gain = SimpleNamespace(type="Real", declaredType=SimpleNamespace(min="0", max="2"), min=None, max="1", unit="1/s")
+    assert parse_value("x.gain", gain, "0.5") == 0.5
+    with pytest.raises(OverrideError, match=r"x.gain = 1.5 is outside its range \[0, 1\] 1/s"):
+        parse_value("x.gain", gain, "1.5")  # the variable's own max wins over its type's
