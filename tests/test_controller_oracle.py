@@ -34,9 +34,9 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import oracle as o  # noqa: E402
+from bench.paths import fmu_folder  # noqa: E402
 
-ROOT = Path(__file__).resolve().parent.parent
-FMU_PATH = ROOT / "build" / "fmus" / "GannController.fmu"
+FMU_PATH = fmu_folder() / "GannController.fmu"
 H = 1e-3
 RTOL = 1e-9
 ATOL = 1e-12
@@ -342,7 +342,7 @@ BOOLEAN_OUTPUTS = ["outside_funnel"] + [f"{arm}.{flag}" for arm in o.ARMS for fl
 @pytest.fixture(scope="module")
 def fmu_path() -> Path:
     if not FMU_PATH.is_file():
-        pytest.skip(f"{FMU_PATH.relative_to(ROOT)} does not exist: run `./run build` first")
+        pytest.skip(f"{FMU_PATH} does not exist: run `./run build` first")
     return FMU_PATH
 
 
