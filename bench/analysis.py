@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .master import Result
+from .recording import Result
 
 AXES = ("x", "y", "theta")
 SIDES = ("left", "right")

@@ -15,7 +15,7 @@ import numpy as np  # noqa: E402
 from .analysis import (  # noqa: E402
     LAST, SIDES, controller_bounds, funnel, funnel_ratio, last, true_error, vector, weight_change, weight_norms,
 )
-from .master import Result  # noqa: E402
+from .recording import Result  # noqa: E402
 
 COLOURS = {"gann": "tab:blue", "u1": "tab:orange", "u2": "tab:green"}
 JOINT_COLOURS = ("tab:blue", "tab:orange", "tab:green")

@@ -18,7 +18,8 @@ from pathlib import Path
 import numpy as np
 from fmpy import read_model_description, simulate_fmu
 
-from .master import Result, fmu_folder, run
+from .master import fmu_folder, run
+from .recording import Result
 from .package import REFERENCE_DIR
 from .scenarios import circle
 
