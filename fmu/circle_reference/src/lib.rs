@@ -1,16 +1,10 @@
 #![allow(non_snake_case)] // the library must be named after the FMU model identifier
 //! The FMU `CircleReference`: the desired object pose x_d(t) of the circle
 //! task, eq. (45) (docs/model.md §6), with its analytic first and second
-//! time derivatives, for a master that has no reference of its own.
-//!
-//! With ω = 2π / `period`, centre (c_x, c_y), amplitudes (a_x, a_y) and the
-//! constant heading θ_d:
-//!
-//! | `shape` | x_d | y_d |
-//! |---|---|---|
-//! | 0 circle, eq. (45) | c_x + a_x sin ωt | c_y + a_y cos ωt |
-//! | 1 line along x | c_x + a_x sin ωt | c_y |
-//! | 2 figure-eight | c_x + a_x sin ωt | c_y + a_y sin 2ωt |
+//! time derivatives, for a master that has no reference of its own. The
+//! model is the `reference` crate's [`Path`]: parameter `shape` 0 is the
+//! circle of eq. (45), 1 the line along x, 2 the figure-eight; the other
+//! parameters default to [`Path::CIRCLE`].
 //!
 //! The outputs hold the reference at the FMU's current time: after
 //! initialization at the start time t0, after a step from t to t + h at
@@ -19,6 +13,7 @@
 //! output depends on an input.
 
 use fmi2::{output, param, variable, Causality, Log, Model, Scalar, VarType, Variable, POSE};
+pub use reference::{Path, Reference, Shape};
 use std::f64::consts::PI;
 
 /// Value reference of the first scalar of a variable, checked at compile time.
@@ -33,77 +28,34 @@ pub const VARIABLES: &[Variable] = &[
     output("xd", 3, &["m", "m", "rad"], "Desired object pose x_d, eq. (45), {c} (m, m, rad)").labels(&POSE),
     output("xd_dot", 3, &["m/s", "m/s", "rad/s"], "Desired object velocity dx_d/dt (analytic), {c} (m/s, m/s, rad/s)").labels(&POSE),
     output("xd_ddot", 3, &["m/s2", "m/s2", "rad/s2"], "Desired object acceleration d2x_d/dt2 (analytic), {c} (m/s2, m/s2, rad/s2)").labels(&POSE),
-    param("centre.x", 1, &["m"], |_| 0.65, "Centre c_x of the path"),
-    param("centre.y", 1, &["m"], |_| 0.0, "Centre c_y of the path"),
-    param("amplitude.x", 1, &["m"], |_| 0.10, "Amplitude a_x along x"),
-    param("amplitude.y", 1, &["m"], |_| 0.12, "Amplitude a_y along y (unused by the line)"),
-    param("period", 1, &["s"], |_| 5.0, "Period 2 pi / omega of one lap, > 0").min(0.0),
-    param("heading", 1, &["rad"], |_| 0.0, "Constant desired heading theta_d").min(-PI).max(PI),
+    param("centre.x", 1, &["m"], |_| Path::CIRCLE.centre[0], "Centre c_x of the path"),
+    param("centre.y", 1, &["m"], |_| Path::CIRCLE.centre[1], "Centre c_y of the path"),
+    param("amplitude.x", 1, &["m"], |_| Path::CIRCLE.amplitude[0], "Amplitude a_x along x"),
+    param("amplitude.y", 1, &["m"], |_| Path::CIRCLE.amplitude[1], "Amplitude a_y along y (unused by the line)"),
+    param("period", 1, &["s"], |_| Path::CIRCLE.period, "Period 2 pi / omega of one lap, > 0").min(0.0),
+    param("heading", 1, &["rad"], |_| Path::CIRCLE.heading, "Constant desired heading theta_d").min(-PI).max(PI),
     variable("shape", VarType::Integer, Causality::Parameter, 1, &[], "0 = circle of eq. (45), 1 = line along x, 2 = figure-eight (y = c_y + a_y sin 2 omega t)").min(0.0).max(2.0),
 ];
 
-/// Path of the reference (parameter `shape`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Shape {
-    Circle,
-    Line,
-    FigureEight,
-}
-
-/// The parameters of the reference.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Path {
-    pub centre: [f64; 2],
-    pub amplitude: [f64; 2],
-    pub period: f64,
-    pub heading: f64,
-    pub shape: Shape,
-}
-
-/// x_d, dx_d/dt, d2x_d/dt2 at one time.
-pub type Reference = [[f64; 3]; 3];
-
-impl Path {
-    /// The reference at time `t` (table of the crate doc).
-    pub fn at(&self, t: f64) -> Reference {
-        let w = 2.0 * PI / self.period;
-        let ([cx, cy], [ax, ay]) = (self.centre, self.amplitude);
-        let (s, c) = (w * t).sin_cos();
-        let (y, vy, ay_) = match self.shape {
-            Shape::Circle => (cy + ay * c, -ay * w * s, -ay * w * w * c),
-            Shape::Line => (cy, 0.0, 0.0),
-            Shape::FigureEight => {
-                let (s2, c2) = (2.0 * w * t).sin_cos();
-                (cy + ay * s2, 2.0 * ay * w * c2, -4.0 * ay * w * w * s2)
-            }
-        };
-        [
-            [cx + ax * s, y, self.heading],
-            [ax * w * c, vy, 0.0],
-            [-ax * w * w * s, ay_, 0.0],
-        ]
+/// The parameters in a value buffer; `period` must be > 0.
+fn path_from_values(values: &[f64]) -> Result<Path, String> {
+    let period = values[vr!("period")];
+    if !(period.is_finite() && period > 0.0) {
+        return Err(format!("parameter period = {period} s is invalid: it must be > 0"));
     }
-
-    /// The parameters in a value buffer; `period` must be > 0.
-    pub fn from_values(values: &[f64]) -> Result<Path, String> {
-        let period = values[vr!("period")];
-        if !(period.is_finite() && period > 0.0) {
-            return Err(format!("parameter period = {period} s is invalid: it must be > 0"));
-        }
-        let shape = match values[vr!("shape")] {
-            0.0 => Shape::Circle,
-            1.0 => Shape::Line,
-            2.0 => Shape::FigureEight,
-            x => return Err(format!("parameter shape = {x} is invalid: it must be 0, 1 or 2")),
-        };
-        Ok(Path {
-            centre: [values[vr!("centre.x")], values[vr!("centre.y")]],
-            amplitude: [values[vr!("amplitude.x")], values[vr!("amplitude.y")]],
-            period,
-            heading: values[vr!("heading")],
-            shape,
-        })
-    }
+    let shape = match values[vr!("shape")] {
+        0.0 => Shape::Circle,
+        1.0 => Shape::Line,
+        2.0 => Shape::FigureEight,
+        x => return Err(format!("parameter shape = {x} is invalid: it must be 0, 1 or 2")),
+    };
+    Ok(Path {
+        centre: [values[vr!("centre.x")], values[vr!("centre.y")]],
+        amplitude: [values[vr!("amplitude.x")], values[vr!("amplitude.y")]],
+        period,
+        heading: values[vr!("heading")],
+        shape,
+    })
 }
 
 /// The model behind the FMU: the path, known after initialization.
@@ -136,7 +88,7 @@ impl Model for CircleReference {
     }
 
     fn initialize(&mut self, values: &mut [f64], start_time: f64, _log: &mut dyn Log) -> Result<(), String> {
-        let path = Path::from_values(values)?;
+        let path = path_from_values(values)?;
         Self::write(&path, values, start_time);
         self.path = Some(path);
         Ok(())
@@ -159,7 +111,7 @@ impl Model for CircleReference {
         r.finish()?;
         self.path = match initialized {
             0 => None,
-            1 => Some(Path::from_values(values).map_err(|e| format!("CircleReference state: {e}"))?),
+            1 => Some(path_from_values(values).map_err(|e| format!("CircleReference state: {e}"))?),
             x => return Err(format!("CircleReference state corrupt: flag {x}")),
         };
         Ok(())

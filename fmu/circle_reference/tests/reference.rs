@@ -73,3 +73,14 @@ fn model_descriptions_are_current() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modeldescription");
     fmi2::check_reviewed_copies::<Cr>(dir.as_ref()).unwrap();
 }
+
+/// The parameters' defaults are the circle of eq. (45), `Path::CIRCLE`: the
+/// FMU outputs what the workspace's tests use as the reference.
+#[test]
+fn defaults_are_the_circle_of_eq_45() {
+    let mut values = fmi2::start_values::<Cr>();
+    let mut m = Cr::new();
+    m.initialize(&mut values, 0.7, &mut NoLog).unwrap();
+    assert_eq!(outputs(&values), Path::CIRCLE.at(0.7));
+    assert_eq!(Path::CIRCLE.shape, Shape::Circle);
+}

@@ -40,10 +40,7 @@ fn c_api_round_trip() {
             let q = p.arms[i].kinematics.inverse_kinematics(&Vector3::new(0.55, 0.2, 0.2)).unwrap();
             assert_eq!(fmi2SetReal(c, refs(arms!("q")[i], 3).as_ptr(), 3, q.as_ptr()), fmi2OK);
         }
-        let w = 2.0 * std::f64::consts::PI / 5.0;
-        let xd = [0.65, 0.12, 0.0];
-        let xd_dot = [0.1 * w, 0.0, 0.0];
-        let xd_ddot = [0.0, -0.12 * w * w, 0.0];
+        let [xd, xd_dot, xd_ddot] = testkit::circle(0.0);
         fmi2SetReal(c, refs(vr!("xd"), 3).as_ptr(), 3, xd.as_ptr());
         fmi2SetReal(c, refs(vr!("xd_dot"), 3).as_ptr(), 3, xd_dot.as_ptr());
         fmi2SetReal(c, refs(vr!("xd_ddot"), 3).as_ptr(), 3, xd_ddot.as_ptr());

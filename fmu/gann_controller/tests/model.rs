@@ -5,7 +5,6 @@ use fmi2::{Causality, Log, LogLevel, Model, VarType};
 use gann::{Arm, Params};
 use nalgebra::Vector3;
 use std::collections::HashSet;
-use std::f64::consts::PI;
 use GannController::{arms, params_into, vr, GannController as Gc, VARIABLES};
 
 #[derive(Default)]
@@ -37,11 +36,10 @@ fn get3(values: &[f64], first: usize) -> Vector3<f64> {
 
 /// The reference (45) at `t` and both arms at object pose `x`, at rest.
 fn set_inputs(values: &mut [f64], x: Vector3<f64>, t: f64) {
-    let w = 2.0 * PI / 5.0;
-    let (s, c) = (w * t).sin_cos();
-    put3(values, vr!("xd"), &Vector3::new(0.65 + 0.1 * s, 0.12 * c, 0.0));
-    put3(values, vr!("xd_dot"), &Vector3::new(0.1 * w * c, -0.12 * w * s, 0.0));
-    put3(values, vr!("xd_ddot"), &Vector3::new(-0.1 * w * w * s, -0.12 * w * w * c, 0.0));
+    let [xd, xd_dot, xd_ddot] = testkit::circle(t);
+    put3(values, vr!("xd"), &xd);
+    put3(values, vr!("xd_dot"), &xd_dot);
+    put3(values, vr!("xd_ddot"), &xd_ddot);
     let p = Params::default();
     for i in 0..2 {
         put3(values, arms!("q")[i], &p.arms[i].kinematics.inverse_kinematics(&x).unwrap());
@@ -201,8 +199,7 @@ fn leaving_the_funnel_warns_once_per_exit() {
     m.do_step(&mut values, 0.0, 1e-3, &mut logs).unwrap();
     // At t = 2 s the funnel is about 0.013 wide; hold the object 0.15 m off in y.
     let t = 2.0;
-    let w = 2.0 * PI / 5.0;
-    let xd = Vector3::new(0.65 + 0.1 * (w * t).sin(), 0.12 * (w * t).cos(), 0.0);
+    let [xd, _, _] = testkit::circle(t);
     for k in 0..3 {
         set_inputs(&mut values, xd + Vector3::new(0.0, 0.15, 0.0), t);
         m.do_step(&mut values, t + k as f64 * 1e-3, 1e-3, &mut logs).unwrap();
