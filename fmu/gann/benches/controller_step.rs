@@ -28,21 +28,11 @@
 #![allow(clippy::needless_range_loop, clippy::field_reassign_with_default)]
 
 use gann::rbf::deferred::HISTORY;
-use gann::{Arm, Controller, Inputs, Mode, Params};
+use gann::{Arm, Controller, Mode, Params};
 use nalgebra::Vector3;
-use plant::{pose, q, qd, Plant, PlantParams};
-use std::f64::consts::PI;
 use std::hint::black_box;
 use std::time::Instant;
-
-fn circle(t: f64) -> [Vector3<f64>; 3] {
-    let w = 2.0 * PI / 5.0;
-    [
-        Vector3::new(0.65 + 0.1 * (w * t).sin(), 0.12 * (w * t).cos(), 0.0),
-        Vector3::new(0.1 * w * (w * t).cos(), -0.12 * w * (w * t).sin(), 0.0),
-        Vector3::new(-0.1 * w * w * (w * t).sin(), -0.12 * w * w * (w * t).cos(), 0.0),
-    ]
-}
+use testkit::ClosedLoop;
 
 /// Minimum, quartiles (µs).
 fn quantiles(mut xs: Vec<f64>) -> [f64; 4] {
@@ -313,20 +303,9 @@ fn add<'a>(cases: &mut Vec<Case<'a>>, name: &str, run: Box<dyn FnMut(usize) + 'a
 
 fn main() {
     // Record 4 s of the closed loop (inside the NN domain after ~0.5 s).
-    let plant = Plant::new(PlantParams::default()).unwrap();
-    let mut s = plant.initial_state(&Vector3::new(0.55, 0.2, 0.2), &Vector3::zeros()).unwrap();
-    let mut c = Controller::new(Params::default()).unwrap();
-    let h = 1e-3;
-    let mut trajectory = Vec::new();
-    for k in 0..4000 {
-        let t = k as f64 * h;
-        let [xd, xd_dot, xd_ddot] = circle(t);
-        let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot, ..Inputs::default() };
-        let out = c.step(&inputs, t, h).unwrap();
-        trajectory.push((t, inputs));
-        s = plant.advance(&s, &[out.arms[0].tau, out.arms[1].tau], h);
-    }
-    let _ = pose(&s);
+    let mut circle = ClosedLoop::circle_task(Controller::new(Params::default()).unwrap());
+    let trajectory: Vec<_> = (0..4000).map(|_| circle.step().unwrap()).map(|step| (step.t, step.inputs)).collect();
+    let (h, mut c) = (circle.h(), circle.controller);
 
     // Replay the inside-the-domain part (t ≥ 1 s) through the step.
     let replay = &trajectory[1000..];

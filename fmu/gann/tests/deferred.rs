@@ -5,10 +5,9 @@
 
 use gann::rbf::deferred::{HISTORY, MAX_HISTORY};
 use gann::rbf::{Factors, Kernel, Update, Weights};
-use gann::{Controller, Inputs, Params, Rbf};
+use gann::{Controller, Params, Rbf};
 use nalgebra::Vector3;
-use plant::{q, qd, Plant, PlantParams};
-use std::f64::consts::PI;
+use testkit::{ClosedLoop, Step};
 
 /// xorshift64*: reproducible numbers without a dependency.
 struct Rng(u64);
@@ -137,30 +136,16 @@ fn output_without_update_includes_the_pending_updates() {
     }
 }
 
-fn circle(t: f64) -> [Vector3<f64>; 3] {
-    let w = 2.0 * PI / 5.0;
-    [
-        Vector3::new(0.65 + 0.1 * (w * t).sin(), 0.12 * (w * t).cos(), 0.0),
-        Vector3::new(0.1 * w * (w * t).cos(), -0.12 * w * (w * t).sin(), 0.0),
-        Vector3::new(-0.1 * w * w * (w * t).sin(), -0.12 * w * w * (w * t).cos(), 0.0),
-    ]
-}
-
 /// The 20 s circle task in closed loop with the plant (1 ms steps): joint
 /// angles, velocities, torques and weight norms of every step.
 fn closed_loop(history: usize, kernel: Kernel) -> Vec<[f64; 24]> {
-    let plant = Plant::new(PlantParams::default()).unwrap();
-    let mut s = plant.initial_state(&Vector3::new(0.55, 0.2, 0.2), &Vector3::zeros()).unwrap();
     let mut c = Controller::new(Params::default()).unwrap();
     c.set_update_history(history);
     assert!(c.rbf_mut().set_kernel(kernel));
-    let h = 1e-3;
+    let mut circle = ClosedLoop::circle_task(c);
     let mut out = Vec::new();
-    for k in 0..20_000 {
-        let t = k as f64 * h;
-        let [xd, xd_dot, xd_ddot] = circle(t);
-        let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot, ..Inputs::default() };
-        let o = c.step(&inputs, t, h).unwrap();
+    for _ in 0..20_000 {
+        let Step { inputs, outputs: o, .. } = circle.step().unwrap();
         let mut row = [0.0; 24];
         for i in 0..2 {
             for j in 0..3 {
@@ -171,7 +156,6 @@ fn closed_loop(history: usize, kernel: Kernel) -> Vec<[f64; 24]> {
             }
         }
         out.push(row);
-        s = plant.advance(&s, &[o.arms[0].tau, o.arms[1].tau], h);
     }
     out
 }

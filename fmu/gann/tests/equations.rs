@@ -8,23 +8,12 @@ use gann::robust::{self, KAPPA};
 use gann::switching::m;
 use gann::{Arm, Controller, Inputs, Mode, Params, StepError};
 use nalgebra::Vector3;
-use std::f64::consts::PI;
-
-/// Desired trajectory (45) with analytic derivatives.
-fn circle(t: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-    let w = 2.0 * PI / 5.0;
-    let (s, c) = (w * t).sin_cos();
-    (
-        Vector3::new(0.65 + 0.1 * s, 0.12 * c, 0.0),
-        Vector3::new(0.1 * w * c, -0.12 * w * s, 0.0),
-        Vector3::new(-0.1 * w * w * s, -0.12 * w * w * c, 0.0),
-    )
-}
+use testkit::circle;
 
 /// Both arms at object pose `x` with object velocity `xdot`, plus a small
 /// per-arm joint offset so that `p_1 ≠ p_2`.
 fn inputs_at(params: &Params, x: Vector3<f64>, xdot: Vector3<f64>, t: f64) -> Inputs {
-    let (xd, xd_dot, xd_ddot) = circle(t);
+    let [xd, xd_dot, xd_ddot] = circle(t);
     let mut inp = Inputs { xd, xd_dot, xd_ddot, ..Inputs::default() };
     for i in 0..2 {
         let kin = &params.arms[i].kinematics;
@@ -38,7 +27,7 @@ fn inputs_at(params: &Params, x: Vector3<f64>, xdot: Vector3<f64>, t: f64) -> In
 
 /// Close to the reference at `t`, moving with it.
 fn near_reference(params: &Params, t: f64) -> Inputs {
-    let (xd, xd_dot, _) = circle(t);
+    let [xd, xd_dot, _] = circle(t);
     inputs_at(params, xd + Vector3::new(0.01, -0.01, 0.02), xd_dot + Vector3::new(0.01, 0.02, -0.03), t)
 }
 
@@ -130,7 +119,7 @@ fn alpha_dot_against_finite_differences(mode: Mode) {
     ];
     // Smooth joint trajectories with analytic velocities.
     let traj = |t: f64| -> Inputs {
-        let (xd, xd_dot, xd_ddot) = circle(t);
+        let [xd, xd_dot, xd_ddot] = circle(t);
         let mut inp = Inputs { xd, xd_dot, xd_ddot, ..Inputs::default() };
         for i in 0..2 {
             for k in 0..3 {
@@ -495,7 +484,7 @@ fn outside_the_funnel_outputs_stay_finite_and_the_flag_is_raised_once_per_entry(
     c.step(&inside, 0.0, 1e-3).unwrap();
     // Far off: e ≈ 0.15 on y at t = 2 s where φ ≈ 0.013.
     let t = 2.0;
-    let (xd, _, _) = circle(t);
+    let [xd, _, _] = circle(t);
     let far = inputs_at(&p, xd + Vector3::new(0.0, 0.15, 0.0), Vector3::zeros(), t);
     let o1 = c.step(&far, t, 1e-3).unwrap();
     assert!(o1.outside_funnel && o1.outside_axes[1] && o1.left_funnel_now);
@@ -504,7 +493,7 @@ fn outside_the_funnel_outputs_stay_finite_and_the_flag_is_raised_once_per_entry(
     let o2 = c.step(&far, t + 1e-3, 1e-3).unwrap();
     assert!(o2.outside_funnel && !o2.left_funnel_now, "warn once per entry");
     // Back inside, then out again: a new entry.
-    let (xd, _, _) = circle(t + 2e-3);
+    let [xd, _, _] = circle(t + 2e-3);
     let back = inputs_at(&p, xd, Vector3::zeros(), t + 2e-3);
     let o3 = c.step(&back, t + 2e-3, 1e-3).unwrap();
     assert!(!o3.outside_funnel && !o3.left_funnel_now, "xi = {}", o3.xi);
@@ -521,7 +510,7 @@ fn first_step_refuses_an_initial_error_outside_the_funnel_and_changes_nothing() 
     let p = Params::default();
     let mut c = Controller::new(p).unwrap();
     // e_y(0) = 0.25 > ρ0 = 0.2.
-    let (xd, _, _) = circle(0.0);
+    let [xd, _, _] = circle(0.0);
     let bad = inputs_at(&p, xd + Vector3::new(0.0, 0.25, 0.0), Vector3::zeros(), 0.0);
     let before = c.weights(Arm::Left).to_vec();
     let err = c.step(&bad, 0.0, 1e-3).unwrap_err();
@@ -534,7 +523,7 @@ fn first_step_refuses_an_initial_error_outside_the_funnel_and_changes_nothing() 
     c.set_start_time(10.0);
     let good = initial_inputs(&p);
     let mut good10 = good;
-    let (xd10, xdd10, xddd10) = circle(0.0);
+    let [xd10, xdd10, xddd10] = circle(0.0);
     good10.xd = xd10;
     good10.xd_dot = xdd10;
     good10.xd_ddot = xddd10;

@@ -3,7 +3,6 @@
 
 use kinematics::{baxter_left, baxter_right, PlanarArm};
 use nalgebra::{Matrix3, Vector3};
-use std::f64::consts::PI;
 
 const H: f64 = 1e-6;
 
@@ -11,12 +10,10 @@ fn arms() -> [PlanarArm; 2] {
     [baxter_left(), baxter_right()]
 }
 
-/// Points of the circle task (45) of docs/model.md §6.
+/// `n` points of one lap of the circle task (45) of docs/model.md §6.
 fn circle(n: usize) -> impl Iterator<Item = Vector3<f64>> {
-    (0..n).map(move |i| {
-        let t = 5.0 * i as f64 / n as f64;
-        Vector3::new(0.65 + 0.1 * (2.0 * PI * t / 5.0).sin(), 0.12 * (2.0 * PI * t / 5.0).cos(), 0.0)
-    })
+    let period = testkit::Path::CIRCLE.period;
+    (0..n).map(move |i| testkit::circle(period * i as f64 / n as f64)[0])
 }
 
 /// Joint configurations around the workspace, on the IK branch.
