@@ -1,11 +1,11 @@
 //! The circle task in pure Rust (no FMI): controller and plant coupled in the
-//! bench's Gauss-Seidel order at 1 ms. Prints max |e|/bound per axis on the true
+//! bench's Gauss-Seidel order at 1 ms (`testkit::ClosedLoop`). Prints max |e|/bound per axis on the true
 //! object pose, for a quick look at the physics: `cargo run --release --example closed_loop [mode]`.
 
-use gann::{Controller, Inputs, Mode, Params};
+use gann::{Controller, Mode, Params};
 use nalgebra::Vector3;
-use plant::{pose, q, qd, Plant, PlantParams};
-use std::f64::consts::PI;
+use plant::pose;
+use testkit::{ClosedLoop, Step};
 
 fn main() {
     let mode = match std::env::args().nth(1).as_deref() {
@@ -13,22 +13,13 @@ fn main() {
         Some("u2") => Mode::U2,
         _ => Mode::Gann,
     };
-    let plant = Plant::new(PlantParams::default()).unwrap();
-    let mut s = plant.initial_state(&Vector3::new(0.55, 0.2, 0.2), &Vector3::zeros()).unwrap();
-    let mut c = Controller::new(Params { mode, ..Params::default() }).unwrap();
-    let h = 1e-3;
-    let w = 2.0 * PI / 5.0;
+    let mut circle = ClosedLoop::circle_task(Controller::new(Params { mode, ..Params::default() }).unwrap());
     let mut worst = Vector3::<f64>::zeros();
     let mut late = Vector3::<f64>::zeros();
     let mut fmax = 0.0f64;
     for k in 0..20_000 {
-        let t = k as f64 * h;
-        let xd = Vector3::new(0.65 + 0.1 * (w * t).sin(), 0.12 * (w * t).cos(), 0.0);
-        let xd_dot = Vector3::new(0.1 * w * (w * t).cos(), -0.12 * w * (w * t).sin(), 0.0);
-        let xd_ddot = Vector3::new(-0.1 * w * w * (w * t).sin(), -0.12 * w * w * (w * t).cos(), 0.0);
-        let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot, object_pose: pose(&s), ..Inputs::default() };
-        let out = c.step(&inputs, t, h).unwrap();
-        let e = pose(&s) - xd;
+        let Step { t, state: s, inputs, outputs: out } = circle.step().unwrap();
+        let e = pose(&s) - inputs.xd;
         if std::env::var_os("DIAG").is_some() && t > 1.5 {
             for i in 0..2 {
                 let a = &out.arms[i];
@@ -46,17 +37,16 @@ fn main() {
             }
         }
         if t >= 15.0 {
-            fmax = fmax.max((plant.internal_force(&s) - Vector3::new(0.0, 3.0, 0.0)).norm());
+            fmax = fmax.max((circle.plant.internal_force(&s) - Vector3::new(0.0, 3.0, 0.0)).norm());
         }
         if k % 2000 == 0 {
             println!(
                 "t={t:5.1} e=({:+.4},{:+.4},{:+.4}) M=({:.2},{:.2}) |W|={:.3} tau_l=({:+.1},{:+.1},{:+.1}) f1={:+.2}",
                 e.x, e.y, e.z, out.arms[0].switch_weight, out.arms[1].switch_weight,
                 out.arms[0].weight_norm.norm(), out.arms[0].tau.x, out.arms[0].tau.y, out.arms[0].tau.z,
-                plant.internal_force(&s).y
+                circle.plant.internal_force(&s).y
             );
         }
-        s = plant.advance(&s, &[out.arms[0].tau, out.arms[1].tau], h);
     }
     println!("{mode:?}: max |e|/bound per axis {worst:.3?}; max |e| over the last 5 s {late:.4?}; max |f1 - fd| last 5 s {fmax:.3}");
 }

@@ -10,11 +10,11 @@
 //! gain K_O in 1/s, `tc_model` the scale of the Coulomb friction it assumes,
 //! relative to the default plant's), `seconds`, `trace` (print every n steps).
 
-use gann::{Controller, Inputs, Params, Tracking};
+use gann::{Controller, Params, Tracking};
 use nalgebra::Vector3;
 use kinematics::BAXTER_JOINT_DAMPING;
 use plant::{pose, q, qd, Plant, PlantParams};
-use std::f64::consts::PI;
+use testkit::{ClosedLoop, Step};
 
 fn main() {
     let mut arg = std::collections::HashMap::new();
@@ -34,11 +34,9 @@ fn main() {
     params.force.limit = Vector3::new(get("limit", params.force.limit.x), get("limit", params.force.limit.y), get("mlimit", params.force.limit.z));
     params.offset_time = get("offset_time", params.offset_time);
     let seconds = get("seconds", 20.0);
-    let mut s = plant.initial_state(&Vector3::new(0.55, 0.2, 0.2), &Vector3::zeros()).unwrap();
-    let mut c = Controller::new(params).unwrap();
+    let mut circle = ClosedLoop::new(plant.clone(), Controller::new(params).unwrap(), &testkit::start_pose(), &Vector3::zeros(), 1e-3).unwrap();
     let fd = params.arms[0].fd;
-    let h = 1e-3;
-    let w = 2.0 * PI / 5.0;
+    let h = circle.h();
     let steps = (seconds / h).round() as usize;
     let window = steps.saturating_sub(5000);
     // Momentum observer r_i = K_O (M_i q̇_i − p̂_i), dp̂_i/dt = τ_i + C_iᵀ q̇_i − friction model + r_i,
@@ -49,35 +47,32 @@ fn main() {
     let model_friction = |qd: &Vector3<f64>| {
         Vector3::from_fn(|j, _| BAXTER_JOINT_DAMPING * qd[j] + tc_model[j] * (qd[j] / PlantParams::default().v_coulomb).tanh())
     };
+    let s = *circle.state();
     let mut p_hat = [0, 1].map(|i| plant.arms[i].mass_matrix(&q(&s, i)) * qd(&s, i));
     let (mut est_err2, mut est_n) = (Vector3::<f64>::zeros(), 0.0);
     let mut worst = Vector3::<f64>::zeros();
     let (mut e2, mut fsum, mut f2, mut n) = (Vector3::<f64>::zeros(), Vector3::<f64>::zeros(), Vector3::<f64>::zeros(), 0.0);
     for k in 0..=steps {
-        let t = k as f64 * h;
-        let xd = Vector3::new(0.65 + 0.1 * (w * t).sin(), 0.12 * (w * t).cos(), 0.0);
-        let xd_dot = Vector3::new(0.1 * w * (w * t).cos(), -0.12 * w * (w * t).sin(), 0.0);
-        let xd_ddot = Vector3::new(-0.1 * w * w * (w * t).sin(), -0.12 * w * w * (w * t).cos(), 0.0);
+        let s = *circle.state();
         let f1 = plant.internal_force(&s);
         let r = [0, 1].map(|i| k_o * (plant.arms[i].mass_matrix(&q(&s, i)) * qd(&s, i) - p_hat[i]));
-        let wrench = if estimate {
-            [0, 1].map(|i| plant.arms[i].object_jacobian(&q(&s, i)).transpose().try_inverse().unwrap() * r[i])
-        } else {
-            [f1, -f1]
-        };
+        let mut inputs = circle.inputs();
+        if estimate {
+            inputs.wrench = [0, 1].map(|i| plant.arms[i].object_jacobian(&q(&s, i)).transpose().try_inverse().unwrap() * r[i]);
+        }
+        let wrench = inputs.wrench;
         if k >= window {
             let d = 0.5 * (wrench[0] - wrench[1]) - f1;
             est_err2 += d.component_mul(&d);
             est_n += 1.0;
         }
-        let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot, wrench, object_pose: pose(&s) };
-        let out = c.step(&inputs, t, h).unwrap();
+        let Step { t, outputs: out, .. } = circle.step_with(inputs).unwrap();
         for i in 0..2 {
             let (qi, qdi) = (q(&s, i), qd(&s, i));
             let tau = plant.saturate(&out.arms[i].tau);
             p_hat[i] += h * (tau + plant.arms[i].coriolis_matrix(&qi, &qdi).transpose() * qdi - model_friction(&qdi) + r[i]);
         }
-        let e = pose(&s) - xd;
+        let e = pose(&s) - inputs.xd;
         if arg.contains_key("trace") && k % (get("trace", 1000.0) as usize) == 0 {
             println!("t={t:4.1} u=({:+.2}, {:+.2}, {:+.3}) f1-fd=({:+.2}, {:+.2}, {:+.3}) |W|=({:.2}, {:.2}) sat=({}, {})", out.force_correction.x,
                 out.force_correction.y, out.force_correction.z, (f1 - fd).x, (f1 - fd).y, (f1 - fd).z,
@@ -93,9 +88,6 @@ fn main() {
             fsum += fe;
             f2 += fe.component_mul(&fe);
             n += 1.0;
-        }
-        if k < steps {
-            s = plant.advance(&s, &[out.arms[0].tau, out.arms[1].tau], h);
         }
     }
     let rms = |x: Vector3<f64>| (x / n).map(f64::sqrt);

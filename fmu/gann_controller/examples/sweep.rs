@@ -1,10 +1,10 @@
 //! Design bench for the sampled-data law: the circle task in pure Rust under a
 //! chosen step, coupling and plant variant. `cargo run --release --example sweep -- h=0.002 jacobi=1 plant=coulomb3`.
 
-use gann::{Controller, Inputs, Params};
+use gann::{Controller, Params};
 use nalgebra::Vector3;
 use plant::{pose, q, qd, Plant, PlantParams};
-use std::f64::consts::PI;
+use testkit::{ClosedLoop, Coupling, Step};
 
 fn main() {
     let mut h = 1e-3;
@@ -42,9 +42,10 @@ fn main() {
         }
     }
     let plant = Plant::new(pp).unwrap();
-    let mut s = plant.initial_state(&x0, &v0).unwrap();
-    let mut c = Controller::new(cp).unwrap();
-    let w = 2.0 * PI / 5.0;
+    let mut circle = ClosedLoop::new(plant.clone(), Controller::new(cp).unwrap(), &x0, &v0, h).unwrap();
+    if jacobi {
+        circle.coupling = Coupling::Jacobi;
+    }
     let n = (tend / h).round() as usize;
     let mut worst = Vector3::<f64>::zeros();
     let mut worst_relaxed = Vector3::<f64>::zeros();
@@ -54,18 +55,12 @@ fn main() {
     let (mut sat, mut dips, mut late_steps) = (0usize, 0usize, 0usize);
     let mut d2 = [0.0f64; 6];
     let mut hist: [[f64; 6]; 2] = [[0.0; 6]; 2];
-    let mut tau_applied = [Vector3::zeros(); 2];
     for k in 0..n {
-        let t = k as f64 * h;
-        let xd = Vector3::new(0.65 + 0.1 * (w * t).sin(), 0.12 * (w * t).cos(), 0.0);
-        let xd_dot = Vector3::new(0.1 * w * (w * t).cos(), -0.12 * w * (w * t).sin(), 0.0);
-        let xd_ddot = Vector3::new(-0.1 * w * w * (w * t).sin(), -0.12 * w * w * (w * t).cos(), 0.0);
-        let inputs = Inputs { q: [q(&s, 0), q(&s, 1)], qd: [qd(&s, 0), qd(&s, 1)], xd, xd_dot, xd_ddot, object_pose: pose(&s), ..Inputs::default() };
-        let out = match c.step(&inputs, t, h) {
-            Ok(o) => o,
-            Err(e) => { println!("step error at t={t}: {e}"); return; }
+        let Step { t, state: s, inputs, outputs: out } = match circle.step() {
+            Ok(step) => step,
+            Err(e) => { println!("step error at t={}: {e}", circle.time()); return; }
         };
-        let e = pose(&s) - xd;
+        let e = pose(&s) - inputs.xd;
         if std::env::var_os("TRACE").is_some() && k % ((0.02 / h) as usize).max(1) == 0 {
             let kin = 0.5 * (out.arms[0].pose + out.arms[1].pose);
             let g: Vec<nalgebra::Vector2<f64>> = (0..2).map(|i| { let a = &plant.arms[i]; a.grasp_position(&a.state(&q(&s, i), &qd(&s, i))) }).collect();
@@ -104,10 +99,7 @@ fn main() {
         }
         hist[0] = hist[1];
         hist[1] = cur;
-        let applied = if jacobi { tau_applied } else { tau };
-        s = plant.advance(&s, &applied, h);
-        tau_applied = tau;
-        if !s.iter().all(|x| x.is_finite()) { println!("diverged at t={t}"); return; }
+        if !circle.state().iter().all(|x| x.is_finite()) { println!("diverged at t={t}"); return; }
     }
     let d2max = d2.iter().map(|x| (x / late_steps as f64).sqrt()).fold(0.0, f64::max);
     print!("relaxed {:.3}/{:.3}/{:.3} relax_max {:.3} relaxing_steps {relaxing} sat_start {sat_start} | ", worst_relaxed.x, worst_relaxed.y, worst_relaxed.z, relax_max);
