@@ -119,6 +119,11 @@ def _scaled_error_panel(ax: plt.Axes, r: Result, k: int, sel: np.ndarray, title:
            title=title)
 
 
+def _within(r: Result, t: float) -> float:
+    """`t`, or half of a run too short to reach it (short runs keep both panels non-empty)."""
+    return min(t, 0.5 * float(r.time[-1]))
+
+
 def fig7_errors(results: Mapping[str, Result], path: Path, zoom_from: float = 2.0) -> Path:
     """Tracking errors in the funnel, one column per mode: per axis a row for the whole run and a row from
     `zoom_from` on, scaled to the steady funnel, so that ρ∞ and an exit from the funnel are visible."""
@@ -128,9 +133,10 @@ def fig7_errors(results: Mapping[str, Result], path: Path, zoom_from: float = 2.
             whole, zoom = axes[2 * k, j], axes[2 * k + 1, j]
             _error_panel(whole, r, k, r.time >= 0.0)
             whole.set(ylabel=ERROR_LABELS[k], title=f"{panels[2 * k, j]} {mode}: {ERROR_NAMES[k]}, whole run")
-            sel = r.time >= zoom_from
+            start = _within(r, zoom_from)
+            sel = r.time >= start
             _scaled_error_panel(zoom, r, k, sel,
-                                f"{panels[2 * k + 1, j]} {mode}: {ERROR_NAMES[k]}, t ≥ {zoom_from:g} s (zoom)")
+                                f"{panels[2 * k + 1, j]} {mode}: {ERROR_NAMES[k]}, t ≥ {start:g} s (zoom)")
             _exit_marker(zoom, r, k, sel)
         axes[0, j].legend(loc="upper right", fontsize=7)
     _time_axes(fig)
@@ -175,6 +181,7 @@ def fig8_torques_forces(results: Mapping[str, Result], path: Path, modes: Sequen
     it, each at its own scale; the wide panels of a row share theirs across the modes."""
     modes = [m for m in modes if m in results]
     n = len(modes)
+    split = _within(results[modes[0]], split)
     fig, axes = plt.subplots(4, 2 * n, figsize=(8.0 * n + 1.5, 12), constrained_layout=True, squeeze=False,
                              gridspec_kw={"width_ratios": [1, 3] * n})
     rows = (("left arm, applied joint torques", "τ (N·m)"), ("right arm, applied joint torques", "τ (N·m)"),
