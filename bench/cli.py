@@ -514,8 +514,8 @@ def main(argv: list[str] | None = None) -> None:
         if not args.fmus.is_dir():
             command.error(f"--fmus {args.fmus} is not a folder")
         paths.use_fmus(args.fmus)
-    from .slave import FMUError
     from .overrides import OverrideError
+    from .slave import FMUError
 
     try:
         if args.check:

@@ -59,8 +59,8 @@ from .master import run
 from .overrides import NO_OVERRIDES, Overrides
 from .paths import fmu_folder
 from .recording import Result
-from .variables import read_variables
 from .scenarios import Scenario, circle
+from .variables import read_variables
 
 PLANT, CONTROLLER = "BimanualPlant.fmu", "GannController.fmu"
 NAME = "GannBimanual"

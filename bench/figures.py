@@ -9,13 +9,22 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from .analysis import (  # noqa: E402
-    LAST, SIDES, controller_bounds, funnel, funnel_ratio, last, true_error, vector, weight_change, weight_norms,
+from .analysis import (
+    LAST,
+    SIDES,
+    controller_bounds,
+    funnel,
+    funnel_ratio,
+    last,
+    true_error,
+    vector,
+    weight_change,
+    weight_norms,
 )
-from .recording import Result  # noqa: E402
+from .recording import Result
 
 COLOURS = {"gann": "tab:blue", "u1": "tab:orange", "u2": "tab:green"}
 JOINT_COLOURS = ("tab:blue", "tab:orange", "tab:green")

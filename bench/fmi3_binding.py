@@ -165,7 +165,7 @@ class Slave3(BaseSlave):
             arrays = self._arrays([names[i] for i in positions])
             vrs = np.array([vr for vr, _, _ in arrays], dtype=np.uint32)
             direct = type_ == "Real" and len(positions) == len(names)  # one call straight into the row
-            buffer = None if direct else (dict((k, c) for _, k, c in FMI3_TYPES.values())[kind] * len(positions))()
+            buffer = None if direct else ({k: c for _, k, c in FMI3_TYPES.values()}[kind] * len(positions))()
             groups.append(_OutputGroup(kind, vrs, len(positions), positions, buffer))
         return groups
 

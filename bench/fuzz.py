@@ -28,4 +28,4 @@ def main(cases: int, seed: int | None) -> bool:
         [sys.executable, "-m", "pytest", "-q", "tests/test_fuzz.py", "--hypothesis-profile=long",
          *([f"--hypothesis-seed={seed}"] if seed is not None else [])],
     ]
-    return all(subprocess.run(cmd, cwd=ROOT, env=env).returncode == 0 for cmd in runs)
+    return all(subprocess.run(cmd, cwd=ROOT, env=env, check=False).returncode == 0 for cmd in runs)

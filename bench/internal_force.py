@@ -13,8 +13,8 @@ import numpy as np
 from . import analysis
 from .paths import fmu_path
 from .recording import Result
-from .variables import read_variables
 from .scenarios import Scenario
+from .variables import read_variables
 
 VARIANTS: dict[str, dict[str, float]] = {
     "feedforward only": {},

@@ -71,7 +71,6 @@ class Agreement:
 def standalone_io(model: str, bench: Result) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
     """(inputs, expected outputs) of `model` driven standalone with the inputs of the bench run
     `bench`, on the standalone master's rows t_0 .. t_N (see the module docstring)."""
-    n = len(bench.time)
     if model == "BimanualPlant":
         plant_inputs = [n_ for n_ in bench.signals if n_.startswith("controller.") and n_.endswith("]")
                         and ".tau[" in n_]
@@ -428,7 +427,7 @@ def fmpy_ssp(ssp: Path, scenario: Scenario) -> tuple[np.ndarray | None, str, lis
         try:
             result = simulate_ssp(str(ssp), stop_time=scenario.duration, step_size=scenario.step,
                                   parameter_set=parameters)
-        except Exception as err:  # the FMU's status, as fmpy reports it
+        except Exception as err:  # noqa: BLE001 (fmpy raises plain Exceptions for the FMU's status)
             error = f"{type(err).__name__}: {err}"
     return result, error, log
 
@@ -439,17 +438,18 @@ def fmpy_ssp(ssp: Path, scenario: Scenario) -> tuple[np.ndarray | None, str, lis
 
 def report(duration: float = 20.0, out: Path = Path("results"), overrides: Overrides = NO_OVERRIDES) -> str:
     """Every master on the gann circle task (with `overrides`) against the bench: `out`/masters.md."""
-    from . import container, ssp as ssp_module
+    from . import container
+    from . import ssp as ssp_module
 
     scenario = overrides.apply(circle("gann", duration))
     bench = {2: run(scenario, fmi=2)}
     if (fmu_folder(3) / "GannController.fmu").is_file():
         bench[3] = run(scenario, fmi=3)
     rows: list[Agreement] = []
-    for fmi in bench:
+    for fmi, result in bench.items():
         for model in MODELS:
             if (fmu_folder(fmi) / f"{model}.fmu").is_file():
-                rows.append(fmpy_standalone(model, bench[fmi], scenario, fmi))
+                rows.append(fmpy_standalone(model, result, scenario, fmi))
     exe = fmi_sim()
     if exe is not None:
         rows += [fmi_sim_standalone(m, bench[2], scenario, exe) for m in MODELS if (fmu_folder(2) / f"{m}.fmu").is_file()]

@@ -22,8 +22,8 @@ from pathlib import Path
 from fmpy import read_model_description
 
 from .paths import fmu_path
-from .ssp import SHAPES, reference_parameters
 from .scenarios import Circle, Scenario
+from .ssp import SHAPES, reference_parameters
 
 FMUS = {"plant": "BimanualPlant", "controller": "GannController", "reference": "CircleReference"}
 """Prefix of a `--set` name -> FMU whose model description declares it."""

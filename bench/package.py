@@ -126,7 +126,7 @@ def generation_date() -> str:
                                    text=True, check=True).stdout.strip()
         except (OSError, subprocess.CalledProcessError):
             epoch = "0"
-    moment = datetime.datetime.fromtimestamp(int(epoch or 0), tz=datetime.timezone.utc)
+    moment = datetime.datetime.fromtimestamp(int(epoch or 0), tz=datetime.UTC)
     return moment.strftime("%Y-%m-%dT%H:%M:%SZ")
 
 

@@ -11,6 +11,7 @@ import numpy as np
 
 from .variables import DTYPES
 
+
 @dataclass
 class Result:
     """Recorded co-simulation: `signals['<fmu>.<variable>'][k]` at `time[k]`.

@@ -19,8 +19,8 @@ import numpy as np
 from fmpy import read_model_description, simulate_fmu
 
 from .master import fmu_folder, run
-from .recording import Result
 from .package import REFERENCE_DIR
+from .recording import Result
 from .scenarios import circle
 
 MODELS = ("BimanualPlant", "GannController", "CircleReference")

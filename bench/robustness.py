@@ -20,8 +20,8 @@ from .master import run
 from .overrides import NO_OVERRIDES, Overrides
 from .paths import fmu_path
 from .recording import Result
-from .variables import read_variables
 from .scenarios import Scenario
+from .variables import read_variables
 
 PROFILES = {0: "sampled-data (default)", 1: "paper"}
 SIDES = ("left", "right")

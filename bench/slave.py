@@ -156,7 +156,7 @@ class BaseSlave(ABC):
                               unzipDirectory=self._unzipdir, instanceName=self.name)
         try:
             self._instantiate_fmu(fmu, logging_on)
-        except Exception as err:
+        except Exception as err:  # noqa: BLE001 (whatever failed, the library is freed and the log kept)
             fmu.freeLibrary()
             raise FMUError(f"{self.name}: {self.instantiate_function} failed ({err}):\n  {self._logged()}") from None
         return fmu

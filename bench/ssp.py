@@ -35,8 +35,8 @@ from xml.etree import ElementTree as ET
 from .coupling import couple
 from .package import shown
 from .paths import fmu_path, ssp_folder
-from .variables import Variables, read_variables
 from .scenarios import Circle, Scenario, circle
+from .variables import Variables, read_variables
 
 SSP_NAME = "GannCircle.ssp"
 NS = {

@@ -40,8 +40,8 @@ from . import analysis
 from .fmi2_binding import Slave
 from .master import cosimulate
 from .paths import MissingFMU, fmu_path
-from .slave import FMUError
 from .scenarios import COUPLINGS, MODES, Circle, Scenario
+from .slave import FMUError
 
 FMUS = {"plant": "BimanualPlant.fmu", "controller": "GannController.fmu"}
 TASKS = {"circle": Circle}
@@ -456,7 +456,7 @@ def _pending(spec: Spec, path: Path) -> tuple[list[Draw], int]:
     if not done.empty:
         other = set(done["spec"]) - {spec.digest}
         if other:
-            raise SpecError(f"{path} holds results of a different SPEC (hash {sorted(other)[0]}, this one "
+            raise SpecError(f"{path} holds results of a different SPEC (hash {min(other)}, this one "
                             f"{spec.digest}): give another output path or delete it")
     finished = set(done["draw"]) if not done.empty else set()
     return [d for d in draws(spec) if d.index not in finished], len(finished)

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import itertools
 import logging
 import math
 import os
@@ -14,11 +15,11 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import pandas as pd  # noqa: E402
+import matplotlib.pyplot as plt
+import pandas as pd
 
-from . import sweep  # noqa: E402
-from .analysis import markdown  # noqa: E402
+from . import sweep
+from .analysis import markdown
 
 Z95 = 1.959963984540054
 """Two-sided 95 % quantile of the standard normal distribution."""
@@ -161,7 +162,7 @@ def bench(n_draws: int = 8, reps: int = 3, workers: int | None = None, duration:
         warm = [client.submit(sweep.run_draw, spec, draws[0], fmus, workers=[a], pure=False) for a in addresses]
         first_setup = [f.result()["setup_time"] for f in warm]  # instantiation of both FMUs
         for rep in range(reps):
-            for case in throughput:
+            for case, rates in throughput.items():
                 pin = [addresses[0]] if case == "1 worker" else None
                 start = clock.perf_counter()
                 futures = [client.submit(sweep.run_draw, spec, d, fmus, workers=pin, pure=False) for d in draws]
@@ -172,10 +173,10 @@ def bench(n_draws: int = 8, reps: int = 3, workers: int | None = None, duration:
                     writes.append(clock.perf_counter() - t0)
                     if case == "1 worker":
                         rows.append(row)
-                throughput[case].append(n_draws / (clock.perf_counter() - start))
+                rates.append(n_draws / (clock.perf_counter() - start))
                 if case == "1 worker":
                     done = sorted(rows[-n_draws:], key=lambda r: r["started"])
-                    gaps += [b["started"] - a["ended"] for a, b in zip(done, done[1:])]
+                    gaps += [b["started"] - a["ended"] for a, b in itertools.pairwise(done)]
     sim = statistics.median(r["sim_time"] for r in rows)
     reset = statistics.median(r["setup_time"] for r in rows)
     worker_side = statistics.median(r["wall_time"] - r["sim_time"] - r["setup_time"] for r in rows)

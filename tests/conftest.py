@@ -6,10 +6,9 @@ import pytest
 from hypothesis import HealthCheck, settings
 
 from bench.master import run
-from bench.recording import Result
 from bench.package import FMU_DIR
+from bench.recording import Result
 from bench.scenarios import MODES, circle, global_stability
-
 
 # tests/test_fuzz.py: bounded for CI, or long (`python -m bench fuzz`, --hypothesis-profile=long)
 for _name, _examples in (("ci", 60), ("long", 3000)):

@@ -160,7 +160,7 @@ class Instance:
         self.time = 0.0
 
     def _log(self, _env, name: bytes | None, status: int, category: bytes | None, fmt: bytes | None, text: bytes | None) -> None:
-        decode = lambda b: (b or b"").decode(errors="replace")  # noqa: E731
+        decode = lambda b: (b or b"").decode(errors="replace")
         self.messages.append(Message(decode(name), status, decode(category), decode(text), decode(fmt)))
 
     def __call__(self, function: str, *args) -> int:

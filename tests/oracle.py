@@ -259,7 +259,7 @@ class OracleState:
     weights: dict[str, np.ndarray]
 
     @classmethod
-    def initial(cls, params: OracleParams) -> "OracleState":
+    def initial(cls, params: OracleParams) -> OracleState:
         rbf = make_rbf(params)
         n_nodes = sum(len(g.centres) for g in rbf)
         return cls(rbf=rbf, weights={arm: np.zeros((n_nodes, 3)) for arm in ARMS})

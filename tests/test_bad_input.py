@@ -21,13 +21,31 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
+from fmi2_ctypes import (
+    CS,
+    DISCARD,
+    DO_STEP_STATUS,
+    ERROR,
+    FMUS,
+    LAST_SUCCESSFUL_TIME,
+    ME,
+    OK,
+    PENDING_STATUS,
+    PROTOTYPES,
+    TERMINATED,
+    Instance,
+    Library,
+    closed_loop,
+    doubles,
+    ints,
+    load,
+    uints,
+)
 
 from bench.coupling import REFERENCE, couple
-from bench.variables import read_variables
 from bench.package import FMU_DIR
 from bench.scenarios import Circle
-from fmi2_ctypes import (CS, DISCARD, DO_STEP_STATUS, ERROR, FMUS, LAST_SUCCESSFUL_TIME, ME, OK, PENDING_STATUS,
-                         PROTOTYPES, TERMINATED, Instance, Library, closed_loop, doubles, ints, load, uints)
+from bench.variables import read_variables
 
 H = 1e-3
 STOP = 100.0
@@ -440,7 +458,7 @@ def fmt(x: float, type_: str) -> str:
     if "e" in s:
         mantissa, exponent = s.split("e")
         return f"{mantissa}e{int(exponent)}"
-    return s[:-2] if s.endswith(".0") else s
+    return s.removesuffix(".0")
 
 
 def exit_initialization_cases(kind: str) -> Iterator[Case]:
@@ -480,8 +498,8 @@ def reference_cases(kind: str) -> Iterator[Case]:
     for state in ("initialized", "stepComplete"):
         yield Case(f"real-parameter-after-initialization-{state}", kind, state,
                    set_one("fmi2SetReal", kind, r["real_par"], r["other"]),
-                   (f"`{r['real_par']}` (vr {vr(kind, r['real_par'])}) is a parameter and cannot be set after "
-                    "initialization",))
+                   ((f"`{r['real_par']}` (vr {vr(kind, r['real_par'])}) is a parameter and cannot be set after "
+                     "initialization"),))
         yield Case(f"integer-parameter-after-initialization-{state}", kind, state,
                    set_one("fmi2SetInteger", kind, r["int_par"], 1), (f"`{r['int_par']}`", "after initialization"))
     if r["bool_par"]:
@@ -604,7 +622,7 @@ def all_cases() -> list[Case]:
 def _limits() -> dict[str, dict[str, tuple[float | None, float | None]]]:
     from fmpy import read_model_description
 
-    number = lambda x: None if x is None else float(x)  # noqa: E731 (fmpy keeps them as text)
+    number = lambda x: None if x is None else float(x)
     return {kind: {v.name: (number(v.min), number(v.max)) for v in read_model_description(str(FMU_DIR / f"{name}.fmu")).modelVariables}
             for kind, name in FMUS.items()}
 

@@ -205,7 +205,7 @@ def test_a_soak_with_two_blocks_runs_every_check(tmp_path):
     p = bench("soak", "--duration", "0.4", "--block", "0.2", "--out", "soak", cwd=tmp_path)
     lines = p.stdout.splitlines()
     assert not any(ln.startswith("- NOT RUN") for ln in lines), p.stdout
-    assert any(ln.startswith("- PASS: weight norms bounded") or ln.startswith("- FAIL: weight norms bounded")
+    assert any(ln.startswith(("- PASS: weight norms bounded", "- FAIL: weight norms bounded"))
                for ln in lines)
     verdict = next(ln for ln in lines if ln.startswith("Result: "))
     assert (p.returncode == 0) == (verdict == "Result: PASS") and verdict in ("Result: PASS", "Result: FAIL")

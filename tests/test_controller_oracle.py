@@ -35,8 +35,9 @@ import pytest
 from bench.scenarios import Circle
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import oracle as o  # noqa: E402
-from bench.paths import fmu_folder  # noqa: E402
+import oracle as o
+
+from bench.paths import fmu_folder
 
 FMU_PATH = fmu_folder() / "GannController.fmu"
 H = 1e-3
@@ -120,7 +121,9 @@ def test_pinv_dot_vs_finite_differences() -> None:
     rng = np.random.default_rng(4)
     for shape in ((3, 3), (3, 2), (2, 3)):
         a0, a1, a2 = (rng.normal(size=shape) for _ in range(3))
-        a = lambda t: a0 + t * a1 + t * t * a2  # noqa: E731
+        def a(t: float, a0: np.ndarray = a0, a1: np.ndarray = a1, a2: np.ndarray = a2) -> np.ndarray:
+            return a0 + t * a1 + t * t * a2
+
         t, d = 0.3, 1e-5
         numeric = (np.linalg.pinv(a(t + d)) - np.linalg.pinv(a(t - d))) / (2 * d)
         analytic = o.pinv_dot(a(t), a1 + 2 * t * a2, np.linalg.pinv(a(t)))
@@ -242,7 +245,7 @@ def test_rbf_grid_and_kronecker_factorisation() -> None:
 
 def test_switch_factor() -> None:
     d1, d2 = np.array([1.5]), np.array([2.25])
-    m = lambda x: o.switch_factor(np.array([x]), d1, d2, 1.0)[0]  # noqa: E731
+    m = lambda x: o.switch_factor(np.array([x]), d1, d2, 1.0)[0]
     assert m(0.0) == 1.0 and m(1.5) == 1.0 and m(-1.49) == 1.0
     assert m(2.25) == 0.0 and m(-3.0) == 0.0 and m(1e6) == 0.0
     assert abs(m(1.5 + 1e-9) - 1) < 1e-8 and abs(m(2.25 - 1e-9)) < 1e-8  # continuous

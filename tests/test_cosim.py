@@ -7,7 +7,6 @@ the funnel (9); the controller's own estimate e is not used for the claims.
 from __future__ import annotations
 
 import numpy as np
-
 import oracle
 import pytest
 

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from bench import analysis, figures
-from bench.recording import Result
 from bench.package import FMU_DIR
+from bench.recording import Result
 from bench.scenarios import MODES, circle
 
 

@@ -28,7 +28,7 @@ def toy_fmu(tmp_path_factory) -> Path:
         pytest.fail("no C compiler (cc) to build the toy FMI 3.0 FMU")
     d = tmp_path_factory.mktemp("toy")
     source = (TOY / "toy.c").read_text()
-    defined = set(re.findall(r"^fmi3\w+ (fmi3\w+)\(|^void (fmi3\w+)\(", source, re.M))
+    defined = set(re.findall(r"^fmi3\w+ (fmi3\w+)\(|^void (fmi3\w+)\(", source, re.MULTILINE))
     defined = {a or b for a, b in defined}
     stubs = "".join(f"int {n}(void) {{ return 3; }}\n" for n in sorted(dir(_FMU3))
                     if n.startswith("fmi3") and n not in defined)  # fmpy binds every FMI 3.0 function

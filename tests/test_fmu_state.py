@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2FMUstate
+from fmu_state_layout import flip, offsets, patch, pending_coefficients
 
 from bench.coupling import CoSimulation
 from bench.fmi2_binding import Slave
@@ -24,7 +25,6 @@ from bench.master import run
 from bench.package import FMU_DIR
 from bench.scenarios import Scenario, circle
 from bench.slave import FMUError
-from fmu_state_layout import flip, offsets, patch, pending_coefficients
 
 FMUS = {"plant": FMU_DIR / "BimanualPlant.fmu", "controller": FMU_DIR / "GannController.fmu"}
 H = 1e-3

@@ -27,11 +27,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
-
 from fmi2_ctypes import ERROR, FMUS, OK, WARNING, ClosedLoop, Instance, Library, load, uints
 from fmu_state_layout import left_folded, offsets, u64, with_checksum
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 LOOP_STEPS = 5
 
@@ -361,7 +360,7 @@ def test_random_call_sequences_follow_the_machine_and_the_invariant(libs: dict[s
                 if name == "fmi2SetupExperiment":
                     args = (op[1], op[2], 0.0, 0, 0.0)
                 elif name in ("fmi2SetReal", "fmi2SetBoolean"):
-                    vname, vr, causality, type_ = vars_[op[1] % len(vars_)]
+                    _, vr, causality, _ = vars_[op[1] % len(vars_)]
                     key = f"{name}:{'parameter' if causality == 'parameter' else 'input'}"
                     value = (C.c_double * 1)(op[2]) if name == "fmi2SetReal" else (C.c_int * 1)(op[2])
                     args = (uints([vr]), 1, value)

@@ -17,7 +17,6 @@ import threading
 from pathlib import Path
 
 import pytest
-
 from fmi2_ctypes import ClosedLoop, Instance, Library, closed_loop, load
 
 N_STEPS = 600
@@ -87,7 +86,7 @@ def test_threads_equal_sequential_runs(libs: dict[str, Library], sequential: lis
     def work(i: int) -> None:
         try:
             runs[i] = closed_loop(*pairs[i], N_STEPS, x0=POSES[i], barrier=barrier)
-        except BaseException as err:  # reported by the main thread
+        except BaseException as err:  # noqa: BLE001 (any failure is reported by the main thread)
             failures.append(err)
             barrier.abort()
 

@@ -4,7 +4,6 @@ two FMUs: 20 s circle task at 1 ms, last 5 s, true object pose, f_1 - f_d1 from 
 from __future__ import annotations
 
 import numpy as np
-
 import pytest
 
 from bench import analysis as a

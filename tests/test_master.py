@@ -2,18 +2,18 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from fakes import ARM, REF, TAU, FakeController, FakePlant, closed_loop
 
-from dataclasses import replace
-
 from bench.coupling import REFERENCE, check_shared_parameters, couple
 from bench.master import cosimulate, run
-from bench.recording import Result
-from bench.variables import UnknownVariable, Variable, Variables, read_variables
 from bench.package import FMU_DIR
+from bench.recording import Result
 from bench.scenarios import Scenario, circle
+from bench.variables import UnknownVariable, Variable, Variables, read_variables
 
 
 def fake_run(duration: float = 0.05, step: float = 1e-3) -> tuple[Result, FakePlant, FakeController]:

@@ -9,13 +9,12 @@ from __future__ import annotations
 from collections.abc import Iterator, Mapping
 
 import numpy as np
+import oracle
 import pytest
 
 from bench.fmi2_binding import Slave
-from bench.slave import FMUError
 from bench.package import FMU_DIR
-
-import oracle
+from bench.slave import FMUError
 
 PLANT_FMU = FMU_DIR / "BimanualPlant.fmu"
 X0 = np.array([0.55, 0.2, 0.2])

@@ -97,7 +97,7 @@ def test_saturation_flag_rises_on_an_edge_start_and_the_error_stays_in_the_relax
     ratio = a.funnel_ratio(a.true_error(r), *a.controller_bounds(r)).max(axis=0)
     assert np.all(ratio < 1.0), f"true error against the reported (relaxed) funnel {ratio}"
     relaxation = r.stack("controller.funnel.relaxation[{}]")
-    lower, upper = a.funnel(r)
+    _, upper = a.funnel(r)
     np.testing.assert_allclose(r.stack("controller.bound_upper[{}]"), upper + relaxation, rtol=0, atol=1e-12)
     paper = run(Scenario(name="edge", x0=edge, duration=2.0, controller_params={"profile": 1}))
     assert paper["controller.left.saturated"].any() and not paper["controller.funnel.relaxing"].any()

@@ -137,8 +137,8 @@ def test_container_build_reports_no_errors(fmu_copies):
     lines = [ln for ln in log.splitlines() if ln.strip()]
     assert not [ln for ln in lines if ln.startswith(("ERROR", "CRITICAL"))], log
     assert [ln for ln in lines if ln.startswith("WARNING")] == [
-        "WARNING  | Loop of links through the embedded FMU 'GannController.fmu': it is initialized without the "
-        "values its inputs get from the loop."], log
+        ("WARNING  | Loop of links through the embedded FMU 'GannController.fmu': it is initialized without the "
+         "values its inputs get from the loop.")], log
 
 
 def test_container_passes_the_checks_too(sequential):
