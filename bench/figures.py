@@ -245,6 +245,7 @@ def fig9_joints_weights(results: Mapping[str, Result], path: Path, mode: str = "
     """Joint angles q_ij, the NN weight norms ‖Ŵ_ij‖ and their relative change over the previous `window` s,
     which shows whether (and how far) the weights have settled."""
     r = results[mode]
+    window = _within(r, window)
     w = weight_norms(r)
     change = weight_change(r, window)
     fig, axes = plt.subplots(3, 1, figsize=(11, 11), constrained_layout=True)
