@@ -1,7 +1,11 @@
 //! The deferred weight updates (`rbf::Weights`) against the direct kernel
 //! (flat weights, one read-modify-write pass per step): random steps with
 //! `M = 0` spells, capacity changes and a save/restore in the middle of a
-//! history, for every kernel this CPU runs; and the 20 s closed-loop circle.
+//! history, for every kernel this CPU runs (a kernel named in
+//! `GANN_REQUIRE_KERNELS` that cannot run fails the tests); and the 20 s
+//! closed-loop circle.
+
+mod common;
 
 use gann::rbf::deferred::{HISTORY, MAX_HISTORY};
 use gann::rbf::{Factors, Kernel, Update, Weights};
@@ -24,11 +28,12 @@ impl Rng {
     }
 }
 
-fn rbf(centres: usize, kernel: Kernel) -> Option<Rbf> {
+fn rbf(centres: usize, kernel: Kernel) -> Rbf {
     let mut p = Params::default();
     p.nn.centres = centres;
     let mut r = *Controller::new(p).unwrap().rbf();
-    r.set_kernel(kernel).then_some(r)
+    assert!(r.set_kernel(kernel), "{kernel:?} cannot run here");
+    r
 }
 
 /// Factors at a random `Z` inside (and a little outside) the grid.
@@ -55,7 +60,7 @@ fn max_diff(a: &[f64], b: &[f64]) -> f64 {
 /// `steps / 2` the deferred weights are saved and loaded into a fresh
 /// instance, which must then replay the original bit for bit.
 fn agree(centres: usize, kernel: Kernel, capacity: usize, steps: usize) {
-    let Some(rbf) = rbf(centres, kernel) else { return };
+    let rbf = rbf(centres, kernel);
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ (centres * 131 + capacity) as u64);
     let w0: Vec<f64> = (0..rbf.weight_len()).map(|_| rng.uniform(-0.3, 0.3)).collect();
     let mut direct = w0.clone();
@@ -104,11 +109,9 @@ fn agree(centres: usize, kernel: Kernel, capacity: usize, steps: usize) {
     assert_eq!(pending_seen, capacity.saturating_sub(1), "{kernel:?} n={centres}: the history never filled up");
 }
 
-const KERNELS: [Kernel; 3] = [Kernel::Portable, Kernel::Avx2Fma, Kernel::Avx512];
-
 #[test]
 fn deferred_and_direct_updates_agree_over_random_steps() {
-    for kernel in KERNELS {
+    for kernel in common::kernels() {
         for capacity in [1, 2, 7, HISTORY, MAX_HISTORY] {
             agree(3, kernel, capacity, 3000);
         }
@@ -119,8 +122,8 @@ fn deferred_and_direct_updates_agree_over_random_steps() {
 
 #[test]
 fn output_without_update_includes_the_pending_updates() {
-    for kernel in KERNELS {
-        let Some(rbf) = rbf(3, kernel) else { continue };
+    for kernel in common::kernels() {
+        let rbf = rbf(3, kernel);
         let mut rng = Rng(7);
         let mut w = Weights::zeros(&rbf);
         let mut direct = vec![0.0; rbf.weight_len()];
@@ -205,7 +208,7 @@ fn circle_trajectory_matches_the_direct_kernel() {
     let whole = trajectory_difference(&direct, &deferred, 20_000);
     println!("20 s circle, deferred vs direct ({best:?}): {early:.2e} over the first 5 s, {whole:.2e} over 20 s");
     assert!(early < 1e-9, "the deferred updates change the first 5 s of the closed loop by {early:e}");
-    let other = KERNELS.into_iter().find(|&k| k != best && k.available()).expect("the portable kernel");
+    let other = common::kernels().into_iter().find(|&k| k != best).expect("the portable kernel");
     let spread = trajectory_difference(&direct, &closed_loop(0, other), 20_000);
     println!("20 s circle, direct {other:?} vs direct {best:?}: {spread:.2e}");
     assert!(whole < 10.0 * spread, "deferred vs direct {whole:e}, today's kernels among themselves {spread:e}");

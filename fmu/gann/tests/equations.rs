@@ -3,7 +3,7 @@
 #![allow(clippy::needless_range_loop, clippy::field_reassign_with_default)]
 
 use gann::funnel;
-use gann::rbf::{self, Rbf};
+use gann::rbf::{self, Kernel, Rbf};
 use gann::robust::{self, KAPPA};
 use gann::switching::m;
 use gann::{Arm, Controller, Inputs, Mode, Params, StepError};
@@ -244,9 +244,9 @@ fn network_output_is_w_transpose_s() {
                 expect[j] += w[3 * n + j] * s[n];
             }
         }
-        for portable in [false, true] {
+        for kernel in [Kernel::best(), Kernel::Portable] {
             let mut r = rbf;
-            r.set_portable_kernel(portable);
+            assert!(r.set_kernel(kernel));
             let got = r.output(&f, &c.weights(Arm::Left)[..]);
             assert!((got - expect).norm() < 1e-12 * expect.norm().max(1.0), "{got} vs {expect}");
         }
@@ -400,7 +400,7 @@ fn portable_and_fused_kernels_agree() {
     let p = Params::default();
     let mut a = Controller::new(p).unwrap();
     let mut b = a.clone();
-    b.rbf_mut().set_portable_kernel(true);
+    assert!(b.rbf_mut().set_kernel(Kernel::Portable));
     let inp = near_reference(&p, 0.0);
     for k in 0..20 {
         let t = k as f64 * 1e-3;

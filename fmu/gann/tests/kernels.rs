@@ -1,13 +1,14 @@
 //! The NN-pass kernels (portable, AVX2+FMA, AVX-512F, whichever this CPU
-//! runs) against the explicit regressor, and against each other, for every
+//! runs; a kernel named in `GANN_REQUIRE_KERNELS` that cannot run fails the
+//! tests) against the explicit regressor, and against each other, for every
 //! grid size (blocks of 96, 729 and 3072 weights) and every alignment of the
 //! weight slice (the AVX-512 kernel peels each block up to a cache line).
+
+mod common;
 
 use gann::rbf::Kernel;
 use gann::{Arm, Controller, Inputs, Params};
 use nalgebra::Vector3;
-
-const KERNELS: [Kernel; 3] = [Kernel::Portable, Kernel::Avx2Fma, Kernel::Avx512];
 
 fn weights(len: usize, seed: usize) -> Vec<f64> {
     (0..len).map(|k| (((k + seed) * 7919 % 1000) as f64 / 500.0 - 1.0) * 0.3).collect()
@@ -15,6 +16,7 @@ fn weights(len: usize, seed: usize) -> Vec<f64> {
 
 #[test]
 fn every_kernel_matches_the_explicit_regressor_at_every_alignment() {
+    let kernels = common::kernels();
     for centres in [2, 3, 4] {
         let mut params = Params::default();
         params.nn.centres = centres;
@@ -35,11 +37,9 @@ fn every_kernel_matches_the_explicit_regressor_at_every_alignment() {
                 }
             }
             let mut updated: Vec<(Kernel, Vec<f64>)> = Vec::new();
-            for kernel in KERNELS {
+            for &kernel in &kernels {
                 let mut r = rbf;
-                if !r.set_kernel(kernel) {
-                    continue;
-                }
+                assert!(r.set_kernel(kernel));
                 // The slice starts `offset` doubles into the buffer.
                 let mut buf = vec![0.0; l + 8];
                 buf[offset..offset + l].copy_from_slice(&w0);
@@ -72,11 +72,9 @@ fn every_kernel_matches_the_explicit_regressor_at_every_alignment() {
 fn closed_loop_steps_agree_across_kernels() {
     let p = Params::default();
     let mut runs = Vec::new();
-    for kernel in KERNELS {
+    for kernel in common::kernels() {
         let mut c = Controller::new(p).unwrap();
-        if !c.rbf_mut().set_kernel(kernel) {
-            continue;
-        }
+        assert!(c.rbf_mut().set_kernel(kernel));
         let mut taus = Vec::new();
         for k in 0..300 {
             let t = k as f64 * 1e-3;
@@ -124,4 +122,20 @@ fn weights_start_a_cache_line_so_that_runs_do_not_depend_on_the_allocator() {
         r.load(&w, 1.0, &[]);
     });
     assert!(c.weights(Arm::Left).iter().all(|&x| x == 0.5) && c.weights(Arm::Right) == w);
+}
+
+#[test]
+fn a_required_kernel_that_cannot_run_fails_instead_of_being_skipped() {
+    let portable_only = |k: Kernel| k == Kernel::Portable;
+    for spec in ["avx2", "avx512", "portable,avx512", " avx2 , portable "] {
+        let err = common::resolve(Some(spec), portable_only).unwrap_err();
+        assert!(err.contains("cannot run"), "{spec}: {err}");
+    }
+    assert!(common::resolve(Some("avx1024"), |_| true).unwrap_err().contains("unknown kernel"));
+    assert_eq!(common::resolve(Some("portable"), portable_only).unwrap(), vec![Kernel::Portable]);
+    assert_eq!(common::resolve(Some("all-detected"), portable_only).unwrap(), vec![Kernel::Portable]);
+    assert_eq!(common::resolve(None, |_| true).unwrap(), Kernel::ALL.to_vec());
+    assert_eq!(common::resolve(Some("avx2,avx512"), |_| true).unwrap(), Kernel::ALL.to_vec());
+    // This CPU: whatever it reports as runnable is what the tests run.
+    assert!(common::resolve(None, Kernel::available).unwrap().contains(&Kernel::best()));
 }

@@ -19,7 +19,9 @@
 //! The result equals the direct update up to rounding. Capacity 0 runs the
 //! direct kernel (one read-modify-write pass per step).
 
-use super::{kron_into, pow, Adaptive, Factors, Kernel, Rbf, WeightBuf, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES};
+use super::kernel::{History, Kernel, PANEL};
+use super::kron::kron_into;
+use super::{pow, Adaptive, Factors, Rbf, WeightBuf, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES};
 use nalgebra::Vector3;
 
 /// Most pending updates a [`Weights`] can hold.
@@ -31,8 +33,6 @@ pub const HISTORY: usize = 16;
 /// `M = 0` append nothing), so that `D` never underflows.
 const MIN_SCALE: f64 = 1e-100;
 const DIMS: usize = DIMS_A + DIMS_B;
-/// Columns of a panel of the fold's right-hand matrix (two AVX-512 vectors).
-const PANEL: usize = 16;
 
 /// One pending rank-one update `S cᵀ`: the factors of `S` (24) and `c`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,7 +51,7 @@ pub struct Weights {
     capacity: usize,
     /// Factors of the pending `S_k`, `[dimension (A then B)][centre][k]`
     /// (the inner products run over `k` in vector lanes).
-    factors: Box<[[[f64; MAX_HISTORY]; MAX_CENTRES]; DIMS]>,
+    factors: Box<History>,
     /// `[j][k]`: `c_kj`.
     coef: [[f64; MAX_HISTORY]; 3],
     /// The fold's operands: right-hand panels, left-hand matrix, one row of
@@ -166,12 +166,7 @@ impl Weights {
             return Vector3::zeros();
         }
         let (hist, n, len) = (&*self.factors, rbf.centres(), self.len);
-        let k = match rbf.kernel() {
-            Kernel::Portable => pending_products(hist, f, n, len),
-            // SAFETY: the kernels are only selected where their features were detected.
-            Kernel::Avx2Fma => unsafe { vector::pending_products_avx2(hist, f, n, len) },
-            Kernel::Avx512 => unsafe { vector::pending_products_avx512(hist, f, n, len) },
-        };
+        let k = rbf.kernel().pending_products(hist, f, n, len);
         let mut out = Vector3::zeros();
         for (e, ke) in k[..self.len].iter().enumerate() {
             for j in 0..3 {
@@ -228,49 +223,6 @@ impl Adaptive for Weights {
     }
 }
 
-/// `Π_{d∈A} f_{k,d}·f_d + Π_{d∈B} f_{k,d}·f_d` for the first `len` updates
-/// (whole chunks of 8).
-#[inline(always)]
-fn pending_products(hist: &[[[f64; MAX_HISTORY]; MAX_CENTRES]; DIMS], f: &Factors, n: usize, len: usize) -> [f64; MAX_HISTORY] {
-    let mut out = [0.0; MAX_HISTORY];
-    for chunk in 0..len.div_ceil(8) {
-        let r = 8 * chunk..8 * chunk + 8;
-        let mut prod = [[1.0; 8]; 2];
-        for (d, hd) in hist.iter().enumerate() {
-            let (g, fd) = if d < DIMS_A { (0, &f.a[d]) } else { (1, &f.b[d - DIMS_A]) };
-            let mut dot = [0.0; 8];
-            for c in 0..n {
-                for (x, h) in dot.iter_mut().zip(&hd[c][r.clone()]) {
-                    *x += h * fd[c];
-                }
-            }
-            for (p, x) in prod[g].iter_mut().zip(&dot) {
-                *p *= x;
-            }
-        }
-        for (o, (a, b)) in out[r].iter_mut().zip(prod[0].iter().zip(&prod[1])) {
-            *o = a + b;
-        }
-    }
-    out
-}
-
-/// [`pending_products`] compiled for the vector kernels' features.
-mod vector {
-    use super::{pending_products, Factors, DIMS, MAX_CENTRES, MAX_HISTORY};
-    type History = [[[f64; MAX_HISTORY]; MAX_CENTRES]; DIMS];
-
-    #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2,fma"))]
-    pub unsafe fn pending_products_avx2(hist: &History, f: &Factors, n: usize, len: usize) -> [f64; MAX_HISTORY] {
-        pending_products(hist, f, n, len)
-    }
-
-    #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx512f"))]
-    pub unsafe fn pending_products_avx512(hist: &History, f: &Factors, n: usize, len: usize) -> [f64; MAX_HISTORY] {
-        pending_products(hist, f, n, len)
-    }
-}
-
 /// Fold `k` pending updates into one group's weights `w` (`|O|` blocks of
 /// `l = 3|I|` weights, group dimensions `dims`): `w ← scale·w + A·B` with
 /// `A[o][e] = O_e[o]` and `B[e][3i + j] = I_e[i] c_ej`. `B` is laid out in
@@ -321,13 +273,7 @@ fn fold_group(
             *dst = chunk.try_into().unwrap();
         }
     }
-    let (a, b) = (&a[..rows * k], &b[..panels * k * PANEL]);
-    match kernel {
-        Kernel::Portable => fold_rows::<false>(w, l, scale, a, k, b),
-        // SAFETY: the kernel is only selected where its features were detected.
-        Kernel::Avx2Fma => unsafe { fold_rows_avx2(w, l, scale, a, k, b) },
-        Kernel::Avx512 => unsafe { avx512::fold_rows(w, l, scale, a, k, b) },
-    }
+    kernel.fold_rows(w, l, scale, &a[..rows * k], k, &b[..panels * k * PANEL]);
 }
 
 /// `row[N·i + 3c + j] = prefix[i]·last[c]·coef[j]` (`N = 3n`).
@@ -337,123 +283,6 @@ fn expand<const N: usize>(prefix: &[f64], last: &[f64; MAX_CENTRES], coef: [f64;
     for (chunk, &v) in row.chunks_exact_mut(N).zip(prefix) {
         for (o, p) in chunk.iter_mut().zip(&pattern) {
             *o = v * p;
-        }
-    }
-}
-
-/// The fold's matrix product, one block (row) at a time per panel (`FUSED`:
-/// fused multiply-add).
-#[inline(always)]
-fn fold_rows<const FUSED: bool>(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
-    let rows = w.len() / l;
-    for p in 0..l.div_ceil(PANEL) {
-        let c0 = p * PANEL;
-        let t = PANEL.min(l - c0);
-        let bp = &b[p * k * PANEL..(p + 1) * k * PANEL];
-        for o in 0..rows {
-            let seg = &mut w[o * l + c0..o * l + c0 + t];
-            let mut acc = [0.0; PANEL];
-            for (x, y) in acc.iter_mut().zip(seg.iter()) {
-                *x = scale * y;
-            }
-            for (&ao, be) in a[o * k..o * k + k].iter().zip(bp.chunks_exact(PANEL)) {
-                for (x, y) in acc.iter_mut().zip(be) {
-                    *x = if FUSED { ao.mul_add(*y, *x) } else { ao * y + *x };
-                }
-            }
-            match <&mut [f64; PANEL]>::try_from(&mut *seg) {
-                Ok(full) => *full = acc,
-                Err(_) => seg.copy_from_slice(&acc[..t]),
-            }
-        }
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn fold_rows_avx2(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
-    fold_rows::<true>(w, l, scale, a, k, b)
-}
-
-#[cfg(not(target_arch = "x86_64"))]
-unsafe fn fold_rows_avx2(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
-    fold_rows::<false>(w, l, scale, a, k, b)
-}
-
-#[cfg(not(target_arch = "x86_64"))]
-mod avx512 {
-    pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
-        super::fold_rows::<false>(w, l, scale, a, k, b)
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-mod avx512 {
-    use super::PANEL;
-    use std::arch::x86_64::*;
-
-    /// Blocks per register tile: `2·ROWS` accumulators hide the FMA latency.
-    const ROWS: usize = 6;
-
-    /// [`super::fold_rows`] with AVX-512F, tiles of [`ROWS`] blocks × one panel.
-    ///
-    /// # Safety
-    /// AVX-512F available.
-    #[target_feature(enable = "avx512f")]
-    pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
-        let rows = w.len() / l;
-        assert!(a.len() >= rows * k && b.len() >= l.div_ceil(PANEL) * k * PANEL);
-        let (wp, ap, sv) = (w.as_mut_ptr(), a.as_ptr(), _mm512_set1_pd(scale));
-        for p in 0..l.div_ceil(PANEL) {
-            let c0 = p * PANEL;
-            let t = PANEL.min(l - c0);
-            let masks = [((1u32 << t.min(8)) - 1) as __mmask8, ((1u32 << t.saturating_sub(8)) - 1) as __mmask8];
-            let bp = b.as_ptr().add(p * k * PANEL);
-            let mut o = 0;
-            while o < rows {
-                let tile = wp.add(o * l + c0);
-                let at = ap.add(o * k);
-                match rows - o {
-                    1 => self::tile::<1>(tile, l, masks, sv, at, k, bp),
-                    2 => self::tile::<2>(tile, l, masks, sv, at, k, bp),
-                    3 => self::tile::<3>(tile, l, masks, sv, at, k, bp),
-                    4 => self::tile::<4>(tile, l, masks, sv, at, k, bp),
-                    5 => self::tile::<5>(tile, l, masks, sv, at, k, bp),
-                    _ => self::tile::<ROWS>(tile, l, masks, sv, at, k, bp),
-                }
-                o += ROWS;
-            }
-        }
-    }
-
-    /// `R` blocks (stride `l`) × the panel's `t` columns at `w` (`masks`):
-    /// `w ← scale·w + Σ_e a[r·k + e] b[e]`.
-    #[inline]
-    #[target_feature(enable = "avx512f")]
-    unsafe fn tile<const R: usize>(w: *mut f64, l: usize, masks: [__mmask8; 2], scale: __m512d, a: *const f64, k: usize, b: *const f64) {
-        let mut acc = [[_mm512_setzero_pd(); 2]; R];
-        for (r, acc) in acc.iter_mut().enumerate() {
-            let p = w.add(r * l);
-            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(2 * PANEL) as *const i8);
-            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(2 * PANEL + 8) as *const i8);
-            for (v, acc) in acc.iter_mut().enumerate() {
-                *acc = _mm512_mul_pd(scale, _mm512_maskz_loadu_pd(masks[v], p.wrapping_add(8 * v)));
-            }
-        }
-        for e in 0..k {
-            let b0 = _mm512_loadu_pd(b.add(e * PANEL));
-            let b1 = _mm512_loadu_pd(b.add(e * PANEL + 8));
-            for (r, acc) in acc.iter_mut().enumerate() {
-                let x = _mm512_set1_pd(*a.add(r * k + e));
-                acc[0] = _mm512_fmadd_pd(x, b0, acc[0]);
-                acc[1] = _mm512_fmadd_pd(x, b1, acc[1]);
-            }
-        }
-        for (r, acc) in acc.iter().enumerate() {
-            let p = w.add(r * l);
-            for (v, acc) in acc.iter().enumerate() {
-                _mm512_mask_storeu_pd(p.wrapping_add(8 * v), masks[v], *acc);
-            }
         }
     }
 }
