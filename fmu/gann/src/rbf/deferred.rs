@@ -19,7 +19,7 @@
 //! The result equals the direct update up to rounding. Capacity 0 runs the
 //! direct kernel (one read-modify-write pass per step).
 
-use super::kernel::{History, Kernel, PANEL};
+use super::kernel::{fold_stride, History, Kernel};
 use super::kron::kron_into;
 use super::{pow, Adaptive, Factors, Rbf, WeightBuf, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES};
 use nalgebra::Vector3;
@@ -54,9 +54,9 @@ pub struct Weights {
     factors: Box<History>,
     /// `[j][k]`: `c_kj`.
     coef: [[f64; MAX_HISTORY]; 3],
-    /// The fold's operands: right-hand panels, left-hand matrix, one row of
-    /// the right-hand matrix.
-    scratch: Vec<f64>,
+    /// The fold's operands: the right-hand matrix (cache-line aligned, at
+    /// the start), the left-hand matrix.
+    scratch: WeightBuf,
 }
 
 impl std::fmt::Debug for Weights {
@@ -75,7 +75,7 @@ impl Weights {
     pub fn zeros(rbf: &Rbf) -> Weights {
         let n = rbf.centres();
         let l = 3 * pow(n, INNER_DIMS);
-        let scratch = l.div_ceil(PANEL) * PANEL * (MAX_HISTORY + 1) + pow(n, DIMS_B - INNER_DIMS) * MAX_HISTORY;
+        let scratch = fold_stride(l) * MAX_HISTORY + pow(n, DIMS_B - INNER_DIMS) * MAX_HISTORY;
         Weights {
             stored: WeightBuf::zeros(rbf.weight_len()),
             scale: 1.0,
@@ -83,7 +83,7 @@ impl Weights {
             capacity: HISTORY,
             factors: Box::new([[[0.0; MAX_HISTORY]; MAX_CENTRES]; DIMS]),
             coef: [[0.0; MAX_HISTORY]; 3],
-            scratch: vec![0.0; scratch],
+            scratch: WeightBuf::zeros(scratch),
         }
     }
 
@@ -225,9 +225,8 @@ impl Adaptive for Weights {
 
 /// Fold `k` pending updates into one group's weights `w` (`|O|` blocks of
 /// `l = 3|I|` weights, group dimensions `dims`): `w ← scale·w + A·B` with
-/// `A[o][e] = O_e[o]` and `B[e][3i + j] = I_e[i] c_ej`. `B` is laid out in
-/// panels of [`PANEL`] columns, `[panel][e][column]` (zero past `l`), so that
-/// a panel stays in L1 while it is applied to every block.
+/// `A[o][e] = O_e[o]` (`|O| × k`, row-major) and `B[e][3i + j] = I_e[i] c_ej`
+/// (`k` rows of stride [`fold_stride`]`(l)`), by [`Kernel::fold_rows`].
 #[allow(clippy::too_many_arguments)]
 fn fold_group(
     kernel: Kernel,
@@ -242,11 +241,8 @@ fn fold_group(
     let outer_dims = dims.len() - INNER_DIMS;
     let rows = pow(n, outer_dims);
     let l = 3 * pow(n, INNER_DIMS);
-    let panels = l.div_ceil(PANEL);
-    let (b, rest) = scratch.split_at_mut(panels * PANEL * MAX_HISTORY);
-    let (a, row) = rest.split_at_mut(pow(n, DIMS_B - INNER_DIMS) * MAX_HISTORY);
-    let row = &mut row[..panels * PANEL];
-    row[l..].fill(0.0);
+    let lb = fold_stride(l);
+    let (b, a) = scratch.split_at_mut(lb * MAX_HISTORY);
     let mut fs = [[0.0; MAX_CENTRES]; DIMS_B];
     let mut outer = [0.0; 256];
     let mut prefix = [0.0; 256];
@@ -263,17 +259,14 @@ fn fold_group(
         let last = dims.len() - 1;
         kron_into(&fs[outer_dims..last], n, &mut prefix);
         let c = [coef[0][e], coef[1][e], coef[2][e]];
+        let row = &mut b[e * lb..e * lb + l];
         match n {
             2 => expand::<6>(&prefix[..pow(n, INNER_DIMS - 1)], &fs[last], c, row),
             3 => expand::<9>(&prefix[..pow(n, INNER_DIMS - 1)], &fs[last], c, row),
             _ => expand::<12>(&prefix[..pow(n, INNER_DIMS - 1)], &fs[last], c, row),
         }
-        for (p, chunk) in row.chunks_exact(PANEL).enumerate() {
-            let dst: &mut [f64; PANEL] = (&mut b[(p * k + e) * PANEL..(p * k + e + 1) * PANEL]).try_into().unwrap();
-            *dst = chunk.try_into().unwrap();
-        }
     }
-    kernel.fold_rows(w, l, scale, &a[..rows * k], k, &b[..panels * k * PANEL]);
+    kernel.fold_rows(w, l, scale, &a[..rows * k], k, &b[..k * lb]);
 }
 
 /// `row[N·i + 3c + j] = prefix[i]·last[c]·coef[j]` (`N = 3n`).

@@ -24,6 +24,6 @@ pub unsafe fn pending_products(hist: &History, f: &Factors, n: usize, len: usize
 }
 
 #[target_feature(enable = "avx2,fma")]
-pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
-    portable::fold_rows::<Fused>(w, l, scale, a, k, b)
+pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64], lb: usize) {
+    portable::fold_rows::<Fused>(w, l, scale, a, k, b, lb)
 }

@@ -12,8 +12,9 @@
 //! The CPU has AVX-512F (`Kernel::Avx512.available()`), plus what each
 //! function states about its pointers.
 
-use super::super::{deferred::MAX_HISTORY, Factors};
-use super::{portable, History, PANEL};
+use super::super::{deferred::MAX_HISTORY, Factors, MAX_INNER};
+use std::mem::MaybeUninit;
+use super::{portable, History};
 use std::arch::x86_64::*;
 
 /// Lane `m` of a vector whose first weight `e` has `e mod 3 = r` holds
@@ -46,8 +47,9 @@ pub unsafe fn expand3(prefix: &[f64], last: &[f64], out: *mut f64) {
     }
 }
 
-/// Software prefetch distance (bytes ahead of the loads of `w`): the
-/// L2 streamer alone leaves ≈ 10 % of the L2 bandwidth unused here.
+/// Software prefetch distance (bytes ahead of the loads of `w`) of the
+/// read-modify-write pass: the L2 streamer alone leaves ≈ 10 % of the L2
+/// bandwidth unused there (the read-only pass is faster without it).
 const PREFETCH: usize = 2048;
 
 /// One vector of 8 weights at `p` against the inner values at `s`:
@@ -123,40 +125,34 @@ unsafe fn block<const UPDATE: bool, const R: usize>(
     out
 }
 
-/// The blocks `o` of `|inner3|` weights at `w`. Per block: a masked
-/// head up to the next 64-byte boundary of `w` (lane pattern 0), then
-/// `block`. The block sums are accumulated (× `s_o`) per lane
-/// pattern and folded once at the end.
-///
-/// # Safety
-/// AVX-512F available; `w` valid (writable if `UPDATE`) for
-/// `|outer|·|inner3|` values and 8-byte aligned.
+/// Block `wb` of `|inner3|` weights against the inner values at `ip`
+/// (`inner3`, or a copy at the same offset within a cache line): a masked
+/// head up to the next 64-byte boundary of `wb` (lane pattern 0), then
+/// `block`; adds `s_o ×` its sums per lane pattern to `total`.
+#[inline]
 #[target_feature(enable = "avx512f")]
-pub unsafe fn group<const UPDATE: bool>(w: *mut f64, outer: &[f64], inner3: &[f64], decay: f64, g: [f64; 3]) -> [f64; 3] {
-    let len = inner3.len();
-    let ip = inner3.as_ptr();
-    let d = _mm512_set1_pd(decay);
-    let base = patterns(g);
-    // total[r]: Σ_o s_o (block sums of lane pattern r).
-    let mut total = [_mm512_setzero_pd(); 3];
-    for (o, &so) in outer.iter().enumerate() {
-        let wb = w.add(o * len);
-        let sv = _mm512_set1_pd(so);
-        // g_j·s_o, as the scalar product of the other kernels.
-        let gs = [_mm512_mul_pd(base[0], sv), _mm512_mul_pd(base[1], sv), _mm512_mul_pd(base[2], sv)];
-        let head = (((wb as usize).wrapping_neg() % 64) / 8).min(len);
-        let mut head_sum = _mm512_setzero_pd();
-        masked::<UPDATE>(wb, ip, ((1u32 << head) - 1) as __mmask8, gs[0], d, &mut head_sum);
-        let mut b = match head % 3 {
-            0 => block::<UPDATE, 0>(wb, ip, len, head, &gs, d),
-            1 => block::<UPDATE, 1>(wb, ip, len, head, &gs, d),
-            _ => block::<UPDATE, 2>(wb, ip, len, head, &gs, d),
-        };
-        b[0] = _mm512_add_pd(b[0], head_sum);
-        for r in 0..3 {
-            total[r] = _mm512_fmadd_pd(sv, b[r], total[r]);
-        }
+unsafe fn one_block<const UPDATE: bool>(wb: *mut f64, ip: *const f64, len: usize, so: f64, base: &[__m512d; 3], d: __m512d, total: &mut [__m512d; 3]) {
+    let sv = _mm512_set1_pd(so);
+    // g_j·s_o, as the scalar product of the other kernels.
+    let gs = [_mm512_mul_pd(base[0], sv), _mm512_mul_pd(base[1], sv), _mm512_mul_pd(base[2], sv)];
+    let head = (((wb as usize).wrapping_neg() % 64) / 8).min(len);
+    let mut head_sum = _mm512_setzero_pd();
+    masked::<UPDATE>(wb, ip, ((1u32 << head) - 1) as __mmask8, gs[0], d, &mut head_sum);
+    let mut b = match head % 3 {
+        0 => block::<UPDATE, 0>(wb, ip, len, head, &gs, d),
+        1 => block::<UPDATE, 1>(wb, ip, len, head, &gs, d),
+        _ => block::<UPDATE, 2>(wb, ip, len, head, &gs, d),
+    };
+    b[0] = _mm512_add_pd(b[0], head_sum);
+    for r in 0..3 {
+        total[r] = _mm512_fmadd_pd(sv, b[r], total[r]);
     }
+}
+
+/// `total[r]` (lane `m` holds output `(r + m) mod 3`) summed per output.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn outputs(total: &[__m512d; 3]) -> [f64; 3] {
     let mut out = [0.0; 3];
     for (r, t) in total.iter().enumerate() {
         let mut a = [0.0; 8];
@@ -166,6 +162,101 @@ pub unsafe fn group<const UPDATE: bool>(w: *mut f64, outer: &[f64], inner3: &[f6
         }
     }
     out
+}
+
+/// The blocks `o` of `|inner3|` weights at `w`, in order, one
+/// `one_block` each; the block sums are accumulated (× `s_o`) per lane
+/// pattern and folded once at the end.
+///
+/// # Safety
+/// AVX-512F available; `w` valid (writable if `UPDATE`) for
+/// `|outer|·|inner3|` values and 8-byte aligned.
+#[target_feature(enable = "avx512f")]
+pub unsafe fn group<const UPDATE: bool>(w: *mut f64, outer: &[f64], inner3: &[f64], decay: f64, g: [f64; 3]) -> [f64; 3] {
+    let len = inner3.len();
+    let (d, base) = (_mm512_set1_pd(decay), patterns(g));
+    // total[r]: Σ_o s_o (block sums of lane pattern r).
+    let mut total = [_mm512_setzero_pd(); 3];
+    for (o, &so) in outer.iter().enumerate() {
+        one_block::<UPDATE>(w.add(o * len), inner3.as_ptr(), len, so, &base, d, &mut total);
+    }
+    outputs(&total)
+}
+
+/// Room for the inner vector at any offset within a cache line.
+#[repr(C, align(64))]
+struct Shifted([f64; 3 * MAX_INNER + 8]);
+
+/// The read-only pass over one group, `Σ_o s_o Σ_i w[o][3i + j] I[i]`.
+/// The blocks are taken by their offset within a cache line (8 classes),
+/// each class against a copy of the inner vector at that same offset, so
+/// that no load straddles two cache lines; no software prefetch. Within a
+/// class every block has the same head (weights before its first 64-byte
+/// boundary), so accumulator `k` (vector `q` of a block goes to `q mod 6`)
+/// has the same lane pattern `(head + 2k) mod 3` in every block, and the
+/// patterns are resolved once per class. The sum order differs from
+/// `group`'s.
+///
+/// # Safety
+/// AVX-512F available; `w` valid for `|outer|·|inner3|` values and 8-byte
+/// aligned; `|inner3| ≤ 3·MAX_INNER`.
+#[target_feature(enable = "avx512f")]
+pub unsafe fn read_group(w: *const f64, outer: &[f64], inner3: &[f64]) -> [f64; 3] {
+    let len = inner3.len();
+    assert!(len <= 3 * MAX_INNER);
+    let mut copy = MaybeUninit::<Shifted>::uninit();
+    let zero = _mm512_setzero_pd();
+    let mut total = [zero; 3];
+    for shift in 0..8 {
+        let head = ((8 - shift) % 8).min(len);
+        let head_mask = ((1u32 << head) - 1) as __mmask8;
+        // `inner3` at the offset `shift` (doubles) of a cache line, copied once
+        // per class that has blocks; the copy's lanes outside it are never read.
+        let ip = (copy.as_mut_ptr() as *mut f64).add(shift);
+        let mut copied = false;
+        // Σ_o s_o (accumulator k of block o); [6]: the heads (lane pattern 0).
+        let mut class = [zero; 7];
+        for (o, &so) in outer.iter().enumerate() {
+            let wb = w.add(o * len);
+            if (wb as usize % 64) / 8 != shift {
+                continue;
+            }
+            if !copied {
+                std::ptr::copy_nonoverlapping(inner3.as_ptr(), ip, len);
+                copied = true;
+            }
+            let mut acc = [zero; 7];
+            acc[6] = _mm512_mul_pd(_mm512_maskz_loadu_pd(head_mask, wb), _mm512_maskz_loadu_pd(head_mask, ip));
+            let mut e = head;
+            while e + 48 <= len {
+                for (k, a) in acc[..6].iter_mut().enumerate() {
+                    *a = _mm512_fmadd_pd(_mm512_load_pd(wb.add(e + 8 * k)), _mm512_load_pd(ip.add(e + 8 * k)), *a);
+                }
+                e += 48;
+            }
+            // At most 5 more vectors, the last one masked.
+            for a in &mut acc[..6] {
+                if e >= len {
+                    break;
+                }
+                let mask = ((1u32 << (len - e).min(8)) - 1) as __mmask8;
+                *a = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(mask, wb.add(e)), _mm512_maskz_loadu_pd(mask, ip.add(e)), *a);
+                e += 8;
+            }
+            let sv = _mm512_set1_pd(so);
+            for (c, a) in class.iter_mut().zip(&acc) {
+                *c = _mm512_fmadd_pd(sv, *a, *c);
+            }
+        }
+        if copied {
+            for k in 0..6 {
+                let r = (head + 2 * k) % 3;
+                total[r] = _mm512_add_pd(total[r], class[k]);
+            }
+            total[0] = _mm512_add_pd(total[0], class[6]);
+        }
+    }
+    outputs(&total)
 }
 
 /// [`portable::pending_products`] compiled for AVX-512F.
@@ -178,54 +269,62 @@ pub unsafe fn pending_products(hist: &History, f: &Factors, n: usize, len: usize
 /// Blocks per register tile: `2·ROWS` accumulators hide the FMA latency.
 const ROWS: usize = 6;
 
-/// [`super::Kernel::fold_rows`] with AVX-512F, tiles of [`ROWS`] blocks × one panel.
+/// [`super::Kernel::fold_rows`] with AVX-512F: for each pair of vectors of
+/// `b` (16 columns, 64-byte aligned), tiles of [`ROWS`] consecutive blocks;
+/// a tile's accumulators stay in registers over all `k` updates, the
+/// 2·k vectors of `b` stay in L1 for all tiles, and the next tile's weights
+/// are prefetched.
 ///
 /// # Safety
-/// AVX-512F available.
+/// AVX-512F available; `a`, `b` as in `Kernel::fold_rows` (`b` 64-byte
+/// aligned, rows of `lb` values, a multiple of 8).
 #[target_feature(enable = "avx512f")]
-pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
+pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64], lb: usize) {
     let rows = w.len() / l;
-    assert!(a.len() >= rows * k && b.len() >= l.div_ceil(PANEL) * k * PANEL);
     let (wp, ap, sv) = (w.as_mut_ptr(), a.as_ptr(), _mm512_set1_pd(scale));
-    for p in 0..l.div_ceil(PANEL) {
-        let c0 = p * PANEL;
-        let t = PANEL.min(l - c0);
+    for c0 in (0..l).step_by(16) {
+        let t = 16.min(l - c0);
         let masks = [((1u32 << t.min(8)) - 1) as __mmask8, ((1u32 << t.saturating_sub(8)) - 1) as __mmask8];
-        let bp = b.as_ptr().add(p * k * PANEL);
+        let bp = b.as_ptr().add(c0);
         let mut o = 0;
         while o < rows {
             let tile = wp.add(o * l + c0);
             let at = ap.add(o * k);
+            // The next tile's weights (its two or three cache lines per block).
+            for r in 0..ROWS {
+                let next = tile.wrapping_add((ROWS + r) * l);
+                _mm_prefetch::<_MM_HINT_T0>(next as *const i8);
+                _mm_prefetch::<_MM_HINT_T0>(next.wrapping_add(15) as *const i8);
+            }
             match rows - o {
-                1 => self::tile::<1>(tile, l, masks, sv, at, k, bp),
-                2 => self::tile::<2>(tile, l, masks, sv, at, k, bp),
-                3 => self::tile::<3>(tile, l, masks, sv, at, k, bp),
-                4 => self::tile::<4>(tile, l, masks, sv, at, k, bp),
-                5 => self::tile::<5>(tile, l, masks, sv, at, k, bp),
-                _ => self::tile::<ROWS>(tile, l, masks, sv, at, k, bp),
+                1 => self::tile::<1>(tile, l, masks, sv, at, k, bp, lb),
+                2 => self::tile::<2>(tile, l, masks, sv, at, k, bp, lb),
+                3 => self::tile::<3>(tile, l, masks, sv, at, k, bp, lb),
+                4 => self::tile::<4>(tile, l, masks, sv, at, k, bp, lb),
+                5 => self::tile::<5>(tile, l, masks, sv, at, k, bp, lb),
+                _ => self::tile::<ROWS>(tile, l, masks, sv, at, k, bp, lb),
             }
             o += ROWS;
         }
     }
 }
 
-/// `R` blocks (stride `l`) × the panel's `t` columns at `w` (`masks`):
-/// `w ← scale·w + Σ_e a[r·k + e] b[e]`.
+/// `R` blocks (stride `l`) × the `masks` columns at `w`:
+/// `w ← scale·w + Σ_e a[r·k + e] b[e·lb ..]`.
 #[inline]
 #[target_feature(enable = "avx512f")]
-unsafe fn tile<const R: usize>(w: *mut f64, l: usize, masks: [__mmask8; 2], scale: __m512d, a: *const f64, k: usize, b: *const f64) {
+#[allow(clippy::too_many_arguments)]
+unsafe fn tile<const R: usize>(w: *mut f64, l: usize, masks: [__mmask8; 2], scale: __m512d, a: *const f64, k: usize, b: *const f64, lb: usize) {
     let mut acc = [[_mm512_setzero_pd(); 2]; R];
     for (r, acc) in acc.iter_mut().enumerate() {
         let p = w.add(r * l);
-        _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(2 * PANEL) as *const i8);
-        _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(2 * PANEL + 8) as *const i8);
         for (v, acc) in acc.iter_mut().enumerate() {
             *acc = _mm512_mul_pd(scale, _mm512_maskz_loadu_pd(masks[v], p.wrapping_add(8 * v)));
         }
     }
     for e in 0..k {
-        let b0 = _mm512_loadu_pd(b.add(e * PANEL));
-        let b1 = _mm512_loadu_pd(b.add(e * PANEL + 8));
+        let b0 = _mm512_load_pd(b.add(e * lb));
+        let b1 = _mm512_load_pd(b.add(e * lb + 8));
         for (r, acc) in acc.iter_mut().enumerate() {
             let x = _mm512_set1_pd(*a.add(r * k + e));
             acc[0] = _mm512_fmadd_pd(x, b0, acc[0]);

@@ -23,8 +23,11 @@ mod avx2;
 mod avx512;
 mod portable;
 
-/// Columns of a panel of the fold's right-hand matrix (two AVX-512 vectors).
-pub(super) const PANEL: usize = 16;
+/// Row stride of the fold's right-hand matrix for blocks of `l` weights:
+/// `l` rounded up to whole cache lines (plus one vector of room).
+pub(super) fn fold_stride(l: usize) -> usize {
+    l.div_ceil(8) * 8 + 8
+}
 
 /// The pending updates' factors, `[dimension (A then B)][centre][update]`.
 pub(super) type History = [[[f64; super::deferred::MAX_HISTORY]; MAX_CENTRES]; super::DIMS_A + super::DIMS_B];
@@ -116,8 +119,8 @@ impl Kernel {
             Kernel::Avx2Fma => unsafe { avx2::read_group(w, outer, inner3, acc) },
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx512 => {
-                // SAFETY: see above; without UPDATE nothing is written through the pointer.
-                let b = unsafe { avx512::group::<false>(w.as_ptr() as *mut f64, outer, inner3, 1.0, [0.0; 3]) };
+                // SAFETY: see above; `w` holds `|outer|·|inner3|` values.
+                let b = unsafe { avx512::read_group(w.as_ptr(), outer, inner3) };
                 for j in 0..3 {
                     acc[j] += b[j];
                 }
@@ -163,16 +166,18 @@ impl Kernel {
     }
 
     /// The fold's matrix product over blocks of `l` weights:
-    /// `w[o][c] ← scale·w[o][c] + Σ_e a[o·k + e] b[p][e][c mod PANEL]`,
-    /// `p = c / PANEL` (`b` in panels of [`PANEL`] columns, `[panel][e][column]`).
+    /// `w[o][c] ← scale·w[o][c] + Σ_e a[o·k + e] b[e·lb + c]` (per weight:
+    /// `scale·w` first, then one multiply-add per `e` in order), `lb =`
+    /// [`fold_stride`]`(l)`; `b` cache-line aligned.
     pub(super) fn fold_rows(self, w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
-        assert!(a.len() >= w.len() / l * k && b.len() >= l.div_ceil(PANEL) * k * PANEL);
+        let lb = fold_stride(l);
+        assert!(a.len() >= w.len() / l * k && b.len() >= k * lb && (b.as_ptr() as usize).is_multiple_of(64));
         match self {
-            Kernel::Portable => portable::fold_rows::<portable::Plain>(w, l, scale, a, k, b),
+            Kernel::Portable => portable::fold_rows::<portable::Plain>(w, l, scale, a, k, b, lb),
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2Fma => unsafe { avx2::fold_rows(w, l, scale, a, k, b) },
+            Kernel::Avx2Fma => unsafe { avx2::fold_rows(w, l, scale, a, k, b, lb) },
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => unsafe { avx512::fold_rows(w, l, scale, a, k, b) },
+            Kernel::Avx512 => unsafe { avx512::fold_rows(w, l, scale, a, k, b, lb) },
             #[cfg(not(target_arch = "x86_64"))]
             _ => unreachable!("only the portable kernel runs off x86-64"),
         }

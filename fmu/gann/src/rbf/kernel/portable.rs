@@ -6,7 +6,7 @@
 //! output `l mod 3`.
 
 use super::super::{deferred::MAX_HISTORY, Factors, DIMS_A};
-use super::{History, PANEL};
+use super::History;
 
 /// `a·b + c`, fused or not.
 pub trait Arith {
@@ -124,29 +124,27 @@ pub fn pending_products(hist: &History, f: &Factors, n: usize, len: usize) -> [f
     out
 }
 
-/// [`super::Kernel::fold_rows`], one block (row) at a time per panel.
+/// Columns of `w` the portable fold keeps in registers at a time.
+const PANEL: usize = 16;
+
+/// [`super::Kernel::fold_rows`], one block (row) at a time, [`PANEL`]
+/// columns at a time.
 #[inline(always)]
-pub fn fold_rows<A: Arith>(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
-    let rows = w.len() / l;
-    for p in 0..l.div_ceil(PANEL) {
-        let c0 = p * PANEL;
-        let t = PANEL.min(l - c0);
-        let bp = &b[p * k * PANEL..(p + 1) * k * PANEL];
-        for o in 0..rows {
-            let seg = &mut w[o * l + c0..o * l + c0 + t];
+pub fn fold_rows<A: Arith>(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64], lb: usize) {
+    for (o, row) in w.chunks_exact_mut(l).enumerate() {
+        let ao = &a[o * k..o * k + k];
+        for (p, seg) in row.chunks_mut(PANEL).enumerate() {
+            let c0 = p * PANEL;
             let mut acc = [0.0; PANEL];
             for (x, y) in acc.iter_mut().zip(seg.iter()) {
                 *x = scale * y;
             }
-            for (&ao, be) in a[o * k..o * k + k].iter().zip(bp.chunks_exact(PANEL)) {
-                for (x, y) in acc.iter_mut().zip(be) {
-                    *x = A::mul_add(ao, *y, *x);
+            for (e, &ae) in ao.iter().enumerate() {
+                for (x, y) in acc.iter_mut().zip(&b[e * lb + c0..e * lb + c0 + seg.len()]) {
+                    *x = A::mul_add(ae, *y, *x);
                 }
             }
-            match <&mut [f64; PANEL]>::try_from(&mut *seg) {
-                Ok(full) => *full = acc,
-                Err(_) => seg.copy_from_slice(&acc[..t]),
-            }
+            seg.copy_from_slice(&acc[..seg.len()]);
         }
     }
 }
