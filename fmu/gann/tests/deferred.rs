@@ -9,7 +9,7 @@ mod common;
 
 use gann::rbf::deferred::{HISTORY, MAX_HISTORY};
 use gann::rbf::{Factors, Kernel, Update, Weights};
-use gann::{Controller, Inputs, Params, Rbf};
+use gann::{Arm, Controller, Inputs, Params, Rbf};
 use nalgebra::Vector3;
 use plant::{q, qd, Plant, PlantParams};
 use std::f64::consts::PI;
@@ -138,6 +138,79 @@ fn output_without_update_includes_the_pending_updates() {
         let (a, b) = (rbf.output(&f, &w), rbf.output(&f, &direct[..]));
         assert!((a - b).norm() < 1e-12 * b.norm() && b.norm() > 0.0, "{kernel:?}: {a} vs {b}");
     }
+}
+
+/// A copy of `c` built from what the FMU state holds (dynamic state, and per
+/// arm the stored weights, scale and pending updates).
+fn restored_copy(c: &Controller) -> Controller {
+    let mut fresh = Controller::new(*c.params()).unwrap();
+    let [l, r] = [Arm::Left, Arm::Right].map(|a| c.adaptive_weights(a));
+    let (pl, pr): (Vec<Update>, Vec<Update>) = (l.pending().collect(), r.pending().collect());
+    fresh.restore(c.dynamic_state(), |wl, wr| {
+        wl.load(l.stored(), l.scale(), &pl);
+        wr.load(r.stored(), r.scale(), &pr);
+    });
+    fresh
+}
+
+/// The controller with deferred updates (default N) against the direct
+/// kernel (N = 0) over 3000 steps of random joint states: spells far outside
+/// the NN domain (switch weight 0: M = 0, nothing appended), back inside, a
+/// change of N and back, and at step 1500, with updates pending, a copy
+/// restored from the state, which must replay bit for bit.
+#[test]
+fn controller_steps_agree_with_the_direct_kernel_across_spells_outside_the_domain_and_a_restore() {
+    let p = Params::default();
+    let mut direct = Controller::new(p).unwrap();
+    direct.set_update_history(0);
+    let mut deferred = Controller::new(p).unwrap();
+    let mut rng = Rng(0x5EED);
+    let mut copy: Option<Controller> = None;
+    let (mut outside_seen, mut inside_seen) = (false, false);
+    let x = Vector3::new(0.65, 0.1, 0.0);
+    for k in 0..3000 {
+        let t = k as f64 * 1e-3;
+        let outside = (k / 250) % 3 == 1;
+        let mut inp = Inputs { xd: x, ..Inputs::default() };
+        for i in 0..2 {
+            let q0 = p.arms[i].kinematics.inverse_kinematics(&x).expect("reachable");
+            let spread = if outside { 3.0 } else { 0.05 };
+            inp.q[i] = q0 + Vector3::from_fn(|_, _| rng.uniform(-spread, spread));
+            inp.qd[i] = Vector3::from_fn(|_, _| rng.uniform(-0.3, 0.3));
+        }
+        if k == 2000 {
+            deferred.set_update_history(3);
+        }
+        if k == 2100 {
+            deferred.set_update_history(HISTORY);
+        }
+        if k == 1500 {
+            assert!(deferred.adaptive_weights(Arm::Left).pending().count() > 0, "nothing pending at the save");
+            copy = Some(restored_copy(&deferred));
+        }
+        let (a, b) = (direct.step(&inp, t, 1e-3).unwrap(), deferred.step(&inp, t, 1e-3).unwrap());
+        for i in 0..2 {
+            outside_seen |= b.arms[i].switch_weight == 0.0;
+            inside_seen |= b.arms[i].switch_weight == 1.0;
+            let (ta, tb) = (a.arms[i].tau, b.arms[i].tau);
+            assert!((ta - tb).norm() <= 1e-9 * ta.norm().max(1e-6), "step {k} arm {i}: {ta} vs {tb}");
+            let (na, nb) = (a.arms[i].weight_norm, b.arms[i].weight_norm);
+            assert!((na - nb).norm() <= 1e-9 * na.norm().max(1e-12), "step {k} arm {i}: weight norms {na} vs {nb}");
+        }
+        if let Some(c) = &mut copy {
+            let again = c.step(&inp, t, 1e-3).unwrap();
+            for i in 0..2 {
+                assert_eq!(again.arms[i].tau, b.arms[i].tau, "step {k}: the restored copy replays differently");
+            }
+            if k == 1999 {
+                copy = None;
+            }
+        }
+    }
+    assert!(outside_seen && inside_seen, "the inputs never left or never entered the NN domain");
+    let (wa, wb) = (direct.weights(Arm::Right), deferred.weights(Arm::Right));
+    let d = max_diff(&wa, &wb);
+    assert!(max_abs(&wa) > 0.0 && d <= 1e-12 * max_abs(&wa), "weights differ by {d} (max |w| {})", max_abs(&wa));
 }
 
 fn circle(t: f64) -> [Vector3<f64>; 3] {
