@@ -22,14 +22,14 @@
 //!
 //! # Cost of a step
 //! Everything but the network is a few hundred flops and 90 `exp` (≈ 1 µs for
-//! both arms). The network pass reads and writes both weight matrices once
-//! (2 × 20412 × 3 doubles = 957 KiB, L2-resident); see [`rbf`] for the fused,
-//! factorised kernel (AVX-512 where available). On the 2-core development VM
-//! (Xeon, 2 MiB L2 per core) a GANN step of both arms takes ≈ 20.5 µs median,
-//! against ≈ 18.4 µs for a bare read-modify-write of the same 957 KiB with
-//! AVX-512 (`cargo bench -p gann`): the pass is bound by writing the weights
-//! back to L2, so reaching well below 20 µs needs less memory traffic (e.g.
-//! `f32` weights, ≈ 11 µs for the pass in the benchmark), not fewer flops.
+//! both arms). The network pass reads both weight matrices once (2 × 20412 ×
+//! 3 doubles = 957 KiB, L2-resident) and, with the adaptation's rank-one
+//! updates deferred ([`rbf::deferred`]), rewrites them only every 16 steps;
+//! see [`rbf`] for the factorised kernels (AVX-512 where available). On the
+//! 2-core development VM (Xeon, 2 MiB L2 per core) a GANN step of both arms
+//! takes ≈ 22–23 µs median on a quiet moment, against ≈ 24.8 µs for the
+//! direct kernel that rewrites every weight every step and 13.8 µs for the
+//! read-only pass (`cargo bench -p gann`, docs/performance.md).
 
 #![allow(clippy::needless_range_loop)]
 
