@@ -266,42 +266,43 @@ pub unsafe fn pending_products(hist: &History, f: &Factors, n: usize, len: usize
 }
 
 
-/// Blocks per register tile: `2·ROWS` accumulators hide the FMA latency.
-const ROWS: usize = 6;
+/// Blocks per register tile, and vectors of 8 columns: `ROWS·VECS`
+/// accumulators hide the FMA latency.
+const ROWS: usize = 4;
+const VECS: usize = 4;
 
-/// [`super::Kernel::fold_rows`] with AVX-512F: for each pair of vectors of
-/// `b` (16 columns, 64-byte aligned), tiles of [`ROWS`] consecutive blocks;
+/// [`super::Kernel::fold_rows`] with AVX-512F: for each group of `VECS`
+/// vectors of `b` (64-byte aligned), tiles of [`ROWS`] consecutive blocks;
 /// a tile's accumulators stay in registers over all `k` updates, the
-/// 2·k vectors of `b` stay in L1 for all tiles, and the next tile's weights
-/// are prefetched.
+/// `VECS·k` vectors of `b` stay in L1 for all tiles, and the next tile's
+/// weights are prefetched.
 ///
 /// # Safety
 /// AVX-512F available; `a`, `b` as in `Kernel::fold_rows` (`b` 64-byte
-/// aligned, rows of `lb` values, a multiple of 8).
+/// aligned, rows of `lb` values, a multiple of 8, with room for a vector past `l`).
 #[target_feature(enable = "avx512f")]
 pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64], lb: usize) {
     let rows = w.len() / l;
     let (wp, ap, sv) = (w.as_mut_ptr(), a.as_ptr(), _mm512_set1_pd(scale));
-    for c0 in (0..l).step_by(16) {
-        let t = 16.min(l - c0);
-        let masks = [((1u32 << t.min(8)) - 1) as __mmask8, ((1u32 << t.saturating_sub(8)) - 1) as __mmask8];
+    for c0 in (0..l).step_by(8 * VECS) {
+        let masks: [__mmask8; VECS] = std::array::from_fn(|v| ((1u32 << l.saturating_sub(c0 + 8 * v).min(8)) - 1) as __mmask8);
         let bp = b.as_ptr().add(c0);
         let mut o = 0;
         while o < rows {
             let tile = wp.add(o * l + c0);
             let at = ap.add(o * k);
-            // The next tile's weights (its two or three cache lines per block).
+            // The next tile's weights (its cache lines per block).
             for r in 0..ROWS {
                 let next = tile.wrapping_add((ROWS + r) * l);
-                _mm_prefetch::<_MM_HINT_T0>(next as *const i8);
-                _mm_prefetch::<_MM_HINT_T0>(next.wrapping_add(15) as *const i8);
+                for v in 0..VECS {
+                    _mm_prefetch::<_MM_HINT_T0>(next.wrapping_add(8 * v) as *const i8);
+                }
+                _mm_prefetch::<_MM_HINT_T0>(next.wrapping_add(8 * VECS - 1) as *const i8);
             }
             match rows - o {
                 1 => self::tile::<1>(tile, l, masks, sv, at, k, bp, lb),
                 2 => self::tile::<2>(tile, l, masks, sv, at, k, bp, lb),
                 3 => self::tile::<3>(tile, l, masks, sv, at, k, bp, lb),
-                4 => self::tile::<4>(tile, l, masks, sv, at, k, bp, lb),
-                5 => self::tile::<5>(tile, l, masks, sv, at, k, bp, lb),
                 _ => self::tile::<ROWS>(tile, l, masks, sv, at, k, bp, lb),
             }
             o += ROWS;
@@ -314,8 +315,8 @@ pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize
 #[inline]
 #[target_feature(enable = "avx512f")]
 #[allow(clippy::too_many_arguments)]
-unsafe fn tile<const R: usize>(w: *mut f64, l: usize, masks: [__mmask8; 2], scale: __m512d, a: *const f64, k: usize, b: *const f64, lb: usize) {
-    let mut acc = [[_mm512_setzero_pd(); 2]; R];
+unsafe fn tile<const R: usize>(w: *mut f64, l: usize, masks: [__mmask8; VECS], scale: __m512d, a: *const f64, k: usize, b: *const f64, lb: usize) {
+    let mut acc = [[_mm512_setzero_pd(); VECS]; R];
     for (r, acc) in acc.iter_mut().enumerate() {
         let p = w.add(r * l);
         for (v, acc) in acc.iter_mut().enumerate() {
@@ -323,12 +324,12 @@ unsafe fn tile<const R: usize>(w: *mut f64, l: usize, masks: [__mmask8; 2], scal
         }
     }
     for e in 0..k {
-        let b0 = _mm512_load_pd(b.add(e * lb));
-        let b1 = _mm512_load_pd(b.add(e * lb + 8));
+        let bv: [__m512d; VECS] = std::array::from_fn(|v| _mm512_load_pd(b.add(e * lb + 8 * v)));
         for (r, acc) in acc.iter_mut().enumerate() {
             let x = _mm512_set1_pd(*a.add(r * k + e));
-            acc[0] = _mm512_fmadd_pd(x, b0, acc[0]);
-            acc[1] = _mm512_fmadd_pd(x, b1, acc[1]);
+            for (acc, bv) in acc.iter_mut().zip(&bv) {
+                *acc = _mm512_fmadd_pd(x, *bv, *acc);
+            }
         }
     }
     for (r, acc) in acc.iter().enumerate() {

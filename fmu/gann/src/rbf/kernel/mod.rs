@@ -24,9 +24,10 @@ mod avx512;
 mod portable;
 
 /// Row stride of the fold's right-hand matrix for blocks of `l` weights:
-/// `l` rounded up to whole cache lines (plus one vector of room).
+/// `l` rounded up to whole cache lines, plus room for the vectors the
+/// AVX-512 tiles read past `l`.
 pub(super) fn fold_stride(l: usize) -> usize {
-    l.div_ceil(8) * 8 + 8
+    l.div_ceil(8) * 8 + 24
 }
 
 /// The pending updates' factors, `[dimension (A then B)][centre][update]`.
