@@ -27,9 +27,9 @@
 //! updates deferred ([`rbf::deferred`]), rewrites them only every 16 steps;
 //! see [`rbf`] for the factorised kernels (AVX-512 where available). On the
 //! 2-core development VM (Xeon, 2 MiB L2 per core) a GANN step of both arms
-//! takes ≈ 22–23 µs median on a quiet moment, against ≈ 24.8 µs for the
-//! direct kernel that rewrites every weight every step and 13.8 µs for the
-//! read-only pass (`cargo bench -p gann`, docs/performance.md).
+//! takes ≈ 20.8 µs median, against ≈ 23.7 µs for the direct kernel that
+//! rewrites every weight every step and 13.3 µs for the read-only pass
+//! (`cargo bench -p gann`, docs/performance.md).
 
 #![allow(clippy::needless_range_loop)]
 
