@@ -1,11 +1,15 @@
 //! The deferred weight updates (`rbf::Weights`) against the direct kernel
 //! (flat weights, one read-modify-write pass per step): random steps with
 //! `M = 0` spells, capacity changes and a save/restore in the middle of a
-//! history, for every kernel this CPU runs; and the 20 s closed-loop circle.
+//! history, for every kernel this CPU runs (a kernel named in
+//! `GANN_REQUIRE_KERNELS` that cannot run fails the tests); and the 20 s
+//! closed-loop circle.
+
+mod common;
 
 use gann::rbf::deferred::{HISTORY, MAX_HISTORY};
 use gann::rbf::{Factors, Kernel, Update, Weights};
-use gann::{Controller, Params, Rbf};
+use gann::{Arm, Controller, Inputs, Params, Rbf};
 use nalgebra::Vector3;
 use testkit::{ClosedLoop, Step};
 
@@ -23,11 +27,12 @@ impl Rng {
     }
 }
 
-fn rbf(centres: usize, kernel: Kernel) -> Option<Rbf> {
+fn rbf(centres: usize, kernel: Kernel) -> Rbf {
     let mut p = Params::default();
     p.nn.centres = centres;
     let mut r = *Controller::new(p).unwrap().rbf();
-    r.set_kernel(kernel).then_some(r)
+    assert!(r.set_kernel(kernel), "{kernel:?} cannot run here");
+    r
 }
 
 /// Factors at a random `Z` inside (and a little outside) the grid.
@@ -54,7 +59,7 @@ fn max_diff(a: &[f64], b: &[f64]) -> f64 {
 /// `steps / 2` the deferred weights are saved and loaded into a fresh
 /// instance, which must then replay the original bit for bit.
 fn agree(centres: usize, kernel: Kernel, capacity: usize, steps: usize) {
-    let Some(rbf) = rbf(centres, kernel) else { return };
+    let rbf = rbf(centres, kernel);
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ (centres * 131 + capacity) as u64);
     let w0: Vec<f64> = (0..rbf.weight_len()).map(|_| rng.uniform(-0.3, 0.3)).collect();
     let mut direct = w0.clone();
@@ -103,11 +108,9 @@ fn agree(centres: usize, kernel: Kernel, capacity: usize, steps: usize) {
     assert_eq!(pending_seen, capacity.saturating_sub(1), "{kernel:?} n={centres}: the history never filled up");
 }
 
-const KERNELS: [Kernel; 3] = [Kernel::Portable, Kernel::Avx2Fma, Kernel::Avx512];
-
 #[test]
 fn deferred_and_direct_updates_agree_over_random_steps() {
-    for kernel in KERNELS {
+    for kernel in common::kernels() {
         for capacity in [1, 2, 7, HISTORY, MAX_HISTORY] {
             agree(3, kernel, capacity, 3000);
         }
@@ -118,8 +121,8 @@ fn deferred_and_direct_updates_agree_over_random_steps() {
 
 #[test]
 fn output_without_update_includes_the_pending_updates() {
-    for kernel in KERNELS {
-        let Some(rbf) = rbf(3, kernel) else { continue };
+    for kernel in common::kernels() {
+        let rbf = rbf(3, kernel);
         let mut rng = Rng(7);
         let mut w = Weights::zeros(&rbf);
         let mut direct = vec![0.0; rbf.weight_len()];
@@ -134,6 +137,79 @@ fn output_without_update_includes_the_pending_updates() {
         let (a, b) = (rbf.output(&f, &w), rbf.output(&f, &direct[..]));
         assert!((a - b).norm() < 1e-12 * b.norm() && b.norm() > 0.0, "{kernel:?}: {a} vs {b}");
     }
+}
+
+/// A copy of `c` built from what the FMU state holds (dynamic state, and per
+/// arm the stored weights, scale and pending updates).
+fn restored_copy(c: &Controller) -> Controller {
+    let mut fresh = Controller::new(*c.params()).unwrap();
+    let [l, r] = [Arm::Left, Arm::Right].map(|a| c.adaptive_weights(a));
+    let (pl, pr): (Vec<Update>, Vec<Update>) = (l.pending().collect(), r.pending().collect());
+    fresh.restore(c.dynamic_state(), |wl, wr| {
+        wl.load(l.stored(), l.scale(), &pl);
+        wr.load(r.stored(), r.scale(), &pr);
+    });
+    fresh
+}
+
+/// The controller with deferred updates (default N) against the direct
+/// kernel (N = 0) over 3000 steps of random joint states: spells far outside
+/// the NN domain (switch weight 0: M = 0, nothing appended), back inside, a
+/// change of N and back, and at step 1500, with updates pending, a copy
+/// restored from the state, which must replay bit for bit.
+#[test]
+fn controller_steps_agree_with_the_direct_kernel_across_spells_outside_the_domain_and_a_restore() {
+    let p = Params::default();
+    let mut direct = Controller::new(p).unwrap();
+    direct.set_update_history(0);
+    let mut deferred = Controller::new(p).unwrap();
+    let mut rng = Rng(0x5EED);
+    let mut copy: Option<Controller> = None;
+    let (mut outside_seen, mut inside_seen) = (false, false);
+    let x = Vector3::new(0.65, 0.1, 0.0);
+    for k in 0..3000 {
+        let t = k as f64 * 1e-3;
+        let outside = (k / 250) % 3 == 1;
+        let mut inp = Inputs { xd: x, ..Inputs::default() };
+        for i in 0..2 {
+            let q0 = p.arms[i].kinematics.inverse_kinematics(&x).expect("reachable");
+            let spread = if outside { 3.0 } else { 0.05 };
+            inp.q[i] = q0 + Vector3::from_fn(|_, _| rng.uniform(-spread, spread));
+            inp.qd[i] = Vector3::from_fn(|_, _| rng.uniform(-0.3, 0.3));
+        }
+        if k == 2000 {
+            deferred.set_update_history(3);
+        }
+        if k == 2100 {
+            deferred.set_update_history(HISTORY);
+        }
+        if k == 1500 {
+            assert!(deferred.adaptive_weights(Arm::Left).pending().count() > 0, "nothing pending at the save");
+            copy = Some(restored_copy(&deferred));
+        }
+        let (a, b) = (direct.step(&inp, t, 1e-3).unwrap(), deferred.step(&inp, t, 1e-3).unwrap());
+        for i in 0..2 {
+            outside_seen |= b.arms[i].switch_weight == 0.0;
+            inside_seen |= b.arms[i].switch_weight == 1.0;
+            let (ta, tb) = (a.arms[i].tau, b.arms[i].tau);
+            assert!((ta - tb).norm() <= 1e-9 * ta.norm().max(1e-6), "step {k} arm {i}: {ta} vs {tb}");
+            let (na, nb) = (a.arms[i].weight_norm, b.arms[i].weight_norm);
+            assert!((na - nb).norm() <= 1e-9 * na.norm().max(1e-12), "step {k} arm {i}: weight norms {na} vs {nb}");
+        }
+        if let Some(c) = &mut copy {
+            let again = c.step(&inp, t, 1e-3).unwrap();
+            for i in 0..2 {
+                assert_eq!(again.arms[i].tau, b.arms[i].tau, "step {k}: the restored copy replays differently");
+            }
+            if k == 1999 {
+                copy = None;
+            }
+        }
+    }
+    assert!(outside_seen && inside_seen, "the inputs never left or never entered the NN domain");
+    let (wa, wb) = (direct.weights(Arm::Right), deferred.weights(Arm::Right));
+    let d = max_diff(&wa, &wb);
+    assert!(max_abs(&wa) > 0.0 && d <= 1e-12 * max_abs(&wa), "weights differ by {d} (max |w| {})", max_abs(&wa));
 }
 
 /// The 20 s circle task in closed loop with the plant (1 ms steps): joint
@@ -189,7 +265,7 @@ fn circle_trajectory_matches_the_direct_kernel() {
     let whole = trajectory_difference(&direct, &deferred, 20_000);
     println!("20 s circle, deferred vs direct ({best:?}): {early:.2e} over the first 5 s, {whole:.2e} over 20 s");
     assert!(early < 1e-9, "the deferred updates change the first 5 s of the closed loop by {early:e}");
-    let other = KERNELS.into_iter().find(|&k| k != best && k.available()).expect("the portable kernel");
+    let other = common::kernels().into_iter().find(|&k| k != best).expect("the portable kernel");
     let spread = trajectory_difference(&direct, &closed_loop(0, other), 20_000);
     println!("20 s circle, direct {other:?} vs direct {best:?}: {spread:.2e}");
     assert!(whole < 10.0 * spread, "deferred vs direct {whole:e}, today's kernels among themselves {spread:e}");

@@ -1,0 +1,341 @@
+//! The AVX-512F kernel, explicit intrinsics.
+//!
+//! Network pass: 8 doubles per vector, 48 doubles per iteration (6
+//! accumulators), and every block's head peeled with a masked vector so that
+//! the loads and stores of `w` are 64-byte aligned (one cache line each; split
+//! lines cost ≈ 10 % of the L2 bandwidth). A vector starting at weight `e`
+//! holds outputs `(e + m) mod 3` in lane `m`, so the gain vectors and the
+//! folding of the accumulators follow `e mod 3`. Software prefetch 2 KiB
+//! ahead; one call per group.
+//!
+//! # Safety (every function)
+//! The CPU has AVX-512F (`Kernel::Avx512.available()`), plus what each
+//! function states about its pointers.
+
+use super::super::{deferred::MAX_HISTORY, Factors, MAX_INNER};
+use std::mem::MaybeUninit;
+use super::{portable, History};
+use std::arch::x86_64::*;
+
+/// Lane `m` of a vector whose first weight `e` has `e mod 3 = r` holds
+/// output `(r + m) mod 3`: the 3 patterns of `g`.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn patterns(g: [f64; 3]) -> [__m512d; 3] {
+    std::array::from_fn(|r| {
+        let a: [f64; 8] = std::array::from_fn(|m| g[(r + m) % 3]);
+        _mm512_loadu_pd(a.as_ptr())
+    })
+}
+
+/// `out[N·i + k] = prefix[i]·last[k / 3]`, `N = 3·|last|` ≤ 16.
+///
+/// # Safety
+/// AVX-512F available; `out` writable for `N·|prefix|` values.
+#[target_feature(enable = "avx512f")]
+pub unsafe fn expand3(prefix: &[f64], last: &[f64], out: *mut f64) {
+    let n = 3 * last.len();
+    let pattern: [f64; 16] = std::array::from_fn(|k| if k < n { last[k / 3] } else { 0.0 });
+    let (p0, p1) = (_mm512_loadu_pd(pattern.as_ptr()), _mm512_loadu_pd(pattern.as_ptr().add(8)));
+    let m0 = ((1u32 << n.min(8)) - 1) as __mmask8;
+    let m1 = ((1u32 << n.saturating_sub(8)) - 1) as __mmask8;
+    for (i, &v) in prefix.iter().enumerate() {
+        let v = _mm512_set1_pd(v);
+        let o = out.add(n * i);
+        _mm512_mask_storeu_pd(o, m0, _mm512_mul_pd(v, p0));
+        _mm512_mask_storeu_pd(o.wrapping_add(8), m1, _mm512_mul_pd(v, p1));
+    }
+}
+
+/// Software prefetch distance (bytes ahead of the loads of `w`) of the
+/// read-modify-write pass: the L2 streamer alone leaves ≈ 10 % of the L2
+/// bandwidth unused there (the read-only pass is faster without it).
+const PREFETCH: usize = 2048;
+
+/// One vector of 8 weights at `p` against the inner values at `s`:
+/// `acc += w·s`; with `UPDATE`, `w ← fma(g, s, d·w)`. Lanes outside
+/// `mask` are neither read nor written.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn masked<const UPDATE: bool>(p: *mut f64, s: *const f64, mask: __mmask8, g: __m512d, d: __m512d, acc: &mut __m512d) {
+    let x = _mm512_maskz_loadu_pd(mask, p);
+    let s = _mm512_maskz_loadu_pd(mask, s);
+    *acc = _mm512_fmadd_pd(x, s, *acc);
+    if UPDATE {
+        _mm512_mask_storeu_pd(p, mask, _mm512_fmadd_pd(g, s, _mm512_mul_pd(d, x)));
+    }
+}
+
+/// As `masked`, all 8 lanes, `p` 64-byte aligned.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn aligned<const UPDATE: bool>(p: *mut f64, s: *const f64, g: __m512d, d: __m512d, acc: &mut __m512d) {
+    let x = _mm512_load_pd(p);
+    let s = _mm512_loadu_pd(s);
+    *acc = _mm512_fmadd_pd(x, s, *acc);
+    if UPDATE {
+        _mm512_store_pd(p, _mm512_fmadd_pd(g, s, _mm512_mul_pd(d, x)));
+    }
+}
+
+/// The part of one block from its first 64-byte boundary (`head`
+/// weights in, `head mod 3 = R`) to its end: 6 aligned vectors (48
+/// weights) per iteration, then 3 more, then 3 masked ones. Vector k
+/// starts at weight `head + 8k`, so it has the lane pattern
+/// `(R + 2k) mod 3` (see `patterns`); `R` is a constant so that
+/// every accumulator stays in a register. Returns the sums per
+/// pattern (`[r]` = pattern `r`).
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn block<const UPDATE: bool, const R: usize>(
+    wb: *mut f64,
+    ip: *const f64,
+    len: usize,
+    head: usize,
+    gs: &[__m512d; 3],
+    d: __m512d,
+) -> [__m512d; 3] {
+    let g = [gs[R], gs[(R + 2) % 3], gs[(R + 1) % 3]];
+    let mut acc = [_mm512_setzero_pd(); 6];
+    let mut e = head;
+    while e + 48 <= len {
+        for k in 0..6 {
+            _mm_prefetch::<_MM_HINT_T0>((wb.add(e + 8 * k) as *const i8).wrapping_add(PREFETCH));
+        }
+        for k in 0..6 {
+            aligned::<UPDATE>(wb.add(e + 8 * k), ip.add(e + 8 * k), g[k % 3], d, &mut acc[k]);
+        }
+        e += 48;
+    }
+    if e + 24 <= len {
+        for k in 0..3 {
+            aligned::<UPDATE>(wb.add(e + 8 * k), ip.add(e + 8 * k), g[k], d, &mut acc[k]);
+        }
+        e += 24;
+    }
+    for k in 0..3 {
+        let lanes = len.saturating_sub(e + 8 * k).min(8);
+        let mask = ((1u32 << lanes) - 1) as __mmask8;
+        masked::<UPDATE>(wb.wrapping_add(e + 8 * k), ip.wrapping_add(e + 8 * k), mask, g[k], d, &mut acc[k + 3]);
+    }
+    let mut out = [_mm512_setzero_pd(); 3];
+    out[R] = _mm512_add_pd(acc[0], acc[3]);
+    out[(R + 2) % 3] = _mm512_add_pd(acc[1], acc[4]);
+    out[(R + 1) % 3] = _mm512_add_pd(acc[2], acc[5]);
+    out
+}
+
+/// Block `wb` of `|inner3|` weights against the inner values at `ip`
+/// (`inner3`, or a copy at the same offset within a cache line): a masked
+/// head up to the next 64-byte boundary of `wb` (lane pattern 0), then
+/// `block`; adds `s_o ×` its sums per lane pattern to `total`.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn one_block<const UPDATE: bool>(wb: *mut f64, ip: *const f64, len: usize, so: f64, base: &[__m512d; 3], d: __m512d, total: &mut [__m512d; 3]) {
+    let sv = _mm512_set1_pd(so);
+    // g_j·s_o, as the scalar product of the other kernels.
+    let gs = [_mm512_mul_pd(base[0], sv), _mm512_mul_pd(base[1], sv), _mm512_mul_pd(base[2], sv)];
+    let head = (((wb as usize).wrapping_neg() % 64) / 8).min(len);
+    let mut head_sum = _mm512_setzero_pd();
+    masked::<UPDATE>(wb, ip, ((1u32 << head) - 1) as __mmask8, gs[0], d, &mut head_sum);
+    let mut b = match head % 3 {
+        0 => block::<UPDATE, 0>(wb, ip, len, head, &gs, d),
+        1 => block::<UPDATE, 1>(wb, ip, len, head, &gs, d),
+        _ => block::<UPDATE, 2>(wb, ip, len, head, &gs, d),
+    };
+    b[0] = _mm512_add_pd(b[0], head_sum);
+    for r in 0..3 {
+        total[r] = _mm512_fmadd_pd(sv, b[r], total[r]);
+    }
+}
+
+/// `total[r]` (lane `m` holds output `(r + m) mod 3`) summed per output.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn outputs(total: &[__m512d; 3]) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for (r, t) in total.iter().enumerate() {
+        let mut a = [0.0; 8];
+        _mm512_storeu_pd(a.as_mut_ptr(), *t);
+        for (m, x) in a.iter().enumerate() {
+            out[(r + m) % 3] += x;
+        }
+    }
+    out
+}
+
+/// The blocks `o` of `|inner3|` weights at `w`, in order, one
+/// `one_block` each; the block sums are accumulated (× `s_o`) per lane
+/// pattern and folded once at the end.
+///
+/// # Safety
+/// AVX-512F available; `w` valid (writable if `UPDATE`) for
+/// `|outer|·|inner3|` values and 8-byte aligned.
+#[target_feature(enable = "avx512f")]
+pub unsafe fn group<const UPDATE: bool>(w: *mut f64, outer: &[f64], inner3: &[f64], decay: f64, g: [f64; 3]) -> [f64; 3] {
+    let len = inner3.len();
+    let (d, base) = (_mm512_set1_pd(decay), patterns(g));
+    // total[r]: Σ_o s_o (block sums of lane pattern r).
+    let mut total = [_mm512_setzero_pd(); 3];
+    for (o, &so) in outer.iter().enumerate() {
+        one_block::<UPDATE>(w.add(o * len), inner3.as_ptr(), len, so, &base, d, &mut total);
+    }
+    outputs(&total)
+}
+
+/// Room for the inner vector at any offset within a cache line.
+#[repr(C, align(64))]
+struct Shifted([f64; 3 * MAX_INNER + 8]);
+
+/// The read-only pass over one group, `Σ_o s_o Σ_i w[o][3i + j] I[i]`.
+/// The blocks are taken by their offset within a cache line (8 classes),
+/// each class against a copy of the inner vector at that same offset, so
+/// that no load straddles two cache lines; no software prefetch. Within a
+/// class every block has the same head (weights before its first 64-byte
+/// boundary), so accumulator `k` (vector `q` of a block goes to `q mod 6`)
+/// has the same lane pattern `(head + 2k) mod 3` in every block, and the
+/// patterns are resolved once per class. The sum order differs from
+/// `group`'s.
+///
+/// # Safety
+/// AVX-512F available; `w` valid for `|outer|·|inner3|` values and 8-byte
+/// aligned; `|inner3| ≤ 3·MAX_INNER`.
+#[target_feature(enable = "avx512f")]
+pub unsafe fn read_group(w: *const f64, outer: &[f64], inner3: &[f64]) -> [f64; 3] {
+    let len = inner3.len();
+    assert!(len <= 3 * MAX_INNER);
+    let mut copy = MaybeUninit::<Shifted>::uninit();
+    let zero = _mm512_setzero_pd();
+    let mut total = [zero; 3];
+    for shift in 0..8 {
+        let head = ((8 - shift) % 8).min(len);
+        let head_mask = ((1u32 << head) - 1) as __mmask8;
+        // `inner3` at the offset `shift` (doubles) of a cache line, copied once
+        // per class that has blocks; the copy's lanes outside it are never read.
+        let ip = (copy.as_mut_ptr() as *mut f64).add(shift);
+        let mut copied = false;
+        // Σ_o s_o (accumulator k of block o); [6]: the heads (lane pattern 0).
+        let mut class = [zero; 7];
+        for (o, &so) in outer.iter().enumerate() {
+            let wb = w.add(o * len);
+            if (wb as usize % 64) / 8 != shift {
+                continue;
+            }
+            if !copied {
+                std::ptr::copy_nonoverlapping(inner3.as_ptr(), ip, len);
+                copied = true;
+            }
+            let mut acc = [zero; 7];
+            acc[6] = _mm512_mul_pd(_mm512_maskz_loadu_pd(head_mask, wb), _mm512_maskz_loadu_pd(head_mask, ip));
+            let mut e = head;
+            while e + 48 <= len {
+                for (k, a) in acc[..6].iter_mut().enumerate() {
+                    *a = _mm512_fmadd_pd(_mm512_load_pd(wb.add(e + 8 * k)), _mm512_load_pd(ip.add(e + 8 * k)), *a);
+                }
+                e += 48;
+            }
+            // At most 5 more vectors, the last one masked.
+            for a in &mut acc[..6] {
+                if e >= len {
+                    break;
+                }
+                let mask = ((1u32 << (len - e).min(8)) - 1) as __mmask8;
+                *a = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(mask, wb.add(e)), _mm512_maskz_loadu_pd(mask, ip.add(e)), *a);
+                e += 8;
+            }
+            let sv = _mm512_set1_pd(so);
+            for (c, a) in class.iter_mut().zip(&acc) {
+                *c = _mm512_fmadd_pd(sv, *a, *c);
+            }
+        }
+        if copied {
+            for k in 0..6 {
+                let r = (head + 2 * k) % 3;
+                total[r] = _mm512_add_pd(total[r], class[k]);
+            }
+            total[0] = _mm512_add_pd(total[0], class[6]);
+        }
+    }
+    outputs(&total)
+}
+
+/// [`portable::pending_products`] compiled for AVX-512F.
+#[target_feature(enable = "avx512f")]
+pub unsafe fn pending_products(hist: &History, f: &Factors, n: usize, len: usize) -> [f64; MAX_HISTORY] {
+    portable::pending_products(hist, f, n, len)
+}
+
+
+/// Blocks per register tile, and vectors of 8 columns: `ROWS·VECS`
+/// accumulators hide the FMA latency.
+const ROWS: usize = 4;
+const VECS: usize = 4;
+
+/// [`super::Kernel::fold_rows`] with AVX-512F: for each group of `VECS`
+/// vectors of `b` (64-byte aligned), tiles of [`ROWS`] consecutive blocks;
+/// a tile's accumulators stay in registers over all `k` updates, the
+/// `VECS·k` vectors of `b` stay in L1 for all tiles, and the next tile's
+/// weights are prefetched.
+///
+/// # Safety
+/// AVX-512F available; `a`, `b` as in `Kernel::fold_rows` (`b` 64-byte
+/// aligned, rows of `lb` values, a multiple of 8, with room for a vector past `l`).
+#[target_feature(enable = "avx512f")]
+pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64], lb: usize) {
+    let rows = w.len() / l;
+    let (wp, ap, sv) = (w.as_mut_ptr(), a.as_ptr(), _mm512_set1_pd(scale));
+    for c0 in (0..l).step_by(8 * VECS) {
+        let masks: [__mmask8; VECS] = std::array::from_fn(|v| ((1u32 << l.saturating_sub(c0 + 8 * v).min(8)) - 1) as __mmask8);
+        let bp = b.as_ptr().add(c0);
+        let mut o = 0;
+        while o < rows {
+            let tile = wp.add(o * l + c0);
+            let at = ap.add(o * k);
+            // The next tile's weights (its cache lines per block).
+            for r in 0..ROWS {
+                let next = tile.wrapping_add((ROWS + r) * l);
+                for v in 0..VECS {
+                    _mm_prefetch::<_MM_HINT_T0>(next.wrapping_add(8 * v) as *const i8);
+                }
+                _mm_prefetch::<_MM_HINT_T0>(next.wrapping_add(8 * VECS - 1) as *const i8);
+            }
+            match rows - o {
+                1 => self::tile::<1>(tile, l, masks, sv, at, k, bp, lb),
+                2 => self::tile::<2>(tile, l, masks, sv, at, k, bp, lb),
+                3 => self::tile::<3>(tile, l, masks, sv, at, k, bp, lb),
+                _ => self::tile::<ROWS>(tile, l, masks, sv, at, k, bp, lb),
+            }
+            o += ROWS;
+        }
+    }
+}
+
+/// `R` blocks (stride `l`) × the `masks` columns at `w`:
+/// `w ← scale·w + Σ_e a[r·k + e] b[e·lb ..]`.
+#[inline]
+#[target_feature(enable = "avx512f")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn tile<const R: usize>(w: *mut f64, l: usize, masks: [__mmask8; VECS], scale: __m512d, a: *const f64, k: usize, b: *const f64, lb: usize) {
+    let mut acc = [[_mm512_setzero_pd(); VECS]; R];
+    for (r, acc) in acc.iter_mut().enumerate() {
+        let p = w.add(r * l);
+        for (v, acc) in acc.iter_mut().enumerate() {
+            *acc = _mm512_mul_pd(scale, _mm512_maskz_loadu_pd(masks[v], p.wrapping_add(8 * v)));
+        }
+    }
+    for e in 0..k {
+        let bv: [__m512d; VECS] = std::array::from_fn(|v| _mm512_load_pd(b.add(e * lb + 8 * v)));
+        for (r, acc) in acc.iter_mut().enumerate() {
+            let x = _mm512_set1_pd(*a.add(r * k + e));
+            for (acc, bv) in acc.iter_mut().zip(&bv) {
+                *acc = _mm512_fmadd_pd(x, *bv, *acc);
+            }
+        }
+    }
+    for (r, acc) in acc.iter().enumerate() {
+        let p = w.add(r * l);
+        for (v, acc) in acc.iter().enumerate() {
+            _mm512_mask_storeu_pd(p.wrapping_add(8 * v), masks[v], *acc);
+        }
+    }
+}
