@@ -1,0 +1,166 @@
+//! Torque bursts of the circle task (docs/robustness.md §7): per 50 ms window the RMS
+//! of the second difference of the left wrist torque τ_1[3], against the NN's
+//! regressor norm ‖S‖², the adaptation's per-step gain h Θ ‖S‖² and the
+//! velocity gain ∂τ/∂q̇ of the law (the eigenvalues of I + h M⁻¹ ∂τ/∂q̇).
+//! `cargo run --release -p gann_controller --example burst -- h=0.002 theta=2 profile=1 jacobi=1 coulomb=0 freeze=14.5`
+//! (`theta`, `coulomb`, `v_coulomb`: factors; `freeze`: from that time on (34) runs with Θ = 1e-6;
+//! `u1=1`: no network; `verbose=1`: every window; `DUMP=t0,t1`: every step in [t0, t1)).
+
+use gann::{Arm, Controller, Params};
+use nalgebra::{Matrix3, Vector3};
+use plant::pose;
+use testkit::{ClosedLoop, Coupling, Step};
+
+fn main() {
+    let (mut h, mut jacobi, mut tend, mut theta_scale, mut verbose, mut freeze) = (1e-3, false, 20.0, 1.0, false, f64::INFINITY);
+    let mut cp = Params::default();
+    let mut pp = plant::PlantParams::default();
+    let dump = std::env::var("DUMP").ok().map(|v| {
+        let (a, b) = v.split_once(',').expect("DUMP=t0,t1");
+        (a.parse::<f64>().expect("t0"), b.parse::<f64>().expect("t1"))
+    });
+    for a in std::env::args().skip(1) {
+        let (k, v) = a.split_once('=').expect("key=value");
+        let f: f64 = v.parse().expect("a number");
+        match k {
+            "h" => h = f,
+            "jacobi" => jacobi = f != 0.0,
+            "tend" => tend = f,
+            "theta" => theta_scale = f,
+            "profile" => cp.profile = gann::Profile::from_index(f as i64).expect("profile 0 or 1"),
+            "verbose" => verbose = f != 0.0,
+            "freeze" => freeze = f,
+            "coulomb" => pp.coulomb *= f,
+            "v_coulomb" => pp.v_coulomb *= f,
+            "u1" => cp.mode = if f != 0.0 { gann::Mode::U1 } else { gann::Mode::Gann },
+            _ => panic!("unknown {k}"),
+        }
+    }
+    for arm in &mut cp.arms {
+        arm.theta *= theta_scale;
+    }
+    let theta = cp.arms[0].theta;
+    let kin = cp.arms[0].kinematics;
+    let mut frozen = cp;
+    for arm in &mut frozen.arms {
+        arm.theta = 1e-6;
+    }
+    let controller = Controller::new(cp).expect("valid parameters");
+    let mut circle = ClosedLoop::new(plant::Plant::new(pp).expect("valid plant parameters"), controller, &testkit::start_pose(), &Vector3::zeros(), h).expect("reachable");
+    if jacobi {
+        circle.coupling = Coupling::Jacobi;
+    }
+    let n = (tend / h).round() as usize;
+    let win = (0.05 / h).round() as usize;
+    let mut worst = Vector3::<f64>::zeros();
+    let (mut tau_hist, mut w_hist) = ([0.0f64; 2], [0.0f64; 2]);
+    // per window: sum of (Δ²τ)², sum of (Δ²‖Ŵ‖)², max ‖S‖², min M, min eigenvalue of I − h M⁻¹ ∂τ/∂q̇
+    let mut rows: Vec<[f64; 7]> = Vec::new();
+    let mut acc = [0.0, 0.0, 0.0, f64::INFINITY, f64::INFINITY, 0.0, f64::INFINITY];
+    for k in 0..n {
+        if k == (freeze / h).round() as usize {
+            // Freeze the learned map: the same weights and state, (34) with Θ = 1e-6.
+            let mut c = Controller::new(frozen).expect("valid parameters");
+            for arm in Arm::BOTH {
+                c.set_weights(arm, &circle.controller.weights(arm)).expect("finite weights");
+            }
+            let state = circle.controller.dynamic_state();
+            c.restore(state, |_, _| {});
+            circle.controller = c;
+        }
+        let probe = k % 5 == 0 && k > 0;
+        let (eig, damp) = if probe { step_eigen_min(&circle, &kin, h) } else { (f64::INFINITY, f64::INFINITY) };
+        let Step { t, state: s, inputs, outputs: out } = match circle.step() {
+            Ok(step) => step,
+            Err(e) => {
+                println!("step error at t={}: {e}", circle.time());
+                return;
+            }
+        };
+        let e = pose(&s) - inputs.xd;
+        for j in 0..3 {
+            let b = if e[j] >= 0.0 { out.bound_upper[j] } else { -out.bound_lower[j] };
+            worst[j] = worst[j].max(e[j].abs() / b);
+        }
+        let a = &out.arms[0];
+        if let Some((t0, t1)) = dump {
+            if (t0..t1).contains(&t) {
+                println!("{t:.4} qd={:+.5?} z={:+.5?} tau={:+.4?} fhat={:+.4?} P={:+.3?}", inputs.qd[0].as_slice(), a.z.as_slice(), a.tau.as_slice(), a.f_hat.as_slice(), out.p.as_slice());
+            }
+        }
+        let (tau, wn) = (a.tau[2], a.weight_norm[2]);
+        if k >= 2 {
+            acc[0] += (tau - 2.0 * tau_hist[1] + tau_hist[0]).powi(2);
+            acc[1] += (wn - 2.0 * w_hist[1] + w_hist[0]).powi(2);
+        }
+        tau_hist = [tau_hist[1], tau];
+        w_hist = [w_hist[1], wn];
+        let f = circle.controller.rbf().factors(&gann::rbf::input_a(&inputs.q[0], &a.alpha_dot), &gann::rbf::input_b(&inputs.q[0], &inputs.qd[0], &a.alpha));
+        acc[2] = acc[2].max(circle.controller.rbf().regressor_norm_sq(&f));
+        acc[3] = acc[3].min(a.switch_weight);
+        acc[4] = acc[4].min(eig);
+        acc[5] = t;
+        acc[6] = acc[6].min(damp);
+        if (k + 1) % win == 0 {
+            rows.push([acc[5], (acc[0] / win as f64).sqrt(), (acc[1] / win as f64).sqrt(), acc[2], acc[3], acc[4], acc[6]]);
+            acc = [0.0, 0.0, 0.0, f64::INFINITY, f64::INFINITY, 0.0, f64::INFINITY];
+        }
+    }
+    let late: Vec<&[f64; 7]> = rows.iter().filter(|r| r[0] >= 2.0).collect();
+    let mut d2: Vec<f64> = late.iter().map(|r| r[1]).collect();
+    d2.sort_by(f64::total_cmp);
+    let median = d2[d2.len() / 2];
+    let max = *d2.last().unwrap();
+    let bursts: Vec<&&[f64; 7]> = late.iter().filter(|r| r[1] > 10.0 * median).collect();
+    let s_all: Vec<f64> = late.iter().map(|r| r[3]).collect();
+    let s_burst: Vec<f64> = bursts.iter().map(|r| r[3]).collect();
+    let eig_all = late.iter().map(|r| r[5]).fold(f64::INFINITY, f64::min);
+    let eig_quiet = late.iter().filter(|r| r[1] <= 10.0 * median).map(|r| r[5]).fold(f64::INFINITY, f64::min);
+    if verbose {
+        for r in &late {
+            println!("t={:6.3} d2tau={:.5} d2w={:.2e} S2max={:7.2} hThetaS2={:.3} M={:.2} eig_min={:+.3} damping_min={:+.3}", r[0], r[1], r[2], r[3], h * theta * r[3], r[4], r[5], r[6]);
+        }
+    }
+    for r in &bursts {
+        println!("burst window ending t={:6.3}: d2tau {:.4} d2|W| {:.2e} max |S|^2 {:.2} (h Theta |S|^2 {:.3}) min M {:.2} min eig {:+.3} min damping {:+.3}", r[0], r[1], r[2], r[3], h * theta * r[3], r[4], r[5], r[6]);
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    println!(
+        "h={h} theta={theta} jacobi={jacobi}: after 2 s median window d2tau {median:.5}, max {max:.4} ({:.0}x), {} burst windows (>10x median); \
+         mean max|S|^2 {:.2} in bursts vs {:.2} overall (max {:.2}); min eig of I+hM^-1 dtau/dqd {eig_all:+.3} (outside bursts {eig_quiet:+.3}); \
+         max |e|/bound true pose {:.3}/{:.3}/{:.3}",
+        max / median,
+        bursts.len(),
+        mean(&s_burst),
+        mean(&s_all),
+        s_all.iter().cloned().fold(0.0, f64::max),
+        worst.x,
+        worst.y,
+        worst.z
+    );
+}
+
+/// The smallest real part of the eigenvalues of `I + h M(q)⁻¹ ∂τ_1/∂q̇_1` (left arm,
+/// central differences of the unsaturated torque through `evaluate`, which changes
+/// nothing): below −1 a one-step velocity loop oscillates at the Nyquist frequency.
+fn step_eigen_min(circle: &ClosedLoop, kin: &kinematics::PlanarArm, h: f64) -> (f64, f64) {
+    let base = circle.inputs();
+    let t = circle.time();
+    let d = 1e-5;
+    let mut jac = Matrix3::zeros();
+    for c in 0..3 {
+        let mut up = base;
+        up.qd[0][c] += d;
+        let mut dn = base;
+        dn.qd[0][c] -= d;
+        let tu = circle.controller.evaluate(&up, t).map(|o| o.arms[Arm::Left.index()].tau_unsaturated);
+        let td = circle.controller.evaluate(&dn, t).map(|o| o.arms[Arm::Left.index()].tau_unsaturated);
+        let (Ok(tu), Ok(td)) = (tu, td) else { return (f64::INFINITY, f64::INFINITY) };
+        jac.set_column(c, &((tu - td) / (2.0 * d)));
+    }
+    let m = kin.mass_matrix(&base.q[0]);
+    let a = Matrix3::identity() + h * m.try_inverse().expect("M is positive definite") * jac;
+    let nyquist = a.complex_eigenvalues().iter().map(|l| l.re).fold(f64::INFINITY, f64::min);
+    let damping = (-0.5 * (jac + jac.transpose())).symmetric_eigenvalues().min();
+    (nyquist, damping)
+}
