@@ -1,10 +1,10 @@
 //! Torque bursts of the circle task (docs/robustness.md §7): per 50 ms window the RMS
-//! of the second difference of the left wrist torque τ_1[3], against the NN's
+//! of the second difference of the left elbow torque τ_1[2] (FMI `plant.left.tau_applied[2]`), against the NN's
 //! regressor norm ‖S‖², the adaptation's per-step gain h Θ ‖S‖² and the
 //! velocity gain ∂τ/∂q̇ of the law (the eigenvalues of I + h M⁻¹ ∂τ/∂q̇).
 //! `cargo run --release -p gann_controller --example burst -- h=0.002 theta=2 profile=1 jacobi=1 coulomb=0 freeze=14.5`
-//! (`theta`, `coulomb`, `v_coulomb`: factors; `freeze`: from that time on (34) runs with Θ = 1e-6;
-//! `u1=1`: no network; `verbose=1`: every window; `DUMP=t0,t1`: every step in [t0, t1)).
+//! (`theta`, `coulomb`, `v_coulomb`, `grasp` (stiffnesses), `rho_inf`: factors; `freeze`: from that time on (34) runs with Θ = 1e-6;
+//! `u1=1`: no network; `verbose=1`: every window; `DUMP=t0,t1`: every step in [t0, t1); `CIRCULATORY=1`: every 5 steps the circulatory share of the stiffness).
 
 use gann::{Arm, Controller, Params};
 use nalgebra::{Matrix3, Vector3};
@@ -15,6 +15,7 @@ fn main() {
     let (mut h, mut jacobi, mut tend, mut theta_scale, mut verbose, mut freeze) = (1e-3, false, 20.0, 1.0, false, f64::INFINITY);
     let mut cp = Params::default();
     let mut pp = plant::PlantParams::default();
+    let circulatory = std::env::var_os("CIRCULATORY").is_some();
     let dump = std::env::var("DUMP").ok().map(|v| {
         let (a, b) = v.split_once(',').expect("DUMP=t0,t1");
         (a.parse::<f64>().expect("t0"), b.parse::<f64>().expect("t1"))
@@ -32,6 +33,11 @@ fn main() {
             "freeze" => freeze = f,
             "coulomb" => pp.coulomb *= f,
             "v_coulomb" => pp.v_coulomb *= f,
+            "grasp" => {
+                pp.k_lin *= f;
+                pp.k_rot *= f;
+            }
+            "rho_inf" => cp.funnel.rho_inf *= f,
             "u1" => cp.mode = if f != 0.0 { gann::Mode::U1 } else { gann::Mode::Gann },
             _ => panic!("unknown {k}"),
         }
@@ -69,6 +75,9 @@ fn main() {
             circle.controller = c;
         }
         let probe = k % 5 == 0 && k > 0;
+        if probe && circulatory {
+            println!("t={:.3} circulatory {:.4}", circle.time(), circulatory_share(&circle));
+        }
         let (eig, damp) = if probe { step_eigen_min(&circle, &kin, h) } else { (f64::INFINITY, f64::INFINITY) };
         let Step { t, state: s, inputs, outputs: out } = match circle.step() {
             Ok(step) => step,
@@ -88,7 +97,7 @@ fn main() {
                 println!("{t:.4} qd={:+.5?} z={:+.5?} tau={:+.4?} fhat={:+.4?} P={:+.3?}", inputs.qd[0].as_slice(), a.z.as_slice(), a.tau.as_slice(), a.f_hat.as_slice(), out.p.as_slice());
             }
         }
-        let (tau, wn) = (a.tau[2], a.weight_norm[2]);
+        let (tau, wn) = (a.tau[1], a.weight_norm[1]);
         if k >= 2 {
             acc[0] += (tau - 2.0 * tau_hist[1] + tau_hist[0]).powi(2);
             acc[1] += (wn - 2.0 * w_hist[1] + w_hist[0]).powi(2);
@@ -116,6 +125,8 @@ fn main() {
     let s_burst: Vec<f64> = bursts.iter().map(|r| r[3]).collect();
     let eig_all = late.iter().map(|r| r[5]).fold(f64::INFINITY, f64::min);
     let eig_quiet = late.iter().filter(|r| r[1] <= 10.0 * median).map(|r| r[5]).fold(f64::INFINITY, f64::min);
+    let damping: Vec<f64> = late.iter().map(|r| r[6]).collect();
+    let damping_burst: Vec<f64> = bursts.iter().map(|r| r[6]).collect();
     if verbose {
         for r in &late {
             println!("t={:6.3} d2tau={:.5} d2w={:.2e} S2max={:7.2} hThetaS2={:.3} M={:.2} eig_min={:+.3} damping_min={:+.3}", r[0], r[1], r[2], r[3], h * theta * r[3], r[4], r[5], r[6]);
@@ -128,16 +139,39 @@ fn main() {
     println!(
         "h={h} theta={theta} jacobi={jacobi}: after 2 s median window d2tau {median:.5}, max {max:.4} ({:.0}x), {} burst windows (>10x median); \
          mean max|S|^2 {:.2} in bursts vs {:.2} overall (max {:.2}); min eig of I+hM^-1 dtau/dqd {eig_all:+.3} (outside bursts {eig_quiet:+.3}); \
+         least damping eigenvalue of -dtau/dqd: mean {:.3} in bursts, {:.3} overall, min {:.3} N m s/rad; \
          max |e|/bound true pose {:.3}/{:.3}/{:.3}",
         max / median,
         bursts.len(),
         mean(&s_burst),
         mean(&s_all),
         s_all.iter().cloned().fold(0.0, f64::max),
+        mean(&damping_burst),
+        mean(&damping),
+        damping.iter().cloned().fold(f64::INFINITY, f64::min),
         worst.x,
         worst.y,
         worst.z
     );
+}
+
+/// `‖K − Kᵀ‖ / ‖K + Kᵀ‖` (Frobenius) of the law's joint stiffness `K = −∂(τ_1, τ_2)/∂(q_1, q_2)`
+/// (central differences through `evaluate`): the circulatory share of the stiffness.
+fn circulatory_share(circle: &ClosedLoop) -> f64 {
+    let base = circle.inputs();
+    let t = circle.time();
+    let d = 1e-6;
+    let mut k = nalgebra::Matrix6::<f64>::zeros();
+    for c in 0..6 {
+        let (mut up, mut dn) = (base, base);
+        up.q[c / 3][c % 3] += d;
+        dn.q[c / 3][c % 3] -= d;
+        let (Ok(ou), Ok(od)) = (circle.controller.evaluate(&up, t), circle.controller.evaluate(&dn, t)) else { return f64::NAN };
+        for r in 0..6 {
+            k[(r, c)] = -(ou.arms[r / 3].tau_unsaturated[r % 3] - od.arms[r / 3].tau_unsaturated[r % 3]) / (2.0 * d);
+        }
+    }
+    (k - k.transpose()).norm() / (k + k.transpose()).norm()
 }
 
 /// The smallest real part of the eigenvalues of `I + h M(q)⁻¹ ∂τ_1/∂q̇_1` (left arm,
