@@ -12,7 +12,8 @@ use plant::pose;
 use testkit::{ClosedLoop, Coupling, Step};
 
 fn main() {
-    let (mut h, mut jacobi, mut tend, mut theta_scale, mut verbose, mut freeze) = (1e-3, false, 20.0, 1.0, false, f64::INFINITY);
+    let (mut h, mut jacobi, mut tend, mut theta_scale, mut verbose, mut freeze) =
+        (1e-3, false, 20.0, 1.0, false, f64::INFINITY);
     let mut cp = Params::default();
     let mut pp = plant::PlantParams::default();
     let circulatory = std::env::var_os("CIRCULATORY").is_some();
@@ -52,7 +53,14 @@ fn main() {
         arm.theta = 1e-6;
     }
     let controller = Controller::new(cp).expect("valid parameters");
-    let mut circle = ClosedLoop::new(plant::Plant::new(pp).expect("valid plant parameters"), controller, &testkit::start_pose(), &Vector3::zeros(), h).expect("reachable");
+    let mut circle = ClosedLoop::new(
+        plant::Plant::new(pp).expect("valid plant parameters"),
+        controller,
+        &testkit::start_pose(),
+        &Vector3::zeros(),
+        h,
+    )
+    .expect("reachable");
     if jacobi {
         circle.coupling = Coupling::Jacobi;
     }
@@ -94,7 +102,14 @@ fn main() {
         let a = &out.arms[0];
         if let Some((t0, t1)) = dump {
             if (t0..t1).contains(&t) {
-                println!("{t:.4} qd={:+.5?} z={:+.5?} tau={:+.4?} fhat={:+.4?} P={:+.3?}", inputs.qd[0].as_slice(), a.z.as_slice(), a.tau.as_slice(), a.f_hat.as_slice(), out.p.as_slice());
+                println!(
+                    "{t:.4} qd={:+.5?} z={:+.5?} tau={:+.4?} fhat={:+.4?} P={:+.3?}",
+                    inputs.qd[0].as_slice(),
+                    a.z.as_slice(),
+                    a.tau.as_slice(),
+                    a.f_hat.as_slice(),
+                    out.p.as_slice()
+                );
             }
         }
         let (tau, wn) = (a.tau[1], a.weight_norm[1]);
@@ -104,14 +119,25 @@ fn main() {
         }
         tau_hist = [tau_hist[1], tau];
         w_hist = [w_hist[1], wn];
-        let f = circle.controller.rbf().factors(&gann::rbf::input_a(&inputs.q[0], &a.alpha_dot), &gann::rbf::input_b(&inputs.q[0], &inputs.qd[0], &a.alpha));
+        let f = circle.controller.rbf().factors(
+            &gann::rbf::input_a(&inputs.q[0], &a.alpha_dot),
+            &gann::rbf::input_b(&inputs.q[0], &inputs.qd[0], &a.alpha),
+        );
         acc[2] = acc[2].max(circle.controller.rbf().regressor_norm_sq(&f));
         acc[3] = acc[3].min(a.switch_weight);
         acc[4] = acc[4].min(eig);
         acc[5] = t;
         acc[6] = acc[6].min(damp);
         if (k + 1) % win == 0 {
-            rows.push([acc[5], (acc[0] / win as f64).sqrt(), (acc[1] / win as f64).sqrt(), acc[2], acc[3], acc[4], acc[6]]);
+            rows.push([
+                acc[5],
+                (acc[0] / win as f64).sqrt(),
+                (acc[1] / win as f64).sqrt(),
+                acc[2],
+                acc[3],
+                acc[4],
+                acc[6],
+            ]);
             acc = [0.0, 0.0, 0.0, f64::INFINITY, f64::INFINITY, 0.0, f64::INFINITY];
         }
     }
@@ -129,7 +155,17 @@ fn main() {
     let damping_burst: Vec<f64> = bursts.iter().map(|r| r[6]).collect();
     if verbose {
         for r in &late {
-            println!("t={:6.3} d2tau={:.5} d2w={:.2e} S2max={:7.2} hThetaS2={:.3} M={:.2} eig_min={:+.3} damping_min={:+.3}", r[0], r[1], r[2], r[3], h * theta * r[3], r[4], r[5], r[6]);
+            println!(
+                "t={:6.3} d2tau={:.5} d2w={:.2e} S2max={:7.2} hThetaS2={:.3} M={:.2} eig_min={:+.3} damping_min={:+.3}",
+                r[0],
+                r[1],
+                r[2],
+                r[3],
+                h * theta * r[3],
+                r[4],
+                r[5],
+                r[6]
+            );
         }
     }
     for r in &bursts {
@@ -166,7 +202,9 @@ fn circulatory_share(circle: &ClosedLoop) -> f64 {
         let (mut up, mut dn) = (base, base);
         up.q[c / 3][c % 3] += d;
         dn.q[c / 3][c % 3] -= d;
-        let (Ok(ou), Ok(od)) = (circle.controller.evaluate(&up, t), circle.controller.evaluate(&dn, t)) else { return f64::NAN };
+        let (Ok(ou), Ok(od)) = (circle.controller.evaluate(&up, t), circle.controller.evaluate(&dn, t)) else {
+            return f64::NAN;
+        };
         for r in 0..6 {
             k[(r, c)] = -(ou.arms[r / 3].tau_unsaturated[r % 3] - od.arms[r / 3].tau_unsaturated[r % 3]) / (2.0 * d);
         }
