@@ -3,8 +3,9 @@
 //! regressor norm ‖S‖², the adaptation's per-step gain h Θ ‖S‖² and the
 //! velocity gain ∂τ/∂q̇ of the law (the eigenvalues of I + h M⁻¹ ∂τ/∂q̇).
 //! `cargo run --release -p gann_controller --example burst -- h=0.002 theta=2 profile=1 jacobi=1 coulomb=0 freeze=14.5`
-//! (`theta`, `coulomb`, `v_coulomb`, `grasp` (stiffnesses), `rho_inf`: factors; `freeze`: from that time on (34) runs with Θ = 1e-6;
-//! `u1=1`: no network; `verbose=1`: every window; `DUMP=t0,t1`: every step in [t0, t1); `CIRCULATORY=1`: every 5 steps the circulatory share of the stiffness).
+//! (`theta`, `coulomb`, `v_coulomb`, `grasp` (stiffnesses), `rho_inf`, `v_max`, `width` (`nn.width_scale`): factors; `freeze`: from that time on (34) runs with Θ = 1e-6;
+//! `u1=1`: no network; `verbose=1`: every window; `DUMP=t0,t1`: every step in [t0, t1); `CIRCULATORY=1`: every 5 steps the circulatory share of the stiffness;
+//! `modes=T`: at time T the eigenvalues of the linearised loop, each route into F̂ kept or cut).
 
 use gann::{Arm, Controller, Params};
 use nalgebra::{Matrix3, Vector3};
@@ -12,8 +13,8 @@ use plant::pose;
 use testkit::{ClosedLoop, Coupling, Step};
 
 fn main() {
-    let (mut h, mut jacobi, mut tend, mut theta_scale, mut verbose, mut freeze) =
-        (1e-3, false, 20.0, 1.0, false, f64::INFINITY);
+    let (mut h, mut jacobi, mut tend, mut theta_scale, mut verbose, mut freeze, mut modes_at) =
+        (1e-3, false, 20.0, 1.0, false, f64::INFINITY, f64::INFINITY);
     let mut cp = Params::default();
     let mut pp = plant::PlantParams::default();
     let circulatory = std::env::var_os("CIRCULATORY").is_some();
@@ -32,6 +33,7 @@ fn main() {
             "profile" => cp.profile = gann::Profile::from_index(f as i64).expect("profile 0 or 1"),
             "verbose" => verbose = f != 0.0,
             "freeze" => freeze = f,
+            "modes" => modes_at = f,
             "coulomb" => pp.coulomb *= f,
             "v_coulomb" => pp.v_coulomb *= f,
             "grasp" => {
@@ -39,6 +41,8 @@ fn main() {
                 pp.k_rot *= f;
             }
             "rho_inf" => cp.funnel.rho_inf *= f,
+            "v_max" => cp.nn.v_max *= f,
+            "width" => cp.nn.width_scale *= f,
             "u1" => cp.mode = if f != 0.0 { gann::Mode::U1 } else { gann::Mode::Gann },
             _ => panic!("unknown {k}"),
         }
@@ -81,6 +85,9 @@ fn main() {
             let state = circle.controller.dynamic_state();
             c.restore(state, |_, _| {});
             circle.controller = c;
+        }
+        if k == (modes_at / h).round() as usize {
+            print_modes(&circle);
         }
         let probe = k % 5 == 0 && k > 0;
         if probe && circulatory {
@@ -189,6 +196,89 @@ fn main() {
         worst.y,
         worst.z
     );
+}
+
+/// Which routes of the state into the network's output `F̂` the linearisation keeps.
+#[derive(Clone, Copy, Debug)]
+struct Routes {
+    /// Group A input: its `q` part and its `α̇` part.
+    a_q: bool,
+    a_alpha_dot: bool,
+    /// Group B input `(q, q̇, α)`.
+    b: bool,
+}
+
+/// The controller's inputs at plant state `s` and the loop's current time.
+fn inputs_at(circle: &ClosedLoop, s: &plant::State) -> gann::Inputs {
+    let [xd, xd_dot, xd_ddot] = testkit::circle(circle.time());
+    let f1 = circle.plant.internal_force(s);
+    gann::Inputs {
+        q: [plant::q(s, 0), plant::q(s, 1)],
+        qd: [plant::qd(s, 0), plant::qd(s, 1)],
+        xd,
+        xd_dot,
+        xd_ddot,
+        object_pose: pose(s),
+        wrench: [f1, -f1],
+    }
+}
+
+/// The one-step map `s ↦ plant.advance(s, τ(s), h)` with the current weights held,
+/// where the network's output only sees the state through the kept `routes`
+/// (the other group's inputs stay those of `s0`).
+fn one_step(circle: &ClosedLoop, s0: &plant::State, s: &plant::State, routes: Routes) -> plant::State {
+    let c = &circle.controller;
+    let (o0, o) = (c.evaluate(&inputs_at(circle, s0), circle.time()), c.evaluate(&inputs_at(circle, s), circle.time()));
+    let (o0, o) = (o0.expect("finite"), o.expect("finite"));
+    let tau: [Vector3<f64>; 2] = std::array::from_fn(|i| {
+        let pick = |keep: bool, at_s: Vector3<f64>, at_s0: Vector3<f64>| if keep { at_s } else { at_s0 };
+        let (a, a0) = (&o.arms[i], &o0.arms[i]);
+        let (q, q0) = (plant::q(s, i), plant::q(s0, i));
+        let za = gann::rbf::input_a(&pick(routes.a_q, q, q0), &pick(routes.a_alpha_dot, a.alpha_dot, a0.alpha_dot));
+        let zb = gann::rbf::input_b(
+            &pick(routes.b, q, q0),
+            &pick(routes.b, plant::qd(s, i), plant::qd(s0, i)),
+            &pick(routes.b, a.alpha, a0.alpha),
+        );
+        let f_mix = c.rbf().output(&c.rbf().factors(&za, &zb), c.adaptive_weights(Arm::BOTH[i]));
+        a.tau + a.switch_weight * (a.f_hat - f_mix)
+    });
+    circle.plant.advance(s, &tau, circle.h())
+}
+
+/// The eigenvalues of the linearised one-step map at the loop's current state, the
+/// weights held (central differences), with each route into `F̂` kept or cut: the
+/// largest modulus and the eigenvalue nearest 24.5 Hz, as growth rate (1/s) and frequency (Hz).
+fn print_modes(circle: &ClosedLoop) {
+    let s0 = *circle.state();
+    let h = circle.h();
+    for (name, routes) in [
+        ("all routes", Routes { a_q: true, a_alpha_dot: true, b: true }),
+        ("no route A (q, alpha_dot)", Routes { a_q: false, a_alpha_dot: false, b: true }),
+        ("no route A's alpha_dot", Routes { a_q: true, a_alpha_dot: false, b: true }),
+        ("no route A's q", Routes { a_q: false, a_alpha_dot: true, b: true }),
+        ("no route B (q, qd, alpha)", Routes { a_q: true, a_alpha_dot: true, b: false }),
+        ("F_hat held", Routes { a_q: false, a_alpha_dot: false, b: false }),
+    ] {
+        let mut jac = nalgebra::SMatrix::<f64, 18, 18>::zeros();
+        for c in 0..18 {
+            let d = 1e-7 * s0[c].abs().max(1.0);
+            let (mut up, mut dn) = (s0, s0);
+            up[c] += d;
+            dn[c] -= d;
+            jac.set_column(c, &((one_step(circle, &s0, &up, routes) - one_step(circle, &s0, &dn, routes)) / (2.0 * d)));
+        }
+        let eig = jac.complex_eigenvalues();
+        let as_rate = |l: &nalgebra::Complex<f64>| (l.norm().ln() / h, l.arg().abs() / (std::f64::consts::TAU * h));
+        let top = eig.iter().max_by(|x, y| x.norm().total_cmp(&y.norm())).expect("18 eigenvalues");
+        let near = eig
+            .iter()
+            .filter(|l| l.im.abs() > 0.0)
+            .min_by(|x, y| (as_rate(x).1 - 24.5).abs().total_cmp(&(as_rate(y).1 - 24.5).abs()))
+            .expect("a complex pair");
+        let ((rt, ft), (rn, fn_)) = (as_rate(top), as_rate(near));
+        println!("t={:.3} {name}: largest |lambda| {:.5} (rate {rt:+.1}/s at {ft:.1} Hz); nearest 24.5 Hz: rate {rn:+.1}/s at {fn_:.1} Hz", circle.time(), top.norm());
+    }
 }
 
 /// `‖K − Kᵀ‖ / ‖K + Kᵀ‖` (Frobenius) of the law's joint stiffness `K = −∂(τ_1, τ_2)/∂(q_1, q_2)`
