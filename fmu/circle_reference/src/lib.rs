@@ -26,15 +26,31 @@ macro_rules! vr {
 /// The variables of `CircleReference`, in value-reference order.
 pub const VARIABLES: &[Variable] = &[
     output("xd", 3, &["m", "m", "rad"], "Desired object pose x_d, eq. (45), {c} (m, m, rad)").labels(&POSE),
-    output("xd_dot", 3, &["m/s", "m/s", "rad/s"], "Desired object velocity dx_d/dt (analytic), {c} (m/s, m/s, rad/s)").labels(&POSE),
-    output("xd_ddot", 3, &["m/s2", "m/s2", "rad/s2"], "Desired object acceleration d2x_d/dt2 (analytic), {c} (m/s2, m/s2, rad/s2)").labels(&POSE),
+    output("xd_dot", 3, &["m/s", "m/s", "rad/s"], "Desired object velocity dx_d/dt (analytic), {c} (m/s, m/s, rad/s)")
+        .labels(&POSE),
+    output(
+        "xd_ddot",
+        3,
+        &["m/s2", "m/s2", "rad/s2"],
+        "Desired object acceleration d2x_d/dt2 (analytic), {c} (m/s2, m/s2, rad/s2)",
+    )
+    .labels(&POSE),
     param("centre.x", 1, &["m"], |_| Path::CIRCLE.centre[0], "Centre c_x of the path"),
     param("centre.y", 1, &["m"], |_| Path::CIRCLE.centre[1], "Centre c_y of the path"),
     param("amplitude.x", 1, &["m"], |_| Path::CIRCLE.amplitude[0], "Amplitude a_x along x"),
     param("amplitude.y", 1, &["m"], |_| Path::CIRCLE.amplitude[1], "Amplitude a_y along y (unused by the line)"),
     param("period", 1, &["s"], |_| Path::CIRCLE.period, "Period 2 pi / omega of one lap, > 0").min(0.0),
     param("heading", 1, &["rad"], |_| Path::CIRCLE.heading, "Constant desired heading theta_d").min(-PI).max(PI),
-    variable("shape", VarType::Integer, Causality::Parameter, 1, &[], "0 = circle of eq. (45), 1 = line along x, 2 = figure-eight (y = c_y + a_y sin 2 omega t)").min(0.0).max(2.0),
+    variable(
+        "shape",
+        VarType::Integer,
+        Causality::Parameter,
+        1,
+        &[],
+        "0 = circle of eq. (45), 1 = line along x, 2 = figure-eight (y = c_y + a_y sin 2 omega t)",
+    )
+    .min(0.0)
+    .max(2.0),
 ];
 
 /// The parameters in a value buffer; `period` must be > 0.

@@ -5,15 +5,15 @@
 //! instances.
 
 use fmi2::ffi::*;
-use std::ffi::CString;
-use std::ptr::{null, null_mut};
-use CircleReference as fmu;
 use fmu::{
     fmi2Terminate, fmi3DeserializeFMUState, fmi3DoStep, fmi3EnterEventMode, fmi3EnterInitializationMode,
     fmi3ExitInitializationMode, fmi3FreeFMUState, fmi3FreeInstance, fmi3GetFMUState, fmi3GetFloat32, fmi3GetFloat64,
     fmi3InstantiateCoSimulation, fmi3InstantiateModelExchange, fmi3Reset, fmi3SerializeFMUState,
     fmi3SerializedFMUStateSize, fmi3SetFMUState, fmi3SetFloat64, fmi3SetInt32, fmi3Terminate, VARIABLES,
 };
+use std::ffi::CString;
+use std::ptr::{null, null_mut};
+use CircleReference as fmu;
 type Cr = fmu::CircleReference;
 
 fn vr(name: &str) -> u32 {
@@ -23,7 +23,20 @@ fn vr(name: &str) -> u32 {
 fn instantiate(token: &str) -> fmi3Instance {
     let token = CString::new(token).unwrap();
     unsafe {
-        fmi3InstantiateCoSimulation(c"r".as_ptr(), token.as_ptr(), null(), 0, 0, 0, 0, null(), 0, null_mut(), None, None)
+        fmi3InstantiateCoSimulation(
+            c"r".as_ptr(),
+            token.as_ptr(),
+            null(),
+            0,
+            0,
+            0,
+            0,
+            null(),
+            0,
+            null_mut(),
+            None,
+            None,
+        )
     }
 }
 
@@ -117,7 +130,20 @@ fn instantiate_me() -> fmi3Instance {
 fn instantiate_flags(visible: u8, event_mode_used: u8) -> fmi3Instance {
     let token = CString::new(fmi2::guid::<Cr>()).unwrap();
     unsafe {
-        fmi3InstantiateCoSimulation(c"r".as_ptr(), token.as_ptr(), null(), visible, 0, event_mode_used, 0, null(), 0, null_mut(), None, None)
+        fmi3InstantiateCoSimulation(
+            c"r".as_ptr(),
+            token.as_ptr(),
+            null(),
+            visible,
+            0,
+            event_mode_used,
+            0,
+            null(),
+            0,
+            null_mut(),
+            None,
+            None,
+        )
     }
 }
 
@@ -126,7 +152,20 @@ fn event_mode_and_intermediate_variables_are_refused() {
     assert!(instantiate_flags(0, 1).is_null());
     let token = CString::new(fmi2::guid::<Cr>()).unwrap();
     let c = unsafe {
-        fmi3InstantiateCoSimulation(c"r".as_ptr(), token.as_ptr(), null(), 0, 0, 0, 0, [0u32].as_ptr(), 1, null_mut(), None, None)
+        fmi3InstantiateCoSimulation(
+            c"r".as_ptr(),
+            token.as_ptr(),
+            null(),
+            0,
+            0,
+            0,
+            0,
+            [0u32].as_ptr(),
+            1,
+            null_mut(),
+            None,
+            None,
+        )
     };
     assert!(c.is_null());
 }

@@ -53,7 +53,8 @@ fn derivatives_match_finite_differences_for_every_shape() {
             assert_eq!(now[0][2], 0.3);
         }
     }
-    let eight = Path { centre: [0.0, 0.0], amplitude: [1.0, 1.0], period: 4.0, heading: 0.0, shape: Shape::FigureEight };
+    let eight =
+        Path { centre: [0.0, 0.0], amplitude: [1.0, 1.0], period: 4.0, heading: 0.0, shape: Shape::FigureEight };
     assert!((eight.at(0.5)[0][1] - 1.0).abs() < 1e-15, "y = sin(2 w t) peaks at t = T/8");
     let line = Path { shape: Shape::Line, ..eight };
     assert_eq!(line.at(0.7)[0][1], 0.0);

@@ -16,8 +16,8 @@
 #![allow(clippy::missing_safety_doc)] // the section above covers every function
 
 use crate::description::{fmt_value, validate_variables};
-use crate::guards;
 use crate::ffi::*;
+use crate::guards;
 use crate::instance::{call, call_api, check, outcome, Api, Instance, Run, Snapshot, State};
 use crate::log::{Category, Logger};
 use crate::model::{Causality, Model, VarType, Variable};
@@ -41,9 +41,7 @@ pub(crate) const SET: u8 = INST | INIT | STEP;
 pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
     match n {
         0 => Ok(&[]),
-        _ if p.is_null() => Err(format!(
-            "{what} is a null pointer, but {n} elements are expected"
-        )),
+        _ if p.is_null() => Err(format!("{what} is a null pointer, but {n} elements are expected")),
         _ => Ok(unsafe { std::slice::from_raw_parts(p, n) }),
     }
 }
@@ -51,9 +49,7 @@ pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&
 pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
     match n {
         0 => Ok(&mut []),
-        _ if p.is_null() => Err(format!(
-            "{what} is a null pointer, but {n} elements are expected"
-        )),
+        _ if p.is_null() => Err(format!("{what} is a null pointer, but {n} elements are expected")),
         _ => Ok(unsafe { std::slice::from_raw_parts_mut(p, n) }),
     }
 }
@@ -66,9 +62,7 @@ pub(crate) unsafe fn c_str<'a>(p: *const c_char, what: &str) -> Result<&'a str, 
     if p.is_null() {
         return Err(format!("{what} is a null pointer"));
     }
-    unsafe { CStr::from_ptr(p) }
-        .to_str()
-        .map_err(|_| format!("{what} is not UTF-8"))
+    unsafe { CStr::from_ptr(p) }.to_str().map_err(|_| format!("{what} is not UTF-8"))
 }
 
 /// `vr[0..nvr]`, with at most as many entries as there are scalars.
@@ -96,9 +90,9 @@ impl Target {
 
 pub(crate) fn variable<M: Model>(vr: u32) -> Result<Target, String> {
     let scalars = M::scalars();
-    let s = scalars.get(vr as usize).ok_or_else(|| {
-        format!("unknown value reference {vr} (the model has {} variables)", scalars.len())
-    })?;
+    let s = scalars
+        .get(vr as usize)
+        .ok_or_else(|| format!("unknown value reference {vr} (the model has {} variables)", scalars.len()))?;
     Ok(Target { var: &M::VARIABLES[s.var as usize], k: s.k as usize, vr })
 }
 
@@ -122,14 +116,9 @@ pub(crate) fn typed<M: Model>(vr: u32, ty: VarType) -> Result<Target, String> {
 pub(crate) fn check_set(t: Target, state: State, x: f64) -> Result<(), String> {
     let (var, name, vr) = (t.var, || t.name(), t.vr);
     match var.causality {
-        Causality::Output => {
-            return Err(format!("`{}` (vr {vr}) is an output and cannot be set", name()))
-        }
+        Causality::Output => return Err(format!("`{}` (vr {vr}) is an output and cannot be set", name())),
         Causality::Parameter if state == State::StepComplete => {
-            return Err(format!(
-                "`{}` (vr {vr}) is a parameter and cannot be set after initialization",
-                name()
-            ))
+            return Err(format!("`{}` (vr {vr}) is a parameter and cannot be set after initialization", name()))
         }
         _ => {}
     }
@@ -142,20 +131,10 @@ pub(crate) fn check_set(t: Target, state: State, x: f64) -> Result<(), String> {
         return Ok(());
     }
     if let Some(min) = var.min.filter(|&min| x < min) {
-        return Err(format!(
-            "`{}` = {} is below its minimum {}",
-            name(),
-            shown(),
-            fmt_value(var.ty, min)
-        ));
+        return Err(format!("`{}` = {} is below its minimum {}", name(), shown(), fmt_value(var.ty, min)));
     }
     if let Some(max) = var.max.filter(|&max| x > max) {
-        return Err(format!(
-            "`{}` = {} is above its maximum {}",
-            name(),
-            shown(),
-            fmt_value(var.ty, max)
-        ));
+        return Err(format!("`{}` = {} is above its maximum {}", name(), shown(), fmt_value(var.ty, max)));
     }
     Ok(())
 }
@@ -218,16 +197,13 @@ unsafe fn strings<M: Model>(
         call::<M>(c, name, allowed, format_args!("nvr = {nvr}"), |_| {
             let vrs = refs::<M>(vr, nvr)?;
             if nvr > 0 && value_null {
-                return Err(format!(
-                    "value is a null pointer, but {nvr} elements are expected"
-                ));
+                return Err(format!("value is a null pointer, but {nvr} elements are expected"));
             }
             match vrs.first() {
                 None => Ok(fmi2OK),
-                Some(&r) => Err(format!(
-                    "{} (this FMU has no String variables)",
-                    wrong_type(variable::<M>(r)?, "String")
-                )),
+                Some(&r) => {
+                    Err(format!("{} (this FMU has no String variables)", wrong_type(variable::<M>(r)?, "String")))
+                }
             }
         })
     }
@@ -260,14 +236,11 @@ pub(crate) unsafe fn set_debug_logging_as<M: Model>(
     c: fmi2Component,
     logging_on: fmi2Boolean,
     n_categories: usize,
-    categories: *const fmi2String
+    categories: *const fmi2String,
 ) -> fmi2Status {
     let args = format_args!("loggingOn = {logging_on}, nCategories = {n_categories}");
     unsafe {
-        call_api::<M>(
-            api,
-            c,
-            name, LIVE | ERR, args, |inst| {
+        call_api::<M>(api, c, name, LIVE | ERR, args, |inst| {
             let logging_on = guards::boolean_arg("loggingOn", logging_on)?;
             let names = slice(categories, n_categories, "categories")?
                 .iter()
@@ -301,10 +274,7 @@ pub unsafe fn instantiate<M: Model>(
         false => unsafe { CStr::from_ptr(instance_name) }.to_owned(),
     };
     let mut log = Logger::new(name, functions, logging_on != 0);
-    log.call(
-        "fmi2Instantiate",
-        format_args!("fmuType = {fmu_type}, loggingOn = {logging_on}"),
-    );
+    log.call("fmi2Instantiate", format_args!("fmuType = {fmu_type}, loggingOn = {logging_on}"));
     let created = catch_unwind(AssertUnwindSafe(|| {
         if instance_name.is_null() {
             return Err("instanceName is a null pointer".to_string());
@@ -376,16 +346,10 @@ pub unsafe fn setup_experiment<M: Model>(
 
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        call::<M>(
-            c,
-            "fmi2EnterInitializationMode",
-            INST,
-            format_args!(""),
-            |inst| {
-                inst.run.state = State::InitializationMode;
-                Ok(fmi2OK)
-            },
-        )
+        call::<M>(c, "fmi2EnterInitializationMode", INST, format_args!(""), |inst| {
+            inst.run.state = State::InitializationMode;
+            Ok(fmi2OK)
+        })
     }
 }
 
@@ -396,25 +360,14 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
 }
 
 /// [`exit_initialization_mode`] for the C API `api`, as function `name`.
-pub(crate) unsafe fn exit_initialization_mode_as<M: Model>(
-    api: Api,
-    name: &str,
-    c: fmi2Component
-) -> fmi2Status {
+pub(crate) unsafe fn exit_initialization_mode_as<M: Model>(api: Api, name: &str, c: fmi2Component) -> fmi2Status {
     unsafe {
-        call_api::<M>(
-            api,
-            c,
-            name,
-            INIT,
-            format_args!(""),
-            |inst| {
-                inst.guarded_initialize()?;
-                let run = &mut inst.run;
-                (run.time, run.state) = (run.start_time, State::StepComplete);
-                Ok(fmi2OK)
-            },
-        )
+        call_api::<M>(api, c, name, INIT, format_args!(""), |inst| {
+            inst.guarded_initialize()?;
+            let run = &mut inst.run;
+            (run.time, run.state) = (run.start_time, State::StepComplete);
+            Ok(fmi2OK)
+        })
     }
 }
 
@@ -423,16 +376,9 @@ pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
 }
 
 /// [`terminate`] for the C API `api`, as function `name`.
-pub(crate) unsafe fn terminate_as<M: Model>(
-    api: Api,
-    name: &str,
-    c: fmi2Component
-) -> fmi2Status {
+pub(crate) unsafe fn terminate_as<M: Model>(api: Api, name: &str, c: fmi2Component) -> fmi2Status {
     unsafe {
-        call_api::<M>(
-            api,
-            c,
-            name, STEP, format_args!(""), |inst| {
+        call_api::<M>(api, c, name, STEP, format_args!(""), |inst| {
             inst.run.state = State::Terminated;
             Ok(fmi2OK)
         })
@@ -446,16 +392,9 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
 }
 
 /// [`reset`] for the C API `api`, as function `name`.
-pub(crate) unsafe fn reset_as<M: Model>(
-    api: Api,
-    name: &str,
-    c: fmi2Component
-) -> fmi2Status {
+pub(crate) unsafe fn reset_as<M: Model>(api: Api, name: &str, c: fmi2Component) -> fmi2Status {
     unsafe {
-        call_api::<M>(
-            api,
-            c,
-            name, LIVE | ERR, format_args!(""), |inst| {
+        call_api::<M>(api, c, name, LIVE | ERR, format_args!(""), |inst| {
             inst.reset();
             Ok(fmi2OK)
         })
@@ -477,15 +416,7 @@ pub unsafe fn get_integer<M: Model>(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    unsafe {
-        get::<M, _>(
-            c,
-            "fmi2GetInteger",
-            VarType::Integer,
-            (vr, nvr, value),
-            |x| x as fmi2Integer,
-        )
-    }
+    unsafe { get::<M, _>(c, "fmi2GetInteger", VarType::Integer, (vr, nvr, value), |x| x as fmi2Integer) }
 }
 
 pub unsafe fn get_boolean<M: Model>(
@@ -494,15 +425,7 @@ pub unsafe fn get_boolean<M: Model>(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    unsafe {
-        get::<M, _>(
-            c,
-            "fmi2GetBoolean",
-            VarType::Boolean,
-            (vr, nvr, value),
-            |x| (x != 0.0).into(),
-        )
-    }
+    unsafe { get::<M, _>(c, "fmi2GetBoolean", VarType::Boolean, (vr, nvr, value), |x| (x != 0.0).into()) }
 }
 
 pub unsafe fn get_string<M: Model>(
@@ -529,15 +452,7 @@ pub unsafe fn set_integer<M: Model>(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    unsafe {
-        set::<M, _>(
-            c,
-            "fmi2SetInteger",
-            VarType::Integer,
-            (vr, nvr, value),
-            f64::from,
-        )
-    }
+    unsafe { set::<M, _>(c, "fmi2SetInteger", VarType::Integer, (vr, nvr, value), f64::from) }
 }
 
 /// Only `fmi2True` and `fmi2False`.
@@ -547,15 +462,7 @@ pub unsafe fn set_boolean<M: Model>(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    unsafe {
-        set::<M, _>(
-            c,
-            "fmi2SetBoolean",
-            VarType::Boolean,
-            (vr, nvr, value),
-            f64::from,
-        )
-    }
+    unsafe { set::<M, _>(c, "fmi2SetBoolean", VarType::Boolean, (vr, nvr, value), f64::from) }
 }
 
 pub unsafe fn set_string<M: Model>(
@@ -577,13 +484,11 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 pub(crate) unsafe fn get_fmu_state_as<M: Model>(
     api: Api,
     name: &str,
-    c: fmi2Component, state: *mut fmi2FMUstate
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        call_api::<M>(
-            api,
-            c,
-            name, LIVE, format_args!(""), |inst| {
+        call_api::<M>(api, c, name, LIVE, format_args!(""), |inst| {
             let slot = target(state, "FMUstate")?;
             let reused = match slot.is_null() {
                 true => None,
@@ -607,13 +512,11 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 pub(crate) unsafe fn set_fmu_state_as<M: Model>(
     api: Api,
     name: &str,
-    c: fmi2Component, state: fmi2FMUstate
+    c: fmi2Component,
+    state: fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        call_api::<M>(
-            api,
-            c,
-            name, LIVE | ERR, format_args!(""), |inst| {
+        call_api::<M>(api, c, name, LIVE | ERR, format_args!(""), |inst| {
             inst.restore(&Snapshot::from_ptr::<M>(state)?.bytes)?;
             Ok(fmi2OK)
         })
@@ -629,13 +532,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
 pub(crate) unsafe fn free_fmu_state_as<M: Model>(
     api: Api,
     name: &str,
-    c: fmi2Component, state: *mut fmi2FMUstate
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        call_api::<M>(
-            api,
-            c,
-            name, LIVE | ERR, format_args!(""), |_| {
+        call_api::<M>(api, c, name, LIVE | ERR, format_args!(""), |_| {
             let slot = target(state, "FMUstate")?;
             if !slot.is_null() {
                 Snapshot::free::<M>(*slot)?;
@@ -660,21 +561,14 @@ pub(crate) unsafe fn serialized_fmu_state_size_as<M: Model>(
     name: &str,
     c: fmi2Component,
     state: fmi2FMUstate,
-    size: *mut usize
+    size: *mut usize,
 ) -> fmi2Status {
     unsafe {
-        call_api::<M>(
-            api,
-            c,
-            name,
-            LIVE | ERR,
-            format_args!(""),
-            |_| {
-                let bytes = &Snapshot::from_ptr::<M>(state)?.bytes;
-                *target(size, "size")? = bytes.len();
-                Ok(fmi2OK)
-            },
-        )
+        call_api::<M>(api, c, name, LIVE | ERR, format_args!(""), |_| {
+            let bytes = &Snapshot::from_ptr::<M>(state)?.bytes;
+            *target(size, "size")? = bytes.len();
+            Ok(fmi2OK)
+        })
     }
 }
 
@@ -695,27 +589,17 @@ pub(crate) unsafe fn serialize_fmu_state_as<M: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
     serialized: *mut fmi2Byte,
-    size: usize
+    size: usize,
 ) -> fmi2Status {
     unsafe {
-        call_api::<M>(
-            api,
-            c,
-            name,
-            LIVE | ERR,
-            format_args!("size = {size}"),
-            |_| {
-                let bytes = &Snapshot::from_ptr::<M>(state)?.bytes;
-                if size != bytes.len() {
-                    return Err(format!(
-                        "size = {size}, but the serialized FMU state has {} bytes",
-                        bytes.len()
-                    ));
-                }
-                slice_mut(serialized.cast::<u8>(), size, "serializedState")?.copy_from_slice(bytes);
-                Ok(fmi2OK)
-            },
-        )
+        call_api::<M>(api, c, name, LIVE | ERR, format_args!("size = {size}"), |_| {
+            let bytes = &Snapshot::from_ptr::<M>(state)?.bytes;
+            if size != bytes.len() {
+                return Err(format!("size = {size}, but the serialized FMU state has {} bytes", bytes.len()));
+            }
+            slice_mut(serialized.cast::<u8>(), size, "serializedState")?.copy_from_slice(bytes);
+            Ok(fmi2OK)
+        })
     }
 }
 
@@ -737,39 +621,30 @@ pub(crate) unsafe fn de_serialize_fmu_state_as<M: Model>(
     c: fmi2Component,
     serialized: *const fmi2Byte,
     size: usize,
-    state: *mut fmi2FMUstate
+    state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        call_api::<M>(
-            api,
-            c,
-            name,
-            LIVE | ERR,
-            format_args!("size = {size}"),
-            |inst| {
-                let bytes = slice(serialized.cast::<u8>(), size, "serializedState")?;
-                let slot = target(state, "FMUstate")?;
-                let reused = match slot.is_null() {
-                    true => None,
-                    false => Some(Snapshot::from_ptr::<M>(*slot)?),
-                };
-                check::<M>(bytes, &inst.guid)?;
-                match reused {
-                    Some(snapshot) => snapshot.bytes = bytes.to_vec(),
-                    None => *slot = Snapshot::into_raw::<M>(bytes.to_vec()),
-                }
-                Ok(fmi2OK)
-            },
-        )
+        call_api::<M>(api, c, name, LIVE | ERR, format_args!("size = {size}"), |inst| {
+            let bytes = slice(serialized.cast::<u8>(), size, "serializedState")?;
+            let slot = target(state, "FMUstate")?;
+            let reused = match slot.is_null() {
+                true => None,
+                false => Some(Snapshot::from_ptr::<M>(*slot)?),
+            };
+            check::<M>(bytes, &inst.guid)?;
+            match reused {
+                Some(snapshot) => snapshot.bytes = bytes.to_vec(),
+                None => *slot = Snapshot::into_raw::<M>(bytes.to_vec()),
+            }
+            Ok(fmi2OK)
+        })
     }
 }
 
 /// For functions whose capability flag says they are absent.
 pub(crate) unsafe fn unsupported<M: Model>(api: Api, c: fmi2Component, name: &str, why: &str) -> fmi2Status {
     unsafe {
-        call_api::<M>(api, c, name, LIVE, format_args!(""), |_| {
-            Err(format!("not supported by this FMU ({why})"))
-        })
+        call_api::<M>(api, c, name, LIVE, format_args!(""), |_| Err(format!("not supported by this FMU ({why})")))
     }
 }
 
@@ -782,14 +657,7 @@ pub unsafe fn get_directional_derivative<M: Model>(
     _dv_known: *const fmi2Real,
     _dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
-    unsafe {
-        unsupported::<M>(
-            Api::Fmi2,
-            c,
-            "fmi2GetDirectionalDerivative",
-            "providesDirectionalDerivative=\"false\"",
-        )
-    }
+    unsafe { unsupported::<M>(Api::Fmi2, c, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative=\"false\"") }
 }
 
 pub unsafe fn set_real_input_derivatives<M: Model>(
@@ -799,14 +667,7 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
-    unsafe {
-        unsupported::<M>(
-            Api::Fmi2,
-            c,
-            "fmi2SetRealInputDerivatives",
-            "canInterpolateInputs=\"false\"",
-        )
-    }
+    unsafe { unsupported::<M>(Api::Fmi2, c, "fmi2SetRealInputDerivatives", "canInterpolateInputs=\"false\"") }
 }
 
 pub unsafe fn get_real_output_derivatives<M: Model>(
@@ -816,14 +677,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    unsafe {
-        unsupported::<M>(
-            Api::Fmi2,
-            c,
-            "fmi2GetRealOutputDerivatives",
-            "maxOutputDerivativeOrder=\"0\"",
-        )
-    }
+    unsafe { unsupported::<M>(Api::Fmi2, c, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder=\"0\"") }
 }
 
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
@@ -857,31 +711,19 @@ pub(crate) unsafe fn do_step_as<M: Model>(
     c: fmi2Component,
     t: fmi2Real,
     h: fmi2Real,
-    no_set_prior_state: fmi2Boolean
+    no_set_prior_state: fmi2Boolean,
 ) -> fmi2Status {
     let args = format_args!("currentCommunicationPoint = {t:?}, communicationStepSize = {h:?}");
     unsafe {
-        call_api::<M>(
-            api,
-            c,
-            name, STEP, args, |inst| {
+        call_api::<M>(api, c, name, STEP, args, |inst| {
             guards::boolean_arg("noSetFMUStatePriorToCurrentPoint", no_set_prior_state)?;
             let run = &mut inst.run;
             if !(t.is_finite() && (t - run.time).abs() <= guards::time_tolerance(t)) {
-                return Err(format!(
-                    "currentCommunicationPoint = {t:?} differs from the FMU's time {:?}",
-                    run.time
-                ));
+                return Err(format!("currentCommunicationPoint = {t:?} differs from the FMU's time {:?}", run.time));
             }
             guards::step_size(t, h)?;
-            if let Some(stop) = run
-                .stop_time
-                .filter(|&stop| t + h > stop + guards::time_tolerance(stop))
-            {
-                return Err(format!(
-                    "the step ends at t + h = {:?}, after stopTime = {stop:?}",
-                    t + h
-                ));
+            if let Some(stop) = run.stop_time.filter(|&stop| t + h > stop + guards::time_tolerance(stop)) {
+                return Err(format!("the step ends at t + h = {:?}, after stopTime = {stop:?}", t + h));
             }
             inst.guarded_step(t, h)?;
             inst.run.time = t + h;
@@ -892,22 +734,10 @@ pub(crate) unsafe fn do_step_as<M: Model>(
 
 /// Name of each `fmi2StatusKind`, and why a function without it lacks it.
 const STATUS_KINDS: [(&str, &str); 4] = [
-    (
-        "fmi2DoStepStatus",
-        "it exists only after fmi2DoStep returned fmi2Pending, which this FMU never does",
-    ),
-    (
-        "fmi2PendingStatus",
-        "it exists only after fmi2DoStep returned fmi2Pending, which this FMU never does",
-    ),
-    (
-        "fmi2LastSuccessfulTime",
-        "it is a Real status, see fmi2GetRealStatus",
-    ),
-    (
-        "fmi2Terminated",
-        "it is a Boolean status, see fmi2GetBooleanStatus",
-    ),
+    ("fmi2DoStepStatus", "it exists only after fmi2DoStep returned fmi2Pending, which this FMU never does"),
+    ("fmi2PendingStatus", "it exists only after fmi2DoStep returned fmi2Pending, which this FMU never does"),
+    ("fmi2LastSuccessfulTime", "it is a Real status, see fmi2GetRealStatus"),
+    ("fmi2Terminated", "it is a Boolean status, see fmi2GetBooleanStatus"),
 ];
 
 /// `fmi2Get<type>Status`: `*value = available(time)` if the kind is
@@ -930,31 +760,20 @@ unsafe fn status<M: Model, T>(
                 return Ok(fmi2OK);
             }
             let message = format!("{name}: {kind_name} is not available: {why}");
-            inst.log
-                .debug(fmi2Discard, Category::StatusDiscard, &message);
+            inst.log.debug(fmi2Discard, Category::StatusDiscard, &message);
             Ok(fmi2Discard)
         })
     }
 }
 
-pub unsafe fn get_status<M: Model>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Status,
-) -> fmi2Status {
+pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
     unsafe { status::<M, _>(c, "fmi2GetStatus", kind, value, |_| None) }
 }
 
 /// `fmi2LastSuccessfulTime`: the current time.
-pub unsafe fn get_real_status<M: Model>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Real,
-) -> fmi2Status {
+pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
     unsafe {
-        status::<M, _>(c, "fmi2GetRealStatus", kind, value, |time| {
-            (kind == fmi2LastSuccessfulTime).then_some(time)
-        })
+        status::<M, _>(c, "fmi2GetRealStatus", kind, value, |time| (kind == fmi2LastSuccessfulTime).then_some(time))
     }
 }
 
@@ -972,11 +791,7 @@ pub unsafe fn get_boolean_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    unsafe {
-        status::<M, _>(c, "fmi2GetBooleanStatus", kind, value, |_| {
-            (kind == fmi2Terminated).then_some(fmi2False)
-        })
-    }
+    unsafe { status::<M, _>(c, "fmi2GetBooleanStatus", kind, value, |_| (kind == fmi2Terminated).then_some(fmi2False)) }
 }
 
 pub unsafe fn get_string_status<M: Model>(

@@ -21,9 +21,7 @@
 //! standard describes, and an instance is not used by two threads at once.
 #![allow(clippy::missing_safety_doc)] // the section above covers every function
 
-use crate::api::{
-    c_str, check_set, slice, slice_mut, typed, unsupported, variable, GET, INST, LIVE, SET,
-};
+use crate::api::{c_str, check_set, slice, slice_mut, typed, unsupported, variable, GET, INST, LIVE, SET};
 use crate::ffi::*;
 use crate::guards;
 use crate::instance::{call_api, outcome, Api, Instance, State};
@@ -55,21 +53,14 @@ fn variable3<M: Model>(vr: u32, ty: VarType) -> Result<&'static Variable, String
 
 /// The variables `vr[..nvr]` of type `ty`, checked against `n_values`
 /// (the total number of their elements).
-unsafe fn resolve<'a, M: Model>(
-    vr: *const u32,
-    nvr: usize,
-    ty: VarType,
-    n_values: usize,
-) -> Result<&'a [u32], String> {
+unsafe fn resolve<'a, M: Model>(vr: *const u32, nvr: usize, ty: VarType, n_values: usize) -> Result<&'a [u32], String> {
     let vrs = unsafe { crate::api::refs::<M>(vr, nvr)? };
     let mut total = 0;
     for &r in vrs {
         total += variable3::<M>(r, ty)?.size;
     }
     if total != n_values {
-        return Err(format!(
-            "nValues = {n_values}, but the {nvr} variables have {total} elements"
-        ));
+        return Err(format!("nValues = {n_values}, but the {nvr} variables have {total} elements"));
     }
     Ok(vrs)
 }
@@ -227,10 +218,7 @@ pub unsafe fn instantiate_other(
         false => unsafe { CStr::from_ptr(instance_name) }.to_owned(),
     };
     let mut log = Logger::new3(name, env, log_message, false);
-    log.error(
-        fmi2Error,
-        format!("{function}: this FMU supports only co-simulation (fmi3InstantiateCoSimulation)"),
-    );
+    log.error(fmi2Error, format!("{function}: this FMU supports only co-simulation (fmi3InstantiateCoSimulation)"));
     null_mut()
 }
 
@@ -245,14 +233,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     categories: *const fmi3String,
 ) -> fmi3Status {
     unsafe {
-        crate::api::set_debug_logging_as::<M>(
-            API,
-            "fmi3SetDebugLogging",
-            c,
-            i32::from(logging_on),
-            n,
-            categories,
-        )
+        crate::api::set_debug_logging_as::<M>(API, "fmi3SetDebugLogging", c, i32::from(logging_on), n, categories)
     }
 }
 
@@ -310,7 +291,8 @@ pub unsafe fn do_step<M: Model>(
     if outs.iter().any(|p| p.is_null()) || last_successful_time.is_null() {
         return unsafe {
             call_api::<M>(API, c, "fmi3DoStep", LIVE, format_args!(""), |_| {
-                Err("eventHandlingNeeded, terminateSimulation, earlyReturn and lastSuccessfulTime must not be null".into())
+                Err("eventHandlingNeeded, terminateSimulation, earlyReturn and lastSuccessfulTime must not be null"
+                    .into())
             })
         };
     }
@@ -334,7 +316,13 @@ pub unsafe fn get_int32<M: Model>(c: fmi3Instance, vr: *const u32, nvr: usize, v
 pub unsafe fn get_boolean<M: Model>(c: fmi3Instance, vr: *const u32, nvr: usize, v: *mut u8, n: usize) -> fmi3Status {
     unsafe { get::<M, _>(c, "fmi3GetBoolean", VarType::Boolean, (vr, nvr, v, n), |x| u8::from(x != 0.0)) }
 }
-pub unsafe fn set_float64<M: Model>(c: fmi3Instance, vr: *const u32, nvr: usize, v: *const f64, n: usize) -> fmi3Status {
+pub unsafe fn set_float64<M: Model>(
+    c: fmi3Instance,
+    vr: *const u32,
+    nvr: usize,
+    v: *const f64,
+    n: usize,
+) -> fmi3Status {
     unsafe { set::<M, _>(c, "fmi3SetFloat64", VarType::Real, (vr, nvr, v, n), |x| x) }
 }
 pub unsafe fn set_int32<M: Model>(c: fmi3Instance, vr: *const u32, nvr: usize, v: *const i32, n: usize) -> fmi3Status {
@@ -361,7 +349,12 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi3Instance, s: fmi3FMUSta
 pub unsafe fn serialize_fmu_state<M: Model>(c: fmi3Instance, s: fmi3FMUState, b: *mut u8, size: usize) -> fmi3Status {
     unsafe { crate::api::serialize_fmu_state_as::<M>(API, "fmi3SerializeFMUState", c, s, b.cast(), size) }
 }
-pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi3Instance, b: *const u8, size: usize, s: *mut fmi3FMUState) -> fmi3Status {
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi3Instance,
+    b: *const u8,
+    size: usize,
+    s: *mut fmi3FMUState,
+) -> fmi3Status {
     unsafe { crate::api::de_serialize_fmu_state_as::<M>(API, "fmi3DeserializeFMUState", c, b.cast(), size, s) }
 }
 

@@ -15,9 +15,7 @@
 
 /// FNV-1a 64-bit hash. Detects every single-byte change of its input.
 pub fn fnv1a64(data: &[u8]) -> u64 {
-    data.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
+    data.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }
 
 /// Appends values to a byte vector.
@@ -94,10 +92,7 @@ impl<'a> Reader<'a> {
     /// the bytes left before anything is allocated.
     fn get_len(&mut self, item_size: usize) -> Result<usize, String> {
         let n = self.get_u64()?;
-        match usize::try_from(n)
-            .ok()
-            .and_then(|n| n.checked_mul(item_size))
-        {
+        match usize::try_from(n).ok().and_then(|n| n.checked_mul(item_size)) {
             Some(bytes) if bytes <= self.remaining() => Ok(n as usize),
             _ => Err(format!(
                 "serialized state corrupt: length {n} at offset {} exceeds the {} bytes left",
@@ -119,9 +114,7 @@ impl<'a> Reader<'a> {
     pub fn finish(self) -> Result<(), String> {
         match self.remaining() {
             0 => Ok(()),
-            n => Err(format!(
-                "serialized state corrupt: {n} unexpected bytes at the end"
-            )),
+            n => Err(format!("serialized state corrupt: {n} unexpected bytes at the end")),
         }
     }
 }
@@ -161,10 +154,7 @@ mod tests {
     fn huge_length_is_rejected_without_allocating() {
         let mut out = Vec::new();
         Writer(&mut out).put_u64(u64::MAX / 4);
-        assert!(Reader::new(&out)
-            .get_f64s()
-            .unwrap_err()
-            .contains("exceeds"));
+        assert!(Reader::new(&out).get_f64s().unwrap_err().contains("exceeds"));
     }
 
     #[test]

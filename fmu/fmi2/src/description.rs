@@ -64,10 +64,7 @@ pub fn validate_variables<M: Model>() -> Result<(), String> {
     if M::scalars().len() != n {
         return Err("Model::scalars() is not scalar_table!(VARIABLES)".into());
     }
-    for (what, x) in [
-        ("DEFAULT_STOP_TIME", M::DEFAULT_STOP_TIME),
-        ("DEFAULT_STEP", M::DEFAULT_STEP),
-    ] {
+    for (what, x) in [("DEFAULT_STOP_TIME", M::DEFAULT_STOP_TIME), ("DEFAULT_STEP", M::DEFAULT_STEP)] {
         if !(x.is_finite() && x > 0.0) {
             return Err(format!("{what} = {x:?} must be finite and > 0"));
         }
@@ -111,19 +108,15 @@ fn check_variable(var: &Variable, vars: &[Variable]) -> Result<(), String> {
         let start = (var.start)(k);
         let bounds = [("start", Some(start)), ("min", var.min), ("max", var.max)];
         for (what, x) in bounds.iter().filter_map(|&(w, x)| x.map(|x| (w, x))) {
-            let whole_i32 =
-                x.fract() == 0.0 && (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&x);
+            let whole_i32 = x.fract() == 0.0 && (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&x);
             if !x.is_finite() || (var.ty == VarType::Integer && !whole_i32) {
                 return Err(format!("{what} = {x:?} is not a valid {:?} value", var.ty));
             }
         }
-        if var.ty == VarType::Boolean
-            && (var.min.is_some() || var.max.is_some() || !(start == 0.0 || start == 1.0))
-        {
+        if var.ty == VarType::Boolean && (var.min.is_some() || var.max.is_some() || !(start == 0.0 || start == 1.0)) {
             return Err("a Boolean has start 0 or 1 and no min/max".into());
         }
-        let outside =
-            var.min.is_some_and(|min| start < min) || var.max.is_some_and(|max| start > max);
+        let outside = var.min.is_some_and(|min| start < min) || var.max.is_some_and(|max| start > max);
         if var.causality != Causality::Output && outside {
             return Err(format!("start = {start:?} of component {} is outside min/max", k + 1));
         }
@@ -146,8 +139,16 @@ pub fn guid<M: Model>() -> String {
         let _ = writeln!(
             text,
             "{}|{:?}|{:?}|{}|{:?}|{starts:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
-            v.name, v.ty, v.causality, v.size, v.units, bits(v.min), bits(v.max),
-            v.description, v.labels, v.feedthrough,
+            v.name,
+            v.ty,
+            v.causality,
+            v.size,
+            v.units,
+            bits(v.min),
+            bits(v.max),
+            v.description,
+            v.labels,
+            v.feedthrough,
         );
     }
     let _ = write!(text, "{}", M::INITIAL_OUTPUTS_FROM_INPUTS);
@@ -182,9 +183,7 @@ fn esc(s: &str) -> String {
 
 /// ` name="value"` for each present value.
 fn attrs<'a>(list: impl IntoIterator<Item = (&'a str, Option<String>)>) -> String {
-    list.into_iter()
-        .filter_map(|(name, value)| value.map(|v| format!(" {name}=\"{}\"", esc(&v))))
-        .collect()
+    list.into_iter().filter_map(|(name, value)| value.map(|v| format!(" {name}=\"{}\"", esc(&v)))).collect()
 }
 
 /// FMI version of a model description.
@@ -206,7 +205,9 @@ fn dependencies<M: Model>(var: &Variable, k: usize, initial: bool, version: FmiV
     let list: Vec<String> = if initial && M::INITIAL_OUTPUTS_FROM_INPUTS {
         let inputs = vars.iter().filter(|v| v.causality == Causality::Input);
         match version {
-            FmiVersion::Fmi2 => inputs.flat_map(|v| (0..v.size).map(|j| index(v.name, j))).map(|i| i.to_string()).collect(),
+            FmiVersion::Fmi2 => {
+                inputs.flat_map(|v| (0..v.size).map(|j| index(v.name, j))).map(|i| i.to_string()).collect()
+            }
             FmiVersion::Fmi3 => inputs.map(|v| index(v.name, 0).to_string()).collect(),
         }
     } else {
@@ -263,9 +264,8 @@ fn fmi3_variable(out: &mut String, var: &Variable, vr: usize) {
         VarType::Boolean => "Boolean",
     };
     let show = |x: Option<f64>| x.map(|x| fmt_value(var.ty, x));
-    let start = (var.causality != Causality::Output).then(|| {
-        (0..var.size).map(|k| fmt_value(var.ty, (var.start)(k))).collect::<Vec<_>>().join(" ")
-    });
+    let start = (var.causality != Causality::Output)
+        .then(|| (0..var.size).map(|k| fmt_value(var.ty, (var.start)(k))).collect::<Vec<_>>().join(" "));
     let unit = var.common_unit();
     let mut list = vec![
         ("name", Some(var.name.to_string())),
@@ -297,8 +297,7 @@ pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>)
     }
     let fmi3 = version == FmiVersion::Fmi3;
     let guid = guid::<M>();
-    let fixed =
-        |list: &[(&'static str, &str)]| attrs(list.iter().map(|&(n, v)| (n, Some(v.to_string()))));
+    let fixed = |list: &[(&'static str, &str)]| attrs(list.iter().map(|&(n, v)| (n, Some(v.to_string()))));
     let head = attrs([
         ("fmiVersion", Some(if fmi3 { "3.0" } else { "2.0" }.to_string())),
         ("modelName", Some(M::MODEL_IDENTIFIER.to_string())),
@@ -349,10 +348,8 @@ pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>)
     let w = &mut x;
     put!(w, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
     put!(w, "<fmiModelDescription{head}>\n  <CoSimulation{flags}/>");
-    let used: Vec<&Unit> = UNITS
-        .iter()
-        .filter(|u| vars.iter().any(|v| v.units.contains(&u.name)) || (fmi3 && u.name == "s"))
-        .collect();
+    let used: Vec<&Unit> =
+        UNITS.iter().filter(|u| vars.iter().any(|v| v.units.contains(&u.name)) || (fmi3 && u.name == "s")).collect();
     if !used.is_empty() {
         put!(w, "  <UnitDefinitions>");
         for u in used {
@@ -443,19 +440,7 @@ mod tests {
 
     #[test]
     fn numbers_round_trip() {
-        for x in [
-            0.0,
-            -0.0,
-            1.0,
-            20.0,
-            0.001,
-            1e-12,
-            1e21,
-            -2.5,
-            f64::MAX,
-            f64::MIN_POSITIVE,
-            0.1 + 0.2,
-        ] {
+        for x in [0.0, -0.0, 1.0, 20.0, 0.001, 1e-12, 1e21, -2.5, f64::MAX, f64::MIN_POSITIVE, 0.1 + 0.2] {
             let s = fmt_real(x);
             assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{s}");
         }
@@ -466,9 +451,6 @@ mod tests {
 
     #[test]
     fn escaping() {
-        assert_eq!(
-            esc("a<b & \"c\" 'd'>\n"),
-            "a&lt;b &amp; &quot;c&quot; &apos;d&apos;&gt;&#10;"
-        );
+        assert_eq!(esc("a<b & \"c\" 'd'>\n"), "a&lt;b &amp; &quot;c&quot; &apos;d&apos;&gt;&#10;");
     }
 }

@@ -48,14 +48,8 @@ pub const fmi2Terminated: fmi2StatusKind = 3;
 /// `logger(componentEnvironment, instanceName, status, category, message, ...)`:
 /// `message` is a printf format. This layer always passes `"%s"` and the text
 /// as its one argument.
-pub type fmi2CallbackLogger = unsafe extern "C" fn(
-    fmi2ComponentEnvironment,
-    fmi2String,
-    fmi2Status,
-    fmi2String,
-    fmi2String,
-    ...
-);
+pub type fmi2CallbackLogger =
+    unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
 pub type fmi2CallbackAllocateMemory = unsafe extern "C" fn(usize, usize) -> *mut c_void;
 pub type fmi2CallbackFreeMemory = unsafe extern "C" fn(*mut c_void);
 pub type fmi2StepFinished = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status);
@@ -91,9 +85,7 @@ pub type fmi3Byte = u8;
 pub type fmi3Status = fmi2Status;
 
 /// `logMessage(instanceEnvironment, status, category, message)`.
-pub type fmi3LogMessageCallback =
-    unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String);
+pub type fmi3LogMessageCallback = unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String);
 /// Never called: `providesIntermediateUpdate="false"`.
-pub type fmi3IntermediateUpdateCallback = Option<
-    unsafe extern "C" fn(fmi3InstanceEnvironment, f64, u8, u8, u8, u8, *mut u8, *mut f64),
->;
+pub type fmi3IntermediateUpdateCallback =
+    Option<unsafe extern "C" fn(fmi3InstanceEnvironment, f64, u8, u8, u8, u8, *mut u8, *mut f64)>;

@@ -17,9 +17,7 @@ pub(crate) fn boolean_arg(name: &str, b: fmi2Boolean) -> Result<bool, String> {
     match b {
         b if b == fmi2True => Ok(true),
         b if b == fmi2False => Ok(false),
-        _ => Err(format!(
-            "{name} = {b} is neither true (1) nor false (0)"
-        )),
+        _ => Err(format!("{name} = {b} is neither true (1) nor false (0)")),
     }
 }
 
@@ -28,9 +26,7 @@ pub(crate) fn boolean_arg(name: &str, b: fmi2Boolean) -> Result<bool, String> {
 /// only 0 or 1.
 pub(crate) fn boolean_value(var: &Variable, name: &str, vr: u32, x: f64) -> Result<(), String> {
     if var.ty == VarType::Boolean && x != 0.0 && x != 1.0 {
-        return Err(format!(
-            "`{name}` (vr {vr}) = {x} is neither true (1) nor false (0)"
-        ));
+        return Err(format!("`{name}` (vr {vr}) = {x} is neither true (1) nor false (0)"));
     }
     Ok(())
 }
@@ -38,9 +34,7 @@ pub(crate) fn boolean_value(var: &Variable, name: &str, vr: u32, x: f64) -> Resu
 /// `fmi2SetupExperiment`'s tolerance, if defined: finite and > 0.
 pub(crate) fn tolerance(defined: bool, tolerance: f64) -> Result<(), String> {
     if defined && !(tolerance.is_finite() && tolerance > 0.0) {
-        return Err(format!(
-            "tolerance = {tolerance:?} is defined but not a finite number > 0"
-        ));
+        return Err(format!("tolerance = {tolerance:?} is defined but not a finite number > 0"));
     }
     Ok(())
 }
@@ -56,9 +50,7 @@ pub(crate) fn time_tolerance(t: f64) -> f64 {
 /// `t + h > t`).
 pub(crate) fn step_size(t: f64, h: f64) -> Result<(), String> {
     if !(h.is_finite() && h > 0.0) {
-        return Err(format!(
-            "communicationStepSize = {h:?} must be finite and > 0"
-        ));
+        return Err(format!("communicationStepSize = {h:?} must be finite and > 0"));
     }
     let min = time_tolerance(t);
     if h <= min {
@@ -74,9 +66,7 @@ pub(crate) fn step_size(t: f64, h: f64) -> Result<(), String> {
 /// defined) must hold the `0.0` the writer puts there.
 pub(crate) fn unused_field(what: &str, x: f64) -> Result<(), String> {
     if x.to_bits() != 0 {
-        return Err(format!(
-            "serialized FMU state corrupt: unused {what} holds {x:?} instead of 0"
-        ));
+        return Err(format!("serialized FMU state corrupt: unused {what} holds {x:?} instead of 0"));
     }
     Ok(())
 }
@@ -103,7 +93,8 @@ pub(crate) fn non_finite_output<M: Model>(values: &[f64], after_step: bool) -> R
 /// the parameters furthest from their start values. Models use it to refuse
 /// a step before they commit it.
 pub fn non_finite_output_message<M: Model>(values: &[f64], after_step: bool) -> Option<String> {
-    let (vr, var, k) = scalars::<M>().find(|&(vr, v, _)| v.causality == Causality::Output && !values[vr].is_finite())?;
+    let (vr, var, k) =
+        scalars::<M>().find(|&(vr, v, _)| v.causality == Causality::Output && !values[vr].is_finite())?;
     Some(format!(
         "output `{}` (vr {vr}) = {} is not finite: the computation overflowed ({})",
         var.scalar_name(k),

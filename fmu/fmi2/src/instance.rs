@@ -2,10 +2,10 @@
 //! function on it, and the serialized FMU state.
 
 use crate::bytes::{fnv1a64, Reader, Writer};
-use crate::guards;
-use crate::ffi::{fmi2Component, fmi2FMUstate, fmi2Status};
-use crate::log::Logger;
 use crate::description::guid;
+use crate::ffi::{fmi2Component, fmi2FMUstate, fmi2Status};
+use crate::guards;
+use crate::log::Logger;
 use crate::model::Model;
 use std::any::Any;
 use std::ffi::c_void;
@@ -35,15 +35,10 @@ pub(crate) enum State {
 impl State {
     /// Decodes `state as u32` of a saved state (never `Fatal`).
     fn from_code(code: u32) -> Result<State, String> {
-        [
-            State::Instantiated,
-            State::InitializationMode,
-            State::StepComplete,
-            State::Terminated,
-        ]
-        .into_iter()
-        .find(|&s| s as u32 == code)
-        .ok_or_else(|| format!("serialized FMU state corrupt: machine state code {code}"))
+        [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated]
+            .into_iter()
+            .find(|&s| s as u32 == code)
+            .ok_or_else(|| format!("serialized FMU state corrupt: machine state code {code}"))
     }
 }
 
@@ -74,13 +69,7 @@ pub(crate) struct Run {
 impl Run {
     /// After instantiation: start values, start time 0, no stop time.
     fn new<M: Model>() -> Run {
-        Run {
-            state: State::Instantiated,
-            start_time: 0.0,
-            stop_time: None,
-            time: 0.0,
-            values: start_values::<M>(),
-        }
+        Run { state: State::Instantiated, start_time: 0.0, stop_time: None, time: 0.0, values: start_values::<M>() }
     }
 }
 
@@ -119,8 +108,7 @@ const SNAPSHOT: &[u8; 8] = b"fmi2snap";
 unsafe fn tagged<'a, T>(p: *mut c_void, magic: u64) -> Option<&'a mut T> {
     let p = p.cast::<T>();
     // SAFETY: per the contract above.
-    (!p.is_null() && p.is_aligned() && unsafe { p.cast::<u64>().read() } == magic)
-        .then(|| unsafe { &mut *p })
+    (!p.is_null() && p.is_aligned() && unsafe { p.cast::<u64>().read() } == magic).then(|| unsafe { &mut *p })
 }
 
 /// An FMU instance; `Box::into_raw` of it is the `fmi2Component`.
@@ -195,8 +183,7 @@ impl<M: Model> Instance<M> {
         let run = &mut self.run;
         self.model.initialize(&mut run.values, run.start_time, &mut self.log)?;
         if let Err(message) = guards::non_finite_output::<M>(&self.run.values, false) {
-            self.restore(&before)
-                .map_err(|e| format!("{message}; restoring the instance failed: {e}"))?;
+            self.restore(&before).map_err(|e| format!("{message}; restoring the instance failed: {e}"))?;
             return Err(message);
         }
         Ok(())
@@ -316,31 +303,13 @@ fn decode<'a, M: Model>(bytes: &'a [u8], this_guid: &str) -> Result<(Run, &'a [u
         _ => return corrupt("stop time flag"),
     };
     if values.len() != M::scalars().len() {
-        return corrupt(&format!(
-            "{} values for {} variables",
-            values.len(),
-            M::scalars().len()
-        ));
+        return corrupt(&format!("{} values for {} variables", values.len(), M::scalars().len()));
     }
-    if !values
-        .iter()
-        .chain([start_time, time].iter())
-        .chain(stop_time.iter())
-        .all(|x| x.is_finite())
-    {
+    if !values.iter().chain([start_time, time].iter()).chain(stop_time.iter()).all(|x| x.is_finite()) {
         return corrupt("non-finite time or value");
     }
     guards::declared_values::<M>(&values)?;
-    Ok((
-        Run {
-            state,
-            start_time,
-            stop_time,
-            time,
-            values,
-        },
-        model,
-    ))
+    Ok((Run { state, start_time, stop_time, time, values }, model))
 }
 
 /// What an `fmi2FMUstate` points to: a state serialized by [`Instance::save`].
@@ -353,11 +322,7 @@ pub(crate) struct Snapshot {
 
 impl Snapshot {
     pub(crate) fn into_raw<M: Model>(bytes: Vec<u8>) -> fmi2FMUstate {
-        Box::into_raw(Box::new(Snapshot {
-            magic: magic::<M>(SNAPSHOT),
-            bytes,
-        }))
-        .cast()
+        Box::into_raw(Box::new(Snapshot { magic: magic::<M>(SNAPSHOT), bytes })).cast()
     }
 
     /// The live snapshot behind `p`.
@@ -365,9 +330,7 @@ impl Snapshot {
     /// # Safety
     /// `p` is null or a pointer the importer got from this FMU's
     /// `fmi2GetFMUstate` / `fmi2DeSerializeFMUstate`.
-    pub(crate) unsafe fn from_ptr<'a, M: Model>(
-        p: fmi2FMUstate,
-    ) -> Result<&'a mut Snapshot, String> {
+    pub(crate) unsafe fn from_ptr<'a, M: Model>(p: fmi2FMUstate) -> Result<&'a mut Snapshot, String> {
         if p.is_null() {
             return Err("FMUstate is a null pointer".into());
         }
@@ -389,10 +352,7 @@ impl Snapshot {
 }
 
 fn panic_message(payload: &(dyn Any + Send)) -> &str {
-    match (
-        payload.downcast_ref::<&str>(),
-        payload.downcast_ref::<String>(),
-    ) {
+    match (payload.downcast_ref::<&str>(), payload.downcast_ref::<String>()) {
         (Some(s), _) => s,
         (_, Some(s)) => s,
         _ => "(no message)",
@@ -402,17 +362,11 @@ fn panic_message(payload: &(dyn Any + Send)) -> &str {
 /// The outcome of `catch_unwind(f)` in FMI function `name`, where `f` returns
 /// `Err(message)` on failure: the value, or the status to return with the
 /// message to log (`fmi2Error`, or `fmi2Fatal` after a panic).
-pub(crate) fn outcome<T>(
-    name: &str,
-    r: std::thread::Result<Result<T, String>>,
-) -> Result<T, (fmi2Status, String)> {
+pub(crate) fn outcome<T>(name: &str, r: std::thread::Result<Result<T, String>>) -> Result<T, (fmi2Status, String)> {
     match r {
         Ok(Ok(value)) => Ok(value),
         Ok(Err(message)) => Err((fmi2Status::fmi2Error, format!("{name}: {message}"))),
-        Err(payload) => Err((
-            fmi2Status::fmi2Fatal,
-            format!("{name}: panic: {}", panic_message(&*payload)),
-        )),
+        Err(payload) => Err((fmi2Status::fmi2Fatal, format!("{name}: panic: {}", panic_message(&*payload)))),
     }
 }
 
@@ -450,10 +404,7 @@ pub(crate) unsafe fn call_api<M: Model>(
     inst.log.call(name, args);
     let state = inst.run.state;
     if state as u8 & allowed == 0 {
-        inst.log.error(
-            fmi2Status::fmi2Error,
-            format!("{name} is not allowed in state {state}"),
-        );
+        inst.log.error(fmi2Status::fmi2Error, format!("{name} is not allowed in state {state}"));
         return fmi2Status::fmi2Error;
     }
     match outcome(name, catch_unwind(AssertUnwindSafe(|| body(&mut *inst)))) {

@@ -106,9 +106,11 @@ mod instance;
 mod log;
 mod model;
 
-pub use description::{check_reviewed_copies, guid, model_description, validate_variables, FmiVersion, AUTHOR, LICENSE};
-pub use instance::{last_error, start_values, FORMAT_VERSION};
+pub use description::{
+    check_reviewed_copies, guid, model_description, validate_variables, FmiVersion, AUTHOR, LICENSE,
+};
 pub use guards::{non_finite_output_message, suspects};
+pub use instance::{last_error, start_values, FORMAT_VERSION};
 pub use log::LOG_CATEGORIES;
 pub use model::*;
 

@@ -7,7 +7,9 @@
 //! fmi2True)`, none after `loggingOn = fmi2False`, then as
 //! `fmi2SetDebugLogging` sets them. With a null logger nothing is reported.
 
-use crate::ffi::{fmi2CallbackFunctions, fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi3LogMessageCallback};
+use crate::ffi::{
+    fmi2CallbackFunctions, fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi3LogMessageCallback,
+};
 use crate::model::{Log, LogLevel};
 use std::ffi::CString;
 use std::fmt;
@@ -15,20 +17,11 @@ use std::fmt;
 /// `(name, description)` of the log categories, as listed in the model
 /// description's `<LogCategories>`.
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logStatusError",
-        "Why a call returned fmi2Error or fmi2Fatal (always reported)",
-    ),
-    (
-        "logStatusDiscard",
-        "Why a status request returned fmi2Discard",
-    ),
+    ("logStatusError", "Why a call returned fmi2Error or fmi2Fatal (always reported)"),
+    ("logStatusDiscard", "Why a status request returned fmi2Discard"),
     ("logWarning", "Warnings of the model"),
     ("logInfo", "Information from the model"),
-    (
-        "logCalls",
-        "Every FMI function call with its scalar arguments",
-    ),
+    ("logCalls", "Every FMI function call with its scalar arguments"),
 ];
 
 /// Index into [`LOG_CATEGORIES`].
@@ -110,14 +103,7 @@ impl Logger {
             // SAFETY: all strings are NUL-terminated and outlive the call;
             // the format "%s" consumes exactly the one pointer argument.
             Callback::Fmi2(logger) => unsafe {
-                logger(
-                    self.env,
-                    self.name.as_ptr(),
-                    status,
-                    cat.as_ptr(),
-                    c"%s".as_ptr(),
-                    msg.as_ptr(),
-                )
+                logger(self.env, self.name.as_ptr(), status, cat.as_ptr(), c"%s".as_ptr(), msg.as_ptr())
             },
             // SAFETY: as above; FMI 3.0 statuses have the values of FMI 2.0's.
             Callback::Fmi3(logger) => unsafe { logger(self.env, status, cat.as_ptr(), msg.as_ptr()) },
@@ -140,11 +126,7 @@ impl Logger {
     /// `logCalls`: `name(args)`, formatted only when enabled.
     pub(crate) fn call(&self, name: &str, args: fmt::Arguments) {
         if self.is_enabled(Category::Calls) {
-            self.emit(
-                fmi2Status::fmi2OK,
-                Category::Calls,
-                &format!("{name}({args})"),
-            );
+            self.emit(fmi2Status::fmi2OK, Category::Calls, &format!("{name}({args})"));
         }
     }
 
@@ -154,16 +136,10 @@ impl Logger {
     pub(crate) fn set_debug_logging(&mut self, on: bool, names: &[&str]) -> Result<(), String> {
         let mut mask = if names.is_empty() { ALL_CATEGORIES } else { 0 };
         for name in names {
-            let i = LOG_CATEGORIES
-                .iter()
-                .position(|(n, _)| n == name)
-                .ok_or_else(|| {
-                    let known: Vec<_> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
-                    format!(
-                        "unknown log category \"{name}\" (known: {})",
-                        known.join(", ")
-                    )
-                })?;
+            let i = LOG_CATEGORIES.iter().position(|(n, _)| n == name).ok_or_else(|| {
+                let known: Vec<_> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
+                format!("unknown log category \"{name}\" (known: {})", known.join(", "))
+            })?;
             mask |= 1 << i;
         }
         self.enabled = if on { mask } else { self.enabled & !mask };

@@ -373,21 +373,10 @@ pub trait Model: Send + Sized + 'static {
     /// Exit of initialization mode: validate the parameters (messages name
     /// the parameter and its value) and compute the initial outputs.
     /// `start_time` is the start time the importer set.
-    fn initialize(
-        &mut self,
-        values: &mut [f64],
-        start_time: f64,
-        log: &mut dyn Log,
-    ) -> Result<(), String>;
+    fn initialize(&mut self, values: &mut [f64], start_time: f64, log: &mut dyn Log) -> Result<(), String>;
 
     /// A step from `t` to `t + h` (`h > 0`, finite; checked by the layer).
-    fn do_step(
-        &mut self,
-        values: &mut [f64],
-        t: f64,
-        h: f64,
-        log: &mut dyn Log,
-    ) -> Result<(), String>;
+    fn do_step(&mut self, values: &mut [f64], t: f64, h: f64, log: &mut dyn Log) -> Result<(), String>;
 
     /// Append the model's internal state (not the value buffer, which the
     /// layer saves itself) to `out`, pointer-free.

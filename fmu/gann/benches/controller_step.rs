@@ -83,75 +83,58 @@ fn main() {
         })
         .collect();
     let mut cases = common::Cases::default();
-    cases.add(
-        &format!("controller step, both arms (gann, N = {HISTORY})"),
-        |_k| {
-            let (t, inputs) = next_inputs();
-            black_box(c.step(black_box(inputs), *t, h).unwrap());
-        },
-    );
+    cases.add(&format!("controller step, both arms (gann, N = {HISTORY})"), |_k| {
+        let (t, inputs) = next_inputs();
+        black_box(c.step(black_box(inputs), *t, h).unwrap());
+    });
     for (n, mut ctl) in history_cases {
         let mut cur = 0usize;
-        let name = if n == 0 { "  step, direct kernel (today's, N = 0)".to_string() } else { format!("  step, deferred, N = {n}") };
-        cases.add(
-            &name,
-            move |_k| {
-                cur = (cur + 1) % replay.len();
-                let (t, inputs) = &replay[cur];
-                black_box(ctl.step(black_box(inputs), *t, h).unwrap());
-            },
-        );
+        let name = if n == 0 {
+            "  step, direct kernel (today's, N = 0)".to_string()
+        } else {
+            format!("  step, deferred, N = {n}")
+        };
+        cases.add(&name, move |_k| {
+            cur = (cur + 1) % replay.len();
+            let (t, inputs) = &replay[cur];
+            black_box(ctl.step(black_box(inputs), *t, h).unwrap());
+        });
     }
-    cases.add(
-        "  step + 512 KiB of other traffic",
-        move |_k| {
-            polluted_cursor = (polluted_cursor + 1) % replay.len();
-            let (t, inputs) = &replay[polluted_cursor];
-            black_box(polluted.step(black_box(inputs), *t, h).unwrap());
-            for x in other.iter_mut().step_by(8) {
-                *x += 1.0;
-            }
-            black_box(&other);
-        },
-    );
-    cases.add(
-        "  512 KiB of other traffic alone",
-        move |_k| {
-            for x in other_alone.iter_mut().step_by(8) {
-                *x += 1.0;
-            }
-            black_box(&other_alone);
-        },
-    );
-    cases.add(
-        "  of which the NN pass alone (both arms)",
-        |k| {
-            let g = Vector3::new(1e-9, -2e-9, 1e-9) * (k % 7) as f64;
-            for w in &mut nn_w {
-                black_box(rbf.output_and_update(black_box(&f), &mut w[..], 0.999_98, &g));
-            }
-        },
-    );
-    cases.add(
-        "  step without the network (mode u1)",
-        |k| {
-            let (t, inputs) = &u1_inputs[k % u1_inputs.len()];
-            black_box(u1.step(black_box(inputs), *t, h).unwrap());
-        },
-    );
-    cases.add(
-        "  the RBF factors (2 × 45 exps)",
-        |k| {
-            let (_, inp) = &u1_inputs[k % u1_inputs.len()];
-            for i in 0..2 {
-                let (q, qd) = (inp.q[i], inp.qd[i]);
-                black_box(rbf.factors(
-                    black_box(&[q[0], q[1], q[2], qd[0], qd[1], qd[2]]),
-                    black_box(&[q[0], q[1], q[2], qd[0], qd[1], qd[2], 0.1, 0.2, 0.3]),
-                ));
-            }
-        },
-    );
+    cases.add("  step + 512 KiB of other traffic", move |_k| {
+        polluted_cursor = (polluted_cursor + 1) % replay.len();
+        let (t, inputs) = &replay[polluted_cursor];
+        black_box(polluted.step(black_box(inputs), *t, h).unwrap());
+        for x in other.iter_mut().step_by(8) {
+            *x += 1.0;
+        }
+        black_box(&other);
+    });
+    cases.add("  512 KiB of other traffic alone", move |_k| {
+        for x in other_alone.iter_mut().step_by(8) {
+            *x += 1.0;
+        }
+        black_box(&other_alone);
+    });
+    cases.add("  of which the NN pass alone (both arms)", |k| {
+        let g = Vector3::new(1e-9, -2e-9, 1e-9) * (k % 7) as f64;
+        for w in &mut nn_w {
+            black_box(rbf.output_and_update(black_box(&f), &mut w[..], 0.999_98, &g));
+        }
+    });
+    cases.add("  step without the network (mode u1)", |k| {
+        let (t, inputs) = &u1_inputs[k % u1_inputs.len()];
+        black_box(u1.step(black_box(inputs), *t, h).unwrap());
+    });
+    cases.add("  the RBF factors (2 × 45 exps)", |k| {
+        let (_, inp) = &u1_inputs[k % u1_inputs.len()];
+        for i in 0..2 {
+            let (q, qd) = (inp.q[i], inp.qd[i]);
+            black_box(rbf.factors(
+                black_box(&[q[0], q[1], q[2], qd[0], qd[1], qd[2]]),
+                black_box(&[q[0], q[1], q[2], qd[0], qd[1], qd[2], 0.1, 0.2, 0.3]),
+            ));
+        }
+    });
     cases.add("  the network's read-only pass (F̂, both arms)", |_k| {
         for w in &read_w {
             black_box(rbf.output(black_box(&f), &w[..]));
@@ -159,7 +142,11 @@ fn main() {
     });
 
     cases.filter_by_argument(1);
-    println!("both weight matrices: {} f64 = {:.0} KiB", 2 * rbf.weight_len(), 2.0 * rbf.weight_len() as f64 * 8.0 / 1024.0);
+    println!(
+        "both weight matrices: {} f64 = {:.0} KiB",
+        2 * rbf.weight_len(),
+        2.0 * rbf.weight_len() as f64 * 8.0 / 1024.0
+    );
     let medians = cases.run(rounds, batch);
     let step = medians[0].1;
     for (name, m) in &medians[1..] {

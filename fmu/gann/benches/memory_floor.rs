@@ -84,7 +84,10 @@ mod floor {
                 i += 16;
             }
             let mut s = [0.0; 4];
-            _mm256_storeu_pd(s.as_mut_ptr(), _mm256_add_pd(_mm256_add_pd(acc[0], acc[1]), _mm256_add_pd(acc[2], acc[3])));
+            _mm256_storeu_pd(
+                s.as_mut_ptr(),
+                _mm256_add_pd(_mm256_add_pd(acc[0], acc[1]), _mm256_add_pd(acc[2], acc[3])),
+            );
             for x in &mut w[n..] {
                 s[0] += *x;
                 *x = d * *x + g;
@@ -114,7 +117,8 @@ mod floor {
                 }
                 i += 32;
             }
-            let mut s = _mm512_reduce_add_pd(_mm512_add_pd(_mm512_add_pd(acc[0], acc[1]), _mm512_add_pd(acc[2], acc[3])));
+            let mut s =
+                _mm512_reduce_add_pd(_mm512_add_pd(_mm512_add_pd(acc[0], acc[1]), _mm512_add_pd(acc[2], acc[3])));
             for x in &mut w[n..] {
                 s += *x;
                 *x = d * *x + g;
@@ -135,7 +139,8 @@ mod floor {
                 }
                 i += 32;
             }
-            _mm512_reduce_add_pd(_mm512_add_pd(_mm512_add_pd(acc[0], acc[1]), _mm512_add_pd(acc[2], acc[3]))) + w[n..].iter().sum::<f64>()
+            _mm512_reduce_add_pd(_mm512_add_pd(_mm512_add_pd(acc[0], acc[1]), _mm512_add_pd(acc[2], acc[3])))
+                + w[n..].iter().sum::<f64>()
         }
 
         /// AVX-512F write only (`w = g`, nothing read): the core → L2 write-back bandwidth.
@@ -170,7 +175,8 @@ mod floor {
                 }
                 i += 64;
             }
-            let mut s = _mm512_reduce_add_ps(_mm512_add_ps(_mm512_add_ps(acc[0], acc[1]), _mm512_add_ps(acc[2], acc[3])));
+            let mut s =
+                _mm512_reduce_add_ps(_mm512_add_ps(_mm512_add_ps(acc[0], acc[1]), _mm512_add_ps(acc[2], acc[3])));
             for x in &mut w[n..] {
                 s += *x;
                 *x = d * *x + g;
@@ -214,7 +220,11 @@ mod floor {
                     let x = _mm512_maskz_loadu_ps(m, p.wrapping_add(e + 16 * k));
                     let s = _mm512_maskz_loadu_ps(m, ip.wrapping_add(e + 16 * k));
                     acc[k] = _mm512_fmadd_ps(x, s, acc[k]);
-                    _mm512_mask_storeu_ps(p.wrapping_add(e + 16 * k), m, _mm512_fmadd_ps(gs[k], s, _mm512_mul_ps(dv, x)));
+                    _mm512_mask_storeu_ps(
+                        p.wrapping_add(e + 16 * k),
+                        m,
+                        _mm512_fmadd_ps(gs[k], s, _mm512_mul_ps(dv, x)),
+                    );
                 }
                 for k in 0..3 {
                     total[k] = _mm512_fmadd_ps(sv, acc[k], total[k]);
@@ -250,72 +260,51 @@ fn main() {
     let inner3_32: Vec<f32> = (0..3 * ni).map(|k| 0.5 + 0.4 * ((k / 3) as f32 / ni as f32)).collect();
     let outer32: Vec<f32> = (0..81).map(|o| 0.3 + 0.01 * o as f32).collect();
     let mut cases = common::Cases::default();
-    cases.add(
-        "RMW floor, SSE2 (baseline x86-64)",
-        |k| {
-            black_box(floor::rmw_sse2(floor_sse2.slice(), 0.999_98, black_box(1e-9 * k as f64)));
-        },
-    );
+    cases.add("RMW floor, SSE2 (baseline x86-64)", |k| {
+        black_box(floor::rmw_sse2(floor_sse2.slice(), 0.999_98, black_box(1e-9 * k as f64)));
+    });
     #[cfg(target_arch = "x86_64")]
     {
         if Kernel::Avx2Fma.available() {
             // SAFETY: AVX2 and FMA detected.
-            cases.add(
-                "RMW floor, AVX2+FMA",
-                |k| {
-                    unsafe { black_box(floor::rmw_avx2(floor_avx2.slice(), 0.999_98, black_box(1e-9 * k as f64))) };
-                },
-            );
+            cases.add("RMW floor, AVX2+FMA", |k| {
+                unsafe { black_box(floor::rmw_avx2(floor_avx2.slice(), 0.999_98, black_box(1e-9 * k as f64))) };
+            });
         }
         if Kernel::Avx512.available() {
             // SAFETY (all of them): AVX-512F detected.
-            cases.add(
-                "RMW floor, AVX-512 (64-byte aligned)",
-                |k| {
-                    unsafe { black_box(floor::rmw_avx512::<0>(floor_avx512.slice(), 0.999_98, black_box(1e-9 * k as f64))) };
-                },
-            );
-            cases.add(
-                "RMW floor, AVX-512 + prefetch 2 KiB ahead",
-                |k| {
-                    unsafe { black_box(floor::rmw_avx512::<2048>(floor_avx512_pf.slice(), 0.999_98, black_box(1e-9 * k as f64))) };
-                },
-            );
-            cases.add(
-                "RMW floor, AVX-512 (misaligned by 16 B)",
-                |k| {
-                    unsafe { black_box(floor::rmw_avx512::<0>(floor_avx512_mis.slice(), 0.999_98, black_box(1e-9 * k as f64))) };
-                },
-            );
-            cases.add(
-                "read-only pass, AVX-512",
-                |_k| {
-                    unsafe { black_box(floor::read_avx512(black_box(read512.slice()))) };
-                },
-            );
-            cases.add(
-                "write-only pass, AVX-512",
-                |k| {
-                    unsafe { floor::write_avx512(write512.slice(), black_box(1e-9 * k as f64)) };
-                    black_box(write512.slice()[0]);
-                },
-            );
-            cases.add(
-                "f32 (info): RMW floor, AVX-512, 479 KiB",
-                |k| {
-                    unsafe { black_box(floor::rmw_avx512_f32(floor_f32.slice(), 0.999_98, black_box(1e-9 * k as f32))) };
-                },
-            );
-            cases.add(
-                "f32 (info): NN pass, AVX-512, both arms",
-                |k| {
-                    let g = [1e-9, -2e-9, (k % 7) as f32 * 1e-9];
-                    let (wa, wb) = pass32.slice().split_at_mut(n / 2);
-                    for w in [wa, wb] {
-                        black_box(unsafe { floor::pass_f32(w, &inner3_32, &outer32, 0.999_98, g) });
-                    }
-                },
-            );
+            cases.add("RMW floor, AVX-512 (64-byte aligned)", |k| {
+                unsafe {
+                    black_box(floor::rmw_avx512::<0>(floor_avx512.slice(), 0.999_98, black_box(1e-9 * k as f64)))
+                };
+            });
+            cases.add("RMW floor, AVX-512 + prefetch 2 KiB ahead", |k| {
+                unsafe {
+                    black_box(floor::rmw_avx512::<2048>(floor_avx512_pf.slice(), 0.999_98, black_box(1e-9 * k as f64)))
+                };
+            });
+            cases.add("RMW floor, AVX-512 (misaligned by 16 B)", |k| {
+                unsafe {
+                    black_box(floor::rmw_avx512::<0>(floor_avx512_mis.slice(), 0.999_98, black_box(1e-9 * k as f64)))
+                };
+            });
+            cases.add("read-only pass, AVX-512", |_k| {
+                unsafe { black_box(floor::read_avx512(black_box(read512.slice()))) };
+            });
+            cases.add("write-only pass, AVX-512", |k| {
+                unsafe { floor::write_avx512(write512.slice(), black_box(1e-9 * k as f64)) };
+                black_box(write512.slice()[0]);
+            });
+            cases.add("f32 (info): RMW floor, AVX-512, 479 KiB", |k| {
+                unsafe { black_box(floor::rmw_avx512_f32(floor_f32.slice(), 0.999_98, black_box(1e-9 * k as f32))) };
+            });
+            cases.add("f32 (info): NN pass, AVX-512, both arms", |k| {
+                let g = [1e-9, -2e-9, (k % 7) as f32 * 1e-9];
+                let (wa, wb) = pass32.slice().split_at_mut(n / 2);
+                for w in [wa, wb] {
+                    black_box(unsafe { floor::pass_f32(w, &inner3_32, &outer32, 0.999_98, g) });
+                }
+            });
         }
     }
     cases.filter_by_argument(0);

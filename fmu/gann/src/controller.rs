@@ -368,7 +368,11 @@ impl Controller {
         if self.state.steps == 0 {
             let inside = (0..3).all(|k| out.bound_lower[k] < out.e[k] && out.e[k] < out.bound_upper[k]);
             if !inside {
-                return Err(StepError::InitialErrorOutsideFunnel { e: out.e, lower: out.bound_lower, upper: out.bound_upper });
+                return Err(StepError::InitialErrorOutsideFunnel {
+                    e: out.e,
+                    lower: out.bound_lower,
+                    upper: out.bound_upper,
+                });
             }
         }
         if self.params.mode.uses_network() {
@@ -387,7 +391,10 @@ impl Controller {
                 // (the exact weights' output: the pending updates included).
                 let n2 = &mut self.state.weight_norm_sq[i];
                 for j in 0..3 {
-                    n2[j] = (decay * decay * n2[j] + 2.0 * decay * gain[j] * f_hat[j] + gain[j] * gain[j] * pre[i].norm_s_sq).max(0.0);
+                    n2[j] = (decay * decay * n2[j]
+                        + 2.0 * decay * gain[j] * f_hat[j]
+                        + gain[j] * gain[j] * pre[i].norm_s_sq)
+                        .max(0.0);
                 }
             }
             self.finish_arm(&mut out, &pre[i], i);
@@ -405,7 +412,8 @@ impl Controller {
         }
         if self.params.force.feedback {
             let rate_step = out.force_gate * h;
-            self.state.force_integral = internal_force::integrate(&self.params.force, &self.state.force_integral, &out.force_error, rate_step);
+            self.state.force_integral =
+                internal_force::integrate(&self.params.force, &self.state.force_integral, &out.force_error, rate_step);
         }
         out.left_funnel_now = out.outside_funnel && !self.state.outside_funnel;
         self.state.outside_funnel = out.outside_funnel;
@@ -435,7 +443,9 @@ impl Controller {
             let w = self.weight_norm(Arm::BOTH[i]);
             let fits = (0..3).all(|j| w[j] * s < NN_BOUND && w[j] + gain[j].abs() * s < NN_BOUND);
             if !fits {
-                return Err(StepError::Numerical { what: "the NN output or the weight update (34) (weights or z too large)" });
+                return Err(StepError::Numerical {
+                    what: "the NN output or the weight update (34) (weights or z too large)",
+                });
             }
         }
         Ok(())
@@ -480,7 +490,13 @@ impl Controller {
         };
 
         let mut arms = [empty_arm(); 2];
-        let mut pre = [ArmPre { j: nalgebra::Matrix3::zeros(), p: Vector3::zeros(), factors: self.rbf.factors(&[0.0; 6], &[0.0; 9]), norm_s_sq: 0.0, pose_offset }; 2];
+        let mut pre = [ArmPre {
+            j: nalgebra::Matrix3::zeros(),
+            p: Vector3::zeros(),
+            factors: self.rbf.factors(&[0.0; 6], &[0.0; 9]),
+            norm_s_sq: 0.0,
+            pose_offset,
+        }; 2];
         for i in 0..2 {
             let (q, qd) = (&inp.q[i], &inp.qd[i]);
             let (j, jd) = jac[i];
@@ -493,7 +509,11 @@ impl Controller {
                     let (d0, d0_dot) = self.squeeze_offset(&(pose[0] - pose[1]));
                     let s = internal_force::arm_sign(i) * 0.5;
                     let e_i = pose[i] - inp.xd - s * d0;
-                    let p_i = if transient { funnel::transient_control(&e_i, &funnel::xi(&e_i, &b), &b, p.xi_max) } else { Vector3::zeros() };
+                    let p_i = if transient {
+                        funnel::transient_control(&e_i, &funnel::xi(&e_i, &b), &b, p.xi_max)
+                    } else {
+                        Vector3::zeros()
+                    };
                     (e_i, j * qd - inp.xd_dot - s * d0_dot, p_i)
                 }
             };
@@ -529,13 +549,17 @@ impl Controller {
                 pre[i].j = j;
                 pre[i].p = p_arm;
             }
-            let finite = alpha.iter().chain(alpha_dot.iter()).chain(a.phi_b.iter()).chain(p_arm.iter()).all(|x| x.is_finite()) && m.is_finite();
+            let finite =
+                alpha.iter().chain(alpha_dot.iter()).chain(a.phi_b.iter()).chain(p_arm.iter()).all(|x| x.is_finite())
+                    && m.is_finite();
             if !finite {
                 return Err(StepError::Numerical { what: "the virtual control alpha or its derivative" });
             }
         }
         if !pv.iter().chain(e.iter()).chain(e_dot.iter()).chain(xi.iter()).all(|x| x.is_finite()) {
-            return Err(StepError::Numerical { what: "the tracking error, its transform xi or the transient control P" });
+            return Err(StepError::Numerical {
+                what: "the tracking error, its transform xi or the transient control P",
+            });
         }
         let outside_funnel = outside_axes.iter().any(|&o| o);
         let (force_error, force_correction, force_gate) = if p.force.feedback {
@@ -579,7 +603,8 @@ impl Controller {
             PoseSource::Fused => {
                 let gap = measured - kinematic;
                 let d = &self.state.pose_offset;
-                let offset = if self.state.steps == 0 { gap } else { d + h / (self.params.fusion_time + h) * (gap - d) };
+                let offset =
+                    if self.state.steps == 0 { gap } else { d + h / (self.params.fusion_time + h) * (gap - d) };
                 (kinematic + offset, offset)
             }
         }

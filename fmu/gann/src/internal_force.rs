@@ -111,5 +111,9 @@ pub fn integrate(p: &ForceLoopParams, v: &Vector3<f64>, error: &Vector3<f64>, h:
 
 /// Sign of arm `i`'s share of the null-space pair `(u, −u)`.
 pub fn arm_sign(i: usize) -> f64 {
-    if i == 0 { 1.0 } else { -1.0 }
+    if i == 0 {
+        1.0
+    } else {
+        -1.0
+    }
 }

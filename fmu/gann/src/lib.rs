@@ -43,6 +43,9 @@ pub mod switching;
 pub mod virtual_control;
 
 pub use controller::{column_norm_sq, Arm, ArmOutputs, Controller, DynamicState, Inputs, Outputs, StepError};
-pub use params::{range, ArmParams, FunnelParams, Mode, NnParams, ParamError, Params, PoseSource, Profile, RobustParams, SampledParams, SwitchParams, ARM_NAMES};
 pub use internal_force::{ForceLoopParams, Tracking};
+pub use params::{
+    range, ArmParams, FunnelParams, Mode, NnParams, ParamError, Params, PoseSource, Profile, RobustParams,
+    SampledParams, SwitchParams, ARM_NAMES,
+};
 pub use rbf::Rbf;

@@ -429,11 +429,7 @@ impl Params {
         within("switch.d1_scale", s.d1_scale, &range::SWITCH_SCALE)?;
         within("switch.d2_scale", s.d2_scale, &range::SWITCH_SCALE)?;
         if s.d1_scale >= s.d2_scale {
-            return Err(ParamError::new(
-                "switch.d1_scale",
-                s.d1_scale,
-                format!("< switch.d2_scale = {}", s.d2_scale),
-            ));
+            return Err(ParamError::new("switch.d1_scale", s.d1_scale, format!("< switch.d2_scale = {}", s.d2_scale)));
         }
         within("switch.omega", s.omega, &range::SWITCH_OMEGA)?;
 
@@ -465,7 +461,11 @@ fn validate_kinematics(k: &PlanarArm, arm: &str) -> Result<(), ParamError> {
         within(&format!("{n}[1]"), link.vector.x, &range::KIN_LENGTH)?;
         within(&format!("{n}[2]"), link.vector.y, &range::KIN_LENGTH)?;
         if link.vector.norm() == 0.0 {
-            return Err(ParamError::new(format!("{n}[1]"), link.vector.x, format!("such that {n} is a non-zero vector")));
+            return Err(ParamError::new(
+                format!("{n}[1]"),
+                link.vector.x,
+                format!("such that {n} is a non-zero vector"),
+            ));
         }
     }
     within(&format!("{p}.grasp[1]"), k.grasp_point.x, &range::KIN_GRASP)?;

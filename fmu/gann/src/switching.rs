@@ -54,7 +54,18 @@ impl Switching {
     /// (30): `M_i = Π_{c=1..12} m(Z_ic − centre_c)`; `Q_i = M_i I`.
     pub fn weight(&self, q: &Vector3<f64>, qd: &Vector3<f64>, alpha: &Vector3<f64>, alpha_dot: &Vector3<f64>) -> f64 {
         let z = [
-            q[0], q[1], q[2], qd[0], qd[1], qd[2], alpha[0], alpha[1], alpha[2], alpha_dot[0], alpha_dot[1], alpha_dot[2],
+            q[0],
+            q[1],
+            q[2],
+            qd[0],
+            qd[1],
+            qd[2],
+            alpha[0],
+            alpha[1],
+            alpha[2],
+            alpha_dot[0],
+            alpha_dot[1],
+            alpha_dot[2],
         ];
         let mut prod = 1.0;
         for c in 0..NU {

@@ -124,14 +124,17 @@ mod tests {
     #[test]
     fn pinv_rate_of_a_rank_deficient_path_matches_finite_differences() {
         // A(t) = U(t) diag(2, 1, 0) V(t)ᵀ with smooth rotations: constant rank 2.
-        let rot = |a: f64, b: f64| {
-            nalgebra::Rotation3::from_euler_angles(a, b, 0.5 * a).into_inner()
+        let rot = |a: f64, b: f64| nalgebra::Rotation3::from_euler_angles(a, b, 0.5 * a).into_inner();
+        let at = |t: f64| {
+            rot(0.3 * t, 0.2 + t)
+                * Matrix3::from_diagonal(&Vector3::new(2.0, 1.0 + 0.1 * t, 0.0))
+                * rot(-0.4 * t, 0.1).transpose()
         };
-        let at = |t: f64| rot(0.3 * t, 0.2 + t) * Matrix3::from_diagonal(&Vector3::new(2.0, 1.0 + 0.1 * t, 0.0)) * rot(-0.4 * t, 0.1).transpose();
         let (t, h) = (0.4, 1e-6);
         let a_dot = (at(t + h) - at(t - h)) / (2.0 * h);
         let p = svd_pseudo_inverse(&at(t), &a_dot);
-        let fd = (svd_pseudo_inverse(&at(t + h), &a_dot).pinv - svd_pseudo_inverse(&at(t - h), &a_dot).pinv) / (2.0 * h);
+        let fd =
+            (svd_pseudo_inverse(&at(t + h), &a_dot).pinv - svd_pseudo_inverse(&at(t - h), &a_dot).pinv) / (2.0 * h);
         assert!((p.rate - fd).norm() < 1e-6, "{}", (p.rate - fd).norm());
     }
 }

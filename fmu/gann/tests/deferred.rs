@@ -93,10 +93,16 @@ fn agree(centres: usize, kernel: Kernel, capacity: usize, steps: usize) {
         let got = rbf.output_and_update(&f, &mut deferred, decay, &gain);
         pending_seen = pending_seen.max(deferred.pending().count());
         let scale = expect.norm().max(1e-3);
-        assert!((got - expect).norm() < 1e-11 * scale, "{kernel:?} n={centres} N={capacity} step {k}: {got} vs {expect}");
+        assert!(
+            (got - expect).norm() < 1e-11 * scale,
+            "{kernel:?} n={centres} N={capacity} step {k}: {got} vs {expect}"
+        );
         if let Some(r) = &mut restored {
             let again = rbf.output_and_update(&f, r, decay, &gain);
-            assert_eq!(again, got, "{kernel:?} n={centres} N={capacity} step {k}: the restored weights replay differently");
+            assert_eq!(
+                again, got,
+                "{kernel:?} n={centres} N={capacity} step {k}: the restored weights replay differently"
+            );
         }
         if k % 211 == 0 || k + 1 == steps {
             let exact = deferred.folded(&rbf);

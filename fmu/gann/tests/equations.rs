@@ -140,7 +140,10 @@ fn alpha_dot_against_finite_differences(mode: Mode) {
         for i in 0..2 {
             let fd = (op.arms[i].alpha - om.arms[i].alpha) / (2.0 * h);
             let an = o.arms[i].alpha_dot;
-            assert!((fd - an).norm() < 1e-6 * an.norm().max(1.0), "mode {mode:?} t {t} arm {i}: analytic {an} vs fd {fd}");
+            assert!(
+                (fd - an).norm() < 1e-6 * an.norm().max(1.0),
+                "mode {mode:?} t {t} arm {i}: analytic {an} vs fd {fd}"
+            );
         }
     }
 }
@@ -183,7 +186,8 @@ fn kronecker_regressor_equals_direct_formula_for_all_nodes() {
         let rbf = Rbf::new(&nn);
         assert_eq!(rbf.nodes(), centres.pow(6) + centres.pow(9));
         let za = rbf::input_a(&Vector3::new(0.3, 1.2, -0.4), &Vector3::new(0.2, -0.7, 1.1));
-        let zb = rbf::input_b(&Vector3::new(0.3, 1.2, -0.4), &Vector3::new(-0.3, 0.5, 0.05), &Vector3::new(0.9, -1.4, 0.0));
+        let zb =
+            rbf::input_b(&Vector3::new(0.3, 1.2, -0.4), &Vector3::new(-0.3, 0.5, 0.05), &Vector3::new(0.9, -1.4, 0.0));
         let f = rbf.factors(&za, &zb);
         let mut s = vec![0.0; rbf.nodes()];
         rbf.regressor(&f, &mut s);
@@ -201,7 +205,11 @@ fn kronecker_regressor_equals_direct_formula_for_all_nodes() {
 fn grid_centres_and_widths() {
     let rbf = Rbf::new(&Params::default().nn);
     let a = rbf.axes_b[1];
-    assert!((a.centres[0] + 1.05).abs() < 1e-15 && (a.centres[1] - 0.78).abs() < 1e-15 && (a.centres[2] - 2.61).abs() < 1e-15);
+    assert!(
+        (a.centres[0] + 1.05).abs() < 1e-15
+            && (a.centres[1] - 0.78).abs() < 1e-15
+            && (a.centres[2] - 2.61).abs() < 1e-15
+    );
     assert!((a.width - 1.83).abs() < 1e-15);
     let v = rbf.axes_b[5];
     assert_eq!(v.centres[..3], [-1.5, 0.0, 1.5]);
@@ -310,7 +318,8 @@ fn robust_inequality_39_on_a_dense_grid() {
 #[test]
 fn robust_term_formula() {
     let p = Params::default();
-    let (qd, alpha, alpha_dot) = (Vector3::new(0.3, -0.4, 0.0), Vector3::new(0.0, 1.0, 0.0), Vector3::new(2.0, 0.0, 0.0));
+    let (qd, alpha, alpha_dot) =
+        (Vector3::new(0.3, -0.4, 0.0), Vector3::new(0.0, 1.0, 0.0), Vector3::new(2.0, 0.0, 0.0));
     let fu = robust::upper_bound(&p.robust, &qd, &alpha, &alpha_dot);
     assert!((fu - Vector3::repeat(2.0 + 2.0 + 0.5)).norm() < 1e-15);
     let z = Vector3::new(0.01, -0.02, 0.0);
@@ -329,7 +338,8 @@ fn one_adaptation_step_matches_closed_form_and_torque_uses_old_weights() {
     let p = Params::default();
     let mut c = Controller::new(p).unwrap();
     let l = c.rbf().weight_len();
-    let w0: [Vec<f64>; 2] = [0, 1].map(|i| (0..l).map(|k| (((k + 31 * i) * 104729 % 2001) as f64 / 1000.0 - 1.0) * 0.05).collect());
+    let w0: [Vec<f64>; 2] =
+        [0, 1].map(|i| (0..l).map(|k| (((k + 31 * i) * 104729 % 2001) as f64 / 1000.0 - 1.0) * 0.05).collect());
     c.set_weights(Arm::Left, &w0[0]).unwrap();
     c.set_weights(Arm::Right, &w0[1]).unwrap();
     let inp = near_reference(&p, 0.0);
@@ -362,7 +372,11 @@ fn one_adaptation_step_matches_closed_form_and_torque_uses_old_weights() {
         assert_eq!(a.f_hat, before.arms[i].f_hat);
         let j = p.arms[i].kinematics.object_jacobian(&inp.q[i]);
         let m = a.switch_weight;
-        let tau = -p.arms[i].k2.component_mul(&a.z) - j.transpose() * o.p - j.transpose() * p.arms[i].fd - m * f_old - (1.0 - m) * a.phi_b;
+        let tau = -p.arms[i].k2.component_mul(&a.z)
+            - j.transpose() * o.p
+            - j.transpose() * p.arms[i].fd
+            - m * f_old
+            - (1.0 - m) * a.phi_b;
         assert!((a.tau_unsaturated - tau).norm() < 1e-10, "{} vs {}", a.tau_unsaturated, tau);
         assert_eq!(a.tau_unsaturated, before.arms[i].tau_unsaturated);
         // The running weight norm equals the norm of the new weights.
@@ -573,7 +587,11 @@ fn singular_jacobian_keeps_outputs_finite() {
     assert!(det(lo) * det(hi) < 0.0);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if det(lo) * det(mid) <= 0.0 { hi = mid } else { lo = mid }
+        if det(lo) * det(mid) <= 0.0 {
+            hi = mid
+        } else {
+            lo = mid
+        }
     }
     let mut inp = initial_inputs(&p);
     inp.q[0] = Vector3::new(0.1, 0.5 * (lo + hi), 0.3);

@@ -17,7 +17,11 @@ fn inputs(params: &Params, x: [Vector3<f64>; 2], xd: Vector3<f64>) -> Inputs {
 /// Near the circle's start, the two arms' poses 1 mm apart in y (a squeezed grasp).
 fn squeezed(params: &Params) -> Inputs {
     let x = Vector3::new(0.65, 0.12, 0.0);
-    inputs(params, [x + Vector3::new(0.0, 0.0005, 0.0), x - Vector3::new(0.0, 0.0005, 0.0)], x + Vector3::new(0.002, -0.001, 0.01))
+    inputs(
+        params,
+        [x + Vector3::new(0.0, 0.0005, 0.0), x - Vector3::new(0.0, 0.0005, 0.0)],
+        x + Vector3::new(0.002, -0.001, 0.01),
+    )
 }
 
 fn loop_on(mode: Mode) -> Params {
@@ -146,7 +150,11 @@ fn per_arm_offset_starts_at_the_initial_internal_offset_and_filters() {
     let moved = inputs(&p, [x, x], inp.xd);
     c.step(&moved, h, h).unwrap();
     let expected = delta + h * (Vector3::zeros() - delta) / 0.5;
-    assert!((c.dynamic_state().squeeze_offset - expected).norm() < 1e-9, "{} vs {expected}", c.dynamic_state().squeeze_offset);
+    assert!(
+        (c.dynamic_state().squeeze_offset - expected).norm() < 1e-9,
+        "{} vs {expected}",
+        c.dynamic_state().squeeze_offset
+    );
 }
 
 #[test]

@@ -56,7 +56,10 @@ fn every_kernel_matches_the_explicit_regressor_at_every_alignment() {
                 );
                 let d = w.iter().zip(&expect_w).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
                 assert!(d < 1e-15, "{kernel:?} n={centres} +{offset}: weights off by {d}");
-                assert!(buf[..offset].iter().chain(&buf[offset + l..]).all(|&x| x == 0.0), "{kernel:?} wrote outside the slice");
+                assert!(
+                    buf[..offset].iter().chain(&buf[offset + l..]).all(|&x| x == 0.0),
+                    "{kernel:?} wrote outside the slice"
+                );
                 updated.push((kernel, buf[offset..offset + l].to_vec()));
             }
             // Both vector kernels compute fma(g_j s_o, I_i, decay·w): the same bits.

@@ -24,8 +24,14 @@ fn main() {
             for i in 0..2 {
                 let a = &out.arms[i];
                 if a.switch_weight < 1.0 {
-                    println!("t={t:.3} arm {i} M={:.2} q={:.2?} qd={:.2?} alpha={:.2?} alpha_dot={:.2?}", a.switch_weight,
-                        inputs.q[i].as_slice(), inputs.qd[i].as_slice(), a.alpha.as_slice(), a.alpha_dot.as_slice());
+                    println!(
+                        "t={t:.3} arm {i} M={:.2} q={:.2?} qd={:.2?} alpha={:.2?} alpha_dot={:.2?}",
+                        a.switch_weight,
+                        inputs.q[i].as_slice(),
+                        inputs.qd[i].as_slice(),
+                        a.alpha.as_slice(),
+                        a.alpha_dot.as_slice()
+                    );
                 }
             }
         }
@@ -42,8 +48,15 @@ fn main() {
         if k % 2000 == 0 {
             println!(
                 "t={t:5.1} e=({:+.4},{:+.4},{:+.4}) M=({:.2},{:.2}) |W|={:.3} tau_l=({:+.1},{:+.1},{:+.1}) f1={:+.2}",
-                e.x, e.y, e.z, out.arms[0].switch_weight, out.arms[1].switch_weight,
-                out.arms[0].weight_norm.norm(), out.arms[0].tau.x, out.arms[0].tau.y, out.arms[0].tau.z,
+                e.x,
+                e.y,
+                e.z,
+                out.arms[0].switch_weight,
+                out.arms[1].switch_weight,
+                out.arms[0].weight_norm.norm(),
+                out.arms[0].tau.x,
+                out.arms[0].tau.y,
+                out.arms[0].tau.z,
                 circle.plant.internal_force(&s).y
             );
         }

@@ -11,8 +11,8 @@
 //! relative to the default plant's), `seconds`, `trace` (print every n steps).
 
 use gann::{Controller, Params, Tracking};
-use nalgebra::Vector3;
 use kinematics::BAXTER_JOINT_DAMPING;
+use nalgebra::Vector3;
 use plant::{pose, q, qd, Plant, PlantParams};
 use testkit::{ClosedLoop, Step};
 
@@ -31,10 +31,21 @@ fn main() {
     params.tracking = if get("tracking", 0.0) != 0.0 { Tracking::PerArm } else { Tracking::Shared };
     params.force.kp = Vector3::repeat(get("kp", params.force.kp.x));
     params.force.ki = Vector3::repeat(get("ki", params.force.ki.x));
-    params.force.limit = Vector3::new(get("limit", params.force.limit.x), get("limit", params.force.limit.y), get("mlimit", params.force.limit.z));
+    params.force.limit = Vector3::new(
+        get("limit", params.force.limit.x),
+        get("limit", params.force.limit.y),
+        get("mlimit", params.force.limit.z),
+    );
     params.offset_time = get("offset_time", params.offset_time);
     let seconds = get("seconds", 20.0);
-    let mut circle = ClosedLoop::new(plant.clone(), Controller::new(params).unwrap(), &testkit::start_pose(), &Vector3::zeros(), 1e-3).unwrap();
+    let mut circle = ClosedLoop::new(
+        plant.clone(),
+        Controller::new(params).unwrap(),
+        &testkit::start_pose(),
+        &Vector3::zeros(),
+        1e-3,
+    )
+    .unwrap();
     let fd = params.arms[0].fd;
     let h = circle.h();
     let steps = (seconds / h).round() as usize;
@@ -45,20 +56,24 @@ fn main() {
     let k_o = get("observer", 100.0);
     let tc_model = PlantParams::default().coulomb * get("tc_model", 0.0);
     let model_friction = |qd: &Vector3<f64>| {
-        Vector3::from_fn(|j, _| BAXTER_JOINT_DAMPING * qd[j] + tc_model[j] * (qd[j] / PlantParams::default().v_coulomb).tanh())
+        Vector3::from_fn(|j, _| {
+            BAXTER_JOINT_DAMPING * qd[j] + tc_model[j] * (qd[j] / PlantParams::default().v_coulomb).tanh()
+        })
     };
     let s = *circle.state();
     let mut p_hat = [0, 1].map(|i| plant.arms[i].mass_matrix(&q(&s, i)) * qd(&s, i));
     let (mut est_err2, mut est_n) = (Vector3::<f64>::zeros(), 0.0);
     let mut worst = Vector3::<f64>::zeros();
-    let (mut e2, mut fsum, mut f2, mut n) = (Vector3::<f64>::zeros(), Vector3::<f64>::zeros(), Vector3::<f64>::zeros(), 0.0);
+    let (mut e2, mut fsum, mut f2, mut n) =
+        (Vector3::<f64>::zeros(), Vector3::<f64>::zeros(), Vector3::<f64>::zeros(), 0.0);
     for k in 0..=steps {
         let s = *circle.state();
         let f1 = plant.internal_force(&s);
         let r = [0, 1].map(|i| k_o * (plant.arms[i].mass_matrix(&q(&s, i)) * qd(&s, i) - p_hat[i]));
         let mut inputs = circle.inputs();
         if estimate {
-            inputs.wrench = [0, 1].map(|i| plant.arms[i].object_jacobian(&q(&s, i)).transpose().try_inverse().unwrap() * r[i]);
+            inputs.wrench =
+                [0, 1].map(|i| plant.arms[i].object_jacobian(&q(&s, i)).transpose().try_inverse().unwrap() * r[i]);
         }
         let wrench = inputs.wrench;
         if k >= window {
@@ -70,13 +85,24 @@ fn main() {
         for i in 0..2 {
             let (qi, qdi) = (q(&s, i), qd(&s, i));
             let tau = plant.saturate(&out.arms[i].tau);
-            p_hat[i] += h * (tau + plant.arms[i].coriolis_matrix(&qi, &qdi).transpose() * qdi - model_friction(&qdi) + r[i]);
+            p_hat[i] +=
+                h * (tau + plant.arms[i].coriolis_matrix(&qi, &qdi).transpose() * qdi - model_friction(&qdi) + r[i]);
         }
         let e = pose(&s) - inputs.xd;
         if arg.contains_key("trace") && k % (get("trace", 1000.0) as usize) == 0 {
-            println!("t={t:4.1} u=({:+.2}, {:+.2}, {:+.3}) f1-fd=({:+.2}, {:+.2}, {:+.3}) |W|=({:.2}, {:.2}) sat=({}, {})", out.force_correction.x,
-                out.force_correction.y, out.force_correction.z, (f1 - fd).x, (f1 - fd).y, (f1 - fd).z,
-                out.arms[0].weight_norm.norm(), out.arms[1].weight_norm.norm(), out.arms[0].saturated, out.arms[1].saturated);
+            println!(
+                "t={t:4.1} u=({:+.2}, {:+.2}, {:+.3}) f1-fd=({:+.2}, {:+.2}, {:+.3}) |W|=({:.2}, {:.2}) sat=({}, {})",
+                out.force_correction.x,
+                out.force_correction.y,
+                out.force_correction.z,
+                (f1 - fd).x,
+                (f1 - fd).y,
+                (f1 - fd).z,
+                out.arms[0].weight_norm.norm(),
+                out.arms[1].weight_norm.norm(),
+                out.arms[0].saturated,
+                out.arms[1].saturated
+            );
         }
         for j in 0..3 {
             let b = if e[j] >= 0.0 { out.bound_upper[j] } else { -out.bound_lower[j] };

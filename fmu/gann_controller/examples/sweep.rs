@@ -22,7 +22,12 @@ fn main() {
             "jacobi" => jacobi = f != 0.0,
             "coulomb" => pp.coulomb *= f,
             "viscous" => pp.viscous *= f,
-            "grasp" => { pp.k_lin *= f; pp.k_rot *= f; pp.d_lin *= f; pp.d_rot *= f; }
+            "grasp" => {
+                pp.k_lin *= f;
+                pp.k_rot *= f;
+                pp.d_lin *= f;
+                pp.d_rot *= f;
+            }
             "mass" => pp.object_mass = f,
             "varpi" => cp.varpi = f,
             "c0" => cp.robust.c0 = Vector3::repeat(f),
@@ -58,12 +63,20 @@ fn main() {
     for k in 0..n {
         let Step { t, state: s, inputs, outputs: out } = match circle.step() {
             Ok(step) => step,
-            Err(e) => { println!("step error at t={}: {e}", circle.time()); return; }
+            Err(e) => {
+                println!("step error at t={}: {e}", circle.time());
+                return;
+            }
         };
         let e = pose(&s) - inputs.xd;
         if std::env::var_os("TRACE").is_some() && k % ((0.02 / h) as usize).max(1) == 0 {
             let kin = 0.5 * (out.arms[0].pose + out.arms[1].pose);
-            let g: Vec<nalgebra::Vector2<f64>> = (0..2).map(|i| { let a = &plant.arms[i]; a.grasp_position(&a.state(&q(&s, i), &qd(&s, i))) }).collect();
+            let g: Vec<nalgebra::Vector2<f64>> = (0..2)
+                .map(|i| {
+                    let a = &plant.arms[i];
+                    a.grasp_position(&a.state(&q(&s, i), &qd(&s, i)))
+                })
+                .collect();
             let nom = plant.arms[1].grasp_point - plant.arms[0].grasp_point;
             let d = g[1] - g[0];
             let line = d.y.atan2(d.x) - nom.y.atan2(nom.x);
@@ -75,23 +88,33 @@ fn main() {
         for j in 0..3 {
             let b = if e[j] >= 0.0 { out.bound_upper[j] } else { -out.bound_lower[j] };
             let r = e[j].abs() / b;
-            if r >= 1.0 && t_out.is_nan() { t_out = t; }
+            if r >= 1.0 && t_out.is_nan() {
+                t_out = t;
+            }
             worst[j] = worst[j].max(r);
             worst_est[j] = worst_est[j].max(out.xi[j]);
             let bn = if e[j] >= 0.0 { out.bound_upper[j] } else { -out.bound_lower[j] };
             let r0 = bn - out.funnel_relaxation[j];
-            worst[j] = worst[j].max(e[j].abs() / r0) ;
+            worst[j] = worst[j].max(e[j].abs() / r0);
             worst_relaxed[j] = worst_relaxed[j].max(e[j].abs() / bn);
             relax_max = relax_max.max(out.funnel_relaxation[j] / r0);
         }
         let tau = [out.arms[0].tau, out.arms[1].tau];
         let cur: [f64; 6] = std::array::from_fn(|m| tau[m / 3][m % 3]);
-        if out.funnel_relaxing { relaxing += 1; }
-        if t < 2.0 && out.arms.iter().any(|a| a.saturated) { sat_start += 1; }
+        if out.funnel_relaxing {
+            relaxing += 1;
+        }
+        if t < 2.0 && out.arms.iter().any(|a| a.saturated) {
+            sat_start += 1;
+        }
         if t >= 2.0 {
             late_steps += 1;
-            if out.arms.iter().any(|a| a.saturated) { sat += 1; }
-            if out.arms.iter().any(|a| a.outside_nn_domain) { dips += 1; }
+            if out.arms.iter().any(|a| a.saturated) {
+                sat += 1;
+            }
+            if out.arms.iter().any(|a| a.outside_nn_domain) {
+                dips += 1;
+            }
             for m in 0..6 {
                 let dd = cur[m] - 2.0 * hist[1][m] + hist[0][m];
                 d2[m] += dd * dd;
@@ -99,13 +122,27 @@ fn main() {
         }
         hist[0] = hist[1];
         hist[1] = cur;
-        if !circle.state().iter().all(|x| x.is_finite()) { println!("diverged at t={t}"); return; }
+        if !circle.state().iter().all(|x| x.is_finite()) {
+            println!("diverged at t={t}");
+            return;
+        }
     }
     let d2max = d2.iter().map(|x| (x / late_steps as f64).sqrt()).fold(0.0, f64::max);
-    print!("relaxed {:.3}/{:.3}/{:.3} relax_max {:.3} relaxing_steps {relaxing} sat_start {sat_start} | ", worst_relaxed.x, worst_relaxed.y, worst_relaxed.z, relax_max);
+    print!(
+        "relaxed {:.3}/{:.3}/{:.3} relax_max {:.3} relaxing_steps {relaxing} sat_start {sat_start} | ",
+        worst_relaxed.x, worst_relaxed.y, worst_relaxed.z, relax_max
+    );
     println!(
         "true {:.3}/{:.3}/{:.3} est {:.3}/{:.3}/{:.3} out_at {:.3} sat {:.2}% dips {:.2}% d2tau {:.4}",
-        worst.x, worst.y, worst.z, worst_est.x, worst_est.y, worst_est.z, t_out,
-        100.0 * sat as f64 / late_steps as f64, 100.0 * dips as f64 / late_steps as f64, d2max
+        worst.x,
+        worst.y,
+        worst.z,
+        worst_est.x,
+        worst_est.y,
+        worst_est.z,
+        t_out,
+        100.0 * sat as f64 / late_steps as f64,
+        100.0 * dips as f64 / late_steps as f64,
+        d2max
     );
 }

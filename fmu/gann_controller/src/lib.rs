@@ -97,7 +97,11 @@ fn put3(values: &mut [f64], first: usize, v: &Vector3<f64>) {
 }
 
 fn flag(b: bool) -> f64 {
-    if b { 1.0 } else { 0.0 }
+    if b {
+        1.0
+    } else {
+        0.0
+    }
 }
 
 /// An FMI Integer parameter (stored as `f64`) as `i64`, or an error naming it.
@@ -223,7 +227,8 @@ fn step_error(e: StepError, values: &[f64]) -> String {
 
 impl Model for GannController {
     const MODEL_IDENTIFIER: &'static str = "GannController";
-    const DESCRIPTION: &'static str = "Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, \
+    const DESCRIPTION: &'static str =
+        "Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, \
         with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller";
 
     const VERSION: &'static str = env!("CARGO_PKG_VERSION");
@@ -398,7 +403,9 @@ impl Model for GannController {
                 .map(|e| Update { factors: factors_from(&factors[e * FACTOR_VALUES..]), coef: vec3(coef, 3 * e) })
                 .collect();
         }
-        if !(start_time.is_finite() && n2.iter().chain(&wl).chain(&wr).chain(&pose_offset).chain(&force).all(|x| x.is_finite())) {
+        if !(start_time.is_finite()
+            && n2.iter().chain(&wl).chain(&wr).chain(&pose_offset).chain(&force).all(|x| x.is_finite()))
+        {
             return Err(bad("non-finite numbers".into()));
         }
         for (i, (arm, stored)) in [("left", &wl), ("right", &wr)].into_iter().enumerate() {
@@ -407,7 +414,12 @@ impl Model for GannController {
             let norm = gann::column_norm_sq(&exact.folded(&rbf)).map(f64::sqrt);
             for j in 0..3 {
                 if norm[j] >= gann::controller::NN_BOUND {
-                    return Err(bad(format!("the {arm} weight column {} has norm {:e}, beyond {:e}", j + 1, norm[j], gann::controller::NN_BOUND)));
+                    return Err(bad(format!(
+                        "the {arm} weight column {} has norm {:e}, beyond {:e}",
+                        j + 1,
+                        norm[j],
+                        gann::controller::NN_BOUND
+                    )));
                 }
                 let running = n2[3 * i + j].max(0.0).sqrt();
                 if (running - norm[j]).abs() > NORM_AGREEMENT * norm[j].max(running) {

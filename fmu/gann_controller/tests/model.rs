@@ -76,15 +76,50 @@ fn variable_names_follow_the_contract() {
         expected.push(format!("kin.{arm}.heading_offset"));
         expected.push(format!("kin.{arm}.grip_heading"));
     }
-    for b in ["xd", "xd_dot", "xd_ddot", "e", "bound_lower", "bound_upper", "xi", "xhat", "K1", "rho0", "rho_inf", "a",
-        "beta1", "beta2", "nn.q_min", "nn.q_max", "fU.c0", "fU.c1", "fU.c2", "tau_max", "force.kp", "force.ki",
-        "force.limit", "force.correction"]
-    {
+    for b in [
+        "xd",
+        "xd_dot",
+        "xd_ddot",
+        "e",
+        "bound_lower",
+        "bound_upper",
+        "xi",
+        "xhat",
+        "K1",
+        "rho0",
+        "rho_inf",
+        "a",
+        "beta1",
+        "beta2",
+        "nn.q_min",
+        "nn.q_max",
+        "fU.c0",
+        "fU.c1",
+        "fU.c2",
+        "tau_max",
+        "force.kp",
+        "force.ki",
+        "force.limit",
+        "force.correction",
+    ] {
         expected.extend(idx(b, 3));
     }
-    for b in ["outside_funnel", "mode", "k_a", "varpi", "nn.centres", "nn.v_max", "nn.width_scale", "switch.d1_scale",
-        "switch.d2_scale", "switch.omega", "xi_max", "force.feedback", "tracking", "tracking.offset_time"]
-    {
+    for b in [
+        "outside_funnel",
+        "mode",
+        "k_a",
+        "varpi",
+        "nn.centres",
+        "nn.v_max",
+        "nn.width_scale",
+        "switch.d1_scale",
+        "switch.d2_scale",
+        "switch.omega",
+        "xi_max",
+        "force.feedback",
+        "tracking",
+        "tracking.offset_time",
+    ] {
         expected.push(b.to_string());
     }
     for name in &expected {
@@ -92,9 +127,16 @@ fn variable_names_follow_the_contract() {
     }
     // Additions beyond the draft: near_singular, and docs/robustness.md's variables.
     expected.extend(idx("funnel.relaxation", 3));
-    for b in ["object.x", "object.y", "object.theta", "funnel.relaxing", "profile", "pose.source", "pose.fusion_time",
-        "sampled.slope_margin"]
-    {
+    for b in [
+        "object.x",
+        "object.y",
+        "object.theta",
+        "funnel.relaxing",
+        "profile",
+        "pose.source",
+        "pose.fusion_time",
+        "sampled.slope_margin",
+    ] {
         expected.push(b.to_string());
     }
     let extra: Vec<&&str> = names.iter().filter(|n| !expected.iter().any(|e| e == **n)).collect();
@@ -112,7 +154,11 @@ fn variable_names_follow_the_contract() {
     assert_eq!(ty("force.feedback"), VarType::Boolean);
     assert_eq!(ty("tracking"), VarType::Integer);
     let input_count: usize = VARIABLES.iter().filter(|v| v.causality == Causality::Input).map(|v| v.size).sum();
-    assert_eq!(input_count, 21 + 3 + 6, "q, qd, x_d and derivatives; object.x, object.y, object.theta; left.f, right.f");
+    assert_eq!(
+        input_count,
+        21 + 3 + 6,
+        "q, qd, x_d and derivatives; object.x, object.y, object.theta; left.f, right.f"
+    );
 }
 
 #[test]
@@ -150,7 +196,10 @@ fn initialize_validates_parameters_by_name() {
         let e = m.initialize(&mut values, 0.0, &mut Logs::default()).unwrap_err();
         assert!(e.contains(expect), "{e:?} should name {expect:?}");
         assert!(m.controller().is_none());
-        assert_eq!(values.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), before.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+        assert_eq!(
+            values.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            before.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+        );
     }
 }
 
@@ -266,7 +315,10 @@ fn serialized_state_round_trips_and_continues_identically() {
         let mut v = saved_values.clone();
         assert_eq!(b.controller().unwrap().step_count(), 10);
         run(&mut b, &mut v, 10, 20, &mut logs);
-        assert_eq!(v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), after_a.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+        assert_eq!(
+            v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            after_a.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+        );
         if target == 1 {
             a = b;
         }
@@ -313,7 +365,10 @@ fn force_loop_state_round_trips() {
     assert_eq!(b.controller().unwrap().dynamic_state(), saved);
     let mut v = saved_values;
     run(&mut b, &mut v, 10, 20, &mut logs);
-    assert_eq!(v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), values.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+    assert_eq!(
+        v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+        values.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+    );
 }
 
 #[test]

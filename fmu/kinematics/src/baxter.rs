@@ -50,9 +50,30 @@ impl LinkData {
 /// the left arm's mirrored about their headings.
 const fn baxter_links(side: f64) -> [LinkData; 3] {
     [
-        LinkData { length: 0.43342, offset: -side * 0.069, mass: 13.24024, com_along: 0.15579, com_lateral: 0.0, izz: 0.367794 },
-        LinkData { length: 0.37429, offset: -side * 0.010, mass: 4.31891, com_along: 0.13900, com_lateral: 0.0, izz: 0.076794 },
-        LinkData { length: 0.254525, offset: 0.0, mass: 2.15237, com_along: 0.08619, com_lateral: -side * 0.00651, izz: 0.011053 },
+        LinkData {
+            length: 0.43342,
+            offset: -side * 0.069,
+            mass: 13.24024,
+            com_along: 0.15579,
+            com_lateral: 0.0,
+            izz: 0.367794,
+        },
+        LinkData {
+            length: 0.37429,
+            offset: -side * 0.010,
+            mass: 4.31891,
+            com_along: 0.13900,
+            com_lateral: 0.0,
+            izz: 0.076794,
+        },
+        LinkData {
+            length: 0.254525,
+            offset: 0.0,
+            mass: 2.15237,
+            com_along: 0.08619,
+            com_lateral: -side * 0.00651,
+            izz: 0.011053,
+        },
     ]
 }
 

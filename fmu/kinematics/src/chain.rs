@@ -127,7 +127,11 @@ impl PlanarArm {
     }
 
     /// `(J_i, J̇_i, J̇_i q̇_i)` of the object point at `(q, q̇)`.
-    pub fn object_jacobian_and_rate(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> (Matrix3<f64>, Matrix3<f64>, Vector3<f64>) {
+    pub fn object_jacobian_and_rate(
+        &self,
+        q: &Vector3<f64>,
+        qd: &Vector3<f64>,
+    ) -> (Matrix3<f64>, Matrix3<f64>, Vector3<f64>) {
         let cs = self.state(q, qd);
         let o = self.object_origin(&cs);
         (cs.rigid_jacobian(o, 2), cs.rigid_jacobian_dot(o, 2), cs.rigid_bias(o, 2))
@@ -145,7 +149,10 @@ impl PlanarArm {
         let wrist = grasp - rot(psi3) * self.links[2].vector;
         let d = wrist - self.base;
         let (l1, l2) = (self.links[0].vector.norm(), self.links[1].vector.norm());
-        let (d1, d2) = (self.links[0].vector.y.atan2(self.links[0].vector.x), self.links[1].vector.y.atan2(self.links[1].vector.x));
+        let (d1, d2) = (
+            self.links[0].vector.y.atan2(self.links[0].vector.x),
+            self.links[1].vector.y.atan2(self.links[1].vector.x),
+        );
         let cos_elbow = (d.norm_squared() - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
         if !(-1.0..=1.0).contains(&cos_elbow) {
             return Err(IkError::Unreachable { cos_elbow });

@@ -9,8 +9,8 @@ mod baxter;
 mod chain;
 
 pub use baxter::{
-    baxter_left, baxter_right, LinkData, BAXTER_JOINT_DAMPING, BAXTER_LINKS, BAXTER_POSITION_LIMIT, BAXTER_TORQUE_LIMIT,
-    BAXTER_VELOCITY_LIMIT,
+    baxter_left, baxter_right, LinkData, BAXTER_JOINT_DAMPING, BAXTER_LINKS, BAXTER_POSITION_LIMIT,
+    BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT,
 };
 pub use chain::{ChainState, IkError, Link, PlanarArm};
 

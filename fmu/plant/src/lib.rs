@@ -7,7 +7,7 @@
 
 mod params;
 
-pub use params::{range, link_from_values, link_values, JointLimits, ParamError, PlantParams, LINK_RANGES};
+pub use params::{link_from_values, link_values, range, JointLimits, ParamError, PlantParams, LINK_RANGES};
 
 use kinematics::{baxter_left, baxter_right, cross, perp, rot, wrap_angle, ChainState, IkError, PlanarArm};
 use nalgebra::{SVector, Vector2, Vector3};
@@ -195,7 +195,11 @@ impl Plant {
             ds.fixed_rows_mut::<3>(6 * i + 3).copy_from(&qdd);
         }
         let p = &self.params;
-        let acc = Vector3::new(object_force.x / p.object_mass, object_force.y / p.object_mass, object_force.z / p.object_inertia);
+        let acc = Vector3::new(
+            object_force.x / p.object_mass,
+            object_force.y / p.object_mass,
+            object_force.z / p.object_inertia,
+        );
         ds.fixed_rows_mut::<3>(12).copy_from(&velocity(s));
         ds.fixed_rows_mut::<3>(15).copy_from(&acc);
         ds
@@ -245,7 +249,9 @@ impl Plant {
         object
             + ARMS
                 .iter()
-                .map(|&i| self.arms[i].kinetic_energy(&q(s, i), &qd(s, i)) + grasps[i].energy + self.stop_energy(&q(s, i)))
+                .map(|&i| {
+                    self.arms[i].kinetic_energy(&q(s, i), &qd(s, i)) + grasps[i].energy + self.stop_energy(&q(s, i))
+                })
                 .sum::<f64>()
     }
 

@@ -1,6 +1,8 @@
 //! Plant parameters (docs/model.md §3–§4, `docs/uncertainty.md`) and their validation.
 
-use kinematics::{LinkData, BAXTER_JOINT_DAMPING, BAXTER_LINKS, BAXTER_POSITION_LIMIT, BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT};
+use kinematics::{
+    LinkData, BAXTER_JOINT_DAMPING, BAXTER_LINKS, BAXTER_POSITION_LIMIT, BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT,
+};
 use nalgebra::Vector3;
 use std::ops::RangeInclusive;
 
@@ -243,7 +245,12 @@ impl JointLimits {
         for k in 0..3 {
             within(&format!("limits.q_min[{}]", k + 1), self.q_min[k], &range::Q_LIMIT)?;
             within(&format!("limits.q_max[{}]", k + 1), self.q_max[k], &range::Q_LIMIT)?;
-            check(&format!("limits.q_min[{}]", k + 1), self.q_min[k], self.q_min[k] < self.q_max[k], "below limits.q_max")?;
+            check(
+                &format!("limits.q_min[{}]", k + 1),
+                self.q_min[k],
+                self.q_min[k] < self.q_max[k],
+                "below limits.q_max",
+            )?;
             within(&format!("limits.qd_max[{}]", k + 1), self.qd_max[k], &range::QD_MAX)?;
         }
         within("limits.stiffness", self.stiffness, &range::STOP_STIFFNESS)?;

@@ -1,7 +1,7 @@
 //! Plant physics: equilibrium, energy, potential gradients, torque mapping, squeeze.
 
-use nalgebra::{Matrix3, Vector3};
 use kinematics::{baxter_left, baxter_right, BAXTER_LINKS};
+use nalgebra::{Matrix3, Vector3};
 use plant::{pose, q, qd, velocity, JointLimits, Plant, PlantParams, State, ARMS};
 
 fn initial_pose() -> Vector3<f64> {
@@ -76,7 +76,11 @@ fn grasp_wrenches_are_potential_gradients() {
     for i in ARMS {
         for k in 0..3 {
             let want = -grad(6 * i + k);
-            assert!((g[i].joint_torque[k] - want).abs() < 1e-5, "arm {i} joint {k}: {} vs {want}", g[i].joint_torque[k]);
+            assert!(
+                (g[i].joint_torque[k] - want).abs() < 1e-5,
+                "arm {i} joint {k}: {} vs {want}",
+                g[i].joint_torque[k]
+            );
         }
     }
     let on_object = g[0].on_object + g[1].on_object;
@@ -197,10 +201,7 @@ fn substeps_are_bounded() {
 #[test]
 fn default_links_are_baxter_bit_for_bit() {
     let plant = Plant::new(PlantParams::default()).unwrap();
-    assert_eq!(
-        format!("{:?}", plant.arms),
-        format!("{:?}", [baxter_left(), baxter_right()])
-    );
+    assert_eq!(format!("{:?}", plant.arms), format!("{:?}", [baxter_left(), baxter_right()]));
     assert!(!plant.params.limits.position && !plant.params.limits.velocity);
 }
 
@@ -215,26 +216,15 @@ fn link_parameters_change_the_arm() {
         l.mass *= 1.3;
         l.izz *= 1.3;
     }
-    let heavy = Plant::new(PlantParams {
-        links,
-        ..PlantParams::default()
-    })
-    .unwrap();
+    let heavy = Plant::new(PlantParams { links, ..PlantParams::default() }).unwrap();
     let qs = Vector3::new(0.2, 1.1, -0.4);
-    let (m0, m1) = (
-        nominal.arms[0].mass_matrix(&qs),
-        heavy.arms[0].mass_matrix(&qs),
-    );
+    let (m0, m1) = (nominal.arms[0].mass_matrix(&qs), heavy.arms[0].mass_matrix(&qs));
     assert!((m1 - 1.3 * m0).norm() < 1e-12 * m0.norm());
     assert_eq!(heavy.arms[1], nominal.arms[1]);
 
     let mut links = BAXTER_LINKS;
     links[1][0].length *= 1.1;
-    let long = Plant::new(PlantParams {
-        links,
-        ..PlantParams::default()
-    })
-    .unwrap();
+    let long = Plant::new(PlantParams { links, ..PlantParams::default() }).unwrap();
     let (s0, s1) = (rest(&nominal), rest(&long));
     assert_eq!(q(&s0, 0), q(&s1, 0));
     assert!((q(&s0, 1) - q(&s1, 1)).amax() > 0.01);
@@ -243,11 +233,7 @@ fn link_parameters_change_the_arm() {
 
 fn limited(position: bool, velocity: bool) -> Plant {
     Plant::new(PlantParams {
-        limits: JointLimits {
-            position,
-            velocity,
-            ..JointLimits::DEFAULT
-        },
+        limits: JointLimits { position, velocity, ..JointLimits::DEFAULT },
         ..PlantParams::default()
     })
     .unwrap()
@@ -258,8 +244,7 @@ fn limited(position: bool, velocity: bool) -> Plant {
 fn limits_are_inert_inside() {
     let (free, both) = (limited(false, false), limited(true, true));
     let mut s = rest(&free);
-    s.fixed_rows_mut::<3>(3)
-        .copy_from(&Vector3::new(0.3, -0.4, 0.5));
+    s.fixed_rows_mut::<3>(3).copy_from(&Vector3::new(0.3, -0.4, 0.5));
     let tau = [Vector3::new(2.0, -1.0, 0.5), Vector3::new(-1.5, 1.0, 0.2)];
     assert_eq!(both.limit_torque(&q(&s, 0), &qd(&s, 0)), Vector3::zeros());
     assert_eq!(both.derivative(&s, &tau), free.derivative(&s, &tau));
@@ -271,11 +256,8 @@ fn limits_are_inert_inside() {
 fn excursion(plant: &Plant, tau_e1: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
     let tau = Vector3::new(0.0, tau_e1, 0.0);
     let mut s = rest(plant);
-    let (mut lo, mut hi, mut fast) = (
-        Vector3::repeat(f64::INFINITY),
-        Vector3::repeat(f64::NEG_INFINITY),
-        Vector3::zeros(),
-    );
+    let (mut lo, mut hi, mut fast) =
+        (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY), Vector3::zeros());
     for _ in 0..2000 {
         s = plant.advance(&s, &[tau, tau], 1e-3);
         for i in ARMS {
@@ -314,30 +296,19 @@ fn stop_energy_drift(h_internal: f64) -> (f64, f64) {
         viscous: Vector3::zeros(),
         coulomb: Vector3::zeros(),
         h_internal,
-        limits: JointLimits {
-            position: true,
-            damping: 0.0,
-            ..JointLimits::DEFAULT
-        },
+        limits: JointLimits { position: true, damping: 0.0, ..JointLimits::DEFAULT },
         ..PlantParams::default()
     })
     .unwrap();
     let mut s = rest(&plant);
-    s.fixed_rows_mut::<3>(3)
-        .copy_from(&Vector3::new(1.5, -2.0, 2.5));
-    s.fixed_rows_mut::<3>(9)
-        .copy_from(&Vector3::new(-1.0, 1.5, 3.0));
+    s.fixed_rows_mut::<3>(3).copy_from(&Vector3::new(1.5, -2.0, 2.5));
+    s.fixed_rows_mut::<3>(9).copy_from(&Vector3::new(-1.0, 1.5, 3.0));
     let e0 = plant.energy(&s);
     let (mut worst, mut stop_peak): (f64, f64) = (0.0, 0.0);
     for _ in 0..5000 {
         s = plant.advance(&s, &[Vector3::zeros(); 2], 1e-3);
         worst = worst.max((plant.energy(&s) - e0).abs() / e0);
-        stop_peak = stop_peak.max(
-            ARMS.iter()
-                .map(|&i| plant.stop_energy(&q(&s, i)))
-                .sum::<f64>()
-                / e0,
-        );
+        stop_peak = stop_peak.max(ARMS.iter().map(|&i| plant.stop_energy(&q(&s, i))).sum::<f64>() / e0);
     }
     (worst, stop_peak)
 }
@@ -352,10 +323,7 @@ fn elastic_stops_conserve_energy() {
     let (fine, _) = stop_energy_drift(0.0625e-3);
     println!("peak stop energy {peak:.3} E0; worst relative drift {coarse:.3e} at 0.25 ms, {fine:.3e} at 0.0625 ms");
     assert!(peak > 0.1, "the stops must have been hit");
-    assert!(
-        coarse < 1e-2 && fine < coarse / 4.0,
-        "drift {coarse:e} -> {fine:e}"
-    );
+    assert!(coarse < 1e-2 && fine < coarse / 4.0, "drift {coarse:e} -> {fine:e}");
 }
 
 /// The speed brake keeps every joint near its limit under 20 N·m on the elbows: the excess is
@@ -367,9 +335,7 @@ fn speed_limits_brake_fast_joints() {
     for tau in [-20.0, 20.0] {
         let (.., free) = excursion(&limited(false, false), tau);
         let (.., braked) = excursion(&limited(false, true), tau);
-        println!(
-            "tau_e1 = {tau}: fastest joints without limit {free:.2?}, with {braked:.2?} rad/s"
-        );
+        println!("tau_e1 = {tau}: fastest joints without limit {free:.2?}, with {braked:.2?} rad/s");
         assert!((free - v).max() > 5.0);
         assert!((braked - v).max() < 0.5, "{braked:?}");
     }
@@ -379,34 +345,12 @@ fn speed_limits_brake_fast_joints() {
 fn invalid_link_and_limit_parameters_are_named() {
     let mut links = BAXTER_LINKS;
     links[0][1].mass = 0.0;
-    let e = Plant::new(PlantParams {
-        links,
-        ..PlantParams::default()
-    })
-    .unwrap_err();
+    let e = Plant::new(PlantParams { links, ..PlantParams::default() }).unwrap_err();
     assert_eq!(e.name, "left.link2.mass");
     let mut links = BAXTER_LINKS;
     links[1][2].length = -0.1;
-    assert_eq!(
-        Plant::new(PlantParams {
-            links,
-            ..PlantParams::default()
-        })
-        .unwrap_err()
-        .name,
-        "right.link3.length"
-    );
-    let limits = JointLimits {
-        q_min: Vector3::new(0.0, 3.0, 0.0),
-        ..JointLimits::DEFAULT
-    };
-    let e = Plant::new(PlantParams {
-        limits,
-        ..PlantParams::default()
-    })
-    .unwrap_err();
-    assert_eq!(
-        e.to_string(),
-        "parameter limits.q_min[2] = 3 is invalid: it must be below limits.q_max"
-    );
+    assert_eq!(Plant::new(PlantParams { links, ..PlantParams::default() }).unwrap_err().name, "right.link3.length");
+    let limits = JointLimits { q_min: Vector3::new(0.0, 3.0, 0.0), ..JointLimits::DEFAULT };
+    let e = Plant::new(PlantParams { limits, ..PlantParams::default() }).unwrap_err();
+    assert_eq!(e.to_string(), "parameter limits.q_min[2] = 3 is invalid: it must be below limits.q_max");
 }

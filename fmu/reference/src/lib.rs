@@ -38,7 +38,8 @@ pub type Reference = [[f64; 3]; 3];
 impl Path {
     /// The circle of eq. (45) (docs/model.md §6): centre (0.65, 0) m,
     /// amplitudes (0.10, 0.12) m, period 5 s, heading 0.
-    pub const CIRCLE: Path = Path { centre: [0.65, 0.0], amplitude: [0.10, 0.12], period: 5.0, heading: 0.0, shape: Shape::Circle };
+    pub const CIRCLE: Path =
+        Path { centre: [0.65, 0.0], amplitude: [0.10, 0.12], period: 5.0, heading: 0.0, shape: Shape::Circle };
 
     /// The reference at time `t` (table of the crate doc).
     pub fn at(&self, t: f64) -> Reference {
@@ -53,10 +54,6 @@ impl Path {
                 (cy + ay * s2, 2.0 * ay * w * c2, -4.0 * ay * w * w * s2)
             }
         };
-        [
-            [cx + ax * s, y, self.heading],
-            [ax * w * c, vy, 0.0],
-            [-ax * w * w * s, ay_, 0.0],
-        ]
+        [[cx + ax * s, y, self.heading], [ax * w * c, vy, 0.0], [-ax * w * w * s, ay_, 0.0]]
     }
 }

@@ -49,16 +49,32 @@ impl ClosedLoop {
     /// The plant at object pose `pose` moving at `velocity` (grasp
     /// undeflected), `controller` as given, the circle of eq. (45),
     /// Gauss–Seidel at step `h` (s); fails where `pose` is out of an arm's reach.
-    pub fn new(plant: Plant, controller: Controller, pose: &Vector3<f64>, velocity: &Vector3<f64>, h: f64) -> Result<ClosedLoop, (usize, IkError)> {
+    pub fn new(
+        plant: Plant,
+        controller: Controller,
+        pose: &Vector3<f64>,
+        velocity: &Vector3<f64>,
+        h: f64,
+    ) -> Result<ClosedLoop, (usize, IkError)> {
         let state = plant.initial_state(pose, velocity)?;
-        Ok(ClosedLoop { plant, controller, reference: Path::CIRCLE, coupling: Coupling::GaussSeidel, h, state, steps: 0, held: [Vector3::zeros(); 2] })
+        Ok(ClosedLoop {
+            plant,
+            controller,
+            reference: Path::CIRCLE,
+            coupling: Coupling::GaussSeidel,
+            h,
+            state,
+            steps: 0,
+            held: [Vector3::zeros(); 2],
+        })
     }
 
     /// The circle task of docs/model.md §6 with `controller`: the default
     /// plant from the start pose at rest, Gauss–Seidel at 1 ms.
     pub fn circle_task(controller: Controller) -> ClosedLoop {
         let plant = Plant::new(PlantParams::default()).expect("the default plant parameters are valid");
-        ClosedLoop::new(plant, controller, &crate::start_pose(), &Vector3::zeros(), 1e-3).expect("the start pose is reachable")
+        ClosedLoop::new(plant, controller, &crate::start_pose(), &Vector3::zeros(), 1e-3)
+            .expect("the start pose is reachable")
     }
 
     /// The communication step, s.
@@ -83,7 +99,15 @@ impl ClosedLoop {
         let s = &self.state;
         let [xd, xd_dot, xd_ddot] = self.reference.at(self.time()).map(Vector3::from);
         let f1 = self.plant.internal_force(s);
-        Inputs { q: [q(s, 0), q(s, 1)], qd: [qd(s, 0), qd(s, 1)], xd, xd_dot, xd_ddot, object_pose: pose(s), wrench: [f1, -f1] }
+        Inputs {
+            q: [q(s, 0), q(s, 1)],
+            qd: [qd(s, 0), qd(s, 1)],
+            xd,
+            xd_dot,
+            xd_ddot,
+            object_pose: pose(s),
+            wrench: [f1, -f1],
+        }
     }
 
     /// One communication step with the inputs of [`inputs`](Self::inputs).

@@ -33,7 +33,10 @@ fn gauss_seidel_applies_the_torques_just_computed_and_jacobi_the_previous_ones()
     let plant = Plant::new(PlantParams::default()).unwrap();
     let s0 = plant.initial_state(&start_pose(), &Vector3::zeros()).unwrap();
     let h = 1e-3;
-    let new = || ClosedLoop::new(plant.clone(), Controller::new(Params::default()).unwrap(), &start_pose(), &Vector3::zeros(), h).unwrap();
+    let new = || {
+        ClosedLoop::new(plant.clone(), Controller::new(Params::default()).unwrap(), &start_pose(), &Vector3::zeros(), h)
+            .unwrap()
+    };
 
     let mut gs = new();
     assert_eq!(*gs.state(), s0);
@@ -58,7 +61,8 @@ fn a_refused_step_changes_nothing() {
     // e_y(0) = 0.28 > ρ0 = 0.2: the controller refuses the first step (Theorem 1).
     let plant = Plant::new(PlantParams::default()).unwrap();
     let x0 = Vector3::new(0.55, 0.4, 0.2);
-    let mut lp = ClosedLoop::new(plant, Controller::new(Params::default()).unwrap(), &x0, &Vector3::zeros(), 1e-3).unwrap();
+    let mut lp =
+        ClosedLoop::new(plant, Controller::new(Params::default()).unwrap(), &x0, &Vector3::zeros(), 1e-3).unwrap();
     let before = *lp.state();
     let err = lp.step().unwrap_err();
     assert!(matches!(err, StepError::InitialErrorOutsideFunnel { .. }), "{err}");

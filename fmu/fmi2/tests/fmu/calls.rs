@@ -9,10 +9,7 @@ use std::ptr::{null, null_mut};
 
 #[test]
 fn platform_and_version() {
-    assert_eq!(
-        unsafe { CStr::from_ptr(fmi2GetTypesPlatform()) },
-        c"default"
-    );
+    assert_eq!(unsafe { CStr::from_ptr(fmi2GetTypesPlatform()) }, c"default");
     assert_eq!(unsafe { CStr::from_ptr(fmi2GetVersion()) }, c"2.0");
 }
 
@@ -28,11 +25,7 @@ fn normal_run_matches_the_exact_solution() {
     assert_eq!(fmu.setup(0.0, Some(1.0)), OK);
     assert_eq!(unsafe { fmi2EnterInitializationMode(fmu.c) }, OK);
     assert_eq!(fmu.state(), "initializationMode");
-    assert_eq!(
-        fmu.set_real(T, 0.5),
-        OK,
-        "parameters can change until initialized"
-    );
+    assert_eq!(fmu.set_real(T, 0.5), OK, "parameters can change until initialized");
     assert_eq!(fmu.get_real(T), 0.5);
     assert_eq!(unsafe { fmi2ExitInitializationMode(fmu.c) }, OK);
     assert_eq!(fmu.state(), "stepComplete");
@@ -87,101 +80,52 @@ type Op = (&'static str, fn(&Fmu) -> fmi2Status);
 
 fn ops() -> Vec<Op> {
     vec![
-        ("fmi2SetDebugLogging", |f| unsafe {
-            fmi2SetDebugLogging(f.c, fmi2False, 0, null())
-        }),
+        ("fmi2SetDebugLogging", |f| unsafe { fmi2SetDebugLogging(f.c, fmi2False, 0, null()) }),
         ("fmi2SetupExperiment", |f| f.setup(0.0, None)),
-        ("fmi2EnterInitializationMode", |f| unsafe {
-            fmi2EnterInitializationMode(f.c)
-        }),
-        ("fmi2ExitInitializationMode", |f| unsafe {
-            fmi2ExitInitializationMode(f.c)
-        }),
+        ("fmi2EnterInitializationMode", |f| unsafe { fmi2EnterInitializationMode(f.c) }),
+        ("fmi2ExitInitializationMode", |f| unsafe { fmi2ExitInitializationMode(f.c) }),
         ("fmi2Terminate", |f| unsafe { fmi2Terminate(f.c) }),
         ("fmi2Reset", |f| unsafe { fmi2Reset(f.c) }),
-        ("fmi2GetReal", |f| unsafe {
-            fmi2GetReal(f.c, null(), 0, null_mut())
-        }),
-        ("fmi2GetInteger", |f| unsafe {
-            fmi2GetInteger(f.c, null(), 0, null_mut())
-        }),
-        ("fmi2GetBoolean", |f| unsafe {
-            fmi2GetBoolean(f.c, null(), 0, null_mut())
-        }),
-        ("fmi2GetString", |f| unsafe {
-            fmi2GetString(f.c, null(), 0, null_mut())
-        }),
-        ("fmi2SetReal", |f| unsafe {
-            fmi2SetReal(f.c, null(), 0, null())
-        }),
-        ("fmi2SetInteger", |f| unsafe {
-            fmi2SetInteger(f.c, null(), 0, null())
-        }),
-        ("fmi2SetBoolean", |f| unsafe {
-            fmi2SetBoolean(f.c, null(), 0, null())
-        }),
-        ("fmi2SetString", |f| unsafe {
-            fmi2SetString(f.c, null(), 0, null())
-        }),
+        ("fmi2GetReal", |f| unsafe { fmi2GetReal(f.c, null(), 0, null_mut()) }),
+        ("fmi2GetInteger", |f| unsafe { fmi2GetInteger(f.c, null(), 0, null_mut()) }),
+        ("fmi2GetBoolean", |f| unsafe { fmi2GetBoolean(f.c, null(), 0, null_mut()) }),
+        ("fmi2GetString", |f| unsafe { fmi2GetString(f.c, null(), 0, null_mut()) }),
+        ("fmi2SetReal", |f| unsafe { fmi2SetReal(f.c, null(), 0, null()) }),
+        ("fmi2SetInteger", |f| unsafe { fmi2SetInteger(f.c, null(), 0, null()) }),
+        ("fmi2SetBoolean", |f| unsafe { fmi2SetBoolean(f.c, null(), 0, null()) }),
+        ("fmi2SetString", |f| unsafe { fmi2SetString(f.c, null(), 0, null()) }),
         ("fmi2GetFMUstate", |f| {
             let mut s = null_mut();
             let status = unsafe { fmi2GetFMUstate(f.c, &mut s) };
             unsafe { fmi2FreeFMUstate(f.c, &mut s) };
             status
         }),
-        ("fmi2SetFMUstate", |f| unsafe {
-            fmi2SetFMUstate(f.c, null_mut())
-        }),
-        ("fmi2FreeFMUstate", |f| unsafe {
-            fmi2FreeFMUstate(f.c, &mut null_mut())
-        }),
-        ("fmi2SerializedFMUstateSize", |f| unsafe {
-            fmi2SerializedFMUstateSize(f.c, null_mut(), &mut 0)
-        }),
-        ("fmi2SerializeFMUstate", |f| unsafe {
-            fmi2SerializeFMUstate(f.c, null_mut(), null_mut(), 0)
-        }),
-        ("fmi2DeSerializeFMUstate", |f| unsafe {
-            fmi2DeSerializeFMUstate(f.c, null(), 0, &mut null_mut())
-        }),
+        ("fmi2SetFMUstate", |f| unsafe { fmi2SetFMUstate(f.c, null_mut()) }),
+        ("fmi2FreeFMUstate", |f| unsafe { fmi2FreeFMUstate(f.c, &mut null_mut()) }),
+        ("fmi2SerializedFMUstateSize", |f| unsafe { fmi2SerializedFMUstateSize(f.c, null_mut(), &mut 0) }),
+        ("fmi2SerializeFMUstate", |f| unsafe { fmi2SerializeFMUstate(f.c, null_mut(), null_mut(), 0) }),
+        ("fmi2DeSerializeFMUstate", |f| unsafe { fmi2DeSerializeFMUstate(f.c, null(), 0, &mut null_mut()) }),
         ("fmi2GetDirectionalDerivative", |f| unsafe {
             fmi2GetDirectionalDerivative(f.c, null(), 0, null(), 0, null(), null_mut())
         }),
-        ("fmi2SetRealInputDerivatives", |f| unsafe {
-            fmi2SetRealInputDerivatives(f.c, null(), 0, null(), null())
-        }),
+        ("fmi2SetRealInputDerivatives", |f| unsafe { fmi2SetRealInputDerivatives(f.c, null(), 0, null(), null()) }),
         ("fmi2GetRealOutputDerivatives", |f| unsafe {
             fmi2GetRealOutputDerivatives(f.c, null(), 0, null(), null_mut())
         }),
         ("fmi2DoStep", |f| f.step(0.0, 0.1)),
         ("fmi2CancelStep", |f| unsafe { fmi2CancelStep(f.c) }),
-        ("fmi2GetStatus", |f| unsafe {
-            fmi2GetStatus(f.c, fmi2DoStepStatus, &mut fmi2OK)
-        }),
-        ("fmi2GetRealStatus", |f| unsafe {
-            fmi2GetRealStatus(f.c, fmi2LastSuccessfulTime, &mut 0.0)
-        }),
-        ("fmi2GetIntegerStatus", |f| unsafe {
-            fmi2GetIntegerStatus(f.c, fmi2DoStepStatus, &mut 0)
-        }),
-        ("fmi2GetBooleanStatus", |f| unsafe {
-            fmi2GetBooleanStatus(f.c, fmi2Terminated, &mut 0)
-        }),
-        ("fmi2GetStringStatus", |f| unsafe {
-            fmi2GetStringStatus(f.c, fmi2PendingStatus, &mut null())
-        }),
+        ("fmi2GetStatus", |f| unsafe { fmi2GetStatus(f.c, fmi2DoStepStatus, &mut fmi2OK) }),
+        ("fmi2GetRealStatus", |f| unsafe { fmi2GetRealStatus(f.c, fmi2LastSuccessfulTime, &mut 0.0) }),
+        ("fmi2GetIntegerStatus", |f| unsafe { fmi2GetIntegerStatus(f.c, fmi2DoStepStatus, &mut 0) }),
+        ("fmi2GetBooleanStatus", |f| unsafe { fmi2GetBooleanStatus(f.c, fmi2Terminated, &mut 0) }),
+        ("fmi2GetStringStatus", |f| unsafe { fmi2GetStringStatus(f.c, fmi2PendingStatus, &mut null()) }),
     ]
 }
 
 /// The states (of instantiated, initializationMode, stepComplete,
 /// terminated) that allow `name`, from the FMI 2.0 co-simulation table.
 fn allowed(name: &str) -> &'static [&'static str] {
-    const ALL: &[&str] = &[
-        "instantiated",
-        "initializationMode",
-        "stepComplete",
-        "terminated",
-    ];
+    const ALL: &[&str] = &["instantiated", "initializationMode", "stepComplete", "terminated"];
     match name {
         "fmi2SetupExperiment" | "fmi2EnterInitializationMode" => &["instantiated"],
         "fmi2ExitInitializationMode" => &["initializationMode"],
@@ -209,11 +153,7 @@ fn fmu_in(state: &str) -> Fmu {
         "instantiated" => &[],
         "initializationMode" => &[fmi2EnterInitializationMode],
         "stepComplete" => &[fmi2EnterInitializationMode, fmi2ExitInitializationMode],
-        _ => &[
-            fmi2EnterInitializationMode,
-            fmi2ExitInitializationMode,
-            fmi2Terminate,
-        ],
+        _ => &[fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2Terminate],
     };
     for f in steps {
         assert_eq!(unsafe { f(fmu.c) }, OK);
@@ -224,12 +164,7 @@ fn fmu_in(state: &str) -> Fmu {
 
 #[test]
 fn every_call_in_every_state() {
-    for state in [
-        "instantiated",
-        "initializationMode",
-        "stepComplete",
-        "terminated",
-    ] {
+    for state in ["instantiated", "initializationMode", "stepComplete", "terminated"] {
         for (name, op) in ops() {
             let fmu = fmu_in(state);
             fmu.clear_log();
@@ -237,21 +172,12 @@ fn every_call_in_every_state() {
             let log = fmu.messages();
             let refused = format!("{name} is not allowed in state {state}");
             if allowed(name).contains(&state) {
-                assert!(
-                    log.iter().all(|m| !m.text.contains("not allowed")),
-                    "{name} in {state}: {log:?}"
-                );
+                assert!(log.iter().all(|m| !m.text.contains("not allowed")), "{name} in {state}: {log:?}");
             } else {
                 fmu.assert_error(status, &refused);
-                let logged = log
-                    .iter()
-                    .any(|m| m.text == refused && m.category == "logStatusError");
+                let logged = log.iter().any(|m| m.text == refused && m.category == "logStatusError");
                 assert!(logged, "{refused} was not logged although logging is off");
-                assert_eq!(
-                    fmu.state(),
-                    state,
-                    "{name} refused in {state} changed the state"
-                );
+                assert_eq!(fmu.state(), state, "{name} refused in {state} changed the state");
             }
         }
     }
@@ -266,11 +192,7 @@ fn transitions() {
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
     assert_eq!(fmu.state(), "instantiated");
     assert_eq!(fmu.setup(0.0, None), OK);
-    assert_eq!(
-        fmu.setup(1.0, None),
-        OK,
-        "setup may be repeated before initialization"
-    );
+    assert_eq!(fmu.setup(1.0, None), OK, "setup may be repeated before initialization");
     fmu.initialize();
     assert_eq!(fmu.time(), 1.0);
 }
@@ -282,10 +204,7 @@ fn null_and_foreign_components_are_errors() {
     let owner = Fmu::started(None);
     let snapshot = owner.save();
     for c in [null_mut(), foreign, snapshot] {
-        let fake = Fmu {
-            c,
-            log: Default::default(),
-        };
+        let fake = Fmu { c, log: Default::default() };
         for (name, op) in ops() {
             assert_eq!(op(&fake), ERROR, "{name}");
         }
@@ -314,22 +233,13 @@ fn unsupported_functions() {
 #[test]
 fn status_queries() {
     let fmu = Fmu::started(None);
-    assert_eq!(
-        unsafe { fmi2SetDebugLogging(fmu.c, fmi2True, 0, null()) },
-        OK
-    );
+    assert_eq!(unsafe { fmi2SetDebugLogging(fmu.c, fmi2True, 0, null()) }, OK);
     fmu.run(0.25, 2);
     let mut time = 0.0;
-    assert_eq!(
-        unsafe { fmi2GetRealStatus(fmu.c, fmi2LastSuccessfulTime, &mut time) },
-        OK
-    );
+    assert_eq!(unsafe { fmi2GetRealStatus(fmu.c, fmi2LastSuccessfulTime, &mut time) }, OK);
     assert_eq!(time, 0.5);
     let mut terminated = fmi2True;
-    assert_eq!(
-        unsafe { fmi2GetBooleanStatus(fmu.c, fmi2Terminated, &mut terminated) },
-        OK
-    );
+    assert_eq!(unsafe { fmi2GetBooleanStatus(fmu.c, fmi2Terminated, &mut terminated) }, OK);
     assert_eq!(terminated, fmi2False);
     let discarded = [
         unsafe { fmi2GetStatus(fmu.c, fmi2DoStepStatus, &mut fmi2OK) },
@@ -341,21 +251,12 @@ fn status_queries() {
     assert_eq!(discarded, [fmi2Discard; 5]);
     let log = fmu.messages();
     let discard = |part: &str| {
-        log.iter().any(|m| {
-            m.category == "logStatusDiscard" && m.status == fmi2Discard && m.text.contains(part)
-        })
+        log.iter().any(|m| m.category == "logStatusDiscard" && m.status == fmi2Discard && m.text.contains(part))
     };
     assert!(discard("fmi2GetStatus: fmi2DoStepStatus is not available"));
-    assert!(discard(
-        "fmi2GetIntegerStatus: fmi2LastSuccessfulTime is not available: it is a Real status"
-    ));
-    assert!(discard(
-        "fmi2GetRealStatus: fmi2Terminated is not available: it is a Boolean status"
-    ));
-    fmu.assert_error(
-        unsafe { fmi2GetRealStatus(fmu.c, 7, &mut 0.0) },
-        "unknown status kind 7",
-    );
+    assert!(discard("fmi2GetIntegerStatus: fmi2LastSuccessfulTime is not available: it is a Real status"));
+    assert!(discard("fmi2GetRealStatus: fmi2Terminated is not available: it is a Boolean status"));
+    fmu.assert_error(unsafe { fmi2GetRealStatus(fmu.c, 7, &mut 0.0) }, "unknown status kind 7");
     fmu.assert_error(
         unsafe { fmi2GetRealStatus(fmu.c, fmi2LastSuccessfulTime, null_mut()) },
         "value is a null pointer",

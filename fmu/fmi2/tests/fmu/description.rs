@@ -2,8 +2,8 @@
 
 use crate::lag::Lag;
 use fmi2::{
-    model_description, param, validate_variables, variable, Causality, FmiVersion, Log, Model,
-    Scalar, VarType, Variable, LOG_CATEGORIES,
+    model_description, param, validate_variables, variable, Causality, FmiVersion, Log, Model, Scalar, VarType,
+    Variable, LOG_CATEGORIES,
 };
 
 /// An XML element; text content must be whitespace.
@@ -16,10 +16,7 @@ struct Element {
 
 impl Element {
     fn attr(&self, name: &str) -> Option<&str> {
-        self.attrs
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, v)| v.as_str())
+        self.attrs.iter().find(|(n, _)| n == name).map(|(_, v)| v.as_str())
     }
     fn all(&self, name: &str) -> Vec<&Element> {
         self.children.iter().filter(|e| e.name == name).collect()
@@ -49,16 +46,10 @@ impl Parser<'_> {
     }
     #[track_caller]
     fn expect(&mut self, token: &str) {
-        self.s = self
-            .s
-            .strip_prefix(token)
-            .unwrap_or_else(|| panic!("expected {token:?} at {:.40?}", self.s));
+        self.s = self.s.strip_prefix(token).unwrap_or_else(|| panic!("expected {token:?} at {:.40?}", self.s));
     }
     fn name(&mut self) -> String {
-        let end = self
-            .s
-            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == ':'))
-            .unwrap_or(self.s.len());
+        let end = self.s.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == ':')).unwrap_or(self.s.len());
         assert!(end > 0, "expected a name at {:.40?}", self.s);
         let (name, rest) = self.s.split_at(end);
         self.s = rest;
@@ -74,20 +65,14 @@ impl Parser<'_> {
         let mut parts = raw.split('&');
         out.push_str(parts.next().unwrap());
         for part in parts {
-            let (entity, tail) = part
-                .split_once(';')
-                .unwrap_or_else(|| panic!("bad entity in {raw:?}"));
+            let (entity, tail) = part.split_once(';').unwrap_or_else(|| panic!("bad entity in {raw:?}"));
             out.push(match entity {
                 "amp" => '&',
                 "lt" => '<',
                 "gt" => '>',
                 "quot" => '"',
                 "apos" => '\'',
-                e => e
-                    .strip_prefix('#')
-                    .and_then(|n| n.parse().ok())
-                    .and_then(char::from_u32)
-                    .expect(e),
+                e => e.strip_prefix('#').and_then(|n| n.parse().ok()).and_then(char::from_u32).expect(e),
             });
             out.push_str(tail);
         }
@@ -102,11 +87,7 @@ impl Parser<'_> {
             self.skip_ws();
             if self.s.starts_with("/>") {
                 self.expect("/>");
-                return Element {
-                    name,
-                    attrs,
-                    children: Vec::new(),
-                };
+                return Element { name, attrs, children: Vec::new() };
             }
             if self.s.starts_with('>') {
                 break;
@@ -125,11 +106,7 @@ impl Parser<'_> {
                 self.expect("</");
                 assert_eq!(self.name(), name, "mismatched end tag");
                 self.expect(">");
-                return Element {
-                    name,
-                    attrs,
-                    children,
-                };
+                return Element { name, attrs, children };
             }
             children.push(self.element());
         }
@@ -164,14 +141,8 @@ fn lag_description() {
     ] {
         assert_eq!(root.attr(attr), Some(value), "{attr}");
     }
-    let order = [
-        "CoSimulation",
-        "UnitDefinitions",
-        "LogCategories",
-        "DefaultExperiment",
-        "ModelVariables",
-        "ModelStructure",
-    ];
+    let order =
+        ["CoSimulation", "UnitDefinitions", "LogCategories", "DefaultExperiment", "ModelVariables", "ModelStructure"];
     assert_eq!(root.names(), order, "schema order");
 
     let cs = root.child("CoSimulation");
@@ -190,21 +161,9 @@ fn lag_description() {
     }
 
     let units = root.child("UnitDefinitions").all("Unit");
-    assert_eq!(
-        units
-            .iter()
-            .map(|u| u.attr("name").unwrap())
-            .collect::<Vec<_>>(),
-        ["m", "s"]
-    );
-    assert_eq!(
-        units[0].child("BaseUnit").attrs,
-        [("m".to_string(), "1".to_string())]
-    );
-    assert_eq!(
-        units[1].child("BaseUnit").attrs,
-        [("s".to_string(), "1".to_string())]
-    );
+    assert_eq!(units.iter().map(|u| u.attr("name").unwrap()).collect::<Vec<_>>(), ["m", "s"]);
+    assert_eq!(units[0].child("BaseUnit").attrs, [("m".to_string(), "1".to_string())]);
+    assert_eq!(units[1].child("BaseUnit").attrs, [("s".to_string(), "1".to_string())]);
 
     let categories: Vec<(&str, &str)> = root
         .child("LogCategories")
@@ -216,11 +175,7 @@ fn lag_description() {
 
     let experiment = root.child("DefaultExperiment");
     assert_eq!(
-        [
-            experiment.attr("startTime"),
-            experiment.attr("stopTime"),
-            experiment.attr("stepSize")
-        ],
+        [experiment.attr("startTime"), experiment.attr("stopTime"), experiment.attr("stepSize")],
         [Some("0"), Some("5"), Some("0.001")]
     );
 
@@ -242,62 +197,13 @@ fn lag_description() {
         )
     };
     let s = |x: &str| Some(x.to_string());
-    assert_eq!(
-        shape(0),
-        (
-            [s("parameter"), s("fixed"), s("exact")],
-            "Real",
-            [s("s"), s("0.001"), s("1000"), s("1")]
-        )
-    );
-    assert_eq!(
-        shape(1),
-        (
-            [s("input"), s("continuous"), None],
-            "Real",
-            [s("m"), s("-10"), s("10"), s("0")]
-        )
-    );
-    assert_eq!(
-        shape(2),
-        (
-            [s("output"), s("continuous"), s("calculated")],
-            "Real",
-            [s("m"), None, None, None]
-        )
-    );
-    assert_eq!(
-        shape(3),
-        (
-            [s("parameter"), s("fixed"), s("exact")],
-            "Integer",
-            [None, s("1"), s("100"), s("1")]
-        )
-    );
-    assert_eq!(
-        shape(4),
-        (
-            [s("parameter"), s("fixed"), s("exact")],
-            "Boolean",
-            [None, None, None, s("false")]
-        )
-    );
-    assert_eq!(
-        shape(6),
-        (
-            [s("output"), s("discrete"), s("calculated")],
-            "Integer",
-            [None, None, None, None]
-        )
-    );
-    assert_eq!(
-        shape(7),
-        (
-            [s("input"), s("discrete"), None],
-            "Boolean",
-            [None, None, None, s("false")]
-        )
-    );
+    assert_eq!(shape(0), ([s("parameter"), s("fixed"), s("exact")], "Real", [s("s"), s("0.001"), s("1000"), s("1")]));
+    assert_eq!(shape(1), ([s("input"), s("continuous"), None], "Real", [s("m"), s("-10"), s("10"), s("0")]));
+    assert_eq!(shape(2), ([s("output"), s("continuous"), s("calculated")], "Real", [s("m"), None, None, None]));
+    assert_eq!(shape(3), ([s("parameter"), s("fixed"), s("exact")], "Integer", [None, s("1"), s("100"), s("1")]));
+    assert_eq!(shape(4), ([s("parameter"), s("fixed"), s("exact")], "Boolean", [None, None, None, s("false")]));
+    assert_eq!(shape(6), ([s("output"), s("discrete"), s("calculated")], "Integer", [None, None, None, None]));
+    assert_eq!(shape(7), ([s("input"), s("discrete"), None], "Boolean", [None, None, None, s("false")]));
     assert_eq!(vars[0].attr("description"), Some("time constant"));
 
     let structure = root.child("ModelStructure");
@@ -305,32 +211,17 @@ fn lag_description() {
     let unknowns = |e: &Element| -> Vec<(Option<String>, Option<String>)> {
         e.all("Unknown")
             .iter()
-            .map(|u| {
-                (
-                    u.attr("index").map(str::to_string),
-                    u.attr("dependencies").map(str::to_string),
-                )
-            })
+            .map(|u| (u.attr("index").map(str::to_string), u.attr("dependencies").map(str::to_string)))
             .collect()
     };
-    assert_eq!(
-        unknowns(structure.child("Outputs")),
-        [(s("3"), s("")), (s("7"), s(""))]
-    );
-    assert_eq!(
-        unknowns(structure.child("InitialUnknowns")),
-        [(s("3"), s("")), (s("7"), s(""))]
-    );
+    assert_eq!(unknowns(structure.child("Outputs")), [(s("3"), s("")), (s("7"), s(""))]);
+    assert_eq!(unknowns(structure.child("InitialUnknowns")), [(s("3"), s("")), (s("7"), s(""))]);
 }
 
 /// A model whose only content is the variable table `TABLES[K]`.
 struct Table<const K: usize>;
 
-const fn real(
-    name: &'static str,
-    start: fn(usize) -> f64,
-    units: &'static [&'static str],
-) -> Variable {
+const fn real(name: &'static str, start: fn(usize) -> f64, units: &'static [&'static str]) -> Variable {
     param(name, 1, units, start, "")
 }
 const fn typed(ty: VarType, start: fn(usize) -> f64) -> Variable {
@@ -338,39 +229,15 @@ const fn typed(ty: VarType, start: fn(usize) -> f64) -> Variable {
 }
 
 const TABLES: [(&[Variable], &str); 10] = [
-    (
-        &[real("a", |_| 0.0, &[]), real("a", |_| 0.0, &[])],
-        "variable `a`: the name is used twice",
-    ),
+    (&[real("a", |_| 0.0, &[]), real("a", |_| 0.0, &[])], "variable `a`: the name is used twice"),
     (&[real("", |_| 0.0, &[])], "empty name"),
-    (
-        &[real("a", |_| 2.0, &[]).min(0.0).max(1.0)],
-        "start = 2.0 of component 1 is outside min/max",
-    ),
-    (
-        &[real("a", |_| 0.5, &[]).min(1.0).max(0.0)],
-        "min = 1.0 > max = 0.0",
-    ),
-    (
-        &[real("a", |_| 0.0, &["furlong"])],
-        "unit \"furlong\" is not in the unit catalogue UNITS",
-    ),
-    (
-        &[real("a", |_| f64::NAN, &[])],
-        "start = NaN is not a valid Real value",
-    ),
-    (
-        &[typed(VarType::Integer, |_| 0.5)],
-        "start = 0.5 is not a valid Integer value",
-    ),
-    (
-        &[typed(VarType::Integer, |_| 0.0).min(-3e9)],
-        "min = -3000000000.0 is not a valid Integer value",
-    ),
-    (
-        &[typed(VarType::Boolean, |_| 0.0).min(0.0)],
-        "a Boolean has start 0 or 1 and no min/max",
-    ),
+    (&[real("a", |_| 2.0, &[]).min(0.0).max(1.0)], "start = 2.0 of component 1 is outside min/max"),
+    (&[real("a", |_| 0.5, &[]).min(1.0).max(0.0)], "min = 1.0 > max = 0.0"),
+    (&[real("a", |_| 0.0, &["furlong"])], "unit \"furlong\" is not in the unit catalogue UNITS"),
+    (&[real("a", |_| f64::NAN, &[])], "start = NaN is not a valid Real value"),
+    (&[typed(VarType::Integer, |_| 0.5)], "start = 0.5 is not a valid Integer value"),
+    (&[typed(VarType::Integer, |_| 0.0).min(-3e9)], "min = -3000000000.0 is not a valid Integer value"),
+    (&[typed(VarType::Boolean, |_| 0.0).min(0.0)], "a Boolean has start 0 or 1 and no min/max"),
     (
         &[fmi2::output("y", 2, &[], "").feedthrough("u"), fmi2::input("u", 3, &[], "")],
         "feedthrough from `u`: needs an output and an input of the same size",
@@ -421,25 +288,12 @@ fn invalid_tables_are_rejected() {
     let log = crate::harness::Log::default();
     let functions = crate::harness::callbacks(&log, true);
     let c = unsafe {
-        fmi2::api::instantiate::<Table<0>>(
-            c"t".as_ptr(),
-            1,
-            c"table".as_ptr(),
-            std::ptr::null(),
-            &functions,
-            0,
-            0,
-        )
+        fmi2::api::instantiate::<Table<0>>(c"t".as_ptr(), 1, c"table".as_ptr(), std::ptr::null(), &functions, 0, 0)
     };
     assert!(c.is_null());
-    assert!(log.lock().unwrap()[0]
-        .text
-        .starts_with("fmi2Instantiate: variable `a`: the name is used twice"));
+    assert!(log.lock().unwrap()[0].text.starts_with("fmi2Instantiate: variable `a`: the name is used twice"));
     let panic = std::panic::catch_unwind(|| model_description::<Table<2>>(FmiVersion::Fmi2, None)).unwrap_err();
-    assert!(panic
-        .downcast_ref::<String>()
-        .unwrap()
-        .contains("invalid declarations of model table"));
+    assert!(panic.downcast_ref::<String>().unwrap().contains("invalid declarations of model table"));
 }
 
 /// Declarations that differ in one thing each from the first.

@@ -55,7 +55,8 @@ impl Machine {
     /// The state after fmi2OK of `function` in `state`, or `None` if the
     /// call is not allowed there.
     pub fn next(&self, function: &str, state: &str) -> Option<&str> {
-        let (_, states) = self.0.iter().find(|(n, _)| n == function).unwrap_or_else(|| panic!("{function} is not in the machine"));
+        let (_, states) =
+            self.0.iter().find(|(n, _)| n == function).unwrap_or_else(|| panic!("{function} is not in the machine"));
         states.iter().find(|(from, _)| from == state).map(|(_, to)| to.as_str())
     }
 }
@@ -63,22 +64,48 @@ impl Machine {
 /// One FMI call of a fuzz case.
 #[derive(Clone, Debug)]
 pub enum Op {
-    Setup { tol_defined: i32, tol: f64, start: f64, stop_defined: i32, stop: f64 },
+    Setup {
+        tol_defined: i32,
+        tol: f64,
+        start: f64,
+        stop_defined: i32,
+        stop: f64,
+    },
     Enter,
     Exit,
     Terminate,
     Reset,
-    SetReal { vr: u32, x: f64 },
-    SetInteger { vr: u32, x: i32 },
-    SetBoolean { vr: u32, x: i32 },
+    SetReal {
+        vr: u32,
+        x: f64,
+    },
+    SetInteger {
+        vr: u32,
+        x: i32,
+    },
+    SetBoolean {
+        vr: u32,
+        x: i32,
+    },
     /// `fmi2DoStep(time + dt, h, flag)`.
-    DoStep { dt: f64, h: f64, flag: i32 },
+    DoStep {
+        dt: f64,
+        h: f64,
+        flag: i32,
+    },
     Save,
     /// `fmi2SetFMUstate` of saved state `k % saved`.
-    Restore { k: usize },
+    Restore {
+        k: usize,
+    },
     /// Serialize saved state `k`, set byte `at % len` to `byte`, with the
     /// checksum recomputed if `resum`, deserialize and restore it.
-    Mutate { k: usize, at: usize, byte: u8, resum: bool },
+    Mutate {
+        k: usize,
+        at: usize,
+        byte: u8,
+        resum: bool,
+    },
 }
 
 /// Reals that break things: NaN, infinities, the extremes, subnormals.
@@ -131,15 +158,16 @@ fn extreme() -> impl Strategy<Value = f64> {
 /// A valid start (set up, some parameters and inputs, initialized) followed
 /// by random calls, or random calls alone.
 fn case() -> impl Strategy<Value = Vec<Op>> {
-    let set = (prop::sample::select(vec![T, U, Y0, EXACT]), prop_oneof![real(), extreme()])
-        .prop_map(|(vr, x)| match vr {
+    let set =
+        (prop::sample::select(vec![T, U, Y0, EXACT]), prop_oneof![real(), extreme()]).prop_map(|(vr, x)| match vr {
             EXACT => Op::SetBoolean { vr, x: i32::from(x > 0.0) },
             _ => Op::SetReal { vr, x },
         });
-    let started = (prop::collection::vec(set, 0..4), prop::collection::vec(op(), 1..MAX_CALLS)).prop_map(|(sets, ops)| {
-        let setup = Op::Setup { tol_defined: 0, tol: 0.0, start: 0.0, stop_defined: 0, stop: 0.0 };
-        [vec![setup, Op::Enter], sets, vec![Op::Exit], ops].concat()
-    });
+    let started =
+        (prop::collection::vec(set, 0..4), prop::collection::vec(op(), 1..MAX_CALLS)).prop_map(|(sets, ops)| {
+            let setup = Op::Setup { tol_defined: 0, tol: 0.0, start: 0.0, stop_defined: 0, stop: 0.0 };
+            [vec![setup, Op::Enter], sets, vec![Op::Exit], ops].concat()
+        });
     prop_oneof![1 => prop::collection::vec(op(), 1..MAX_CALLS), 2 => started]
 }
 
@@ -327,10 +355,21 @@ fn run_case(machine: &Machine, ops: &[Op]) -> Result<(), TestCaseError> {
                         let mut m = null_mut();
                         let status = fmi2DeSerializeFMUstate(fmu.c, bytes.as_ptr().cast(), bytes.len(), &mut m);
                         if changed && !resum {
-                            prop_assert_eq!(status, fmi2Error, "call {}: a state with byte {} changed was accepted", i, at);
+                            prop_assert_eq!(
+                                status,
+                                fmi2Error,
+                                "call {}: a state with byte {} changed was accepted",
+                                i,
+                                at
+                            );
                         }
                         if status != fmi2OK {
-                            prop_assert_eq!(fingerprint(&fmu), before, "call {}: refused bytes changed the instance", i);
+                            prop_assert_eq!(
+                                fingerprint(&fmu),
+                                before,
+                                "call {}: refused bytes changed the instance",
+                                i
+                            );
                             continue;
                         }
                         // Accepted (checksum recomputed, contents still valid): a
@@ -347,11 +386,16 @@ fn run_case(machine: &Machine, ops: &[Op]) -> Result<(), TestCaseError> {
             let refused_by_guard = guard(op, &now);
             match (status, &allowed) {
                 (fmi2OK | fmi2Warning, None) => {
-                    return Err(TestCaseError::fail(format!("call {i} {op:?}: {name} returned {status:?} in state {}", now.state)))
+                    return Err(TestCaseError::fail(format!(
+                        "call {i} {op:?}: {name} returned {status:?} in state {}",
+                        now.state
+                    )))
                 }
                 (fmi2OK | fmi2Warning, Some(next)) => {
                     if let Some(why) = refused_by_guard {
-                        return Err(TestCaseError::fail(format!("call {i} {op:?}: accepted although the guard must refuse it ({why})")));
+                        return Err(TestCaseError::fail(format!(
+                            "call {i} {op:?}: accepted although the guard must refuse it ({why})"
+                        )));
                     }
                     apply(op, &mut now, next, restored);
                 }
@@ -360,7 +404,12 @@ fn run_case(machine: &Machine, ops: &[Op]) -> Result<(), TestCaseError> {
                     let error_state = fmu.state() == "error";
                     if error_state && now.state != "error" {
                         prop_assert!(matches!(op, Op::DoStep { .. }), "call {}: {:?} entered state error", i, op);
-                        prop_assert!(message.contains("is not finite"), "call {}: state error without the output guard: {}", i, message);
+                        prop_assert!(
+                            message.contains("is not finite"),
+                            "call {}: state error without the output guard: {}",
+                            i,
+                            message
+                        );
                         now.state = "error".into();
                     } else {
                         prop_assert_eq!(fingerprint(&fmu), before, "call {}: refused {:?} changed the instance", i, op);
@@ -371,7 +420,14 @@ fn run_case(machine: &Machine, ops: &[Op]) -> Result<(), TestCaseError> {
             prop_assert_eq!(fmu.state(), now.state.as_str(), "call {}: {:?}", i, op);
             if status == fmi2OK || status == fmi2Warning {
                 if let Some(out) = outputs(&fmu) {
-                    prop_assert!(out.iter().all(|x| x.is_finite()), "call {}: {:?} returned {:?} with outputs {:?}", i, op, status, out);
+                    prop_assert!(
+                        out.iter().all(|x| x.is_finite()),
+                        "call {}: {:?} returned {:?} with outputs {:?}",
+                        i,
+                        op,
+                        status,
+                        out
+                    );
                 }
             }
         }

@@ -54,14 +54,8 @@ unsafe extern "C" fn logger(
 
 /// Callbacks that record into `log` (no logger if `!with_logger`).
 pub fn callbacks(log: &Log, with_logger: bool) -> fmi2CallbackFunctions {
-    type Fixed = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        *const c_char,
-    );
+    type Fixed =
+        unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, *const c_char);
     // SAFETY: ABI-compatible for the calls the layer makes, see the module doc.
     let variadic = unsafe { std::mem::transmute::<Fixed, fmi2CallbackLogger>(logger) };
     fmi2CallbackFunctions {
@@ -86,17 +80,7 @@ pub fn instantiate(
     let guid = guid.map(|s| CString::new(s).unwrap());
     let ptr = |s: &Option<CString>| s.as_ref().map_or(null(), |s| s.as_ptr());
     let functions = callbacks(log, true);
-    unsafe {
-        fmi2Instantiate(
-            ptr(&name),
-            fmu_type,
-            ptr(&guid),
-            null(),
-            &functions,
-            fmi2False,
-            logging_on.into(),
-        )
-    }
+    unsafe { fmi2Instantiate(ptr(&name), fmu_type, ptr(&guid), null(), &functions, fmi2False, logging_on.into()) }
 }
 
 /// An instance of [`Lag`] with its own log, freed on drop.
@@ -114,13 +98,7 @@ pub const ERROR: fmi2Status = fmi2Error;
 impl Fmu {
     pub fn new(logging_on: bool) -> Fmu {
         let log = Box::new(Log::default());
-        let c = instantiate(
-            Some("lag1"),
-            fmi2CoSimulation,
-            Some(fmi2::guid::<Lag>().as_str()),
-            &log,
-            logging_on,
-        );
+        let c = instantiate(Some("lag1"), fmi2CoSimulation, Some(fmi2::guid::<Lag>().as_str()), &log, logging_on);
         assert!(!c.is_null(), "{:?}", log.lock().unwrap());
         Fmu { c, log }
     }
@@ -154,26 +132,12 @@ impl Fmu {
     }
 
     pub fn setup(&self, start: f64, stop: Option<f64>) -> fmi2Status {
-        unsafe {
-            fmi2SetupExperiment(
-                self.c,
-                fmi2False,
-                0.0,
-                start,
-                stop.is_some().into(),
-                stop.unwrap_or(0.0),
-            )
-        }
+        unsafe { fmi2SetupExperiment(self.c, fmi2False, 0.0, start, stop.is_some().into(), stop.unwrap_or(0.0)) }
     }
 
     pub fn initialize(&self) {
         assert_eq!(unsafe { fmi2EnterInitializationMode(self.c) }, OK);
-        assert_eq!(
-            unsafe { fmi2ExitInitializationMode(self.c) },
-            OK,
-            "{}",
-            self.last_error()
-        );
+        assert_eq!(unsafe { fmi2ExitInitializationMode(self.c) }, OK, "{}", self.last_error());
     }
 
     pub fn set_reals(&self, vr: &[u32], x: &[f64]) -> fmi2Status {
@@ -203,23 +167,13 @@ impl Fmu {
     #[track_caller]
     pub fn get_integer(&self, vr: u32) -> i32 {
         let mut x = -1;
-        assert_eq!(
-            unsafe { fmi2GetInteger(self.c, &vr, 1, &mut x) },
-            OK,
-            "{}",
-            self.last_error()
-        );
+        assert_eq!(unsafe { fmi2GetInteger(self.c, &vr, 1, &mut x) }, OK, "{}", self.last_error());
         x
     }
     #[track_caller]
     pub fn get_boolean(&self, vr: u32) -> fmi2Boolean {
         let mut x = -1;
-        assert_eq!(
-            unsafe { fmi2GetBoolean(self.c, &vr, 1, &mut x) },
-            OK,
-            "{}",
-            self.last_error()
-        );
+        assert_eq!(unsafe { fmi2GetBoolean(self.c, &vr, 1, &mut x) }, OK, "{}", self.last_error());
         x
     }
 
@@ -229,10 +183,7 @@ impl Fmu {
 
     pub fn time(&self) -> f64 {
         let mut t = f64::NAN;
-        assert_eq!(
-            unsafe { fmi2GetRealStatus(self.c, fmi2LastSuccessfulTime, &mut t) },
-            OK
-        );
+        assert_eq!(unsafe { fmi2GetRealStatus(self.c, fmi2LastSuccessfulTime, &mut t) }, OK);
         t
     }
 
@@ -278,27 +229,16 @@ impl Fmu {
     #[track_caller]
     pub fn save(&self) -> fmi2FMUstate {
         let mut s = null_mut();
-        assert_eq!(
-            unsafe { fmi2GetFMUstate(self.c, &mut s) },
-            OK,
-            "{}",
-            self.last_error()
-        );
+        assert_eq!(unsafe { fmi2GetFMUstate(self.c, &mut s) }, OK, "{}", self.last_error());
         s
     }
 
     #[track_caller]
     pub fn serialize(&self, s: fmi2FMUstate) -> Vec<u8> {
         let mut size = 0;
-        assert_eq!(
-            unsafe { fmi2SerializedFMUstateSize(self.c, s, &mut size) },
-            OK
-        );
+        assert_eq!(unsafe { fmi2SerializedFMUstateSize(self.c, s, &mut size) }, OK);
         let mut bytes = vec![0u8; size];
-        assert_eq!(
-            unsafe { fmi2SerializeFMUstate(self.c, s, bytes.as_mut_ptr().cast(), size) },
-            OK
-        );
+        assert_eq!(unsafe { fmi2SerializeFMUstate(self.c, s, bytes.as_mut_ptr().cast(), size) }, OK);
         bytes
     }
 

@@ -54,38 +54,19 @@ impl Model for Lag {
         Lag { y: 0.0, steps: 0 }
     }
 
-    fn initialize(
-        &mut self,
-        values: &mut [f64],
-        _start_time: f64,
-        log: &mut dyn Log,
-    ) -> Result<(), String> {
+    fn initialize(&mut self, values: &mut [f64], _start_time: f64, log: &mut dyn Log) -> Result<(), String> {
         let n = at(values, N);
         if at(values, EXACT) != 0.0 && n != 1.0 {
-            return Err(format!(
-                "n = {n} substeps, but exact = true uses none: set n = 1"
-            ));
+            return Err(format!("n = {n} substeps, but exact = true uses none: set n = 1"));
         }
-        *self = Lag {
-            y: at(values, Y0),
-            steps: 0,
-        };
+        *self = Lag { y: at(values, Y0), steps: 0 };
         values[Y as usize] = self.y;
         values[STEPS as usize] = 0.0;
-        log.log(
-            LogLevel::Info,
-            &format!("initialized with T = {}, y = {}", at(values, T), self.y),
-        );
+        log.log(LogLevel::Info, &format!("initialized with T = {}, y = {}", at(values, T), self.y));
         Ok(())
     }
 
-    fn do_step(
-        &mut self,
-        values: &mut [f64],
-        _t: f64,
-        h: f64,
-        log: &mut dyn Log,
-    ) -> Result<(), String> {
+    fn do_step(&mut self, values: &mut [f64], _t: f64, h: f64, log: &mut dyn Log) -> Result<(), String> {
         let (tau, u, n) = (at(values, T), at(values, U), at(values, N));
         let y = if at(values, HOLD) != 0.0 {
             self.y
@@ -94,16 +75,10 @@ impl Model for Lag {
         } else {
             let dt = h / n;
             if dt > 2.0 * tau {
-                return Err(format!(
-                    "explicit Euler is unstable: h/n = {dt} > 2T = {}",
-                    2.0 * tau
-                ));
+                return Err(format!("explicit Euler is unstable: h/n = {dt} > 2T = {}", 2.0 * tau));
             }
             if dt > tau {
-                log.log(
-                    LogLevel::Warning,
-                    &format!("h/n = {dt} > T = {tau}: inaccurate"),
-                );
+                log.log(LogLevel::Warning, &format!("h/n = {dt} > T = {tau}: inaccurate"));
             }
             (0..n as u32).fold(self.y, |y, _| y + dt * (u - y) / tau)
         };

@@ -28,13 +28,7 @@ impl Model for Panicky {
     fn initialize(&mut self, _: &mut [f64], _: f64, _: &mut dyn ModelLog) -> Result<(), String> {
         Ok(())
     }
-    fn do_step(
-        &mut self,
-        values: &mut [f64],
-        _: f64,
-        _: f64,
-        _: &mut dyn ModelLog,
-    ) -> Result<(), String> {
+    fn do_step(&mut self, values: &mut [f64], _: f64, _: f64, _: &mut dyn ModelLog) -> Result<(), String> {
         self.0 = values[0];
         assert!(self.0 <= 0.0, "boom in do_step");
         Ok(())
@@ -52,15 +46,7 @@ fn started(log: &Log, u: f64) -> fmi2Component {
     let guid = CString::new(fmi2::guid::<Panicky>()).unwrap();
     let functions = callbacks(log, true);
     unsafe {
-        let c = api::instantiate::<Panicky>(
-            c"p".as_ptr(),
-            fmi2CoSimulation,
-            guid.as_ptr(),
-            null(),
-            &functions,
-            0,
-            0,
-        );
+        let c = api::instantiate::<Panicky>(c"p".as_ptr(), fmi2CoSimulation, guid.as_ptr(), null(), &functions, 0, 0);
         assert_eq!(api::set_real::<Panicky>(c, &0, 1, &u), fmi2OK);
         assert_eq!(api::enter_initialization_mode::<Panicky>(c), fmi2OK);
         assert_eq!(api::exit_initialization_mode::<Panicky>(c), fmi2OK);
@@ -72,17 +58,10 @@ fn started(log: &Log, u: f64) -> fmi2Component {
 fn a_panic_is_fatal() {
     let log = Log::default();
     let c = started(&log, 1.0);
-    assert_eq!(
-        unsafe { api::do_step::<Panicky>(c, 0.0, 0.1, 0) },
-        fmi2Fatal
-    );
+    assert_eq!(unsafe { api::do_step::<Panicky>(c, 0.0, 0.1, 0) }, fmi2Fatal);
     let error = unsafe { fmi2::last_error::<Panicky>(c) }.unwrap();
     assert_eq!(error, "fmi2DoStep: panic: boom in do_step");
-    let logged = log
-        .lock()
-        .unwrap()
-        .iter()
-        .any(|m| m.status == fmi2Fatal && m.text == error);
+    let logged = log.lock().unwrap().iter().any(|m| m.status == fmi2Fatal && m.text == error);
     assert!(logged);
     let mut x = 0.0;
     let mut s = null_mut();
@@ -99,10 +78,7 @@ fn a_panic_is_fatal() {
         ]
     };
     assert_eq!(refused, [fmi2Error; 8]);
-    assert_eq!(
-        unsafe { fmi2::last_error::<Panicky>(c) }.unwrap(),
-        "fmi2GetRealStatus is not allowed in state fatal"
-    );
+    assert_eq!(unsafe { fmi2::last_error::<Panicky>(c) }.unwrap(), "fmi2GetRealStatus is not allowed in state fatal");
     unsafe { api::free_instance::<Panicky>(c) };
 }
 
@@ -112,15 +88,9 @@ fn a_panic_while_saving_is_fatal() {
     let c = started(&log, -1.0);
     assert_eq!(unsafe { api::do_step::<Panicky>(c, 0.0, 0.1, 0) }, fmi2OK);
     let mut s = null_mut();
-    assert_eq!(
-        unsafe { api::get_fmu_state::<Panicky>(c, &mut s) },
-        fmi2Fatal
-    );
+    assert_eq!(unsafe { api::get_fmu_state::<Panicky>(c, &mut s) }, fmi2Fatal);
     assert!(s.is_null());
-    assert_eq!(
-        unsafe { fmi2::last_error::<Panicky>(c) }.unwrap(),
-        "fmi2GetFMUstate: panic: boom in serialize"
-    );
+    assert_eq!(unsafe { fmi2::last_error::<Panicky>(c) }.unwrap(), "fmi2GetFMUstate: panic: boom in serialize");
     unsafe { api::free_instance::<Panicky>(c) };
 }
 
@@ -128,11 +98,7 @@ fn a_panic_while_saving_is_fatal() {
 fn instances_of_different_models_are_told_apart() {
     let log = Log::default();
     let c = started(&log, 0.0);
-    assert_eq!(
-        unsafe { crate::fmi2DoStep(c, 0.0, 0.1, 0) },
-        fmi2Error,
-        "a Panicky instance given to the lag"
-    );
+    assert_eq!(unsafe { crate::fmi2DoStep(c, 0.0, 0.1, 0) }, fmi2Error, "a Panicky instance given to the lag");
     assert_eq!(unsafe { api::do_step::<Panicky>(c, 0.0, 0.1, 0) }, fmi2OK);
     unsafe { crate::fmi2FreeInstance(c) };
     unsafe { api::free_instance::<Panicky>(c) };

@@ -47,12 +47,7 @@ fn restoring_a_state_repeats_the_run_exactly() {
     let other = Fmu::new(false);
     let mut s2 = null_mut();
     assert_eq!(other.deserialize(&bytes, &mut s2), OK);
-    assert_eq!(
-        unsafe { fmi2SetFMUstate(other.c, s2) },
-        OK,
-        "{}",
-        other.last_error()
-    );
+    assert_eq!(unsafe { fmi2SetFMUstate(other.c, s2) }, OK, "{}", other.last_error());
     assert_eq!(other.state(), "stepComplete");
     assert_eq!(finish(&other), first, "restored into another instance");
     assert_eq!(other.serialize(s2), bytes);
@@ -71,43 +66,19 @@ fn get_fmu_state_reuses_a_given_state() {
     assert_eq!(s, kept);
     assert_ne!(fmu.serialize(s), early);
     let mut foreign = [0u64; 4].as_mut_ptr() as fmi2FMUstate;
-    fmu.assert_error(
-        unsafe { fmi2GetFMUstate(fmu.c, &mut foreign) },
-        "FMUstate was not made by this FMU or was freed",
-    );
-    fmu.assert_error(
-        unsafe { fmi2SetFMUstate(fmu.c, foreign) },
-        "FMUstate was not made by this FMU",
-    );
-    fmu.assert_error(
-        unsafe { fmi2FreeFMUstate(fmu.c, &mut foreign) },
-        "FMUstate was not made by this FMU",
-    );
-    fmu.assert_error(
-        unsafe { fmi2GetFMUstate(fmu.c, null_mut()) },
-        "FMUstate is a null pointer",
-    );
+    fmu.assert_error(unsafe { fmi2GetFMUstate(fmu.c, &mut foreign) }, "FMUstate was not made by this FMU or was freed");
+    fmu.assert_error(unsafe { fmi2SetFMUstate(fmu.c, foreign) }, "FMUstate was not made by this FMU");
+    fmu.assert_error(unsafe { fmi2FreeFMUstate(fmu.c, &mut foreign) }, "FMUstate was not made by this FMU");
+    fmu.assert_error(unsafe { fmi2GetFMUstate(fmu.c, null_mut()) }, "FMUstate is a null pointer");
     let mut size = 0;
-    fmu.assert_error(
-        unsafe { fmi2SerializedFMUstateSize(fmu.c, s, null_mut()) },
-        "size is a null pointer",
-    );
-    assert_eq!(
-        unsafe { fmi2SerializedFMUstateSize(fmu.c, s, &mut size) },
-        OK
-    );
+    fmu.assert_error(unsafe { fmi2SerializedFMUstateSize(fmu.c, s, null_mut()) }, "size is a null pointer");
+    assert_eq!(unsafe { fmi2SerializedFMUstateSize(fmu.c, s, &mut size) }, OK);
     let mut buffer = vec![0u8; size + 1];
     fmu.assert_error(
         unsafe { fmi2SerializeFMUstate(fmu.c, s, buffer.as_mut_ptr().cast(), size + 1) },
-        &format!(
-            "size = {}, but the serialized FMU state has {size} bytes",
-            size + 1
-        ),
+        &format!("size = {}, but the serialized FMU state has {size} bytes", size + 1),
     );
-    fmu.assert_error(
-        unsafe { fmi2SerializeFMUstate(fmu.c, s, null_mut(), size) },
-        "serializedState is a null pointer",
-    );
+    fmu.assert_error(unsafe { fmi2SerializeFMUstate(fmu.c, s, null_mut(), size) }, "serializedState is a null pointer");
     fmu.free_state(s);
     fmu.free_state(null_mut());
 }
@@ -163,16 +134,10 @@ fn bad_bytes_are_rejected_and_change_nothing() {
     let mut version = bytes.clone();
     version[6..10].copy_from_slice(&2u32.to_le_bytes());
     reseal(&mut version);
-    rejected(
-        &version,
-        "serialized FMU state has format version 2, this FMU reads version 1",
-    );
+    rejected(&version, "serialized FMU state has format version 2, this FMU reads version 1");
 
     let mut guid = bytes.clone();
-    let at = guid
-        .windows(fmi2::guid::<Lag>().len())
-        .position(|w| w == fmi2::guid::<Lag>().as_bytes())
-        .unwrap();
+    let at = guid.windows(fmi2::guid::<Lag>().len()).position(|w| w == fmi2::guid::<Lag>().as_bytes()).unwrap();
     guid[at + 1] = b'g';
     reseal(&mut guid);
     rejected(&guid, "serialized FMU state is of GUID \"{g");
@@ -206,10 +171,7 @@ fn bad_bytes_are_rejected_and_change_nothing() {
 fn reset_gives_the_same_run_again() {
     let fmu = halfway();
     let first = finish(&fmu);
-    assert_eq!(
-        unsafe { fmi2SetDebugLogging(fmu.c, fmi2True, 1, [c"logCalls".as_ptr()].as_ptr()) },
-        OK
-    );
+    assert_eq!(unsafe { fmi2SetDebugLogging(fmu.c, fmi2True, 1, [c"logCalls".as_ptr()].as_ptr()) }, OK);
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
     assert_eq!(fmu.state(), "instantiated");
     assert_eq!(unsafe { fmi2EnterInitializationMode(fmu.c) }, OK);
@@ -217,12 +179,7 @@ fn reset_gives_the_same_run_again() {
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
     run_halfway(&fmu);
     assert_eq!(finish(&fmu), first);
-    assert!(
-        fmu.messages()
-            .iter()
-            .any(|m| m.text.starts_with("fmi2DoStep(")),
-        "logging settings kept"
-    );
+    assert!(fmu.messages().iter().any(|m| m.text.starts_with("fmi2DoStep(")), "logging settings kept");
 }
 
 #[test]
@@ -246,9 +203,5 @@ fn instances_on_two_threads() {
     assert_eq!((a.join().unwrap(), b.join().unwrap()), alone);
     let moved = halfway();
     let reference = finish(&halfway());
-    assert_eq!(
-        std::thread::spawn(move || finish(&moved)).join().unwrap(),
-        reference,
-        "an instance moves threads"
-    );
+    assert_eq!(std::thread::spawn(move || finish(&moved)).join().unwrap(), reference, "an instance moves threads");
 }

@@ -232,11 +232,8 @@ impl Rbf {
     /// Node `node` of `S` by the direct formula (24) with per-dimension widths,
     /// `exp(−Σ_d (Z_d − μ_d)²/ϑ_d²)` (reference for tests).
     pub fn regressor_direct(&self, za: &[f64; DIMS_A], zb: &[f64; DIMS_B], node: usize) -> f64 {
-        let (axes, z, mut idx): (&[Axis], &[f64], usize) = if node < self.nodes_a() {
-            (&self.axes_a, za, node)
-        } else {
-            (&self.axes_b, zb, node - self.nodes_a())
-        };
+        let (axes, z, mut idx): (&[Axis], &[f64], usize) =
+            if node < self.nodes_a() { (&self.axes_a, za, node) } else { (&self.axes_b, zb, node - self.nodes_a()) };
         let mut sum = 0.0;
         for d in (0..axes.len()).rev() {
             let c = idx % self.n;
@@ -256,7 +253,13 @@ impl Rbf {
     /// Fused (23)+(34): returns `F̂ = ŴᵀS` with the weights before the update,
     /// and replaces every `w[3·node + j]` by `decay · w + gain_j · s_node`
     /// (explicit Euler of (34): `decay = 1 − hΘγ`, `gain_j = hΘ M z_j`).
-    pub fn output_and_update<W: Adaptive + ?Sized>(&self, f: &Factors, w: &mut W, decay: f64, gain: &Vector3<f64>) -> Vector3<f64> {
+    pub fn output_and_update<W: Adaptive + ?Sized>(
+        &self,
+        f: &Factors,
+        w: &mut W,
+        decay: f64,
+        gain: &Vector3<f64>,
+    ) -> Vector3<f64> {
         w.output_and_update(self, f, decay, gain)
     }
 
@@ -331,4 +334,3 @@ fn fold(acc: &[f64; 12]) -> Vector3<f64> {
     }
     f
 }
-

@@ -13,9 +13,9 @@
 //! function states about its pointers.
 
 use super::super::{deferred::MAX_HISTORY, Factors, MAX_INNER};
-use std::mem::MaybeUninit;
 use super::{portable, History};
 use std::arch::x86_64::*;
+use std::mem::MaybeUninit;
 
 /// Lane `m` of a vector whose first weight `e` has `e mod 3 = r` holds
 /// output `(r + m) mod 3`: the 3 patterns of `g`.
@@ -57,7 +57,14 @@ const PREFETCH: usize = 2048;
 /// `mask` are neither read nor written.
 #[inline]
 #[target_feature(enable = "avx512f")]
-unsafe fn masked<const UPDATE: bool>(p: *mut f64, s: *const f64, mask: __mmask8, g: __m512d, d: __m512d, acc: &mut __m512d) {
+unsafe fn masked<const UPDATE: bool>(
+    p: *mut f64,
+    s: *const f64,
+    mask: __mmask8,
+    g: __m512d,
+    d: __m512d,
+    acc: &mut __m512d,
+) {
     let x = _mm512_maskz_loadu_pd(mask, p);
     let s = _mm512_maskz_loadu_pd(mask, s);
     *acc = _mm512_fmadd_pd(x, s, *acc);
@@ -131,7 +138,15 @@ unsafe fn block<const UPDATE: bool, const R: usize>(
 /// `block`; adds `s_o ×` its sums per lane pattern to `total`.
 #[inline]
 #[target_feature(enable = "avx512f")]
-unsafe fn one_block<const UPDATE: bool>(wb: *mut f64, ip: *const f64, len: usize, so: f64, base: &[__m512d; 3], d: __m512d, total: &mut [__m512d; 3]) {
+unsafe fn one_block<const UPDATE: bool>(
+    wb: *mut f64,
+    ip: *const f64,
+    len: usize,
+    so: f64,
+    base: &[__m512d; 3],
+    d: __m512d,
+    total: &mut [__m512d; 3],
+) {
     let sv = _mm512_set1_pd(so);
     // g_j·s_o, as the scalar product of the other kernels.
     let gs = [_mm512_mul_pd(base[0], sv), _mm512_mul_pd(base[1], sv), _mm512_mul_pd(base[2], sv)];
@@ -172,7 +187,13 @@ unsafe fn outputs(total: &[__m512d; 3]) -> [f64; 3] {
 /// AVX-512F available; `w` valid (writable if `UPDATE`) for
 /// `|outer|·|inner3|` values and 8-byte aligned.
 #[target_feature(enable = "avx512f")]
-pub unsafe fn group<const UPDATE: bool>(w: *mut f64, outer: &[f64], inner3: &[f64], decay: f64, g: [f64; 3]) -> [f64; 3] {
+pub unsafe fn group<const UPDATE: bool>(
+    w: *mut f64,
+    outer: &[f64],
+    inner3: &[f64],
+    decay: f64,
+    g: [f64; 3],
+) -> [f64; 3] {
     let len = inner3.len();
     let (d, base) = (_mm512_set1_pd(decay), patterns(g));
     // total[r]: Σ_o s_o (block sums of lane pattern r).
@@ -240,7 +261,8 @@ pub unsafe fn read_group(w: *const f64, outer: &[f64], inner3: &[f64]) -> [f64; 
                     break;
                 }
                 let mask = ((1u32 << (len - e).min(8)) - 1) as __mmask8;
-                *a = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(mask, wb.add(e)), _mm512_maskz_loadu_pd(mask, ip.add(e)), *a);
+                *a =
+                    _mm512_fmadd_pd(_mm512_maskz_loadu_pd(mask, wb.add(e)), _mm512_maskz_loadu_pd(mask, ip.add(e)), *a);
                 e += 8;
             }
             let sv = _mm512_set1_pd(so);
@@ -265,7 +287,6 @@ pub unsafe fn pending_products(hist: &History, f: &Factors, n: usize, len: usize
     portable::pending_products(hist, f, n, len)
 }
 
-
 /// Blocks per register tile, and vectors of 8 columns: `ROWS·VECS`
 /// accumulators hide the FMA latency.
 const ROWS: usize = 4;
@@ -285,7 +306,8 @@ pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize
     let rows = w.len() / l;
     let (wp, ap, sv) = (w.as_mut_ptr(), a.as_ptr(), _mm512_set1_pd(scale));
     for c0 in (0..l).step_by(8 * VECS) {
-        let masks: [__mmask8; VECS] = std::array::from_fn(|v| ((1u32 << l.saturating_sub(c0 + 8 * v).min(8)) - 1) as __mmask8);
+        let masks: [__mmask8; VECS] =
+            std::array::from_fn(|v| ((1u32 << l.saturating_sub(c0 + 8 * v).min(8)) - 1) as __mmask8);
         let bp = b.as_ptr().add(c0);
         let mut o = 0;
         while o < rows {
@@ -315,7 +337,16 @@ pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize
 #[inline]
 #[target_feature(enable = "avx512f")]
 #[allow(clippy::too_many_arguments)]
-unsafe fn tile<const R: usize>(w: *mut f64, l: usize, masks: [__mmask8; VECS], scale: __m512d, a: *const f64, k: usize, b: *const f64, lb: usize) {
+unsafe fn tile<const R: usize>(
+    w: *mut f64,
+    l: usize,
+    masks: [__mmask8; VECS],
+    scale: __m512d,
+    a: *const f64,
+    k: usize,
+    b: *const f64,
+    lb: usize,
+) {
     let mut acc = [[_mm512_setzero_pd(); VECS]; R];
     for (r, acc) in acc.iter_mut().enumerate() {
         let p = w.add(r * l);

@@ -82,7 +82,10 @@ impl Kernel {
 impl std::str::FromStr for Kernel {
     type Err = String;
     fn from_str(s: &str) -> Result<Kernel, String> {
-        Kernel::ALL.into_iter().find(|k| k.name() == s).ok_or_else(|| format!("unknown kernel {s:?} (portable, avx2, avx512)"))
+        Kernel::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| format!("unknown kernel {s:?} (portable, avx2, avx512)"))
     }
 }
 
@@ -132,7 +135,15 @@ impl Kernel {
     }
 
     /// [`Kernel::read_group`], and `w[o][3i + j] ← decay·w + (g_j s_o) I[i]`.
-    pub(super) fn update_group(self, w: &mut [f64], outer: &[f64], inner3: &[f64], decay: f64, g: [f64; 3], acc: &mut [f64; 12]) {
+    pub(super) fn update_group(
+        self,
+        w: &mut [f64],
+        outer: &[f64],
+        inner3: &[f64],
+        decay: f64,
+        g: [f64; 3],
+        acc: &mut [f64; 12],
+    ) {
         assert_eq!(w.len(), outer.len() * inner3.len());
         match self {
             Kernel::Portable => portable::update_group::<portable::Plain>(w, outer, inner3, decay, g, acc),
@@ -154,7 +165,13 @@ impl Kernel {
     /// `Π_{d∈A} f_{k,d}·f_d + Π_{d∈B} f_{k,d}·f_d` for the first `len`
     /// pending updates `k` of `hist`.
     #[inline]
-    pub(super) fn pending_products(self, hist: &History, f: &super::Factors, n: usize, len: usize) -> [f64; super::deferred::MAX_HISTORY] {
+    pub(super) fn pending_products(
+        self,
+        hist: &History,
+        f: &super::Factors,
+        n: usize,
+        len: usize,
+    ) -> [f64; super::deferred::MAX_HISTORY] {
         match self {
             Kernel::Portable => portable::pending_products(hist, f, n, len),
             #[cfg(target_arch = "x86_64")]

@@ -87,7 +87,14 @@ pub fn read_group<A: Arith>(w: &[f64], outer: &[f64], inner3: &[f64], acc: &mut 
 
 /// [`super::Kernel::update_group`].
 #[inline(always)]
-pub fn update_group<A: Arith>(w: &mut [f64], outer: &[f64], inner3: &[f64], decay: f64, g: [f64; 3], acc: &mut [f64; 12]) {
+pub fn update_group<A: Arith>(
+    w: &mut [f64],
+    outer: &[f64],
+    inner3: &[f64],
+    decay: f64,
+    g: [f64; 3],
+    acc: &mut [f64; 12],
+) {
     for (block, &so) in w.chunks_exact_mut(inner3.len()).zip(outer) {
         let gs: [f64; 12] = std::array::from_fn(|l| g[l % 3] * so);
         let b = update::<A>(block, inner3, decay, &gs);
