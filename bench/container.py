@@ -222,23 +222,27 @@ def _summary_cells(s: analysis.Summary) -> list[str]:
 
 def report(duration: float = 20.0, out: Path = Path("results"), fmu_dir: Path | None = None,
            overrides: Overrides = NO_OVERRIDES) -> str:
-    """Build the container in `fmu_dir` (default: the FMU folder) and its Jacobi variant in a temporary
-    folder, run both and the bench, compare."""
+    """Build the container and its Jacobi variant from the FMUs of `fmu_dir` (default: the FMU folder) in a
+    temporary folder, run both and the bench, compare; the container is kept as `out`/GannBimanual.fmu (the FMU
+    folder is left as built)."""
     fmu_dir = fmu_folder() if fmu_dir is None else fmu_dir
     scenario = overrides.apply(circle("gann", duration, STEP))
-    fmu, _ = build(fmu_dir)
-    print(f"built {fmu} from {fmu.with_suffix('.json')}")
     bench = run(scenario, fmu_dir)
     rows, logged = [], []
     with tempfile.TemporaryDirectory() as tmp:
         for name in (PLANT, CONTROLLER):
             shutil.copy(fmu_dir / name, Path(tmp) / name)
+        fmu, _ = build(Path(tmp))
         jacobi, _ = build(Path(tmp), f"{NAME}Jacobi", sequential=False)
         for label, path in ((f"{NAME}.fmu: sequential, controller first (Gauss-Seidel)", fmu),
                             ("same, fmucontainer's default parallel mode (Jacobi)", jacobi)):
             d = compare(to_result(simulate(path, scenario, log=logged), scenario, fmu_dir), bench)
             rows.append([label, *(f"{x:.2e}" for x in d.error), f"{d.joints:.2e}", f"{d.torque:.2e}",
                          *_summary_cells(d.container)])
+        out.mkdir(parents=True, exist_ok=True)
+        for built in (fmu, fmu.with_suffix(".json")):
+            shutil.copy(built, out / built.name)
+    print(f"built {out / fmu.name} from {out / fmu.with_suffix('.json').name}")
     rows.append(["bench.master.run (reference)", "-", "-", "-", "-", "-", *_summary_cells(d.bench)])
     headers = ["run", "max abs(de) x (m)", "y (m)", "theta (rad)", "max abs(dq) (rad)", "max abs(dtau) (N.m)",
                "max abs(e)/bound x / y / theta", "funnel held", "max abs(e) last 5 s x / y / theta",
