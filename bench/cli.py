@@ -159,6 +159,18 @@ def shared_parameters_agree(overrides, fail: Callable[[str], NoReturn]) -> None:
         fail(f"{err} (--set both)")
 
 
+WRITES_FOLDER = (*SIMULATING, "sweep-report", "reference-results")
+"""Commands whose `--out` is a folder (`vartable`'s is a file)."""
+
+
+def output_path(args: argparse.Namespace) -> Path | None:
+    """The folder a command writes into, checked and created before it runs (None: its default)."""
+    out = getattr(args, "out", None)
+    if out is None or args.command not in (*WRITES_FOLDER, "vartable"):
+        return None
+    return out.parent if args.command == "vartable" else out
+
+
 @contextmanager
 def output_folder(path: Path | None, fail: Callable[[str], NoReturn]) -> Iterator[None]:
     """Create the output folder `path` (and its missing parents) now; if the command then fails, remove
@@ -524,7 +536,7 @@ def main(argv: list[str] | None = None) -> None:
             check(args, command.error, with_fmus=built)
             return
         check(args, command.error)
-        out = args.out if args.command in SIMULATING and hasattr(args, "out") else None
+        out = output_path(args)
         with output_folder(out, command.error):
             COMMANDS[args.command](args)
     except (paths.MissingFMU, OverrideError, CommandError) as err:

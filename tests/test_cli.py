@@ -99,6 +99,14 @@ def test_an_unwritable_output_folder_is_one_line_with_exit_2(tmp_path):
     assert_one_line_error(p, "soak", "cannot write there")
 
 
+@pytest.mark.parametrize("command", [["sweep-report", "missing.parquet"], ["reference-results"], ["vartable"]])
+def test_the_writing_commands_check_their_output_before_running(tmp_path, command):
+    out = "/proc/nope/x.md" if command == ["vartable"] else "/proc/nope"
+    p = bench(*command, "--out", out, cwd=tmp_path)
+    assert_one_line_error(p, command[0], "--out /proc/nope: cannot write there")
+    assert not Path("/proc/nope").exists()
+
+
 @needs_fmus
 def test_a_run_that_fails_after_starting_leaves_no_empty_output_folder(tmp_path):
     # the object starts 0.35 m from x_d(0) along x, outside the funnel's 0.2 m: the controller refuses
