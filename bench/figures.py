@@ -129,8 +129,8 @@ def _scaled_error_panel(ax: plt.Axes, r: Result, k: int, sel: np.ndarray, title:
 
 
 def _within(r: Result, t: float) -> float:
-    """`t`, or half of a run too short to reach it (short runs keep both panels non-empty)."""
-    return min(t, 0.5 * float(r.time[-1]))
+    """`t`, or half of a run that does not reach it (short runs keep both panels non-empty)."""
+    return t if t < r.time[-1] else 0.5 * float(r.time[-1])
 
 
 def fig7_errors(results: Mapping[str, Result], path: Path, zoom_from: float = 2.0) -> Path:

@@ -68,7 +68,11 @@ def test_measured_pose_makes_the_controller_error_the_true_error():
     kin = run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", pose_source=0)
     assert true_ratio(kin).max() >= 1.0 and not kin["controller.outside_funnel"].any()
     measured = run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", pose_source=1)
-    np.testing.assert_allclose(measured.stack("controller.e[{}]"), a.true_error(measured), rtol=0, atol=1e-12)
+    # equal as a pose: the heading compared as an angle (the analysis wraps it to (-pi, pi]; the controller's
+    # e is continuous, and in this diverging loop the object turns by more than pi)
+    diff = measured.stack("controller.e[{}]") - a.true_error(measured)
+    diff[:, 2] = np.angle(np.exp(1j * diff[:, 2]))
+    assert np.abs(diff).max() <= 1e-12, np.abs(diff).max(axis=0)
     outside = a.funnel_ratio(a.true_error(measured), *a.controller_bounds(measured)).max(axis=1) >= 1.0
     np.testing.assert_array_equal(measured["controller.outside_funnel"], outside)
 
