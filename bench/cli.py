@@ -114,8 +114,8 @@ def whole_steps(fail: Callable[[str], NoReturn], duration: float, step: float, s
 
 
 def check(args: argparse.Namespace, fail: Callable[[str], NoReturn], with_fmus: bool = True) -> None:
-    """Checks across options and, `with_fmus`, against the FMUs, before anything runs (sets
-    `args.overrides`)."""
+    """Checks across options and, `with_fmus`, that the FMUs exist, before anything runs; `--set` against
+    the model descriptions (sets `args.overrides`), before the first build those of the checkout."""
     if args.command in IN_CHECKOUT and paths.CHECKOUT is None:
         fail(f"needs the repository checkout, this bench is installed in {paths.PACKAGE.parent} "
              "(run `python -m bench` or an editable install from the repository)")
@@ -133,15 +133,17 @@ def check(args: argparse.Namespace, fail: Callable[[str], NoReturn], with_fmus: 
         steps = round(args.duration / args.step)
         if steps % args.every:
             fail(f"--every {args.every} must divide the {steps} communication steps of --duration / --step")
-    if args.command in SIMULATING and with_fmus:
+    if args.command in SIMULATING:
         from .overrides import parse
 
-        fmi = getattr(args, "fmi", 2)
-        for model in ("BimanualPlant", "GannController"):
-            paths.fmu_path(model, fmi)
-        args.overrides = parse(args.set)
-        if args.set:
-            shared_parameters_agree(args.overrides, fail)
+        if with_fmus:
+            fmi = getattr(args, "fmi", 2)
+            for model in ("BimanualPlant", "GannController"):
+                paths.fmu_path(model, fmi)
+        if with_fmus or paths.CHECKOUT is not None:  # before the first build: the reviewed descriptions
+            args.overrides = parse(args.set)
+            if args.set:
+                shared_parameters_agree(args.overrides, fail)
 
 
 def shared_parameters_agree(overrides, fail: Callable[[str], NoReturn]) -> None:
@@ -151,7 +153,7 @@ def shared_parameters_agree(overrides, fail: Callable[[str], NoReturn]) -> None:
 
     values = {}
     for prefix, model in (("plant", "BimanualPlant"), ("controller", "GannController")):
-        start = read_variables(prefix, paths.fmu_path(model)).start_values()
+        start = read_variables(prefix, paths.description(model)).start_values()
         values.update({f"{prefix}.{k}": float(v) for k, v in {**start, **getattr(overrides, prefix)}.items()})
     try:
         check_shared_parameters(values)

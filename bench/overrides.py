@@ -21,7 +21,7 @@ from pathlib import Path
 
 from fmpy import read_model_description
 
-from .paths import fmu_path
+from .paths import description
 from .scenarios import Circle, Scenario
 from .ssp import SHAPES, reference_parameters
 
@@ -125,7 +125,7 @@ def parse(assignments: Iterable[str], fmu_dir: Path | None = None) -> Overrides:
         if full in CHOSEN_BY_COMMAND:
             raise OverrideError(f"{full} cannot be set: {CHOSEN_BY_COMMAND[full]}")
         if prefix not in tables:
-            md = read_model_description(str(fmu_path(FMUS[prefix], 2, fmu_dir)), validate=False)
+            md = read_model_description(str(description(FMUS[prefix], fmu_dir)), validate=False)
             tables[prefix] = {v.name: v for v in md.modelVariables}
         table = tables[prefix]
         variable = table.get(name)

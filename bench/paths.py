@@ -50,6 +50,16 @@ def ssp_folder() -> Path:
     return fmu_folder(2).parent / "ssp"
 
 
+def description(model: str, folder: Path | None = None) -> Path:
+    """Where to read the FMI 2.0 model description of `model`: its FMU, or before the first build the
+    checkout's reviewed copy `modeldescription/<model>.xml` (a test keeps the two equal)."""
+    path = (fmu_folder(2) if folder is None else folder) / f"{model}.fmu"
+    reviewed = CHECKOUT / "modeldescription" / f"{model}.xml" if CHECKOUT is not None else None
+    if not path.is_file() and folder is None and reviewed is not None and reviewed.is_file():
+        return reviewed
+    return fmu_path(model, 2, folder)
+
+
 def fmu_path(model: str, fmi: int = 2, folder: Path | None = None) -> Path:
     """`<folder>/<model>.fmu` (default folder: `fmu_folder(fmi)`); `MissingFMU` if it is not there."""
     folder = fmu_folder(fmi) if folder is None else folder

@@ -321,3 +321,14 @@ def test_set_values_are_parsed_by_type_including_enumerations():
     assert parse_value("x.gain", gain, "0.5") == 0.5
     with pytest.raises(OverrideError, match=r"x.gain = 1.5 is outside its range \[0, 1\] 1/s"):
         parse_value("x.gain", gain, "1.5")  # the variable's own max wins over its type's
+
+
+def test_set_is_checked_before_the_first_build(tmp_path):
+    """Without built FMUs (`./run CMD` checks before it builds) `--set` is checked against the checkout's
+    reviewed model descriptions: a misspelt name is refused with the hint, a good one passes."""
+    empty = {paths.ENV: str(tmp_path)}
+    p = bench("--check", "circle", "--set", "controller.nn.v_mx=4.5", cwd=tmp_path, env=empty)
+    assert_one_line_error(p, "circle", "'nn.v_mx'", "did you mean controller.nn.v_max")
+    p = bench("--check", "circle", "--set", "controller.nn.v_max=4.5", cwd=tmp_path, env=empty)
+    assert p.returncode == 0 and not p.stderr, p.stderr
+    assert not list(tmp_path.iterdir())
