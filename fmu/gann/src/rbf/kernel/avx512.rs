@@ -208,14 +208,22 @@ pub unsafe fn group<const UPDATE: bool>(
 #[repr(C, align(64))]
 struct Shifted([f64; 3 * MAX_INNER + 8]);
 
+/// Blocks of one cache-line class read together by [`read_group`]: each
+/// inner vector feeds this many multiply-adds, one per block (`TILE + 1`
+/// loads per `TILE` FMAs instead of 2 per FMA).
+const TILE: usize = 4;
+const _: () = assert!(TILE == 4, "the remainder match of `read_group` covers 1 to 3 blocks");
+
 /// The read-only pass over one group, `Σ_o s_o Σ_i w[o][3i + j] I[i]`.
-/// The blocks are taken by their offset within a cache line (8 classes),
-/// each class against a copy of the inner vector at that same offset, so
-/// that no load straddles two cache lines; no software prefetch. Within a
-/// class every block has the same head (weights before its first 64-byte
-/// boundary), so accumulator `k` (vector `q` of a block goes to `q mod 6`)
-/// has the same lane pattern `(head + 2k) mod 3` in every block, and the
-/// patterns are resolved once per class. The sum order differs from
+/// The blocks are taken by their offset `shift` (doubles) within a cache
+/// line (8 classes). A block is read as the aligned vectors that cover it,
+/// the first and the last masked, so vector `q` holds weights
+/// `8q − shift + m` (lane `m`) and has the lane pattern `(2q − shift) mod 3`
+/// (see `patterns`), the same in every block of the class. The inner vector
+/// is copied once, aligned and zero-padded, and shifted the same way in
+/// registers (one permute of two aligned vectors), so that no load
+/// straddles two cache lines; no software prefetch. The blocks of a class
+/// go in tiles of [`TILE`] (see [`read_tile`]). The sum order differs from
 /// `group`'s.
 ///
 /// # Safety
@@ -225,60 +233,131 @@ struct Shifted([f64; 3 * MAX_INNER + 8]);
 pub unsafe fn read_group(w: *const f64, outer: &[f64], inner3: &[f64]) -> [f64; 3] {
     let len = inner3.len();
     assert!(len <= 3 * MAX_INNER);
+    // total[r]: the sums of lane pattern r.
+    let mut total = [_mm512_setzero_pd(); 3];
+    if len == 0 {
+        return outputs(&total);
+    }
+    // `inner3`, then zeros up to a whole vector past its last one, which the
+    // permutes may read (3·MAX_INNER is a multiple of 8, so this fits).
     let mut copy = MaybeUninit::<Shifted>::uninit();
-    let zero = _mm512_setzero_pd();
-    let mut total = [zero; 3];
+    let ip = copy.as_mut_ptr() as *mut f64;
+    std::ptr::copy_nonoverlapping(inner3.as_ptr(), ip, len);
+    std::ptr::write_bytes(ip.add(len), 0, len.div_ceil(8) * 8 + 8 - len);
     for shift in 0..8 {
-        let head = ((8 - shift) % 8).min(len);
-        let head_mask = ((1u32 << head) - 1) as __mmask8;
-        // `inner3` at the offset `shift` (doubles) of a cache line, copied once
-        // per class that has blocks; the copy's lanes outside it are never read.
-        let ip = (copy.as_mut_ptr() as *mut f64).add(shift);
-        let mut copied = false;
-        // Σ_o s_o (accumulator k of block o); [6]: the heads (lane pattern 0).
-        let mut class = [zero; 7];
+        let vecs = (len + shift).div_ceil(8);
+        // Lane m of the shifted vector q: inner value 8q + m − shift, i.e.
+        // lane m + 8 − shift of (vector q − 1, vector q).
+        let idx: [i64; 8] = std::array::from_fn(|m| (m + 8 - shift) as i64);
+        let class = Class {
+            ip,
+            vecs,
+            first: (0xffu32 << shift) as __mmask8,
+            last: ((1u32 << (len + shift - 8 * (vecs - 1))) - 1) as __mmask8,
+            idx: _mm512_loadu_epi64(idx.as_ptr()),
+            shift,
+        };
+        let mut tile = [(std::ptr::null::<f64>(), 0.0); TILE];
+        let mut n = 0;
         for (o, &so) in outer.iter().enumerate() {
             let wb = w.add(o * len);
             if (wb as usize % 64) / 8 != shift {
                 continue;
             }
-            if !copied {
-                std::ptr::copy_nonoverlapping(inner3.as_ptr(), ip, len);
-                copied = true;
-            }
-            let mut acc = [zero; 7];
-            acc[6] = _mm512_mul_pd(_mm512_maskz_loadu_pd(head_mask, wb), _mm512_maskz_loadu_pd(head_mask, ip));
-            let mut e = head;
-            while e + 48 <= len {
-                for (k, a) in acc[..6].iter_mut().enumerate() {
-                    *a = _mm512_fmadd_pd(_mm512_load_pd(wb.add(e + 8 * k)), _mm512_load_pd(ip.add(e + 8 * k)), *a);
-                }
-                e += 48;
-            }
-            // At most 5 more vectors, the last one masked.
-            for a in &mut acc[..6] {
-                if e >= len {
-                    break;
-                }
-                let mask = ((1u32 << (len - e).min(8)) - 1) as __mmask8;
-                *a =
-                    _mm512_fmadd_pd(_mm512_maskz_loadu_pd(mask, wb.add(e)), _mm512_maskz_loadu_pd(mask, ip.add(e)), *a);
-                e += 8;
-            }
-            let sv = _mm512_set1_pd(so);
-            for (c, a) in class.iter_mut().zip(&acc) {
-                *c = _mm512_fmadd_pd(sv, *a, *c);
+            // The aligned vector holding the block's first weight.
+            tile[n] = (wb.wrapping_sub(shift), so);
+            n += 1;
+            if n == TILE {
+                read_tile::<TILE, 3>(&class, &tile, &mut total);
+                n = 0;
             }
         }
-        if copied {
-            for k in 0..6 {
-                let r = (head + 2 * k) % 3;
-                total[r] = _mm512_add_pd(total[r], class[k]);
-            }
-            total[0] = _mm512_add_pd(total[0], class[6]);
+        match n {
+            0 => {}
+            1 => read_tile::<1, 6>(&class, &tile[..1], &mut total),
+            2 => read_tile::<2, 6>(&class, &tile[..2], &mut total),
+            // n < TILE = 4.
+            _ => read_tile::<3, 3>(&class, &tile[..3], &mut total),
         }
     }
     outputs(&total)
+}
+
+/// The blocks of one cache-line class, as [`read_group`] reads them.
+struct Class {
+    /// The aligned, zero-padded copy of the inner vector.
+    ip: *const f64,
+    /// Aligned vectors per block.
+    vecs: usize,
+    /// Lanes of the first vector in the block (`shift` and up).
+    first: __mmask8,
+    /// Lanes of the last vector in the block.
+    last: __mmask8,
+    /// The permute that shifts the inner vector by `shift` lanes.
+    idx: __m512i,
+    /// Offset of each block's first weight within its cache line, in doubles.
+    shift: usize,
+}
+
+/// `B` blocks of a class at once (`(aligned start, s_o)`, `|blocks| = B`):
+/// the shifted inner vector `q` is made once for all `B`. Accumulator `k`
+/// of a block sums its vectors `q ≡ k + 1 (mod K)` (the loop runs from
+/// `q = 1`), `K` a multiple of 3 with `B·K` enough chains for the FMA
+/// latency; adds `s_o ×` them to `total` by lane pattern.
+///
+/// # Safety
+/// AVX-512F available; every block valid for the lanes `class` selects of
+/// its `class.vecs` aligned vectors, `class.ip` for `class.vecs` vectors.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn read_tile<const B: usize, const K: usize>(
+    class: &Class,
+    blocks: &[(*const f64, f64)],
+    total: &mut [__m512d; 3],
+) {
+    let wp: [*const f64; B] = std::array::from_fn(|b| blocks[b].0);
+    let (ip, vecs, idx) = (class.ip, class.vecs, class.idx);
+    let mut acc = [[_mm512_setzero_pd(); K]; B];
+    // q = 0, in accumulator K − 1 (0 ≡ K − 1 + 1); vector −1 is zero.
+    let m0 = if vecs == 1 { class.first & class.last } else { class.first };
+    let mut prev = _mm512_load_pd(ip);
+    let s = _mm512_permutex2var_pd(_mm512_setzero_pd(), idx, prev);
+    for (a, p) in acc.iter_mut().zip(&wp) {
+        a[K - 1] = _mm512_mul_pd(_mm512_maskz_load_pd(m0, *p), s);
+    }
+    let mut q = 1;
+    while q + K < vecs {
+        for k in 0..K {
+            let next = _mm512_load_pd(ip.add(8 * (q + k)));
+            let s = _mm512_permutex2var_pd(prev, idx, next);
+            prev = next;
+            for (a, p) in acc.iter_mut().zip(&wp) {
+                a[k] = _mm512_fmadd_pd(_mm512_load_pd(p.wrapping_add(8 * (q + k))), s, a[k]);
+            }
+        }
+        q += K;
+    }
+    // At most K more vectors, the last one masked.
+    for k in 0..K {
+        if q >= vecs {
+            break;
+        }
+        let mask = if q + 1 == vecs { class.last } else { 0xff };
+        let next = _mm512_load_pd(ip.add(8 * q));
+        let s = _mm512_permutex2var_pd(prev, idx, next);
+        prev = next;
+        for (a, p) in acc.iter_mut().zip(&wp) {
+            a[k] = _mm512_fmadd_pd(_mm512_maskz_load_pd(mask, p.wrapping_add(8 * q)), s, a[k]);
+        }
+        q += 1;
+    }
+    for (a, &(_, so)) in acc.iter().zip(blocks) {
+        let sv = _mm512_set1_pd(so);
+        for (k, a) in a.iter().enumerate() {
+            let r = (2 * (k + 1) + 9 - class.shift) % 3;
+            total[r] = _mm512_fmadd_pd(sv, *a, total[r]);
+        }
+    }
 }
 
 /// [`portable::pending_products`] compiled for AVX-512F.
