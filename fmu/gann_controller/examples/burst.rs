@@ -94,17 +94,17 @@ fn main() {
             println!("t={:.3} circulatory {:.4}", circle.time(), circulatory_share(&circle));
         }
         let (eig, damp) = if probe { step_eigen_min(&circle, &kin, h) } else { (f64::INFINITY, f64::INFINITY) };
-        let Step { t, state: s, inputs, outputs: out } = match circle.step() {
+        let step = match circle.step() {
             Ok(step) => step,
             Err(e) => {
                 println!("step error at t={}: {e}", circle.time());
                 return;
             }
         };
-        let e = pose(&s) - inputs.xd;
+        let ratio = step.true_funnel_ratio();
+        let Step { t, inputs, outputs: out, .. } = step;
         for j in 0..3 {
-            let b = if e[j] >= 0.0 { out.bound_upper[j] } else { -out.bound_lower[j] };
-            worst[j] = worst[j].max(e[j].abs() / b);
+            worst[j] = worst[j].max(ratio[j]);
         }
         let a = &out.arms[0];
         if let Some((t0, t1)) = dump {

@@ -18,7 +18,9 @@ fn main() {
     let mut late = Vector3::<f64>::zeros();
     let mut fmax = 0.0f64;
     for k in 0..20_000 {
-        let Step { t, state: s, inputs, outputs: out } = circle.step().unwrap();
+        let step = circle.step().unwrap();
+        let ratio = step.true_funnel_ratio();
+        let Step { t, state: s, inputs, outputs: out } = step;
         let e = pose(&s) - inputs.xd;
         if std::env::var_os("DIAG").is_some() && t > 1.5 {
             for i in 0..2 {
@@ -36,8 +38,7 @@ fn main() {
             }
         }
         for j in 0..3 {
-            let b = if e[j] >= 0.0 { out.bound_upper[j] } else { -out.bound_lower[j] };
-            worst[j] = worst[j].max(e[j].abs() / b);
+            worst[j] = worst[j].max(ratio[j]);
             if t >= 15.0 {
                 late[j] = late[j].max(e[j].abs());
             }

@@ -81,7 +81,9 @@ fn main() {
             est_err2 += d.component_mul(&d);
             est_n += 1.0;
         }
-        let Step { t, outputs: out, .. } = circle.step_with(inputs).unwrap();
+        let step = circle.step_with(inputs).unwrap();
+        let ratio = step.true_funnel_ratio();
+        let Step { t, outputs: out, .. } = step;
         for i in 0..2 {
             let (qi, qdi) = (q(&s, i), qd(&s, i));
             let tau = plant.saturate(&out.arms[i].tau);
@@ -104,10 +106,7 @@ fn main() {
                 out.arms[1].saturated
             );
         }
-        for j in 0..3 {
-            let b = if e[j] >= 0.0 { out.bound_upper[j] } else { -out.bound_lower[j] };
-            worst[j] = worst[j].max(e[j].abs() / b);
-        }
+        worst = worst.sup(&ratio);
         if k >= window {
             let fe = f1 - fd;
             e2 += e.component_mul(&e);

@@ -93,10 +93,9 @@ fn main() {
             }
             worst[j] = worst[j].max(r);
             worst_est[j] = worst_est[j].max(out.xi[j]);
-            let bn = if e[j] >= 0.0 { out.bound_upper[j] } else { -out.bound_lower[j] };
-            let r0 = bn - out.funnel_relaxation[j];
+            let r0 = b - out.funnel_relaxation[j];
             worst[j] = worst[j].max(e[j].abs() / r0);
-            worst_relaxed[j] = worst_relaxed[j].max(e[j].abs() / bn);
+            worst_relaxed[j] = worst_relaxed[j].max(r);
             relax_max = relax_max.max(out.funnel_relaxation[j] / r0);
         }
         let tau = [out.arms[0].tau, out.arms[1].tau];

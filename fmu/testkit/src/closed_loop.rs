@@ -31,6 +31,18 @@ pub struct Step {
     pub outputs: Outputs,
 }
 
+impl Step {
+    /// `|e_j| / bound_j` of the plant's true object pose against the bounds the controller reported
+    /// (the funnel (9), widened by `funnel.relaxation`), per axis: below 1 inside (eqs. (10)–(11)).
+    pub fn true_funnel_ratio(&self) -> Vector3<f64> {
+        let e = pose(&self.state) - self.inputs.xd;
+        Vector3::from_fn(|j, _| {
+            let bound = if e[j] >= 0.0 { self.outputs.bound_upper[j] } else { -self.outputs.bound_lower[j] };
+            e[j].abs() / bound
+        })
+    }
+}
+
 /// The controller and the plant coupled at a fixed step `h`, the reference
 /// `reference` fed to the controller.
 pub struct ClosedLoop {
