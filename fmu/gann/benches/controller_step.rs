@@ -26,7 +26,7 @@
 
 mod common;
 
-use gann::rbf::deferred::HISTORY;
+use gann::rbf::deferred::default_slices;
 use gann::{Arm, Controller, Mode, Params};
 use nalgebra::Vector3;
 use std::hint::black_box;
@@ -74,16 +74,16 @@ fn main() {
     let mut other_alone = vec![1.0f64; 1 << 16];
     // The same step with the updates folded every N steps (N = 0: today's
     // direct kernel, one read-modify-write pass per step), same inputs.
-    let history_cases: Vec<(usize, Controller)> = [0, 4, 8, 32]
+    let history_cases: Vec<(usize, Controller)> = [0, 1, 3, 27]
         .into_iter()
         .map(|n| {
             let mut ctl = c.clone();
-            ctl.set_update_history(n);
+            ctl.set_update_history(n).unwrap();
             (n, ctl)
         })
         .collect();
     let mut cases = common::Cases::default();
-    cases.add(&format!("controller step, both arms (gann, N = {HISTORY})"), |_k| {
+    cases.add(&format!("controller step, both arms (gann, N = {})", default_slices(3)), |_k| {
         let (t, inputs) = next_inputs();
         black_box(c.step(black_box(inputs), *t, h).unwrap());
     });

@@ -1,11 +1,12 @@
 //! The parts of one arm's deferred step (`cargo bench -p gann --bench
 //! deferred_parts`), on the same weights and 64 sets of factors: the direct
-//! step (read-modify-write), the network's read-only pass, the read with K
-//! pending updates, the fold of K updates alone (load + fold, minus the
-//! load), the deferred step with N = K, and the time of the fold's FMA count
-//! at this core's peak (122 k independent vector FMAs in registers, the
-//! count of a fold of 16 updates into 61 236 weights). µs per call, one arm;
-//! docs/performance.md "Where the time went".
+//! step (read-modify-write), the network's read-only pass over flat weights
+//! (the direct kernel's read) and over the padded layout of `rbf::Weights`,
+//! the padded read with P pending updates (their products `S_k|ᵀS|`), the
+//! deferred step with P slices (read, one slice folded in the same pass, the
+//! update appended), and the time of 122 k independent vector FMAs at this
+//! core's peak (the fold's FMA count for 16 updates into 61 236 weights).
+//! µs per call, one arm; docs/performance.md "Where the time went".
 
 mod common;
 
@@ -24,41 +25,36 @@ fn main() {
         .collect();
     let w0: Vec<f64> = (0..rbf.weight_len()).map(|k| (k % 13) as f64 * 1e-3).collect();
     let g = Vector3::new(1e-4, -2e-4, 1e-4);
-    let (fs, w) = (&factors, &w0);
+    let fs = &factors;
     let mut direct = w0.clone();
-    let mut load_alone = Weights::zeros(&rbf);
-    load_alone.set_capacity(&rbf, 32);
+    let mut padded = Weights::zeros(&rbf);
+    padded.set(&w0);
     let mut cases = common::Cases::default();
     cases.add("direct step (N = 0)", |k| {
         black_box(rbf.output_and_update(&factors[k % 64], &mut direct[..], 0.999_98, &g));
     });
-    cases.add("read-only pass", |k| {
+    cases.add("read-only pass, flat weights", |k| {
         black_box(rbf.output(&factors[k % 64], &w0[..]));
     });
-    cases.add("load the weights alone", |_| {
-        load_alone.load(&w0, 0.999, &[]);
-        black_box(load_alone.stored()[0]);
+    cases.add("read-only pass, padded weights", |k| {
+        black_box(rbf.output(&factors[k % 64], &padded));
     });
-    for n in [4usize, 8, 16, 32] {
-        // At most 31 pending: a 32nd update would fold.
-        let pending: Vec<Update> = (0..n.min(31)).map(|e| Update { factors: fs[e], coef: g }).collect();
+    for p in [1usize, 3, 9, 27] {
+        // Update e was appended e steps after the oldest: the slices
+        // folded since then are done for it.
+        let pending: Vec<Update> = (0..p)
+            .map(|e| Update { factors: fs[e], coef: g, unfolded: (((1u64 << p) - 1) & !((1u64 << e) - 1)) as u32 })
+            .collect();
         let mut read = Weights::zeros(&rbf);
-        read.set_capacity(&rbf, 32);
-        read.load(&w0, 1.0, &pending);
-        cases.add(&format!("read + {} pending products", pending.len()), move |k| {
+        read.set_capacity(&rbf, p).unwrap();
+        read.load(&w0, 1.0, 0, &pending);
+        cases.add(&format!("padded read + {p} pending products"), move |k| {
             black_box(rbf.output(&fs[k % 64], &read));
         });
-        let mut fold = Weights::zeros(&rbf);
-        fold.set_capacity(&rbf, 32);
-        cases.add(&format!("load + fold {} updates", pending.len()), move |_| {
-            fold.load(w, 0.999, &pending);
-            fold.fold(&rbf);
-            black_box(fold.stored()[0]);
-        });
         let mut step = Weights::zeros(&rbf);
-        step.set_capacity(&rbf, n);
+        step.set_capacity(&rbf, p).unwrap();
         step.set(&w0);
-        cases.add(&format!("deferred step, N = {n}"), move |k| {
+        cases.add(&format!("deferred step, {p} slices"), move |k| {
             black_box(rbf.output_and_update(&fs[k % 64], &mut step, 0.999_98, &g));
         });
     }

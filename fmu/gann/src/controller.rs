@@ -291,14 +291,16 @@ impl Controller {
         &self.weights[arm.index()]
     }
 
-    /// Fold the weight updates of (34) every `capacity` steps
-    /// (≤ [`rbf::deferred::MAX_HISTORY`]; 0: rewrite the weights every step,
-    /// the direct kernel). Default [`rbf::deferred::HISTORY`]. Folds what is
-    /// pending first.
-    pub fn set_update_history(&mut self, capacity: usize) {
+    /// Defer the weight updates of (34) over `slices` slices of the
+    /// weights, one folded per step (a power of `nn.centres` up to
+    /// [`rbf::deferred::MAX_HISTORY`]; 0: rewrite the weights every step,
+    /// the direct kernel). Default [`rbf::deferred::default_slices`]. Folds
+    /// what is pending first; an unsupported number changes nothing.
+    pub fn set_update_history(&mut self, slices: usize) -> Result<(), String> {
         for w in &mut self.weights {
-            w.set_capacity(&self.rbf, capacity);
+            w.set_capacity(&self.rbf, slices)?;
         }
+        Ok(())
     }
 
     /// Replace `Ŵ_i` (length [`Rbf::weight_len`], all finite).

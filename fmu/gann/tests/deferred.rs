@@ -7,7 +7,7 @@
 
 mod common;
 
-use gann::rbf::deferred::{HISTORY, MAX_HISTORY};
+use gann::rbf::deferred::{default_slices, MAX_HISTORY};
 use gann::rbf::{Factors, Kernel, Update, Weights};
 use gann::{Arm, Controller, Inputs, Params, Rbf};
 use nalgebra::Vector3;
@@ -64,7 +64,7 @@ fn agree(centres: usize, kernel: Kernel, capacity: usize, steps: usize) {
     let w0: Vec<f64> = (0..rbf.weight_len()).map(|_| rng.uniform(-0.3, 0.3)).collect();
     let mut direct = w0.clone();
     let mut deferred = Weights::zeros(&rbf);
-    deferred.set_capacity(&rbf, capacity);
+    deferred.set_capacity(&rbf, capacity).unwrap();
     deferred.set(&w0);
     let mut restored: Option<Weights> = None;
     let mut zero_until = 0;
@@ -77,16 +77,16 @@ fn agree(centres: usize, kernel: Kernel, capacity: usize, steps: usize) {
         }
         let gain = if k < zero_until { Vector3::zeros() } else { Vector3::from_fn(|_, _| rng.uniform(-0.02, 0.02)) };
         if k == steps / 3 {
-            deferred.set_capacity(&rbf, 0);
+            deferred.set_capacity(&rbf, 0).unwrap();
         }
         if k == steps / 3 + 5 {
-            deferred.set_capacity(&rbf, capacity);
+            deferred.set_capacity(&rbf, capacity).unwrap();
         }
         if k == steps / 2 {
             let pending: Vec<Update> = deferred.pending().collect();
             let mut fresh = Weights::zeros(&rbf);
-            fresh.set_capacity(&rbf, capacity);
-            fresh.load(deferred.stored(), deferred.scale(), &pending);
+            fresh.set_capacity(&rbf, capacity).unwrap();
+            fresh.load(&deferred.stored(), deferred.scale(), deferred.cursor(), &pending);
             restored = Some(fresh);
         }
         let expect = rbf.output_and_update(&f, &mut direct[..], decay, &gain);
@@ -111,17 +111,18 @@ fn agree(centres: usize, kernel: Kernel, capacity: usize, steps: usize) {
         }
     }
     assert!(restored.is_some());
-    assert_eq!(pending_seen, capacity.saturating_sub(1), "{kernel:?} n={centres}: the history never filled up");
+    assert_eq!(pending_seen, capacity, "{kernel:?} n={centres}: the history never filled up");
 }
 
 #[test]
 fn deferred_and_direct_updates_agree_over_random_steps() {
     for kernel in common::kernels() {
-        for capacity in [1, 2, 7, HISTORY, MAX_HISTORY] {
+        for capacity in [1, 3, 9, 27] {
             agree(3, kernel, capacity, 3000);
         }
-        agree(2, kernel, 5, 2000);
-        agree(4, kernel, HISTORY, 120);
+        agree(2, kernel, 4, 2000);
+        agree(2, kernel, MAX_HISTORY, 2000);
+        agree(4, kernel, 16, 120);
     }
 }
 
@@ -132,7 +133,7 @@ fn output_without_update_includes_the_pending_updates() {
         let mut rng = Rng(7);
         let mut w = Weights::zeros(&rbf);
         let mut direct = vec![0.0; rbf.weight_len()];
-        for _ in 0..HISTORY / 2 {
+        for _ in 0..default_slices(3) / 2 {
             let f = random_factors(&rbf, &mut rng);
             let g = Vector3::new(0.01, -0.02, 0.005);
             rbf.output_and_update(&f, &mut direct[..], 0.999, &g);
@@ -152,8 +153,8 @@ fn restored_copy(c: &Controller) -> Controller {
     let [l, r] = [Arm::Left, Arm::Right].map(|a| c.adaptive_weights(a));
     let (pl, pr): (Vec<Update>, Vec<Update>) = (l.pending().collect(), r.pending().collect());
     fresh.restore(c.dynamic_state(), |wl, wr| {
-        wl.load(l.stored(), l.scale(), &pl);
-        wr.load(r.stored(), r.scale(), &pr);
+        wl.load(&l.stored(), l.scale(), l.cursor(), &pl);
+        wr.load(&r.stored(), r.scale(), r.cursor(), &pr);
     });
     fresh
 }
@@ -167,7 +168,7 @@ fn restored_copy(c: &Controller) -> Controller {
 fn controller_steps_agree_with_the_direct_kernel_across_spells_outside_the_domain_and_a_restore() {
     let p = Params::default();
     let mut direct = Controller::new(p).unwrap();
-    direct.set_update_history(0);
+    direct.set_update_history(0).unwrap();
     let mut deferred = Controller::new(p).unwrap();
     let mut rng = Rng(0x5EED);
     let mut copy: Option<Controller> = None;
@@ -184,10 +185,10 @@ fn controller_steps_agree_with_the_direct_kernel_across_spells_outside_the_domai
             inp.qd[i] = Vector3::from_fn(|_, _| rng.uniform(-0.3, 0.3));
         }
         if k == 2000 {
-            deferred.set_update_history(3);
+            deferred.set_update_history(3).unwrap();
         }
         if k == 2100 {
-            deferred.set_update_history(HISTORY);
+            deferred.set_update_history(default_slices(3)).unwrap();
         }
         if k == 1500 {
             assert!(deferred.adaptive_weights(Arm::Left).pending().count() > 0, "nothing pending at the save");
@@ -222,7 +223,7 @@ fn controller_steps_agree_with_the_direct_kernel_across_spells_outside_the_domai
 /// angles, velocities, torques and weight norms of every step.
 fn closed_loop(history: usize, kernel: Kernel) -> Vec<[f64; 24]> {
     let mut c = Controller::new(Params::default()).unwrap();
-    c.set_update_history(history);
+    c.set_update_history(history).unwrap();
     assert!(c.rbf_mut().set_kernel(kernel));
     let mut circle = ClosedLoop::circle_task(c);
     let mut out = Vec::new();
@@ -265,7 +266,7 @@ fn trajectory_difference(a: &[[f64; 24]], b: &[[f64; 24]], steps: usize) -> f64 
 fn circle_trajectory_matches_the_direct_kernel() {
     let best = Kernel::best();
     let direct = closed_loop(0, best);
-    let deferred = closed_loop(HISTORY, best);
+    let deferred = closed_loop(default_slices(3), best);
     assert!(direct[19_999][9] > 0.0, "the weights never adapted");
     let early = trajectory_difference(&direct, &deferred, 5000);
     let whole = trajectory_difference(&direct, &deferred, 20_000);

@@ -1,107 +1,220 @@
-//! The adaptation (34) with its rank-one updates deferred (docs/performance.md
-//! "Deferred weight updates").
+//! The adaptation (34) with its rank-one updates deferred and folded one
+//! slice per step (docs/performance.md "Deferred weight updates").
 //!
 //! One explicit-Euler step of (34) is `Ŵ ← d Ŵ + S gᵀ` (`d = 1 − hΘγ`,
 //! `g = hΘ M z`): a uniform decay plus a rank-one update. [`Weights`] keeps
-//! `Ŵ = D·W₀ + Σ_k S_k c_kᵀ`: stored weights `W₀`, a scalar `D` and up to
-//! `capacity` pending updates, each the per-dimension RBF factors of its `S_k`
-//! and a coefficient `c_k ∈ R³`. A step
-//! * reads `W₀` once: `F̂ = ŴᵀS = D (W₀ᵀS) + Σ_k c_k (S_kᵀS)`, where
-//!   `S_kᵀS = Π_{d∈A} f_{k,d}·f_d + Π_{d∈B} f_{k,d}·f_d` (a Kronecker
-//!   product's inner product is the product of the per-dimension ones);
-//! * then `D ← dD`, `c_k ← d c_k`, and appends `(S, g)` unless `g = 0`
-//!   (`M = 0`);
-//! * when `capacity` updates are pending, folds them into `W₀` in one
-//!   read-modify-write pass: per group `S_k = O_k ⊗ I_k`, so the block of
-//!   outer entry `o` gains `Σ_k O_k[o] (I_k ⊗ c_k)`, a matrix product
-//!   `(|O| × K)·(K × 3|I|)` ([`fold_group`]).
 //!
-//! The result equals the direct update up to rounding. Capacity 0 runs the
-//! direct kernel (one read-modify-write pass per step).
+//! `Ŵ = D·(W₀ + Σ_k Σ_{s ∈ U_k} S_k|_s ĉ_kᵀ)`
+//!
+//! with stored weights `W₀`, one scalar `D` (the decay), and pending updates
+//! `k`, each the per-dimension RBF factors of its `S_k`, a coefficient
+//! `ĉ_k = g_k / D` (fixed once appended) and the set `U_k` of slices it is
+//! not yet folded into. A slice is a set of columns of every block: the
+//! inner nodes whose first [`SLICE_DIMS`] inner dimensions take one value,
+//! `P = n^SLICE_DIMS` slices. A step
+//! * reads `W₀` once: `F̂ = ŴᵀS = D·(W₀ᵀS + Σ_k ĉ_k Σ_{s∈U_k} S_k|_sᵀS|_s)`,
+//!   where a Kronecker product's restricted inner product is a product of
+//!   per-dimension ones (the slice's own dimensions contribute one term each);
+//! * in the same pass folds the pending updates of ONE slice (the next in
+//!   turn) into `W₀`: in block `o` of a group the slice's columns gain
+//!   `Σ_k O_k[o] σ_{k,s} (tail_k ⊗ ĉ_k)`, with `σ_{k,s}` the slice's factor
+//!   values and `tail_k` the Kronecker product of the remaining inner
+//!   factors: `1/P` of the weights, `≤ P` multiply-adds each, so the fold's
+//!   arithmetic (one multiply-add per weight and step, as for any period)
+//!   fills the read's idle FMA slots instead of a separate pass;
+//! * then `D ← dD` and appends `(S, g/D)` unless `g = 0` (`M = 0`).
+//!
+//! Every slice is folded once in `P` steps, so at most `P` updates are
+//! pending. The weights live in a padded layout: every block of `3n⁵`
+//! weights starts a cache line (stride rounded up to 8 doubles, zeros in
+//! the padding), so that every load of the read pass is aligned. The result
+//! equals the direct update up to rounding. `0` slices keep flat weights
+//! and run the direct kernel (one read-modify-write pass per step).
 
-use super::kernel::{fold_stride, History, Kernel};
+use super::kernel::{FoldSlice, History, Slicing};
 use super::kron::kron_into;
-use super::{pow, Adaptive, Factors, Rbf, WeightBuf, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES};
+use super::{
+    pow, Adaptive, Factors, InnerBuf, Rbf, WeightBuf, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES, MAX_INNER, MAX_OUTER,
+};
 use nalgebra::Vector3;
+use std::mem::MaybeUninit;
 
-/// Most pending updates a [`Weights`] can hold.
+/// Most pending updates a [`Weights`] can hold (and most slices).
 pub const MAX_HISTORY: usize = 32;
-/// Pending updates folded together by default (chosen by measurement:
-/// docs/performance.md).
-pub const HISTORY: usize = 16;
-/// Fold also when the scalar decay `D` falls below this (long spells with
-/// `M = 0` append nothing), so that `D` never underflows.
+/// Inner dimensions that select a slice by default: `n²` slices, 9 for
+/// `n = 3` (chosen by measurement: docs/performance.md).
+pub const SLICE_DIMS: usize = 2;
+/// Fold everything and rescale when the scalar decay `D` falls below this,
+/// so that `D` never underflows (and `ĉ = g/D` never overflows).
 const MIN_SCALE: f64 = 1e-100;
 const DIMS: usize = DIMS_A + DIMS_B;
+/// First dimension and number of dimensions of groups A and B.
+const GROUPS: [(usize, usize); 2] = [(0, DIMS_A), (DIMS_A, DIMS_B)];
 
-/// One pending rank-one update `S cᵀ`: the factors of `S` (24) and `c`.
+
+/// The default number of slices for `n` centres per dimension.
+pub fn default_slices(n: usize) -> usize {
+    pow(n, SLICE_DIMS)
+}
+
+/// One pending rank-one update: the factors of `S`, `ĉ = g/D` and the
+/// slices it is not yet folded into (bit `s`: slice `s`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Update {
     pub factors: Factors,
     pub coef: Vector3<f64>,
+    pub unfolded: u32,
 }
 
-/// One arm's weights `Ŵ = D·W₀ + Σ_k S_k c_kᵀ` (see the module
+/// The padded layout and the slices of one grid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Layout {
+    n: usize,
+    /// Weights per block (`3n⁵`) and the block stride (0 slices: the same;
+    /// else rounded up to whole cache lines).
+    len: usize,
+    stride: usize,
+    /// Blocks of groups A and B (`n`, `n⁴`).
+    blocks: [usize; 2],
+    /// Slices (0: flat weights, the direct kernel), inner dimensions that
+    /// select one, and columns of a block in one slice.
+    slices: usize,
+    depth: usize,
+    width: usize,
+    /// Values of one stored slice row (8 zeros, `width` values, zeros).
+    row: usize,
+    /// `digits[s][d]`: the centre of inner dimension `d` in slice `s`.
+    digits: [[u8; INNER_DIMS]; MAX_HISTORY],
+}
+
+impl Layout {
+    fn new(n: usize, slices: usize) -> Result<Layout, String> {
+        let len = 3 * pow(n, INNER_DIMS);
+        let blocks = [pow(n, DIMS_A - INNER_DIMS), pow(n, DIMS_B - INNER_DIMS)];
+        let digits = [[0; INNER_DIMS]; MAX_HISTORY];
+        if slices == 0 {
+            return Ok(Layout { n, len, stride: len, blocks, slices, depth: 0, width: len, row: 0, digits });
+        }
+        let depth = (0..=INNER_DIMS)
+            .find(|&d| pow(n, d) == slices && slices <= MAX_HISTORY)
+            .ok_or_else(|| format!("{slices} slices: expected 0 or a power of {n} up to {MAX_HISTORY}"))?;
+        let width = 3 * pow(n, INNER_DIMS - depth);
+        let digits = std::array::from_fn(|s| std::array::from_fn(|d| if d < depth { (s / pow(n, depth - 1 - d) % n) as u8 } else { 0 }));
+        let row = (width + 16).div_ceil(8) * 8;
+        Ok(Layout { n, len, stride: len.div_ceil(8) * 8, blocks, slices, depth, width, row, digits })
+    }
+
+    fn total_blocks(&self) -> usize {
+        self.blocks[0] + self.blocks[1]
+    }
+
+    /// Offset of group `g`'s first weight.
+    fn group_start(&self, g: usize) -> usize {
+        if g == 0 {
+            0
+        } else {
+            self.blocks[0] * self.stride
+        }
+    }
+
+    /// The mask of every slice.
+    fn all(&self) -> u32 {
+        if self.slices == 32 {
+            u32::MAX
+        } else {
+            (1u32 << self.slices) - 1
+        }
+    }
+
+    /// Digit `d` (most significant first) of slice `s`: the centre of
+    /// inner dimension `d` in the slice.
+    fn digit(&self, s: usize, d: usize) -> usize {
+        usize::from(self.digits[s][d])
+    }
+}
+
+/// One arm's weights `Ŵ = D·(W₀ + Σ pending)` (see the module
 /// documentation). Allocated once; a step does not allocate.
 #[derive(Clone)]
 pub struct Weights {
     stored: WeightBuf,
+    layout: Layout,
     scale: f64,
-    len: usize,
-    capacity: usize,
-    /// Factors of the pending `S_k`, `[dimension (A then B)][centre][k]`
-    /// (the inner products run over `k` in vector lanes).
+    /// The slice folded next.
+    cursor: usize,
+    /// Ring of `MAX_HISTORY` slots: the next free one, and the slots since
+    /// the oldest pending update (`window` of them, oldest first).
+    next: usize,
+    window: usize,
     factors: Box<History>,
-    /// `[j][k]`: `c_kj`.
+    /// `[j][slot]`: `ĉ_j`.
     coef: [[f64; MAX_HISTORY]; 3],
-    /// The fold's operands: the right-hand matrix (cache-line aligned, at
-    /// the start), the left-hand matrix.
-    scratch: WeightBuf,
+    unfolded: [u32; MAX_HISTORY],
+    /// Per slot: the outer vectors `O_k` of groups A and B
+    /// (`total_blocks` values).
+    outer: Vec<f64>,
+    /// Per slot and group: the slice row `tail_k ⊗ ĉ_k` (`layout.row`
+    /// values; 64-byte aligned).
+    rows: WeightBuf,
+    /// The fold's left-hand values `O_k[o]·σ_{k,s}`, per group.
+    lhs: Vec<f64>,
 }
 
 impl std::fmt::Debug for Weights {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Weights")
-            .field("len", &self.stored.len())
+            .field("layout", &self.layout)
             .field("scale", &self.scale)
-            .field("pending", &self.len)
-            .field("capacity", &self.capacity)
+            .field("cursor", &self.cursor)
+            .field("pending", &self.pending().count())
             .finish()
     }
 }
 
 impl Weights {
-    /// `Ŵ = 0` on `rbf`'s grid, [`HISTORY`] pending updates at most.
+    /// `Ŵ = 0` on `rbf`'s grid, [`default_slices`] slices.
     pub fn zeros(rbf: &Rbf) -> Weights {
         let n = rbf.centres();
-        let l = 3 * pow(n, INNER_DIMS);
-        let scratch = fold_stride(l) * MAX_HISTORY + pow(n, DIMS_B - INNER_DIMS) * MAX_HISTORY;
+        Weights::with_layout(Layout::new(n, default_slices(n)).expect("n² ≤ 16 slices"))
+    }
+
+    fn with_layout(layout: Layout) -> Weights {
+        let blocks = layout.total_blocks();
         Weights {
-            stored: WeightBuf::zeros(rbf.weight_len()),
+            stored: WeightBuf::zeros(blocks * layout.stride),
+            layout,
             scale: 1.0,
-            len: 0,
-            capacity: HISTORY,
+            cursor: 0,
+            next: 0,
+            window: 0,
             factors: Box::new([[[0.0; MAX_HISTORY]; MAX_CENTRES]; DIMS]),
             coef: [[0.0; MAX_HISTORY]; 3],
-            scratch: WeightBuf::zeros(scratch),
+            unfolded: [0; MAX_HISTORY],
+            outer: vec![0.0; MAX_HISTORY * blocks],
+            rows: WeightBuf::zeros(MAX_HISTORY * 2 * layout.row),
+            lhs: vec![0.0; MAX_HISTORY * blocks],
         }
     }
 
-    /// Pending updates folded together (0: the direct kernel, every step).
+    /// Slices (0: the direct kernel, every step).
     pub fn capacity(&self) -> usize {
-        self.capacity
+        self.layout.slices
     }
 
-    /// Fold what is pending, then fold every `capacity` updates (≤ [`MAX_HISTORY`]).
-    pub fn set_capacity(&mut self, rbf: &Rbf, capacity: usize) {
-        assert!(capacity <= MAX_HISTORY, "at most {MAX_HISTORY} pending updates");
-        self.fold(rbf);
-        self.capacity = capacity;
+    /// Fold what is pending, then use `slices` slices (0, or a power of
+    /// `n` up to [`MAX_HISTORY`]); the exact weights are kept.
+    pub fn set_capacity(&mut self, rbf: &Rbf, slices: usize) -> Result<(), String> {
+        let layout = Layout::new(rbf.centres(), slices)?;
+        let w = self.folded(rbf);
+        *self = Weights::with_layout(layout);
+        self.set(&w);
+        Ok(())
     }
 
-    /// The stored part `W₀` (flat node-major, cache-line aligned).
-    pub fn stored(&self) -> &[f64] {
-        &self.stored
+    /// The stored part `W₀`, flat node-major (`w[3·node + j]`; allocates).
+    pub fn stored(&self) -> Vec<f64> {
+        let l = self.layout;
+        self.stored.chunks_exact(l.stride).flat_map(|b| &b[..l.len]).copied().collect()
     }
 
     /// The scalar decay `D`.
@@ -109,45 +222,96 @@ impl Weights {
         self.scale
     }
 
+    /// The slice folded next.
+    pub fn cursor(&self) -> usize {
+        self.cursor
+    }
+
+    /// Window slot `i` (0: the oldest).
+    fn slot(&self, i: usize) -> usize {
+        (self.next + MAX_HISTORY - self.window + i) % MAX_HISTORY
+    }
+
     /// The pending updates, oldest first.
     pub fn pending(&self) -> impl Iterator<Item = Update> + '_ {
-        (0..self.len).map(|k| {
+        (0..self.window).map(|i| self.slot(i)).filter(|&k| self.unfolded[k] != 0).map(|k| {
             let f = |d: usize| std::array::from_fn(|c| self.factors[d][c][k]);
             Update {
                 factors: Factors { a: std::array::from_fn(f), b: std::array::from_fn(|d| f(DIMS_A + d)) },
                 coef: Vector3::new(self.coef[0][k], self.coef[1][k], self.coef[2][k]),
+                unfolded: self.unfolded[k],
             }
         })
     }
 
-    /// `Ŵ = w` exactly (nothing pending).
+    /// `Ŵ = w` exactly (flat node-major; nothing pending, `D = 1`).
     pub fn set(&mut self, w: &[f64]) {
-        self.stored.copy_from_slice(w);
+        let l = self.layout;
+        assert_eq!(w.len(), l.total_blocks() * l.len);
+        for (b, src) in self.stored.chunks_exact_mut(l.stride).zip(w.chunks_exact(l.len)) {
+            b[..l.len].copy_from_slice(src);
+        }
         self.scale = 1.0;
-        self.len = 0;
+        self.cursor = 0;
+        self.window = 0;
+        self.unfolded = [0; MAX_HISTORY];
     }
 
-    /// `Ŵ = scale·stored + Σ pending` (a state saved from [`Weights::stored`],
-    /// [`Weights::scale`] and [`Weights::pending`]; at most [`MAX_HISTORY`]
-    /// updates, lengths validated by the caller).
-    pub fn load(&mut self, stored: &[f64], scale: f64, pending: &[Update]) {
-        assert!(pending.len() <= MAX_HISTORY);
+    /// `Ŵ = scale·(stored + Σ pending)`, the next fold at slice `cursor` (a
+    /// state saved from [`Weights::stored`], [`Weights::scale`],
+    /// [`Weights::cursor`] and [`Weights::pending`]; validated by
+    /// [`Weights::check_load`]).
+    pub fn load(&mut self, stored: &[f64], scale: f64, cursor: usize, pending: &[Update]) {
+        self.check_load(stored.len(), cursor, pending).expect("a validated state");
         self.set(stored);
         self.scale = scale;
+        self.cursor = cursor;
         for u in pending {
-            self.push(&u.factors, &u.coef);
+            self.push(&u.factors, &u.coef, u.unfolded);
         }
+    }
+
+    /// Why [`Weights::load`] would refuse these lengths, cursor and masks.
+    pub fn check_load(&self, stored: usize, cursor: usize, pending: &[Update]) -> Result<(), String> {
+        let l = self.layout;
+        let expected = l.total_blocks() * l.len;
+        if stored != expected {
+            return Err(format!("{stored} stored weights, expected {expected}"));
+        }
+        if l.slices == 0 {
+            return if pending.is_empty() && cursor == 0 {
+                Ok(())
+            } else {
+                Err("pending updates for weights without slices".into())
+            };
+        }
+        if cursor >= l.slices {
+            return Err(format!("next slice {cursor}, expected < {}", l.slices));
+        }
+        if pending.len() > l.slices {
+            return Err(format!("{} pending updates, expected at most {}", pending.len(), l.slices));
+        }
+        if let Some(u) = pending.iter().find(|u| u.unfolded == 0 || u.unfolded & !l.all() != 0) {
+            return Err(format!("pending update with slice mask {:#x}, expected 1 to {:#x}", u.unfolded, l.all()));
+        }
+        Ok(())
     }
 
     /// The exact weights `Ŵ` (flat node-major; allocates).
     pub fn folded(&self, rbf: &Rbf) -> Vec<f64> {
         let mut w = self.clone();
-        w.fold(rbf);
-        w.stored.to_vec()
+        w.fold_all(rbf);
+        let mut out = w.stored();
+        for x in &mut out {
+            *x *= w.scale;
+        }
+        out
     }
 
-    fn push(&mut self, f: &Factors, coef: &Vector3<f64>) {
-        let k = self.len;
+    /// Append an update (`coef` = `ĉ`) pending for the slices of `unfolded`.
+    fn push(&mut self, f: &Factors, coef: &Vector3<f64>, unfolded: u32) {
+        let l = self.layout;
+        let k = self.next;
         for d in 0..DIMS {
             let fd = if d < DIMS_A { &f.a[d] } else { &f.b[d - DIMS_A] };
             for c in 0..MAX_CENTRES {
@@ -157,125 +321,191 @@ impl Weights {
         for j in 0..3 {
             self.coef[j][k] = coef[j];
         }
-        self.len += 1;
+        self.unfolded[k] = unfolded;
+        let blocks = l.total_blocks();
+        let outer = &mut self.outer[k * blocks..(k + 1) * blocks];
+        let mut tail = [0.0; MAX_INNER];
+        let (oa, ob) = outer.split_at_mut(l.blocks[0]);
+        for (g, (fs, o)) in [(&f.a[..], oa), (&f.b[..], ob)].into_iter().enumerate() {
+            let od = fs.len() - INNER_DIMS;
+            kron_into(&fs[..od], l.n, o);
+            let t = kron_into(&fs[od + l.depth..], l.n, &mut tail);
+            // Values 8 to 8 + width; the zeros around them are never written.
+            let row = &mut self.rows[(2 * k + g) * l.row + 8..][..3 * t];
+            for (r, &x) in row.chunks_exact_mut(3).zip(&tail[..t]) {
+                for j in 0..3 {
+                    r[j] = x * coef[j];
+                }
+            }
+        }
+        self.next = (k + 1) % MAX_HISTORY;
+        self.window += 1;
     }
 
-    /// `Σ_k c_k (S_kᵀS)` over the pending updates.
+    /// `Σ_k ĉ_k Σ_{s∈U_k} S_k|_sᵀS|_s` over the pending updates: the
+    /// products per slot, then summed oldest first (so that the sum does not
+    /// depend on where the ring holds them: a restored state replays bit for
+    /// bit).
     fn pending_output(&self, rbf: &Rbf, f: &Factors) -> Vector3<f64> {
-        if self.len == 0 {
-            return Vector3::zeros();
-        }
-        let (hist, n, len) = (&*self.factors, rbf.centres(), self.len);
-        let k = rbf.kernel().pending_products(hist, f, n, len);
         let mut out = Vector3::zeros();
-        for (e, ke) in k[..self.len].iter().enumerate() {
+        if self.window == 0 {
+            return out;
+        }
+        let l = &self.layout;
+        let sl = Slicing { n: l.n, depth: l.depth, slices: l.slices, digits: l.digits };
+        let p = rbf.kernel().pending_products(&self.factors, &self.unfolded, f, &sl);
+        for i in 0..self.window {
+            let k = self.slot(i);
             for j in 0..3 {
-                out[j] += self.coef[j][e] * ke;
+                out[j] += self.coef[j][k] * p[k];
             }
         }
         out
     }
 
-    /// `Ŵ ← D·W₀ + Σ_k S_k c_kᵀ` into `W₀`; then `D = 1`, nothing pending.
-    pub fn fold(&mut self, rbf: &Rbf) {
-        if self.len == 0 && self.scale == 1.0 {
+    /// The fold of slice `s` in group `g`: its left-hand values into
+    /// `self.lhs` and the operands (no pending update: `k = 0`).
+    fn fold_operands(&mut self, g: usize, s: usize, rows: &mut [usize; MAX_HISTORY]) -> (usize, usize) {
+        let l = self.layout;
+        let (g0, gd) = GROUPS[g];
+        let first_slice_dim = g0 + gd - INNER_DIMS;
+        let blocks = l.blocks[g];
+        let outer_start = if g == 0 { 0 } else { l.blocks[0] };
+        let lhs_start = if g == 0 { 0 } else { MAX_HISTORY * l.blocks[0] };
+        let mut k = 0;
+        for i in 0..self.window {
+            let slot = self.slot(i);
+            if self.unfolded[slot] >> s & 1 == 0 {
+                continue;
+            }
+            let mut sigma = 1.0;
+            for d in 0..l.depth {
+                sigma *= self.factors[first_slice_dim + d][l.digit(s, d)][slot];
+            }
+            let o = &self.outer[slot * l.total_blocks() + outer_start..][..blocks];
+            for (a, &x) in self.lhs[lhs_start + k * blocks..][..blocks].iter_mut().zip(o) {
+                *a = x * sigma;
+            }
+            rows[k] = (2 * slot + g) * l.row;
+            k += 1;
+        }
+        (k, lhs_start)
+    }
+
+    /// Column geometry of slice `s`: first vector, vectors, shift.
+    fn slice_vectors(&self, s: usize) -> (usize, usize, usize) {
+        let c0 = s * self.layout.width;
+        (c0 / 8, (c0 % 8 + self.layout.width).div_ceil(8), c0 % 8)
+    }
+
+    /// Mark slice `s` folded; drop the updates folded everywhere.
+    fn folded_slice(&mut self, s: usize) {
+        for i in 0..self.window {
+            let slot = self.slot(i);
+            self.unfolded[slot] &= !(1u32 << s);
+        }
+        while self.window > 0 && self.unfolded[self.slot(0)] == 0 {
+            self.window -= 1;
+        }
+    }
+
+    /// Fold every pending update (`Ŵ = D·W₀` after it).
+    fn fold_all(&mut self, rbf: &Rbf) {
+        if self.layout.slices == 0 {
             return;
         }
-        let n = rbf.centres();
-        let split = 3 * rbf.nodes_a();
-        let (wa, wb) = self.stored.split_at_mut(split);
-        for (w, dims) in [(wa, 0..DIMS_A), (wb, DIMS_A..DIMS)] {
-            fold_group(rbf.kernel(), w, n, &self.factors[dims], &self.coef, self.len, self.scale, &mut self.scratch);
+        let (v_stride, kernel) = (self.layout.stride, rbf.kernel());
+        for s in 0..self.layout.slices {
+            let (v0, vecs, shift) = self.slice_vectors(s);
+            for g in 0..2 {
+                let mut rows = [0; MAX_HISTORY];
+                let (k, lhs) = self.fold_operands(g, s, &mut rows);
+                if k == 0 {
+                    continue;
+                }
+                let blocks = self.layout.blocks[g];
+                let start = self.layout.group_start(g);
+                let fold =
+                    FoldSlice { v0, vecs, k, a: &self.lhs[lhs..], blocks, t: &self.rows, rows: &rows, shift };
+                kernel.fold_slice(&mut self.stored[start..start + blocks * v_stride], v_stride, &fold);
+            }
+            self.folded_slice(s);
+        }
+    }
+
+    /// `D ← 1` (after [`Weights::fold_all`]: `W₀ ← D·W₀`).
+    fn rescale(&mut self) {
+        for x in self.stored.iter_mut() {
+            *x *= self.scale;
         }
         self.scale = 1.0;
-        self.len = 0;
+    }
+
+    /// `W₀ᵀS` of group `g` (read pass), folding slice `fold` on the way.
+    fn group_pass(&mut self, rbf: &Rbf, g: usize, fs: &[[f64; MAX_CENTRES]], fold: Option<usize>) -> [f64; 3] {
+        let l = self.layout;
+        let mut outer_buf = [MaybeUninit::uninit(); MAX_OUTER];
+        let mut inner_buf = InnerBuf::uninit();
+        let (outer, inner3) = rbf.split_padded(fs, &mut outer_buf, &mut inner_buf, l.stride);
+        let start = l.group_start(g);
+        let blocks = l.blocks[g];
+        let mut rows = [0; MAX_HISTORY];
+        let ((k, lhs), (v0, vecs, shift)) = match fold {
+            Some(s) => (self.fold_operands(g, s, &mut rows), self.slice_vectors(s)),
+            None => ((0, 0), (0, 0, 0)),
+        };
+        let w = &mut self.stored[start..start + blocks * l.stride];
+        if k == 0 {
+            return rbf.kernel().read_padded(w, l.stride, outer, inner3);
+        }
+        let fold = FoldSlice { v0, vecs, k, a: &self.lhs[lhs..], blocks, t: &self.rows, rows: &rows, shift };
+        rbf.kernel().read_fold(w, l.stride, outer, inner3, &fold)
     }
 }
 
 impl Adaptive for Weights {
     fn output(&self, rbf: &Rbf, f: &Factors) -> Vector3<f64> {
-        self.scale * rbf.output_direct(f, &self.stored) + self.pending_output(rbf, f)
+        let l = self.layout;
+        if l.slices == 0 {
+            return rbf.output_direct(f, &self.stored);
+        }
+        let mut sum = self.pending_output(rbf, f);
+        for (g, fs) in [&f.a[..], &f.b[..]].into_iter().enumerate() {
+            let mut outer_buf = [MaybeUninit::uninit(); MAX_OUTER];
+            let mut inner_buf = InnerBuf::uninit();
+            let (outer, inner3) = rbf.split_padded(fs, &mut outer_buf, &mut inner_buf, l.stride);
+            let start = l.group_start(g);
+            let w = &self.stored[start..start + l.blocks[g] * l.stride];
+            sum += Vector3::from(rbf.kernel().read_padded(w, l.stride, outer, inner3));
+        }
+        self.scale * sum
     }
 
-    /// Reads `W₀` once; every `capacity`-th update (or when `D` gets tiny)
-    /// also rewrites it. Capacity 0: the direct kernel.
+    /// Reads `W₀` once and folds one slice in the same pass. 0 slices: the
+    /// direct kernel.
     fn output_and_update(&mut self, rbf: &Rbf, f: &Factors, decay: f64, gain: &Vector3<f64>) -> Vector3<f64> {
-        if self.capacity == 0 && self.len == 0 && self.scale == 1.0 {
+        let l = self.layout;
+        if l.slices == 0 {
             return rbf.output_and_update_direct(f, &mut self.stored, decay, gain);
         }
-        let f_hat = self.output(rbf, f);
+        let s = self.cursor;
+        let mut sum = self.pending_output(rbf, f);
+        sum += Vector3::from(self.group_pass(rbf, 0, &f.a, Some(s)));
+        sum += Vector3::from(self.group_pass(rbf, 1, &f.b, Some(s)));
+        let f_hat = self.scale * sum;
+        self.folded_slice(s);
+        self.cursor = (s + 1) % l.slices;
         self.scale *= decay;
-        for c in &mut self.coef {
-            for x in &mut c[..self.len] {
-                *x *= decay;
-            }
+        if self.scale < MIN_SCALE {
+            self.fold_all(rbf);
+            self.rescale();
         }
         if *gain != Vector3::zeros() {
-            if self.len == MAX_HISTORY {
-                self.fold(rbf);
+            if self.window == MAX_HISTORY {
+                self.fold_all(rbf);
             }
-            self.push(f, gain);
-        }
-        if self.len >= self.capacity || self.scale < MIN_SCALE {
-            self.fold(rbf);
+            self.push(f, &(gain / self.scale), l.all());
         }
         f_hat
-    }
-}
-
-/// Fold `k` pending updates into one group's weights `w` (`|O|` blocks of
-/// `l = 3|I|` weights, group dimensions `dims`): `w ← scale·w + A·B` with
-/// `A[o][e] = O_e[o]` (`|O| × k`, row-major) and `B[e][3i + j] = I_e[i] c_ej`
-/// (`k` rows of stride [`fold_stride`]`(l)`), by [`Kernel::fold_rows`].
-#[allow(clippy::too_many_arguments)]
-fn fold_group(
-    kernel: Kernel,
-    w: &mut [f64],
-    n: usize,
-    dims: &[[[f64; MAX_HISTORY]; MAX_CENTRES]],
-    coef: &[[f64; MAX_HISTORY]; 3],
-    k: usize,
-    scale: f64,
-    scratch: &mut [f64],
-) {
-    let outer_dims = dims.len() - INNER_DIMS;
-    let rows = pow(n, outer_dims);
-    let l = 3 * pow(n, INNER_DIMS);
-    let lb = fold_stride(l);
-    let (b, a) = scratch.split_at_mut(lb * MAX_HISTORY);
-    let mut fs = [[0.0; MAX_CENTRES]; DIMS_B];
-    let mut outer = [0.0; 256];
-    let mut prefix = [0.0; 256];
-    for e in 0..k {
-        for (d, f) in dims.iter().enumerate() {
-            fs[d] = std::array::from_fn(|c| f[c][e]);
-        }
-        kron_into(&fs[..outer_dims], n, &mut outer);
-        for o in 0..rows {
-            a[o * k + e] = outer[o];
-        }
-        // I_e ⊗ c_e = prefix ⊗ (last ⊗ c_e): the inner Kronecker factor
-        // without its last dimension, times a pattern of 3n values.
-        let last = dims.len() - 1;
-        kron_into(&fs[outer_dims..last], n, &mut prefix);
-        let c = [coef[0][e], coef[1][e], coef[2][e]];
-        let row = &mut b[e * lb..e * lb + l];
-        match n {
-            2 => expand::<6>(&prefix[..pow(n, INNER_DIMS - 1)], &fs[last], c, row),
-            3 => expand::<9>(&prefix[..pow(n, INNER_DIMS - 1)], &fs[last], c, row),
-            _ => expand::<12>(&prefix[..pow(n, INNER_DIMS - 1)], &fs[last], c, row),
-        }
-    }
-    kernel.fold_rows(w, l, scale, &a[..rows * k], k, &b[..k * lb]);
-}
-
-/// `row[N·i + 3c + j] = prefix[i]·last[c]·coef[j]` (`N = 3n`).
-#[inline(always)]
-fn expand<const N: usize>(prefix: &[f64], last: &[f64; MAX_CENTRES], coef: [f64; 3], row: &mut [f64]) {
-    let pattern: [f64; N] = std::array::from_fn(|m| last[m / 3] * coef[m % 3]);
-    for (chunk, &v) in row.chunks_exact_mut(N).zip(prefix) {
-        for (o, p) in chunk.iter_mut().zip(&pattern) {
-            *o = v * p;
-        }
     }
 }

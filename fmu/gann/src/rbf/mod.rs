@@ -135,6 +135,17 @@ impl Adaptive for [f64] {
     }
 }
 
+/// A cache-line-aligned buffer for an inner vector of the padded layout
+/// ([`Rbf::split_padded`]).
+#[repr(C, align(64))]
+pub(crate) struct InnerBuf([MaybeUninit<f64>; 3 * MAX_INNER + 8]);
+
+impl InnerBuf {
+    pub(crate) fn uninit() -> InnerBuf {
+        InnerBuf([MaybeUninit::uninit(); 3 * MAX_INNER + 8])
+    }
+}
+
 /// The grid of one arm's network (both arms use the same grid).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rbf {
@@ -307,6 +318,30 @@ impl Rbf {
         let prefix = kron_uninit(fi, self.n, &mut prefix);
         let last = &last[0][..self.n];
         let inner3 = self.kernel.expand3(prefix, last, inner3);
+        (kron_uninit(fo, self.n, outer), inner3)
+    }
+
+    /// [`Rbf::split`] with the inner vector zero-padded to `stride` values
+    /// and starting a cache line (the padded layout of [`Weights`]).
+    #[inline(always)]
+    pub(crate) fn split_padded<'a>(
+        &self,
+        fs: &[[f64; MAX_CENTRES]],
+        outer: &'a mut [MaybeUninit<f64>; MAX_OUTER],
+        inner: &'a mut InnerBuf,
+        stride: usize,
+    ) -> (&'a [f64], &'a [f64]) {
+        let (fo, fi) = fs.split_at(fs.len() - INNER_DIMS);
+        let (fi, last) = fi.split_at(fi.len() - 1);
+        let mut prefix = [MaybeUninit::uninit(); MAX_OUTER];
+        let prefix = kron_uninit(fi, self.n, &mut prefix);
+        let len = self.kernel.expand3(prefix, &last[0][..self.n], &mut inner.0).len();
+        assert!(len <= stride && stride <= inner.0.len());
+        for x in &mut inner.0[len..stride] {
+            x.write(0.0);
+        }
+        // SAFETY: `expand3` initialised `[..len]`, the loop `[len..stride]`.
+        let inner3 = unsafe { inner.0[..stride].assume_init_ref() };
         (kron_uninit(fo, self.n, outer), inner3)
     }
 

@@ -4,9 +4,9 @@
 //! # Safety (every function)
 //! The CPU has AVX2 and FMA (`Kernel::Avx2Fma.available()`).
 
-use super::super::{deferred::MAX_HISTORY, Factors};
 use super::portable::{self, Fused};
-use super::History;
+use super::super::{deferred::MAX_HISTORY, Factors};
+use super::{FoldSlice, History, Slicing};
 
 #[target_feature(enable = "avx2,fma")]
 pub unsafe fn read_group(w: &[f64], outer: &[f64], inner3: &[f64], acc: &mut [f64; 12]) {
@@ -19,11 +19,16 @@ pub unsafe fn update_group(w: &mut [f64], outer: &[f64], inner3: &[f64], decay: 
 }
 
 #[target_feature(enable = "avx2,fma")]
-pub unsafe fn pending_products(hist: &History, f: &Factors, n: usize, len: usize) -> [f64; MAX_HISTORY] {
-    portable::pending_products(hist, f, n, len)
+pub unsafe fn fold_slice(w: &mut [f64], stride: usize, fold: &FoldSlice) {
+    portable::fold_slice::<Fused>(w, stride, fold)
 }
 
 #[target_feature(enable = "avx2,fma")]
-pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64], lb: usize) {
-    portable::fold_rows::<Fused>(w, l, scale, a, k, b, lb)
+pub unsafe fn pending_products(
+    hist: &History,
+    unfolded: &[u32; MAX_HISTORY],
+    f: &Factors,
+    sl: &Slicing,
+) -> [f64; MAX_HISTORY] {
+    portable::pending_products(hist, unfolded, f, sl)
 }

@@ -13,7 +13,7 @@
 //! function states about its pointers.
 
 use super::super::{deferred::MAX_HISTORY, Factors, MAX_INNER};
-use super::{portable, History};
+use super::{portable, FoldSlice, History, Slicing};
 use std::arch::x86_64::*;
 use std::mem::MaybeUninit;
 
@@ -360,92 +360,212 @@ unsafe fn read_tile<const B: usize, const K: usize>(
     }
 }
 
-/// [`portable::pending_products`] compiled for AVX-512F.
-#[target_feature(enable = "avx512f")]
-pub unsafe fn pending_products(hist: &History, f: &Factors, n: usize, len: usize) -> [f64; MAX_HISTORY] {
-    portable::pending_products(hist, f, n, len)
-}
+/// Blocks read (and folded) together by [`read_fold`]: one load of the
+/// inner vector feeds `FTILE + 1` multiply-adds.
+const FTILE: usize = 4;
+const _: () = assert!(FTILE <= 6, "the match of `read_fold` covers 1 to 6 blocks");
+/// Vectors per block in one register tile of the fold (`FTILE·FVECS`
+/// accumulators hide the FMA latency).
+const FVECS: usize = 4;
+/// Blocks in one register tile of the fold.
+const FROWS: usize = 4;
 
-/// Blocks per register tile, and vectors of 8 columns: `ROWS·VECS`
-/// accumulators hide the FMA latency.
-const ROWS: usize = 4;
-const VECS: usize = 4;
-
-/// [`super::Kernel::fold_rows`] with AVX-512F: for each group of `VECS`
-/// vectors of `b` (64-byte aligned), tiles of [`ROWS`] consecutive blocks;
-/// a tile's accumulators stay in registers over all `k` updates, the
-/// `VECS·k` vectors of `b` stay in L1 for all tiles, and the next tile's
-/// weights are prefetched.
+/// [`super::Kernel::read_padded`] (`FOLD = false`) and
+/// [`super::Kernel::read_fold`]: tiles of [`FTILE`] blocks, each read in
+/// memory order (`t = Σ_b s_b w_b[v]`, then `acc += t·inner[v]`, 6
+/// accumulators), then the tile's slice folded while its lines are in L1.
+/// Vector `v` of a block holds columns `8v + m`, so its lane pattern is
+/// `v mod 3` (see [`outputs_by_class`]).
 ///
 /// # Safety
-/// AVX-512F available; `a`, `b` as in `Kernel::fold_rows` (`b` 64-byte
-/// aligned, rows of `lb` values, a multiple of 8, with room for a vector past `l`).
+/// AVX-512F available; `w` 64-byte aligned and valid (writable if `FOLD`)
+/// for `|outer|·stride` values, `stride` a multiple of 8, `inner3` 64-byte
+/// aligned with `stride` values; `fold` is `Some` if `FOLD`, within bounds
+/// (`FoldSlice::check`).
 #[target_feature(enable = "avx512f")]
-pub unsafe fn fold_rows(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64], lb: usize) {
-    let rows = w.len() / l;
-    let (wp, ap, sv) = (w.as_mut_ptr(), a.as_ptr(), _mm512_set1_pd(scale));
-    for c0 in (0..l).step_by(8 * VECS) {
-        let masks: [__mmask8; VECS] =
-            std::array::from_fn(|v| ((1u32 << l.saturating_sub(c0 + 8 * v).min(8)) - 1) as __mmask8);
-        let bp = b.as_ptr().add(c0);
-        let mut o = 0;
-        while o < rows {
-            let tile = wp.add(o * l + c0);
-            let at = ap.add(o * k);
-            // The next tile's weights (its cache lines per block).
-            for r in 0..ROWS {
-                let next = tile.wrapping_add((ROWS + r) * l);
-                for v in 0..VECS {
-                    _mm_prefetch::<_MM_HINT_T0>(next.wrapping_add(8 * v) as *const i8);
+pub unsafe fn read_fold<const FOLD: bool>(
+    w: *mut f64,
+    stride: usize,
+    outer: &[f64],
+    inner3: &[f64],
+    fold: Option<&FoldSlice>,
+) -> [f64; 3] {
+    let nv = stride / 8;
+    let ip = inner3.as_ptr();
+    // total[c]: the sums of the vectors v ≡ c (mod 3).
+    let mut total = [_mm512_setzero_pd(); 3];
+    let mut o = 0;
+    while o < outer.len() {
+        let b = (outer.len() - o).min(FTILE);
+        let wt = w.add(o * stride);
+        let so = &outer[o..o + b];
+        match b {
+            1 => read_blocks::<1>(wt, stride, nv, ip, so, &mut total),
+            2 => read_blocks::<2>(wt, stride, nv, ip, so, &mut total),
+            3 => read_blocks::<3>(wt, stride, nv, ip, so, &mut total),
+            4 => read_blocks::<4>(wt, stride, nv, ip, so, &mut total),
+            5 => read_blocks::<5>(wt, stride, nv, ip, so, &mut total),
+            _ => read_blocks::<6>(wt, stride, nv, ip, so, &mut total),
+        }
+        if FOLD {
+            if let Some(f) = fold {
+                fold_blocks(wt, stride, o, b, f);
+            }
+        }
+        o += b;
+    }
+    outputs_by_class(&total)
+}
+
+/// [`super::Kernel::fold_slice`]: the fold of [`read_fold`] alone.
+///
+/// # Safety
+/// AVX-512F available; `w` valid and writable for `fold.blocks·stride`
+/// values, `fold` within bounds (`FoldSlice::check`).
+#[target_feature(enable = "avx512f")]
+pub unsafe fn fold_only(w: *mut f64, stride: usize, fold: &FoldSlice) {
+    let mut o = 0;
+    while o < fold.blocks {
+        let b = (fold.blocks - o).min(FTILE);
+        fold_blocks(w.add(o * stride), stride, o, b, fold);
+        o += b;
+    }
+}
+
+/// `total[c]` (lane `m` of a vector `v ≡ c mod 3` holds column `8v + m`,
+/// output `(2c + m) mod 3`) summed per output.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn outputs_by_class(total: &[__m512d; 3]) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for (c, t) in total.iter().enumerate() {
+        let mut a = [0.0; 8];
+        _mm512_storeu_pd(a.as_mut_ptr(), *t);
+        for (m, x) in a.iter().enumerate() {
+            out[(2 * c + m) % 3] += x;
+        }
+    }
+    out
+}
+
+/// `B` consecutive blocks at `w` read against the inner vector at `ip`.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn read_blocks<const B: usize>(
+    w: *const f64,
+    stride: usize,
+    nv: usize,
+    ip: *const f64,
+    outer: &[f64],
+    total: &mut [__m512d; 3],
+) {
+    let so: [__m512d; B] = std::array::from_fn(|b| _mm512_set1_pd(outer[b]));
+    let wp: [*const f64; B] = std::array::from_fn(|b| w.add(b * stride));
+    let mut acc = [_mm512_setzero_pd(); 6];
+    // (A macro, not a closure: closures do not inherit the target feature.)
+    macro_rules! one {
+        ($x:expr, $acc:expr) => {{
+            let x = $x;
+            let mut t = _mm512_mul_pd(so[0], _mm512_load_pd(wp[0].add(x)));
+            for b in 1..B {
+                t = _mm512_fmadd_pd(so[b], _mm512_load_pd(wp[b].add(x)), t);
+            }
+            *$acc = _mm512_fmadd_pd(t, _mm512_load_pd(ip.add(x)), *$acc);
+        }};
+    }
+    let mut v = 0;
+    while v + 6 <= nv {
+        for (k, a) in acc.iter_mut().enumerate() {
+            one!(8 * (v + k), a);
+        }
+        v += 6;
+    }
+    for (k, a) in acc.iter_mut().enumerate().take(nv - v) {
+        one!(8 * (v + k), a);
+    }
+    for (k, a) in acc.iter().enumerate() {
+        total[k % 3] = _mm512_add_pd(total[k % 3], *a);
+    }
+}
+
+/// The slice of `fold` in the `b` blocks at `w` (blocks `o..o + b` of the
+/// group), in register tiles of up to [`FVECS`] vectors.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn fold_blocks(w: *mut f64, stride: usize, o: usize, b: usize, f: &FoldSlice) {
+    let mut done = 0;
+    while done < b {
+        let part = (b - done).min(FROWS);
+        fold_rows(w.add(done * stride), stride, o + done, part, f);
+        done += part;
+    }
+}
+
+/// [`fold_blocks`] for at most [`FROWS`] blocks.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn fold_rows(w: *mut f64, stride: usize, o: usize, b: usize, f: &FoldSlice) {
+    if f.k == 0 {
+        return;
+    }
+    let mut q = 0;
+    while q < f.vecs {
+        let v = (f.vecs - q).min(FVECS);
+        macro_rules! go {
+            ($b:literal) => {
+                match v {
+                    1 => fold_tile::<$b, 1>(w, stride, o, q, f),
+                    2 => fold_tile::<$b, 2>(w, stride, o, q, f),
+                    3 => fold_tile::<$b, 3>(w, stride, o, q, f),
+                    _ => fold_tile::<$b, FVECS>(w, stride, o, q, f),
                 }
-                _mm_prefetch::<_MM_HINT_T0>(next.wrapping_add(8 * VECS - 1) as *const i8);
+            };
+        }
+        match b {
+            1 => go!(1),
+            2 => go!(2),
+            3 => go!(3),
+            _ => go!(4),
+        }
+        q += FVECS;
+    }
+}
+
+/// `B` blocks × `V` vectors (from vector `v0 + q`) of the slice: `w` plus
+/// `a[e][o + b]·t_e` for every `e` in order (one FMA each).
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn fold_tile<const B: usize, const V: usize>(w: *mut f64, stride: usize, o: usize, q: usize, f: &FoldSlice) {
+    let base = w.add(8 * (f.v0 + q));
+    let mut acc: [[__m512d; V]; B] =
+        std::array::from_fn(|b| std::array::from_fn(|v| _mm512_load_pd(base.add(b * stride + 8 * v))));
+    let tp = f.t.as_ptr().add(8 + 8 * q - f.shift);
+    let ap = f.a.as_ptr().add(o);
+    for e in 0..f.k {
+        let te = tp.add(*f.rows.get_unchecked(e));
+        let tv: [__m512d; V] = std::array::from_fn(|v| _mm512_loadu_pd(te.add(8 * v)));
+        let ae = ap.add(e * f.blocks);
+        for (b, acc) in acc.iter_mut().enumerate() {
+            let x = _mm512_set1_pd(*ae.add(b));
+            for (acc, t) in acc.iter_mut().zip(&tv) {
+                *acc = _mm512_fmadd_pd(x, *t, *acc);
             }
-            match rows - o {
-                1 => self::tile::<1>(tile, l, masks, sv, at, k, bp, lb),
-                2 => self::tile::<2>(tile, l, masks, sv, at, k, bp, lb),
-                3 => self::tile::<3>(tile, l, masks, sv, at, k, bp, lb),
-                _ => self::tile::<ROWS>(tile, l, masks, sv, at, k, bp, lb),
-            }
-            o += ROWS;
+        }
+    }
+    for (b, acc) in acc.iter().enumerate() {
+        for (v, acc) in acc.iter().enumerate() {
+            _mm512_store_pd(base.add(b * stride + 8 * v), *acc);
         }
     }
 }
 
-/// `R` blocks (stride `l`) × the `masks` columns at `w`:
-/// `w ← scale·w + Σ_e a[r·k + e] b[e·lb ..]`.
-#[inline]
+/// [`portable::pending_products`] compiled for AVX-512F.
 #[target_feature(enable = "avx512f")]
-#[allow(clippy::too_many_arguments)]
-unsafe fn tile<const R: usize>(
-    w: *mut f64,
-    l: usize,
-    masks: [__mmask8; VECS],
-    scale: __m512d,
-    a: *const f64,
-    k: usize,
-    b: *const f64,
-    lb: usize,
-) {
-    let mut acc = [[_mm512_setzero_pd(); VECS]; R];
-    for (r, acc) in acc.iter_mut().enumerate() {
-        let p = w.add(r * l);
-        for (v, acc) in acc.iter_mut().enumerate() {
-            *acc = _mm512_mul_pd(scale, _mm512_maskz_loadu_pd(masks[v], p.wrapping_add(8 * v)));
-        }
-    }
-    for e in 0..k {
-        let bv: [__m512d; VECS] = std::array::from_fn(|v| _mm512_load_pd(b.add(e * lb + 8 * v)));
-        for (r, acc) in acc.iter_mut().enumerate() {
-            let x = _mm512_set1_pd(*a.add(r * k + e));
-            for (acc, bv) in acc.iter_mut().zip(&bv) {
-                *acc = _mm512_fmadd_pd(x, *bv, *acc);
-            }
-        }
-    }
-    for (r, acc) in acc.iter().enumerate() {
-        let p = w.add(r * l);
-        for (v, acc) in acc.iter().enumerate() {
-            _mm512_mask_storeu_pd(p.wrapping_add(8 * v), masks[v], *acc);
-        }
-    }
+pub unsafe fn pending_products(
+    hist: &History,
+    unfolded: &[u32; MAX_HISTORY],
+    f: &Factors,
+    sl: &Slicing,
+) -> [f64; MAX_HISTORY] {
+    portable::pending_products(hist, unfolded, f, sl)
 }

@@ -14,8 +14,23 @@
 //! A [`super::Rbf`] only ever holds a kernel that [`Kernel::available`]
 //! accepted; the dispatch below relies on that for its `unsafe` calls.
 
-use super::MAX_CENTRES;
+use super::deferred::MAX_HISTORY;
+use super::{Factors, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES};
 use std::mem::MaybeUninit;
+
+/// The pending updates' factors, `[dimension (A then B)][centre][slot]`.
+pub(super) type History = [[[f64; MAX_HISTORY]; MAX_CENTRES]; DIMS_A + DIMS_B];
+
+/// How the weights are sliced (see [`super::deferred`]): `n` centres per
+/// dimension, `slices = n^depth`, and `digits[s][d]` the centre of inner
+/// dimension `d < depth` in slice `s`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Slicing {
+    pub n: usize,
+    pub depth: usize,
+    pub slices: usize,
+    pub digits: [[u8; INNER_DIMS]; MAX_HISTORY],
+}
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
@@ -23,15 +38,40 @@ mod avx2;
 mod avx512;
 mod portable;
 
-/// Row stride of the fold's right-hand matrix for blocks of `l` weights:
-/// `l` rounded up to whole cache lines, plus room for the vectors the
-/// AVX-512 tiles read past `l`.
-pub(super) fn fold_stride(l: usize) -> usize {
-    l.div_ceil(8) * 8 + 24
+/// One slice's fold over the blocks of a group (see [`super::deferred`]):
+/// in every block `o` (stride `stride` weights, 64-byte aligned), the
+/// `vecs` vectors from vector `v0` gain `Σ_e a[e·blocks + o] t_e`, where
+/// lane `m` of vector `v` of `t_e` is `t[rows[e] + 8 + 8v + m − shift]`
+/// (a row holds the slice's columns from its value 8, zeros on both sides).
+pub(super) struct FoldSlice<'a> {
+    pub v0: usize,
+    pub vecs: usize,
+    /// Pending updates folded (`e < k`).
+    pub k: usize,
+    /// `a[e·blocks + o] = O_e[o]·σ_e` (`blocks` = blocks of the group).
+    pub a: &'a [f64],
+    pub blocks: usize,
+    /// The updates' slice rows `T_e = tail_e ⊗ ĉ_e`: row `e` starts at
+    /// `t[rows[e]]`, 8 zeros, its values, at least 8 zeros.
+    pub t: &'a [f64],
+    pub rows: &'a [usize],
+    /// Offset of the slice's first column in its cache line (`< 8`).
+    pub shift: usize,
 }
 
-/// The pending updates' factors, `[dimension (A then B)][centre][update]`.
-pub(super) type History = [[[f64; super::deferred::MAX_HISTORY]; MAX_CENTRES]; super::DIMS_A + super::DIMS_B];
+impl FoldSlice<'_> {
+    /// Value `m` of vector `v` of `t_e` (see the type's documentation).
+    #[inline(always)]
+    pub(super) fn t_at(&self, e: usize, v: usize, m: usize) -> f64 {
+        self.t[self.rows[e] + 8 + 8 * v + m - self.shift]
+    }
+
+    fn check(&self, w_len: usize, stride: usize) {
+        assert!(stride.is_multiple_of(8) && w_len == self.blocks * stride && 8 * (self.v0 + self.vecs) <= stride);
+        assert!(self.a.len() >= self.k * self.blocks && self.shift < 8);
+        assert!(self.rows.len() >= self.k && self.rows[..self.k].iter().all(|r| r + 8 * self.vecs + 8 <= self.t.len()));
+    }
+}
 
 /// The inner loops of the NN pass (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -162,42 +202,98 @@ impl Kernel {
         }
     }
 
-    /// `Π_{d∈A} f_{k,d}·f_d + Π_{d∈B} f_{k,d}·f_d` for the first `len`
-    /// pending updates `k` of `hist`.
+    /// Per ring slot `k` with pending slices `U_k = unfolded[k]`:
+    /// `Σ_{s∈U_k} S_k|_sᵀS|_s` over both groups (0 for the slots of
+    /// chunks of 8 without any pending update).
     #[inline]
     pub(super) fn pending_products(
         self,
         hist: &History,
-        f: &super::Factors,
-        n: usize,
-        len: usize,
-    ) -> [f64; super::deferred::MAX_HISTORY] {
+        unfolded: &[u32; MAX_HISTORY],
+        f: &Factors,
+        sl: &Slicing,
+    ) -> [f64; MAX_HISTORY] {
         match self {
-            Kernel::Portable => portable::pending_products(hist, f, n, len),
+            Kernel::Portable => portable::pending_products(hist, unfolded, f, sl),
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2Fma => unsafe { avx2::pending_products(hist, f, n, len) },
+            Kernel::Avx2Fma => unsafe { avx2::pending_products(hist, unfolded, f, sl) },
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => unsafe { avx512::pending_products(hist, f, n, len) },
+            Kernel::Avx512 => unsafe { avx512::pending_products(hist, unfolded, f, sl) },
             #[cfg(not(target_arch = "x86_64"))]
             _ => unreachable!("only the portable kernel runs off x86-64"),
         }
     }
 
-    /// The fold's matrix product over blocks of `l` weights:
-    /// `w[o][c] ← scale·w[o][c] + Σ_e a[o·k + e] b[e·lb + c]` (per weight:
-    /// `scale·w` first, then one multiply-add per `e` in order), `lb =`
-    /// [`fold_stride`]`(l)`; `b` cache-line aligned.
-    pub(super) fn fold_rows(self, w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64]) {
-        let lb = fold_stride(l);
-        assert!(a.len() >= w.len() / l * k && b.len() >= k * lb && (b.as_ptr() as usize).is_multiple_of(64));
+    /// The read pass over one group in the padded layout: `Σ_o s_o Σ_c
+    /// w[o·stride + c] inner3[c]` per output (column `c` holds output
+    /// `c mod 3`). `w` holds `|outer|` blocks of `stride` weights (a
+    /// multiple of 8) and starts a cache line; `inner3` has `stride` values
+    /// (zeros past the block's columns) and starts a cache line.
+    pub(super) fn read_padded(self, w: &[f64], stride: usize, outer: &[f64], inner3: &[f64]) -> [f64; 3] {
+        check_padded(w.as_ptr(), w.len(), stride, outer, inner3);
         match self {
-            Kernel::Portable => portable::fold_rows::<portable::Plain>(w, l, scale, a, k, b, lb),
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2Fma => unsafe { avx2::fold_rows(w, l, scale, a, k, b, lb) },
+            // SAFETY: see above; the layout was checked.
+            Kernel::Avx512 => unsafe { avx512::read_fold::<false>(w.as_ptr() as *mut f64, stride, outer, inner3, None) },
+            _ => {
+                let mut acc = [0.0; 12];
+                self.read_group(w, outer, inner3, &mut acc);
+                lanes(&acc)
+            }
+        }
+    }
+
+    /// [`Kernel::read_padded`] with the weights before `fold`, which is then
+    /// applied (in the same pass for AVX-512).
+    pub(super) fn read_fold(
+        self,
+        w: &mut [f64],
+        stride: usize,
+        outer: &[f64],
+        inner3: &[f64],
+        fold: &FoldSlice,
+    ) -> [f64; 3] {
+        check_padded(w.as_ptr(), w.len(), stride, outer, inner3);
+        fold.check(w.len(), stride);
+        match self {
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => unsafe { avx512::fold_rows(w, l, scale, a, k, b, lb) },
+            // SAFETY: see above; the layout and the fold's bounds were checked.
+            Kernel::Avx512 => unsafe { avx512::read_fold::<true>(w.as_mut_ptr(), stride, outer, inner3, Some(fold)) },
+            _ => {
+                let out = self.read_padded(w, stride, outer, inner3);
+                self.fold_slice(w, stride, fold);
+                out
+            }
+        }
+    }
+
+    /// `fold` alone (the same arithmetic per weight as in [`Kernel::read_fold`]).
+    pub(super) fn fold_slice(self, w: &mut [f64], stride: usize, fold: &FoldSlice) {
+        fold.check(w.len(), stride);
+        match self {
+            Kernel::Portable => portable::fold_slice::<portable::Plain>(w, stride, fold),
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2Fma => unsafe { avx2::fold_slice(w, stride, fold) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: see above; the bounds were checked.
+            Kernel::Avx512 => unsafe { avx512::fold_only(w.as_mut_ptr(), stride, fold) },
             #[cfg(not(target_arch = "x86_64"))]
             _ => unreachable!("only the portable kernel runs off x86-64"),
         }
     }
+}
+
+fn check_padded(w_ptr: *const f64, w_len: usize, stride: usize, outer: &[f64], inner3: &[f64]) {
+    assert!(stride.is_multiple_of(8) && inner3.len() == stride && w_len == outer.len() * stride);
+    assert!((inner3.as_ptr() as usize).is_multiple_of(64) && (w_ptr as usize).is_multiple_of(64));
+}
+
+/// The 12 accumulator lanes of the portable loops summed per output (lane
+/// `l` holds output `l mod 3`).
+fn lanes(acc: &[f64; 12]) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for (l, a) in acc.iter().enumerate() {
+        out[l % 3] += a;
+    }
+    out
 }

@@ -5,8 +5,9 @@
 //! 24 doubles (a multiple of lcm(3, 4) = 12) so that lane `l` always holds
 //! output `l mod 3`.
 
-use super::super::{deferred::MAX_HISTORY, Factors, DIMS_A};
-use super::History;
+use super::super::deferred::MAX_HISTORY;
+use super::super::{Factors, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES};
+use super::{FoldSlice, History, Slicing};
 
 /// `a·b + c`, fused or not.
 pub trait Arith {
@@ -104,54 +105,79 @@ pub fn update_group<A: Arith>(
     }
 }
 
-/// [`super::Kernel::pending_products`], in whole chunks of 8 updates (vector
-/// lanes when compiled for AVX2 or AVX-512).
+/// [`super::Kernel::fold_slice`]: per weight, `w` plus one multiply-add
+/// per update `e` in order.
 #[inline(always)]
-pub fn pending_products(hist: &History, f: &Factors, n: usize, len: usize) -> [f64; MAX_HISTORY] {
-    let mut out = [0.0; MAX_HISTORY];
-    for chunk in 0..len.div_ceil(8) {
-        let r = 8 * chunk..8 * chunk + 8;
-        let mut prod = [[1.0; 8]; 2];
-        for (d, hd) in hist.iter().enumerate() {
-            let (g, fd) = if d < DIMS_A { (0, &f.a[d]) } else { (1, &f.b[d - DIMS_A]) };
-            let mut dot = [0.0; 8];
-            for c in 0..n {
-                for (x, h) in dot.iter_mut().zip(&hd[c][r.clone()]) {
-                    *x += h * fd[c];
+pub fn fold_slice<A: Arith>(w: &mut [f64], stride: usize, fold: &FoldSlice) {
+    for (o, block) in w.chunks_exact_mut(stride).enumerate() {
+        for v in 0..fold.vecs {
+            for m in 0..8 {
+                let x = &mut block[8 * (fold.v0 + v) + m];
+                for e in 0..fold.k {
+                    *x = A::mul_add(fold.a[e * fold.blocks + o], fold.t_at(e, v, m), *x);
                 }
             }
-            for (p, x) in prod[g].iter_mut().zip(&dot) {
-                *p *= x;
-            }
-        }
-        for (o, (a, b)) in out[r].iter_mut().zip(prod[0].iter().zip(&prod[1])) {
-            *o = a + b;
         }
     }
-    out
 }
 
-/// Columns of `w` the portable fold keeps in registers at a time.
-const PANEL: usize = 16;
-
-/// [`super::Kernel::fold_rows`], one block (row) at a time, [`PANEL`]
-/// columns at a time.
+/// [`super::Kernel::pending_products`], 8 slots at a time (vector lanes
+/// when compiled for AVX2 or AVX-512); chunks without a pending update are
+/// skipped (their values are left 0).
 #[inline(always)]
-pub fn fold_rows<A: Arith>(w: &mut [f64], l: usize, scale: f64, a: &[f64], k: usize, b: &[f64], lb: usize) {
-    for (o, row) in w.chunks_exact_mut(l).enumerate() {
-        let ao = &a[o * k..o * k + k];
-        for (p, seg) in row.chunks_mut(PANEL).enumerate() {
-            let c0 = p * PANEL;
-            let mut acc = [0.0; PANEL];
-            for (x, y) in acc.iter_mut().zip(seg.iter()) {
-                *x = scale * y;
-            }
-            for (e, &ae) in ao.iter().enumerate() {
-                for (x, y) in acc.iter_mut().zip(&b[e * lb + c0..e * lb + c0 + seg.len()]) {
-                    *x = A::mul_add(ae, *y, *x);
+pub fn pending_products(hist: &History, unfolded: &[u32; MAX_HISTORY], f: &Factors, sl: &Slicing) -> [f64; MAX_HISTORY] {
+    let mut out = [0.0; MAX_HISTORY];
+    for chunk in 0..MAX_HISTORY / 8 {
+        let r = 8 * chunk..8 * chunk + 8;
+        let u: [u32; 8] = std::array::from_fn(|e| unfolded[r.start + e]);
+        if u == [0; 8] {
+            continue;
+        }
+        let mut total = [0.0; 8];
+        for (g0, gd) in [(0, DIMS_A), (DIMS_A, DIMS_B)] {
+            let first = g0 + gd - INNER_DIMS;
+            // The slice dimensions' per-centre products, and the product of
+            // every other dimension's inner products.
+            let mut p = [[[0.0; 8]; MAX_CENTRES]; INNER_DIMS];
+            let mut rest = [1.0; 8];
+            for d in g0..g0 + gd {
+                let fd = if d < DIMS_A { &f.a[d] } else { &f.b[d - DIMS_A] };
+                let hd = &hist[d];
+                if d >= first && d < first + sl.depth {
+                    for c in 0..sl.n {
+                        for (x, h) in p[d - first][c].iter_mut().zip(&hd[c][r.clone()]) {
+                            *x = h * fd[c];
+                        }
+                    }
+                } else {
+                    let mut dot = [0.0; 8];
+                    for c in 0..sl.n {
+                        for (x, h) in dot.iter_mut().zip(&hd[c][r.clone()]) {
+                            *x += h * fd[c];
+                        }
+                    }
+                    for (x, y) in rest.iter_mut().zip(&dot) {
+                        *x *= y;
+                    }
                 }
             }
-            seg.copy_from_slice(&acc[..seg.len()]);
+            let mut sum = [0.0; 8];
+            for (s, digits) in sl.digits.iter().enumerate().take(sl.slices) {
+                let mut term: [f64; 8] = std::array::from_fn(|e| f64::from((u[e] >> s) & 1));
+                for (pd, &c) in p.iter().zip(digits).take(sl.depth) {
+                    for (x, y) in term.iter_mut().zip(&pd[usize::from(c)]) {
+                        *x *= y;
+                    }
+                }
+                for (x, y) in sum.iter_mut().zip(&term) {
+                    *x += y;
+                }
+            }
+            for e in 0..8 {
+                total[e] += rest[e] * sum[e];
+            }
         }
+        out[r].copy_from_slice(&total);
     }
+    out
 }
