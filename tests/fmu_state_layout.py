@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import struct
 
+import numpy as np
+
 
 def fnv1a64(data: bytes) -> int:
     h = 0xCBF29CE484222325
@@ -38,7 +40,7 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
     o["checksum"] = at
     m = o["model"]
     if kind == "controller":  # initialized: version, controller flag, start time, ... (parameters: in the values)
-        assert struct.unpack_from("<II", data, m) == (2, 1)
+        assert struct.unpack_from("<II", data, m) == (3, 1)
         at = m + 8
         o["model_start"], at = at, at + 8
         o["steps"], at = at, at + 8
@@ -49,7 +51,13 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
         o["force_loop"], at = at + 8, at + 8 + 8 * u64(data, at)  # integrator v, per-arm offset delta_0
         o["weights_left"], at = at + 8, at + 8 + 8 * u64(data, at)
         o["weights_right"], at = at + 8, at + 8 + 8 * u64(data, at)
-        o["scale_left"] = at  # then the left arm's pending updates, the right arm's scale and updates
+        # then the left arm's decay D, its pending updates (coefficients, factors), the slice folded
+        # next and the updates' slice masks; then the same for the right arm
+        o["scale_left"], at = at, at + 8
+        o["coef_left"], at = at + 8, at + 8 + 8 * u64(data, at)
+        o["factors_left"], at = at + 8, at + 8 + 8 * u64(data, at)
+        o["cursor_left"], at = at, at + 4
+        o["masks_left"], at = at + 8, at + 8 + 8 * u64(data, at)
     else:
         o["plant_state"] = m + 8
     return o
@@ -61,11 +69,31 @@ def pending_coefficients(data: bytes) -> int:
     return u64(data, offsets(data, "controller")["scale_left"] + 8)
 
 
-def left_folded(data: bytes) -> bool:
-    """A controller state whose left arm has no pending updates and no scalar decay: its stored
-    left weights are the weights."""
-    scale, n_coefficients = struct.unpack_from("<dQ", data, offsets(data, "controller")["scale_left"])
-    return scale == 1.0 and n_coefficients == 0
+def left_weights(data: bytes) -> np.ndarray:
+    """The exact left weights of a controller state of the default grid (3 centres, 9 slices),
+    (nodes, 3): `D·(W0 + Σ_k Σ_(s in U_k) S_k|_s c_kᵀ)` (docs/performance.md "Deferred weight
+    updates"); the slice of a node is the centres of its group's first two inner dimensions."""
+    o = offsets(data, "controller")
+    n = u64(data, o["weights_left"] - 8)
+    w = np.frombuffer(data, "<f8", n, o["weights_left"]).reshape(-1, 3).copy()
+    scale = struct.unpack_from("<d", data, o["scale_left"])[0]
+    k = u64(data, o["coef_left"] - 8) // 3
+    coef = np.frombuffer(data, "<f8", 3 * k, o["coef_left"]).reshape(k, 3)
+    factors = np.frombuffer(data, "<f8", 60 * k, o["factors_left"]).reshape(k, 15, 4)[:, :, :3]
+    masks = np.frombuffer(data, "<f8", k, o["masks_left"]).astype(np.int64)
+    groups = [(0, 6), (6, 9)]  # first dimension, dimensions
+    for e in range(k):
+        parts = []
+        for first, dims in groups:
+            s = np.ones(1)
+            for d in range(first, first + dims):
+                s = np.kron(s, factors[e, d])
+            digits = np.unravel_index(np.arange(3**dims), (3,) * dims)
+            inner = dims - 5
+            slice_of = 3 * digits[inner] + digits[inner + 1]
+            parts.append(s * ((masks[e] >> slice_of) & 1))
+        w += np.outer(np.concatenate(parts), coef[e])
+    return scale * w
 
 
 def with_checksum(data: bytes | bytearray) -> bytes:

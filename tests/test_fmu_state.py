@@ -174,9 +174,10 @@ def test_state_holds_the_weights(at_5s: AtFiveSeconds) -> None:
     n_weights = 2 * 3 * 20412  # two arms, 3 joints, 3^6 + 3^9 RBF nodes
     assert len(data) > 8 * n_weights
     assert len(at_5s.data["plant"]) < 2000
-    # the deferred weight updates not yet folded (3 coefficients each, at most 16 of them)
+    # the deferred weight updates not yet folded everywhere (3 coefficients each, at most one per
+    # slice: 9 for the default grid)
     pending = pending_coefficients(data)
-    assert pending % 3 == 0 and pending <= 3 * 16
+    assert pending % 3 == 0 and 0 < pending <= 3 * 9
 
 
 def test_state_saved_mid_history_replays_bit_identically() -> None:
@@ -255,7 +256,14 @@ CORRUPTIONS = [
     ("nan_time", ("plant", "controller"), lambda d, o: patch(d, o["time"], "<d", float("nan")), "non-finite"),
     ("nan_value", ("plant", "controller"), lambda d, o: patch(d, o["values"] + 8, "<d", float("inf")), "non-finite"),
     ("model_version_1", ("controller",), lambda d, o: patch(d, o["model"], "<I", 1), "GannController state: version 1"),
-    ("model_version_3", ("controller",), lambda d, o: patch(d, o["model"], "<I", 3), "GannController state: version 3"),
+    ("model_version_2", ("controller",), lambda d, o: patch(d, o["model"], "<I", 2), "GannController state: version 2"),
+    ("model_version_4", ("controller",), lambda d, o: patch(d, o["model"], "<I", 4), "GannController state: version 4"),
+    ("cursor_9", ("controller",), lambda d, o: patch(d, o["cursor_left"], "<I", 9), "next slice 9, expected < 9"),
+    ("mask_0", ("controller",), lambda d, o: patch(d, o["masks_left"], "<d", 0.0), "slice mask 0x0"),
+    ("mask_beyond_the_slices", ("controller",), lambda d, o: patch(d, o["masks_left"], "<d", 1024.0),
+     "slice mask 0x400"),
+    ("mask_fraction", ("controller",), lambda d, o: patch(d, o["masks_left"], "<d", 1.5), "slice mask 1.5"),
+    ("negative_weight_scale", ("controller",), lambda d, o: patch(d, o["scale_left"], "<d", -1.0), "decay <= 0"),
     ("nan_weight_scale", ("controller",), lambda d, o: patch(d, o["scale_left"], "<d", float("nan")),
      "non-finite numbers"),
     ("negative_funnel_lag", ("controller",), lambda d, o: patch(d, o["funnel_lag"], "<d", -1.0), "funnel lag -1"),

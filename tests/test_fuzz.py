@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fmi2_ctypes import ERROR, FMUS, OK, WARNING, ClosedLoop, Instance, Library, load, uints
-from fmu_state_layout import left_folded, offsets, u64, with_checksum
+from fmu_state_layout import left_weights, offsets, u64, with_checksum
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -177,17 +177,15 @@ def test_next_after_the_edges_is_refused(libs: dict[str, Library], kind: str) ->
 
 @dataclass
 class Saved:
-    """A controller state of the circle after at least 1000 steps (the weights have learnt), serialized
-    when no left weight update is pending, so that the stored left weights are the weights
-    (rbf::Weights)."""
+    """A controller state of the circle after 1000 steps (the weights have learnt)."""
 
     data: bytes
     n_weights: int
 
-    def weights(self, data: bytes, arm: int) -> np.ndarray:
-        """The weight matrix of arm 0 (left) or 1 (right) in `data`, (nodes, 3)."""
-        start = offsets(data, "controller")["weights_left" if arm == 0 else "weights_right"]
-        return np.frombuffer(data, "<f8", self.n_weights, start).reshape(-1, 3)
+    def stored(self, data: bytes) -> np.ndarray:
+        """The stored left weights W0 in `data`, (nodes, 3) (the weights are D times these plus the
+        pending updates: `left_weights`)."""
+        return np.frombuffer(data, "<f8", self.n_weights, offsets(data, "controller")["weights_left"]).reshape(-1, 3)
 
 
 @pytest.fixture(scope="module")
@@ -199,19 +197,14 @@ def saved(libs: dict[str, Library]) -> Saved:
         loop.start()
         for _ in range(1000):
             loop.step()
-        for _ in range(64):
-            data = controller.serialize(state := controller.get_state())
-            controller.free_state(state)
-            if left_folded(data):
-                break
-            loop.step()
-        else:
-            raise AssertionError("the weight updates were never folded")
+        data = controller.serialize(state := controller.get_state())
+        controller.free_state(state)
     finally:
         plant.free()
         controller.free()
     o = offsets(data, "controller")
     assert u64(data, o["weights_left"] - 8) == u64(data, o["weights_right"] - 8) == n, "no weight matrices in the state"
+    assert u64(data, o["coef_left"] - 8) > 0, "no pending weight update in the state"
     return Saved(data, n)
 
 
@@ -226,11 +219,11 @@ def restore(lib: Library, data: bytes) -> tuple[Instance, int]:
 
 
 def changed_weight(saved: Saved, value: float) -> bytes:
-    """`saved` with left weight (node 100, column 1) set to `value` and the checksum recomputed."""
+    """`saved` with stored left weight (node 100, column 1) set to `value` and the checksum recomputed."""
     data = bytearray(saved.data)
     struct.pack_into("<d", data, offsets(saved.data, "controller")["weights_left"] + 8 * 300, value)
     data = with_checksum(data)
-    assert saved.weights(data, 0)[100, 0] == value
+    assert saved.stored(data)[100, 0] == value
     return data
 
 
@@ -238,7 +231,7 @@ def test_a_changed_weight_is_refused_or_restores_consistent_norms(libs: dict[str
     """Issue 11: a weight changed with the checksum recomputed was accepted with the old norm. Now the
     running norm must agree with the weights (GannController::NORM_AGREEMENT, 1e-6 relative), and the
     reported weight norms are those of the weights."""
-    w = saved.weights(saved.data, 0)
+    w = saved.stored(saved.data)
     for value, accepted in ((5.0, False), (1e6, False), (w[100, 0] * (1 + 1e-9), True)):
         inst, status = restore(libs["controller"], changed_weight(saved, value))
         try:
@@ -247,7 +240,7 @@ def test_a_changed_weight_is_refused_or_restores_consistent_norms(libs: dict[str
                 continue
             assert status == OK, inst.messages
             reported = inst.get_reals(["left.weight_norm[1]", "left.weight_norm[2]", "left.weight_norm[3]"])
-            w = saved.weights(changed_weight(saved, value), 0)
+            w = left_weights(changed_weight(saved, value))
             np.testing.assert_allclose(reported, np.linalg.norm(w, axis=0), rtol=1e-6)
         finally:
             inst.free()

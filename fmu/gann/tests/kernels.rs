@@ -113,16 +113,16 @@ fn weights_start_a_cache_line_so_that_runs_do_not_depend_on_the_allocator() {
     let mut c = Controller::new(Params::default()).unwrap();
     let clone = c.clone();
     for arm in [Arm::Left, Arm::Right] {
-        assert_eq!(c.adaptive_weights(arm).stored().as_ptr() as usize % 64, 0);
-        assert_eq!(clone.adaptive_weights(arm).stored().as_ptr() as usize % 64, 0);
+        assert!(c.adaptive_weights(arm).starts_a_cache_line());
+        assert!(clone.adaptive_weights(arm).starts_a_cache_line());
     }
     let w: Vec<f64> = (0..c.rbf().weight_len()).map(|k| (k % 17) as f64 * 1e-3).collect();
     c.set_weights(Arm::Left, &w).unwrap();
     assert_eq!(c.weights(Arm::Left), &w[..]);
     let half = vec![0.5; w.len()];
     c.restore(c.dynamic_state(), |l, r| {
-        l.load(&half, 1.0, &[]);
-        r.load(&w, 1.0, &[]);
+        l.load(&half, 1.0, 0, &[]);
+        r.load(&w, 1.0, 0, &[]);
     });
     assert!(c.weights(Arm::Left).iter().all(|&x| x == 0.5) && c.weights(Arm::Right) == w);
 }

@@ -77,7 +77,7 @@ pub struct GannController {
 }
 
 /// Version of the model part of the serialized FMU state.
-const STATE_VERSION: u32 = 2;
+const STATE_VERSION: u32 = 3;
 
 /// Largest relative difference between a restored running weight norm and
 /// the norm of the restored weights (the running update (34) accumulates
@@ -296,9 +296,11 @@ impl Model for GannController {
     /// controller (whose parameters are the saved values'): start time,
     /// step count (u64), funnel flag (u32), squared running weight norms (f64s, 6),
     /// funnel lag (f64), fused-pose offset (f64s, 3), the internal-force
-    /// integrator and the per-arm offset `δ_0` (f64s, 6), left and right stored weights (f64s each); then per arm the scalar
-    /// decay (f64), the pending updates' coefficients (f64s, 3 each) and
-    /// factors (f64s, 15 × 4 each, `gann::rbf::Factors` a then b).
+    /// integrator and the per-arm offset `δ_0` (f64s, 6), left and right stored weights `W₀` (f64s each,
+    /// flat node-major); then per arm the scalar decay `D` (f64), the pending updates' coefficients
+    /// `ĉ` (f64s, 3 each) and factors (f64s, 15 × 4 each, `gann::rbf::Factors` a then b), oldest
+    /// first, the slice folded next (u32) and each pending update's slices still to fold (f64s,
+    /// one bit mask each); docs/performance.md "Deferred weight updates".
     fn serialize(&self, out: &mut Vec<u8>) {
         let mut w = Writer(out);
         w.put_u32(STATE_VERSION);
@@ -316,8 +318,8 @@ impl Model for GannController {
         w.put_f64(s.funnel_lag);
         w.put_f64s(s.pose_offset.as_slice());
         w.put_f64s(&[s.force_integral.as_slice(), s.squeeze_offset.as_slice()].concat());
-        w.put_f64s(c.adaptive_weights(Arm::Left).stored());
-        w.put_f64s(c.adaptive_weights(Arm::Right).stored());
+        w.put_f64s(&c.adaptive_weights(Arm::Left).stored());
+        w.put_f64s(&c.adaptive_weights(Arm::Right).stored());
         for arm in Arm::BOTH {
             let aw = c.adaptive_weights(arm);
             w.put_f64(aw.scale());
@@ -325,6 +327,9 @@ impl Model for GannController {
             w.put_f64s(&coef);
             let factors: Vec<f64> = aw.pending().flat_map(|u| factor_values(&u.factors)).collect();
             w.put_f64s(&factors);
+            w.put_u32(aw.cursor() as u32);
+            let masks: Vec<f64> = aw.pending().map(|u| f64::from(u.unfolded)).collect();
+            w.put_f64s(&masks);
         }
     }
 
@@ -363,7 +368,9 @@ impl Model for GannController {
             let scale = r.get_f64()?;
             let coef = r.get_f64s()?;
             let factors = r.get_f64s()?;
-            pending.push((scale, coef, factors));
+            let cursor = r.get_u32()? as usize;
+            let masks = r.get_f64s()?;
+            pending.push((scale, coef, factors, cursor, masks));
         }
         r.finish()?;
         if n2.len() != 6 {
@@ -385,23 +392,33 @@ impl Model for GannController {
             return Err(bad(format!("weight matrices of {} and {} entries, expected {n}", wl.len(), wr.len())));
         }
         let mut updates: [Vec<Update>; 2] = [Vec::new(), Vec::new()];
-        for (i, (scale, coef, factors)) in pending.iter().enumerate() {
+        let template = gann::rbf::Weights::zeros(&rbf);
+        for (i, (scale, coef, factors, cursor, masks)) in pending.iter().enumerate() {
             let k = coef.len() / 3;
-            if coef.len() % 3 != 0 || factors.len() != k * FACTOR_VALUES || k > MAX_HISTORY {
+            if coef.len() % 3 != 0 || factors.len() != k * FACTOR_VALUES || masks.len() != k || k > MAX_HISTORY {
                 return Err(bad(format!(
-                    "{} pending weight updates with {} coefficients and {} factors, expected at most {MAX_HISTORY} with 3 and \
-                     {FACTOR_VALUES} each",
+                    "{} pending weight updates with {} coefficients, {} factors and {} slice masks, expected at most \
+                     {MAX_HISTORY} with 3, {FACTOR_VALUES} and 1 each",
                     Arm::BOTH[i].name(),
                     coef.len(),
-                    factors.len()
+                    factors.len(),
+                    masks.len()
                 )));
             }
-            if !(scale.is_finite() && coef.iter().chain(factors).all(|x| x.is_finite())) {
-                return Err(bad("non-finite numbers".into()));
+            if !(scale.is_finite() && *scale > 0.0 && coef.iter().chain(factors).all(|x| x.is_finite())) {
+                return Err(bad(format!("the {} weights: non-finite numbers or a decay <= 0", Arm::BOTH[i].name())));
+            }
+            if let Some(m) = masks.iter().find(|m| !(m.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(*m))) {
+                return Err(bad(format!("slice mask {m}, expected an integer below 2^32")));
             }
             updates[i] = (0..k)
-                .map(|e| Update { factors: factors_from(&factors[e * FACTOR_VALUES..]), coef: vec3(coef, 3 * e) })
+                .map(|e| Update {
+                    factors: factors_from(&factors[e * FACTOR_VALUES..]),
+                    coef: vec3(coef, 3 * e),
+                    unfolded: masks[e] as u32,
+                })
                 .collect();
+            template.check_load(n, *cursor, &updates[i]).map_err(|e| bad(format!("the {} weights: {e}", Arm::BOTH[i].name())))?;
         }
         if !(start_time.is_finite()
             && n2.iter().chain(&wl).chain(&wr).chain(&pose_offset).chain(&force).all(|x| x.is_finite()))
@@ -410,7 +427,7 @@ impl Model for GannController {
         }
         for (i, (arm, stored)) in [("left", &wl), ("right", &wr)].into_iter().enumerate() {
             let mut exact = gann::rbf::Weights::zeros(&rbf);
-            exact.load(stored, pending[i].0, &updates[i]);
+            exact.load(stored, pending[i].0, pending[i].3, &updates[i]);
             let norm = gann::column_norm_sq(&exact.folded(&rbf)).map(f64::sqrt);
             for j in 0..3 {
                 if norm[j] >= gann::controller::NN_BOUND {
@@ -449,8 +466,8 @@ impl Model for GannController {
             squeeze_offset: vec3(&force, 3),
         };
         c.restore(state, |l, r| {
-            l.load(&wl, pending[0].0, &updates[0]);
-            r.load(&wr, pending[1].0, &updates[1]);
+            l.load(&wl, pending[0].0, pending[0].3, &updates[0]);
+            r.load(&wr, pending[1].0, pending[1].3, &updates[1]);
         });
         self.controller = Some(c);
         Ok(())

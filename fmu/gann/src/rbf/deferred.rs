@@ -31,8 +31,8 @@
 //! equals the direct update up to rounding. `0` slices keep flat weights
 //! and run the direct kernel (one read-modify-write pass per step).
 
-use super::kernel::{FoldSlice, History, Slicing};
-use super::kron::kron_into;
+use super::kernel::{FoldSlice, History, Kernel, Slicing};
+use super::kron::kron_uninit;
 use super::{
     pow, Adaptive, Factors, InnerBuf, Rbf, WeightBuf, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES, MAX_INNER, MAX_OUTER,
 };
@@ -217,6 +217,12 @@ impl Weights {
         self.stored.chunks_exact(l.stride).flat_map(|b| &b[..l.len]).copied().collect()
     }
 
+    /// Whether the stored weights start a cache line (the AVX-512 kernel's
+    /// summation order, hence the rounding of `F̂`, follows the cache lines).
+    pub fn starts_a_cache_line(&self) -> bool {
+        (self.stored.as_ptr() as usize).is_multiple_of(64)
+    }
+
     /// The scalar decay `D`.
     pub fn scale(&self) -> f64 {
         self.scale
@@ -324,12 +330,14 @@ impl Weights {
         self.unfolded[k] = unfolded;
         let blocks = l.total_blocks();
         let outer = &mut self.outer[k * blocks..(k + 1) * blocks];
-        let mut tail = [0.0; MAX_INNER];
+        let mut tail_buf = [MaybeUninit::uninit(); MAX_INNER];
+        let mut outer_buf = [MaybeUninit::uninit(); MAX_OUTER];
         let (oa, ob) = outer.split_at_mut(l.blocks[0]);
         for (g, (fs, o)) in [(&f.a[..], oa), (&f.b[..], ob)].into_iter().enumerate() {
             let od = fs.len() - INNER_DIMS;
-            kron_into(&fs[..od], l.n, o);
-            let t = kron_into(&fs[od + l.depth..], l.n, &mut tail);
+            o.copy_from_slice(kron_uninit(&fs[..od], l.n, &mut outer_buf));
+            let tail = kron_uninit(&fs[od + l.depth..], l.n, &mut tail_buf);
+            let t = tail.len();
             // Values 8 to 8 + width; the zeros around them are never written.
             let row = &mut self.rows[(2 * k + g) * l.row + 8..][..3 * t];
             for (r, &x) in row.chunks_exact_mut(3).zip(&tail[..t]) {
@@ -365,7 +373,7 @@ impl Weights {
 
     /// The fold of slice `s` in group `g`: its left-hand values into
     /// `self.lhs` and the operands (no pending update: `k = 0`).
-    fn fold_operands(&mut self, g: usize, s: usize, rows: &mut [usize; MAX_HISTORY]) -> (usize, usize) {
+    fn fold_operands(&mut self, kernel: Kernel, g: usize, s: usize, rows: &mut [usize; MAX_HISTORY]) -> (usize, usize) {
         let l = self.layout;
         let (g0, gd) = GROUPS[g];
         let first_slice_dim = g0 + gd - INNER_DIMS;
@@ -383,9 +391,7 @@ impl Weights {
                 sigma *= self.factors[first_slice_dim + d][l.digit(s, d)][slot];
             }
             let o = &self.outer[slot * l.total_blocks() + outer_start..][..blocks];
-            for (a, &x) in self.lhs[lhs_start + k * blocks..][..blocks].iter_mut().zip(o) {
-                *a = x * sigma;
-            }
+            kernel.scaled(&mut self.lhs[lhs_start + k * blocks..][..blocks], o, sigma);
             rows[k] = (2 * slot + g) * l.row;
             k += 1;
         }
@@ -419,7 +425,7 @@ impl Weights {
             let (v0, vecs, shift) = self.slice_vectors(s);
             for g in 0..2 {
                 let mut rows = [0; MAX_HISTORY];
-                let (k, lhs) = self.fold_operands(g, s, &mut rows);
+                let (k, lhs) = self.fold_operands(kernel, g, s, &mut rows);
                 if k == 0 {
                     continue;
                 }
@@ -451,7 +457,7 @@ impl Weights {
         let blocks = l.blocks[g];
         let mut rows = [0; MAX_HISTORY];
         let ((k, lhs), (v0, vecs, shift)) = match fold {
-            Some(s) => (self.fold_operands(g, s, &mut rows), self.slice_vectors(s)),
+            Some(s) => (self.fold_operands(rbf.kernel(), g, s, &mut rows), self.slice_vectors(s)),
             None => ((0, 0), (0, 0, 0)),
         };
         let w = &mut self.stored[start..start + blocks * l.stride];

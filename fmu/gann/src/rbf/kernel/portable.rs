@@ -181,3 +181,11 @@ pub fn pending_products(hist: &History, unfolded: &[u32; MAX_HISTORY], f: &Facto
     }
     out
 }
+
+/// [`super::Kernel::scaled`].
+#[inline(always)]
+pub fn scaled(dst: &mut [f64], src: &[f64], x: f64) {
+    for (d, s) in dst.iter_mut().zip(src) {
+        *d = x * s;
+    }
+}
