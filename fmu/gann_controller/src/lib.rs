@@ -418,7 +418,9 @@ impl Model for GannController {
                     unfolded: masks[e] as u32,
                 })
                 .collect();
-            template.check_load(n, *cursor, &updates[i]).map_err(|e| bad(format!("the {} weights: {e}", Arm::BOTH[i].name())))?;
+            template
+                .check_load(n, *cursor, &updates[i])
+                .map_err(|e| bad(format!("the {} weights: {e}", Arm::BOTH[i].name())))?;
         }
         if !(start_time.is_finite()
             && n2.iter().chain(&wl).chain(&wr).chain(&pose_offset).chain(&force).all(|x| x.is_finite()))

@@ -51,7 +51,6 @@ const DIMS: usize = DIMS_A + DIMS_B;
 /// First dimension and number of dimensions of groups A and B.
 const GROUPS: [(usize, usize); 2] = [(0, DIMS_A), (DIMS_A, DIMS_B)];
 
-
 /// The default number of slices for `n` centres per dimension.
 pub fn default_slices(n: usize) -> usize {
     pow(n, SLICE_DIMS)
@@ -99,7 +98,9 @@ impl Layout {
             .find(|&d| pow(n, d) == slices && slices <= MAX_HISTORY)
             .ok_or_else(|| format!("{slices} slices: expected 0 or a power of {n} up to {MAX_HISTORY}"))?;
         let width = 3 * pow(n, INNER_DIMS - depth);
-        let digits = std::array::from_fn(|s| std::array::from_fn(|d| if d < depth { (s / pow(n, depth - 1 - d) % n) as u8 } else { 0 }));
+        let digits = std::array::from_fn(|s| {
+            std::array::from_fn(|d| if d < depth { (s / pow(n, depth - 1 - d) % n) as u8 } else { 0 })
+        });
         let row = (width + 16).div_ceil(8) * 8;
         Ok(Layout { n, len, stride: len.div_ceil(8) * 8, blocks, slices, depth, width, row, digits })
     }
@@ -431,8 +432,7 @@ impl Weights {
                 }
                 let blocks = self.layout.blocks[g];
                 let start = self.layout.group_start(g);
-                let fold =
-                    FoldSlice { v0, vecs, k, a: &self.lhs[lhs..], blocks, t: &self.rows, rows: &rows, shift };
+                let fold = FoldSlice { v0, vecs, k, a: &self.lhs[lhs..], blocks, t: &self.rows, rows: &rows, shift };
                 kernel.fold_slice(&mut self.stored[start..start + blocks * v_stride], v_stride, &fold);
             }
             self.folded_slice(s);

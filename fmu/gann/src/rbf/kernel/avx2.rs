@@ -4,8 +4,8 @@
 //! # Safety (every function)
 //! The CPU has AVX2 and FMA (`Kernel::Avx2Fma.available()`).
 
-use super::portable::{self, Fused};
 use super::super::{deferred::MAX_HISTORY, Factors};
+use super::portable::{self, Fused};
 use super::{FoldSlice, History, Slicing};
 
 #[target_feature(enable = "avx2,fma")]

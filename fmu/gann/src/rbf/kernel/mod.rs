@@ -248,7 +248,9 @@ impl Kernel {
         match self {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: see above; the layout was checked.
-            Kernel::Avx512 => unsafe { avx512::read_fold::<false>(w.as_ptr() as *mut f64, stride, outer, inner3, None) },
+            Kernel::Avx512 => unsafe {
+                avx512::read_fold::<false>(w.as_ptr() as *mut f64, stride, outer, inner3, None)
+            },
             _ => {
                 let mut acc = [0.0; 12];
                 self.read_group(w, outer, inner3, &mut acc);

@@ -125,7 +125,12 @@ pub fn fold_slice<A: Arith>(w: &mut [f64], stride: usize, fold: &FoldSlice) {
 /// when compiled for AVX2 or AVX-512); chunks without a pending update are
 /// skipped (their values are left 0).
 #[inline(always)]
-pub fn pending_products(hist: &History, unfolded: &[u32; MAX_HISTORY], f: &Factors, sl: &Slicing) -> [f64; MAX_HISTORY] {
+pub fn pending_products(
+    hist: &History,
+    unfolded: &[u32; MAX_HISTORY],
+    f: &Factors,
+    sl: &Slicing,
+) -> [f64; MAX_HISTORY] {
     let mut out = [0.0; MAX_HISTORY];
     for chunk in 0..MAX_HISTORY / 8 {
         let r = 8 * chunk..8 * chunk + 8;
