@@ -105,11 +105,13 @@ impl Layout {
         Ok(Layout { n, len, stride: len.div_ceil(8) * 8, blocks, slices, depth, width, row, digits })
     }
 
+    #[inline(always)]
     fn total_blocks(&self) -> usize {
         self.blocks[0] + self.blocks[1]
     }
 
     /// Offset of group `g`'s first weight.
+    #[inline(always)]
     fn group_start(&self, g: usize) -> usize {
         if g == 0 {
             0
@@ -119,6 +121,7 @@ impl Layout {
     }
 
     /// The mask of every slice.
+    #[inline(always)]
     fn all(&self) -> u32 {
         if self.slices == 32 {
             u32::MAX
@@ -129,6 +132,7 @@ impl Layout {
 
     /// Digit `d` (most significant first) of slice `s`: the centre of
     /// inner dimension `d` in the slice.
+    #[inline(always)]
     fn digit(&self, s: usize, d: usize) -> usize {
         usize::from(self.digits[s][d])
     }
@@ -235,6 +239,7 @@ impl Weights {
     }
 
     /// Window slot `i` (0: the oldest).
+    #[inline(always)]
     fn slot(&self, i: usize) -> usize {
         (self.next + MAX_HISTORY - self.window + i) % MAX_HISTORY
     }
@@ -316,6 +321,7 @@ impl Weights {
     }
 
     /// Append an update (`coef` = `ĉ`) pending for the slices of `unfolded`.
+    #[inline(always)]
     fn push(&mut self, f: &Factors, coef: &Vector3<f64>, unfolded: u32) {
         let l = self.layout;
         let k = self.next;
@@ -355,6 +361,7 @@ impl Weights {
     /// products per slot, then summed oldest first (so that the sum does not
     /// depend on where the ring holds them: a restored state replays bit for
     /// bit).
+    #[inline(always)]
     fn pending_output(&self, rbf: &Rbf, f: &Factors) -> Vector3<f64> {
         let mut out = Vector3::zeros();
         if self.window == 0 {
@@ -374,6 +381,7 @@ impl Weights {
 
     /// The fold of slice `s` in group `g`: its left-hand values into
     /// `self.lhs` and the operands (no pending update: `k = 0`).
+    #[inline(always)]
     fn fold_operands(&mut self, kernel: Kernel, g: usize, s: usize, rows: &mut [usize; MAX_HISTORY]) -> (usize, usize) {
         let l = self.layout;
         let (g0, gd) = GROUPS[g];
@@ -400,12 +408,14 @@ impl Weights {
     }
 
     /// Column geometry of slice `s`: first vector, vectors, shift.
+    #[inline(always)]
     fn slice_vectors(&self, s: usize) -> (usize, usize, usize) {
         let c0 = s * self.layout.width;
         (c0 / 8, (c0 % 8 + self.layout.width).div_ceil(8), c0 % 8)
     }
 
     /// Mark slice `s` folded; drop the updates folded everywhere.
+    #[inline(always)]
     fn folded_slice(&mut self, s: usize) {
         for i in 0..self.window {
             let slot = self.slot(i);
@@ -448,6 +458,7 @@ impl Weights {
     }
 
     /// `W₀ᵀS` of group `g` (read pass), folding slice `fold` on the way.
+    #[inline(always)]
     fn group_pass(&mut self, rbf: &Rbf, g: usize, fs: &[[f64; MAX_CENTRES]], fold: Option<usize>) -> [f64; 3] {
         let l = self.layout;
         let mut outer_buf = [MaybeUninit::uninit(); MAX_OUTER];
@@ -490,10 +501,26 @@ impl Adaptive for Weights {
     /// Reads `W₀` once and folds one slice in the same pass. 0 slices: the
     /// direct kernel.
     fn output_and_update(&mut self, rbf: &Rbf, f: &Factors, decay: f64, gain: &Vector3<f64>) -> Vector3<f64> {
-        let l = self.layout;
-        if l.slices == 0 {
+        if self.layout.slices == 0 {
             return rbf.output_and_update_direct(f, &mut self.stored, decay, gain);
         }
+        // The bookkeeping around the kernels compiled for the kernel's
+        // features too (SAFETY: `rbf` holds only kernels this CPU runs).
+        match rbf.kernel() {
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 => unsafe { step_avx512(self, rbf, f, decay, gain) },
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2Fma => unsafe { step_avx2(self, rbf, f, decay, gain) },
+            _ => self.step(rbf, f, decay, gain),
+        }
+    }
+}
+
+impl Weights {
+    /// [`Adaptive::output_and_update`] with slices.
+    #[inline(always)]
+    fn step(&mut self, rbf: &Rbf, f: &Factors, decay: f64, gain: &Vector3<f64>) -> Vector3<f64> {
+        let l = self.layout;
         let s = self.cursor;
         let mut sum = self.pending_output(rbf, f);
         sum += Vector3::from(self.group_pass(rbf, 0, &f.a, Some(s)));
@@ -514,4 +541,24 @@ impl Adaptive for Weights {
         }
         f_hat
     }
+}
+
+/// [`Weights::step`] compiled for AVX-512F.
+///
+/// # Safety
+/// The CPU has AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn step_avx512(w: &mut Weights, rbf: &Rbf, f: &Factors, decay: f64, gain: &Vector3<f64>) -> Vector3<f64> {
+    w.step(rbf, f, decay, gain)
+}
+
+/// [`Weights::step`] compiled for AVX2 and FMA.
+///
+/// # Safety
+/// The CPU has AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn step_avx2(w: &mut Weights, rbf: &Rbf, f: &Factors, decay: f64, gain: &Vector3<f64>) -> Vector3<f64> {
+    w.step(rbf, f, decay, gain)
 }

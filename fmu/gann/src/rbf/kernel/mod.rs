@@ -205,7 +205,7 @@ impl Kernel {
     /// Per ring slot `k` with pending slices `U_k = unfolded[k]`:
     /// `Σ_{s∈U_k} S_k|_sᵀS|_s` over both groups (0 for the slots of
     /// chunks of 8 without any pending update).
-    #[inline]
+    #[inline(always)]
     pub(super) fn pending_products(
         self,
         hist: &History,
@@ -225,7 +225,7 @@ impl Kernel {
     }
 
     /// `dst[i] = x·src[i]` (the fold's left-hand values; vectorised for this CPU).
-    #[inline]
+    #[inline(always)]
     pub(super) fn scaled(self, dst: &mut [f64], src: &[f64], x: f64) {
         match self {
             Kernel::Portable => portable::scaled(dst, src, x),
@@ -243,6 +243,7 @@ impl Kernel {
     /// `c mod 3`). `w` holds `|outer|` blocks of `stride` weights (a
     /// multiple of 8) and starts a cache line; `inner3` has `stride` values
     /// (zeros past the block's columns) and starts a cache line.
+    #[inline(always)]
     pub(super) fn read_padded(self, w: &[f64], stride: usize, outer: &[f64], inner3: &[f64]) -> [f64; 3] {
         check_padded(w.as_ptr(), w.len(), stride, outer, inner3);
         match self {
@@ -261,6 +262,7 @@ impl Kernel {
 
     /// [`Kernel::read_padded`] with the weights before `fold`, which is then
     /// applied (in the same pass for AVX-512).
+    #[inline(always)]
     pub(super) fn read_fold(
         self,
         w: &mut [f64],
