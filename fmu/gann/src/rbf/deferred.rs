@@ -382,7 +382,7 @@ impl Weights {
     /// The fold of slice `s` in group `g`: its left-hand values into
     /// `self.lhs` and the operands (no pending update: `k = 0`).
     #[inline(always)]
-    fn fold_operands(&mut self, kernel: Kernel, g: usize, s: usize, rows: &mut [usize; MAX_HISTORY]) -> (usize, usize) {
+    fn fold_operands(&mut self, g: usize, s: usize, rows: &mut [usize; MAX_HISTORY]) -> (usize, usize) {
         let l = self.layout;
         let (g0, gd) = GROUPS[g];
         let first_slice_dim = g0 + gd - INNER_DIMS;
@@ -400,7 +400,9 @@ impl Weights {
                 sigma *= self.factors[first_slice_dim + d][l.digit(s, d)][slot];
             }
             let o = &self.outer[slot * l.total_blocks() + outer_start..][..blocks];
-            kernel.scaled(&mut self.lhs[lhs_start + k * blocks..][..blocks], o, sigma);
+            for (a, x) in self.lhs[lhs_start + k * blocks..][..blocks].iter_mut().zip(o) {
+                *a = x * sigma;
+            }
             rows[k] = (2 * slot + g) * l.row;
             k += 1;
         }
@@ -436,7 +438,7 @@ impl Weights {
             let (v0, vecs, shift) = self.slice_vectors(s);
             for g in 0..2 {
                 let mut rows = [0; MAX_HISTORY];
-                let (k, lhs) = self.fold_operands(kernel, g, s, &mut rows);
+                let (k, lhs) = self.fold_operands(g, s, &mut rows);
                 if k == 0 {
                     continue;
                 }
@@ -468,7 +470,7 @@ impl Weights {
         let blocks = l.blocks[g];
         let mut rows = [0; MAX_HISTORY];
         let ((k, lhs), (v0, vecs, shift)) = match fold {
-            Some(s) => (self.fold_operands(rbf.kernel(), g, s, &mut rows), self.slice_vectors(s)),
+            Some(s) => (self.fold_operands(g, s, &mut rows), self.slice_vectors(s)),
             None => ((0, 0), (0, 0, 0)),
         };
         let w = &mut self.stored[start..start + blocks * l.stride];

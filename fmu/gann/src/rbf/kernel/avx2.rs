@@ -32,9 +32,3 @@ pub unsafe fn pending_products(
 ) -> [f64; MAX_HISTORY] {
     portable::pending_products(hist, unfolded, f, sl)
 }
-
-/// [`portable::scaled`] compiled for AVX2.
-#[target_feature(enable = "avx2,fma")]
-pub unsafe fn scaled(dst: &mut [f64], src: &[f64], x: f64) {
-    portable::scaled(dst, src, x)
-}

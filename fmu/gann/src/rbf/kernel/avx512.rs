@@ -569,9 +569,3 @@ pub unsafe fn pending_products(
 ) -> [f64; MAX_HISTORY] {
     portable::pending_products(hist, unfolded, f, sl)
 }
-
-/// [`portable::scaled`] compiled for AVX-512F.
-#[target_feature(enable = "avx512f")]
-pub unsafe fn scaled(dst: &mut [f64], src: &[f64], x: f64) {
-    portable::scaled(dst, src, x)
-}

@@ -224,20 +224,6 @@ impl Kernel {
         }
     }
 
-    /// `dst[i] = x·src[i]` (the fold's left-hand values; vectorised for this CPU).
-    #[inline(always)]
-    pub(super) fn scaled(self, dst: &mut [f64], src: &[f64], x: f64) {
-        match self {
-            Kernel::Portable => portable::scaled(dst, src, x),
-            #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2Fma => unsafe { avx2::scaled(dst, src, x) },
-            #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => unsafe { avx512::scaled(dst, src, x) },
-            #[cfg(not(target_arch = "x86_64"))]
-            _ => unreachable!("only the portable kernel runs off x86-64"),
-        }
-    }
-
     /// The read pass over one group in the padded layout: `Σ_o s_o Σ_c
     /// w[o·stride + c] inner3[c]` per output (column `c` holds output
     /// `c mod 3`). `w` holds `|outer|` blocks of `stride` weights (a

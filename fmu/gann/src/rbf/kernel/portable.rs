@@ -186,11 +186,3 @@ pub fn pending_products(
     }
     out
 }
-
-/// [`super::Kernel::scaled`].
-#[inline(always)]
-pub fn scaled(dst: &mut [f64], src: &[f64], x: f64) {
-    for (d, s) in dst.iter_mut().zip(src) {
-        *d = x * s;
-    }
-}
