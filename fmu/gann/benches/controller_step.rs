@@ -82,6 +82,9 @@ fn main() {
             (n, ctl)
         })
         .collect();
+    // Every call timed (same inputs): the spread of the step.
+    let mut spread = [c.clone(), c.clone()];
+    spread[1].set_update_history(0).unwrap();
     let mut cases = common::Cases::default();
     cases.add(&format!("controller step, both arms (gann, N = {})", default_slices(3)), |_k| {
         let (t, inputs) = next_inputs();
@@ -153,5 +156,29 @@ fn main() {
         if name.contains("direct kernel") || name.contains("read-only") {
             println!("step / {:<44} = {:.2}", name.trim(), step / m);
         }
+    }
+    // Rounds of 1000 consecutive calls of each (its weights stay in L2), alternating.
+    let mut times = [Vec::new(), Vec::new()];
+    for round in 0..20 {
+        for (ctl, times) in spread.iter_mut().zip(&mut times) {
+            for k in 0..1000 {
+                let (t, inputs) = &replay[(1000 * round + k) % replay.len()];
+                let start = std::time::Instant::now();
+                black_box(ctl.step(black_box(inputs), *t, h).unwrap());
+                times.push(start.elapsed().as_secs_f64() * 1e6);
+            }
+        }
+    }
+    let names = [format!("deferred, N = {}", default_slices(3)), "direct kernel".to_string()];
+    for (name, times) in names.iter().zip(&mut times) {
+        times.sort_by(f64::total_cmp);
+        let at = |q: f64| times[((times.len() - 1) as f64 * q) as usize];
+        println!(
+            "every call timed, {name:<18} median {:6.2} µs, 99th percentile {:6.2}, 99.9th {:6.2}, slowest {:6.2}",
+            at(0.5),
+            at(0.99),
+            at(0.999),
+            at(1.0)
+        );
     }
 }
