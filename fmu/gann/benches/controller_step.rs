@@ -7,12 +7,15 @@
 //! All measurements run round-robin (one batch of each per round), so that
 //! the noise of a shared machine hits all of them alike; medians over rounds.
 //!
-//! The step runs with the weight updates deferred (folded every
-//! `rbf::deferred::HISTORY` steps, the default), with N = 4, 8, 32, and with
-//! today's direct kernel (N = 0, one read-modify-write pass per step), each
-//! on its own copy of the controller and the same recorded inputs; the ratios
-//! printed at the end compare the step with the direct kernel and with the
-//! network's read-only pass over the same weights (`F̂` alone, both arms).
+//! The step runs with the weight updates deferred over N slices, one folded
+//! per step (`rbf::deferred::default_slices`, 9, the default), with N = 1, 3,
+//! 27, and with today's direct kernel (N = 0, one read-modify-write pass per
+//! step), each on its own copy of the controller and the same recorded
+//! inputs; the ratios printed at the end compare the step with the direct
+//! kernel and with the network's read-only pass over the same weights (`F̂`
+//! alone, both arms, flat weights). Last, every call of the default step and
+//! of the direct kernel is timed (20 × 1000 consecutive calls each): median,
+//! 99th and 99.9th percentiles, slowest.
 //!
 //! Also measured, for information: the NN pass alone, the step without the
 //! network (mode `u1`), the 90 exps of the RBF factors, and the step with
@@ -72,7 +75,7 @@ fn main() {
     let mut polluted_cursor = 0usize;
     let mut other = vec![1.0f64; 1 << 16];
     let mut other_alone = vec![1.0f64; 1 << 16];
-    // The same step with the updates folded every N steps (N = 0: today's
+    // The same step with the updates deferred over N slices (N = 0: today's
     // direct kernel, one read-modify-write pass per step), same inputs.
     let history_cases: Vec<(usize, Controller)> = [0, 1, 3, 27]
         .into_iter()

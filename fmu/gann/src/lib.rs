@@ -24,12 +24,13 @@
 //! Everything but the network is a few hundred flops and 90 `exp` (≈ 1 µs for
 //! both arms). The network pass reads both weight matrices once (2 × 20412 ×
 //! 3 doubles = 957 KiB, L2-resident) and, with the adaptation's rank-one
-//! updates deferred ([`rbf::deferred`]), rewrites them only every 16 steps;
-//! see [`rbf`] for the factorised kernels (AVX-512 where available). On the
-//! 2-core development VM (Xeon, 2 MiB L2 per core) a GANN step of both arms
-//! takes ≈ 20.8 µs median, against ≈ 23.7 µs for the direct kernel that
-//! rewrites every weight every step and 13.3 µs for the read-only pass
-//! (`cargo bench -p gann`, docs/performance.md).
+//! updates deferred ([`rbf::deferred`]), rewrites one ninth of them per step
+//! in the same pass; see [`rbf`] for the factorised kernels (AVX-512 where
+//! available). On the 2-core development VM (Xeon, 2 MiB L2 per core) a GANN
+//! step of both arms takes ≈ 18.0 µs median, against ≈ 25.0 µs for the
+//! direct kernel that rewrites every weight every step and 10.6 µs for the
+//! read-only pass over flat weights (`cargo bench -p gann`,
+//! docs/performance.md).
 
 #![allow(clippy::needless_range_loop)]
 

@@ -22,7 +22,8 @@
 //!
 //! That fused pass is the direct kernel, run on flat weights (`[f64]`). The
 //! controller's weights are [`Weights`], which defer the rank-one updates
-//! and fold them in every N steps ([`deferred`]); both implement [`Adaptive`].
+//! and fold one slice of the weights per step, in a padded layout
+//! ([`deferred`]); both implement [`Adaptive`].
 //!
 //! # Layout of this module
 //! * here: the grid ([`Axis`], [`Rbf`]), the per-dimension factors
