@@ -234,7 +234,8 @@ impl Kernel {
         check_padded(w.as_ptr(), w.len(), stride, outer, inner3);
         match self {
             #[cfg(target_arch = "x86_64")]
-            // SAFETY: see above; the layout was checked.
+            // SAFETY: see above; the layout was checked; with `FOLD = false`
+            // nothing is written through the pointer.
             Kernel::Avx512 => unsafe {
                 avx512::read_fold::<false>(w.as_ptr() as *mut f64, stride, outer, inner3, None)
             },
