@@ -28,18 +28,42 @@ unsafe fn patterns(g: [f64; 3]) -> [__m512d; 3] {
     })
 }
 
-/// `out[N·i + k] = prefix[i]·last[k / 3]`, `N = 3·|last|` ≤ 16.
+/// `out[N·i + k] = prefix[i]·last[k / 3]`, `N = 3·|last|` ≤ 16. For 3
+/// centres and `out` starting a cache line, 8 prefix values at a time make
+/// 72 values, 9 aligned vectors (lane `m` of vector `r`: prefix value
+/// `(8r + m) / 9`, centre `((8r + m) mod 9) / 3`, by one permute each),
+/// instead of two masked stores per prefix value that straddle cache lines.
 ///
 /// # Safety
 /// AVX-512F available; `out` writable for `N·|prefix|` values.
 #[target_feature(enable = "avx512f")]
 pub unsafe fn expand3(prefix: &[f64], last: &[f64], out: *mut f64) {
     let n = 3 * last.len();
+    let mut start = 0;
+    if n == 9 && (out as usize).is_multiple_of(64) {
+        let l: [f64; 8] = std::array::from_fn(|k| if k < 3 { last[k] } else { 0.0 });
+        let lv = _mm512_loadu_pd(l.as_ptr());
+        let lane = |r: usize, f: fn(usize) -> usize| -> __m512i {
+            let idx: [i64; 8] = std::array::from_fn(|m| f(8 * r + m) as i64);
+            _mm512_loadu_epi64(idx.as_ptr())
+        };
+        let value: [__m512i; 9] = std::array::from_fn(|r| lane(r, |x| x / 9));
+        let pattern: [__m512d; 9] = std::array::from_fn(|r| _mm512_permutexvar_pd(lane(r, |x| x % 9 / 3), lv));
+        let chunks = prefix.len() / 8;
+        for q in 0..chunks {
+            let p = _mm512_loadu_pd(prefix.as_ptr().add(8 * q));
+            let o = out.add(72 * q);
+            for r in 0..9 {
+                _mm512_store_pd(o.add(8 * r), _mm512_mul_pd(_mm512_permutexvar_pd(value[r], p), pattern[r]));
+            }
+        }
+        start = 8 * chunks;
+    }
     let pattern: [f64; 16] = std::array::from_fn(|k| if k < n { last[k / 3] } else { 0.0 });
     let (p0, p1) = (_mm512_loadu_pd(pattern.as_ptr()), _mm512_loadu_pd(pattern.as_ptr().add(8)));
     let m0 = ((1u32 << n.min(8)) - 1) as __mmask8;
     let m1 = ((1u32 << n.saturating_sub(8)) - 1) as __mmask8;
-    for (i, &v) in prefix.iter().enumerate() {
+    for (i, &v) in prefix.iter().enumerate().skip(start) {
         let v = _mm512_set1_pd(v);
         let o = out.add(n * i);
         _mm512_mask_storeu_pd(o, m0, _mm512_mul_pd(v, p0));
