@@ -7,12 +7,15 @@
 //! All measurements run round-robin (one batch of each per round), so that
 //! the noise of a shared machine hits all of them alike; medians over rounds.
 //!
-//! The step runs with the weight updates deferred (folded every
-//! `rbf::deferred::HISTORY` steps, the default), with N = 4, 8, 32, and with
-//! today's direct kernel (N = 0, one read-modify-write pass per step), each
-//! on its own copy of the controller and the same recorded inputs; the ratios
-//! printed at the end compare the step with the direct kernel and with the
-//! network's read-only pass over the same weights (`F̂` alone, both arms).
+//! The step runs with the weight updates deferred over N slices, one folded
+//! per step (`rbf::deferred::default_slices`, 9, the default), with N = 1, 3,
+//! 27, and with today's direct kernel (N = 0, one read-modify-write pass per
+//! step), each on its own copy of the controller and the same recorded
+//! inputs; the ratios printed at the end compare the step with the direct
+//! kernel and with the network's read-only pass over the same weights (`F̂`
+//! alone, both arms, flat weights). Last, every call of the default step and
+//! of the direct kernel is timed (20 × 1000 consecutive calls each): median,
+//! 99th and 99.9th percentiles, slowest.
 //!
 //! Also measured, for information: the NN pass alone, the step without the
 //! network (mode `u1`), the 90 exps of the RBF factors, and the step with
@@ -26,7 +29,7 @@
 
 mod common;
 
-use gann::rbf::deferred::HISTORY;
+use gann::rbf::deferred::default_slices;
 use gann::{Arm, Controller, Mode, Params};
 use nalgebra::Vector3;
 use std::hint::black_box;
@@ -72,18 +75,21 @@ fn main() {
     let mut polluted_cursor = 0usize;
     let mut other = vec![1.0f64; 1 << 16];
     let mut other_alone = vec![1.0f64; 1 << 16];
-    // The same step with the updates folded every N steps (N = 0: today's
+    // The same step with the updates deferred over N slices (N = 0: today's
     // direct kernel, one read-modify-write pass per step), same inputs.
-    let history_cases: Vec<(usize, Controller)> = [0, 4, 8, 32]
+    let history_cases: Vec<(usize, Controller)> = [0, 1, 3, 27]
         .into_iter()
         .map(|n| {
             let mut ctl = c.clone();
-            ctl.set_update_history(n);
+            ctl.set_update_history(n).unwrap();
             (n, ctl)
         })
         .collect();
+    // Every call timed (same inputs): the spread of the step.
+    let mut spread = [c.clone(), c.clone()];
+    spread[1].set_update_history(0).unwrap();
     let mut cases = common::Cases::default();
-    cases.add(&format!("controller step, both arms (gann, N = {HISTORY})"), |_k| {
+    cases.add(&format!("controller step, both arms (gann, N = {})", default_slices(3)), |_k| {
         let (t, inputs) = next_inputs();
         black_box(c.step(black_box(inputs), *t, h).unwrap());
     });
@@ -153,5 +159,29 @@ fn main() {
         if name.contains("direct kernel") || name.contains("read-only") {
             println!("step / {:<44} = {:.2}", name.trim(), step / m);
         }
+    }
+    // Rounds of 1000 consecutive calls of each (its weights stay in L2), alternating.
+    let mut times = [Vec::new(), Vec::new()];
+    for round in 0..20 {
+        for (ctl, times) in spread.iter_mut().zip(&mut times) {
+            for k in 0..1000 {
+                let (t, inputs) = &replay[(1000 * round + k) % replay.len()];
+                let start = std::time::Instant::now();
+                black_box(ctl.step(black_box(inputs), *t, h).unwrap());
+                times.push(start.elapsed().as_secs_f64() * 1e6);
+            }
+        }
+    }
+    let names = [format!("deferred, N = {}", default_slices(3)), "direct kernel".to_string()];
+    for (name, times) in names.iter().zip(&mut times) {
+        times.sort_by(f64::total_cmp);
+        let at = |q: f64| times[((times.len() - 1) as f64 * q) as usize];
+        println!(
+            "every call timed, {name:<18} median {:6.2} µs, 99th percentile {:6.2}, 99.9th {:6.2}, slowest {:6.2}",
+            at(0.5),
+            at(0.99),
+            at(0.999),
+            at(1.0)
+        );
     }
 }
