@@ -1,5 +1,6 @@
 //! The adaptation (34) with its rank-one updates deferred and folded one
-//! slice per step (docs/performance.md "Deferred weight updates").
+//! slice per step (docs/model.md §11; docs/performance.md "Deferred weight
+//! updates, one slice folded per step").
 //!
 //! One explicit-Euler step of (34) is `Ŵ ← d Ŵ + S gᵀ` (`d = 1 − hΘγ`,
 //! `g = hΘ M z`): a uniform decay plus a rank-one update. [`Weights`] keeps
@@ -19,9 +20,11 @@
 //!   turn) into `W₀`: in block `o` of a group the slice's columns gain
 //!   `Σ_k O_k[o] σ_{k,s} (tail_k ⊗ ĉ_k)`, with `σ_{k,s}` the slice's factor
 //!   values and `tail_k` the Kronecker product of the remaining inner
-//!   factors: `1/P` of the weights, `≤ P` multiply-adds each, so the fold's
-//!   arithmetic (one multiply-add per weight and step, as for any period)
-//!   fills the read's idle FMA slots instead of a separate pass;
+//!   factors: `1/P` of the weights, `≤ P` multiply-adds each (one
+//!   multiply-add per weight and step, as for any period), right after each
+//!   tile of blocks is read, while its lines are in L1, with no separate
+//!   pass over the weights and no step that folds them all (measured: the
+//!   fold's multiply-adds do not overlap with the read; docs/performance.md);
 //! * then `D ← dD` and appends `(S, g/D)` unless `g = 0` (`M = 0`).
 //!
 //! Every slice is folded once in `P` steps, so at most `P` updates are
