@@ -71,31 +71,28 @@ pub struct Update {
 /// The padded layout and the slices of one grid.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Layout {
-    n: usize,
+    /// Centres per dimension, slices (0: flat weights, the direct kernel),
+    /// the inner dimensions that select one and each slice's centres.
+    sl: Slicing,
     /// Weights per block (`3n⁵`) and the block stride (0 slices: the same;
     /// else rounded up to whole cache lines).
     len: usize,
     stride: usize,
     /// Blocks of groups A and B (`n`, `n⁴`).
     blocks: [usize; 2],
-    /// Slices (0: flat weights, the direct kernel), inner dimensions that
-    /// select one, and columns of a block in one slice.
-    slices: usize,
-    depth: usize,
+    /// Columns of a block in one slice.
     width: usize,
     /// Values of one stored slice row (8 zeros, `width` values, zeros).
     row: usize,
-    /// `digits[s][d]`: the centre of inner dimension `d` in slice `s`.
-    digits: [[u8; INNER_DIMS]; MAX_HISTORY],
 }
 
 impl Layout {
     fn new(n: usize, slices: usize) -> Result<Layout, String> {
         let len = 3 * pow(n, INNER_DIMS);
         let blocks = [pow(n, DIMS_A - INNER_DIMS), pow(n, DIMS_B - INNER_DIMS)];
-        let digits = [[0; INNER_DIMS]; MAX_HISTORY];
         if slices == 0 {
-            return Ok(Layout { n, len, stride: len, blocks, slices, depth: 0, width: len, row: 0, digits });
+            let sl = Slicing { n, depth: 0, slices, digits: [[0; INNER_DIMS]; MAX_HISTORY] };
+            return Ok(Layout { sl, len, stride: len, blocks, width: len, row: 0 });
         }
         let depth = (0..=INNER_DIMS)
             .find(|&d| pow(n, d) == slices && slices <= MAX_HISTORY)
@@ -105,7 +102,8 @@ impl Layout {
             std::array::from_fn(|d| if d < depth { (s / pow(n, depth - 1 - d) % n) as u8 } else { 0 })
         });
         let row = (width + 16).div_ceil(8) * 8;
-        Ok(Layout { n, len, stride: len.div_ceil(8) * 8, blocks, slices, depth, width, row, digits })
+        let sl = Slicing { n, depth, slices, digits };
+        Ok(Layout { sl, len, stride: len.div_ceil(8) * 8, blocks, width, row })
     }
 
     #[inline(always)]
@@ -113,23 +111,20 @@ impl Layout {
         self.blocks[0] + self.blocks[1]
     }
 
-    /// Offset of group `g`'s first weight.
+    /// Where group `g`'s weights are stored.
     #[inline(always)]
-    fn group_start(&self, g: usize) -> usize {
-        if g == 0 {
-            0
-        } else {
-            self.blocks[0] * self.stride
-        }
+    fn group(&self, g: usize) -> std::ops::Range<usize> {
+        let start = if g == 0 { 0 } else { self.blocks[0] * self.stride };
+        start..start + self.blocks[g] * self.stride
     }
 
     /// The mask of every slice.
     #[inline(always)]
     fn all(&self) -> u32 {
-        if self.slices == 32 {
+        if self.sl.slices == 32 {
             u32::MAX
         } else {
-            (1u32 << self.slices) - 1
+            (1u32 << self.sl.slices) - 1
         }
     }
 
@@ -137,7 +132,7 @@ impl Layout {
     /// inner dimension `d` in the slice.
     #[inline(always)]
     fn digit(&self, s: usize, d: usize) -> usize {
-        usize::from(self.digits[s][d])
+        usize::from(self.sl.digits[s][d])
     }
 }
 
@@ -206,7 +201,7 @@ impl Weights {
 
     /// Slices (0: the direct kernel, every step).
     pub fn capacity(&self) -> usize {
-        self.layout.slices
+        self.layout.sl.slices
     }
 
     /// Fold what is pending, then use `slices` slices (0, or a power of
@@ -293,18 +288,18 @@ impl Weights {
         if stored != expected {
             return Err(format!("{stored} stored weights, expected {expected}"));
         }
-        if l.slices == 0 {
+        if l.sl.slices == 0 {
             return if pending.is_empty() && cursor == 0 {
                 Ok(())
             } else {
                 Err("pending updates for weights without slices".into())
             };
         }
-        if cursor >= l.slices {
-            return Err(format!("next slice {cursor}, expected < {}", l.slices));
+        if cursor >= l.sl.slices {
+            return Err(format!("next slice {cursor}, expected < {}", l.sl.slices));
         }
-        if pending.len() > l.slices {
-            return Err(format!("{} pending updates, expected at most {}", pending.len(), l.slices));
+        if pending.len() > l.sl.slices {
+            return Err(format!("{} pending updates, expected at most {}", pending.len(), l.sl.slices));
         }
         if let Some(u) = pending.iter().find(|u| u.unfolded == 0 || u.unfolded & !l.all() != 0) {
             return Err(format!("pending update with slice mask {:#x}, expected 1 to {:#x}", u.unfolded, l.all()));
@@ -345,8 +340,8 @@ impl Weights {
         let (oa, ob) = outer.split_at_mut(l.blocks[0]);
         for (g, (fs, o)) in [(&f.a[..], oa), (&f.b[..], ob)].into_iter().enumerate() {
             let od = fs.len() - INNER_DIMS;
-            o.copy_from_slice(kron_uninit(&fs[..od], l.n, &mut outer_buf));
-            let tail = kron_uninit(&fs[od + l.depth..], l.n, &mut tail_buf);
+            o.copy_from_slice(kron_uninit(&fs[..od], l.sl.n, &mut outer_buf));
+            let tail = kron_uninit(&fs[od + l.sl.depth..], l.sl.n, &mut tail_buf);
             let t = tail.len();
             // Values 8 to 8 + width; the zeros around them are never written.
             let row = &mut self.rows[(2 * k + g) * l.row + 8..][..3 * t];
@@ -370,9 +365,7 @@ impl Weights {
         if self.window == 0 {
             return out;
         }
-        let l = &self.layout;
-        let sl = Slicing { n: l.n, depth: l.depth, slices: l.slices, digits: l.digits };
-        let p = rbf.kernel().pending_products(&self.factors, &self.unfolded, f, &sl);
+        let p = rbf.kernel().pending_products(&self.factors, &self.unfolded, f, &self.layout.sl);
         for i in 0..self.window {
             let k = self.slot(i);
             for j in 0..3 {
@@ -399,7 +392,7 @@ impl Weights {
                 continue;
             }
             let mut sigma = 1.0;
-            for d in 0..l.depth {
+            for d in 0..l.sl.depth {
                 sigma *= self.factors[first_slice_dim + d][l.digit(s, d)][slot];
             }
             let o = &self.outer[slot * l.total_blocks() + outer_start..][..blocks];
@@ -433,11 +426,11 @@ impl Weights {
 
     /// Fold every pending update (`Ŵ = D·W₀` after it).
     fn fold_all(&mut self, rbf: &Rbf) {
-        if self.layout.slices == 0 {
+        if self.layout.sl.slices == 0 {
             return;
         }
         let (v_stride, kernel) = (self.layout.stride, rbf.kernel());
-        for s in 0..self.layout.slices {
+        for s in 0..self.layout.sl.slices {
             let (v0, vecs, shift) = self.slice_vectors(s);
             for g in 0..2 {
                 let mut rows = [0; MAX_HISTORY];
@@ -446,9 +439,8 @@ impl Weights {
                     continue;
                 }
                 let blocks = self.layout.blocks[g];
-                let start = self.layout.group_start(g);
                 let fold = FoldSlice { v0, vecs, k, a: &self.lhs[lhs..], blocks, t: &self.rows, rows: &rows, shift };
-                kernel.fold_slice(&mut self.stored[start..start + blocks * v_stride], v_stride, &fold);
+                kernel.fold_slice(&mut self.stored[self.layout.group(g)], v_stride, &fold);
             }
             self.folded_slice(s);
         }
@@ -462,33 +454,30 @@ impl Weights {
         self.scale = 1.0;
     }
 
-    /// `W₀ᵀS` of group `g` (read pass), folding slice `fold` on the way.
+    /// `W₀ᵀS` of group `g` (read pass), folding slice `s` on the way.
     #[inline(always)]
-    fn group_pass(&mut self, rbf: &Rbf, g: usize, fs: &[[f64; MAX_CENTRES]], fold: Option<usize>) -> [f64; 3] {
-        let l = self.layout;
+    fn group_pass(&mut self, rbf: &Rbf, g: usize, fs: &[[f64; MAX_CENTRES]], s: usize) -> [f64; 3] {
+        let stride = self.layout.stride;
         let mut outer_buf = [MaybeUninit::uninit(); MAX_OUTER];
         let mut inner_buf = InnerBuf::uninit();
-        let (outer, inner3) = rbf.split_padded(fs, &mut outer_buf, &mut inner_buf, l.stride);
-        let start = l.group_start(g);
-        let blocks = l.blocks[g];
+        let (outer, inner3) = rbf.split_padded(fs, &mut outer_buf, &mut inner_buf, stride);
         let mut rows = [0; MAX_HISTORY];
-        let ((k, lhs), (v0, vecs, shift)) = match fold {
-            Some(s) => (self.fold_operands(g, s, &mut rows), self.slice_vectors(s)),
-            None => ((0, 0), (0, 0, 0)),
-        };
-        let w = &mut self.stored[start..start + blocks * l.stride];
+        let (k, lhs) = self.fold_operands(g, s, &mut rows);
+        let (v0, vecs, shift) = self.slice_vectors(s);
+        let blocks = self.layout.blocks[g];
+        let w = &mut self.stored[self.layout.group(g)];
         if k == 0 {
-            return rbf.kernel().read_padded(w, l.stride, outer, inner3);
+            return rbf.kernel().read_padded(w, stride, outer, inner3);
         }
         let fold = FoldSlice { v0, vecs, k, a: &self.lhs[lhs..], blocks, t: &self.rows, rows: &rows, shift };
-        rbf.kernel().read_fold(w, l.stride, outer, inner3, &fold)
+        rbf.kernel().read_fold(w, stride, outer, inner3, &fold)
     }
 }
 
 impl Adaptive for Weights {
     fn output(&self, rbf: &Rbf, f: &Factors) -> Vector3<f64> {
         let l = self.layout;
-        if l.slices == 0 {
+        if l.sl.slices == 0 {
             return rbf.output_direct(f, &self.stored);
         }
         let mut sum = self.pending_output(rbf, f);
@@ -496,8 +485,7 @@ impl Adaptive for Weights {
             let mut outer_buf = [MaybeUninit::uninit(); MAX_OUTER];
             let mut inner_buf = InnerBuf::uninit();
             let (outer, inner3) = rbf.split_padded(fs, &mut outer_buf, &mut inner_buf, l.stride);
-            let start = l.group_start(g);
-            let w = &self.stored[start..start + l.blocks[g] * l.stride];
+            let w = &self.stored[l.group(g)];
             sum += Vector3::from(rbf.kernel().read_padded(w, l.stride, outer, inner3));
         }
         self.scale * sum
@@ -506,7 +494,7 @@ impl Adaptive for Weights {
     /// Reads `W₀` once and folds one slice in the same pass. 0 slices: the
     /// direct kernel.
     fn output_and_update(&mut self, rbf: &Rbf, f: &Factors, decay: f64, gain: &Vector3<f64>) -> Vector3<f64> {
-        if self.layout.slices == 0 {
+        if self.layout.sl.slices == 0 {
             return rbf.output_and_update_direct(f, &mut self.stored, decay, gain);
         }
         // The bookkeeping around the kernels compiled for the kernel's
@@ -528,11 +516,11 @@ impl Weights {
         let l = self.layout;
         let s = self.cursor;
         let mut sum = self.pending_output(rbf, f);
-        sum += Vector3::from(self.group_pass(rbf, 0, &f.a, Some(s)));
-        sum += Vector3::from(self.group_pass(rbf, 1, &f.b, Some(s)));
+        sum += Vector3::from(self.group_pass(rbf, 0, &f.a, s));
+        sum += Vector3::from(self.group_pass(rbf, 1, &f.b, s));
         let f_hat = self.scale * sum;
         self.folded_slice(s);
-        self.cursor = (s + 1) % l.slices;
+        self.cursor = (s + 1) % l.sl.slices;
         self.scale *= decay;
         if self.scale < MIN_SCALE {
             self.fold_all(rbf);

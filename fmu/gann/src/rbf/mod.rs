@@ -307,12 +307,12 @@ impl Rbf {
     /// Outer and expanded inner vectors of one group: `S = O ⊗ I`, and
     /// `inner3[3i + j] = I[i]` matches the node-major weight layout.
     #[inline(always)]
-    fn split<'a>(
+    fn split<'o, 'i>(
         &self,
         fs: &[[f64; MAX_CENTRES]],
-        outer: &'a mut [MaybeUninit<f64>; MAX_OUTER],
-        inner3: &'a mut [MaybeUninit<f64>; 3 * MAX_INNER],
-    ) -> (&'a [f64], &'a [f64]) {
+        outer: &'o mut [MaybeUninit<f64>; MAX_OUTER],
+        inner3: &'i mut [MaybeUninit<f64>],
+    ) -> (&'o [f64], &'i [f64]) {
         let (fo, fi) = fs.split_at(fs.len() - INNER_DIMS.min(fs.len()));
         let (fi, last) = fi.split_at(fi.len() - 1);
         let mut prefix = [MaybeUninit::uninit(); MAX_OUTER];
@@ -325,25 +325,24 @@ impl Rbf {
     /// [`Rbf::split`] with the inner vector zero-padded to `stride` values
     /// and starting a cache line (the padded layout of [`Weights`]).
     #[inline(always)]
-    pub(crate) fn split_padded<'a>(
+    pub(crate) fn split_padded<'o, 'i>(
         &self,
         fs: &[[f64; MAX_CENTRES]],
-        outer: &'a mut [MaybeUninit<f64>; MAX_OUTER],
-        inner: &'a mut InnerBuf,
+        outer: &'o mut [MaybeUninit<f64>; MAX_OUTER],
+        inner: &'i mut InnerBuf,
         stride: usize,
-    ) -> (&'a [f64], &'a [f64]) {
-        let (fo, fi) = fs.split_at(fs.len() - INNER_DIMS);
-        let (fi, last) = fi.split_at(fi.len() - 1);
-        let mut prefix = [MaybeUninit::uninit(); MAX_OUTER];
-        let prefix = kron_uninit(fi, self.n, &mut prefix);
-        let len = self.kernel.expand3(prefix, &last[0][..self.n], &mut inner.0).len();
+    ) -> (&'o [f64], &'i [f64]) {
+        let (outer, len) = {
+            let (outer, inner3) = self.split(fs, outer, &mut inner.0);
+            (outer, inner3.len())
+        };
         assert!(len <= stride && stride <= inner.0.len());
         for x in &mut inner.0[len..stride] {
             x.write(0.0);
         }
-        // SAFETY: `expand3` initialised `[..len]`, the loop `[len..stride]`.
+        // SAFETY: `split` initialised `[..len]`, the loop `[len..stride]`.
         let inner3 = unsafe { inner.0[..stride].assume_init_ref() };
-        (kron_uninit(fo, self.n, outer), inner3)
+        (outer, inner3)
     }
 
     fn group_read(&self, fs: &[[f64; MAX_CENTRES]], w: &[f64], acc: &mut [f64; 12]) {

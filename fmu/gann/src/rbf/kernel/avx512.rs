@@ -387,14 +387,12 @@ unsafe fn read_tile<const B: usize, const K: usize>(
 /// Blocks read (and folded) together by [`read_fold`]: one load of the
 /// inner vector feeds `FTILE + 1` multiply-adds.
 const FTILE: usize = 4;
-const _: () = assert!(FTILE <= 6, "the match of `read_fold` covers 1 to 6 blocks");
+const _: () = assert!(FTILE == 4, "the matches of `read_fold` and `fold_blocks` cover 1 to 4 blocks");
 /// Vectors per block in one register tile of the fold (`FTILE·FVECS`
 /// accumulators hide the FMA latency).
 const FVECS: usize = 4;
-/// Blocks in one register tile of the fold.
-const FROWS: usize = 4;
 
-/// [`super::Kernel::read_padded`] (`FOLD = false`) and
+/// [`super::Kernel::read_padded`] (`fold` = `None`, nothing written) and
 /// [`super::Kernel::read_fold`]: tiles of [`FTILE`] blocks, each read in
 /// memory order (`t = Σ_b s_b w_b[v]`, then `acc += t·inner[v]`, 6
 /// accumulators), then the tile's slice folded while its lines are in L1.
@@ -402,12 +400,12 @@ const FROWS: usize = 4;
 /// `v mod 3` (see [`outputs_by_class`]).
 ///
 /// # Safety
-/// AVX-512F available; `w` 64-byte aligned and valid (writable if `FOLD`)
-/// for `|outer|·stride` values, `stride` a multiple of 8, `inner3` 64-byte
-/// aligned with `stride` values; `fold` is `Some` if `FOLD`, within bounds
+/// AVX-512F available; `w` 64-byte aligned and valid (writable if `fold`
+/// is given) for `|outer|·stride` values, `stride` a multiple of 8,
+/// `inner3` 64-byte aligned with `stride` values; `fold` within bounds
 /// (`FoldSlice::check`).
 #[target_feature(enable = "avx512f")]
-pub unsafe fn read_fold<const FOLD: bool>(
+pub unsafe fn read_fold(
     w: *mut f64,
     stride: usize,
     outer: &[f64],
@@ -427,14 +425,10 @@ pub unsafe fn read_fold<const FOLD: bool>(
             1 => read_blocks::<1>(wt, stride, nv, ip, so, &mut total),
             2 => read_blocks::<2>(wt, stride, nv, ip, so, &mut total),
             3 => read_blocks::<3>(wt, stride, nv, ip, so, &mut total),
-            4 => read_blocks::<4>(wt, stride, nv, ip, so, &mut total),
-            5 => read_blocks::<5>(wt, stride, nv, ip, so, &mut total),
-            _ => read_blocks::<6>(wt, stride, nv, ip, so, &mut total),
+            _ => read_blocks::<FTILE>(wt, stride, nv, ip, so, &mut total),
         }
-        if FOLD {
-            if let Some(f) = fold {
-                fold_blocks(wt, stride, o, b, f);
-            }
+        if let Some(f) = fold {
+            fold_blocks(wt, stride, o, b, f);
         }
         o += b;
     }
@@ -512,23 +506,11 @@ unsafe fn read_blocks<const B: usize>(
     }
 }
 
-/// The slice of `fold` in the `b` blocks at `w` (blocks `o..o + b` of the
-/// group), in register tiles of up to [`FVECS`] vectors.
+/// The slice of `fold` in the `b ≤ FTILE` blocks at `w` (blocks `o..o + b`
+/// of the group), in register tiles of up to [`FVECS`] vectors.
 #[inline]
 #[target_feature(enable = "avx512f")]
 unsafe fn fold_blocks(w: *mut f64, stride: usize, o: usize, b: usize, f: &FoldSlice) {
-    let mut done = 0;
-    while done < b {
-        let part = (b - done).min(FROWS);
-        fold_rows(w.add(done * stride), stride, o + done, part, f);
-        done += part;
-    }
-}
-
-/// [`fold_blocks`] for at most [`FROWS`] blocks.
-#[inline]
-#[target_feature(enable = "avx512f")]
-unsafe fn fold_rows(w: *mut f64, stride: usize, o: usize, b: usize, f: &FoldSlice) {
     if f.k == 0 {
         return;
     }

@@ -234,11 +234,9 @@ impl Kernel {
         check_padded(w.as_ptr(), w.len(), stride, outer, inner3);
         match self {
             #[cfg(target_arch = "x86_64")]
-            // SAFETY: see above; the layout was checked; with `FOLD = false`
+            // SAFETY: see above; the layout was checked; without a fold
             // nothing is written through the pointer.
-            Kernel::Avx512 => unsafe {
-                avx512::read_fold::<false>(w.as_ptr() as *mut f64, stride, outer, inner3, None)
-            },
+            Kernel::Avx512 => unsafe { avx512::read_fold(w.as_ptr() as *mut f64, stride, outer, inner3, None) },
             _ => {
                 let mut acc = [0.0; 12];
                 self.read_group(w, outer, inner3, &mut acc);
@@ -263,7 +261,7 @@ impl Kernel {
         match self {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: see above; the layout and the fold's bounds were checked.
-            Kernel::Avx512 => unsafe { avx512::read_fold::<true>(w.as_mut_ptr(), stride, outer, inner3, Some(fold)) },
+            Kernel::Avx512 => unsafe { avx512::read_fold(w.as_mut_ptr(), stride, outer, inner3, Some(fold)) },
             _ => {
                 let out = self.read_padded(w, stride, outer, inner3);
                 self.fold_slice(w, stride, fold);
