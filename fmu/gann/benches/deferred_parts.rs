@@ -4,8 +4,10 @@
 //! (the direct kernel's read) and over the padded layout of `rbf::Weights`,
 //! the padded read with P pending updates (their products `S_k|ᵀS|`), the
 //! deferred step with P slices (read, one slice folded in the same pass, the
-//! update appended), and the time of 122 k independent vector FMAs at this
-//! core's peak (the fold's FMA count for 16 updates into 61 236 weights).
+//! update appended), the same three (direct, padded read, deferred step)
+//! with every other kernel this CPU runs, and the time of 122 k
+//! independent vector FMAs at this core's peak (the fold's FMA count for 16
+//! updates into 61 236 weights).
 //! µs per call, one arm; docs/performance.md "Where the time went".
 
 mod common;
@@ -55,6 +57,25 @@ fn main() {
         step.set_capacity(&rbf, p).unwrap();
         step.set(&w0);
         cases.add(&format!("deferred step, {p} slices"), move |k| {
+            black_box(rbf.output_and_update(&fs[k % 64], &mut step, 0.999_98, &g));
+        });
+    }
+    // The other kernels this CPU runs (the FMUs choose the fastest; the
+    // others are what a CPU without AVX-512, or off x86-64, runs).
+    for kernel in Kernel::ALL.into_iter().filter(|&k| k.available() && k != rbf.kernel()) {
+        let mut rbf = rbf;
+        rbf.set_kernel(kernel);
+        let name = kernel.name();
+        let mut direct = w0.clone();
+        cases.add(&format!("{name} kernel: direct step"), move |k| {
+            black_box(rbf.output_and_update(&fs[k % 64], &mut direct[..], 0.999_98, &g));
+        });
+        let read = padded.clone();
+        cases.add(&format!("{name} kernel: read-only pass, padded"), move |k| {
+            black_box(rbf.output(&fs[k % 64], &read));
+        });
+        let mut step = padded.clone();
+        cases.add(&format!("{name} kernel: deferred step, 9 slices"), move |k| {
             black_box(rbf.output_and_update(&fs[k % 64], &mut step, 0.999_98, &g));
         });
     }

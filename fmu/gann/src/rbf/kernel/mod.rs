@@ -8,7 +8,8 @@
 //! which dispatches to
 //! * [`portable`]: plain Rust, no fused multiply-add (any CPU);
 //! * [`avx2`]: the portable loops compiled for AVX2 + FMA, with fused
-//!   multiply-adds (24 doubles = 6 ymm per iteration);
+//!   multiply-adds (24 doubles = 6 ymm per iteration), and the fold in
+//!   register tiles of intrinsics;
 //! * [`avx512`]: explicit AVX-512F intrinsics (see that module).
 //!
 //! A [`super::Rbf`] only ever holds a kernel that [`Kernel::available`]
@@ -60,10 +61,11 @@ pub(super) struct FoldSlice<'a> {
 }
 
 impl FoldSlice<'_> {
-    /// Value `m` of vector `v` of `t_e` (see the type's documentation).
+    /// The first `len` values of `t_e` (lane `m` of vector `v` at `8v + m`;
+    /// see the type's documentation).
     #[inline(always)]
-    pub(super) fn t_at(&self, e: usize, v: usize, m: usize) -> f64 {
-        self.t[self.rows[e] + 8 + 8 * v + m - self.shift]
+    pub(super) fn row(&self, e: usize, len: usize) -> &[f64] {
+        &self.t[self.rows[e] + 8 - self.shift..][..len]
     }
 
     fn check(&self, w_len: usize, stride: usize) {
@@ -72,6 +74,10 @@ impl FoldSlice<'_> {
         assert!(self.rows.len() >= self.k && self.rows[..self.k].iter().all(|r| r + 8 * self.vecs + 8 <= self.t.len()));
     }
 }
+
+/// Blocks read, then folded, together by the portable and AVX2
+/// [`Kernel::read_fold`].
+const FOLD_TILE: usize = 4;
 
 /// The inner loops of the NN pass (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -263,9 +269,15 @@ impl Kernel {
             // SAFETY: see above; the layout and the fold's bounds were checked.
             Kernel::Avx512 => unsafe { avx512::read_fold(w.as_mut_ptr(), stride, outer, inner3, Some(fold)) },
             _ => {
-                let out = self.read_padded(w, stride, outer, inner3);
-                self.fold_slice(w, stride, fold);
-                out
+                // Tiles of blocks, each folded right after it is read (its
+                // slice still in L1; a separate pass over the strided slice
+                // would wait on L2 for every line).
+                let mut acc = [0.0; 12];
+                for (t, (wt, ot)) in w.chunks_mut(FOLD_TILE * stride).zip(outer.chunks(FOLD_TILE)).enumerate() {
+                    self.read_group(wt, ot, inner3, &mut acc);
+                    self.fold_blocks(wt, stride, fold, FOLD_TILE * t);
+                }
+                lanes(&acc)
             }
         }
     }
@@ -274,14 +286,21 @@ impl Kernel {
     pub(super) fn fold_slice(self, w: &mut [f64], stride: usize, fold: &FoldSlice) {
         fold.check(w.len(), stride);
         match self {
-            Kernel::Portable => portable::fold_slice::<portable::Plain>(w, stride, fold),
-            #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2Fma => unsafe { avx2::fold_slice(w, stride, fold) },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: see above; the bounds were checked.
             Kernel::Avx512 => unsafe { avx512::fold_only(w.as_mut_ptr(), stride, fold) },
-            #[cfg(not(target_arch = "x86_64"))]
-            _ => unreachable!("only the portable kernel runs off x86-64"),
+            _ => self.fold_blocks(w, stride, fold, 0),
+        }
+    }
+
+    /// The portable and AVX2 fold of the blocks in `w` (blocks `first..` of
+    /// the group; bounds checked by the callers).
+    #[inline(always)]
+    fn fold_blocks(self, w: &mut [f64], stride: usize, fold: &FoldSlice, first: usize) {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2Fma => unsafe { avx2::fold_slice(w, stride, fold, first) },
+            _ => portable::fold_slice::<portable::Plain>(w, stride, fold, first),
         }
     }
 }

@@ -105,19 +105,39 @@ pub fn update_group<A: Arith>(
     }
 }
 
-/// [`super::Kernel::fold_slice`]: per weight, `w` plus one multiply-add
-/// per update `e` in order.
+/// [`super::Kernel::fold_slice`] over the blocks in `w`, blocks `first..` of
+/// the group: per weight, `w` plus one multiply-add per update `e` in order.
 #[inline(always)]
-pub fn fold_slice<A: Arith>(w: &mut [f64], stride: usize, fold: &FoldSlice) {
-    for (o, block) in w.chunks_exact_mut(stride).enumerate() {
-        for v in 0..fold.vecs {
-            for m in 0..8 {
-                let x = &mut block[8 * (fold.v0 + v) + m];
-                for e in 0..fold.k {
-                    *x = A::mul_add(fold.a[e * fold.blocks + o], fold.t_at(e, v, m), *x);
+pub fn fold_slice<A: Arith>(w: &mut [f64], stride: usize, fold: &FoldSlice, first: usize) {
+    let len = 8 * fold.vecs;
+    let mut blocks = w.chunks_exact_mut(stride);
+    let mut o = first;
+    // Two blocks at a time (the second may be absent), 8 columns each: 16
+    // accumulators, in registers across the updates (a slice is whole
+    // vectors of 8).
+    while let Some(b0) = blocks.next() {
+        let x0 = &mut b0[8 * fold.v0..][..len];
+        let mut x1 = blocks.next().map(|b| &mut b[8 * fold.v0..][..len]);
+        let a1 = |e: usize| if x1.is_some() { fold.a[e * fold.blocks + o + 1] } else { 0.0 };
+        let a1: [f64; MAX_HISTORY] = std::array::from_fn(|e| if e < fold.k { a1(e) } else { 0.0 });
+        for c in 0..fold.vecs {
+            let cols = 8 * c..8 * c + 8;
+            let mut acc0: [f64; 8] = x0[cols.clone()].try_into().unwrap();
+            let mut acc1: [f64; 8] = x1.as_ref().map_or([0.0; 8], |x| x[cols.clone()].try_into().unwrap());
+            for (e, &a1) in a1.iter().enumerate().take(fold.k) {
+                let a0 = fold.a[e * fold.blocks + o];
+                let t: &[f64; 8] = fold.row(e, len)[cols.clone()].try_into().unwrap();
+                for l in 0..8 {
+                    acc0[l] = A::mul_add(a0, t[l], acc0[l]);
+                    acc1[l] = A::mul_add(a1, t[l], acc1[l]);
                 }
             }
+            x0[cols.clone()].copy_from_slice(&acc0);
+            if let Some(x) = &mut x1 {
+                x[cols].copy_from_slice(&acc1);
+            }
         }
+        o += 2;
     }
 }
 
