@@ -10,7 +10,8 @@
 //! The step runs with the weight updates deferred over N slices, one folded
 //! per step (`rbf::deferred::default_slices`, 9, the default), with N = 1, 3,
 //! 27, and with today's direct kernel (N = 0, one read-modify-write pass per
-//! step), each on its own copy of the controller and the same recorded
+//! step), and on the AVX2 kernel (CPUs without AVX-512) with N = 9 and 0,
+//! each on its own copy of the controller and the same recorded
 //! inputs; the ratios printed at the end compare the step with the direct
 //! kernel and with the network's read-only pass over the same weights (`F̂`
 //! alone, both arms, flat weights). Last, every call of the default step and
@@ -30,6 +31,7 @@
 mod common;
 
 use gann::rbf::deferred::default_slices;
+use gann::rbf::Kernel;
 use gann::{Arm, Controller, Mode, Params};
 use nalgebra::Vector3;
 use std::hint::black_box;
@@ -85,6 +87,20 @@ fn main() {
             (n, ctl)
         })
         .collect();
+    // The AVX2 kernel (CPUs without AVX-512), deferred and direct.
+    let avx2_cases: Vec<(usize, Controller)> = if Kernel::Avx2Fma.available() && c.rbf().kernel() != Kernel::Avx2Fma {
+        [default_slices(3), 0]
+            .into_iter()
+            .map(|n| {
+                let mut ctl = c.clone();
+                assert!(ctl.rbf_mut().set_kernel(Kernel::Avx2Fma));
+                ctl.set_update_history(n).unwrap();
+                (n, ctl)
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     // Every call timed (same inputs): the spread of the step.
     let mut spread = [c.clone(), c.clone()];
     spread[1].set_update_history(0).unwrap();
@@ -101,6 +117,14 @@ fn main() {
             format!("  step, deferred, N = {n}")
         };
         cases.add(&name, move |_k| {
+            cur = (cur + 1) % replay.len();
+            let (t, inputs) = &replay[cur];
+            black_box(ctl.step(black_box(inputs), *t, h).unwrap());
+        });
+    }
+    for (n, mut ctl) in avx2_cases {
+        let mut cur = 0usize;
+        cases.add(&format!("  step, avx2 kernel, N = {n}"), move |_k| {
             cur = (cur + 1) % replay.len();
             let (t, inputs) = &replay[cur];
             black_box(ctl.step(black_box(inputs), *t, h).unwrap());
