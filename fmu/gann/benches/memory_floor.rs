@@ -12,6 +12,8 @@
 //! `cargo bench -p gann -- WORD` runs only the cases whose name contains WORD.
 
 #![allow(clippy::needless_range_loop)]
+// Off x86-64 only the baseline loop runs; the SIMD floors' buffers go unused.
+#![cfg_attr(not(target_arch = "x86_64"), allow(unused))]
 
 mod common;
 

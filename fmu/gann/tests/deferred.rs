@@ -272,7 +272,11 @@ fn circle_trajectory_matches_the_direct_kernel() {
     let whole = trajectory_difference(&direct, &deferred, 20_000);
     println!("20 s circle, deferred vs direct ({best:?}): {early:.2e} over the first 5 s, {whole:.2e} over 20 s");
     assert!(early < 1e-9, "the deferred updates change the first 5 s of the closed loop by {early:e}");
-    let other = common::kernels().into_iter().find(|&k| k != best).expect("the portable kernel");
+    // Off x86-64 the portable kernel is the only one: nothing to compare with.
+    let Some(other) = common::kernels().into_iter().find(|&k| k != best) else {
+        println!("only the {best:?} kernel runs here: the 20 s difference is not compared with another kernel's");
+        return;
+    };
     let spread = trajectory_difference(&direct, &closed_loop(0, other), 20_000);
     println!("20 s circle, direct {other:?} vs direct {best:?}: {spread:.2e}");
     assert!(whole < 10.0 * spread, "deferred vs direct {whole:e}, today's kernels among themselves {spread:e}");

@@ -34,7 +34,9 @@
 //! equals the direct update up to rounding. `0` slices keep flat weights
 //! and run the direct kernel (one read-modify-write pass per step).
 
-use super::kernel::{FoldSlice, History, Kernel, Slicing};
+#[cfg(target_arch = "x86_64")]
+use super::kernel::Kernel;
+use super::kernel::{FoldSlice, History, Slicing};
 use super::kron::kron_uninit;
 use super::{
     pow, Adaptive, Factors, InnerBuf, Rbf, WeightBuf, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES, MAX_INNER, MAX_OUTER,

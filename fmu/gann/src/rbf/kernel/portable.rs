@@ -14,12 +14,14 @@ pub trait Arith {
     fn mul_add(a: f64, b: f64, c: f64) -> f64;
 }
 
-/// Fused multiply-add (one rounding).
+/// Fused multiply-add (one rounding; the AVX2 kernel).
+#[cfg(target_arch = "x86_64")]
 pub struct Fused;
 
 /// Multiply, then add (two roundings).
 pub struct Plain;
 
+#[cfg(target_arch = "x86_64")]
 impl Arith for Fused {
     #[inline(always)]
     fn mul_add(a: f64, b: f64, c: f64) -> f64 {
