@@ -30,6 +30,7 @@ pub unsafe fn update_group(w: &mut [f64], outer: &[f64], inner3: &[f64], decay: 
 #[target_feature(enable = "avx2,fma")]
 pub unsafe fn fold_slice(w: &mut [f64], stride: usize, fold: &FoldSlice, first: usize) {
     let blocks = w.len() / stride;
+    // Vectors of 4 (a slice is whole vectors of 8).
     let quads = 2 * fold.vecs;
     let wp = w.as_mut_ptr();
     let mut b = 0;
@@ -37,16 +38,13 @@ pub unsafe fn fold_slice(w: &mut [f64], stride: usize, fold: &FoldSlice, first: 
         let nb = (blocks - b).min(2);
         let mut q = 0;
         while q < quads {
+            // `quads` is even: the last tile has 2 or 4 vectors.
             let nq = (quads - q).min(4);
             let p = wp.add(b * stride + 8 * fold.v0 + 4 * q);
             match (nb, nq) {
-                (1, 1) => tile::<1, 1>(p, stride, fold, first + b, q),
                 (1, 2) => tile::<1, 2>(p, stride, fold, first + b, q),
-                (1, 3) => tile::<1, 3>(p, stride, fold, first + b, q),
                 (1, _) => tile::<1, 4>(p, stride, fold, first + b, q),
-                (_, 1) => tile::<2, 1>(p, stride, fold, first + b, q),
                 (_, 2) => tile::<2, 2>(p, stride, fold, first + b, q),
-                (_, 3) => tile::<2, 3>(p, stride, fold, first + b, q),
                 _ => tile::<2, 4>(p, stride, fold, first + b, q),
             }
             q += 4;
