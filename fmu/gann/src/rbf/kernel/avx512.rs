@@ -192,12 +192,20 @@ unsafe fn one_block<const UPDATE: bool>(
 #[inline]
 #[target_feature(enable = "avx512f")]
 unsafe fn outputs(total: &[__m512d; 3]) -> [f64; 3] {
+    outputs_of_pattern(total, 1)
+}
+
+/// `total[r]`, whose lane `m` holds output `(step·r + m) mod 3`, summed per
+/// output, lane by lane in order.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn outputs_of_pattern(total: &[__m512d; 3], step: usize) -> [f64; 3] {
     let mut out = [0.0; 3];
     for (r, t) in total.iter().enumerate() {
         let mut a = [0.0; 8];
         _mm512_storeu_pd(a.as_mut_ptr(), *t);
         for (m, x) in a.iter().enumerate() {
-            out[(r + m) % 3] += x;
+            out[(step * r + m) % 3] += x;
         }
     }
     out
@@ -455,15 +463,7 @@ pub unsafe fn fold_only(w: *mut f64, stride: usize, fold: &FoldSlice) {
 #[inline]
 #[target_feature(enable = "avx512f")]
 unsafe fn outputs_by_class(total: &[__m512d; 3]) -> [f64; 3] {
-    let mut out = [0.0; 3];
-    for (c, t) in total.iter().enumerate() {
-        let mut a = [0.0; 8];
-        _mm512_storeu_pd(a.as_mut_ptr(), *t);
-        for (m, x) in a.iter().enumerate() {
-            out[(2 * c + m) % 3] += x;
-        }
-    }
-    out
+    outputs_of_pattern(total, 2)
 }
 
 /// `B` consecutive blocks at `w` read against the inner vector at `ip`.
