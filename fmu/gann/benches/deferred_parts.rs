@@ -1,10 +1,10 @@
 //! The parts of one arm's deferred step (`cargo bench -p gann --bench
 //! deferred_parts`), on the same weights and 64 sets of factors: the direct
 //! step (read-modify-write), the network's read-only pass over flat weights
-//! (the direct kernel's read) and over the padded layout of `rbf::Weights`,
-//! the padded read with P pending updates (their products `S_k|ᵀS|`), the
+//! (the direct kernel's read) and over the position-major layout of
+//! `rbf::Weights`, that read with P pending updates (their products `S_k|ᵀS|`), the
 //! deferred step with P slices (read, one slice folded in the same pass, the
-//! update appended), the same three (direct, padded read, deferred step)
+//! update appended), the same three (direct, read, deferred step)
 //! with every other kernel this CPU runs, and the time of 122 k
 //! independent vector FMAs at this core's peak (the fold's FMA count for 16
 //! updates into 61 236 weights).
@@ -29,8 +29,8 @@ fn main() {
     let g = Vector3::new(1e-4, -2e-4, 1e-4);
     let fs = &factors;
     let mut direct = w0.clone();
-    let mut padded = Weights::zeros(&rbf);
-    padded.set(&w0);
+    let mut weights = Weights::zeros(&rbf);
+    weights.set(&w0);
     let mut cases = common::Cases::default();
     cases.add("direct step (N = 0)", |k| {
         black_box(rbf.output_and_update(&factors[k % 64], &mut direct[..], 0.999_98, &g));
@@ -38,8 +38,8 @@ fn main() {
     cases.add("read-only pass, flat weights", |k| {
         black_box(rbf.output(&factors[k % 64], &w0[..]));
     });
-    cases.add("read-only pass, padded weights", |k| {
-        black_box(rbf.output(&factors[k % 64], &padded));
+    cases.add("read-only pass, deferred weights", |k| {
+        black_box(rbf.output(&factors[k % 64], &weights));
     });
     for p in [1usize, 3, 9, 27] {
         // Update e was appended e steps after the oldest: the slices
@@ -50,7 +50,7 @@ fn main() {
         let mut read = Weights::zeros(&rbf);
         read.set_capacity(&rbf, p).unwrap();
         read.load(&w0, 1.0, 0, &pending);
-        cases.add(&format!("padded read + {p} pending products"), move |k| {
+        cases.add(&format!("read + {p} pending products"), move |k| {
             black_box(rbf.output(&fs[k % 64], &read));
         });
         let mut step = Weights::zeros(&rbf);
@@ -70,11 +70,11 @@ fn main() {
         cases.add(&format!("{name} kernel: direct step"), move |k| {
             black_box(rbf.output_and_update(&fs[k % 64], &mut direct[..], 0.999_98, &g));
         });
-        let read = padded.clone();
-        cases.add(&format!("{name} kernel: read-only pass, padded"), move |k| {
+        let read = weights.clone();
+        cases.add(&format!("{name} kernel: read-only pass, deferred weights"), move |k| {
             black_box(rbf.output(&fs[k % 64], &read));
         });
-        let mut step = padded.clone();
+        let mut step = weights.clone();
         cases.add(&format!("{name} kernel: deferred step, 9 slices"), move |k| {
             black_box(rbf.output_and_update(&fs[k % 64], &mut step, 0.999_98, &g));
         });

@@ -21,16 +21,19 @@
 //!   `Σ_k O_k[o] σ_{k,s} (tail_k ⊗ ĉ_k)`, with `σ_{k,s}` the slice's factor
 //!   values and `tail_k` the Kronecker product of the remaining inner
 //!   factors: `1/P` of the weights, `≤ P` multiply-adds each (one
-//!   multiply-add per weight and step, as for any period), right after each
-//!   tile of blocks is read, while its lines are in L1, with no separate
-//!   pass over the weights and no step that folds them all (measured: the
-//!   fold's multiply-adds do not overlap with the read; docs/performance.md);
+//!   multiply-add per weight and step, as for any period), spread over the
+//!   read (AVX-512) or right after the positions it touches are read, while
+//!   their lines are in L1, with no separate pass over the weights and no
+//!   step that folds them all (docs/performance.md);
 //! * then `D ← dD` and appends `(S, g/D)` unless `g = 0` (`M = 0`).
 //!
 //! Every slice is folded once in `P` steps, so at most `P` updates are
-//! pending. The weights live in a padded layout: every block of `3n⁵`
-//! weights starts a cache line (stride rounded up to 8 doubles, zeros in
-//! the padding), so that every load of the read pass is aligned. The result
+//! pending. The weights live in a **position-major** layout: a block of
+//! `3n⁵` weights is cut into vectors of 8 columns (zeros past its end), and
+//! the vectors of one position (columns `8v..8v + 8`) of all the blocks of
+//! a group lie side by side, so that the read streams each position's
+//! blocks in one run of aligned loads and a slice (whole positions) is one
+//! contiguous range. The result
 //! equals the direct update up to rounding. `0` slices keep flat weights
 //! and run the direct kernel (one read-modify-write pass per step).
 
@@ -70,14 +73,15 @@ pub struct Update {
     pub unfolded: u32,
 }
 
-/// The padded layout and the slices of one grid.
+/// The position-major layout and the slices of one grid.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Layout {
     /// Centres per dimension, slices (0: flat weights, the direct kernel),
     /// the inner dimensions that select one and each slice's centres.
     sl: Slicing,
-    /// Weights per block (`3n⁵`) and the block stride (0 slices: the same;
-    /// else rounded up to whole cache lines).
+    /// Weights per block (`3n⁵`) and the values kept per block (0 slices:
+    /// the same, flat; else rounded up to whole vectors of 8, `stride / 8`
+    /// positions).
     len: usize,
     stride: usize,
     /// Blocks of groups A and B (`n`, `n⁴`).
@@ -118,6 +122,18 @@ impl Layout {
     fn group(&self, g: usize) -> std::ops::Range<usize> {
         let start = if g == 0 { 0 } else { self.blocks[0] * self.stride };
         start..start + self.blocks[g] * self.stride
+    }
+
+    /// Where column `c` of block `o` of group `g` is stored within the
+    /// group: position-major, the vector of columns `8v..8v + 8` of every
+    /// block side by side (0 slices: flat, block after block).
+    #[inline(always)]
+    fn at(&self, g: usize, o: usize, c: usize) -> usize {
+        if self.sl.slices == 0 {
+            o * self.stride + c
+        } else {
+            8 * ((c / 8) * self.blocks[g] + o) + c % 8
+        }
     }
 
     /// The mask of every slice.
@@ -219,7 +235,14 @@ impl Weights {
     /// The stored part `W₀`, flat node-major (`w[3·node + j]`; allocates).
     pub fn stored(&self) -> Vec<f64> {
         let l = self.layout;
-        self.stored.chunks_exact(l.stride).flat_map(|b| &b[..l.len]).copied().collect()
+        let mut out = Vec::with_capacity(l.total_blocks() * l.len);
+        for g in 0..2 {
+            let w = &self.stored[l.group(g)];
+            for o in 0..l.blocks[g] {
+                out.extend((0..l.len).map(|c| w[l.at(g, o, c)]));
+            }
+        }
+        out
     }
 
     /// Whether the stored weights start a cache line (the AVX-512 kernel's
@@ -260,8 +283,15 @@ impl Weights {
     pub fn set(&mut self, w: &[f64]) {
         let l = self.layout;
         assert_eq!(w.len(), l.total_blocks() * l.len);
-        for (b, src) in self.stored.chunks_exact_mut(l.stride).zip(w.chunks_exact(l.len)) {
-            b[..l.len].copy_from_slice(src);
+        self.stored.fill(0.0);
+        let mut src = w.chunks_exact(l.len);
+        for g in 0..2 {
+            let dst = &mut self.stored[l.group(g)];
+            for (o, block) in (&mut src).take(l.blocks[g]).enumerate() {
+                for (c, &x) in block.iter().enumerate() {
+                    dst[l.at(g, o, c)] = x;
+                }
+            }
         }
         self.scale = 1.0;
         self.cursor = 0;
@@ -378,7 +408,8 @@ impl Weights {
     }
 
     /// The fold of slice `s` in group `g`: its left-hand values into
-    /// `self.lhs` and the operands (no pending update: `k = 0`).
+    /// `self.lhs` (block by block, `a[o·k + e]`) and the operands (no
+    /// pending update: `k = 0`).
     #[inline(always)]
     fn fold_operands(&mut self, g: usize, s: usize, rows: &mut [usize; MAX_HISTORY]) -> (usize, usize) {
         let l = self.layout;
@@ -387,22 +418,27 @@ impl Weights {
         let blocks = l.blocks[g];
         let outer_start = if g == 0 { 0 } else { l.blocks[0] };
         let lhs_start = if g == 0 { 0 } else { MAX_HISTORY * l.blocks[0] };
+        let mut sigma = [0.0; MAX_HISTORY];
+        let mut slots = [0; MAX_HISTORY];
         let mut k = 0;
         for i in 0..self.window {
             let slot = self.slot(i);
             if self.unfolded[slot] >> s & 1 == 0 {
                 continue;
             }
-            let mut sigma = 1.0;
+            sigma[k] = 1.0;
             for d in 0..l.sl.depth {
-                sigma *= self.factors[first_slice_dim + d][l.digit(s, d)][slot];
+                sigma[k] *= self.factors[first_slice_dim + d][l.digit(s, d)][slot];
             }
-            let o = &self.outer[slot * l.total_blocks() + outer_start..][..blocks];
-            for (a, x) in self.lhs[lhs_start + k * blocks..][..blocks].iter_mut().zip(o) {
-                *a = x * sigma;
-            }
+            slots[k] = slot;
             rows[k] = (2 * slot + g) * l.row;
             k += 1;
+        }
+        for (e, (&slot, &sigma)) in slots.iter().zip(&sigma).take(k).enumerate() {
+            let o = &self.outer[slot * l.total_blocks() + outer_start..][..blocks];
+            for (b, x) in o.iter().enumerate() {
+                self.lhs[lhs_start + b * k + e] = x * sigma;
+            }
         }
         (k, lhs_start)
     }
@@ -431,7 +467,7 @@ impl Weights {
         if self.layout.sl.slices == 0 {
             return;
         }
-        let (v_stride, kernel) = (self.layout.stride, rbf.kernel());
+        let (positions, kernel) = (self.layout.stride / 8, rbf.kernel());
         for s in 0..self.layout.sl.slices {
             let (v0, vecs, shift) = self.slice_vectors(s);
             for g in 0..2 {
@@ -442,7 +478,7 @@ impl Weights {
                 }
                 let blocks = self.layout.blocks[g];
                 let fold = FoldSlice { v0, vecs, k, a: &self.lhs[lhs..], blocks, t: &self.rows, rows: &rows, shift };
-                kernel.fold_slice(&mut self.stored[self.layout.group(g)], v_stride, &fold);
+                kernel.fold_slice(&mut self.stored[self.layout.group(g)], positions, &fold);
             }
             self.folded_slice(s);
         }
@@ -469,10 +505,10 @@ impl Weights {
         let blocks = self.layout.blocks[g];
         let w = &mut self.stored[self.layout.group(g)];
         if k == 0 {
-            return rbf.kernel().read_padded(w, stride, outer, inner3);
+            return rbf.kernel().read_positions(w, outer, inner3);
         }
         let fold = FoldSlice { v0, vecs, k, a: &self.lhs[lhs..], blocks, t: &self.rows, rows: &rows, shift };
-        rbf.kernel().read_fold(w, stride, outer, inner3, &fold)
+        rbf.kernel().read_fold(w, outer, inner3, &fold)
     }
 }
 
@@ -488,7 +524,7 @@ impl Adaptive for Weights {
             let mut inner_buf = InnerBuf::uninit();
             let (outer, inner3) = rbf.split_padded(fs, &mut outer_buf, &mut inner_buf, l.stride);
             let w = &self.stored[l.group(g)];
-            sum += Vector3::from(rbf.kernel().read_padded(w, l.stride, outer, inner3));
+            sum += Vector3::from(rbf.kernel().read_positions(w, outer, inner3));
         }
         self.scale * sum
     }

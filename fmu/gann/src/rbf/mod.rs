@@ -22,7 +22,7 @@
 //!
 //! That fused pass is the direct kernel, run on flat weights (`[f64]`). The
 //! controller's weights are [`Weights`], which defer the rank-one updates
-//! and fold one slice of the weights per step, in a padded layout
+//! and fold one slice of the weights per step, in a position-major layout
 //! ([`deferred`]); both implement [`Adaptive`].
 //!
 //! # Layout of this module
@@ -136,7 +136,7 @@ impl Adaptive for [f64] {
     }
 }
 
-/// A cache-line-aligned buffer for an inner vector of the padded layout
+/// A cache-line-aligned buffer for an inner vector padded to whole vectors
 /// ([`Rbf::split_padded`]).
 #[repr(C, align(64))]
 pub(crate) struct InnerBuf([MaybeUninit<f64>; 3 * MAX_INNER + 8]);
@@ -323,7 +323,7 @@ impl Rbf {
     }
 
     /// [`Rbf::split`] with the inner vector zero-padded to `stride` values
-    /// and starting a cache line (the padded layout of [`Weights`]).
+    /// and starting a cache line (the layout of [`Weights`]).
     #[inline(always)]
     pub(crate) fn split_padded<'o, 'i>(
         &self,

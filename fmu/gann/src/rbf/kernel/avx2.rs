@@ -1,7 +1,6 @@
 //! The AVX2 + FMA kernel: the portable loops with fused multiply-adds,
 //! compiled for those features, and the deferred updates' fold in register
-//! tiles of intrinsics (docs/performance.md, "The deferred step on the
-//! other kernels").
+//! tiles of intrinsics (docs/performance.md, "The position-major layout").
 //!
 //! # Safety (every function)
 //! The CPU has AVX2 and FMA (`Kernel::Avx2Fma.available()`).
@@ -10,6 +9,7 @@ use super::super::{deferred::MAX_HISTORY, Factors};
 use super::portable::{self, Fused};
 use super::{FoldSlice, History, Slicing};
 use std::arch::x86_64::*;
+use std::ops::Range;
 
 #[target_feature(enable = "avx2,fma")]
 pub unsafe fn read_group(w: &[f64], outer: &[f64], inner3: &[f64], acc: &mut [f64; 12]) {
@@ -21,61 +21,80 @@ pub unsafe fn update_group(w: &mut [f64], outer: &[f64], inner3: &[f64], decay: 
     portable::update_group::<Fused>(w, outer, inner3, decay, g, acc)
 }
 
-/// [`portable::fold_slice`] in register tiles of 2 blocks × 4 vectors of 4
-/// (8 multiply-add chains), the same arithmetic per weight.
+/// [`portable::read_fold`] with fused multiply-adds and the fold of
+/// [`fold_positions`].
 ///
 /// # Safety
-/// AVX2 and FMA available; `fold` within bounds (`FoldSlice::check`) for the
-/// blocks `first..` of the group that `w` holds.
+/// AVX2 and FMA available; the layout and `fold` checked by the caller.
 #[target_feature(enable = "avx2,fma")]
-pub unsafe fn fold_slice(w: &mut [f64], stride: usize, fold: &FoldSlice, first: usize) {
-    let blocks = w.len() / stride;
-    // Vectors of 4 (a slice is whole vectors of 8).
-    let quads = 2 * fold.vecs;
-    let wp = w.as_mut_ptr();
-    let mut b = 0;
-    while b < blocks {
-        let nb = (blocks - b).min(2);
-        let mut q = 0;
-        while q < quads {
-            // `quads` is even: the last tile has 2 or 4 vectors.
-            let nq = (quads - q).min(4);
-            let p = wp.add(b * stride + 8 * fold.v0 + 4 * q);
-            match (nb, nq) {
-                (1, 2) => tile::<1, 2>(p, stride, fold, first + b, q),
-                (1, _) => tile::<1, 4>(p, stride, fold, first + b, q),
-                (_, 2) => tile::<2, 2>(p, stride, fold, first + b, q),
-                _ => tile::<2, 4>(p, stride, fold, first + b, q),
-            }
-            q += 4;
+pub unsafe fn read_fold(w: &mut [f64], outer: &[f64], inner3: &[f64], fold: &FoldSlice) -> [f64; 3] {
+    // SAFETY (the closure): AVX2 and FMA available, as for this function.
+    portable::read_fold::<Fused, 4>(w, outer, inner3, fold, |w, f, vs| unsafe { fold_positions(w, f, vs) })
+}
+
+/// [`portable::read_all`] with fused multiply-adds.
+///
+/// # Safety
+/// AVX2 and FMA available; the layout checked by the caller.
+#[target_feature(enable = "avx2,fma")]
+pub unsafe fn read_all(w: &[f64], outer: &[f64], inner3: &[f64]) -> [f64; 3] {
+    portable::read_all::<Fused, 4>(w, outer, inner3)
+}
+
+/// [`portable::fold_slice`]: every position of the slice.
+///
+/// # Safety
+/// AVX2 and FMA available; `fold` checked by the caller.
+#[target_feature(enable = "avx2,fma")]
+pub unsafe fn fold_slice(w: &mut [f64], fold: &FoldSlice) {
+    let (w, _) = w.as_chunks_mut::<8>();
+    fold_positions(w, fold, fold.v0..fold.v0 + fold.vecs);
+}
+
+/// [`portable::fold_positions`] in register tiles of 4 blocks × 2 vectors
+/// of 4 (8 multiply-add chains; per update 2 loads of the slice row and 4
+/// broadcasts), the same arithmetic per weight.
+///
+/// # Safety
+/// AVX2 and FMA available; `fold` within bounds for `w` and `vs`.
+#[target_feature(enable = "avx2,fma")]
+unsafe fn fold_positions(w: &mut [[f64; 8]], fold: &FoldSlice, vs: Range<usize>) {
+    let blocks = fold.blocks;
+    let k = fold.k;
+    for v in vs {
+        let tp = fold.t.as_ptr().add(8 + 8 * (v - fold.v0) - fold.shift);
+        let row = w.as_mut_ptr().add(v * blocks) as *mut f64;
+        let mut o = 0;
+        while o + 4 <= blocks {
+            tile::<4>(row.add(8 * o), tp, fold.a.as_ptr().add(o * k), fold);
+            o += 4;
         }
-        b += 2;
+        while o < blocks {
+            tile::<1>(row.add(8 * o), tp, fold.a.as_ptr().add(o * k), fold);
+            o += 1;
+        }
     }
 }
 
-/// `B` blocks (the first at `p`, block `o` of the group) × `V` vectors
-/// from vector `q` (of 4 doubles) of the slice.
+/// `B` consecutive blocks of one slice position at `p`: per update `e`,
+/// `p[b] += a[b·k + e]·t_e` (the slice row at `tp + rows[e]`).
 #[inline]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn tile<const B: usize, const V: usize>(p: *mut f64, stride: usize, f: &FoldSlice, o: usize, q: usize) {
-    let mut acc: [[__m256d; V]; B] =
-        std::array::from_fn(|b| std::array::from_fn(|v| _mm256_loadu_pd(p.add(b * stride + 4 * v))));
-    let tp = f.t.as_ptr().add(8 + 4 * q - f.shift);
+unsafe fn tile<const B: usize>(p: *mut f64, tp: *const f64, a: *const f64, f: &FoldSlice) {
+    let mut acc: [[__m256d; 2]; B] =
+        std::array::from_fn(|b| [_mm256_loadu_pd(p.add(8 * b)), _mm256_loadu_pd(p.add(8 * b + 4))]);
     for e in 0..f.k {
         let te = tp.add(*f.rows.get_unchecked(e));
-        let tv: [__m256d; V] = std::array::from_fn(|v| _mm256_loadu_pd(te.add(4 * v)));
-        let ae = f.a.as_ptr().add(e * f.blocks + o);
+        let t = [_mm256_loadu_pd(te), _mm256_loadu_pd(te.add(4))];
         for (b, acc) in acc.iter_mut().enumerate() {
-            let x = _mm256_broadcast_sd(&*ae.add(b));
-            for (acc, t) in acc.iter_mut().zip(&tv) {
-                *acc = _mm256_fmadd_pd(x, *t, *acc);
-            }
+            let x = _mm256_broadcast_sd(&*a.add(b * f.k + e));
+            acc[0] = _mm256_fmadd_pd(x, t[0], acc[0]);
+            acc[1] = _mm256_fmadd_pd(x, t[1], acc[1]);
         }
     }
     for (b, acc) in acc.iter().enumerate() {
-        for (v, acc) in acc.iter().enumerate() {
-            _mm256_storeu_pd(p.add(b * stride + 4 * v), *acc);
-        }
+        _mm256_storeu_pd(p.add(8 * b), acc[0]);
+        _mm256_storeu_pd(p.add(8 * b + 4), acc[1]);
     }
 }
 

@@ -392,176 +392,222 @@ unsafe fn read_tile<const B: usize, const K: usize>(
     }
 }
 
-/// Blocks read (and folded) together by [`read_fold`]: one load of the
-/// inner vector feeds `FTILE + 1` multiply-adds.
-const FTILE: usize = 4;
-const _: () = assert!(FTILE == 4, "the matches of `read_fold` and `fold_blocks` cover 1 to 4 blocks");
-/// Vectors per block in one register tile of the fold (`FTILE·FVECS`
-/// accumulators hide the FMA latency).
-const FVECS: usize = 4;
+/// Positions read beside the fold of one slice position in [`read_fold`]'s
+/// loop over the blocks (docs/performance.md, "The position-major layout").
+const PAIRED: usize = 8;
+/// Pending updates folded per sweep over a slice position: their slice
+/// vectors stay in registers.
+const SWEEP: usize = 9;
 
-/// [`super::Kernel::read_padded`] (`fold` = `None`, nothing written) and
-/// [`super::Kernel::read_fold`]: tiles of [`FTILE`] blocks, each read in
-/// memory order (`t = Σ_b s_b w_b[v]`, then `acc += t·inner[v]`, 6
-/// accumulators), then the tile's slice folded while its lines are in L1.
-/// Vector `v` of a block holds columns `8v + m`, so its lane pattern is
-/// `v mod 3` (see [`outputs_by_class`]).
+/// [`super::Kernel::read_positions`] (`fold` = `None`, nothing written) and
+/// [`super::Kernel::read_fold`] on the position-major layout (see
+/// [`FoldSlice`]). Each slice position is folded in one loop over the
+/// blocks together with the read of its share (up to [`PAIRED`]) of the
+/// other positions, so that the fold's multiply-adds are spread over the
+/// read; the rest is read 4 positions at a time. Position `v` holds columns
+/// `8v + m`, so its lane pattern is `v mod 3`.
 ///
 /// # Safety
 /// AVX-512F available; `w` 64-byte aligned and valid (writable if `fold`
-/// is given) for `|outer|·stride` values, `stride` a multiple of 8,
-/// `inner3` 64-byte aligned with `stride` values; `fold` within bounds
-/// (`FoldSlice::check`).
+/// is given) for `|outer|·|inner3|` values, `inner3` 64-byte aligned with
+/// a multiple of 8 values; `fold` within bounds (`FoldSlice::check`).
 #[target_feature(enable = "avx512f")]
-pub unsafe fn read_fold(
-    w: *mut f64,
-    stride: usize,
-    outer: &[f64],
-    inner3: &[f64],
-    fold: Option<&FoldSlice>,
-) -> [f64; 3] {
-    let nv = stride / 8;
+pub unsafe fn read_fold(w: *mut f64, outer: &[f64], inner3: &[f64], fold: Option<&FoldSlice>) -> [f64; 3] {
+    let positions = inner3.len() / 8;
     let ip = inner3.as_ptr();
-    // total[c]: the sums of the vectors v ≡ c (mod 3).
     let mut total = [_mm512_setzero_pd(); 3];
-    let mut o = 0;
-    while o < outer.len() {
-        let b = (outer.len() - o).min(FTILE);
-        let wt = w.add(o * stride);
-        let so = &outer[o..o + b];
-        match b {
-            1 => read_blocks::<1>(wt, stride, nv, ip, so, &mut total),
-            2 => read_blocks::<2>(wt, stride, nv, ip, so, &mut total),
-            3 => read_blocks::<3>(wt, stride, nv, ip, so, &mut total),
-            _ => read_blocks::<FTILE>(wt, stride, nv, ip, so, &mut total),
+    let Some(f) = fold.filter(|f| f.k > 0 && f.vecs > 0) else {
+        read_list(w, outer, ip, 0..positions, |i| i, &mut total);
+        return outputs_of_pattern(&total, 2);
+    };
+    let (v0, vecs) = (f.v0, f.vecs);
+    let other = move |i: usize| if i < v0 { i } else { i + vecs };
+    let others = positions - vecs;
+    let mut next = 0;
+    for j in 0..vecs {
+        let share = (others - next) / (vecs - j);
+        let paired = share.min(PAIRED);
+        let list = next..next + paired;
+        macro_rules! go {
+            ($($n:literal)*) => {
+                match (paired, f.k >= SWEEP) {
+                    $(($n, true) => read_fold_position::<$n, true>(w, outer, ip, f, j, list, other, &mut total),
+                    ($n, false) => read_fold_position::<$n, false>(w, outer, ip, f, j, list, other, &mut total),)*
+                    _ => unreachable!("at most {PAIRED} paired positions"),
+                }
+            };
         }
-        if let Some(f) = fold {
-            fold_blocks(wt, stride, o, b, f);
-        }
-        o += b;
+        go!(0 1 2 3 4 5 6 7 8);
+        read_list(w, outer, ip, next + paired..next + share, other, &mut total);
+        next += share;
     }
-    outputs_by_class(&total)
+    let mut e0 = SWEEP;
+    while e0 < f.k {
+        for j in 0..vecs {
+            fold_position(w, f, j, e0..f.k.min(e0 + SWEEP));
+        }
+        e0 += SWEEP;
+    }
+    outputs_of_pattern(&total, 2)
 }
 
 /// [`super::Kernel::fold_slice`]: the fold of [`read_fold`] alone.
 ///
 /// # Safety
-/// AVX-512F available; `w` valid and writable for `fold.blocks·stride`
-/// values, `fold` within bounds (`FoldSlice::check`).
+/// AVX-512F available; `w` valid and writable for the group's weights,
+/// `fold` within bounds (`FoldSlice::check`).
 #[target_feature(enable = "avx512f")]
-pub unsafe fn fold_only(w: *mut f64, stride: usize, fold: &FoldSlice) {
-    let mut o = 0;
-    while o < fold.blocks {
-        let b = (fold.blocks - o).min(FTILE);
-        fold_blocks(w.add(o * stride), stride, o, b, fold);
-        o += b;
+pub unsafe fn fold_only(w: *mut f64, fold: &FoldSlice) {
+    for j in 0..fold.vecs {
+        let mut e0 = 0;
+        while e0 < fold.k {
+            fold_position(w, fold, j, e0..fold.k.min(e0 + SWEEP));
+            e0 += SWEEP;
+        }
     }
 }
 
-/// `total[c]` (lane `m` of a vector `v ≡ c mod 3` holds column `8v + m`,
-/// output `(2c + m) mod 3`) summed per output.
+/// The positions `pos(i)`, `i ∈ list`, read 4 at a time (two multiply-add
+/// chains each, even and odd blocks), into `total` by lane pattern.
 #[inline]
 #[target_feature(enable = "avx512f")]
-unsafe fn outputs_by_class(total: &[__m512d; 3]) -> [f64; 3] {
-    outputs_of_pattern(total, 2)
-}
-
-/// `B` consecutive blocks at `w` read against the inner vector at `ip`.
-#[inline]
-#[target_feature(enable = "avx512f")]
-unsafe fn read_blocks<const B: usize>(
+unsafe fn read_list(
     w: *const f64,
-    stride: usize,
-    nv: usize,
-    ip: *const f64,
     outer: &[f64],
+    ip: *const f64,
+    list: std::ops::Range<usize>,
+    pos: impl Fn(usize) -> usize,
     total: &mut [__m512d; 3],
 ) {
-    let so: [__m512d; B] = std::array::from_fn(|b| _mm512_set1_pd(outer[b]));
-    let wp: [*const f64; B] = std::array::from_fn(|b| w.add(b * stride));
-    let mut acc = [_mm512_setzero_pd(); 6];
-    // (A macro, not a closure: closures do not inherit the target feature.)
-    macro_rules! one {
-        ($x:expr, $acc:expr) => {{
-            let x = $x;
-            let mut t = _mm512_mul_pd(so[0], _mm512_load_pd(wp[0].add(x)));
-            for b in 1..B {
-                t = _mm512_fmadd_pd(so[b], _mm512_load_pd(wp[b].add(x)), t);
+    let blocks = outer.len();
+    let op = outer.as_ptr();
+    let mut i = list.start;
+    while i < list.end {
+        let n = (list.end - i).min(4);
+        // Past the last position of the list: repeat it (loaded, not summed).
+        let p: [*const f64; 4] = std::array::from_fn(|k| w.add(8 * blocks * pos(i + k.min(n - 1))));
+        let mut t = [[_mm512_setzero_pd(); 4]; 2];
+        let mut b = 0;
+        while b + 2 <= blocks {
+            let o0 = _mm512_set1_pd(*op.add(b));
+            let o1 = _mm512_set1_pd(*op.add(b + 1));
+            for k in 0..4 {
+                t[0][k] = _mm512_fmadd_pd(o0, _mm512_load_pd(p[k].add(8 * b)), t[0][k]);
+                t[1][k] = _mm512_fmadd_pd(o1, _mm512_load_pd(p[k].add(8 * b + 8)), t[1][k]);
             }
-            *$acc = _mm512_fmadd_pd(t, _mm512_load_pd(ip.add(x)), *$acc);
-        }};
-    }
-    let mut v = 0;
-    while v + 6 <= nv {
-        for (k, a) in acc.iter_mut().enumerate() {
-            one!(8 * (v + k), a);
+            b += 2;
         }
-        v += 6;
-    }
-    for (k, a) in acc.iter_mut().enumerate().take(nv - v) {
-        one!(8 * (v + k), a);
-    }
-    for (k, a) in acc.iter().enumerate() {
-        total[k % 3] = _mm512_add_pd(total[k % 3], *a);
+        if b < blocks {
+            let o0 = _mm512_set1_pd(*op.add(b));
+            for k in 0..4 {
+                t[0][k] = _mm512_fmadd_pd(o0, _mm512_load_pd(p[k].add(8 * b)), t[0][k]);
+            }
+        }
+        for k in 0..n {
+            let v = pos(i + k);
+            let s = _mm512_add_pd(t[0][k], t[1][k]);
+            total[v % 3] = _mm512_fmadd_pd(s, _mm512_load_pd(ip.add(8 * v)), total[v % 3]);
+        }
+        i += n;
     }
 }
 
-/// The slice of `fold` in the `b ≤ FTILE` blocks at `w` (blocks `o..o + b`
-/// of the group), in register tiles of up to [`FVECS`] vectors.
+/// Slice position `j` of `f` read and folded (the first [`SWEEP`] updates;
+/// `FULL`: `f.k ≥ SWEEP`) in one loop over the blocks, with the read of the
+/// `N` positions `pos(i)`, `i ∈ list`; the read sees the weights before the
+/// fold.
 #[inline]
 #[target_feature(enable = "avx512f")]
-unsafe fn fold_blocks(w: *mut f64, stride: usize, o: usize, b: usize, f: &FoldSlice) {
-    if f.k == 0 {
-        return;
+#[allow(clippy::too_many_arguments)]
+unsafe fn read_fold_position<const N: usize, const FULL: bool>(
+    w: *mut f64,
+    outer: &[f64],
+    ip: *const f64,
+    f: &FoldSlice,
+    j: usize,
+    list: std::ops::Range<usize>,
+    pos: impl Fn(usize) -> usize,
+    total: &mut [__m512d; 3],
+) {
+    let blocks = outer.len();
+    let op = outer.as_ptr();
+    let ap = f.a.as_ptr();
+    let v = f.v0 + j;
+    let ps = w.add(8 * blocks * v);
+    let ke = if FULL { SWEEP } else { f.k.min(SWEEP) };
+    let tp = f.t.as_ptr().add(8 + 8 * j - f.shift);
+    let tv: [__m512d; SWEEP] = std::array::from_fn(|e| {
+        if e < ke {
+            _mm512_loadu_pd(tp.add(*f.rows.get_unchecked(e)))
+        } else {
+            _mm512_setzero_pd()
+        }
+    });
+    let p: [*const f64; N] = std::array::from_fn(|k| w.add(8 * blocks * pos(list.start + k)) as *const f64);
+    let mut t = [_mm512_setzero_pd(); N];
+    let mut ts = _mm512_setzero_pd();
+    for b in 0..blocks {
+        let ob = _mm512_set1_pd(*op.add(b));
+        let ab = ap.add(b * f.k);
+        for (t, p) in t.iter_mut().zip(&p) {
+            *t = _mm512_fmadd_pd(ob, _mm512_load_pd(p.add(8 * b)), *t);
+        }
+        let x = _mm512_load_pd(ps.add(8 * b));
+        ts = _mm512_fmadd_pd(ob, x, ts);
+        let mut y = x;
+        if FULL {
+            for (e, t) in tv.iter().enumerate() {
+                y = _mm512_fmadd_pd(_mm512_set1_pd(*ab.add(e)), *t, y);
+            }
+        } else {
+            for (e, t) in tv.iter().enumerate().take(ke) {
+                y = _mm512_fmadd_pd(_mm512_set1_pd(*ab.add(e)), *t, y);
+            }
+        }
+        _mm512_store_pd(ps.add(8 * b), y);
     }
-    let mut q = 0;
-    while q < f.vecs {
-        let v = (f.vecs - q).min(FVECS);
-        macro_rules! go {
-            ($b:literal) => {
-                match v {
-                    1 => fold_tile::<$b, 1>(w, stride, o, q, f),
-                    2 => fold_tile::<$b, 2>(w, stride, o, q, f),
-                    3 => fold_tile::<$b, 3>(w, stride, o, q, f),
-                    _ => fold_tile::<$b, FVECS>(w, stride, o, q, f),
-                }
-            };
-        }
-        match b {
-            1 => go!(1),
-            2 => go!(2),
-            3 => go!(3),
-            _ => go!(4),
-        }
-        q += FVECS;
+    for (k, t) in t.iter().enumerate() {
+        let u = pos(list.start + k);
+        total[u % 3] = _mm512_fmadd_pd(*t, _mm512_load_pd(ip.add(8 * u)), total[u % 3]);
+    }
+    total[v % 3] = _mm512_fmadd_pd(ts, _mm512_load_pd(ip.add(8 * v)), total[v % 3]);
+}
+
+/// Slice position `j` of `f` folded with the updates `es` (at most
+/// [`SWEEP`]), in order.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn fold_position(w: *mut f64, f: &FoldSlice, j: usize, es: std::ops::Range<usize>) {
+    if es.len() == SWEEP {
+        fold_position_n::<true>(w, f, j, es)
+    } else {
+        fold_position_n::<false>(w, f, j, es)
     }
 }
 
-/// `B` blocks × `V` vectors (from vector `v0 + q`) of the slice: `w` plus
-/// `a[e][o + b]·t_e` for every `e` in order (one FMA each).
+/// [`fold_position`]; `FULL`: `es` holds [`SWEEP`] updates.
 #[inline]
 #[target_feature(enable = "avx512f")]
-unsafe fn fold_tile<const B: usize, const V: usize>(w: *mut f64, stride: usize, o: usize, q: usize, f: &FoldSlice) {
-    let base = w.add(8 * (f.v0 + q));
-    let mut acc: [[__m512d; V]; B] =
-        std::array::from_fn(|b| std::array::from_fn(|v| _mm512_load_pd(base.add(b * stride + 8 * v))));
-    let tp = f.t.as_ptr().add(8 + 8 * q - f.shift);
-    let ap = f.a.as_ptr().add(o);
-    for e in 0..f.k {
-        let te = tp.add(*f.rows.get_unchecked(e));
-        let tv: [__m512d; V] = std::array::from_fn(|v| _mm512_loadu_pd(te.add(8 * v)));
-        let ae = ap.add(e * f.blocks);
-        for (b, acc) in acc.iter_mut().enumerate() {
-            let x = _mm512_set1_pd(*ae.add(b));
-            for (acc, t) in acc.iter_mut().zip(&tv) {
-                *acc = _mm512_fmadd_pd(x, *t, *acc);
-            }
+unsafe fn fold_position_n<const FULL: bool>(w: *mut f64, f: &FoldSlice, j: usize, es: std::ops::Range<usize>) {
+    let blocks = f.blocks;
+    let ps = w.add(8 * blocks * (f.v0 + j));
+    let ke = if FULL { SWEEP } else { es.len() };
+    let tp = f.t.as_ptr().add(8 + 8 * j - f.shift);
+    let tv: [__m512d; SWEEP] = std::array::from_fn(|e| {
+        if e < ke {
+            _mm512_loadu_pd(tp.add(*f.rows.get_unchecked(es.start + e)))
+        } else {
+            _mm512_setzero_pd()
         }
-    }
-    for (b, acc) in acc.iter().enumerate() {
-        for (v, acc) in acc.iter().enumerate() {
-            _mm512_store_pd(base.add(b * stride + 8 * v), *acc);
+    });
+    let ap = f.a.as_ptr().add(es.start);
+    for b in 0..blocks {
+        let mut y = _mm512_load_pd(ps.add(8 * b));
+        let ab = ap.add(b * f.k);
+        for (e, t) in tv.iter().enumerate().take(ke) {
+            y = _mm512_fmadd_pd(_mm512_set1_pd(*ab.add(e)), *t, y);
         }
+        _mm512_store_pd(ps.add(8 * b), y);
     }
 }
 

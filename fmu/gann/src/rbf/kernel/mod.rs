@@ -39,17 +39,18 @@ mod avx2;
 mod avx512;
 mod portable;
 
-/// One slice's fold over the blocks of a group (see [`super::deferred`]):
-/// in every block `o` (stride `stride` weights, 64-byte aligned), the
-/// `vecs` vectors from vector `v0` gain `Σ_e a[e·blocks + o] t_e`, where
-/// lane `m` of vector `v` of `t_e` is `t[rows[e] + 8 + 8v + m − shift]`
-/// (a row holds the slice's columns from its value 8, zeros on both sides).
+/// One slice's fold over the blocks of a group (see [`super::deferred`]) in
+/// the position-major layout (the vector of columns `8v..8v + 8` of block
+/// `o` at `w[8(v·blocks + o)..]`, 64-byte aligned): in every block `o`, the
+/// `vecs` positions from `v0` gain `Σ_e a[o·k + e] t_e`, where lane `m`
+/// of position `v0 + j` of `t_e` is `t[rows[e] + 8 + 8j + m − shift]` (a row
+/// holds the slice's columns from its value 8, zeros on both sides).
 pub(super) struct FoldSlice<'a> {
     pub v0: usize,
     pub vecs: usize,
     /// Pending updates folded (`e < k`).
     pub k: usize,
-    /// `a[e·blocks + o] = O_e[o]·σ_e` (`blocks` = blocks of the group).
+    /// `a[o·k + e] = O_e[o]·σ_e` (`blocks` = blocks of the group).
     pub a: &'a [f64],
     pub blocks: usize,
     /// The updates' slice rows `T_e = tail_e ⊗ ĉ_e`: row `e` starts at
@@ -68,16 +69,12 @@ impl FoldSlice<'_> {
         &self.t[self.rows[e] + 8 - self.shift..][..len]
     }
 
-    fn check(&self, w_len: usize, stride: usize) {
-        assert!(stride.is_multiple_of(8) && w_len == self.blocks * stride && 8 * (self.v0 + self.vecs) <= stride);
+    fn check(&self, w_len: usize, positions: usize) {
+        assert!(w_len == 8 * self.blocks * positions && self.v0 + self.vecs <= positions);
         assert!(self.a.len() >= self.k * self.blocks && self.shift < 8);
         assert!(self.rows.len() >= self.k && self.rows[..self.k].iter().all(|r| r + 8 * self.vecs + 8 <= self.t.len()));
     }
 }
-
-/// Blocks read, then folded, together by the portable and AVX2
-/// [`Kernel::read_fold`].
-const FOLD_TILE: usize = 4;
 
 /// The inner loops of the NN pass (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -230,92 +227,66 @@ impl Kernel {
         }
     }
 
-    /// The read pass over one group in the padded layout: `Σ_o s_o Σ_c
-    /// w[o·stride + c] inner3[c]` per output (column `c` holds output
-    /// `c mod 3`). `w` holds `|outer|` blocks of `stride` weights (a
-    /// multiple of 8) and starts a cache line; `inner3` has `stride` values
-    /// (zeros past the block's columns) and starts a cache line.
+    /// The read pass over one group in the position-major layout (see
+    /// [`FoldSlice`]): `Σ_o s_o Σ_c w[o][c] inner3[c]` per output (column
+    /// `c` holds output `c mod 3`). `w` holds `|inner3| / 8` positions of
+    /// `|outer|` vectors and starts a cache line; `inner3` (a multiple of 8
+    /// values, zeros past the block's columns) starts a cache line.
     #[inline(always)]
-    pub(super) fn read_padded(self, w: &[f64], stride: usize, outer: &[f64], inner3: &[f64]) -> [f64; 3] {
-        check_padded(w.as_ptr(), w.len(), stride, outer, inner3);
+    pub(super) fn read_positions(self, w: &[f64], outer: &[f64], inner3: &[f64]) -> [f64; 3] {
+        check_positions(w.as_ptr(), w.len(), outer, inner3);
         match self {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: see above; the layout was checked; without a fold
             // nothing is written through the pointer.
-            Kernel::Avx512 => unsafe { avx512::read_fold(w.as_ptr() as *mut f64, stride, outer, inner3, None) },
-            _ => {
-                let mut acc = [0.0; 12];
-                self.read_group(w, outer, inner3, &mut acc);
-                lanes(&acc)
-            }
+            Kernel::Avx512 => unsafe { avx512::read_fold(w.as_ptr() as *mut f64, outer, inner3, None) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: see above; the layout was checked.
+            Kernel::Avx2Fma => unsafe { avx2::read_all(w, outer, inner3) },
+            _ => portable::read_all::<portable::Plain, 2>(w, outer, inner3),
         }
     }
 
-    /// [`Kernel::read_padded`] with the weights before `fold`, which is then
-    /// applied (in the same pass for AVX-512).
+    /// [`Kernel::read_positions`] with the weights before `fold`, which is
+    /// then applied in the same pass.
     #[inline(always)]
-    pub(super) fn read_fold(
-        self,
-        w: &mut [f64],
-        stride: usize,
-        outer: &[f64],
-        inner3: &[f64],
-        fold: &FoldSlice,
-    ) -> [f64; 3] {
-        check_padded(w.as_ptr(), w.len(), stride, outer, inner3);
-        fold.check(w.len(), stride);
+    pub(super) fn read_fold(self, w: &mut [f64], outer: &[f64], inner3: &[f64], fold: &FoldSlice) -> [f64; 3] {
+        check_positions(w.as_ptr(), w.len(), outer, inner3);
+        fold.check(w.len(), inner3.len() / 8);
         match self {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: see above; the layout and the fold's bounds were checked.
-            Kernel::Avx512 => unsafe { avx512::read_fold(w.as_mut_ptr(), stride, outer, inner3, Some(fold)) },
-            _ => {
-                // Tiles of blocks, each folded right after it is read (its
-                // slice still in L1; a separate pass over the strided slice
-                // would wait on L2 for every line).
-                let mut acc = [0.0; 12];
-                for (t, (wt, ot)) in w.chunks_mut(FOLD_TILE * stride).zip(outer.chunks(FOLD_TILE)).enumerate() {
-                    self.read_group(wt, ot, inner3, &mut acc);
-                    self.fold_blocks(wt, stride, fold, FOLD_TILE * t);
-                }
-                lanes(&acc)
-            }
+            Kernel::Avx512 => unsafe { avx512::read_fold(w.as_mut_ptr(), outer, inner3, Some(fold)) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: see above; the layout and the fold's bounds were checked.
+            Kernel::Avx2Fma => unsafe { avx2::read_fold(w, outer, inner3, fold) },
+            _ => portable::read_fold::<portable::Plain, 2>(
+                w,
+                outer,
+                inner3,
+                fold,
+                portable::fold_positions::<portable::Plain>,
+            ),
         }
     }
 
-    /// `fold` alone (the same arithmetic per weight as in [`Kernel::read_fold`]).
-    pub(super) fn fold_slice(self, w: &mut [f64], stride: usize, fold: &FoldSlice) {
-        fold.check(w.len(), stride);
+    /// `fold` alone (the same arithmetic per weight as in [`Kernel::read_fold`]);
+    /// `w` holds `positions` positions.
+    pub(super) fn fold_slice(self, w: &mut [f64], positions: usize, fold: &FoldSlice) {
+        fold.check(w.len(), positions);
         match self {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: see above; the bounds were checked.
-            Kernel::Avx512 => unsafe { avx512::fold_only(w.as_mut_ptr(), stride, fold) },
-            _ => self.fold_blocks(w, stride, fold, 0),
-        }
-    }
-
-    /// The portable and AVX2 fold of the blocks in `w` (blocks `first..` of
-    /// the group; bounds checked by the callers).
-    #[inline(always)]
-    fn fold_blocks(self, w: &mut [f64], stride: usize, fold: &FoldSlice, first: usize) {
-        match self {
+            Kernel::Avx512 => unsafe { avx512::fold_only(w.as_mut_ptr(), fold) },
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2Fma => unsafe { avx2::fold_slice(w, stride, fold, first) },
-            _ => portable::fold_slice::<portable::Plain>(w, stride, fold, first),
+            // SAFETY: see above; the bounds were checked.
+            Kernel::Avx2Fma => unsafe { avx2::fold_slice(w, fold) },
+            _ => portable::fold_slice::<portable::Plain>(w, fold),
         }
     }
 }
 
-fn check_padded(w_ptr: *const f64, w_len: usize, stride: usize, outer: &[f64], inner3: &[f64]) {
-    assert!(stride.is_multiple_of(8) && inner3.len() == stride && w_len == outer.len() * stride);
+fn check_positions(w_ptr: *const f64, w_len: usize, outer: &[f64], inner3: &[f64]) {
+    assert!(inner3.len().is_multiple_of(8) && w_len == outer.len() * inner3.len());
     assert!((inner3.as_ptr() as usize).is_multiple_of(64) && (w_ptr as usize).is_multiple_of(64));
-}
-
-/// The 12 accumulator lanes of the portable loops summed per output (lane
-/// `l` holds output `l mod 3`).
-fn lanes(acc: &[f64; 12]) -> [f64; 3] {
-    let mut out = [0.0; 3];
-    for (l, a) in acc.iter().enumerate() {
-        out[l % 3] += a;
-    }
-    out
 }

@@ -8,6 +8,7 @@
 use super::super::deferred::MAX_HISTORY;
 use super::super::{Factors, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES};
 use super::{FoldSlice, History, Slicing};
+use std::ops::Range;
 
 /// `a·b + c`, fused or not.
 pub trait Arith {
@@ -107,40 +108,137 @@ pub fn update_group<A: Arith>(
     }
 }
 
-/// [`super::Kernel::fold_slice`] over the blocks in `w`, blocks `first..` of
-/// the group: per weight, `w` plus one multiply-add per update `e` in order.
+/// Positions `vs` of the position-major weights `w` read against `outer`
+/// and `inner3`: per position `v`, the 8 lanes of `Σ_o s_o w[v][o]`, times
+/// lanes `8v..8v + 8` of `inner3`, into `acc[v mod 3]` (the lane pattern);
+/// `P` positions at a time (`8P` independent multiply-add chains).
 #[inline(always)]
-pub fn fold_slice<A: Arith>(w: &mut [f64], stride: usize, fold: &FoldSlice, first: usize) {
-    let len = 8 * fold.vecs;
-    let mut blocks = w.chunks_exact_mut(stride);
-    let mut o = first;
-    // Two blocks at a time (the second may be absent), 8 columns each: 16
-    // accumulators, in registers across the updates (a slice is whole
-    // vectors of 8).
-    while let Some(b0) = blocks.next() {
-        let x0 = &mut b0[8 * fold.v0..][..len];
-        let mut x1 = blocks.next().map(|b| &mut b[8 * fold.v0..][..len]);
-        let a1 = |e: usize| if x1.is_some() { fold.a[e * fold.blocks + o + 1] } else { 0.0 };
-        let a1: [f64; MAX_HISTORY] = std::array::from_fn(|e| if e < fold.k { a1(e) } else { 0.0 });
-        for c in 0..fold.vecs {
-            let cols = 8 * c..8 * c + 8;
-            let mut acc0: [f64; 8] = x0[cols.clone()].try_into().unwrap();
-            let mut acc1: [f64; 8] = x1.as_ref().map_or([0.0; 8], |x| x[cols.clone()].try_into().unwrap());
-            for (e, &a1) in a1.iter().enumerate().take(fold.k) {
-                let a0 = fold.a[e * fold.blocks + o];
-                let t: &[f64; 8] = fold.row(e, len)[cols.clone()].try_into().unwrap();
-                for l in 0..8 {
-                    acc0[l] = A::mul_add(a0, t[l], acc0[l]);
-                    acc1[l] = A::mul_add(a1, t[l], acc1[l]);
+fn read_positions<A: Arith, const P: usize>(
+    w: &[[f64; 8]],
+    outer: &[f64],
+    inner3: &[[f64; 8]],
+    vs: Range<usize>,
+    acc: &mut [[f64; 8]; 3],
+) {
+    let blocks = outer.len();
+    let mut v = vs.start;
+    while v < vs.end {
+        let n = (vs.end - v).min(P);
+        let rows: [&[[f64; 8]]; P] = std::array::from_fn(|i| &w[(v + i.min(n - 1)) * blocks..][..blocks]);
+        let mut t = [[0.0; 8]; P];
+        for (o, &so) in outer.iter().enumerate() {
+            for (t, row) in t.iter_mut().zip(&rows) {
+                for m in 0..8 {
+                    t[m] = A::mul_add(so, row[o][m], t[m]);
                 }
             }
-            x0[cols.clone()].copy_from_slice(&acc0);
-            if let Some(x) = &mut x1 {
-                x[cols].copy_from_slice(&acc1);
+        }
+        for (i, t) in t.iter().enumerate().take(n) {
+            let a = &mut acc[(v + i) % 3];
+            for m in 0..8 {
+                a[m] = A::mul_add(t[m], inner3[v + i][m], a[m]);
             }
         }
-        o += 2;
+        v += n;
     }
+}
+
+/// The slice positions `vs` (within `fold.v0..fold.v0 + fold.vecs`) of the
+/// position-major weights `w` folded: per weight, one multiply-add per
+/// update `e` in order; 2 blocks at a time (16 accumulators).
+#[inline(always)]
+pub fn fold_positions<A: Arith>(w: &mut [[f64; 8]], fold: &FoldSlice, vs: Range<usize>) {
+    let (blocks, k) = (fold.blocks, fold.k);
+    let len = 8 * fold.vecs;
+    if k == 0 {
+        return;
+    }
+    for v in vs {
+        let j = v - fold.v0;
+        let t: [[f64; 8]; MAX_HISTORY] =
+            std::array::from_fn(
+                |e| if e < k { fold.row(e, len)[8 * j..8 * j + 8].try_into().unwrap() } else { [0.0; 8] },
+            );
+        let row = &mut w[v * blocks..][..blocks];
+        let (pairs, rest) = row.as_chunks_mut::<2>();
+        for (x, a) in pairs.iter_mut().zip(fold.a.chunks_exact(2 * k)) {
+            let mut acc = *x;
+            for (e, t) in t.iter().enumerate().take(k) {
+                let a = [a[e], a[k + e]];
+                for b in 0..2 {
+                    for m in 0..8 {
+                        acc[b][m] = A::mul_add(a[b], t[m], acc[b][m]);
+                    }
+                }
+            }
+            *x = acc;
+        }
+        if let Some(x) = rest.first_mut() {
+            let a = &fold.a[(blocks - 1) * k..][..k];
+            for (t, &a) in t.iter().zip(a) {
+                for m in 0..8 {
+                    x[m] = A::mul_add(a, t[m], x[m]);
+                }
+            }
+        }
+    }
+}
+
+/// [`super::Kernel::read_fold`] on the position-major layout: `P` positions
+/// at a time, and the slice positions among them folded by `fold_positions`
+/// right after they are read (their lines still in L1).
+#[inline(always)]
+pub fn read_fold<A: Arith, const P: usize>(
+    w: &mut [f64],
+    outer: &[f64],
+    inner3: &[f64],
+    fold: &FoldSlice,
+    fold_positions: impl Fn(&mut [[f64; 8]], &FoldSlice, Range<usize>),
+) -> [f64; 3] {
+    let (w, _) = w.as_chunks_mut::<8>();
+    let (inner3, _) = inner3.as_chunks::<8>();
+    let positions = inner3.len();
+    let mut acc = [[0.0; 8]; 3];
+    let mut v = 0;
+    while v < positions {
+        let end = (v + P).min(positions);
+        read_positions::<A, P>(w, outer, inner3, v..end, &mut acc);
+        let vs = v.max(fold.v0)..end.min(fold.v0 + fold.vecs);
+        if !vs.is_empty() {
+            fold_positions(w, fold, vs);
+        }
+        v = end;
+    }
+    pattern_outputs(&acc)
+}
+
+/// [`super::Kernel::read_positions`]: the read of [`read_fold`] alone.
+#[inline(always)]
+pub fn read_all<A: Arith, const P: usize>(w: &[f64], outer: &[f64], inner3: &[f64]) -> [f64; 3] {
+    let (w, _) = w.as_chunks::<8>();
+    let (inner3, _) = inner3.as_chunks::<8>();
+    let mut acc = [[0.0; 8]; 3];
+    read_positions::<A, P>(w, outer, inner3, 0..inner3.len(), &mut acc);
+    pattern_outputs(&acc)
+}
+
+/// [`super::Kernel::fold_slice`]: the fold of [`read_fold`] alone.
+#[inline(always)]
+pub fn fold_slice<A: Arith>(w: &mut [f64], fold: &FoldSlice) {
+    let (w, _) = w.as_chunks_mut::<8>();
+    fold_positions::<A>(w, fold, fold.v0..fold.v0 + fold.vecs);
+}
+
+/// `acc[c]` (lane `m` of a position `v ≡ c mod 3` holds column `8v + m`,
+/// output `(2c + m) mod 3`) summed per output.
+fn pattern_outputs(acc: &[[f64; 8]; 3]) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for (c, a) in acc.iter().enumerate() {
+        for (m, x) in a.iter().enumerate() {
+            out[(2 * c + m) % 3] += x;
+        }
+    }
+    out
 }
 
 /// [`super::Kernel::pending_products`], 8 slots at a time (vector lanes
