@@ -441,13 +441,7 @@ pub unsafe fn read_fold(w: *mut f64, outer: &[f64], inner3: &[f64], fold: Option
         read_list(w, outer, ip, next + paired..next + share, other, &mut total);
         next += share;
     }
-    let mut e0 = SWEEP;
-    while e0 < f.k {
-        for j in 0..vecs {
-            fold_position(w, f, j, e0..f.k.min(e0 + SWEEP));
-        }
-        e0 += SWEEP;
-    }
+    fold_sweeps(w, f, SWEEP);
     outputs_of_pattern(&total, 2)
 }
 
@@ -458,13 +452,36 @@ pub unsafe fn read_fold(w: *mut f64, outer: &[f64], inner3: &[f64], fold: Option
 /// `fold` within bounds (`FoldSlice::check`).
 #[target_feature(enable = "avx512f")]
 pub unsafe fn fold_only(w: *mut f64, fold: &FoldSlice) {
-    for j in 0..fold.vecs {
-        let mut e0 = 0;
-        while e0 < fold.k {
-            fold_position(w, fold, j, e0..fold.k.min(e0 + SWEEP));
-            e0 += SWEEP;
+    fold_sweeps(w, fold, 0);
+}
+
+/// The updates `from..f.k` folded into every slice position, [`SWEEP`] at
+/// a time (in order for every weight).
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn fold_sweeps(w: *mut f64, f: &FoldSlice, from: usize) {
+    let mut e0 = from;
+    while e0 < f.k {
+        for j in 0..f.vecs {
+            fold_position(w, f, j, e0..f.k.min(e0 + SWEEP));
         }
+        e0 += SWEEP;
     }
+}
+
+/// The slice vectors `t_e` of slice position `j` for the updates `es` (at
+/// most [`SWEEP`]; zeros after them).
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn slice_vectors(f: &FoldSlice, j: usize, es: std::ops::Range<usize>) -> [__m512d; SWEEP] {
+    let tp = f.t.as_ptr().add(8 + 8 * j - f.shift);
+    std::array::from_fn(|e| {
+        if e < es.len() {
+            _mm512_loadu_pd(tp.add(*f.rows.get_unchecked(es.start + e)))
+        } else {
+            _mm512_setzero_pd()
+        }
+    })
 }
 
 /// The positions `pos(i)`, `i ∈ list`, read 4 at a time (two multiply-add
@@ -535,14 +552,7 @@ unsafe fn read_fold_position<const N: usize, const FULL: bool>(
     let v = f.v0 + j;
     let ps = w.add(8 * blocks * v);
     let ke = if FULL { SWEEP } else { f.k.min(SWEEP) };
-    let tp = f.t.as_ptr().add(8 + 8 * j - f.shift);
-    let tv: [__m512d; SWEEP] = std::array::from_fn(|e| {
-        if e < ke {
-            _mm512_loadu_pd(tp.add(*f.rows.get_unchecked(e)))
-        } else {
-            _mm512_setzero_pd()
-        }
-    });
+    let tv = slice_vectors(f, j, 0..ke);
     let p: [*const f64; N] = std::array::from_fn(|k| w.add(8 * blocks * pos(list.start + k)) as *const f64);
     let mut t = [_mm512_setzero_pd(); N];
     let mut ts = _mm512_setzero_pd();
@@ -555,14 +565,8 @@ unsafe fn read_fold_position<const N: usize, const FULL: bool>(
         let x = _mm512_load_pd(ps.add(8 * b));
         ts = _mm512_fmadd_pd(ob, x, ts);
         let mut y = x;
-        if FULL {
-            for (e, t) in tv.iter().enumerate() {
-                y = _mm512_fmadd_pd(_mm512_set1_pd(*ab.add(e)), *t, y);
-            }
-        } else {
-            for (e, t) in tv.iter().enumerate().take(ke) {
-                y = _mm512_fmadd_pd(_mm512_set1_pd(*ab.add(e)), *t, y);
-            }
+        for (e, t) in tv.iter().enumerate().take(ke) {
+            y = _mm512_fmadd_pd(_mm512_set1_pd(*ab.add(e)), *t, y);
         }
         _mm512_store_pd(ps.add(8 * b), y);
     }
@@ -592,14 +596,7 @@ unsafe fn fold_position_n<const FULL: bool>(w: *mut f64, f: &FoldSlice, j: usize
     let blocks = f.blocks;
     let ps = w.add(8 * blocks * (f.v0 + j));
     let ke = if FULL { SWEEP } else { es.len() };
-    let tp = f.t.as_ptr().add(8 + 8 * j - f.shift);
-    let tv: [__m512d; SWEEP] = std::array::from_fn(|e| {
-        if e < ke {
-            _mm512_loadu_pd(tp.add(*f.rows.get_unchecked(es.start + e)))
-        } else {
-            _mm512_setzero_pd()
-        }
-    });
+    let tv = slice_vectors(f, j, es.clone());
     let ap = f.a.as_ptr().add(es.start);
     for b in 0..blocks {
         let mut y = _mm512_load_pd(ps.add(8 * b));
