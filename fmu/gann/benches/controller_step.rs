@@ -14,7 +14,8 @@
 //! each on its own copy of the controller and the same recorded
 //! inputs; the ratios printed at the end compare the step with the direct
 //! kernel and with the network's read-only pass over the same weights (`F̂`
-//! alone, both arms, flat weights). Last, every call of the default step and
+//! alone, both arms: flat weights, and the deferred scheme's layout with
+//! nothing pending). Last, every call of the default step and
 //! of the direct kernel is timed (20 × 1000 consecutive calls each): median,
 //! 99th and 99.9th percentiles, slowest.
 //!
@@ -30,7 +31,7 @@
 
 mod common;
 
-use gann::rbf::deferred::default_slices;
+use gann::rbf::deferred::{default_slices, Weights};
 use gann::rbf::Kernel;
 use gann::{Arm, Controller, Mode, Params};
 use nalgebra::Vector3;
@@ -69,6 +70,12 @@ fn main() {
     );
     let mut nn_w = [c.weights(Arm::Left), c.weights(Arm::Right)];
     let read_w = nn_w.clone();
+    // The same weights in the deferred scheme's layout, nothing pending.
+    let read_deferred = read_w.clone().map(|w| {
+        let mut d = Weights::zeros(&rbf);
+        d.set(&w);
+        d
+    });
 
     // A co-simulation host runs other code between two controller steps (the
     // plant, the master): here 512 KiB of other memory traffic, which pushes
@@ -168,6 +175,11 @@ fn main() {
     cases.add("  the network's read-only pass (F̂, both arms)", |_k| {
         for w in &read_w {
             black_box(rbf.output(black_box(&f), &w[..]));
+        }
+    });
+    cases.add("  the read-only pass, deferred weights (both arms)", |_k| {
+        for w in &read_deferred {
+            black_box(rbf.output(black_box(&f), w));
         }
     });
 

@@ -97,6 +97,43 @@ mod floor {
             s.iter().sum()
         }
 
+        /// AVX2 read only (`Σ w`): the read bandwidth where the weights live.
+        #[target_feature(enable = "avx2,fma")]
+        pub unsafe fn read_avx2(w: &[f64]) -> f64 {
+            let mut acc = [_mm256_setzero_pd(); 4];
+            let p = w.as_ptr();
+            let n = w.len() / 16 * 16;
+            let mut i = 0;
+            while i < n {
+                for k in 0..4 {
+                    acc[k] = _mm256_add_pd(acc[k], _mm256_loadu_pd(p.add(i + 4 * k)));
+                }
+                i += 16;
+            }
+            let mut s = [0.0; 4];
+            _mm256_storeu_pd(
+                s.as_mut_ptr(),
+                _mm256_add_pd(_mm256_add_pd(acc[0], acc[1]), _mm256_add_pd(acc[2], acc[3])),
+            );
+            s.iter().sum::<f64>() + w[n..].iter().sum::<f64>()
+        }
+
+        /// AVX2 write only (`w = g`, nothing read).
+        #[target_feature(enable = "avx2,fma")]
+        pub unsafe fn write_avx2(w: &mut [f64], g: f64) {
+            let gv = _mm256_set1_pd(g);
+            let p = w.as_mut_ptr();
+            let n = w.len() / 16 * 16;
+            let mut i = 0;
+            while i < n {
+                for k in 0..4 {
+                    _mm256_storeu_pd(p.add(i + 4 * k), gv);
+                }
+                i += 16;
+            }
+            w[n..].fill(g);
+        }
+
         /// AVX-512F, 8 doubles per vector, 4 vectors per iteration; with a
         /// software prefetch (to L1) `AHEAD` bytes ahead unless `AHEAD` = 0.
         #[target_feature(enable = "avx512f")]
@@ -254,6 +291,8 @@ fn main() {
     let mut floor_avx512 = Buf::new(n, 0, 0.001f64);
     let mut floor_avx512_pf = Buf::new(n, 0, 0.001f64);
     let mut floor_avx512_mis = Buf::new(n, 2, 0.001f64);
+    let mut read256 = Buf::new(n, 0, 0.001f64);
+    let mut write256 = Buf::new(n, 0, 0.001f64);
     let mut read512 = Buf::new(n, 0, 0.001f64);
     let mut write512 = Buf::new(n, 0, 0.001f64);
     let mut floor_f32 = Buf::new(n, 0, 0.001f32);
@@ -271,6 +310,13 @@ fn main() {
             // SAFETY: AVX2 and FMA detected.
             cases.add("RMW floor, AVX2+FMA", |k| {
                 unsafe { black_box(floor::rmw_avx2(floor_avx2.slice(), 0.999_98, black_box(1e-9 * k as f64))) };
+            });
+            cases.add("read-only pass, AVX2", |_k| {
+                unsafe { black_box(floor::read_avx2(black_box(read256.slice()))) };
+            });
+            cases.add("write-only pass, AVX2", |k| {
+                unsafe { floor::write_avx2(write256.slice(), black_box(1e-9 * k as f64)) };
+                black_box(write256.slice()[0]);
             });
         }
         if Kernel::Avx512.available() {
