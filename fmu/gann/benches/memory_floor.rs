@@ -118,6 +118,46 @@ mod floor {
             s.iter().sum::<f64>() + w[n..].iter().sum::<f64>()
         }
 
+        /// The deferred step's floor, AVX2: every value read (`acc += w`),
+        /// and one line in 9 (the slice) also gets 9 multiply-adds per value
+        /// and is written back; the fold's operands stay in registers
+        /// (`LOADS`: 9 scalars broadcast from memory per line instead, as
+        /// the kernel's left-hand values are).
+        #[target_feature(enable = "avx2,fma")]
+        pub unsafe fn read_fold_avx2<const LOADS: bool>(w: &mut [f64], a: &[f64; 9]) -> f64 {
+            let t: [__m256d; 9] = std::array::from_fn(|e| _mm256_set1_pd(1e-9 * (e + 1) as f64));
+            let av: [__m256d; 9] = std::array::from_fn(|e| _mm256_set1_pd(a[e]));
+            let mut acc = [_mm256_setzero_pd(); 4];
+            let p = w.as_mut_ptr();
+            let lines = w.len() / 8;
+            let mut l = 0;
+            while l + 9 <= lines {
+                for k in 0..8 {
+                    let q = p.add(8 * (l + k));
+                    acc[k % 2] = _mm256_add_pd(acc[k % 2], _mm256_loadu_pd(q));
+                    acc[2 + k % 2] = _mm256_add_pd(acc[2 + k % 2], _mm256_loadu_pd(q.add(4)));
+                }
+                let q = p.add(8 * (l + 8));
+                let mut y = [_mm256_loadu_pd(q), _mm256_loadu_pd(q.add(4))];
+                acc[0] = _mm256_add_pd(acc[0], y[0]);
+                acc[1] = _mm256_add_pd(acc[1], y[1]);
+                for e in 0..9 {
+                    let x = if LOADS { _mm256_broadcast_sd(&*a.as_ptr().add(e)) } else { av[e] };
+                    y[0] = _mm256_fmadd_pd(x, t[e], y[0]);
+                    y[1] = _mm256_fmadd_pd(x, t[e], y[1]);
+                }
+                _mm256_storeu_pd(q, y[0]);
+                _mm256_storeu_pd(q.add(4), y[1]);
+                l += 9;
+            }
+            let mut s = [0.0; 4];
+            _mm256_storeu_pd(
+                s.as_mut_ptr(),
+                _mm256_add_pd(_mm256_add_pd(acc[0], acc[1]), _mm256_add_pd(acc[2], acc[3])),
+            );
+            s.iter().sum::<f64>()
+        }
+
         /// AVX2 write only (`w = g`, nothing read).
         #[target_feature(enable = "avx2,fma")]
         pub unsafe fn write_avx2(w: &mut [f64], g: f64) {
@@ -282,6 +322,9 @@ mod floor {
     }
 }
 
+/// Left-hand values of the read + fold floors (tiny: the weights stay bounded).
+const FOLD_LHS: [f64; 9] = [1e-6, 2e-6, 3e-6, -1e-6, -2e-6, 1e-6, 2e-6, -3e-6, 1e-6];
+
 fn main() {
     let rbf = *Controller::new(Params::default()).unwrap().rbf();
     let n = 2 * rbf.weight_len();
@@ -292,6 +335,8 @@ fn main() {
     let mut floor_avx512_pf = Buf::new(n, 0, 0.001f64);
     let mut floor_avx512_mis = Buf::new(n, 2, 0.001f64);
     let mut read256 = Buf::new(n, 0, 0.001f64);
+    let mut fold256 = Buf::new(n, 0, 0.001f64);
+    let mut fold256b = Buf::new(n, 0, 0.001f64);
     let mut write256 = Buf::new(n, 0, 0.001f64);
     let mut read512 = Buf::new(n, 0, 0.001f64);
     let mut write512 = Buf::new(n, 0, 0.001f64);
@@ -313,6 +358,12 @@ fn main() {
             });
             cases.add("read-only pass, AVX2", |_k| {
                 unsafe { black_box(floor::read_avx2(black_box(read256.slice()))) };
+            });
+            cases.add("read + fold floor, AVX2, operands in registers", |_k| {
+                unsafe { black_box(floor::read_fold_avx2::<false>(fold256.slice(), black_box(&FOLD_LHS))) };
+            });
+            cases.add("read + fold floor, AVX2, operands broadcast", |_k| {
+                unsafe { black_box(floor::read_fold_avx2::<true>(fold256b.slice(), black_box(&FOLD_LHS))) };
             });
             cases.add("write-only pass, AVX2", |k| {
                 unsafe { floor::write_avx2(write256.slice(), black_box(1e-9 * k as f64)) };
