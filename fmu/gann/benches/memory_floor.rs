@@ -119,36 +119,48 @@ mod floor {
         }
 
         /// The deferred step's floor, AVX2: every value read (`acc += w`),
-        /// and one line in 9 (the slice) also gets 9 multiply-adds per value
-        /// and is written back; the fold's operands stay in registers
-        /// (`LOADS`: 9 scalars broadcast from memory per line instead, as
-        /// the kernel's left-hand values are).
+        /// and one run of `RUN` lines in every `9·RUN` (the slice) also gets
+        /// 9 multiply-adds per value, right after it is read, and is written
+        /// back; the fold's operands are broadcast from memory, as the
+        /// kernel's left-hand values are (`RUN` = 1: the fold spread evenly
+        /// over the read; 81: one position of a block group at a time).
         #[target_feature(enable = "avx2,fma")]
-        pub unsafe fn read_fold_avx2<const LOADS: bool>(w: &mut [f64], a: &[f64; 9]) -> f64 {
+        pub unsafe fn read_fold_avx2<const RUN: usize, const TLOAD: bool>(w: &mut [f64], a: &[f64; 9]) -> f64 {
+            let tm: [f64; 72] = std::array::from_fn(|i| 1e-9 * (i / 8 + 1) as f64);
             let t: [__m256d; 9] = std::array::from_fn(|e| _mm256_set1_pd(1e-9 * (e + 1) as f64));
-            let av: [__m256d; 9] = std::array::from_fn(|e| _mm256_set1_pd(a[e]));
             let mut acc = [_mm256_setzero_pd(); 4];
             let p = w.as_mut_ptr();
             let lines = w.len() / 8;
             let mut l = 0;
-            while l + 9 <= lines {
-                for k in 0..8 {
+            while l + 9 * RUN <= lines {
+                // Two lines at a time, so that the accumulators stay in registers.
+                let q = p.add(8 * l);
+                for k in 0..9 * RUN / 2 {
+                    for h in 0..4 {
+                        acc[h] = _mm256_add_pd(acc[h], _mm256_loadu_pd(q.add(16 * k + 4 * h)));
+                    }
+                }
+                for h in 0..2 {
+                    acc[h] = _mm256_add_pd(acc[h], _mm256_loadu_pd(q.add(8 * (9 * RUN - 1) + 4 * h)));
+                }
+                for k in 8 * RUN..9 * RUN {
                     let q = p.add(8 * (l + k));
-                    acc[k % 2] = _mm256_add_pd(acc[k % 2], _mm256_loadu_pd(q));
-                    acc[2 + k % 2] = _mm256_add_pd(acc[2 + k % 2], _mm256_loadu_pd(q.add(4)));
+                    let mut y = [_mm256_loadu_pd(q), _mm256_loadu_pd(q.add(4))];
+                    for (e, t) in t.iter().enumerate() {
+                        let x = _mm256_broadcast_sd(&*a.as_ptr().add(e));
+                        if TLOAD {
+                            let tp = std::hint::black_box(tm.as_ptr()).add(8 * e);
+                            y[0] = _mm256_fmadd_pd(x, _mm256_loadu_pd(tp), y[0]);
+                            y[1] = _mm256_fmadd_pd(x, _mm256_loadu_pd(tp.add(4)), y[1]);
+                        } else {
+                            y[0] = _mm256_fmadd_pd(x, *t, y[0]);
+                            y[1] = _mm256_fmadd_pd(x, *t, y[1]);
+                        }
+                    }
+                    _mm256_storeu_pd(q, y[0]);
+                    _mm256_storeu_pd(q.add(4), y[1]);
                 }
-                let q = p.add(8 * (l + 8));
-                let mut y = [_mm256_loadu_pd(q), _mm256_loadu_pd(q.add(4))];
-                acc[0] = _mm256_add_pd(acc[0], y[0]);
-                acc[1] = _mm256_add_pd(acc[1], y[1]);
-                for e in 0..9 {
-                    let x = if LOADS { _mm256_broadcast_sd(&*a.as_ptr().add(e)) } else { av[e] };
-                    y[0] = _mm256_fmadd_pd(x, t[e], y[0]);
-                    y[1] = _mm256_fmadd_pd(x, t[e], y[1]);
-                }
-                _mm256_storeu_pd(q, y[0]);
-                _mm256_storeu_pd(q.add(4), y[1]);
-                l += 9;
+                l += 9 * RUN;
             }
             let mut s = [0.0; 4];
             _mm256_storeu_pd(
@@ -337,6 +349,8 @@ fn main() {
     let mut read256 = Buf::new(n, 0, 0.001f64);
     let mut fold256 = Buf::new(n, 0, 0.001f64);
     let mut fold256b = Buf::new(n, 0, 0.001f64);
+    let mut fold256c = Buf::new(n, 0, 0.001f64);
+    let mut fold256d = Buf::new(n, 0, 0.001f64);
     let mut write256 = Buf::new(n, 0, 0.001f64);
     let mut read512 = Buf::new(n, 0, 0.001f64);
     let mut write512 = Buf::new(n, 0, 0.001f64);
@@ -359,11 +373,17 @@ fn main() {
             cases.add("read-only pass, AVX2", |_k| {
                 unsafe { black_box(floor::read_avx2(black_box(read256.slice()))) };
             });
-            cases.add("read + fold floor, AVX2, operands in registers", |_k| {
-                unsafe { black_box(floor::read_fold_avx2::<false>(fold256.slice(), black_box(&FOLD_LHS))) };
+            cases.add("read + fold floor, AVX2, 1 line in 9 folded", |_k| {
+                unsafe { black_box(floor::read_fold_avx2::<1, false>(fold256.slice(), black_box(&FOLD_LHS))) };
             });
-            cases.add("read + fold floor, AVX2, operands broadcast", |_k| {
-                unsafe { black_box(floor::read_fold_avx2::<true>(fold256b.slice(), black_box(&FOLD_LHS))) };
+            cases.add("read + fold floor, AVX2, 1 line in 9, slice row loaded", |_k| {
+                unsafe { black_box(floor::read_fold_avx2::<1, true>(fold256d.slice(), black_box(&FOLD_LHS))) };
+            });
+            cases.add("read + fold floor, AVX2, 9 lines in 81", |_k| {
+                unsafe { black_box(floor::read_fold_avx2::<9, false>(fold256b.slice(), black_box(&FOLD_LHS))) };
+            });
+            cases.add("read + fold floor, AVX2, 81 lines in 729", |_k| {
+                unsafe { black_box(floor::read_fold_avx2::<81, false>(fold256c.slice(), black_box(&FOLD_LHS))) };
             });
             cases.add("write-only pass, AVX2", |k| {
                 unsafe { floor::write_avx2(write256.slice(), black_box(1e-9 * k as f64)) };
