@@ -1,11 +1,14 @@
 //! Memory floors of the controller step (`cargo bench -p gann --bench
 //! memory_floor`): passes over 2 × 20412 × 3 values (both arms' weights,
-//! 957 KiB in f64, L2-resident) that do nothing but move them: read-modify-
-//! write with SSE2, AVX2 and AVX-512 loops (the wider ones only where the CPU
-//! has them), with software prefetch, misaligned by 16 B, read only and
-//! write only (the write-back to L2 is what bounds the floor of any step that
-//! rewrites every weight), and the same floor and the NN pass with `f32`
-//! weights (half the bytes; benchmark only — the controller keeps `f64`).
+//! 957 KiB in f64; L2-resident where a core's L2 holds them) that do nothing
+//! but move them: read-modify-write with SSE2, AVX2 and AVX-512 loops (the
+//! wider ones only where the CPU has them), with software prefetch,
+//! misaligned by 16 B, read only and write only (the write-back to L2 is what
+//! bounds the floor of any step that rewrites every weight); the deferred
+//! step's floors on AVX2 (every value read, one ninth of the lines also given
+//! 9 multiply-adds per value, in runs of 1, 9 or 81 lines); and the RMW floor
+//! and the NN pass with `f32` weights (half the bytes; benchmark only — the
+//! controller keeps `f64`).
 //! Medians, quartiles and bandwidths are printed; compare them with the step
 //! (`--bench controller_step`) measured in the same session.
 //!
