@@ -153,12 +153,12 @@ pub fn fold_positions<A: Arith>(w: &mut [[f64; 8]], fold: &FoldSlice, vs: Range<
     if k == 0 {
         return;
     }
+    const ZEROS: [f64; 8] = [0.0; 8];
     for v in vs {
         let j = v - fold.v0;
-        let t: [[f64; 8]; MAX_HISTORY] =
-            std::array::from_fn(
-                |e| if e < k { fold.row(e, len)[8 * j..8 * j + 8].try_into().unwrap() } else { [0.0; 8] },
-            );
+        // Position j of each update's slice row, read in place (no copy).
+        let at = |e: usize| -> &[f64; 8] { fold.row(e, len)[8 * j..8 * j + 8].try_into().unwrap() };
+        let t: [&[f64; 8]; MAX_HISTORY] = std::array::from_fn(|e| if e < k { at(e) } else { &ZEROS });
         let row = &mut w[v * blocks..][..blocks];
         let (pairs, rest) = row.as_chunks_mut::<2>();
         for (x, a) in pairs.iter_mut().zip(fold.a.chunks_exact(2 * k)) {
