@@ -71,9 +71,9 @@ fn main() {
     let mut nn_w = [c.weights(Arm::Left), c.weights(Arm::Right)];
     let read_w = nn_w.clone();
     // The same weights in the deferred scheme's layout, nothing pending.
-    let read_deferred = read_w.clone().map(|w| {
+    let read_deferred = read_w.each_ref().map(|w| {
         let mut d = Weights::zeros(&rbf);
-        d.set(&w);
+        d.set(w);
         d
     });
 

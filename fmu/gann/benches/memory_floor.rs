@@ -72,6 +72,17 @@ mod floor {
     mod x86 {
         use std::arch::x86_64::*;
 
+        /// The sum of every lane of 4 AVX2 accumulators.
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn sum_avx2(acc: &[__m256d; 4]) -> f64 {
+            let mut s = [0.0; 4];
+            _mm256_storeu_pd(
+                s.as_mut_ptr(),
+                _mm256_add_pd(_mm256_add_pd(acc[0], acc[1]), _mm256_add_pd(acc[2], acc[3])),
+            );
+            s.iter().sum()
+        }
+
         /// AVX2 + FMA, 4 doubles per vector, 4 vectors per iteration.
         #[target_feature(enable = "avx2,fma")]
         pub unsafe fn rmw_avx2(w: &mut [f64], d: f64, g: f64) -> f64 {
@@ -88,16 +99,12 @@ mod floor {
                 }
                 i += 16;
             }
-            let mut s = [0.0; 4];
-            _mm256_storeu_pd(
-                s.as_mut_ptr(),
-                _mm256_add_pd(_mm256_add_pd(acc[0], acc[1]), _mm256_add_pd(acc[2], acc[3])),
-            );
+            let mut s = sum_avx2(&acc);
             for x in &mut w[n..] {
-                s[0] += *x;
+                s += *x;
                 *x = d * *x + g;
             }
-            s.iter().sum()
+            s
         }
 
         /// AVX2 read only (`Σ w`): the read bandwidth where the weights live.
@@ -113,20 +120,17 @@ mod floor {
                 }
                 i += 16;
             }
-            let mut s = [0.0; 4];
-            _mm256_storeu_pd(
-                s.as_mut_ptr(),
-                _mm256_add_pd(_mm256_add_pd(acc[0], acc[1]), _mm256_add_pd(acc[2], acc[3])),
-            );
-            s.iter().sum::<f64>() + w[n..].iter().sum::<f64>()
+            sum_avx2(&acc) + w[n..].iter().sum::<f64>()
         }
 
         /// The deferred step's floor, AVX2: every value read (`acc += w`),
         /// and one run of `RUN` lines in every `9·RUN` (the slice) also gets
         /// 9 multiply-adds per value, right after it is read, and is written
-        /// back; the fold's operands are broadcast from memory, as the
-        /// kernel's left-hand values are (`RUN` = 1: the fold spread evenly
-        /// over the read; 81: one position of a block group at a time).
+        /// back. The left-hand values are broadcast from memory, as the
+        /// kernel's are; the slice row is held in registers, or loaded from
+        /// memory with `TLOAD` (as the AVX2 kernel does). `RUN` = 1: the fold
+        /// spread evenly over the read; 81: one position of a block group at
+        /// a time.
         #[target_feature(enable = "avx2,fma")]
         pub unsafe fn read_fold_avx2<const RUN: usize, const TLOAD: bool>(w: &mut [f64], a: &[f64; 9]) -> f64 {
             let tm: [f64; 72] = std::array::from_fn(|i| 1e-9 * (i / 8 + 1) as f64);
@@ -165,12 +169,7 @@ mod floor {
                 }
                 l += 9 * RUN;
             }
-            let mut s = [0.0; 4];
-            _mm256_storeu_pd(
-                s.as_mut_ptr(),
-                _mm256_add_pd(_mm256_add_pd(acc[0], acc[1]), _mm256_add_pd(acc[2], acc[3])),
-            );
-            s.iter().sum::<f64>()
+            sum_avx2(&acc)
         }
 
         /// AVX2 write only (`w = g`, nothing read).
@@ -350,10 +349,10 @@ fn main() {
     let mut floor_avx512_pf = Buf::new(n, 0, 0.001f64);
     let mut floor_avx512_mis = Buf::new(n, 2, 0.001f64);
     let mut read256 = Buf::new(n, 0, 0.001f64);
-    let mut fold256 = Buf::new(n, 0, 0.001f64);
-    let mut fold256b = Buf::new(n, 0, 0.001f64);
-    let mut fold256c = Buf::new(n, 0, 0.001f64);
-    let mut fold256d = Buf::new(n, 0, 0.001f64);
+    let mut fold_1 = Buf::new(n, 0, 0.001f64);
+    let mut fold_9 = Buf::new(n, 0, 0.001f64);
+    let mut fold_81 = Buf::new(n, 0, 0.001f64);
+    let mut fold_1_loaded = Buf::new(n, 0, 0.001f64);
     let mut write256 = Buf::new(n, 0, 0.001f64);
     let mut read512 = Buf::new(n, 0, 0.001f64);
     let mut write512 = Buf::new(n, 0, 0.001f64);
@@ -377,16 +376,16 @@ fn main() {
                 unsafe { black_box(floor::read_avx2(black_box(read256.slice()))) };
             });
             cases.add("read + fold floor, AVX2, 1 line in 9 folded", |_k| {
-                unsafe { black_box(floor::read_fold_avx2::<1, false>(fold256.slice(), black_box(&FOLD_LHS))) };
+                unsafe { black_box(floor::read_fold_avx2::<1, false>(fold_1.slice(), black_box(&FOLD_LHS))) };
             });
             cases.add("read + fold floor, AVX2, 1 line in 9, slice row loaded", |_k| {
-                unsafe { black_box(floor::read_fold_avx2::<1, true>(fold256d.slice(), black_box(&FOLD_LHS))) };
+                unsafe { black_box(floor::read_fold_avx2::<1, true>(fold_1_loaded.slice(), black_box(&FOLD_LHS))) };
             });
             cases.add("read + fold floor, AVX2, 9 lines in 81", |_k| {
-                unsafe { black_box(floor::read_fold_avx2::<9, false>(fold256b.slice(), black_box(&FOLD_LHS))) };
+                unsafe { black_box(floor::read_fold_avx2::<9, false>(fold_9.slice(), black_box(&FOLD_LHS))) };
             });
             cases.add("read + fold floor, AVX2, 81 lines in 729", |_k| {
-                unsafe { black_box(floor::read_fold_avx2::<81, false>(fold256c.slice(), black_box(&FOLD_LHS))) };
+                unsafe { black_box(floor::read_fold_avx2::<81, false>(fold_81.slice(), black_box(&FOLD_LHS))) };
             });
             cases.add("write-only pass, AVX2", |k| {
                 unsafe { floor::write_avx2(write256.slice(), black_box(1e-9 * k as f64)) };
