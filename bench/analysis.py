@@ -78,6 +78,31 @@ def rms(x: np.ndarray, axis: int = 0) -> np.ndarray:
     return np.sqrt(np.mean(np.square(x), axis=axis))
 
 
+ROUGHNESS_AFTER = 2.0
+"""Start (s) of the torque-roughness measurement: after the funnel's transient."""
+ROUGHNESS_WINDOW = 0.05
+"""Window (s) of the torque-roughness measurement."""
+
+
+def torque_roughness(r: Result, after: float = ROUGHNESS_AFTER, window: float = ROUGHNESS_WINDOW) -> float:
+    """Torque roughness, N.m/s^2: the largest, over the six joints and over windows of `window` s from
+    `after` on, of the RMS of the commanded torque's second difference divided by h^2. For a smooth
+    torque it estimates max |tau''| whatever the step; chatter and bursts make it grow as 1/h^2.
+    nan for a run shorter than one window."""
+    late = r.time >= after
+    tau = np.column_stack([r.stack(f"controller.{s}.tau[{{}}]") for s in SIDES])[late]
+    if len(tau) < 3:
+        return float("nan")
+    h = float(np.median(np.diff(r.time[late])))
+    d2 = np.diff(tau, 2, axis=0) / h**2
+    n = max(1, round(window / h))
+    blocks = len(d2) // n
+    if blocks == 0:
+        return float("nan")
+    per_window = np.sqrt(np.mean(np.square(d2[: blocks * n].reshape(blocks, n, -1)), axis=1))
+    return float(per_window.max())
+
+
 @dataclass
 class Summary:
     """Per-run metrics. Arrays are per axis (x, y, theta), per joint (left 1-3, right 1-3) or per arm (left, right)."""
@@ -92,6 +117,7 @@ class Summary:
     force_mean: np.ndarray  # internal force error over the last LAST s (N, N, N.m)
     force_rms: np.ndarray
     tau_max: np.ndarray  # max |applied torque| per joint (N.m)
+    roughness: float  # torque_roughness (N.m/s^2)
     saturated: np.ndarray  # fraction of time the controller saturated, per arm
     weight_final: np.ndarray  # ||W_ij|| at the end, per joint
     weight_last_growth: np.ndarray  # ||W_ij||(end) / ||W_ij||(end - LAST), per joint
@@ -123,6 +149,7 @@ def summarize(r: Result, window: float = LAST) -> Summary:
         force_mean=f[end].mean(axis=0),
         force_rms=rms(f[end]),
         tau_max=np.abs(np.column_stack([r.stack(f"plant.{s}.tau_applied[{{}}]") for s in SIDES])).max(axis=0),
+        roughness=torque_roughness(r),
         saturated=np.array([r[f"controller.{s}.saturated"].mean() for s in SIDES]),
         weight_final=w[-1],
         weight_last_growth=np.divide(w[-1], w_start, out=np.full(6, np.nan), where=w_start > 0),
@@ -159,9 +186,10 @@ def run_table(summaries: Sequence[Summary]) -> tuple[list[str], list[list[object
         return " / ".join(format(x, fmt) for x in v)
 
     headers = ["mode", "f err mean last 5 s (x/y/m)", "f err RMS last 5 s", "max abs(tau) L1/L2/L3/R1/R2/R3",
+               "torque roughness (N.m/s^2)",
                "final abs(W) L1/L2/L3/R1/R2/R3", "outside NN L/R", "min switch L/R", "saturated L/R",
                "funnel mismatch", "wall (s)", "RTF"]
-    rows = [[s.mode, vec(s.force_mean, ".3f"), vec(s.force_rms, ".3f"), vec(s.tau_max, ".1f"),
+    rows = [[s.mode, vec(s.force_mean, ".3f"), vec(s.force_rms, ".3f"), vec(s.tau_max, ".1f"), f"{s.roughness:.0f}",
              vec(s.weight_final, ".3g"), vec(s.outside_nn, ".3f"), vec(s.switch_min, ".2f"), vec(s.saturated, ".3f"),
              f"{s.funnel_mismatch:.1e}", f"{s.wall_time:.2f}", f"{s.real_time_factor:.1f}"] for s in summaries]
     return headers, rows

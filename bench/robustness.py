@@ -86,6 +86,8 @@ class Verdict:
     max_ratio_controller: np.ndarray  # the controller's own xi (relaxed bounds)
     saturated_after_2s: float  # fraction of steps after 2 s with some torque saturated
     relaxed: float  # largest funnel relaxation over the nominal half-width
+    roughness: float = np.inf  # analysis.torque_roughness, N.m/s^2
+    force_rms_y: float = np.inf  # RMS of f_1 - f_d1 on y over the last 5 s, N
     error: str = ""
 
     @property
@@ -93,13 +95,11 @@ class Verdict:
         return not self.error and bool(self.max_ratio.max() < 1.0)
 
 
-def torque_smoothness(r: Result, after: float = 2.0) -> tuple[float, float]:
-    """(fraction of steps with some saturated torque, largest RMS over the joints of the torque's second
-    difference, N.m), both over t >= `after`."""
-    late = r.time >= after
+def torque_smoothness(r: Result) -> tuple[float, float]:
+    """(fraction of steps after analysis.ROUGHNESS_AFTER with some saturated torque, analysis.torque_roughness)."""
+    late = r.time >= analysis.ROUGHNESS_AFTER
     sat = np.logical_or(r["controller.left.saturated"], r["controller.right.saturated"])[late].mean()
-    tau = np.column_stack([r.stack(f"controller.{s}.tau[{{}}]") for s in analysis.SIDES])[late]
-    return float(sat), float(np.sqrt(np.mean(np.square(np.diff(tau, 2, axis=0)), axis=0)).max())
+    return float(sat), analysis.torque_roughness(r)
 
 
 def evaluate(case: Case) -> Verdict:
@@ -107,12 +107,12 @@ def evaluate(case: Case) -> Verdict:
     try:
         r = run(case.scenario())
     except Exception as err:  # noqa: BLE001 - a failed run is a result of the table
-        return Verdict(case, np.full(3, np.inf), np.full(3, np.inf), 1.0, np.inf, str(err).splitlines()[0][:120])
+        return Verdict(case, np.full(3, np.inf), np.full(3, np.inf), 1.0, np.inf, error=str(err).splitlines()[0][:120])
     s = analysis.summarize(r)
-    sat, _ = torque_smoothness(r)
+    sat, rough = torque_smoothness(r)
     _, upper = analysis.funnel(r)
     relax = (r.stack("controller.funnel.relaxation[{}]") / upper).max()
-    return Verdict(case, s.max_ratio, s.max_ratio_controller, sat, float(relax))
+    return Verdict(case, s.max_ratio, s.max_ratio_controller, sat, float(relax), rough, float(s.force_rms[1]))
 
 
 def evaluate_all(cases: Sequence[Case], jobs: int) -> list[Verdict]:
@@ -130,13 +130,13 @@ def table_cases(steps_ms: Sequence[float], duration: float, base: Overrides = NO
 
 def table(verdicts: Sequence[Verdict]) -> str:
     headers = ["profile", "coupling", "step (ms)", "plant", "max abs(e)/bound x / y / theta (true pose)", "held",
-               "saturated after 2 s", "relaxation / bound"]
+               "torque roughness (N.m/s^2)", "f_1 - f_d1 RMS on y (N)", "saturated after 2 s", "relaxation / bound"]
     rows = []
     for v in verdicts:
         c = v.case
         ratio = v.error or " / ".join(f"{x:.3f}" for x in v.max_ratio)
         rows.append([c.profile, c.coupling, f"{c.step * 1e3:g}", c.plant, ratio, "yes" if v.held else "**no**",
-                     f"{v.saturated_after_2s:.1%}", f"{v.relaxed:.3f}"])
+                     f"{v.roughness:.3g}", f"{v.force_rms_y:.3f}", f"{v.saturated_after_2s:.1%}", f"{v.relaxed:.3f}"])
     return analysis.markdown(headers, rows)
 
 

@@ -47,8 +47,8 @@ FMUS = {"plant": "BimanualPlant.fmu", "controller": "GannController.fmu"}
 TASKS = {"circle": Circle}
 """Reference tasks by SPEC name."""
 """Coupling orders of the master (bench/coupling.py)."""
-DISTRIBUTIONS = ("values", "uniform", "normal", "log_uniform")
-METRICS = ("max_ratio", "held", "rms", "saturated", "internal_force", "outside_nn")
+DISTRIBUTIONS = ("values", "uniform", "normal", "log_uniform", "integers")
+METRICS = ("max_ratio", "held", "rms", "saturated", "internal_force", "outside_nn", "roughness")
 """Metric groups a SPEC may select; all by default. `held` needs `max_ratio`."""
 RESULTS = Path("results") / "sweeps"
 
@@ -60,7 +60,7 @@ class SpecError(ValueError):
 @dataclass(frozen=True)
 class Factor:
     """One varied quantity: a drawn number applied to one or more parameters (`scale`: as a
-    factor on each parameter's default, else as its value)."""
+    factor on each parameter's value so far, else as its value)."""
 
     name: str
     parameters: tuple[str, ...]
@@ -193,6 +193,8 @@ def _factor(i: int, entry: Any, known: Mapping[str, float]) -> Factor:
             raise SpecError(f"{at} = [{lo:g}, {hi:g}] is an empty range: the first bound must be below the second")
         elif kind == "log_uniform" and lo <= 0:
             raise SpecError(f"{at} = [{lo:g}, {hi:g}] needs positive bounds")
+        elif kind == "integers" and not (lo.is_integer() and hi.is_integer()):
+            raise SpecError(f"{at} = [{lo:g}, {hi:g}] needs whole-number bounds")
         args = (lo, hi)
     scale = entry.get("scale", False)
     if not isinstance(scale, bool):
@@ -269,9 +271,10 @@ def load_spec(spec: Path | str | Mapping[str, Any], fmu_dir: Path | None = None)
     owners: dict[str, str] = {}
     for f in factors:
         for p in f.parameters:
-            if p in owners or p in fixed:
-                raise SpecError(f"vary[{names.index(f.name)}]: {p} is also set by {owners.get(p, 'fixed')}")
-            owners[p] = f.name
+            if (p in owners or p in fixed) and not f.scale:
+                raise SpecError(f"vary[{names.index(f.name)}]: {p} is also set by {owners.get(p, 'fixed')} "
+                                "(a later factor may only scale it: scale = true)")
+            owners.setdefault(p, f.name)
 
     draws = raw.get("draws", 1)
     if isinstance(draws, bool) or not isinstance(draws, int) or draws < 1:
@@ -299,6 +302,8 @@ def _sample(f: Factor, rng: np.random.Generator) -> float:
         return float(rng.uniform(lo, hi))
     if f.distribution == "normal":
         return float(rng.normal(lo, hi))
+    if f.distribution == "integers":
+        return float(rng.integers(int(lo), int(hi), endpoint=True))
     return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
 
 
@@ -316,7 +321,7 @@ def draws(spec: Spec) -> list[Draw]:
             params: dict[str, Any] = dict(spec.fixed)
             for f in spec.factors:
                 for p in f.parameters:
-                    params[p] = values[f.name] * spec.defaults[p] if f.scale else values[f.name]
+                    params[p] = values[f.name] * params.get(p, spec.defaults[p]) if f.scale else values[f.name]
             split = {prefix: {k.split(".", 1)[1]: v for k, v in params.items() if k.startswith(prefix + ".")}
                      for prefix in FMUS}
             out.append(Draw(index, spec.seed, values, split["plant"], split["controller"]))
@@ -392,6 +397,8 @@ def metrics(result, selected: Sequence[str]) -> dict[str, Any]:
         row.update({f"force_mean_{a}": float(v) for a, v in zip(("x", "y", "m"), s.force_mean)})
     if "outside_nn" in selected:
         row["outside_nn"] = float(s.outside_nn.max())
+    if "roughness" in selected:
+        row["roughness"] = s.roughness
     return row
 
 

@@ -139,6 +139,9 @@ SYMBOLS = {
     "GannController:pose.source": "-",
     "GannController:pose.fusion_time": "T_f",
     "GannController:sampled.slope_margin": "g",
+    "GannController:sampled.barrier_step": "h_P",
+    "GannController:sampled.adot_scale": "-",
+    "GannController:force.gain_step": "h_F",
     # Internal-force loop and per-arm tracking (docs/internal_force.md)
     "GannController:{arm}.f": "F_oe,{i} (measured), eq. (5)",
     "GannController:force.correction": "u (internal-force loop)",

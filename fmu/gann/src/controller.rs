@@ -135,6 +135,9 @@ pub struct Outputs {
     pub force_correction: Vector3<f64>,
     /// Gate `M̲` of the loop: `min(M_1, M_2)` of (30) in mode gann, 1 in u1/u2 (0 when the loop is off).
     pub force_gate: f64,
+    /// The loop is on and the wrench inputs carry a measurement (not all six
+    /// at their start value 0).
+    pub force_active: bool,
 }
 
 /// Why a step was refused. Nothing changed.
@@ -229,7 +232,7 @@ impl Controller {
     /// Validate `params` and allocate `Ŵ_i(0) = 0`. Start time 0.
     pub fn new(params: Params) -> Result<Controller, ParamError> {
         params.validate()?;
-        let rbf = Rbf::new(&params.nn);
+        let rbf = Rbf::new(&params.nn, params.alpha_dot_max());
         let switching = Switching::new(&params.switch, &rbf);
         Ok(Controller {
             params,
@@ -412,8 +415,8 @@ impl Controller {
             let (d0, d0_dot) = self.squeeze_offset(&(out.arms[0].pose - out.arms[1].pose));
             self.state.squeeze_offset = d0 + h * d0_dot;
         }
-        if self.params.force.feedback {
-            let rate_step = out.force_gate * h;
+        if self.force_loop_on() {
+            let rate_step = out.force_gate * h * self.force_scale(h);
             self.state.force_integral =
                 internal_force::integrate(&self.params.force, &self.state.force_integral, &out.force_error, rate_step);
         }
@@ -421,6 +424,19 @@ impl Controller {
         self.state.outside_funnel = out.outside_funnel;
         self.state.steps += 1;
         Ok(out)
+    }
+
+    /// The internal-force loop runs: `force.feedback` and profile 0 (profile 1
+    /// is the paper's law, whose squeeze is the feed-forward of (32) alone).
+    fn force_loop_on(&self) -> bool {
+        self.params.force.feedback && self.params.profile == Profile::Sampled
+    }
+
+    fn force_scale(&self, h: f64) -> f64 {
+        match self.params.profile {
+            Profile::Paper => 1.0,
+            Profile::Sampled => (self.params.force.gain_step / h).min(1.0),
+        }
     }
 
     /// `δ_0` and `δ̇_0` of per-arm tracking: `δ̇_0 = (δ − δ_0)/T_δ` with
@@ -484,9 +500,13 @@ impl Controller {
         };
         let xi = funnel::xi(&e, &b);
         let outside_axes = [xi[0] >= 1.0, xi[1] >= 1.0, xi[2] >= 1.0];
+        let barrier_weight = match p.profile {
+            Profile::Paper => 1.0,
+            Profile::Sampled => (p.sampled.barrier_step / h).powi(2).min(1.0),
+        };
         let (pv, sigma, sigma_dot) = if transient {
             let (s, sd) = funnel::sigma(&b, p.k_a);
-            (funnel::transient_control(&e, &xi, &b, p.xi_max), s, sd)
+            (barrier_weight * funnel::transient_control(&e, &xi, &b, p.xi_max), s, sd)
         } else {
             (Vector3::zeros(), Vector3::zeros(), Vector3::zeros())
         };
@@ -512,7 +532,7 @@ impl Controller {
                     let s = internal_force::arm_sign(i) * 0.5;
                     let e_i = pose[i] - inp.xd - s * d0;
                     let p_i = if transient {
-                        funnel::transient_control(&e_i, &funnel::xi(&e_i, &b), &b, p.xi_max)
+                        barrier_weight * funnel::transient_control(&e_i, &funnel::xi(&e_i, &b), &b, p.xi_max)
                     } else {
                         Vector3::zeros()
                     };
@@ -564,12 +584,20 @@ impl Controller {
             });
         }
         let outside_funnel = outside_axes.iter().any(|&o| o);
-        let (force_error, force_correction, force_gate) = if p.force.feedback {
-            let error = internal_force::measured(&inp.wrench) - internal_force::desired([&p.arms[0].fd, &p.arms[1].fd]);
+        let (force_error, force_correction, force_gate, force_active) = if self.force_loop_on() {
+            // Wrenches still at their start value 0 are no measurement
+            // (docs/internal_force.md): f̃ = 0, so the integrator holds.
+            let active = internal_force::is_measured(&inp.wrench);
+            let error = if active {
+                internal_force::measured(&inp.wrench) - internal_force::desired([&p.arms[0].fd, &p.arms[1].fd])
+            } else {
+                Vector3::zeros()
+            };
             let gate = if p.mode.uses_network() { arms[0].switch_weight.min(arms[1].switch_weight) } else { 1.0 };
-            (error, gate * internal_force::correction(&p.force, &self.state.force_integral, &error), gate)
+            let u = internal_force::correction(&p.force, &self.state.force_integral, &error, self.force_scale(h));
+            (error, gate * u, gate, active)
         } else {
-            (Vector3::zeros(), Vector3::zeros(), 0.0)
+            (Vector3::zeros(), Vector3::zeros(), 0.0, false)
         };
         Ok((
             Outputs {
@@ -590,6 +618,7 @@ impl Controller {
                 force_error,
                 force_correction,
                 force_gate,
+                force_active,
             },
             pre,
         ))
@@ -622,7 +651,7 @@ impl Controller {
         let jt = pre.j.transpose();
         let a = &mut out.arms[i];
         let mut tau = -ap.k2.component_mul(&a.z) - jt * pre.p - jt * ap.fd;
-        if p.force.feedback {
+        if self.force_loop_on() {
             tau -= internal_force::arm_sign(i) * (jt * out.force_correction);
         }
         if p.mode == Mode::Gann {

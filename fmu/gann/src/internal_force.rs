@@ -25,7 +25,7 @@
 //!   and leave the steady grasp deflection, which carries the squeeze, to the
 //!   force loop.
 
-use crate::params::{each3, range, ParamError};
+use crate::params::{each3, range, within, ParamError};
 use nalgebra::Vector3;
 
 /// Which pose error each arm tracks (FMI Integer `tracking`).
@@ -57,7 +57,8 @@ impl Tracking {
 /// pose-conjugate coordinates of the object (docs/model.md §1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ForceLoopParams {
-    /// Loop on (FMI Boolean `force.feedback`); off: law (32) unchanged.
+    /// Loop on in profile 0 (FMI Boolean `force.feedback`); off, and always in
+    /// profile 1: law (32) unchanged.
     pub feedback: bool,
     /// Proportional gain `K_F,P`, N/N (FMI `force.kp`, ≥ 0).
     pub kp: Vector3<f64>,
@@ -65,15 +66,19 @@ pub struct ForceLoopParams {
     pub ki: Vector3<f64>,
     /// Bound `L` of the integrator and of the correction `u`, N, N, N·m (FMI `force.limit`, > 0).
     pub limit: Vector3<f64>,
+    /// `h_F`, s: at step `h` both gains act scaled by `min(1, h_F / h)`
+    /// (FMI `force.gain_step`, docs/robustness.md §2).
+    pub gain_step: f64,
 }
 
 impl Default for ForceLoopParams {
     fn default() -> Self {
         ForceLoopParams {
-            feedback: false,
+            feedback: true,
             kp: Vector3::new(8.0, 8.0, 8.0),
             ki: Vector3::new(160.0, 160.0, 160.0),
             limit: Vector3::new(20.0, 20.0, 5.0),
+            gain_step: 2e-3,
         }
     }
 }
@@ -82,7 +87,8 @@ impl ForceLoopParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         each3("force.kp", &self.kp, &range::FORCE_KP)?;
         each3("force.ki", &self.ki, &range::FORCE_KI)?;
-        each3("force.limit", &self.limit, &range::FORCE_LIMIT)
+        each3("force.limit", &self.limit, &range::FORCE_LIMIT)?;
+        within("force.gain_step", self.gain_step, &range::STEP_SCALE)
     }
 }
 
@@ -93,14 +99,20 @@ pub fn measured(wrench: &[Vector3<f64>; 2]) -> Vector3<f64> {
     0.5 * (wrench[0] - wrench[1])
 }
 
+/// The wrench inputs carry a measurement: not all six components at their
+/// start value 0 (an unconnected input keeps it; a real wrench is never exactly 0).
+pub fn is_measured(wrench: &[Vector3<f64>; 2]) -> bool {
+    wrench.iter().any(|w| w.iter().any(|&x| x != 0.0))
+}
+
 /// Desired internal force `f_d = ½ (f_d1 − f_d2)` (`= f_d1` when `f_d2 = −f_d1`).
 pub fn desired(fd: [&Vector3<f64>; 2]) -> Vector3<f64> {
     0.5 * (fd[0] - fd[1])
 }
 
 /// Correction `u = sat_L(v − K_F,P f̃)` for the integrator state `v`.
-pub fn correction(p: &ForceLoopParams, v: &Vector3<f64>, error: &Vector3<f64>) -> Vector3<f64> {
-    Vector3::from_fn(|k, _| (v[k] - p.kp[k] * error[k]).clamp(-p.limit[k], p.limit[k]))
+pub fn correction(p: &ForceLoopParams, v: &Vector3<f64>, error: &Vector3<f64>, scale: f64) -> Vector3<f64> {
+    Vector3::from_fn(|k, _| (v[k] - scale * p.kp[k] * error[k]).clamp(-p.limit[k], p.limit[k]))
 }
 
 /// Integrator after one explicit-Euler step `h` of `v̇ = −K_F,I f̃`, clamped to

@@ -66,6 +66,11 @@ pub mod range {
     /// `sampled.slope_margin`: fraction `g` of the largest stable slope of the
     /// robust term in profile 0 (1: the full `m_jj / h`).
     pub const SLOPE_MARGIN: R = 1e-3..=1.0;
+    /// `sampled.barrier_step`, `force.gain_step`, s: the step up to which a
+    /// loop acts with its full gain.
+    pub const STEP_SCALE: R = 1e-5..=1.0;
+    /// `sampled.adot_scale`: span of the network's `α̇` axes in units of `nn.v_max`.
+    pub const ADOT_SCALE: R = 1.0..=10.0;
     /// `pose.fusion_time`, s: time constant of the pose fusion low-pass
     /// (from a fraction of a millisecond step to minutes).
     pub const FUSION_TIME: R = 1e-4..=100.0;
@@ -264,6 +269,11 @@ pub struct SampledParams {
     /// `g`: the robust term's slope on joint `j` is at most `g m_jj(q) / h`
     /// (FMI `sampled.slope_margin`, in (0, 1]).
     pub slope_margin: f64,
+    /// `h_P`, s: the barrier (15) acts with the weight `c = min(1, (h_P / h)²)`
+    /// at step `h` (FMI `sampled.barrier_step`).
+    pub barrier_step: f64,
+    /// The network's `α̇` inputs span `adot_scale × nn.v_max` (FMI `sampled.adot_scale`).
+    pub adot_scale: f64,
 }
 
 /// Per-arm gains and kinematics.
@@ -331,7 +341,7 @@ impl Default for Params {
         Params {
             mode: Mode::Gann,
             profile: Profile::Sampled,
-            sampled: SampledParams { slope_margin: 0.25 },
+            sampled: SampledParams { slope_margin: 0.25, barrier_step: 1e-3, adot_scale: 3.0 },
             pose_source: PoseSource::Kinematics,
             fusion_time: 0.05,
             k1: Vector3::new(10.0, 9.0, 9.0),
@@ -383,6 +393,16 @@ pub(crate) fn each3(name: &str, v: &Vector3<f64>, r: &RangeInclusive<f64>) -> Re
 }
 
 impl Params {
+    /// Half-width of the network's `α̇` axes (group A of (24)) and of their
+    /// switching band (31): `nn.v_max` in profile 1, `sampled.adot_scale ×
+    /// nn.v_max` in profile 0 (docs/model.md §7).
+    pub fn alpha_dot_max(&self) -> f64 {
+        match self.profile {
+            Profile::Paper => self.nn.v_max,
+            Profile::Sampled => self.sampled.adot_scale * self.nn.v_max,
+        }
+    }
+
     /// Check every parameter (used at `fmi2ExitInitializationMode`). The error
     /// names the first offending parameter by its FMI name, with its value.
     pub fn validate(&self) -> Result<(), ParamError> {
@@ -405,6 +425,8 @@ impl Params {
         within("k_a", self.k_a, &range::K_A)?;
         within("varpi", self.varpi, &range::VARPI)?;
         within("sampled.slope_margin", self.sampled.slope_margin, &range::SLOPE_MARGIN)?;
+        within("sampled.barrier_step", self.sampled.barrier_step, &range::STEP_SCALE)?;
+        within("sampled.adot_scale", self.sampled.adot_scale, &range::ADOT_SCALE)?;
         within("pose.fusion_time", self.fusion_time, &range::FUSION_TIME)?;
 
         let nn = &self.nn;

@@ -183,7 +183,7 @@ fn kronecker_regressor_equals_direct_formula_for_all_nodes() {
         let mut nn = Params::default().nn;
         nn.width_scale = width_scale;
         nn.centres = centres;
-        let rbf = Rbf::new(&nn);
+        let rbf = Rbf::new(&nn, nn.v_max);
         assert_eq!(rbf.nodes(), centres.pow(6) + centres.pow(9));
         let za = rbf::input_a(&Vector3::new(0.3, 1.2, -0.4), &Vector3::new(0.2, -0.7, 1.1));
         let zb =
@@ -203,7 +203,7 @@ fn kronecker_regressor_equals_direct_formula_for_all_nodes() {
 
 #[test]
 fn grid_centres_and_widths() {
-    let rbf = Rbf::new(&Params::default().nn);
+    let rbf = Rbf::new(&Params::default().nn, Params::default().alpha_dot_max());
     let a = rbf.axes_b[1];
     assert!(
         (a.centres[0] + 1.05).abs() < 1e-15
@@ -217,7 +217,7 @@ fn grid_centres_and_widths() {
     for n in 2..=4 {
         let mut nn = Params::default().nn;
         nn.centres = n;
-        let r = Rbf::new(&nn);
+        let r = Rbf::new(&nn, nn.v_max);
         assert_eq!(r.nodes(), n.pow(6) + n.pow(9));
     }
 }

@@ -74,6 +74,8 @@ pub struct GannController {
     controller: Option<Controller>,
     /// The warning about a step beyond [`Profile::validated_step`] was logged.
     warned_step: bool,
+    /// The warning about the internal-force loop without a measurement was logged.
+    warned_force: bool,
 }
 
 /// Version of the model part of the serialized FMU state.
@@ -149,6 +151,8 @@ impl GannController {
         p.pose_source = PoseSource::from_index(integer(values, vr!("pose.source"))?).map_err(|e| e.to_string())?;
         p.fusion_time = values[vr!("pose.fusion_time")];
         p.sampled.slope_margin = values[vr!("sampled.slope_margin")];
+        p.sampled.barrier_step = values[vr!("sampled.barrier_step")];
+        p.sampled.adot_scale = values[vr!("sampled.adot_scale")];
         for (i, base) in [baxter_left(), baxter_right()].into_iter().enumerate() {
             let a = &mut p.arms[i];
             a.k2 = vec3(values, arms!("K2")[i]);
@@ -172,6 +176,7 @@ impl GannController {
         p.force.kp = vec3(values, vr!("force.kp"));
         p.force.ki = vec3(values, vr!("force.ki"));
         p.force.limit = vec3(values, vr!("force.limit"));
+        p.force.gain_step = values[vr!("force.gain_step")];
         p.tracking = Tracking::from_index(integer(values, vr!("tracking"))?).map_err(|e| e.to_string())?;
         p.offset_time = values[vr!("tracking.offset_time")];
         Ok(p)
@@ -208,6 +213,7 @@ impl GannController {
         put3(values, vr!("funnel.relaxation"), &o.funnel_relaxation);
         values[vr!("funnel.relaxing")] = flag(o.funnel_relaxing);
         put3(values, vr!("force.correction"), &o.force_correction);
+        values[vr!("force.active")] = flag(o.force_active);
     }
 
     /// The controller (after initialization).
@@ -240,7 +246,7 @@ impl Model for GannController {
     }
 
     fn new() -> Self {
-        GannController { controller: None, warned_step: false }
+        GannController { controller: None, warned_step: false, warned_force: false }
     }
 
     fn initialize(&mut self, values: &mut [f64], start_time: f64, _log: &mut dyn Log) -> Result<(), String> {
@@ -272,6 +278,19 @@ impl Model for GannController {
         let was_outside = c.dynamic_state().outside_funnel;
         let out = c.step(&Self::inputs_from(values), t, h).map_err(|e| step_error(e, values))?;
         Self::write_outputs(values, &out);
+        // The plant's wrench is 0 at the start; from the second step on, 0 means unconnected.
+        let loop_on = c.params().force.feedback && c.params().profile == Profile::Sampled;
+        if loop_on && !out.force_active && c.step_count() > 1 && !self.warned_force {
+            self.warned_force = true;
+            log.log(
+                LogLevel::Warning,
+                &format!(
+                    "t = {t}: force.feedback is on but left.f and right.f are all 0 (not connected?): the internal-force \
+                     loop holds its state and the squeeze is the feed-forward of eq. (32) alone; connect the plant's \
+                     left.f and right.f (docs/internal_force.md)"
+                ),
+            );
+        }
         if out.left_funnel_now {
             let axes: Vec<&str> = (0..3).filter(|&k| out.outside_axes[k]).map(|k| ["x", "y", "theta"][k]).collect();
             let xi_max = c.params().xi_max;
@@ -386,7 +405,7 @@ impl Model for GannController {
             return Err(bad(format!("funnel lag {funnel_lag}, expected finite and >= 0")));
         }
         params.validate().map_err(|e| bad(e.to_string()))?;
-        let rbf = gann::Rbf::new(&params.nn);
+        let rbf = gann::Rbf::new(&params.nn, params.alpha_dot_max());
         let n = rbf.weight_len();
         if wl.len() != n || wr.len() != n {
             return Err(bad(format!("weight matrices of {} and {} entries, expected {n}", wl.len(), wr.len())));
@@ -528,6 +547,8 @@ pub fn params_into(p: &Params, values: &mut [f64]) {
     values[vr!("pose.source")] = p.pose_source.index() as f64;
     values[vr!("pose.fusion_time")] = p.fusion_time;
     values[vr!("sampled.slope_margin")] = p.sampled.slope_margin;
+    values[vr!("sampled.barrier_step")] = p.sampled.barrier_step;
+    values[vr!("sampled.adot_scale")] = p.sampled.adot_scale;
     for i in 0..2 {
         let a = &p.arms[i];
         put3(values, arms!("K2")[i], &a.k2);
@@ -547,6 +568,7 @@ pub fn params_into(p: &Params, values: &mut [f64]) {
     put3(values, vr!("force.kp"), &p.force.kp);
     put3(values, vr!("force.ki"), &p.force.ki);
     put3(values, vr!("force.limit"), &p.force.limit);
+    values[vr!("force.gain_step")] = p.force.gain_step;
     values[vr!("tracking")] = p.tracking.index() as f64;
     values[vr!("tracking.offset_time")] = p.offset_time;
 }

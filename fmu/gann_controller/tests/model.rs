@@ -136,6 +136,10 @@ fn variable_names_follow_the_contract() {
         "pose.source",
         "pose.fusion_time",
         "sampled.slope_margin",
+        "sampled.barrier_step",
+        "sampled.adot_scale",
+        "force.gain_step",
+        "force.active",
     ] {
         expected.push(b.to_string());
     }

@@ -14,6 +14,7 @@
 //! of their types, so only `tests/`, `benches/` and `examples/` use it.
 
 mod closed_loop;
+pub mod metrics;
 
 pub use closed_loop::{ClosedLoop, Coupling, Step};
 pub use reference::Path;

@@ -174,14 +174,17 @@ fn pow(n: usize, d: usize) -> usize {
 }
 
 impl Rbf {
-    /// The grid of docs/model.md §5.9 from the `nn.*` parameters (validated).
-    pub fn new(nn: &NnParams) -> Rbf {
+    /// The grid of docs/model.md §5.9 from the `nn.*` parameters (validated),
+    /// with the `α̇` inputs of group A spanning `[−alpha_dot_max, alpha_dot_max]`
+    /// ([`Params::alpha_dot_max`](crate::Params::alpha_dot_max)).
+    pub fn new(nn: &NnParams, alpha_dot_max: f64) -> Rbf {
         let n = nn.centres;
         let q = |k: usize| Axis::new(nn.q_min[k], nn.q_max[k], n, nn.width_scale);
         let v = Axis::new(-nn.v_max, nn.v_max, n, nn.width_scale);
+        let a = Axis::new(-alpha_dot_max, alpha_dot_max, n, nn.width_scale);
         Rbf {
             n,
-            axes_a: [q(0), q(1), q(2), v, v, v],
+            axes_a: [q(0), q(1), q(2), a, a, a],
             axes_b: [q(0), q(1), q(2), v, v, v, v, v, v],
             kernel: Kernel::best(),
         }
