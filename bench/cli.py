@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import re
 import statistics
 import sys
@@ -22,6 +23,8 @@ from . import paths
 from .scenarios import COUPLINGS, MODES, Scenario, circle, global_stability
 
 PROG = "gann-bench"
+TRACEBACK_ENV = "GANN_BENCH_TRACEBACK"
+"""Set (to anything) to get the Python traceback of an unexpected failure instead of its one line."""
 SIMULATING = ("circle", "internal-force", "global", "steps", "timing", "soak", "robustness", "container", "masters")
 """Commands that run the FMUs and take `--set`."""
 IN_CHECKOUT = ("package", "fuzz", "oracle-ratio", "vartable")
@@ -406,9 +409,16 @@ def cmd_sweep(args: argparse.Namespace) -> None:
 
 
 def cmd_sweep_report(args: argparse.Namespace) -> None:
-    from . import sweep_report
+    from . import sweep, sweep_report
 
-    print("wrote", ", ".join(str(p) for p in sweep_report.main(args.results, args.out)))
+    if not args.results.exists():
+        raise CommandError(f"{args.results}: no such results dataset (write one with `{PROG} sweep SPEC`)")
+    try:
+        print("wrote", ", ".join(str(p) for p in sweep_report.main(args.results, args.out)))
+    except sweep.SpecError as err:
+        raise CommandError(str(err)) from None
+    except (OSError, ValueError) as err:  # pyarrow's ArrowInvalid is a ValueError
+        raise CommandError(f"{args.results}: not a results dataset written by `{PROG} sweep` ({err})") from None
 
 
 def cmd_sweep_bench(args: argparse.Namespace) -> None:
@@ -546,3 +556,12 @@ def main(argv: list[str] | None = None) -> None:
     except FMUError as err:
         print(f"{command.prog}: error: {err}", file=sys.stderr)
         raise SystemExit(1) from None
+    except KeyboardInterrupt:
+        command.exit(130, f"{command.prog}: interrupted\n")
+    except OSError as err:  # a file or folder a command reads or writes
+        command.error(f"{err.strerror or err}{f': {err.filename}' if err.filename else ''}")
+    except Exception as err:  # never a traceback (docs/cli.md); the environment variable shows it
+        if os.environ.get(TRACEBACK_ENV):
+            raise
+        first = (str(err).strip().splitlines() or [""])[0]
+        command.error(f"{type(err).__name__}: {first} (an unexpected failure: {TRACEBACK_ENV}=1 shows the traceback)")

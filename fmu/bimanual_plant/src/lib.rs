@@ -166,7 +166,7 @@ impl Model for BimanualPlant {
         Writer(out).put_f64s(self.state.as_slice());
     }
 
-    fn deserialize(&mut self, values: &[f64], bytes: &[u8]) -> Result<(), String> {
+    fn deserialize(&mut self, values: &[f64], bytes: &[u8], run: &fmi2::Restoring) -> Result<(), String> {
         let mut r = Reader::new(bytes);
         let state = r.get_f64s()?;
         r.finish()?;
@@ -177,10 +177,22 @@ impl Model for BimanualPlant {
         if !state.iter().all(|x| x.is_finite()) {
             return Err("BimanualPlant state holds non-finite numbers".into());
         }
+        let state = State::from_column_slice(&state);
+        if run.initialized {
+            plant.validate_state(&state, &Self::commanded(values)).map_err(|e| format!("BimanualPlant state: {e}"))?;
+        }
         self.plant = plant;
-        self.state = State::from_column_slice(&state);
+        self.state = state;
         self.encoder_bits = Self::encoder_bits(values);
         Ok(())
+    }
+
+    /// Every output is a function of the state (and of the commanded torques
+    /// for `*.tau_applied`): rewritten, never read back from the saved buffer.
+    fn refresh_outputs(&self, values: &mut [f64], run: &fmi2::Restoring) {
+        if run.initialized {
+            self.write_outputs(values);
+        }
     }
 }
 

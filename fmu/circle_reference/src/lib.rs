@@ -121,16 +121,29 @@ impl Model for CircleReference {
         fmi2::bytes::Writer(out).put_u32(self.path.is_some().into());
     }
 
-    fn deserialize(&mut self, values: &[f64], bytes: &[u8]) -> Result<(), String> {
+    fn deserialize(&mut self, values: &[f64], bytes: &[u8], run: &fmi2::Restoring) -> Result<(), String> {
         let mut r = fmi2::bytes::Reader::new(bytes);
         let initialized = r.get_u32()?;
         r.finish()?;
+        if (initialized == 1) != run.initialized && initialized <= 1 {
+            return Err(format!(
+                "CircleReference state corrupt: path flag {initialized} in a state saved {} initialization",
+                if run.initialized { "after" } else { "before" }
+            ));
+        }
         self.path = match initialized {
             0 => None,
             1 => Some(path_from_values(values).map_err(|e| format!("CircleReference state: {e}"))?),
             x => return Err(format!("CircleReference state corrupt: flag {x}")),
         };
         Ok(())
+    }
+
+    /// The outputs are the path at the restored time (what `do_step` wrote there).
+    fn refresh_outputs(&self, values: &mut [f64], run: &fmi2::Restoring) {
+        if let Some(path) = &self.path {
+            Self::write(path, values, run.time);
+        }
     }
 }
 

@@ -310,12 +310,14 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
 
 /// Records `start` (finite) and `stop` if defined (finite and greater than
 /// `start`) as the run's times; on `Err` nothing changed.
-pub(crate) fn set_times(run: &mut Run, start: f64, stop: Option<f64>) -> Result<(), String> {
-    if !start.is_finite() {
-        return Err(format!("startTime = {start:?} is not finite"));
-    }
+/// Both must be times at which steps can be taken ([`guards::representable_time`]).
+pub(crate) fn set_times<M: Model>(run: &mut Run, start: f64, stop: Option<f64>) -> Result<(), String> {
+    guards::representable_time::<M>("startTime", start)?;
     if let Some(stop) = stop.filter(|&stop| !(stop.is_finite() && stop > start)) {
         return Err(format!("stopTime = {stop:?} must be finite and greater than startTime = {start:?}"));
+    }
+    if let Some(stop) = stop {
+        guards::representable_time::<M>("stopTime", stop)?;
     }
     (run.start_time, run.stop_time, run.time) = (start, stop, start);
     Ok(())
@@ -338,7 +340,7 @@ pub unsafe fn setup_experiment<M: Model>(
         call::<M>(c, "fmi2SetupExperiment", INST, args, |inst| {
             guards::tolerance(guards::boolean_arg("toleranceDefined", tolerance_defined)?, tolerance)?;
             guards::boolean_arg("stopTimeDefined", stop_time_defined)?;
-            set_times(&mut inst.run, start_time, stop)?;
+            set_times::<M>(&mut inst.run, start_time, stop)?;
             Ok(fmi2OK)
         })
     }

@@ -254,7 +254,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(
         call_api::<M>(API, c, "fmi3EnterInitializationMode", INST, args, |inst| {
             guards::tolerance(guards::boolean_arg("toleranceDefined", tolerance_defined.into())?, tolerance)?;
             guards::boolean_arg("stopTimeDefined", stop_time_defined.into())?;
-            crate::api::set_times(&mut inst.run, start_time, stop)?;
+            crate::api::set_times::<M>(&mut inst.run, start_time, stop)?;
             inst.run.state = State::InitializationMode;
             Ok(fmi2OK)
         })

@@ -62,6 +62,27 @@ pub(crate) fn step_size(t: f64, h: f64) -> Result<(), String> {
     Ok(())
 }
 
+/// A start, stop or restored time `t` (`what` names it) of model `M`: finite, and
+/// where the time resolution at `t` ([`time_tolerance`]) is shorter than the
+/// model's default step, so that steps can be taken there (|t| below about
+/// 1e6 s for a 1 ms default step).
+pub(crate) fn representable_time<M: Model>(what: &str, t: f64) -> Result<(), String> {
+    if !t.is_finite() {
+        return Err(format!("{what} = {t:?} is not finite"));
+    }
+    let resolution = time_tolerance(t);
+    if resolution >= M::DEFAULT_STEP {
+        return Err(format!(
+            "{what} = {t:?} is too far from 0: the time resolution there, {resolution:?} s \
+             (1e-9 max(1, |t|) + 1e-12 s), is not shorter than the default step {:?} s, so no step could be taken; \
+             use |t| < {:?} s",
+            M::DEFAULT_STEP,
+            (M::DEFAULT_STEP - 1e-12) / 1e-9
+        ));
+    }
+    Ok(())
+}
+
 /// An unused `f64` field of a serialized state (the stop time when none is
 /// defined) must hold the `0.0` the writer puts there.
 pub(crate) fn unused_field(what: &str, x: f64) -> Result<(), String> {
@@ -130,19 +151,26 @@ pub fn suspects<M: Model>(values: &[f64], inputs: bool) -> String {
 }
 
 /// The values of a restored value buffer: parameters within their declared
-/// min/max, Integers whole, Booleans 0 or 1 (what setting them ensures).
+/// min/max, Integers whole, Booleans 0 or 1 (what setting them ensures), and
+/// outputs within their declared min/max (what the model computes).
 pub(crate) fn declared_values<M: Model>(values: &[f64]) -> Result<(), String> {
     for (vr, var, k) in scalars::<M>() {
         let x = values[vr];
         let whole = var.ty == VarType::Real || x.fract() == 0.0;
         let boolean = var.ty != VarType::Boolean || x == 0.0 || x == 1.0;
-        let ranged = var.causality == Causality::Parameter || var.ty == VarType::Integer;
+        let ranged = var.causality != Causality::Input || var.ty == VarType::Integer;
         let inside = !ranged || (var.min.is_none_or(|m| x >= m) && var.max.is_none_or(|m| x <= m));
         if !(whole && boolean && inside) {
-            return Err(format!(
-                "serialized FMU state corrupt: `{}` = {x:?} is not a value it can be set to",
-                var.scalar_name(k)
-            ));
+            let range = format!(
+                "[{}, {}]",
+                var.min.map_or("-inf".into(), |m| fmt_value(var.ty, m)),
+                var.max.map_or("inf".into(), |m| fmt_value(var.ty, m))
+            );
+            let what = match var.causality {
+                Causality::Output => format!("an output value outside its declared range {range}"),
+                _ => "not a value it can be set to".to_string(),
+            };
+            return Err(format!("serialized FMU state corrupt: `{}` = {x:?} is {what}", var.scalar_name(k)));
         }
     }
     Ok(())

@@ -6,7 +6,7 @@ use crate::description::guid;
 use crate::ffi::{fmi2Component, fmi2FMUstate, fmi2Status};
 use crate::guards;
 use crate::log::Logger;
-use crate::model::Model;
+use crate::model::{Model, Restoring};
 use std::any::Any;
 use std::ffi::c_void;
 use std::fmt;
@@ -67,6 +67,12 @@ pub(crate) struct Run {
 }
 
 impl Run {
+    /// What a model's `deserialize` checks its state against.
+    fn restoring(&self) -> Restoring {
+        let initialized = matches!(self.state, State::StepComplete | State::Terminated);
+        Restoring { start_time: self.start_time, time: self.time, initialized }
+    }
+
     /// After instantiation: start values, start time 0, no stop time.
     fn new<M: Model>() -> Run {
         Run { state: State::Instantiated, start_time: 0.0, stop_time: None, time: 0.0, values: start_values::<M>() }
@@ -235,8 +241,9 @@ impl<M: Model> Instance<M> {
     /// Restores what [`Self::save`] wrote; on `Err` nothing has changed.
     pub(crate) fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
         let (mut run, model) = decode::<M>(bytes, &self.guid)?;
-        self.model.deserialize(&run.values, model)?;
-        self.model.refresh_outputs(&mut run.values);
+        let restoring = run.restoring();
+        self.model.deserialize(&run.values, model, &restoring)?;
+        self.model.refresh_outputs(&mut run.values, &restoring);
         self.run = run;
         Ok(())
     }
@@ -252,7 +259,7 @@ const HEADER: usize = 6 + 4 + 8;
 /// part by deserializing it into a fresh model.
 pub(crate) fn check<M: Model>(bytes: &[u8], guid: &str) -> Result<(), String> {
     let (run, model) = decode::<M>(bytes, guid)?;
-    M::new().deserialize(&run.values, model)
+    M::new().deserialize(&run.values, model, &run.restoring())
 }
 
 /// The run and the model's bytes of a serialized state.
@@ -307,6 +314,19 @@ fn decode<'a, M: Model>(bytes: &'a [u8], this_guid: &str) -> Result<(Run, &'a [u
     }
     if !values.iter().chain([start_time, time].iter()).chain(stop_time.iter()).all(|x| x.is_finite()) {
         return corrupt("non-finite time or value");
+    }
+    guards::representable_time::<M>("serialized FMU state: start time", start_time)?;
+    guards::representable_time::<M>("serialized FMU state: time", time)?;
+    if time < start_time {
+        return corrupt(&format!("time {time:?} before the start time {start_time:?}"));
+    }
+    if let Some(stop) = stop_time.filter(|&stop| !(stop > start_time && time <= stop + guards::time_tolerance(stop))) {
+        return corrupt(&format!(
+            "stop time {stop:?} not after the start time {start_time:?} or before the time {time:?}"
+        ));
+    }
+    if matches!(state, State::Instantiated | State::InitializationMode) && time != start_time {
+        return corrupt(&format!("time {time:?} differs from the start time {start_time:?} before initialization"));
     }
     guards::declared_values::<M>(&values)?;
     Ok((Run { state, start_time, stop_time, time, values }, model))

@@ -343,6 +343,19 @@ pub trait Log {
     fn log(&mut self, level: LogLevel, message: &str);
 }
 
+/// The layer's part of an FMU state being restored, for the model's checks
+/// of its own state against it (docs/reliability.md, "State format rules").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Restoring {
+    /// The start time of the experiment (`fmi2SetupExperiment`).
+    pub start_time: f64,
+    /// The communication point the state was saved at.
+    pub time: f64,
+    /// `fmi2ExitInitializationMode` had succeeded (step mode or terminated):
+    /// the model's `initialize` has run.
+    pub initialized: bool,
+}
+
 /// A co-simulation model. `do_step`, `initialize` and `deserialize` are
 /// atomic: when they return `Err`, neither `self` nor `values` has changed.
 /// No allocation is expected in `do_step`.
@@ -383,14 +396,19 @@ pub trait Model: Send + Sized + 'static {
     fn serialize(&self, out: &mut Vec<u8>);
 
     /// Restore what `serialize` wrote; `values` is the value buffer saved
-    /// with it (parameters included). Validate everything before changing
-    /// anything. Only primary state belongs in the bytes: anything derived
-    /// from it (norms, cached factors) is recomputed here or checked
-    /// against it, never trusted.
-    fn deserialize(&mut self, values: &[f64], bytes: &[u8]) -> Result<(), String>;
+    /// with it (parameters included), `run` the times and machine state saved
+    /// with it. Validate everything before changing anything: every primary
+    /// quantity finite, within its declared or physical range and consistent
+    /// with `run` (a state a run can reach, that can step). Only primary
+    /// state belongs in the bytes: anything derived from it (norms, cached
+    /// factors) is recomputed here or checked against it, never trusted. The
+    /// outputs in `values` that cannot be recomputed from the state must be
+    /// checked against it (the layer has checked them against their
+    /// declared min/max).
+    fn deserialize(&mut self, values: &[f64], bytes: &[u8], run: &Restoring) -> Result<(), String>;
 
     /// After a successful `deserialize`: rewrite the outputs in the restored
-    /// value buffer that are functions of the model's state alone, so that
-    /// they agree with it.
-    fn refresh_outputs(&self, _values: &mut [f64]) {}
+    /// value buffer that are functions of the model's state (and of `run`)
+    /// alone, so that they agree with it rather than with the saved buffer.
+    fn refresh_outputs(&self, _values: &mut [f64], _run: &Restoring) {}
 }

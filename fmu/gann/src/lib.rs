@@ -38,6 +38,7 @@ pub mod controller;
 pub mod funnel;
 pub mod internal_force;
 pub mod params;
+mod restore;
 pub mod rbf;
 pub mod robust;
 pub mod switching;

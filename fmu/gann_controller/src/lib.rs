@@ -333,14 +333,21 @@ impl Model for GannController {
         }
     }
 
-    fn deserialize(&mut self, values: &[f64], bytes: &[u8]) -> Result<(), String> {
+    fn deserialize(&mut self, values: &[f64], bytes: &[u8], run: &fmi2::Restoring) -> Result<(), String> {
         let bad = |what: String| format!("GannController state: {what}");
         let mut r = Reader::new(bytes);
         let version = r.get_u32()?;
         if version != STATE_VERSION {
             return Err(bad(format!("version {version}, this FMU reads version {STATE_VERSION}")));
         }
-        match r.get_u32()? {
+        let has_controller = r.get_u32()?;
+        if has_controller <= 1 && (has_controller == 1) != run.initialized {
+            return Err(bad(format!(
+                "controller flag {has_controller} in a state saved {} initialization",
+                if run.initialized { "after" } else { "before" }
+            )));
+        }
+        match has_controller {
             0 => {
                 r.finish()?;
                 self.controller = None;
@@ -450,13 +457,6 @@ impl Model for GannController {
                 }
             }
         }
-        // Everything is valid. Reuse the current controller when it was built
-        // with the same parameters (no allocation).
-        let reuse = self.controller.as_ref().is_some_and(|c| *c.params() == params);
-        let mut c = match self.controller.take() {
-            Some(c) if reuse => c,
-            _ => Controller::new(params).map_err(|e| bad(e.to_string()))?,
-        };
         let state = DynamicState {
             start_time,
             steps,
@@ -467,6 +467,15 @@ impl Model for GannController {
             force_integral: vec3(&force, 0),
             squeeze_offset: vec3(&force, 3),
         };
+        state.validate(&params, run.start_time, run.time).map_err(bad)?;
+        check_restored_outputs(values, &params, &state).map_err(bad)?;
+        // Everything is valid. Reuse the current controller when it was built
+        // with the same parameters (no allocation).
+        let reuse = self.controller.as_ref().is_some_and(|c| *c.params() == params);
+        let mut c = match self.controller.take() {
+            Some(c) if reuse => c,
+            _ => Controller::new(params).map_err(|e| bad(e.to_string()))?,
+        };
         c.restore(state, |l, r| {
             l.load(&wl, pending[0].0, pending[0].3, &updates[0]);
             r.load(&wr, pending[1].0, pending[1].3, &updates[1]);
@@ -476,13 +485,69 @@ impl Model for GannController {
     }
 
     /// The outputs `*.weight_norm` from the restored (checked) norms.
-    fn refresh_outputs(&self, values: &mut [f64]) {
+    fn refresh_outputs(&self, values: &mut [f64], _run: &fmi2::Restoring) {
         if let Some(c) = &self.controller {
             for arm in Arm::BOTH {
                 put3(values, arms!("weight_norm")[arm.index()], &c.weight_norm(arm));
             }
         }
     }
+}
+
+/// The outputs of a restored value buffer that are not functions of the
+/// state alone (they were computed from the inputs sampled at the last step),
+/// checked against the state and the parameters: `|τ| ≤ tau_max`, bounds
+/// `φ_a < 0 < φ_b`, `ξ` the transform (10)-(11) of `e` in those bounds,
+/// `outside_funnel` as `ξ` says (after the first step: as the state says),
+/// the relaxation 0 in profile 1 and the force-loop correction within
+/// `±force.limit` (0 with the loop off). The weight norms are rewritten
+/// ([`Model::refresh_outputs`]).
+fn check_restored_outputs(values: &[f64], p: &Params, state: &DynamicState) -> Result<(), String> {
+    let out = |vr: usize| format!("restored output `{}` = {:e}", fmi2::scalar_name(VARIABLES, vr), values[vr]);
+    for i in 0..2 {
+        for k in 0..3 {
+            let vr = arms!("tau")[i] + k;
+            if !(values[vr].abs() <= p.tau_max[k]) {
+                return Err(format!("{} beyond tau_max[{}] = {:e}", out(vr), k + 1, p.tau_max[k]));
+            }
+        }
+    }
+    let (e, lower, upper) = (vec3(values, vr!("e")), vec3(values, vr!("bound_lower")), vec3(values, vr!("bound_upper")));
+    for k in 0..3 {
+        if !(lower[k] < 0.0 && upper[k] > 0.0) {
+            return Err(format!(
+                "restored funnel bounds ({:e}, {:e}) on axis {} do not enclose 0",
+                lower[k],
+                upper[k],
+                k + 1
+            ));
+        }
+        let xi = if e[k] >= 0.0 { e[k] / upper[k] } else { e[k] / lower[k] };
+        let vr = vr!("xi") + k;
+        if values[vr].to_bits() != xi.to_bits() {
+            return Err(format!("{} is not e / bound = {xi:e} of the restored e and bounds (eqs. (10)-(11))", out(vr)));
+        }
+    }
+    let outside = (0..3).any(|k| values[vr!("xi") + k] >= 1.0);
+    if (values[vr!("outside_funnel")] != 0.0) != outside || (state.steps > 0 && state.outside_funnel != outside) {
+        return Err(format!(
+            "restored outside_funnel = {} disagrees with xi (outside: {outside}) or with the state's funnel flag ({})",
+            values[vr!("outside_funnel")],
+            state.outside_funnel
+        ));
+    }
+    for k in 0..3 {
+        let vr = vr!("funnel.relaxation") + k;
+        if p.profile == Profile::Paper && values[vr] != 0.0 {
+            return Err(format!("{} in profile 1, which never relaxes the funnel", out(vr)));
+        }
+        let vr = vr!("force.correction") + k;
+        let limit = if p.force.feedback { p.force.limit[k] } else { 0.0 };
+        if !(values[vr].abs() <= limit) {
+            return Err(format!("{} beyond +-{limit:e} (force.limit; 0 with force.feedback off)", out(vr)));
+        }
+    }
+    Ok(())
 }
 
 /// Values of one pending update's factors in the FMU state.

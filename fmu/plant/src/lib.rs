@@ -18,6 +18,22 @@ pub type State = SVector<f64, 18>;
 /// Most RK4 substeps of one communication step (250 s at the default 0.25 ms).
 pub const MAX_SUBSTEPS: usize = 1_000_000;
 
+/// Physical bounds of a restored state ([`Plant::validate_state`]).
+pub mod restore {
+    use std::f64::consts::PI;
+    /// Joint angles and object heading, rad: two turns either way. The
+    /// declared joint limits lie within ±2π, and the closed chain of two
+    /// arms holding one object cannot wind further.
+    pub const JOINT_ANGLE: f64 = 4.0 * PI;
+    /// Joint velocities and object angular velocity, rad/s: ten times the
+    /// largest declared speed limit (`limits.qd_max` ≤ 100 rad/s).
+    pub const JOINT_SPEED: f64 = 1e3;
+    /// Object position, m: beyond the reach of arms of three 2 m links.
+    pub const POSITION: f64 = 10.0;
+    /// Object speed, m/s: ten times the largest declared initial speed.
+    pub const SPEED: f64 = 100.0;
+}
+
 /// Arm index: 0 left, 1 right.
 pub const ARMS: [usize; 2] = [0, 1];
 
@@ -253,6 +269,53 @@ impl Plant {
                     self.arms[i].kinetic_energy(&q(s, i), &qd(s, i)) + grasps[i].energy + self.stop_energy(&q(s, i))
                 })
                 .sum::<f64>()
+    }
+
+    /// A restored state (docs/reliability.md, "State format rules"): every
+    /// number within the physical bounds of [`restore`] and, under the
+    /// commanded torques `tau_cmd`, a finite derivative, internal force and
+    /// energy (a state the next step can start from).
+    pub fn validate_state(&self, s: &State, tau_cmd: &[Vector3<f64>; 2]) -> Result<(), String> {
+        let names = ["left", "right"];
+        for i in ARMS {
+            let (q, qd) = (q(s, i), qd(s, i));
+            if let Some(k) = (0..3).find(|&k| !(q[k].abs() <= restore::JOINT_ANGLE)) {
+                return Err(format!(
+                    "{} joint {} angle {:e} rad is beyond +-{:e} rad (two turns)",
+                    names[i],
+                    k + 1,
+                    q[k],
+                    restore::JOINT_ANGLE
+                ));
+            }
+            if let Some(k) = (0..3).find(|&k| !(qd[k].abs() <= restore::JOINT_SPEED)) {
+                return Err(format!(
+                    "{} joint {} velocity {:e} rad/s is beyond +-{:e} rad/s",
+                    names[i],
+                    k + 1,
+                    qd[k],
+                    restore::JOINT_SPEED
+                ));
+            }
+        }
+        let (x, v) = (pose(s), velocity(s));
+        let bounds = [restore::POSITION, restore::POSITION, restore::JOINT_ANGLE];
+        let speeds = [restore::SPEED, restore::SPEED, restore::JOINT_SPEED];
+        let axes = ["x", "y", "theta"];
+        if let Some(k) = (0..3).find(|&k| !(x[k].abs() <= bounds[k])) {
+            return Err(format!("object pose {} = {:e} is beyond +-{:e}", axes[k], x[k], bounds[k]));
+        }
+        if let Some(k) = (0..3).find(|&k| !(v[k].abs() <= speeds[k])) {
+            return Err(format!("object velocity {} = {:e} is beyond +-{:e}", axes[k], v[k], speeds[k]));
+        }
+        let tau = tau_cmd.map(|t| self.saturate(&t));
+        let finite = self.derivative(s, &tau).iter().all(|d| d.is_finite())
+            && self.internal_force(s).iter().all(|f| f.is_finite())
+            && self.energy(s).is_finite();
+        if !finite {
+            return Err("the state's derivative, internal force or energy is not finite".into());
+        }
+        Ok(())
     }
 
     /// Joint angles as a 14-bit (or `bits`) encoder reports them.

@@ -262,7 +262,7 @@ impl<const K: usize> Model for Table<K> {
         Ok(())
     }
     fn serialize(&self, _: &mut Vec<u8>) {}
-    fn deserialize(&mut self, _: &[f64], _: &[u8]) -> Result<(), String> {
+    fn deserialize(&mut self, _: &[f64], _: &[u8], _: &fmi2::Restoring) -> Result<(), String> {
         Ok(())
     }
 }
@@ -325,7 +325,7 @@ impl<const K: usize> Model for Guid<K> {
         Ok(())
     }
     fn serialize(&self, _: &mut Vec<u8>) {}
-    fn deserialize(&mut self, _: &[f64], _: &[u8]) -> Result<(), String> {
+    fn deserialize(&mut self, _: &[f64], _: &[u8], _: &fmi2::Restoring) -> Result<(), String> {
         Ok(())
     }
 }

@@ -95,7 +95,7 @@ impl Model for Lag {
         w.put_u32(self.steps);
     }
 
-    fn deserialize(&mut self, _values: &[f64], bytes: &[u8]) -> Result<(), String> {
+    fn deserialize(&mut self, _values: &[f64], bytes: &[u8], _run: &fmi2::Restoring) -> Result<(), String> {
         let mut r = Reader::new(bytes);
         let (y, steps) = (r.get_f64()?, r.get_u32()?);
         r.finish()?;

@@ -36,7 +36,7 @@ impl Model for Panicky {
     fn serialize(&self, _: &mut Vec<u8>) {
         assert!(self.0 >= 0.0, "boom in serialize");
     }
-    fn deserialize(&mut self, _: &[f64], _: &[u8]) -> Result<(), String> {
+    fn deserialize(&mut self, _: &[f64], _: &[u8], _: &fmi2::Restoring) -> Result<(), String> {
         Ok(())
     }
 }

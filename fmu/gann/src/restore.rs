@@ -1,0 +1,72 @@
+//! Validation of a restored [`DynamicState`] (docs/reliability.md, "State
+//! format rules"): every number a run can reach, consistent with the
+//! parameters and with the communication point it was saved at.
+
+use crate::controller::DynamicState;
+use crate::internal_force::Tracking;
+use crate::params::{Params, PoseSource, Profile};
+use nalgebra::Vector3;
+
+impl DynamicState {
+    /// `Err` naming what is wrong unless this state can have been reached by
+    /// a run with `params` that started at `start_time` and stands at the
+    /// communication point `time` (both as the FMU's run records them):
+    ///
+    /// * the start time is the run's, the step count is 0 exactly at the start
+    ///   time, and the funnel flag is down before the first step;
+    /// * the funnel lag `λ` lies in `[0, time − start_time]` (it grows by the
+    ///   steps during which a torque saturated, docs/robustness.md §4) and is
+    ///   0 in profile 1;
+    /// * the fused-pose offset is 0 unless `pose.source` = 2, the per-arm
+    ///   offset `δ_0` is 0 unless per-arm tracking with `T_δ > 0`, and the
+    ///   internal-force integrator is 0 with the loop off and within
+    ///   `±force.limit` (its clamp, docs/internal_force.md) with it on.
+    pub fn validate(&self, params: &Params, start_time: f64, time: f64) -> Result<(), String> {
+        if self.start_time.to_bits() != start_time.to_bits() {
+            return Err(format!(
+                "controller start time {:e} s differs from the experiment's start time {start_time:e} s",
+                self.start_time
+            ));
+        }
+        if (self.steps == 0) != (time == start_time) {
+            return Err(format!(
+                "{} steps taken at t = {time:e} s, start time {start_time:e} s: a step count is 0 exactly at the start time",
+                self.steps
+            ));
+        }
+        if self.outside_funnel && self.steps == 0 {
+            return Err("the funnel flag is raised before the first step".into());
+        }
+        let elapsed = time - start_time;
+        let slack = 1e-9 * elapsed.max(1.0);
+        if !(self.funnel_lag >= 0.0 && self.funnel_lag <= elapsed + slack) {
+            return Err(format!(
+                "funnel lag {:e} s outside [0, t - t0] = [0, {elapsed:e}] s: the funnel clock cannot stand still longer than the run",
+                self.funnel_lag
+            ));
+        }
+        if params.profile == Profile::Paper && self.funnel_lag != 0.0 {
+            return Err(format!("funnel lag {:e} s in profile 1, which never stops the funnel clock", self.funnel_lag));
+        }
+        let zero = |v: &Vector3<f64>| v.iter().all(|&x| x == 0.0);
+        if params.pose_source != PoseSource::Fused && !zero(&self.pose_offset) {
+            return Err(format!("fused-pose offset {:?} with pose.source {}", self.pose_offset.as_slice(), params.pose_source.index()));
+        }
+        let offset_used = params.tracking == Tracking::PerArm && params.offset_time > 0.0;
+        if !offset_used && !zero(&self.squeeze_offset) {
+            return Err(format!("per-arm offset {:?} without per-arm tracking and tracking.offset_time > 0", self.squeeze_offset.as_slice()));
+        }
+        if !params.force.feedback && !zero(&self.force_integral) {
+            return Err(format!("internal-force integrator {:?} with force.feedback off", self.force_integral.as_slice()));
+        }
+        if let Some(k) = (0..3).find(|&k| !(self.force_integral[k].abs() <= params.force.limit[k])) {
+            return Err(format!(
+                "internal-force integrator component {} = {:e} beyond force.limit = {:e}",
+                k + 1,
+                self.force_integral[k],
+                params.force.limit[k]
+            ));
+        }
+        Ok(())
+    }
+}
