@@ -107,6 +107,56 @@ def test_the_writing_commands_check_their_output_before_running(tmp_path, comman
     assert not Path("/proc/nope").exists()
 
 
+def _failure_inputs(tmp_path: Path) -> None:
+    """The inputs the failure paths below read: an empty folder, an empty and a garbage file, and specs
+    that are not TOML or hold an unknown key."""
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "empty.parquet").write_text("")
+    (tmp_path / "garbage.parquet").write_bytes(b"PAR1 not really")
+    (tmp_path / "bad.toml").write_text("x y\n")
+    (tmp_path / "unknown.toml").write_text("[x]\ny = 1\n")
+
+
+FAILURE_PATHS = [
+    (["sweep-report", "missing.parquet"], "missing.parquet: no such results dataset"),
+    (["sweep-report", "empty"], "empty: no results"),
+    (["sweep-report", "empty.parquet"], "empty.parquet: no results"),
+    (["sweep-report", "garbage.parquet"], "garbage.parquet: "),
+    (["sweep", "missing.toml"], "missing.toml: "),
+    (["sweep", "bad.toml"], "bad.toml: "),
+    (["sweep", "unknown.toml"], "unknown top-level key(s) x"),
+]
+
+
+@pytest.mark.parametrize(("args", "message"), FAILURE_PATHS, ids=[" ".join(a) for a, _ in FAILURE_PATHS])
+def test_a_command_whose_input_cannot_be_read_fails_in_one_line(tmp_path, args, message):
+    """Issue 25: `sweep-report` of a path without results printed a traceback ending in SpecError."""
+    _failure_inputs(tmp_path)
+    before = sorted(tmp_path.iterdir())
+    p = bench(*args, "--out", str(tmp_path / "out"), cwd=tmp_path)
+    assert_one_line_error(p, args[0], message)
+    assert sorted(tmp_path.iterdir()) == before, "a failed command left something behind"
+
+
+def test_an_unexpected_failure_is_one_line_unless_the_traceback_is_asked_for(tmp_path, monkeypatch, capsys):
+    """Any other exception of a command (a bug) is one line naming it and the variable that shows the
+    traceback; with the variable set it propagates."""
+    def broken(_args):
+        raise RuntimeError("the bug\nand its second line")
+
+    monkeypatch.setitem(cli.COMMANDS, "vartable", broken)
+    monkeypatch.delenv(cli.TRACEBACK_ENV, raising=False)
+    with pytest.raises(SystemExit) as exit_:
+        cli.main(["vartable", "--out", str(tmp_path / "v.md")])
+    assert exit_.value.code == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("gann-bench vartable: error: RuntimeError: the bug ("), lines
+    assert cli.TRACEBACK_ENV in lines[0]
+    monkeypatch.setenv(cli.TRACEBACK_ENV, "1")
+    with pytest.raises(RuntimeError, match="the bug"):
+        cli.main(["vartable", "--out", str(tmp_path / "v.md")])
+
+
 @needs_fmus
 def test_a_run_that_fails_after_starting_leaves_no_empty_output_folder(tmp_path):
     # the object starts 0.35 m from x_d(0) along x, outside the funnel's 0.2 m: the controller refuses

@@ -180,6 +180,8 @@ impl Model for BimanualPlant {
         let state = State::from_column_slice(&state);
         if run.initialized {
             plant.validate_state(&state, &Self::commanded(values)).map_err(|e| format!("BimanualPlant state: {e}"))?;
+        } else if state != State::zeros() {
+            return Err("BimanualPlant state: non-zero numbers in a state saved before initialization".into());
         }
         self.plant = plant;
         self.state = state;

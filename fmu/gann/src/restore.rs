@@ -7,6 +7,12 @@ use crate::internal_force::Tracking;
 use crate::params::{Params, PoseSource, Profile};
 use nalgebra::Vector3;
 
+/// Largest restored pose offset, m or rad: a hundred times the reach of
+/// arms of the declared link lengths (`kin.*`, docs/model.md §5.1), so no
+/// offset a run reaches is refused, and far below where the error `e` of the
+/// next step would overflow.
+pub const OFFSET_BOUND: f64 = 1e3;
+
 impl DynamicState {
     /// `Err` naming what is wrong unless this state can have been reached by
     /// a run with `params` that started at `start_time` and stands at the
@@ -20,7 +26,8 @@ impl DynamicState {
     /// * the fused-pose offset is 0 unless `pose.source` = 2, the per-arm
     ///   offset `δ_0` is 0 unless per-arm tracking with `T_δ > 0`, and the
     ///   internal-force integrator is 0 with the loop off and within
-    ///   `±force.limit` (its clamp, docs/internal_force.md) with it on.
+    ///   `±force.limit` (its clamp, docs/internal_force.md) with it on;
+    /// * both offsets, differences of object poses, within ±[`OFFSET_BOUND`].
     pub fn validate(&self, params: &Params, start_time: f64, time: f64) -> Result<(), String> {
         if self.start_time.to_bits() != start_time.to_bits() {
             return Err(format!(
@@ -48,16 +55,31 @@ impl DynamicState {
         if params.profile == Profile::Paper && self.funnel_lag != 0.0 {
             return Err(format!("funnel lag {:e} s in profile 1, which never stops the funnel clock", self.funnel_lag));
         }
+        for (what, v) in [("fused-pose offset", &self.pose_offset), ("per-arm offset", &self.squeeze_offset)] {
+            if let Some(k) = (0..3).find(|&k| !(v[k].abs() <= OFFSET_BOUND)) {
+                return Err(format!("{what} component {} = {:e} beyond +-{OFFSET_BOUND:e}", k + 1, v[k]));
+            }
+        }
         let zero = |v: &Vector3<f64>| v.iter().all(|&x| x == 0.0);
         if params.pose_source != PoseSource::Fused && !zero(&self.pose_offset) {
-            return Err(format!("fused-pose offset {:?} with pose.source {}", self.pose_offset.as_slice(), params.pose_source.index()));
+            return Err(format!(
+                "fused-pose offset {:?} with pose.source {}",
+                self.pose_offset.as_slice(),
+                params.pose_source.index()
+            ));
         }
         let offset_used = params.tracking == Tracking::PerArm && params.offset_time > 0.0;
         if !offset_used && !zero(&self.squeeze_offset) {
-            return Err(format!("per-arm offset {:?} without per-arm tracking and tracking.offset_time > 0", self.squeeze_offset.as_slice()));
+            return Err(format!(
+                "per-arm offset {:?} without per-arm tracking and tracking.offset_time > 0",
+                self.squeeze_offset.as_slice()
+            ));
         }
         if !params.force.feedback && !zero(&self.force_integral) {
-            return Err(format!("internal-force integrator {:?} with force.feedback off", self.force_integral.as_slice()));
+            return Err(format!(
+                "internal-force integrator {:?} with force.feedback off",
+                self.force_integral.as_slice()
+            ));
         }
         if let Some(k) = (0..3).find(|&k| !(self.force_integral[k].abs() <= params.force.limit[k])) {
             return Err(format!(

@@ -512,7 +512,8 @@ fn check_restored_outputs(values: &[f64], p: &Params, state: &DynamicState) -> R
             }
         }
     }
-    let (e, lower, upper) = (vec3(values, vr!("e")), vec3(values, vr!("bound_lower")), vec3(values, vr!("bound_upper")));
+    let (e, lower, upper) =
+        (vec3(values, vr!("e")), vec3(values, vr!("bound_lower")), vec3(values, vr!("bound_upper")));
     for k in 0..3 {
         if !(lower[k] < 0.0 && upper[k] > 0.0) {
             return Err(format!(

@@ -1,7 +1,7 @@
 //! The `fmi2::Model` implementation: variable table, initialization,
 //! stepping, logging and the serialized state.
 
-use fmi2::{Causality, Log, LogLevel, Model, VarType};
+use fmi2::{Causality, Log, LogLevel, Model, Restoring, VarType};
 use gann::{Arm, Params};
 use nalgebra::Vector3;
 use std::collections::HashSet;
@@ -288,6 +288,12 @@ fn start_time_shifts_the_funnel_clock() {
     m.do_step(&mut values, 100.0, 1e-3, &mut Logs::default()).unwrap();
 }
 
+/// The run of a state saved after `k` steps of 1 ms from t = 0 (as the tests here take them).
+fn after_steps(k: usize) -> Restoring {
+    let time = if k == 0 { 0.0 } else { (k - 1) as f64 * 1e-3 + 1e-3 };
+    Restoring { start_time: 0.0, time, initialized: true }
+}
+
 #[test]
 fn serialized_state_round_trips_and_continues_identically() {
     let mut values = start_values();
@@ -311,7 +317,7 @@ fn serialized_state_round_trips_and_continues_identically() {
     // Into a fresh model (as fmi2DeSerializeFMUstate's check does), and into `a` itself.
     for target in 0..2 {
         let mut b = if target == 0 { Gc::new() } else { std::mem::replace(&mut a, Gc::new()) };
-        b.deserialize(&saved_values, &bytes).unwrap();
+        b.deserialize(&saved_values, &bytes, &after_steps(10)).unwrap();
         let mut v = saved_values.clone();
         assert_eq!(b.controller().unwrap().step_count(), 10);
         run(&mut b, &mut v, 10, 20, &mut logs);
@@ -328,7 +334,7 @@ fn serialized_state_round_trips_and_continues_identically() {
     let mut empty = Vec::new();
     Gc::new().serialize(&mut empty);
     let mut m = initialized(&mut start_values());
-    m.deserialize(&start_values(), &empty).unwrap();
+    m.deserialize(&start_values(), &empty, &Restoring { start_time: 0.0, time: 0.0, initialized: false }).unwrap();
     assert!(m.controller().is_none());
 }
 
@@ -361,7 +367,7 @@ fn force_loop_state_round_trips() {
     run(&mut a, &mut values, 10, 20, &mut logs);
     assert!(get3(&values, vr!("force.correction")).norm() > 0.0);
     let mut b = Gc::new();
-    b.deserialize(&saved_values, &bytes).unwrap();
+    b.deserialize(&saved_values, &bytes, &after_steps(10)).unwrap();
     assert_eq!(b.controller().unwrap().dynamic_state(), saved);
     let mut v = saved_values;
     run(&mut b, &mut v, 10, 20, &mut logs);
@@ -383,25 +389,25 @@ fn corrupt_states_are_rejected_without_change() {
     initialized(&mut start_values()).serialize(&mut fresh_bytes);
     let mut b = initialized(&mut start_values());
     for cut in [0, 4, 8, 100, bytes.len() / 2, bytes.len() - 1] {
-        assert!(b.deserialize(&values, &bytes[..cut]).is_err(), "prefix {cut} accepted");
+        assert!(b.deserialize(&values, &bytes[..cut], &after_steps(1)).is_err(), "prefix {cut} accepted");
     }
     let mut longer = bytes.clone();
     longer.push(0);
-    assert!(b.deserialize(&values, &longer).is_err());
+    assert!(b.deserialize(&values, &longer, &after_steps(1)).is_err());
     let mut wrong_version = bytes.clone();
     wrong_version[0] = 9;
-    assert!(b.deserialize(&values, &wrong_version).unwrap_err().contains("version"));
+    assert!(b.deserialize(&values, &wrong_version, &after_steps(1)).unwrap_err().contains("version"));
     // A NaN weight.
     let mut nan = bytes.clone();
     let n = nan.len();
     nan[n - 8..].copy_from_slice(&f64::NAN.to_bits().to_le_bytes());
-    assert!(b.deserialize(&values, &nan).is_err());
+    assert!(b.deserialize(&values, &nan, &after_steps(1)).is_err());
     // Nothing changed: b still is a fresh, initialized model.
     assert_eq!(b.controller().unwrap().step_count(), 0);
     let mut again = Vec::new();
     b.serialize(&mut again);
     assert_eq!(again, fresh_bytes);
     // The good state still loads.
-    b.deserialize(&values, &bytes).unwrap();
+    b.deserialize(&values, &bytes, &after_steps(1)).unwrap();
     assert_eq!(b.controller().unwrap().weights(Arm::Left), &weights[..]);
 }

@@ -18,20 +18,22 @@ pub type State = SVector<f64, 18>;
 /// Most RK4 substeps of one communication step (250 s at the default 0.25 ms).
 pub const MAX_SUBSTEPS: usize = 1_000_000;
 
-/// Physical bounds of a restored state ([`Plant::validate_state`]).
+/// Physical bounds of a restored state ([`Plant::validate_state`]): far
+/// beyond what a run in the declared ranges reaches (an unstable run fails
+/// its step long before), so no reached state is refused, and small enough
+/// that the next step's arithmetic stays exact to well below the motion.
 pub mod restore {
-    use std::f64::consts::PI;
-    /// Joint angles and object heading, rad: two turns either way. The
-    /// declared joint limits lie within ±2π, and the closed chain of two
-    /// arms holding one object cannot wind further.
-    pub const JOINT_ANGLE: f64 = 4.0 * PI;
+    /// Joint angles and object heading, rad: 16 turns. The joint stops lie
+    /// within ±2π; only an arm without stops winds, one turn per second at
+    /// most in the runs of docs/robustness.md.
+    pub const JOINT_ANGLE: f64 = 100.0;
     /// Joint velocities and object angular velocity, rad/s: ten times the
     /// largest declared speed limit (`limits.qd_max` ≤ 100 rad/s).
     pub const JOINT_SPEED: f64 = 1e3;
-    /// Object position, m: beyond the reach of arms of three 2 m links.
-    pub const POSITION: f64 = 10.0;
-    /// Object speed, m/s: ten times the largest declared initial speed.
-    pub const SPEED: f64 = 100.0;
+    /// Object position, m: 25 times the reach of the declared links.
+    pub const POSITION: f64 = 100.0;
+    /// Object speed, m/s: a hundred times the largest declared initial speed.
+    pub const SPEED: f64 = 1e3;
 }
 
 /// Arm index: 0 left, 1 right.
@@ -281,7 +283,7 @@ impl Plant {
             let (q, qd) = (q(s, i), qd(s, i));
             if let Some(k) = (0..3).find(|&k| !(q[k].abs() <= restore::JOINT_ANGLE)) {
                 return Err(format!(
-                    "{} joint {} angle {:e} rad is beyond +-{:e} rad (two turns)",
+                    "{} joint {} angle {:e} rad is beyond +-{:e} rad",
                     names[i],
                     k + 1,
                     q[k],

@@ -22,18 +22,21 @@ pub mod range {
     pub const VELOCITY0: R = -10.0..=10.0;
     /// `object.omega0`, rad/s.
     pub const OMEGA0: R = -20.0..=20.0;
-    /// `object.mass`, kg: a gram to twice Baxter's two-arm payload.
-    pub const MASS: R = 1e-3..=10.0;
-    /// `object.inertia`, kg·m².
-    pub const INERTIA: R = 1e-7..=1.0;
+    /// `object.mass`, kg: 5 g to twice Baxter's two-arm payload. Lighter
+    /// objects on the default grasp are unstable under RK4 at the default
+    /// `h_internal` (the floor that runs is 3.6 g, docs/reliability.md).
+    pub const MASS: R = 5e-3..=10.0;
+    /// `object.inertia`, kg·m²: the floor that runs at the default grasp
+    /// and `h_internal` is 1.7e-5.
+    pub const INERTIA: R = 2.5e-5..=1.0;
     /// `grasp.k_lin`, N/m.
     pub const K_LIN: R = 1.0..=1e6;
-    /// `grasp.d_lin`, N·s/m.
-    pub const D_LIN: R = 0.0..=1e4;
+    /// `grasp.d_lin`, N·s/m: up to 226 runs at the default `h_internal`.
+    pub const D_LIN: R = 0.0..=150.0;
     /// `grasp.k_rot`, N·m/rad.
     pub const K_ROT: R = 1e-3..=1e4;
-    /// `grasp.d_rot`, N·m·s/rad.
-    pub const D_ROT: R = 0.0..=100.0;
+    /// `grasp.d_rot`, N·m·s/rad: up to 0.54 runs at the default `h_internal`.
+    pub const D_ROT: R = 0.0..=0.35;
     /// `friction.viscous`, N·m·s/rad.
     pub const VISCOUS: R = 0.0..=100.0;
     /// `friction.coulomb`, N·m.
@@ -42,8 +45,8 @@ pub mod range {
     pub const V_COULOMB: R = 1e-4..=10.0;
     /// `tau_max`, N·m.
     pub const TAU_MAX: R = 1e-3..=1e3;
-    /// `h_internal`, s: the RK4 step.
-    pub const H_INTERNAL: R = 1e-6..=1e-2;
+    /// `h_internal`, s: the RK4 step; 2 ms is unstable on the defaults.
+    pub const H_INTERNAL: R = 1e-6..=1e-3;
     /// `*.link*.length`, m: along-heading component of a link vector.
     pub const LINK_LENGTH: R = 1e-3..=2.0;
     /// `*.link*.offset`, m: lateral component of a link vector.

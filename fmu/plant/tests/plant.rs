@@ -354,3 +354,27 @@ fn invalid_link_and_limit_parameters_are_named() {
     let e = Plant::new(PlantParams { limits, ..PlantParams::default() }).unwrap_err();
     assert_eq!(e.to_string(), "parameter limits.q_min[2] = 3 is invalid: it must be below limits.q_max");
 }
+
+/// Issue 25: a restored state is refused unless the next step can start from it.
+#[test]
+fn restored_states_beyond_the_physical_bounds_are_refused() {
+    let plant = Plant::new(PlantParams::default()).unwrap();
+    let s = rest(&plant);
+    let tau = [Vector3::zeros(); 2];
+    plant.validate_state(&s, &tau).unwrap();
+    for (at, x, what) in [
+        (0, 1e308, "left joint 1 angle"),
+        (0, 101.0, "left joint 1 angle"),
+        (3, -1e4, "left joint 1 velocity"),
+        (12, 1e3, "object pose x"),
+        (17, 1e308, "object velocity theta"),
+    ] {
+        let mut bad = s;
+        bad[at] = x;
+        let e = plant.validate_state(&bad, &tau).unwrap_err();
+        assert!(e.contains(what), "{e}");
+    }
+    let mut wound = s;
+    wound[0] = 99.0; // within the bounds
+    plant.validate_state(&wound, &tau).unwrap();
+}

@@ -1,0 +1,44 @@
+//! Issue 25: a restored `DynamicState` is one a run can reach from its start
+//! time to the communication point it was saved at, or it is refused naming
+//! the quantity.
+
+use gann::{Controller, DynamicState, Params, PoseSource};
+use nalgebra::Vector3;
+
+/// The state of a controller that has taken `steps` steps since t0 = 0.
+fn after(steps: u64) -> DynamicState {
+    DynamicState { steps, ..Controller::new(Params::default()).unwrap().dynamic_state() }
+}
+
+#[test]
+fn a_state_a_run_reaches_is_accepted() {
+    let p = Params::default();
+    after(0).validate(&p, 0.0, 0.0).unwrap();
+    after(20).validate(&p, 0.0, 0.02).unwrap();
+    DynamicState { funnel_lag: 0.02, ..after(20) }.validate(&p, 0.0, 0.02).unwrap();
+    let fused = Params { pose_source: PoseSource::Fused, ..Params::default() };
+    DynamicState { pose_offset: Vector3::new(0.01, -0.02, 999.0), ..after(20) }.validate(&fused, 0.0, 0.02).unwrap();
+}
+
+#[test]
+fn a_state_no_run_reaches_is_refused_naming_it() {
+    let p = Params::default();
+    let fused = Params { pose_source: PoseSource::Fused, ..Params::default() };
+    let s = after(20);
+    for (state, params, start, time, what) in [
+        (DynamicState { funnel_lag: 1e308, ..s }, &p, 0.0, 0.02, "funnel lag"),
+        (DynamicState { funnel_lag: 0.03, ..s }, &p, 0.0, 0.02, "funnel lag"),
+        (DynamicState { funnel_lag: -1e-3, ..s }, &p, 0.0, 0.02, "funnel lag"),
+        (DynamicState { start_time: 1e308, ..s }, &p, 0.0, 0.02, "controller start time"),
+        (s, &p, 0.0, 0.0, "a step count is 0 exactly at the start time"),
+        (after(0), &p, 0.0, 0.02, "a step count is 0 exactly at the start time"),
+        (DynamicState { outside_funnel: true, ..after(0) }, &p, 0.0, 0.0, "funnel flag"),
+        (DynamicState { pose_offset: Vector3::new(1e308, 0.0, 0.0), ..s }, &fused, 0.0, 0.02, "fused-pose offset"),
+        (DynamicState { pose_offset: Vector3::new(0.01, 0.0, 0.0), ..s }, &p, 0.0, 0.02, "fused-pose offset"),
+        (DynamicState { squeeze_offset: Vector3::new(0.0, 0.01, 0.0), ..s }, &p, 0.0, 0.02, "per-arm offset"),
+        (DynamicState { force_integral: Vector3::new(0.0, 0.0, 1.0), ..s }, &p, 0.0, 0.02, "internal-force integrator"),
+    ] {
+        let e = state.validate(params, start, time).unwrap_err();
+        assert!(e.contains(what), "{what}: {e}");
+    }
+}
