@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BimanualPlant" guid="{532ef345-1b9d-bd2c-2b66-b4fb00fe4ef8}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BimanualPlant" guid="{c1b6af0a-4961-9d88-04f1-c58046e2f7bf}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="BimanualPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -147,22 +147,22 @@
       <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="object.mass" valueReference="40" description="Object mass (M_o of eq. (3)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0.001" max="10" start="0.1"/>
+      <Real unit="kg" min="0.005" max="10" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="object.inertia" valueReference="41" description="Object inertia about z (M_o of eq. (3)), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="1e-7" max="1" start="0.000106"/>
+      <Real unit="kg.m2" min="2.5e-5" max="1" start="0.000106"/>
     </ScalarVariable>
     <ScalarVariable name="grasp.k_lin" valueReference="42" description="Grasp translational stiffness, &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" min="1" max="1000000" start="2000"/>
     </ScalarVariable>
     <ScalarVariable name="grasp.d_lin" valueReference="43" description="Grasp translational damping" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" min="0" max="10000" start="20"/>
+      <Real unit="N.s/m" min="0" max="150" start="20"/>
     </ScalarVariable>
     <ScalarVariable name="grasp.k_rot" valueReference="44" description="Grasp rotational stiffness, &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m/rad" min="0.001" max="10000" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="grasp.d_rot" valueReference="45" description="Grasp rotational damping" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" max="100" start="0.05"/>
+      <Real unit="N.m.s/rad" min="0" max="0.35" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="friction.viscous[1]" valueReference="46" description="Viscous friction b of s0 (both arms)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0" max="100" start="0.7"/>
@@ -201,7 +201,7 @@
       <Integer min="1" max="31" start="14"/>
     </ScalarVariable>
     <ScalarVariable name="h_internal" valueReference="58" description="Longest internal RK4 step; each communication step is split into equal substeps" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1e-6" max="0.01" start="0.00025"/>
+      <Real unit="s" min="1e-6" max="0.001" start="0.00025"/>
     </ScalarVariable>
     <ScalarVariable name="object.vx0" valueReference="59" description="Initial object velocity along x; the arms start moving with it (dq/dt = J_i^-1 dx/dt)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="-10" max="10" start="0"/>

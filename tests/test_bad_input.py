@@ -580,7 +580,7 @@ def divergence_cases(kind: str) -> Iterator[Case]:
     """Legal values whose step cannot be computed: fmi2Error (not fmi2Fatal) and nothing changes."""
     if kind == "plant":
         def stiff(i: Instance, _) -> int:  # RK4 at h_internal = 0.25 ms is unstable for this grasp
-            i.set_reals(["grasp.k_lin", "object.mass"], [1e6, 1e-3])
+            i.set_reals(["grasp.k_lin", "object.mass"], [1e6, 5e-3])
             set_inputs(i, dict(zip(VARS[kind].names("input"), TAU)))
             i.ok("fmi2ExitInitializationMode")
             for _ in range(200):  # grows for some steps, then overflows

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="BimanualPlant" instantiationToken="{532ef345-1b9d-bd2c-2b66-b4fb00fe4ef8}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="BimanualPlant" instantiationToken="{c1b6af0a-4961-9d88-04f1-c58046e2f7bf}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="BimanualPlant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -67,12 +67,12 @@
     <Float64 name="object.x0" valueReference="37" description="Initial object position x; joints start at its inverse kinematics" causality="parameter" variability="fixed" initial="exact" unit="m" min="-2" max="2" start="0.55"/>
     <Float64 name="object.y0" valueReference="38" description="Initial object position y" causality="parameter" variability="fixed" initial="exact" unit="m" min="-2" max="2" start="0.2"/>
     <Float64 name="object.theta0" valueReference="39" description="Initial object heading" causality="parameter" variability="fixed" initial="exact" unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.2"/>
-    <Float64 name="object.mass" valueReference="40" description="Object mass (M_o of eq. (3)), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0.001" max="10" start="0.1"/>
-    <Float64 name="object.inertia" valueReference="41" description="Object inertia about z (M_o of eq. (3)), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="1e-7" max="1" start="0.000106"/>
+    <Float64 name="object.mass" valueReference="40" description="Object mass (M_o of eq. (3)), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0.005" max="10" start="0.1"/>
+    <Float64 name="object.inertia" valueReference="41" description="Object inertia about z (M_o of eq. (3)), &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="2.5e-5" max="1" start="0.000106"/>
     <Float64 name="grasp.k_lin" valueReference="42" description="Grasp translational stiffness, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="N/m" min="1" max="1000000" start="2000"/>
-    <Float64 name="grasp.d_lin" valueReference="43" description="Grasp translational damping" causality="parameter" variability="fixed" initial="exact" unit="N.s/m" min="0" max="10000" start="20"/>
+    <Float64 name="grasp.d_lin" valueReference="43" description="Grasp translational damping" causality="parameter" variability="fixed" initial="exact" unit="N.s/m" min="0" max="150" start="20"/>
     <Float64 name="grasp.k_rot" valueReference="44" description="Grasp rotational stiffness, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" min="0.001" max="10000" start="5"/>
-    <Float64 name="grasp.d_rot" valueReference="45" description="Grasp rotational damping" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" min="0" max="100" start="0.05"/>
+    <Float64 name="grasp.d_rot" valueReference="45" description="Grasp rotational damping" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" min="0" max="0.35" start="0.05"/>
     <Float64 name="friction.viscous" valueReference="46" description="Viscous friction b of s0/e1/w1 (both arms)" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" min="0" max="100" start="0.7 0.7 0.7">
       <Dimension start="3"/>
     </Float64>
@@ -85,7 +85,7 @@
     </Float64>
     <Boolean name="encoder.quantize" valueReference="56" description="Quantize the measured joint angles to the encoder resolution" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Int32 name="encoder.bits" valueReference="57" description="Encoder resolution in bits per turn (Baxter: 14)" causality="parameter" variability="fixed" initial="exact" min="1" max="31" start="14"/>
-    <Float64 name="h_internal" valueReference="58" description="Longest internal RK4 step; each communication step is split into equal substeps" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-6" max="0.01" start="0.00025"/>
+    <Float64 name="h_internal" valueReference="58" description="Longest internal RK4 step; each communication step is split into equal substeps" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-6" max="0.001" start="0.00025"/>
     <Float64 name="object.vx0" valueReference="59" description="Initial object velocity along x; the arms start moving with it (dq/dt = J_i^-1 dx/dt)" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="-10" max="10" start="0"/>
     <Float64 name="object.vy0" valueReference="60" description="Initial object velocity along y" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="-10" max="10" start="0"/>
     <Float64 name="object.omega0" valueReference="61" description="Initial object angular velocity about z" causality="parameter" variability="fixed" initial="exact" unit="rad/s" min="-20" max="20" start="0"/>
