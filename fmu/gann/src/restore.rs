@@ -13,6 +13,11 @@ use nalgebra::Vector3;
 /// next step would overflow.
 pub const OFFSET_BOUND: f64 = 1e3;
 
+/// `|x| ≤ bound`, false for NaN.
+fn within(x: f64, bound: f64) -> bool {
+    x.abs() <= bound
+}
+
 impl DynamicState {
     /// `Err` naming what is wrong unless this state can have been reached by
     /// a run with `params` that started at `start_time` and stands at the
@@ -56,7 +61,7 @@ impl DynamicState {
             return Err(format!("funnel lag {:e} s in profile 1, which never stops the funnel clock", self.funnel_lag));
         }
         for (what, v) in [("fused-pose offset", &self.pose_offset), ("per-arm offset", &self.squeeze_offset)] {
-            if let Some(k) = (0..3).find(|&k| !(v[k].abs() <= OFFSET_BOUND)) {
+            if let Some(k) = (0..3).find(|&k| !within(v[k], OFFSET_BOUND)) {
                 return Err(format!("{what} component {} = {:e} beyond +-{OFFSET_BOUND:e}", k + 1, v[k]));
             }
         }
@@ -81,7 +86,7 @@ impl DynamicState {
                 self.force_integral.as_slice()
             ));
         }
-        if let Some(k) = (0..3).find(|&k| !(self.force_integral[k].abs() <= params.force.limit[k])) {
+        if let Some(k) = (0..3).find(|&k| !within(self.force_integral[k], params.force.limit[k])) {
             return Err(format!(
                 "internal-force integrator component {} = {:e} beyond force.limit = {:e}",
                 k + 1,

@@ -501,13 +501,14 @@ impl Model for GannController {
 /// `outside_funnel` as `ξ` says (after the first step: as the state says),
 /// the relaxation 0 in profile 1 and the force-loop correction within
 /// `±force.limit` (0 with the loop off). The weight norms are rewritten
-/// ([`Model::refresh_outputs`]).
+/// ([`Model::refresh_outputs`]). The layer has checked every saved value
+/// finite.
 fn check_restored_outputs(values: &[f64], p: &Params, state: &DynamicState) -> Result<(), String> {
     let out = |vr: usize| format!("restored output `{}` = {:e}", fmi2::scalar_name(VARIABLES, vr), values[vr]);
     for i in 0..2 {
         for k in 0..3 {
             let vr = arms!("tau")[i] + k;
-            if !(values[vr].abs() <= p.tau_max[k]) {
+            if values[vr].abs() > p.tau_max[k] {
                 return Err(format!("{} beyond tau_max[{}] = {:e}", out(vr), k + 1, p.tau_max[k]));
             }
         }
@@ -544,7 +545,7 @@ fn check_restored_outputs(values: &[f64], p: &Params, state: &DynamicState) -> R
         }
         let vr = vr!("force.correction") + k;
         let limit = if p.force.feedback { p.force.limit[k] } else { 0.0 };
-        if !(values[vr].abs() <= limit) {
+        if values[vr].abs() > limit {
             return Err(format!("{} beyond +-{limit:e} (force.limit; 0 with force.feedback off)", out(vr)));
         }
     }

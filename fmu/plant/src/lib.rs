@@ -36,6 +36,11 @@ pub mod restore {
     pub const SPEED: f64 = 1e3;
 }
 
+/// `|x| ≤ bound`, false for NaN.
+fn within(x: f64, bound: f64) -> bool {
+    x.abs() <= bound
+}
+
 /// Arm index: 0 left, 1 right.
 pub const ARMS: [usize; 2] = [0, 1];
 
@@ -281,7 +286,7 @@ impl Plant {
         let names = ["left", "right"];
         for i in ARMS {
             let (q, qd) = (q(s, i), qd(s, i));
-            if let Some(k) = (0..3).find(|&k| !(q[k].abs() <= restore::JOINT_ANGLE)) {
+            if let Some(k) = (0..3).find(|&k| !within(q[k], restore::JOINT_ANGLE)) {
                 return Err(format!(
                     "{} joint {} angle {:e} rad is beyond +-{:e} rad",
                     names[i],
@@ -290,7 +295,7 @@ impl Plant {
                     restore::JOINT_ANGLE
                 ));
             }
-            if let Some(k) = (0..3).find(|&k| !(qd[k].abs() <= restore::JOINT_SPEED)) {
+            if let Some(k) = (0..3).find(|&k| !within(qd[k], restore::JOINT_SPEED)) {
                 return Err(format!(
                     "{} joint {} velocity {:e} rad/s is beyond +-{:e} rad/s",
                     names[i],
@@ -304,10 +309,10 @@ impl Plant {
         let bounds = [restore::POSITION, restore::POSITION, restore::JOINT_ANGLE];
         let speeds = [restore::SPEED, restore::SPEED, restore::JOINT_SPEED];
         let axes = ["x", "y", "theta"];
-        if let Some(k) = (0..3).find(|&k| !(x[k].abs() <= bounds[k])) {
+        if let Some(k) = (0..3).find(|&k| !within(x[k], bounds[k])) {
             return Err(format!("object pose {} = {:e} is beyond +-{:e}", axes[k], x[k], bounds[k]));
         }
-        if let Some(k) = (0..3).find(|&k| !(v[k].abs() <= speeds[k])) {
+        if let Some(k) = (0..3).find(|&k| !within(v[k], speeds[k])) {
             return Err(format!("object velocity {} = {:e} is beyond +-{:e}", axes[k], v[k], speeds[k]));
         }
         let tau = tau_cmd.map(|t| self.saturate(&t));
