@@ -198,7 +198,7 @@ def test_the_fmu_folder_option_reaches_the_ssp_writer(tmp_path):
     ("plant.object.mas=0.3", ["BimanualPlant has no parameter 'object.mas'", "did you mean plant.object.mass"]),
     ("controller.profil=1", ["GannController has no parameter 'profil'", "did you mean controller.profile"]),
     ("reference.perod=4", ["CircleReference has no parameter 'perod'", "did you mean reference.period"]),
-    ("plant.object.mass=-3", ["plant.object.mass = -3 is outside its range [0.001, 10] kg"]),
+    ("plant.object.mass=-3", ["plant.object.mass = -3 is outside its range [0.005, 10] kg"]),
     ("plant.object.mass=heavy", ["plant.object.mass needs a finite number (got 'heavy')"]),
     ("plant.object.mass=nan", ["plant.object.mass needs a finite number (got 'nan')"]),
     ("controller.profile=2", ["controller.profile = 2 is outside its range [0, 1]"]),
