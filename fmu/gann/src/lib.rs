@@ -39,6 +39,7 @@ pub mod funnel;
 pub mod internal_force;
 pub mod params;
 pub mod rbf;
+mod restore;
 pub mod robust;
 pub mod switching;
 pub mod virtual_control;
