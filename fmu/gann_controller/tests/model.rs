@@ -35,7 +35,17 @@ fn get3(values: &[f64], first: usize) -> Vector3<f64> {
 }
 
 /// The reference (45) at `t` and both arms at object pose `x`, at rest.
+/// Both arms at the object pose `x` at rest, the circle's reference at `t`, and
+/// the grasp wrenches at the desired squeeze (as the plant's `left.f`, `right.f`).
 fn set_inputs(values: &mut [f64], x: Vector3<f64>, t: f64) {
+    let fd = Params::default().arms[0].fd;
+    put3(values, vr!("left.f"), &fd);
+    put3(values, vr!("right.f"), &-fd);
+    set_motion(values, x, t);
+}
+
+/// [`set_inputs`] without the wrenches.
+fn set_motion(values: &mut [f64], x: Vector3<f64>, t: f64) {
     let [xd, xd_dot, xd_ddot] = testkit::circle(t);
     put3(values, vr!("xd"), &xd);
     put3(values, vr!("xd_dot"), &xd_dot);
@@ -242,6 +252,35 @@ fn do_step_advances_and_reports() {
         let tau = get3(&values, arms!("tau")[i]);
         assert!(tau.iter().zip([50.0, 50.0, 15.0]).all(|(t, m)| t.abs() <= m));
     }
+}
+
+#[test]
+fn unconnected_wrench_inputs_hold_the_force_loop_and_warn_once() {
+    let mut values = start_values();
+    values[vr!("mode")] = 1.0; // u1: the loop is not gated by the switching weights
+    let mut m = initialized(&mut values);
+    put3(&mut values, vr!("left.f"), &Vector3::zeros());
+    put3(&mut values, vr!("right.f"), &Vector3::zeros());
+    let mut logs = Logs::default();
+    for k in 0..4 {
+        let t = k as f64 * 1e-3;
+        set_motion(&mut values, Vector3::new(0.55, 0.2, 0.2), t);
+        m.do_step(&mut values, t, 1e-3, &mut logs).unwrap();
+        assert_eq!(values[vr!("force.active")], 0.0);
+        assert_eq!(get3(&values, vr!("force.correction")), Vector3::zeros());
+    }
+    assert_eq!(m.controller().unwrap().dynamic_state().force_integral, Vector3::zeros());
+    assert_eq!(logs.warnings(), 1, "{:?}", logs.0);
+    assert!(logs.0[0].1.contains("left.f and right.f are all 0"), "{}", logs.0[0].1);
+    // Connected: the loop runs on the measurement.
+    let fd = Params::default().arms[0].fd;
+    put3(&mut values, vr!("left.f"), &(fd + Vector3::new(0.0, 1.0, 0.0)));
+    put3(&mut values, vr!("right.f"), &-(fd + Vector3::new(0.0, 1.0, 0.0)));
+    m.do_step(&mut values, 4e-3, 1e-3, &mut logs).unwrap();
+    assert_eq!(values[vr!("force.active")], 1.0);
+    assert!(get3(&values, vr!("force.correction")).y < 0.0);
+    assert!(m.controller().unwrap().dynamic_state().force_integral.y < 0.0);
+    assert_eq!(logs.warnings(), 1);
 }
 
 #[test]
