@@ -63,6 +63,7 @@ impl BimanualPlant {
                 damping: values[vr!("limits.damping")],
                 velocity_damping: values[vr!("limits.velocity_damping")],
             },
+            released: values[vr!("grasp.released")] != 0.0,
         }
     }
 

@@ -432,6 +432,14 @@ pub const VARIABLES: &[Variable] = &[
         "Braking torque per rad/s of speed above limits.qd_max, > 0",
     )
     .range(&range::VELOCITY_DAMPING),
+    variable(
+        "grasp.released",
+        VarType::Boolean,
+        Causality::Parameter,
+        1,
+        &[],
+        "The grippers have let go: no grasp wrench, the object moves on by itself (off: held)",
+    ),
 ];
 
 #[cfg(test)]

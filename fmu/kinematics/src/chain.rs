@@ -215,6 +215,14 @@ impl PlanarArm {
         (m, bias)
     }
 
+    /// Forward dynamics of (2): `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇)` for the total joint torque `τ`
+    /// (G = 0 in the plane). `M(q)` is positive definite for every finite `q`; `None` (no
+    /// Cholesky factor) means a non-finite state, such as a diverging integration.
+    pub fn forward_dynamics(&self, cs: &ChainState, tau: &Vector3<f64>) -> Option<Vector3<f64>> {
+        let (m, bias) = self.mass_and_bias(cs);
+        m.cholesky().map(|chol| chol.solve(&(tau - bias)))
+    }
+
     /// Centre of mass of link `k` in the world.
     fn link_com(&self, cs: &ChainState, k: usize) -> Vector2<f64> {
         cs.joint[k] + rot(cs.psi[k]) * self.links[k].com

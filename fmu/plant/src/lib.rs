@@ -101,10 +101,15 @@ impl Plant {
         tau.zip_map(&self.params.tau_max, |t, m| t.clamp(-m, m))
     }
 
-    /// Spring-damper between gripper `i` and its grasp frame on the object (docs/model.md §3).
+    /// Spring-damper between gripper `i` and its grasp frame on the object (docs/model.md §3);
+    /// zero once the grasp is released.
     pub fn grasp(&self, i: usize, cs: &ChainState, s: &State) -> Grasp {
         let arm = &self.arms[i];
         let p = &self.params;
+        if p.released {
+            let zero = Vector3::zeros();
+            return Grasp { on_gripper: zero, on_gripper_at_object: zero, on_object: zero, joint_torque: zero, energy: 0.0 };
+        }
         let (x, v) = (pose(s), velocity(s));
         let r = rot(x.z) * arm.grasp_point;
         let grip = arm.grasp_position(cs);
@@ -178,19 +183,15 @@ impl Plant {
         for i in ARMS {
             let (q, qd) = (q(s, i), qd(s, i));
             let cs = self.arms[i].state(&q, &qd);
-            let (m, bias) = self.arms[i].mass_and_bias(&cs);
             let g = self.grasp(i, &cs, s);
             object_force += g.on_object;
-            let mut rhs = tau[i] - bias - self.friction(&qd) + g.joint_torque;
+            let mut torque = tau[i] - self.friction(&qd) + g.joint_torque;
             if self.params.limits.position || self.params.limits.velocity {
-                rhs += self.limit_torque(&q, &qd);
+                torque += self.limit_torque(&q, &qd);
             }
-            // M(q) is positive definite for every finite q; no factor means a non-finite state
-            // (a diverging integration): propagate NaN, so the caller sees a non-finite state.
-            let Some(chol) = m.cholesky() else {
+            let Some(qdd) = self.arms[i].forward_dynamics(&cs, &torque) else {
                 return State::from_element(f64::NAN);
             };
-            let qdd = chol.solve(&rhs);
             ds.fixed_rows_mut::<3>(6 * i).copy_from(&qd);
             ds.fixed_rows_mut::<3>(6 * i + 3).copy_from(&qdd);
         }

@@ -143,6 +143,8 @@ pub struct PlantParams {
     pub links: [[LinkData; 3]; 2],
     /// Joint stops and speed limits.
     pub limits: JointLimits,
+    /// The grippers have let go: no grasp wrench, the object moves on by itself (docs/model.md §3).
+    pub released: bool,
 }
 
 impl Default for PlantParams {
@@ -161,6 +163,7 @@ impl Default for PlantParams {
             h_internal: 0.25e-3,
             links: BAXTER_LINKS,
             limits: JointLimits::DEFAULT,
+            released: false,
         }
     }
 }
