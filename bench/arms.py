@@ -71,7 +71,6 @@ def arm(side: str, plant: Mapping[str, float], frame: Mapping[str, float]) -> Ar
     )
 
 
-def arms(plant: Mapping[str, float], controller: Mapping[str, float]) -> tuple[Arm, Arm]:
-    """Both arms from the plant's and the controller's parameter values."""
-    f = frames(controller)
-    return arm("left", plant, f["left"]), arm("right", plant, f["right"])
+def arms(plant: Mapping[str, float], frame: Mapping[str, Mapping[str, float]]) -> tuple[Arm, Arm]:
+    """Both arms from the plant's parameter values and the fixed frames of `frames`."""
+    return arm("left", plant, frame["left"]), arm("right", plant, frame["right"])

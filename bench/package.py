@@ -27,6 +27,8 @@ from xml.etree import ElementTree
 
 from .paths import fmu_folder
 
+HERE = Path(__file__).resolve().parent
+
 ROOT = Path(__file__).resolve().parent.parent
 MODELS = ("BimanualPlant", "GannController", "CircleReference")
 LICENSE = ROOT / "LICENSE"
@@ -222,11 +224,68 @@ def package(model: str, fmi_version: int = 2, out_dir: Path | None = None, targe
     return fmu
 
 
+MUJOCO = "BimanualPlantMuJoCo"
+"""BimanualPlant on MuJoCo (docs/engines.md §2), FMI 2.0 only, built by pythonfmu from bench/mujoco_fmu.py."""
+
+
+def mujoco_description(built: str, plant: str) -> str:
+    """BimanualPlant's model description `plant` made the MuJoCo FMU's: its variables in their order
+    (names, units, start values, causalities, the model structure by index), each numbered by its
+    position as pythonfmu numbers them; the header, the CoSimulation element and the log categories
+    of pythonfmu's description `built`."""
+    ours, theirs = ElementTree.fromstring(built), ElementTree.fromstring(plant)
+    for key in ("modelName", "guid", "generationTool", "generationDateAndTime", "description"):
+        theirs.set(key, ours.get(key))
+    theirs[:] = [ours.find(e.tag) if e.tag in ("CoSimulation", "LogCategories") else e for e in theirs]
+    for index, v in enumerate(theirs.iter("ScalarVariable")):
+        v.set("valueReference", str(index))
+    return ElementTree.tostring(theirs, encoding="unicode", xml_declaration=True)
+
+
+def package_mujoco(out_dir: Path | None = None) -> Path:
+    """Write `<out_dir>/BimanualPlantMuJoCo.fmu` from bench/mujoco_fmu.py, bench/mujoco_plant.py,
+    bench/arms.py, the model description of `<out_dir>/BimanualPlant.fmu` (its variables) and the
+    arms' fixed frames from GannController.fmu's `kin.*` start values."""
+    import json
+    import tempfile
+
+    from pythonfmu.builder import FmuBuilder
+
+    from . import arms
+    from .variables import read_variables
+
+    out_dir = out_dir or fmu_folder(2)
+    with zipfile.ZipFile(out_dir / "BimanualPlant.fmu") as z:
+        plant_xml = z.read("modelDescription.xml").decode()
+    frames = arms.frames(read_variables("controller", out_dir / "GannController.fmu").start_values())
+    fmu = out_dir / f"{MUJOCO}.fmu"
+    with tempfile.TemporaryDirectory(prefix="mujoco-fmu-") as tmp:
+        folder = Path(tmp)
+        (folder / "BimanualPlant.xml").write_text(plant_xml)
+        (folder / "frames.json").write_text(json.dumps(frames, indent=1))
+        built = FmuBuilder.build_FMU(
+            HERE / "mujoco_fmu.py", folder / "built.fmu",
+            project_files=[HERE / "arms.py", HERE / "mujoco_plant.py", folder / "BimanualPlant.xml",
+                           folder / "frames.json"])
+        tmp_fmu = fmu.with_suffix(f".{os.getpid()}.tmp")
+        with zipfile.ZipFile(built) as src, zipfile.ZipFile(tmp_fmu, "w", zipfile.ZIP_DEFLATED) as dst:
+            for item in src.infolist():
+                data = src.read(item)
+                if item.filename == "modelDescription.xml":
+                    data = mujoco_description(data.decode(), plant_xml).encode()
+                dst.writestr(item, data)
+            dst.writestr("documentation/licenses/license.txt", LICENSE.read_bytes())
+        tmp_fmu.replace(fmu)
+    return fmu
+
+
 def main() -> None:
     for version in (2, 3):
         for model in MODELS:
             fmu = package(model, version)
             print(f"{shown(fmu)}  {fmu.stat().st_size / 1024:.0f} KiB")
+    fmu = package_mujoco()
+    print(f"{shown(fmu)}  {fmu.stat().st_size / 1024:.0f} KiB")
 
 
 def shown(path: Path) -> Path:

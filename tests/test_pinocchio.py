@@ -80,7 +80,7 @@ def crates():
 def nominal():
     plant = read_variables("plant", description("BimanualPlant")).start_values()
     controller = read_variables("controller", description("GannController")).start_values()
-    return plant, controller
+    return plant, arms.frames(controller)
 
 
 def states(plant: dict[str, float], n: int, rng: np.random.Generator) -> np.ndarray:
