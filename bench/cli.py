@@ -136,9 +136,12 @@ def check(args: argparse.Namespace, fail: Callable[[str], NoReturn], with_fmus: 
     if args.command in SIMULATING:
         from .overrides import parse
 
+        if getattr(args, "plant", "rust") == "mujoco" and getattr(args, "fmi", 2) != 2:
+            fail("--plant mujoco: BimanualPlantMuJoCo is an FMI 2.0 FMU only (use --fmi 2)")
         if with_fmus:
             fmi = getattr(args, "fmi", 2)
-            for model in ("BimanualPlant", "GannController"):
+            plant = "BimanualPlantMuJoCo" if getattr(args, "plant", "rust") == "mujoco" else "BimanualPlant"
+            for model in (plant, "GannController"):
                 paths.fmu_path(model, fmi)
         if with_fmus or paths.CHECKOUT is not None:  # before the first build: the reviewed descriptions
             args.overrides = parse(args.set)
@@ -209,15 +212,16 @@ def output_folder(path: Path | None, fail: Callable[[str], NoReturn]) -> Iterato
 # commands
 
 
-def run_with_bar(scenario: Scenario, fmi: int = 2):
-    """Run one scenario on the FMUs of FMI version `fmi` with a tqdm progress bar."""
+def run_with_bar(scenario: Scenario, fmi: int = 2, plant: str = "rust"):
+    """Run one scenario on the FMUs of FMI version `fmi`, the plant of engine `plant`
+    (`master.PLANTS`), with a tqdm progress bar."""
     from tqdm import tqdm
 
-    from .master import run
+    from .master import PLANTS, run
 
     with tqdm(total=round(scenario.duration / scenario.step), desc=scenario.name, unit="step", unit_scale=True,
               leave=False) as bar:
-        result = run(scenario, progress=bar.update, fmi=fmi)
+        result = run(scenario, progress=bar.update, fmi=fmi, plant_model=PLANTS[plant])
     print(f"{scenario.name} (FMI {fmi}): {scenario.duration:g} s simulated in {result.wall_time:.2f} s "
           f"(real-time factor {result.real_time_factor:.1f})")
     return result
@@ -237,11 +241,12 @@ def cmd_circle(args: argparse.Namespace) -> None:
     out: Path = args.out
     results = {}
     for mode in args.modes:
-        results[mode] = run_with_bar(args.overrides.apply(circle(mode, args.duration, args.step, args.profile)), args.fmi)
+        results[mode] = run_with_bar(args.overrides.apply(circle(mode, args.duration, args.step, args.profile)), args.fmi,
+                                     args.plant)
         save_run(results[mode], out)
     summaries = [analysis.summarize(r) for r in results.values()]
     law = {None: "controller default", 0: "profile 0, sampled-data law", 1: "profile 1, the paper's law"}[args.profile]
-    settings = "".join(f", {a}" for a in args.set)
+    settings = "".join(f", {a}" for a in args.set) + (", MuJoCo plant" if args.plant == "mujoco" else "")
     text = (f"# Circle task: {args.duration:g} s, step {args.step * 1e3:g} ms ({law}{settings})\n\n"
             "Errors are measured on the true object pose from the plant; bounds are the funnel (9).\n\n"
             f"{analysis.markdown(*analysis.tracking_table(summaries))}\n\n"
@@ -462,6 +467,9 @@ def parser() -> tuple[Parser, dict[str, Parser]]:
     p.add_argument("--modes", nargs="+", choices=list(MODES), default=list(MODES))
     p.add_argument("--profile", type=int, choices=[0, 1], default=None,
                    help="controller law: 0 sampled-data (the FMU default), 1 the paper's (docs/robustness.md)")
+    p.add_argument("--plant", choices=["rust", "mujoco"], default="rust",
+                   help="plant FMU: BimanualPlant (rust, default) or BimanualPlantMuJoCo (mujoco, FMI 2.0 only; "
+                        "docs/engines.md)")
     simulation("internal-force", "internal-force loop and per-arm tracking against the feed-forward squeeze, Fig. 8")
     step_option(simulation("global", "global-stability scenario (start outside the NN domain)", duration=10.0))
     p = simulation("steps", "communication-step study of the gann circle task")

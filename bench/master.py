@@ -79,17 +79,23 @@ def open_slave(fmu: Path, name: str, fmi: int = 2, **kwargs) -> Slave:
     return Slave(fmu, name, **kwargs)
 
 
+PLANTS = {"rust": "BimanualPlant", "mujoco": "BimanualPlantMuJoCo"}
+"""The plant FMUs by engine: the plant crate's, or the same plant on MuJoCo (docs/engines.md §2, FMI 2.0 only)."""
+
+
 def run(
     scenario: Scenario,
     fmu_dir: Path | None = None,
     progress: Callable[[int], None] | None = None,
     record_every: int = 1,
     fmi: int = 2,
+    plant_model: str = "BimanualPlant",
 ) -> Result:
-    """Instantiate both FMUs of FMI version `fmi` from `fmu_dir` (default: `fmu_folder(fmi)`), run
-    `scenario`, free the instances (`record_every`: see cosimulate)."""
+    """Instantiate the controller and `plant_model` (one of `PLANTS`) of FMI version `fmi` from
+    `fmu_dir` (default: `fmu_folder(fmi)`), run `scenario`, free the instances (`record_every`:
+    see cosimulate)."""
     with ExitStack() as stack:
-        plant = open_slave(fmu_path("BimanualPlant", fmi, fmu_dir), "plant", fmi)
+        plant = open_slave(fmu_path(plant_model, fmi, fmu_dir), "plant", fmi)
         stack.callback(plant.free)
         controller = open_slave(fmu_path("GannController", fmi, fmu_dir), "controller", fmi)
         stack.callback(controller.free)
