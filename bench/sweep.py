@@ -38,7 +38,7 @@ from tqdm import tqdm
 
 from . import analysis
 from .fmi2_binding import Slave
-from .master import cosimulate
+from .master import PLANTS, cosimulate
 from .paths import MissingFMU, fmu_path
 from .scenarios import COUPLINGS, MODES, Circle, Scenario
 from .slave import FMUError
@@ -87,6 +87,8 @@ class Spec:
     seed: int
     metrics: tuple[str, ...]
     defaults: dict[str, float] = field(repr=False, compare=False)
+    plant: str = "BimanualPlant"
+    """The plant FMU (`scenario.plant`): BimanualPlant or BimanualPlantMuJoCo (docs/engines.md)."""
 
     @property
     def grid(self) -> list[tuple[Any, ...]]:
@@ -101,7 +103,9 @@ class Spec:
     def digest(self) -> str:
         """Hash of everything that determines a draw's result except `draws` (so more draws of the
         same SPEC extend its results)."""
-        content = {k: v for k, v in self.__dict__.items() if k not in ("draws", "defaults", "name")}
+        # the default plant is left out, so the SPECs written before `scenario.plant` keep their hash
+        left_out = ("draws", "defaults", "name", *(("plant",) if self.plant == "BimanualPlant" else ()))
+        content = {k: v for k, v in self.__dict__.items() if k not in left_out}
         text = json.dumps(content, sort_keys=True, default=lambda o: o.__dict__)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -228,7 +232,7 @@ def load_spec(spec: Path | str | Mapping[str, Any], fmu_dir: Path | None = None)
     scenario = raw.get("scenario", {})
     if not isinstance(scenario, dict):
         raise SpecError("[scenario] must be a table")
-    extra = set(scenario) - {"task", "duration", "step", "coupling", "mode", "profile", "x0", "v0"}
+    extra = set(scenario) - {"task", "duration", "step", "coupling", "mode", "profile", "x0", "v0", "plant"}
     if extra:
         raise SpecError(f"scenario: unknown key(s) {', '.join(sorted(extra))}")
     task = scenario.get("task", "circle")
@@ -244,6 +248,9 @@ def load_spec(spec: Path | str | Mapping[str, Any], fmu_dir: Path | None = None)
     mode = scenario.get("mode", "gann")
     if mode not in MODES:
         raise SpecError(f"scenario.mode = {mode!r} is not one of {', '.join(MODES)}")
+    plant = scenario.get("plant", "BimanualPlant")
+    if plant not in PLANTS.values():
+        raise SpecError(f"scenario.plant = {plant!r} is not one of {', '.join(PLANTS.values())}")
     x0 = _triple("scenario.x0", scenario.get("x0", list(Scenario("").x0)))
     v0 = _triple("scenario.v0", scenario.get("v0", list(Scenario("").v0)))
 
@@ -290,7 +297,8 @@ def load_spec(spec: Path | str | Mapping[str, Any], fmu_dir: Path | None = None)
     name = raw.get("name", default_name)
     if not isinstance(name, str) or not name or "/" in name:
         raise SpecError(f"name = {name!r} must be a non-empty string without '/'")
-    return Spec(name, task, duration, step, coupling, mode, x0, v0, fixed, factors, draws, seed, tuple(metrics), known)
+    return Spec(name, task, duration, step, coupling, mode, x0, v0, fixed, factors, draws, seed, tuple(metrics), known,
+                plant)
 
 
 def _sample(f: Factor, rng: np.random.Generator) -> float:
@@ -462,8 +470,10 @@ def _pending(spec: Spec, path: Path) -> tuple[list[Draw], int]:
     return [d for d in draws(spec) if d.index not in finished], len(finished)
 
 
-def fmu_bytes(fmu_dir: Path | None = None) -> dict[str, bytes]:
-    return {key: fmu_path(Path(file).stem, 2, fmu_dir).read_bytes() for key, file in FMUS.items()}
+def fmu_bytes(fmu_dir: Path | None = None, plant: str = "BimanualPlant") -> dict[str, bytes]:
+    """The two FMUs' files, the plant's from `plant`.fmu (its variables are BimanualPlant's)."""
+    models = {"plant": plant, "controller": Path(FMUS["controller"]).stem}
+    return {key: fmu_path(models[key], 2, fmu_dir).read_bytes() for key in FMUS}
 
 
 def _killed_row(spec: Spec, draw: Draw, err: BaseException) -> dict[str, Any]:
@@ -490,7 +500,7 @@ def run(
     path = results_path(spec, out)
     path.mkdir(parents=True, exist_ok=True)
     todo, n_done = _pending(spec, path)
-    fmus = fmu_bytes(fmu_dir)
+    fmus = fmu_bytes(fmu_dir, spec.plant)
     failed = 0
     with tqdm(total=spec.n_draws, initial=n_done, desc=spec.name, unit="run", disable=not progress) as bar:
         def finished(row: Mapping[str, Any]) -> None:
