@@ -14,11 +14,10 @@ import json
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-import numpy as np
-from pythonfmu import Boolean, Fmi2Causality, Fmi2Initial, Fmi2Slave, Fmi2Variability, Integer, Real
-
 import arms
 import mujoco_plant
+import numpy as np
+from pythonfmu import Boolean, Fmi2Causality, Fmi2Initial, Fmi2Slave, Fmi2Variability, Integer, Real
 
 TYPES = {"Real": (Real, float), "Boolean": (Boolean, lambda s: s == "true"), "Integer": (Integer, int)}
 

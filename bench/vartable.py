@@ -49,6 +49,7 @@ SYMBOLS = {
     "BimanualPlant:grasp.d_lin": "-",
     "BimanualPlant:grasp.k_rot": "-",
     "BimanualPlant:grasp.d_rot": "-",
+    "BimanualPlant:grasp.released": "- (plant model: the grasp let go, docs/engines.md §3)",
     "BimanualPlant:friction.viscous": "- (plant model: joint friction)",
     "BimanualPlant:friction.coulomb": "-",
     "BimanualPlant:friction.v_coulomb": "-",

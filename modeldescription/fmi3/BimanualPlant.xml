@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="BimanualPlant" instantiationToken="{532ef345-1b9d-bd2c-2b66-b4fb00fe4ef8}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="BimanualPlant" instantiationToken="{9f8f402f-0282-4603-880f-6b93dfb9a30f}" description="Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="BimanualPlant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -26,7 +26,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="112" description="Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="113" description="Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)" causality="independent" variability="continuous" unit="s"/>
     <Float64 name="left.tau" valueReference="0" description="Commanded torque of left s0/e1/w1 (saturated to tau_max[k] by the plant)" causality="input" variability="continuous" unit="N.m" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
@@ -139,6 +139,7 @@
     <Float64 name="limits.stiffness" valueReference="109" description="Stiffness of the position stops, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" min="1" max="1000000" start="10000"/>
     <Float64 name="limits.damping" valueReference="110" description="Damping of the position stops while in contact" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" min="0" max="1000" start="20"/>
     <Float64 name="limits.velocity_damping" valueReference="111" description="Braking torque per rad/s of speed above limits.qd_max, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" min="0.001" max="1000" start="100"/>
+    <Boolean name="grasp.released" valueReference="112" description="The grippers have let go: no grasp wrench, the object moves on by itself (off: held)" causality="parameter" variability="fixed" initial="exact" start="false"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="6" dependencies=""/>

@@ -108,7 +108,13 @@ impl Plant {
         let p = &self.params;
         if p.released {
             let zero = Vector3::zeros();
-            return Grasp { on_gripper: zero, on_gripper_at_object: zero, on_object: zero, joint_torque: zero, energy: 0.0 };
+            return Grasp {
+                on_gripper: zero,
+                on_gripper_at_object: zero,
+                on_object: zero,
+                joint_torque: zero,
+                energy: 0.0,
+            };
         }
         let (x, v) = (pose(s), velocity(s));
         let r = rot(x.z) * arm.grasp_point;
