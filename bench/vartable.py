@@ -142,7 +142,8 @@ SYMBOLS = {
     "GannController:sampled.slope_margin": "g",
     "GannController:sampled.barrier_step": "h_P",
     "GannController:sampled.adot_scale": "-",
-    "GannController:force.gain_step": "h_F",
+    "GannController:force.kp_step": "h_FP",
+    "GannController:force.ki_step": "h_FI",
     # Internal-force loop and per-arm tracking (docs/internal_force.md)
     "GannController:{arm}.f": "F_oe,{i} (measured), eq. (5)",
     "GannController:force.correction": "u (internal-force loop)",

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{65fb2efb-10c0-703a-ef30-d26a1c536195}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{2cf25be3-5d1d-3405-5e84-d3f99c067f3e}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GannController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -487,69 +487,84 @@
       <Real unit="s" min="0.0001" max="100" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="sampled.slope_margin" valueReference="153" description="g in (0, 1]: in profile 0 the slope of the robust term of eq. (33) on joint j is at most g m_jj(q) / h" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.001" max="1" start="0.25"/>
+      <Real min="0.001" max="1" start="0.15"/>
     </ScalarVariable>
-    <ScalarVariable name="left.f[1]" valueReference="154" description="Measured grasp wrench of the left arm, x (pose-conjugate: force at the object origin, moment about z): F_oe,1 of a wrist sensor, or the plant&apos;s internal force f_1; used only when force.feedback is true" causality="input" variability="continuous">
+    <ScalarVariable name="sampled.barrier_step" valueReference="154" description="h_P: in profile 0 the transient control P of eq. (15) acts with the weight min(1, (h_P / h)^2) at step h (docs/robustness.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-5" max="1" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="sampled.adot_scale" valueReference="155" description="In profile 0 the network&apos;s alpha-dot inputs and their switching band (31) span adot_scale * nn.v_max (1: the paper&apos;s nn.v_max)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="1" max="10" start="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="left.f[1]" valueReference="156" description="Measured grasp wrench of the left arm, x (pose-conjugate: force at the object origin, moment about z): F_oe,1 of a wrist sensor, or the plant&apos;s internal force f_1; used only when force.feedback is true; while all six of left.f, right.f are 0 the loop holds its state (no measurement)" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="left.f[2]" valueReference="155" description="Measured grasp wrench of the left arm, y (pose-conjugate: force at the object origin, moment about z): F_oe,1 of a wrist sensor, or the plant&apos;s internal force f_1; used only when force.feedback is true" causality="input" variability="continuous">
+    <ScalarVariable name="left.f[2]" valueReference="157" description="Measured grasp wrench of the left arm, y (pose-conjugate: force at the object origin, moment about z): F_oe,1 of a wrist sensor, or the plant&apos;s internal force f_1; used only when force.feedback is true; while all six of left.f, right.f are 0 the loop holds its state (no measurement)" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="left.f[3]" valueReference="156" description="Measured grasp wrench of the left arm, moment (pose-conjugate: force at the object origin, moment about z): F_oe,1 of a wrist sensor, or the plant&apos;s internal force f_1; used only when force.feedback is true" causality="input" variability="continuous">
+    <ScalarVariable name="left.f[3]" valueReference="158" description="Measured grasp wrench of the left arm, moment (pose-conjugate: force at the object origin, moment about z): F_oe,1 of a wrist sensor, or the plant&apos;s internal force f_1; used only when force.feedback is true; while all six of left.f, right.f are 0 the loop holds its state (no measurement)" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="right.f[1]" valueReference="157" description="Measured grasp wrench of the right arm, x (pose-conjugate: force at the object origin, moment about z): F_oe,2 of a wrist sensor, or the plant&apos;s internal force f_2; used only when force.feedback is true" causality="input" variability="continuous">
+    <ScalarVariable name="right.f[1]" valueReference="159" description="Measured grasp wrench of the right arm, x (pose-conjugate: force at the object origin, moment about z): F_oe,2 of a wrist sensor, or the plant&apos;s internal force f_2; used only when force.feedback is true; while all six of left.f, right.f are 0 the loop holds its state (no measurement)" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="right.f[2]" valueReference="158" description="Measured grasp wrench of the right arm, y (pose-conjugate: force at the object origin, moment about z): F_oe,2 of a wrist sensor, or the plant&apos;s internal force f_2; used only when force.feedback is true" causality="input" variability="continuous">
+    <ScalarVariable name="right.f[2]" valueReference="160" description="Measured grasp wrench of the right arm, y (pose-conjugate: force at the object origin, moment about z): F_oe,2 of a wrist sensor, or the plant&apos;s internal force f_2; used only when force.feedback is true; while all six of left.f, right.f are 0 the loop holds its state (no measurement)" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="right.f[3]" valueReference="159" description="Measured grasp wrench of the right arm, moment (pose-conjugate: force at the object origin, moment about z): F_oe,2 of a wrist sensor, or the plant&apos;s internal force f_2; used only when force.feedback is true" causality="input" variability="continuous">
+    <ScalarVariable name="right.f[3]" valueReference="161" description="Measured grasp wrench of the right arm, moment (pose-conjugate: force at the object origin, moment about z): F_oe,2 of a wrist sensor, or the plant&apos;s internal force f_2; used only when force.feedback is true; while all six of left.f, right.f are 0 the loop holds its state (no measurement)" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="force.correction[1]" valueReference="160" description="Internal-force loop correction u, x: the left arm adds -J_1^T u, the right arm +J_2^T u to eq. (32) (0 when force.feedback is false)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="force.correction[1]" valueReference="162" description="Internal-force loop correction u, x: the left arm adds -J_1^T u, the right arm +J_2^T u to eq. (32) (0 when force.feedback is false)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="force.correction[2]" valueReference="161" description="Internal-force loop correction u, y: the left arm adds -J_1^T u, the right arm +J_2^T u to eq. (32) (0 when force.feedback is false)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="force.correction[2]" valueReference="163" description="Internal-force loop correction u, y: the left arm adds -J_1^T u, the right arm +J_2^T u to eq. (32) (0 when force.feedback is false)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="force.correction[3]" valueReference="162" description="Internal-force loop correction u, moment: the left arm adds -J_1^T u, the right arm +J_2^T u to eq. (32) (0 when force.feedback is false)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="force.correction[3]" valueReference="164" description="Internal-force loop correction u, moment: the left arm adds -J_1^T u, the right arm +J_2^T u to eq. (32) (0 when force.feedback is false)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="force.feedback" valueReference="163" description="Internal-force loop on: PI law on f~ = (left.f - right.f)/2 - (f_d1 - f_d2)/2, applied in the null space of the grasp map (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="false"/>
+    <ScalarVariable name="force.feedback" valueReference="165" description="Internal-force loop on (profile 0; ignored in profile 1): PI law on f~ = (left.f - right.f)/2 - (f_d1 - f_d2)/2, applied in the null space of the grasp map (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="force.kp[1]" valueReference="164" description="Proportional gain K_F,P of the internal-force loop, x (N/N, &gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="force.kp[1]" valueReference="166" description="Proportional gain K_F,P of the internal-force loop, x (N/N, &gt;= 0)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="100" start="8"/>
     </ScalarVariable>
-    <ScalarVariable name="force.kp[2]" valueReference="165" description="Proportional gain K_F,P of the internal-force loop, y (N/N, &gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="force.kp[2]" valueReference="167" description="Proportional gain K_F,P of the internal-force loop, y (N/N, &gt;= 0)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="100" start="8"/>
     </ScalarVariable>
-    <ScalarVariable name="force.kp[3]" valueReference="166" description="Proportional gain K_F,P of the internal-force loop, moment (N/N, &gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="force.kp[3]" valueReference="168" description="Proportional gain K_F,P of the internal-force loop, moment (N/N, &gt;= 0)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="100" start="8"/>
     </ScalarVariable>
-    <ScalarVariable name="force.ki[1]" valueReference="167" description="Integral gain K_F,I of the internal-force loop, x (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="force.ki[1]" valueReference="169" description="Integral gain K_F,I of the internal-force loop, x (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0" max="10000" start="160"/>
     </ScalarVariable>
-    <ScalarVariable name="force.ki[2]" valueReference="168" description="Integral gain K_F,I of the internal-force loop, y (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="force.ki[2]" valueReference="170" description="Integral gain K_F,I of the internal-force loop, y (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0" max="10000" start="160"/>
     </ScalarVariable>
-    <ScalarVariable name="force.ki[3]" valueReference="169" description="Integral gain K_F,I of the internal-force loop, moment (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="force.ki[3]" valueReference="171" description="Integral gain K_F,I of the internal-force loop, moment (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0" max="10000" start="160"/>
     </ScalarVariable>
-    <ScalarVariable name="force.limit[1]" valueReference="170" description="Bound L of the integrator and of the correction u of the internal-force loop, x (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="force.limit[1]" valueReference="172" description="Bound L of the integrator and of the correction u of the internal-force loop, x (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="0.001" max="1000" start="20"/>
     </ScalarVariable>
-    <ScalarVariable name="force.limit[2]" valueReference="171" description="Bound L of the integrator and of the correction u of the internal-force loop, y (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="force.limit[2]" valueReference="173" description="Bound L of the integrator and of the correction u of the internal-force loop, y (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="0.001" max="1000" start="20"/>
     </ScalarVariable>
-    <ScalarVariable name="force.limit[3]" valueReference="172" description="Bound L of the integrator and of the correction u of the internal-force loop, moment (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="force.limit[3]" valueReference="174" description="Bound L of the integrator and of the correction u of the internal-force loop, moment (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0.001" max="1000" start="5"/>
     </ScalarVariable>
-    <ScalarVariable name="tracking" valueReference="173" description="Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="force.kp_step" valueReference="175" description="h_FP: in profile 0 at step h the internal-force loop&apos;s proportional gain acts scaled by min(1, sqrt(h_FP / h)) (docs/robustness.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-5" max="1" start="0.0005"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.ki_step" valueReference="176" description="h_FI: in profile 0 at step h the internal-force loop&apos;s integral gain acts scaled by min(1, h_FI / h) (docs/robustness.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-5" max="1" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="force.active" valueReference="177" description="The internal-force loop runs on a measurement: force.feedback is true, profile is 0 and left.f, right.f are not all at their start value 0" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="tracking" valueReference="178" description="Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="tracking.offset_time" valueReference="174" description="Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tracking.offset_time" valueReference="179" description="Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" max="100" start="1"/>
     </ScalarVariable>
   </ModelVariables>
@@ -595,54 +610,56 @@
       <Unknown index="148" dependencies=""/>
       <Unknown index="149" dependencies=""/>
       <Unknown index="150" dependencies=""/>
-      <Unknown index="161" dependencies=""/>
-      <Unknown index="162" dependencies=""/>
       <Unknown index="163" dependencies=""/>
+      <Unknown index="164" dependencies=""/>
+      <Unknown index="165" dependencies=""/>
+      <Unknown index="178" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="51" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="52" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="55" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="56" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="147" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="148" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="149" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="150" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="161" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="162" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
-      <Unknown index="163" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 155 156 157 158 159 160"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="51" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="52" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="55" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="56" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="147" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="148" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="149" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="150" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="163" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="164" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="165" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
+      <Unknown index="178" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 144 145 146 157 158 159 160 161 162"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="GannController" instantiationToken="{65fb2efb-10c0-703a-ef30-d26a1c536195}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="GannController" instantiationToken="{2cf25be3-5d1d-3405-5e84-d3f99c067f3e}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="GannController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -27,7 +27,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="175" description="Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="180" description="Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)" causality="independent" variability="continuous" unit="s"/>
     <Float64 name="left.q" valueReference="0" description="Measured angle of the left s0/e1/w1, a component of q_1 (arm 1 of the paper), sampled at the communication point" causality="input" variability="continuous" unit="rad" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
@@ -191,28 +191,33 @@
     <Int32 name="profile" valueReference="150" description="Control law: 0 = sampled-data law (robust-term slope limited by the step, saturation-aware funnel; docs/robustness.md); 1 = the paper&apos;s law eqs. (32)-(34) exactly" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0"/>
     <Int32 name="pose.source" valueReference="151" description="Object pose in e: 0 = rigid-grasp kinematics eq. (1); 1 = measured (inputs object.x, object.y, object.theta); 2 = kinematics plus the low-passed gap to the measurement" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="0"/>
     <Float64 name="pose.fusion_time" valueReference="152" description="Time constant of the low-pass filter of the gap between measured and kinematic pose (pose.source = 2)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0001" max="100" start="0.05"/>
-    <Float64 name="sampled.slope_margin" valueReference="153" description="g in (0, 1]: in profile 0 the slope of the robust term of eq. (33) on joint j is at most g m_jj(q) / h" causality="parameter" variability="fixed" initial="exact" min="0.001" max="1" start="0.25"/>
-    <Float64 name="left.f" valueReference="154" description="Measured grasp wrench of the left arm, x/y/moment (pose-conjugate: force at the object origin, moment about z): F_oe,1 of a wrist sensor, or the plant&apos;s internal force f_1; used only when force.feedback is true" causality="input" variability="continuous" start="0 0 0">
+    <Float64 name="sampled.slope_margin" valueReference="153" description="g in (0, 1]: in profile 0 the slope of the robust term of eq. (33) on joint j is at most g m_jj(q) / h" causality="parameter" variability="fixed" initial="exact" min="0.001" max="1" start="0.15"/>
+    <Float64 name="sampled.barrier_step" valueReference="154" description="h_P: in profile 0 the transient control P of eq. (15) acts with the weight min(1, (h_P / h)^2) at step h (docs/robustness.md)" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-5" max="1" start="0.001"/>
+    <Float64 name="sampled.adot_scale" valueReference="155" description="In profile 0 the network&apos;s alpha-dot inputs and their switching band (31) span adot_scale * nn.v_max (1: the paper&apos;s nn.v_max)" causality="parameter" variability="fixed" initial="exact" min="1" max="10" start="3"/>
+    <Float64 name="left.f" valueReference="156" description="Measured grasp wrench of the left arm, x/y/moment (pose-conjugate: force at the object origin, moment about z): F_oe,1 of a wrist sensor, or the plant&apos;s internal force f_1; used only when force.feedback is true; while all six of left.f, right.f are 0 the loop holds its state (no measurement)" causality="input" variability="continuous" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="right.f" valueReference="157" description="Measured grasp wrench of the right arm, x/y/moment (pose-conjugate: force at the object origin, moment about z): F_oe,2 of a wrist sensor, or the plant&apos;s internal force f_2; used only when force.feedback is true" causality="input" variability="continuous" start="0 0 0">
+    <Float64 name="right.f" valueReference="159" description="Measured grasp wrench of the right arm, x/y/moment (pose-conjugate: force at the object origin, moment about z): F_oe,2 of a wrist sensor, or the plant&apos;s internal force f_2; used only when force.feedback is true; while all six of left.f, right.f are 0 the loop holds its state (no measurement)" causality="input" variability="continuous" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="force.correction" valueReference="160" description="Internal-force loop correction u, x/y/moment: the left arm adds -J_1^T u, the right arm +J_2^T u to eq. (32) (0 when force.feedback is false)" causality="output" variability="continuous" initial="calculated">
+    <Float64 name="force.correction" valueReference="162" description="Internal-force loop correction u, x/y/moment: the left arm adds -J_1^T u, the right arm +J_2^T u to eq. (32) (0 when force.feedback is false)" causality="output" variability="continuous" initial="calculated">
       <Dimension start="3"/>
     </Float64>
-    <Boolean name="force.feedback" valueReference="163" description="Internal-force loop on: PI law on f~ = (left.f - right.f)/2 - (f_d1 - f_d2)/2, applied in the null space of the grasp map (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact" start="false"/>
-    <Float64 name="force.kp" valueReference="164" description="Proportional gain K_F,P of the internal-force loop, x/y/moment (N/N, &gt;= 0)" causality="parameter" variability="fixed" initial="exact" min="0" max="100" start="8 8 8">
+    <Boolean name="force.feedback" valueReference="165" description="Internal-force loop on (profile 0; ignored in profile 1): PI law on f~ = (left.f - right.f)/2 - (f_d1 - f_d2)/2, applied in the null space of the grasp map (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Float64 name="force.kp" valueReference="166" description="Proportional gain K_F,P of the internal-force loop, x/y/moment (N/N, &gt;= 0)" causality="parameter" variability="fixed" initial="exact" min="0" max="100" start="8 8 8">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="force.ki" valueReference="167" description="Integral gain K_F,I of the internal-force loop, x/y/moment (&gt;= 0)" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0" max="10000" start="160 160 160">
+    <Float64 name="force.ki" valueReference="169" description="Integral gain K_F,I of the internal-force loop, x/y/moment (&gt;= 0)" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0" max="10000" start="160 160 160">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="force.limit" valueReference="170" description="Bound L of the integrator and of the correction u of the internal-force loop, x/y/moment (&gt; 0)" causality="parameter" variability="fixed" initial="exact" min="0.001" max="1000" start="20 20 5">
+    <Float64 name="force.limit" valueReference="172" description="Bound L of the integrator and of the correction u of the internal-force loop, x/y/moment (&gt; 0)" causality="parameter" variability="fixed" initial="exact" min="0.001" max="1000" start="20 20 5">
       <Dimension start="3"/>
     </Float64>
-    <Int32 name="tracking" valueReference="173" description="Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0"/>
-    <Float64 name="tracking.offset_time" valueReference="174" description="Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="100" start="1"/>
+    <Float64 name="force.kp_step" valueReference="175" description="h_FP: in profile 0 at step h the internal-force loop&apos;s proportional gain acts scaled by min(1, sqrt(h_FP / h)) (docs/robustness.md)" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-5" max="1" start="0.0005"/>
+    <Float64 name="force.ki_step" valueReference="176" description="h_FI: in profile 0 at step h the internal-force loop&apos;s integral gain acts scaled by min(1, h_FI / h) (docs/robustness.md)" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-5" max="1" start="0.001"/>
+    <Boolean name="force.active" valueReference="177" description="The internal-force loop runs on a measurement: force.feedback is true, profile is 0 and left.f, right.f are not all at their start value 0" causality="output" variability="discrete" initial="calculated"/>
+    <Int32 name="tracking" valueReference="178" description="Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0"/>
+    <Float64 name="tracking.offset_time" valueReference="179" description="Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="100" start="1"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="21" dependencies=""/>
@@ -235,27 +240,29 @@
     <Output valueReference="56" dependencies=""/>
     <Output valueReference="146" dependencies=""/>
     <Output valueReference="149" dependencies=""/>
-    <Output valueReference="160" dependencies=""/>
-    <InitialUnknown valueReference="21" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="24" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="27" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="30" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="33" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="36" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="39" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="42" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="43" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="46" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="47" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="50" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="51" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="52" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="53" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="54" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="55" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="56" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="146" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="149" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
-    <InitialUnknown valueReference="160" dependencies="0 3 6 9 12 15 18 143 144 145 154 157"/>
+    <Output valueReference="162" dependencies=""/>
+    <Output valueReference="177" dependencies=""/>
+    <InitialUnknown valueReference="21" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="24" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="27" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="30" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="33" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="36" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="39" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="42" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="43" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="46" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="47" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="50" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="51" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="52" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="53" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="54" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="55" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="56" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="146" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="149" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="162" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
+    <InitialUnknown valueReference="177" dependencies="0 3 6 9 12 15 18 143 144 145 156 159"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -416,7 +416,7 @@ impl Controller {
             self.state.squeeze_offset = d0 + h * d0_dot;
         }
         if self.force_loop_on() {
-            let rate_step = out.force_gate * h * self.force_scale(h);
+            let rate_step = out.force_gate * h * self.force_scale(h).1;
             self.state.force_integral =
                 internal_force::integrate(&self.params.force, &self.state.force_integral, &out.force_error, rate_step);
         }
@@ -432,10 +432,13 @@ impl Controller {
         self.params.force.feedback && self.params.profile == Profile::Sampled
     }
 
-    fn force_scale(&self, h: f64) -> f64 {
+    /// Factors `(c_P, c_I)` on the force loop's gains at step `h`
+    /// (docs/robustness.md §2): `c_P = min(1, √(h_FP / h))`, `c_I = min(1, h_FI / h)`.
+    fn force_scale(&self, h: f64) -> (f64, f64) {
+        let f = &self.params.force;
         match self.params.profile {
-            Profile::Paper => 1.0,
-            Profile::Sampled => (self.params.force.gain_step / h).min(1.0),
+            Profile::Paper => (1.0, 1.0),
+            Profile::Sampled => ((f.kp_step / h).sqrt().min(1.0), (f.ki_step / h).min(1.0)),
         }
     }
 
@@ -594,7 +597,7 @@ impl Controller {
                 Vector3::zeros()
             };
             let gate = if p.mode.uses_network() { arms[0].switch_weight.min(arms[1].switch_weight) } else { 1.0 };
-            let u = internal_force::correction(&p.force, &self.state.force_integral, &error, self.force_scale(h));
+            let u = internal_force::correction(&p.force, &self.state.force_integral, &error, self.force_scale(h).0);
             (error, gate * u, gate, active)
         } else {
             (Vector3::zeros(), Vector3::zeros(), 0.0, false)

@@ -66,9 +66,12 @@ pub struct ForceLoopParams {
     pub ki: Vector3<f64>,
     /// Bound `L` of the integrator and of the correction `u`, N, N, N·m (FMI `force.limit`, > 0).
     pub limit: Vector3<f64>,
-    /// `h_F`, s: at step `h` both gains act scaled by `min(1, h_F / h)`
-    /// (FMI `force.gain_step`, docs/robustness.md §2).
-    pub gain_step: f64,
+    /// `h_FP`, s: at step `h` the proportional gain acts scaled by
+    /// `min(1, √(h_FP / h))` (FMI `force.kp_step`, docs/robustness.md §2).
+    pub kp_step: f64,
+    /// `h_FI`, s: at step `h` the integral gain acts scaled by `min(1, h_FI / h)`
+    /// (FMI `force.ki_step`).
+    pub ki_step: f64,
 }
 
 impl Default for ForceLoopParams {
@@ -78,7 +81,8 @@ impl Default for ForceLoopParams {
             kp: Vector3::new(8.0, 8.0, 8.0),
             ki: Vector3::new(160.0, 160.0, 160.0),
             limit: Vector3::new(20.0, 20.0, 5.0),
-            gain_step: 2e-3,
+            kp_step: 0.5e-3,
+            ki_step: 1e-3,
         }
     }
 }
@@ -88,7 +92,8 @@ impl ForceLoopParams {
         each3("force.kp", &self.kp, &range::FORCE_KP)?;
         each3("force.ki", &self.ki, &range::FORCE_KI)?;
         each3("force.limit", &self.limit, &range::FORCE_LIMIT)?;
-        within("force.gain_step", self.gain_step, &range::STEP_SCALE)
+        within("force.kp_step", self.kp_step, &range::STEP_SCALE)?;
+        within("force.ki_step", self.ki_step, &range::STEP_SCALE)
     }
 }
 

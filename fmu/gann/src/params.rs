@@ -66,7 +66,7 @@ pub mod range {
     /// `sampled.slope_margin`: fraction `g` of the largest stable slope of the
     /// robust term in profile 0 (1: the full `m_jj / h`).
     pub const SLOPE_MARGIN: R = 1e-3..=1.0;
-    /// `sampled.barrier_step`, `force.gain_step`, s: the step up to which a
+    /// `sampled.barrier_step`, `force.kp_step`, `force.ki_step`, s: the step up to which a
     /// loop acts with its full gain.
     pub const STEP_SCALE: R = 1e-5..=1.0;
     /// `sampled.adot_scale`: span of the network's `α̇` axes in units of `nn.v_max`.
@@ -341,7 +341,7 @@ impl Default for Params {
         Params {
             mode: Mode::Gann,
             profile: Profile::Sampled,
-            sampled: SampledParams { slope_margin: 0.25, barrier_step: 1e-3, adot_scale: 3.0 },
+            sampled: SampledParams { slope_margin: 0.15, barrier_step: 1e-3, adot_scale: 3.0 },
             pose_source: PoseSource::Kinematics,
             fusion_time: 0.05,
             k1: Vector3::new(10.0, 9.0, 9.0),

@@ -64,7 +64,8 @@ fn the_weighted_barrier_keeps_the_jacobi_2ms_loop_in_the_funnel() {
 #[test]
 fn step_scaled_force_gains_keep_the_torques_smooth_at_5ms() {
     let mut unscaled = Params::default();
-    unscaled.force.gain_step = 1.0;
+    unscaled.force.kp_step = 1.0;
+    unscaled.force.ki_step = 1.0;
     let m = circle(unscaled, 5e-3, Coupling::GaussSeidel);
     assert!(m.roughness.max > ROUGHNESS, "force loop at full gain: {}", describe(&m));
 }

@@ -17,6 +17,7 @@ fn main() {
     let mut x0 = testkit::start_pose();
     let mut v0 = Vector3::zeros();
     let mut tend = 20.0;
+    let mut bits = None;
     for a in std::env::args().skip(1) {
         let (k, v) = a.split_once('=').expect("key=value");
         let f: f64 = v.parse().unwrap_or(f64::NAN);
@@ -46,7 +47,8 @@ fn main() {
             "tf" => cp.fusion_time = f,
             "g" => cp.sampled.slope_margin = f,
             "as" => cp.sampled.adot_scale = f,
-            "hf" => cp.force.gain_step = f,
+            "hfp" => cp.force.kp_step = f,
+            "hfi" => cp.force.ki_step = f,
             "hp" => cp.sampled.barrier_step = f,
             "feedback" => cp.force.feedback = f != 0.0,
             "kp" => cp.force.kp = Vector3::repeat(f),
@@ -56,6 +58,7 @@ fn main() {
             "th0" => x0.z = f,
             "vx0" => v0.x = f,
             "tend" => tend = f,
+            "bits" => bits = Some(f as u32),
             _ => panic!("unknown key {k}"),
         }
     }
@@ -64,6 +67,7 @@ fn main() {
     if jacobi {
         circle.coupling = Coupling::Jacobi;
     }
+    circle.encoder_bits = bits;
     let m = metrics::run(&mut circle, tend);
     let (w, c, r) = (m.worst_true, m.worst_controller, &m.roughness);
     println!(

@@ -176,7 +176,8 @@ impl GannController {
         p.force.kp = vec3(values, vr!("force.kp"));
         p.force.ki = vec3(values, vr!("force.ki"));
         p.force.limit = vec3(values, vr!("force.limit"));
-        p.force.gain_step = values[vr!("force.gain_step")];
+        p.force.kp_step = values[vr!("force.kp_step")];
+        p.force.ki_step = values[vr!("force.ki_step")];
         p.tracking = Tracking::from_index(integer(values, vr!("tracking"))?).map_err(|e| e.to_string())?;
         p.offset_time = values[vr!("tracking.offset_time")];
         Ok(p)
@@ -635,7 +636,8 @@ pub fn params_into(p: &Params, values: &mut [f64]) {
     put3(values, vr!("force.kp"), &p.force.kp);
     put3(values, vr!("force.ki"), &p.force.ki);
     put3(values, vr!("force.limit"), &p.force.limit);
-    values[vr!("force.gain_step")] = p.force.gain_step;
+    values[vr!("force.kp_step")] = p.force.kp_step;
+    values[vr!("force.ki_step")] = p.force.ki_step;
     values[vr!("tracking")] = p.tracking.index() as f64;
     values[vr!("tracking.offset_time")] = p.offset_time;
 }

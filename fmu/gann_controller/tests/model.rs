@@ -148,7 +148,8 @@ fn variable_names_follow_the_contract() {
         "sampled.slope_margin",
         "sampled.barrier_step",
         "sampled.adot_scale",
-        "force.gain_step",
+        "force.kp_step",
+        "force.ki_step",
         "force.active",
     ] {
         expected.push(b.to_string());

@@ -50,6 +50,9 @@ pub struct ClosedLoop {
     pub controller: Controller,
     pub reference: Path,
     pub coupling: Coupling,
+    /// Joint angles as an encoder of this many bits reports them (the plant
+    /// FMU's `encoder.quantize`, `encoder.bits`); `None`: exact.
+    pub encoder_bits: Option<u32>,
     h: f64,
     state: State,
     steps: usize,
@@ -74,6 +77,7 @@ impl ClosedLoop {
             controller,
             reference: Path::CIRCLE,
             coupling: Coupling::GaussSeidel,
+            encoder_bits: None,
             h,
             state,
             steps: 0,
@@ -105,14 +109,18 @@ impl ClosedLoop {
     }
 
     /// What the controller samples now, wired as the FMUs are: joint angles
-    /// and velocities, the true object pose, the grasp wrenches `(f_1, −f_1)`
+    /// (through the encoder, if any) and velocities, the true object pose, the grasp wrenches `(f_1, −f_1)`
     /// and the reference at [`time`](Self::time).
     pub fn inputs(&self) -> Inputs {
         let s = &self.state;
         let [xd, xd_dot, xd_ddot] = self.reference.at(self.time()).map(Vector3::from);
         let f1 = self.plant.internal_force(s);
+        let measured = |i| match self.encoder_bits {
+            Some(bits) => Plant::quantize(&q(s, i), bits),
+            None => q(s, i),
+        };
         Inputs {
-            q: [q(s, 0), q(s, 1)],
+            q: [measured(0), measured(1)],
             qd: [qd(s, 0), qd(s, 1)],
             xd,
             xd_dot,
