@@ -17,7 +17,7 @@ from .scenarios import Scenario
 from .variables import read_variables
 
 VARIANTS: dict[str, dict[str, float]] = {
-    "feedforward only": {},
+    "feedforward only": {"force.feedback": 0},
     "force loop": {"force.feedback": 1},
     "force loop + per-arm tracking": {"force.feedback": 1, "tracking": 1},
 }
@@ -35,9 +35,9 @@ def plant_overrides(plant: str, fmu_dir: Path | None = None) -> dict[str, float]
     return {f"friction.coulomb[{k}]": COULOMB_SCALE * start[f"friction.coulomb[{k}]"] for k in (1, 2, 3)}
 
 
-PROFILE = 1
-"""The study measures the loop on the paper's law (`profile` = 1, docs/model.md §7), whose squeeze
-band the issue's targets are stated against."""
+PROFILE = 0
+"""The loop is part of the sampled-data law (`profile` = 0, docs/model.md §7); profile 1, the paper's
+law, ignores `force.feedback`."""
 
 
 def scenario(variant: str, plant: str, duration: float = 20.0, step: float = 1e-3, fmu_dir: Path | None = None,

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import os
 import zipfile
+from collections.abc import Collection
 from dataclasses import dataclass
 from pathlib import Path
 from xml.etree import ElementTree as ET
@@ -154,14 +155,21 @@ def ssd(scenario: Scenario, tables: dict[str, Variables], links: list[Connection
     return _xml(root)
 
 
-def build(fmu_dir: Path | None = None, out: Path | None = None, scenario: Scenario | None = None) -> Path:
+def build(fmu_dir: Path | None = None, out: Path | None = None, scenario: Scenario | None = None,
+          unconnected: Collection[str] = ()) -> Path:
     """Write the SSP of `scenario` (default: the gann circle task) from the FMI 2.0 FMUs in `fmu_dir`
-    (default: the FMU folder of `bench.paths`) to `out` (default: GannCircle.ssp in `paths.ssp_folder()`)."""
+    (default: the FMU folder of `bench.paths`) to `out` (default: GannCircle.ssp in `paths.ssp_folder()`),
+    without the connections into the controller inputs named in `unconnected` (e.g. the grasp
+    wrenches `left.f[k]`, `right.f[k]`, to run the controller as wired with the paper's signals only)."""
     scenario = scenario or circle("gann")
     out = out or ssp_folder() / SSP_NAME
     fmus = {component: fmu_path(model, 2, fmu_dir) for component, model in COMPONENTS}
     tables = {component: read_variables(component, path) for component, path in fmus.items()}
     links = connections(tables["reference"], tables["controller"], tables["plant"])
+    unknown = set(unconnected) - {c.end[1] for c in links if c.end[0] == "controller"}
+    if unknown:
+        raise KeyError(f"no connection into the controller inputs {sorted(unknown)}")
+    links = [c for c in links if not (c.end[0] == "controller" and c.end[1] in unconnected)]
     values = parameter_values(scenario, tables)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_suffix(f".{os.getpid()}.tmp")

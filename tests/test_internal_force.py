@@ -17,30 +17,29 @@ FEEDFORWARD, LOOP, PER_ARM = study.VARIANTS
 
 
 @pytest.fixture(scope="session")
-def force_runs(circle_runs: dict[str, Result]) -> dict[tuple[str, str], Result]:
-    """Every controller variant on both plants. The paper's law on the default plant is the circle
-    task's gann run, with force.feedback and tracking set explicitly to their defaults."""
-    runs = {(v, p): run(study.scenario(v, p)) for p in study.PLANTS for v in study.VARIANTS if (v, p) != (FEEDFORWARD, DEFAULT)}
-    off = study.scenario(FEEDFORWARD, DEFAULT)
-    params = {"profile": study.PROFILE, "force.feedback": 0, "tracking": 0}
-    runs[FEEDFORWARD, DEFAULT] = run(Scenario(name=off.name, controller_params=params))
-    return runs
+def force_runs() -> dict[tuple[str, str], Result]:
+    """Every controller variant on both plants (profile 0)."""
+    return {(v, p): run(study.scenario(v, p)) for p in study.PLANTS for v in study.VARIANTS}
 
 
 def rows(force_runs: dict[tuple[str, str], Result]) -> dict[tuple[str, str], study.Row]:
     return {key: study.measure(r, *key) for key, r in force_runs.items()}
 
 
-def test_loop_off_is_the_papers_law_to_the_bit(force_runs, circle_runs):
-    """force.feedback = false, tracking = 0 give the circle task's gann run exactly, correction 0."""
-    off, gann = force_runs[FEEDFORWARD, DEFAULT], circle_runs["gann"]
+def test_profile_1_ignores_the_loop(circle_runs):
+    """The paper's law with force.feedback on is the circle task's gann run (profile 1) to the bit,
+    correction 0 and force.active false."""
+    gann = circle_runs["gann"]
+    on = run(Scenario(name="paper_feedback_on", controller_params={"profile": 1, "force.feedback": 1}))
     for name in ("plant.object.x", "plant.object.y", "plant.object.theta", "plant.left.f[2]", "controller.left.tau[1]"):
-        np.testing.assert_array_equal(off[name], gann[name], err_msg=name)
-    assert np.all(off.stack("controller.force.correction[{}]") == 0.0)
+        np.testing.assert_array_equal(on[name], gann[name], err_msg=name)
+    assert np.all(on.stack("controller.force.correction[{}]") == 0.0)
+    assert not on["controller.force.active"].any()
 
 
-def test_loop_off_gives_todays_band(force_runs):
-    """Without the loop f_1 - f_d1 on y swings with RMS 1.27 N over the last 5 s (README results)."""
+def test_loop_off_gives_the_feed_forward_band(force_runs):
+    """Without the loop f_1 - f_d1 on y swings with RMS about 1.25 N over the last 5 s (the paper's
+    law: 1.27 N, README results)."""
     r = rows(force_runs)[FEEDFORWARD, DEFAULT]
     assert 1.2 < r.force_rms[1] < 1.35, f"f_y error RMS {r.force_rms[1]:.3f} N"
 

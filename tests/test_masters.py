@@ -16,6 +16,8 @@ Tolerances, and why:
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -163,3 +165,22 @@ def test_fmi_sim_standalone(bench_runs, model):
     assert set(a.max_difference) == set(expected), "outputs fmi-sim did not record"
     assert a.worst <= STANDALONE, sorted(a.max_difference.items(), key=lambda x: -x[1])[:5]
     assert a.messages == [f"({len(bench_runs[2].time)} lines 'Recorded outputs at time <t>', fmi-sim's per-row print)"]
+
+
+WRENCHES = tuple(f"{arm}.f[{k}]" for arm in ("left", "right") for k in (1, 2, 3))
+
+
+def test_unconnected_wrenches_give_the_feed_forward_law(tmp_path):
+    """A user who wires only the paper's signals (q, qd, x_d; no left.f, right.f) under libcosim gets
+    the feed-forward law exactly: the same object pose, to the bit, as force.feedback = false with
+    every connection, with one warning that says so; the fully wired default differs (the loop acts)."""
+    scenario = circle("gann", DURATION)
+    bare = masters.libcosim_run(ssp.build(out=tmp_path / "bare.ssp", scenario=scenario, unconnected=WRENCHES), scenario)
+    off = replace(scenario, controller_params={**scenario.controller_params, "force.feedback": 0})
+    feed_forward = masters.libcosim_run(ssp.build(out=tmp_path / "off.ssp", scenario=off), off)
+    wired = masters.libcosim_run(ssp.build(out=tmp_path / "wired.ssp", scenario=scenario), scenario)
+    assert masters.pose_difference(bare[0], feed_forward[0]) == {p: 0.0 for p in masters.POSE}
+    warnings = [line for line in bare[1] if "left.f and right.f are all 0" in line]
+    assert len(warnings) == 1, bare[1]
+    assert not [line for line in wired[1] if "left.f and right.f" in line], wired[1]
+    assert max(masters.pose_difference(wired[0], feed_forward[0]).values()) > 1e-6
