@@ -147,6 +147,7 @@ SYMBOLS = {
     # Internal-force loop and per-arm tracking (docs/internal_force.md)
     "GannController:{arm}.f": "F_oe,{i} (measured), eq. (5)",
     "GannController:force.correction": "u (internal-force loop)",
+    "GannController:force.active": "- (f̃ from a measurement)",
     "GannController:force.feedback": "-",
     "GannController:force.kp": "K_F,P",
     "GannController:force.ki": "K_F,I",

@@ -84,7 +84,7 @@ CONTROLLER_OUTPUTS = [
     ("xi[2]", 0.5, "is not e / bound"),
     ("bound_upper[1]", -0.1, "do not enclose 0"),
     ("funnel.relaxation[1]", -1.0, "outside its declared range [0, inf]"),
-    ("force.correction[1]", 1.0, "0 with force.feedback off"),
+    ("force.correction[1]", 21.0, "(force.limit; 0 with the loop off)"),
 ]
 
 

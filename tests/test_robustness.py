@@ -32,8 +32,11 @@ def true_ratio(r: Result) -> np.ndarray:
     return a.funnel_ratio(a.true_error(r), *a.funnel(r)).max(axis=0)
 
 
-def run_case(profile: int, step: float, coupling: str, plant: str = "nominal", pose_source: int = 0) -> Result:
-    return run(Case(profile, step, coupling, plant, plant_overrides(**VARIANTS[plant]), pose_source=pose_source).scenario())
+def run_case(profile: int, step: float, coupling: str, plant: str = "nominal", pose_source: int = 0,
+             controller: dict[str, float] | None = None) -> Result:
+    """One case of the robustness table, with further `controller` parameters."""
+    scenario = Case(profile, step, coupling, plant, plant_overrides(**VARIANTS[plant]), pose_source=pose_source).scenario()
+    return run(replace(scenario, controller_params={**scenario.controller_params, **(controller or {})}))
 
 
 @pytest.mark.parametrize(("step", "coupling"), [(2e-3, "gauss-seidel"), (1e-3, "jacobi")], ids=["2ms-gs", "1ms-jacobi"])
@@ -53,21 +56,26 @@ def test_paper_profile_reproduces_the_numbers_of_the_paper_law(circle_runs: dict
     assert default != TODAY["gann"], "the default profile gives the paper law's numbers: profile has no effect"
 
 
+ROUGHNESS = 2000.0
+"""Torque roughness target on the nominal plant, N.m/s^2 (docs/robustness.md §1)."""
+
+
 def test_torques_are_smooth_after_the_start(circle_runs: dict[str, Result], default_circle: Result):
-    """After 2 s at 1 ms: saturated < 1 % of the time, RMS of the torque's second difference <= 0.01 N.m
-    (every joint); the paper's law chatters in its M < 1 dips and exceeds it."""
-    saturated, d2 = torque_smoothness(default_circle)
-    assert saturated < 0.01 and d2 <= 0.01, f"saturated {saturated:.2%}, RMS second difference {d2:.4f} N.m"
-    assert torque_smoothness(circle_runs["gann"])[1] > 0.01
+    """After 2 s at 1 ms: saturated < 1 % of the time, torque roughness <= ROUGHNESS; the paper's law
+    chatters in its M < 1 dips and exceeds it."""
+    saturated, rough = torque_smoothness(default_circle)
+    assert saturated < 0.01 and rough <= ROUGHNESS, f"saturated {saturated:.2%}, roughness {rough:.0f} N.m/s^2"
+    assert torque_smoothness(circle_runs["gann"])[1] > ROUGHNESS
 
 
 def test_measured_pose_makes_the_controller_error_the_true_error():
-    """Coulomb x3, grasp x0.5: with the kinematic pose the true heading leaves the funnel and the controller
-    does not notice; with pose.source = 1 its e is the true error, so outside_funnel says what happens.
-    (The funnel itself is NOT held with the measured pose in the loop: docs/robustness.md §3.)"""
-    kin = run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", pose_source=0)
+    """Coulomb x3, grasp x0.5, the feed-forward squeeze (force.feedback off): with the kinematic pose the
+    true heading leaves the funnel and the controller does not notice; with pose.source = 1 its e is the
+    true error, so outside_funnel says what happens. (The funnel itself is NOT held with the measured
+    pose in the loop: docs/robustness.md §3.)"""
+    kin = run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", pose_source=0, controller={"force.feedback": 0})
     assert true_ratio(kin).max() >= 1.0 and not kin["controller.outside_funnel"].any()
-    measured = run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", pose_source=1)
+    measured = run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", pose_source=1, controller={"force.feedback": 0})
     # equal as a pose: the heading compared as an angle (the analysis wraps it to (-pi, pi]; the controller's
     # e is continuous, and in this diverging loop the object turns by more than pi)
     diff = measured.stack("controller.e[{}]") - a.true_error(measured)
@@ -78,15 +86,12 @@ def test_measured_pose_makes_the_controller_error_the_true_error():
 
 
 def test_force_loop_holds_the_funnel_under_friction_and_a_soft_grasp():
-    """Coulomb x3, grasp x0.5, default law: the true heading leaves the funnel with the kinematic pose
-    (the twist in the grasp, docs/robustness.md section 1); with the grasp wrenches connected and the
-    internal-force loop on (docs/internal_force.md) the true-pose funnel holds on every axis."""
-    case = Case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", plant_overrides(**VARIANTS["Coulomb x3, grasp x0.5"]))
-    without = true_ratio(run(case.scenario()))
+    """Coulomb x3, grasp x0.5: with the feed-forward squeeze alone (force.feedback off) the true heading
+    leaves the funnel (the twist in the grasp, docs/robustness.md); the defaults, with the grasp wrenches
+    connected and the internal-force loop on (docs/internal_force.md), hold it on every axis."""
+    without = true_ratio(run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", controller={"force.feedback": 0}))
     assert without.max() >= 1.0, f"the funnel holds without the loop ({without}): the test does not exercise it"
-    scenario = case.scenario()
-    scenario = replace(scenario, controller_params={**scenario.controller_params, "force.feedback": 1})
-    held = true_ratio(run(scenario))
+    held = true_ratio(run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5"))
     assert np.all(held < 1.0), f"force loop on: max |e|/bound {held}"
 
 

@@ -520,11 +520,15 @@ impl Model for GannController {
 /// `φ_a < 0 < φ_b`, `ξ` the transform (10)-(11) of `e` in those bounds,
 /// `outside_funnel` as `ξ` says (after the first step: as the state says),
 /// the relaxation 0 in profile 1 and the force-loop correction within
-/// `±force.limit` (0 with the loop off). The weight norms are rewritten
+/// `±force.limit` (0, and `force.active` false, with the loop off: docs/model.md §9). The weight norms are rewritten
 /// ([`Model::refresh_outputs`]). The layer has checked every saved value
 /// finite.
 fn check_restored_outputs(values: &[f64], p: &Params, state: &DynamicState) -> Result<(), String> {
     let out = |vr: usize| format!("restored output `{}` = {:e}", fmi2::scalar_name(VARIABLES, vr), values[vr]);
+    let loop_on = p.force.feedback && p.profile == Profile::Sampled;
+    if values[vr!("force.active")] != 0.0 && !loop_on {
+        return Err(format!("{} with the internal-force loop off", out(vr!("force.active"))));
+    }
     for i in 0..2 {
         for k in 0..3 {
             let vr = arms!("tau")[i] + k;
@@ -564,9 +568,9 @@ fn check_restored_outputs(values: &[f64], p: &Params, state: &DynamicState) -> R
             return Err(format!("{} in profile 1, which never relaxes the funnel", out(vr)));
         }
         let vr = vr!("force.correction") + k;
-        let limit = if p.force.feedback { p.force.limit[k] } else { 0.0 };
+        let limit = if loop_on { p.force.limit[k] } else { 0.0 };
         if values[vr].abs() > limit {
-            return Err(format!("{} beyond +-{limit:e} (force.limit; 0 with force.feedback off)", out(vr)));
+            return Err(format!("{} beyond +-{limit:e} (force.limit; 0 with the loop off)", out(vr)));
         }
     }
     Ok(())

@@ -212,15 +212,21 @@ impl Plant {
         for i in ARMS {
             let (q, qd) = (q(s, i), qd(s, i));
             let cs = self.arms[i].state(&q, &qd);
+            let (m, bias) = self.arms[i].mass_and_bias(&cs);
             let g = self.grasp(i, &cs, s);
             object_force += g.on_object;
-            let mut torque = tau[i] - self.friction(&qd) + g.joint_torque;
+            // The forward dynamics of `PlanarArm::forward_dynamics`, with the terms summed in this
+            // order (the results of profile 1 are reproduced to the last bit, docs/model.md §7).
+            let mut rhs = tau[i] - bias - self.friction(&qd) + g.joint_torque;
             if self.params.limits.position || self.params.limits.velocity {
-                torque += self.limit_torque(&q, &qd);
+                rhs += self.limit_torque(&q, &qd);
             }
-            let Some(qdd) = self.arms[i].forward_dynamics(&cs, &torque) else {
+            // M(q) is positive definite for every finite q; no factor means a non-finite state
+            // (a diverging integration): propagate NaN, so the caller sees a non-finite state.
+            let Some(chol) = m.cholesky() else {
                 return State::from_element(f64::NAN);
             };
+            let qdd = chol.solve(&rhs);
             ds.fixed_rows_mut::<3>(6 * i).copy_from(&qd);
             ds.fixed_rows_mut::<3>(6 * i + 3).copy_from(&qdd);
         }
