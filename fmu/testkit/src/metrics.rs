@@ -49,14 +49,14 @@ impl Roughness {
             return;
         }
         if self.seen >= 2 {
-            for m in 0..6 {
+            for (m, sum) in self.sum_sq.iter_mut().enumerate() {
                 let d2 = (tau[m] - 2.0 * self.last[1][m] + self.last[0][m]) / (self.h * self.h);
-                self.sum_sq[m] += d2 * d2;
+                *sum += d2 * d2;
             }
             self.in_window += 1;
             if self.in_window == self.window {
-                for m in 0..6 {
-                    let rms = (self.sum_sq[m] / self.window as f64).sqrt();
+                for (m, sum) in self.sum_sq.iter().enumerate() {
+                    let rms = (sum / self.window as f64).sqrt();
                     if rms > self.max {
                         self.max = rms;
                         self.at = (t, m);
