@@ -72,7 +72,7 @@ def test_measured_pose_makes_the_controller_error_the_true_error():
     """Coulomb x3, grasp x0.5, the feed-forward squeeze (force.feedback off): with the kinematic pose the
     true heading leaves the funnel and the controller does not notice; with pose.source = 1 its e is the
     true error, so outside_funnel says what happens. (The funnel itself is NOT held with the measured
-    pose in the loop: docs/robustness.md §3.)"""
+    pose in the loop: docs/robustness.md §4.)"""
     kin = run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", pose_source=0, controller={"force.feedback": 0})
     assert true_ratio(kin).max() >= 1.0 and not kin["controller.outside_funnel"].any()
     measured = run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", pose_source=1, controller={"force.feedback": 0})

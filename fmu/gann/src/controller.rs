@@ -46,7 +46,7 @@ pub struct Inputs {
     pub xd_dot: Vector3<f64>,
     pub xd_ddot: Vector3<f64>,
     /// Measured object pose `x_m` (x, y, θ), used when `pose.source` is 1 or 2
-    /// (docs/robustness.md §3).
+    /// (docs/robustness.md §4).
     pub object_pose: Vector3<f64>,
     /// Measured grasp wrenches `(F_x, F_y, M_z)` of `[left, right]` (FMI
     /// `left.f`, `right.f`); used only by the internal-force loop (docs/internal_force.md).
@@ -119,7 +119,7 @@ pub struct Outputs {
     /// Per axis and overall: `ξ_k ≥ 1`.
     pub outside_axes: [bool; 3],
     pub outside_funnel: bool,
-    /// Saturation-aware funnel (docs/robustness.md §4): the bounds above are
+    /// Saturation-aware funnel (docs/robustness.md §2.2): the bounds above are
     /// those of (9) at the funnel clock `t − t0 − λ`, wider than at `t − t0` by
     /// `r_k = φ_k(t − t0 − λ) − φ_k(t − t0)` (0 in profile 1).
     pub funnel_relaxation: Vector3<f64>,
@@ -192,9 +192,9 @@ pub struct DynamicState {
     /// Squared column norms `‖Ŵ_ij‖²` (kept up to date without a pass over `Ŵ`).
     pub weight_norm_sq: [Vector3<f64>; 2],
     /// Funnel lag `λ`, s: the time the funnel clock stood still because a
-    /// torque saturated (docs/robustness.md §4; 0 in profile 1).
+    /// torque saturated (docs/robustness.md §2.2; 0 in profile 1).
     pub funnel_lag: f64,
-    /// Fused pose only: the low-passed gap `d = x_m − x̂_kin` (docs/robustness.md §3).
+    /// Fused pose only: the low-passed gap `d = x_m − x̂_kin` (docs/robustness.md §4).
     pub pose_offset: Vector3<f64>,
     /// Integrator `v` of the internal-force loop (docs/internal_force.md), N, N, N·m.
     pub force_integral: Vector3<f64>,
@@ -627,7 +627,7 @@ impl Controller {
         ))
     }
 
-    /// The pose in `e` of (8) (docs/robustness.md §3) and the fused pose's
+    /// The pose in `e` of (8) (docs/robustness.md §4) and the fused pose's
     /// offset after this step: kinematics `x̂_kin`; the measurement `x_m`; or
     /// `x̂_kin + d⁺` with `d⁺ = d + h/(T_f + h) (x_m − x̂_kin − d)` (`d⁺ = x_m − x̂_kin` at the first step).
     fn pose_estimate(&self, kinematic: &Vector3<f64>, measured: &Vector3<f64>, h: f64) -> (Vector3<f64>, Vector3<f64>) {

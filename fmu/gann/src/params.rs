@@ -150,7 +150,7 @@ impl Profile {
     }
 
     /// The largest communication step, s, at which the validation
-    /// (docs/robustness.md §6: 20 s circle, nominal plant, Gauss-Seidel)
+    /// (docs/robustness.md §1: 20 s circle, nominal plant and under uncertainty, Gauss-Seidel)
     /// holds the true-pose funnel with this profile.
     pub fn validated_step(self) -> f64 {
         match self {
@@ -160,7 +160,7 @@ impl Profile {
     }
 }
 
-/// Where the object pose in `e` of (8) comes from (docs/robustness.md §3).
+/// Where the object pose in `e` of (8) comes from (docs/robustness.md §4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum PoseSource {
     /// `x̂ = ½ (p_1(q_1) + p_2(q_2))`, the rigid-grasp kinematics (1).

@@ -26,7 +26,7 @@ impl DynamicState {
     /// * the start time is the run's, the step count is 0 exactly at the start
     ///   time, and the funnel flag is down before the first step;
     /// * the funnel lag `λ` lies in `[0, time − start_time]` (it grows by the
-    ///   steps during which a torque saturated, docs/robustness.md §4) and is
+    ///   steps during which a torque saturated, docs/robustness.md §2.2) and is
     ///   0 in profile 1;
     /// * the fused-pose offset is 0 unless `pose.source` = 2, the per-arm
     ///   offset `δ_0` is 0 unless per-arm tracking with `T_δ > 0`, and the
