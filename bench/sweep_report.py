@@ -47,7 +47,8 @@ def factor_columns(rows: pd.DataFrame) -> list[str]:
 
 
 def headline(rows: pd.DataFrame) -> str:
-    """One paragraph: draws, failures, fraction held with its 95 % interval, worst ratio."""
+    """One paragraph: draws, failures, fraction held with its 95 % interval, worst ratio, and the
+    median and 95th percentile of the torque roughness and the internal force where measured."""
     if rows.empty:
         return "no draws"
     ok = rows[rows["status"] == "ok"]
@@ -60,6 +61,10 @@ def headline(rows: pd.DataFrame) -> str:
         worst = ok.loc[ok["worst_ratio"].idxmax()]
         text += (f"; worst max|e|/bound median {ok['worst_ratio'].median():.3f}, "
                  f"max {worst['worst_ratio']:.3f} (draw {int(worst['draw'])})")
+    for column, what, unit in (("roughness", "torque roughness", "N.m/s^2"), ("force_rms_y", "f_1 - f_d1 RMS on y", "N")):
+        if column in ok and len(ok):
+            q = ok[column].quantile([0.5, 0.95])
+            text += f"; {what} median {q[0.5]:.3g}, 95th percentile {q[0.95]:.3g} {unit}"
     return text
 
 

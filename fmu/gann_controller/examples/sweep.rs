@@ -32,7 +32,14 @@ fn main() {
                 pp.d_lin *= f;
                 pp.d_rot *= f;
             }
-            "mass" => pp.object_mass = f,
+            "mass" => {
+                pp.object_inertia *= f / pp.object_mass;
+                pp.object_mass = f;
+            }
+            "klin" => pp.k_lin *= f,
+            "dlin" => pp.d_lin *= f,
+            "krot" => pp.k_rot *= f,
+            "drot" => pp.d_rot *= f,
             "links" => {
                 for l in pp.links.iter_mut().flatten() {
                     l.mass *= f;
