@@ -1,5 +1,6 @@
 //! Internal-force loop and per-arm tracking (docs/internal_force.md), two
-//! options on top of the paper's law (32), both off by default.
+//! options on top of the paper's law (32): the loop is on by default in
+//! profile 0 (never in profile 1), per-arm tracking is off by default.
 //!
 //! * **Internal-force loop** (`force.feedback`): the measured grasp wrenches
 //!   `F_1`, `F_2` (inputs `left.f`, `right.f`) give the internal force

@@ -30,7 +30,8 @@ impl DynamicState {
     ///   0 in profile 1;
     /// * the fused-pose offset is 0 unless `pose.source` = 2, the per-arm
     ///   offset `δ_0` is 0 unless per-arm tracking with `T_δ > 0`, and the
-    ///   internal-force integrator is 0 with the loop off and within
+    ///   internal-force integrator is 0 with the loop off (`force.feedback` off or
+    ///   profile 1) and within
     ///   `±force.limit` (its clamp, docs/internal_force.md) with it on;
     /// * both offsets, differences of object poses, within ±[`OFFSET_BOUND`].
     pub fn validate(&self, params: &Params, start_time: f64, time: f64) -> Result<(), String> {
@@ -80,9 +81,9 @@ impl DynamicState {
                 self.squeeze_offset.as_slice()
             ));
         }
-        if !params.force.feedback && !zero(&self.force_integral) {
+        if !(params.force.feedback && params.profile == Profile::Sampled) && !zero(&self.force_integral) {
             return Err(format!(
-                "internal-force integrator {:?} with force.feedback off",
+                "internal-force integrator {:?} with the loop off (force.feedback off or profile 1)",
                 self.force_integral.as_slice()
             ));
         }

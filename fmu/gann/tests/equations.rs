@@ -6,7 +6,7 @@ use gann::funnel;
 use gann::rbf::{self, Kernel, Rbf};
 use gann::robust::{self, KAPPA};
 use gann::switching::m;
-use gann::{Arm, Controller, Inputs, Mode, Params, StepError};
+use gann::{Arm, Controller, Inputs, Mode, Params, Profile, StepError};
 use nalgebra::Vector3;
 use testkit::circle;
 
@@ -282,7 +282,8 @@ fn switching_function_shape() {
 
 #[test]
 fn switch_weight_is_one_inside_and_zero_far_outside_the_nn_ranges() {
-    let p = Params::default();
+    // The paper's ranges (profile 1): the α̇ band is nn.v_max = 1.5.
+    let p = Params { profile: Profile::Paper, ..Params::default() };
     let c = Controller::new(p).unwrap();
     let sw = c.switching();
     // Centres: middle of each range; d1, d2 from the half widths.
@@ -295,6 +296,24 @@ fn switch_weight_is_one_inside_and_zero_far_outside_the_nn_ranges() {
     let mid = sw.weight(&q, &small, &Vector3::new(1.8, 0.0, 0.0), &small);
     assert!(mid > 0.0 && mid < 1.0);
     assert!((mid - m(1.8, 1.5, 2.25, 1.0)).abs() < 1e-15);
+}
+
+#[test]
+fn profile_0_widens_only_the_alpha_dot_band() {
+    let paper = Controller::new(Params { profile: Profile::Paper, ..Params::default() }).unwrap();
+    let p = Params::default();
+    let scale = p.sampled.adot_scale;
+    let sampled = Controller::new(p).unwrap();
+    let (a, b) = (paper.switching(), sampled.switching());
+    // Group A of (24) is q, q̇, α, α̇: α̇ is inputs 10..12 (1-based), index 9..12.
+    for k in 0..9 {
+        assert_eq!(a.d1[k], b.d1[k], "input {k}");
+        assert_eq!(a.d2[k], b.d2[k], "input {k}");
+    }
+    for k in 9..12 {
+        assert!((b.d1[k] - scale * a.d1[k]).abs() < 1e-12, "input {k}");
+        assert!((b.d2[k] - scale * a.d2[k]).abs() < 1e-12, "input {k}");
+    }
 }
 
 // ---------------------------------------------------------------- robust term (33), (39)

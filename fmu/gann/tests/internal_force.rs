@@ -24,9 +24,18 @@ fn squeezed(params: &Params) -> Inputs {
     )
 }
 
+/// The loop with its gains unscaled at the steps of these tests (`h_FP = h_FI = 1 s`).
 fn loop_on(mode: Mode) -> Params {
     let mut p = Params { mode, ..Params::default() };
     p.force.feedback = true;
+    p.force.kp_step = 1.0;
+    p.force.ki_step = 1.0;
+    p
+}
+
+fn loop_off(mode: Mode) -> Params {
+    let mut p = Params { mode, ..Params::default() };
+    p.force.feedback = false;
     p
 }
 
@@ -39,7 +48,7 @@ fn with_wrench(mut inp: Inputs, params: &Params, error: Vector3<f64>) -> Inputs 
 
 #[test]
 fn off_the_wrench_inputs_change_nothing() {
-    let p = Params::default();
+    let p = loop_off(Mode::Gann);
     let c = Controller::new(p).unwrap();
     let inp = squeezed(&p);
     let quiet = c.evaluate(&inp, 1.0).unwrap();
@@ -52,7 +61,7 @@ fn off_the_wrench_inputs_change_nothing() {
 fn correction_is_a_null_space_pair_of_the_grasp_map() {
     // u1: no switching in the law, so the gate is 1.
     let on = loop_on(Mode::U1);
-    let off = Params { mode: Mode::U1, ..Params::default() };
+    let off = loop_off(Mode::U1);
     let inp = with_wrench(squeezed(&on), &on, Vector3::new(0.3, -0.8, 0.05));
     let a = Controller::new(on).unwrap().evaluate(&inp, 1.0).unwrap();
     let b = Controller::new(off).unwrap().evaluate(&inp, 1.0).unwrap();
@@ -95,6 +104,24 @@ fn pi_law_with_clamped_integrator() {
     let out = c.evaluate(&huge, 1.0).unwrap();
     assert_eq!(out.force_correction, Vector3::new(f.limit.x, -f.limit.y, f.limit.z));
     assert_eq!(c.dynamic_state().force_integral, Vector3::new(f.limit.x, -f.limit.y, f.limit.z));
+}
+
+#[test]
+fn gains_scale_with_the_step_beyond_h_fp_and_h_fi() {
+    let mut p = loop_on(Mode::U1);
+    p.force.kp_step = 0.5e-3;
+    p.force.ki_step = 1e-3;
+    let f = p.force;
+    let error = Vector3::new(0.2, -0.5, 0.01);
+    let inp = with_wrench(squeezed(&p), &p, error);
+    for h in [0.25e-3, 0.5e-3, 1e-3, 2e-3, 5e-3] {
+        let (c_p, c_i) = ((f.kp_step / h).sqrt().min(1.0), (f.ki_step / h).min(1.0));
+        let mut c = Controller::new(p).unwrap();
+        let out = c.step(&inp, 0.0, h).unwrap();
+        assert!((out.force_correction + c_p * f.kp.component_mul(&error)).norm() < 1e-12, "h = {h}");
+        let v = -(h * c_i) * f.ki.component_mul(&error);
+        assert!((c.dynamic_state().force_integral - v).norm() < 1e-15, "h = {h}");
+    }
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! time to the communication point it was saved at, or it is refused naming
 //! the quantity.
 
-use gann::{Controller, DynamicState, Params, PoseSource};
+use gann::{Controller, DynamicState, ForceLoopParams, Params, PoseSource, Profile};
 use nalgebra::Vector3;
 
 /// The state of a controller that has taken `steps` steps since t0 = 0.
@@ -16,6 +16,7 @@ fn a_state_a_run_reaches_is_accepted() {
     after(0).validate(&p, 0.0, 0.0).unwrap();
     after(20).validate(&p, 0.0, 0.02).unwrap();
     DynamicState { funnel_lag: 0.02, ..after(20) }.validate(&p, 0.0, 0.02).unwrap();
+    DynamicState { force_integral: Vector3::new(1.0, -2.0, 0.5), ..after(20) }.validate(&p, 0.0, 0.02).unwrap();
     let fused = Params { pose_source: PoseSource::Fused, ..Params::default() };
     DynamicState { pose_offset: Vector3::new(0.01, -0.02, 999.0), ..after(20) }.validate(&fused, 0.0, 0.02).unwrap();
 }
@@ -24,6 +25,9 @@ fn a_state_a_run_reaches_is_accepted() {
 fn a_state_no_run_reaches_is_refused_naming_it() {
     let p = Params::default();
     let fused = Params { pose_source: PoseSource::Fused, ..Params::default() };
+    let no_loop =
+        Params { force: ForceLoopParams { feedback: false, ..ForceLoopParams::default() }, ..Params::default() };
+    let paper = Params { profile: Profile::Paper, ..Params::default() };
     let s = after(20);
     for (state, params, start, time, what) in [
         (DynamicState { funnel_lag: 1e308, ..s }, &p, 0.0, 0.02, "funnel lag"),
@@ -36,7 +40,21 @@ fn a_state_no_run_reaches_is_refused_naming_it() {
         (DynamicState { pose_offset: Vector3::new(1e308, 0.0, 0.0), ..s }, &fused, 0.0, 0.02, "fused-pose offset"),
         (DynamicState { pose_offset: Vector3::new(0.01, 0.0, 0.0), ..s }, &p, 0.0, 0.02, "fused-pose offset"),
         (DynamicState { squeeze_offset: Vector3::new(0.0, 0.01, 0.0), ..s }, &p, 0.0, 0.02, "per-arm offset"),
-        (DynamicState { force_integral: Vector3::new(0.0, 0.0, 1.0), ..s }, &p, 0.0, 0.02, "internal-force integrator"),
+        (
+            DynamicState { force_integral: Vector3::new(0.0, 0.0, 1.0), ..s },
+            &no_loop,
+            0.0,
+            0.02,
+            "internal-force integrator",
+        ),
+        (
+            DynamicState { force_integral: Vector3::new(0.0, 0.0, 1.0), ..s },
+            &paper,
+            0.0,
+            0.02,
+            "internal-force integrator",
+        ),
+        (DynamicState { force_integral: Vector3::new(0.0, 0.0, 5.5), ..s }, &p, 0.0, 0.02, "beyond force.limit"),
     ] {
         let e = state.validate(params, start, time).unwrap_err();
         assert!(e.contains(what), "{what}: {e}");
