@@ -81,7 +81,8 @@ impl DynamicState {
                 self.squeeze_offset.as_slice()
             ));
         }
-        if !(params.force.feedback && params.profile == Profile::Sampled) && !zero(&self.force_integral) {
+        let loop_runs = params.force.feedback && params.profile == Profile::Sampled;
+        if !loop_runs && !zero(&self.force_integral) {
             return Err(format!(
                 "internal-force integrator {:?} with the loop off (force.feedback off or profile 1)",
                 self.force_integral.as_slice()
