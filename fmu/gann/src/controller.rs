@@ -194,7 +194,7 @@ pub struct DynamicState {
     /// Funnel lag `λ`, s: the time the funnel clock stood still because a
     /// torque saturated (docs/robustness.md §2.2; 0 in profile 1).
     pub funnel_lag: f64,
-    /// Fused pose only: the low-passed gap `d = x_m − x̂_kin` (docs/robustness.md §4).
+    /// Measured pose in profile 0 only: the low-passed gap `d = x_m − x̂_kin` (docs/model.md §8).
     pub pose_offset: Vector3<f64>,
     /// Integrator `v` of the internal-force loop (docs/internal_force.md), N, N, N·m.
     pub force_integral: Vector3<f64>,
@@ -224,7 +224,7 @@ struct ArmPre {
     p: Vector3<f64>,
     factors: Factors,
     norm_s_sq: f64,
-    /// The fused pose's offset after this step (the same in both arms' entries).
+    /// The measured-pose offset `d` after this step (the same in both arms' entries).
     pose_offset: Vector3<f64>,
 }
 
@@ -411,7 +411,7 @@ impl Controller {
             }
         }
         self.state.pose_offset = pre[0].pose_offset;
-        if self.params.tracking == Tracking::PerArm {
+        if self.relative_motion() {
             let (d0, d0_dot) = self.squeeze_offset(&(out.arms[0].pose - out.arms[1].pose));
             self.state.squeeze_offset = d0 + h * d0_dot;
         }
@@ -424,6 +424,19 @@ impl Controller {
         self.state.outside_funnel = out.outside_funnel;
         self.state.steps += 1;
         Ok(out)
+    }
+
+    /// The arms' errors in (15) and (19) carry the relative-motion term
+    /// `s_i ½ (δ − δ_0)`: per-arm tracking (docs/internal_force.md), or the
+    /// measured pose in profile 0 (docs/model.md §8).
+    fn relative_motion(&self) -> bool {
+        self.params.tracking == Tracking::PerArm || self.measured_pose_law()
+    }
+
+    /// `pose.source` = 1 in profile 0: the law runs on the complementary
+    /// estimate of docs/model.md §8, the outputs report the measured error.
+    fn measured_pose_law(&self) -> bool {
+        self.params.pose_source == PoseSource::Measured && self.params.profile == Profile::Sampled
     }
 
     /// The internal-force loop runs: `force.feedback` and profile 0 (profile 1
@@ -490,7 +503,10 @@ impl Controller {
         }
         let kinematic = 0.5 * (pose[0] + pose[1]);
         let (xhat, pose_offset) = self.pose_estimate(&kinematic, &inp.object_pose, h);
+        // e of (8) in the law; the reported error is the measured one where the
+        // law runs on the complementary estimate (docs/model.md §8).
         let e = xhat - inp.xd;
+        let e_reported = if self.measured_pose_law() { inp.object_pose - inp.xd } else { e };
         let e_dot = 0.5 * (jac[0].0 * inp.qd[0] + jac[1].0 * inp.qd[1]) - inp.xd_dot;
 
         // (9)-(11), (15), σ of (19).
@@ -501,7 +517,8 @@ impl Controller {
         } else {
             Vector3::zeros()
         };
-        let xi = funnel::xi(&e, &b);
+        let xi_law = funnel::xi(&e, &b);
+        let xi = funnel::xi(&e_reported, &b);
         let outside_axes = [xi[0] >= 1.0, xi[1] >= 1.0, xi[2] >= 1.0];
         let barrier_weight = match p.profile {
             Profile::Paper => 1.0,
@@ -509,7 +526,7 @@ impl Controller {
         };
         let (pv, sigma, sigma_dot) = if transient {
             let (s, sd) = funnel::sigma(&b, p.k_a);
-            (barrier_weight * funnel::transient_control(&e, &xi, &b, p.xi_max), s, sd)
+            (barrier_weight * funnel::transient_control(&e, &xi_law, &b, p.xi_max), s, sd)
         } else {
             (Vector3::zeros(), Vector3::zeros(), Vector3::zeros())
         };
@@ -528,19 +545,23 @@ impl Controller {
             // (19) and its analytic derivative.
             let pi: PseudoInverse = virtual_control::pseudo_inverse(&j, &jd);
             // Per-arm tracking (docs/internal_force.md): arm i's own error in (15) and (19).
-            let (e, e_dot, p_arm) = match p.tracking {
-                Tracking::Shared => (e, e_dot, pv),
-                Tracking::PerArm => {
-                    let (d0, d0_dot) = self.squeeze_offset(&(pose[0] - pose[1]));
-                    let s = internal_force::arm_sign(i) * 0.5;
-                    let e_i = pose[i] - inp.xd - s * d0;
-                    let p_i = if transient {
-                        barrier_weight * funnel::transient_control(&e_i, &funnel::xi(&e_i, &b), &b, p.xi_max)
-                    } else {
-                        Vector3::zeros()
-                    };
-                    (e_i, j * qd - inp.xd_dot - s * d0_dot, p_i)
-                }
+            let (e, e_dot, p_arm) = if self.relative_motion() {
+                let (d0, d0_dot) = self.squeeze_offset(&(pose[0] - pose[1]));
+                let s = internal_force::arm_sign(i) * 0.5;
+                let (e_i, e_dot_i) = if p.pose_source == PoseSource::Kinematics {
+                    (pose[i] - inp.xd - s * d0, j * qd - inp.xd_dot - s * d0_dot)
+                } else {
+                    let delta_dot = jac[0].0 * inp.qd[0] - jac[1].0 * inp.qd[1];
+                    (e + s * (pose[0] - pose[1] - d0), e_dot + s * (delta_dot - d0_dot))
+                };
+                let p_i = if p.tracking == Tracking::PerArm && transient {
+                    barrier_weight * funnel::transient_control(&e_i, &funnel::xi(&e_i, &b), &b, p.xi_max)
+                } else {
+                    pv
+                };
+                (e_i, e_dot_i, p_i)
+            } else {
+                (e, e_dot, pv)
             };
             let (alpha, v) = virtual_control::alpha(&pi.pinv, &inp.xd_dot, &p.k1, &sigma, &e);
             let alpha_dot = virtual_control::alpha_dot(&pi, &v, &inp.xd_ddot, &p.k1, &sigma, &sigma_dot, &e, &e_dot);
@@ -581,7 +602,7 @@ impl Controller {
                 return Err(StepError::Numerical { what: "the virtual control alpha or its derivative" });
             }
         }
-        if !pv.iter().chain(e.iter()).chain(e_dot.iter()).chain(xi.iter()).all(|x| x.is_finite()) {
+        if !pv.iter().chain(e.iter()).chain(e_dot.iter()).chain(xi.iter()).chain(xi_law.iter()).all(|x| x.is_finite()) {
             return Err(StepError::Numerical {
                 what: "the tracking error, its transform xi or the transient control P",
             });
@@ -606,7 +627,7 @@ impl Controller {
             Outputs {
                 arms,
                 xhat,
-                e,
+                e: e_reported,
                 e_dot,
                 bound_lower: b.phi_a,
                 bound_upper: b.phi_b,
@@ -627,14 +648,15 @@ impl Controller {
         ))
     }
 
-    /// The pose in `e` of (8) (docs/robustness.md §4) and the fused pose's
-    /// offset after this step: kinematics `x̂_kin`; the measurement `x_m`; or
+    /// The pose in `e` of (8) the law uses (docs/model.md §8) and the
+    /// complementary estimate's offset after this step: kinematics `x̂_kin`;
+    /// the measurement `x_m` (profile 1); or, `pose.source` = 1 in profile 0,
     /// `x̂_kin + d⁺` with `d⁺ = d + h/(T_f + h) (x_m − x̂_kin − d)` (`d⁺ = x_m − x̂_kin` at the first step).
     fn pose_estimate(&self, kinematic: &Vector3<f64>, measured: &Vector3<f64>, h: f64) -> (Vector3<f64>, Vector3<f64>) {
         match self.params.pose_source {
             PoseSource::Kinematics => (*kinematic, Vector3::zeros()),
-            PoseSource::Measured => (*measured, Vector3::zeros()),
-            PoseSource::Fused => {
+            PoseSource::Measured if !self.measured_pose_law() => (*measured, Vector3::zeros()),
+            PoseSource::Measured => {
                 let gap = measured - kinematic;
                 let d = &self.state.pose_offset;
                 let offset =

@@ -71,7 +71,7 @@ pub mod range {
     pub const STEP_SCALE: R = 1e-5..=1.0;
     /// `sampled.adot_scale`: span of the network's `α̇` axes in units of `nn.v_max`.
     pub const ADOT_SCALE: R = 1.0..=10.0;
-    /// `pose.fusion_time`, s: time constant of the pose fusion low-pass
+    /// `pose.fusion_time`, s: time constant of the measured pose's low-pass
     /// (from a fraction of a millisecond step to minutes).
     pub const FUSION_TIME: R = 1e-4..=100.0;
     /// `tracking.offset_time`, s: time constant of the internal offset `δ_0`
@@ -160,26 +160,26 @@ impl Profile {
     }
 }
 
-/// Where the object pose in `e` of (8) comes from (docs/robustness.md §4).
+/// Where the object pose in `e` of (8) comes from (docs/model.md §8).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum PoseSource {
     /// `x̂ = ½ (p_1(q_1) + p_2(q_2))`, the rigid-grasp kinematics (1).
     #[default]
     Kinematics = 0,
-    /// `x̂ = x_m`, the measured pose (inputs `object.x`, `object.y`, `object.theta`).
+    /// The measured pose `x_m` (inputs `object.x`, `object.y`, `object.theta`):
+    /// the reported error is `x_m − x_d`; in profile 0 the law runs on the
+    /// complementary estimate with the relative-motion term (docs/model.md §8),
+    /// in profile 1 on `x_m` itself.
     Measured = 1,
-    /// Kinematics corrected by the low-passed gap to the measurement.
-    Fused = 2,
 }
 
 impl PoseSource {
-    /// The FMI Integer `pose.source` (0 kinematics, 1 measured, 2 fused).
+    /// The FMI Integer `pose.source` (0 kinematics, 1 measured).
     pub fn from_index(index: i64) -> Result<PoseSource, ParamError> {
         match index {
             0 => Ok(PoseSource::Kinematics),
             1 => Ok(PoseSource::Measured),
-            2 => Ok(PoseSource::Fused),
-            _ => Err(ParamError::new("pose.source", index as f64, "0 (kinematics), 1 (measured) or 2 (fused)")),
+            _ => Err(ParamError::new("pose.source", index as f64, "0 (kinematics) or 1 (measured)")),
         }
     }
 
@@ -301,7 +301,8 @@ pub struct Params {
     pub sampled: SampledParams,
     /// Source of the object pose in `e` (FMI `pose.source`).
     pub pose_source: PoseSource,
-    /// Time constant `T_f` of the fused pose's low-pass filter, s (FMI `pose.fusion_time`).
+    /// Time constant `T_f` of the complementary pose estimate's low-pass, s
+    /// (FMI `pose.fusion_time`; `pose.source` = 1 in profile 0, docs/model.md §8).
     pub fusion_time: f64,
     /// `K_1` diagonal of (19) (FMI `K1`).
     pub k1: Vector3<f64>,
@@ -343,7 +344,7 @@ impl Default for Params {
             profile: Profile::Sampled,
             sampled: SampledParams { slope_margin: 0.15, barrier_step: 1e-3, adot_scale: 3.0 },
             pose_source: PoseSource::Kinematics,
-            fusion_time: 0.05,
+            fusion_time: 1.0,
             k1: Vector3::new(10.0, 9.0, 9.0),
             funnel: FunnelParams {
                 rho0: Vector3::new(0.2, 0.2, 0.4),

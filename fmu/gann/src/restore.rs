@@ -28,8 +28,9 @@ impl DynamicState {
     /// * the funnel lag `λ` lies in `[0, time − start_time]` (it grows by the
     ///   steps during which a torque saturated, docs/robustness.md §2.2) and is
     ///   0 in profile 1;
-    /// * the fused-pose offset is 0 unless `pose.source` = 2, the per-arm
-    ///   offset `δ_0` is 0 unless per-arm tracking with `T_δ > 0`, and the
+    /// * the measured-pose offset `d` is 0 unless `pose.source` = 1 in profile 0
+    ///   (docs/model.md §8), the per-arm offset `δ_0` is 0 unless per-arm tracking
+    ///   or that measured-pose law, with `T_δ > 0`, and the
     ///   internal-force integrator is 0 with the loop off and within
     ///   `±force.limit` (its clamp, docs/internal_force.md) with it on;
     /// * both offsets, differences of object poses, within ±[`OFFSET_BOUND`].
@@ -60,23 +61,25 @@ impl DynamicState {
         if params.profile == Profile::Paper && self.funnel_lag != 0.0 {
             return Err(format!("funnel lag {:e} s in profile 1, which never stops the funnel clock", self.funnel_lag));
         }
-        for (what, v) in [("fused-pose offset", &self.pose_offset), ("per-arm offset", &self.squeeze_offset)] {
+        for (what, v) in [("measured-pose offset", &self.pose_offset), ("per-arm offset", &self.squeeze_offset)] {
             if let Some(k) = (0..3).find(|&k| !within(v[k], OFFSET_BOUND)) {
                 return Err(format!("{what} component {} = {:e} beyond +-{OFFSET_BOUND:e}", k + 1, v[k]));
             }
         }
         let zero = |v: &Vector3<f64>| v.iter().all(|&x| x == 0.0);
-        if params.pose_source != PoseSource::Fused && !zero(&self.pose_offset) {
+        let measured_law = params.pose_source == PoseSource::Measured && params.profile == Profile::Sampled;
+        if !measured_law && !zero(&self.pose_offset) {
             return Err(format!(
-                "fused-pose offset {:?} with pose.source {}",
+                "measured-pose offset {:?} with pose.source {} in profile {}",
                 self.pose_offset.as_slice(),
-                params.pose_source.index()
+                params.pose_source.index(),
+                params.profile.index()
             ));
         }
-        let offset_used = params.tracking == Tracking::PerArm && params.offset_time > 0.0;
+        let offset_used = (params.tracking == Tracking::PerArm || measured_law) && params.offset_time > 0.0;
         if !offset_used && !zero(&self.squeeze_offset) {
             return Err(format!(
-                "per-arm offset {:?} without per-arm tracking and tracking.offset_time > 0",
+                "per-arm offset {:?} without per-arm tracking (or pose.source 1 in profile 0) and tracking.offset_time > 0",
                 self.squeeze_offset.as_slice()
             ));
         }

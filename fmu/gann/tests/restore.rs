@@ -16,14 +16,14 @@ fn a_state_a_run_reaches_is_accepted() {
     after(0).validate(&p, 0.0, 0.0).unwrap();
     after(20).validate(&p, 0.0, 0.02).unwrap();
     DynamicState { funnel_lag: 0.02, ..after(20) }.validate(&p, 0.0, 0.02).unwrap();
-    let fused = Params { pose_source: PoseSource::Fused, ..Params::default() };
-    DynamicState { pose_offset: Vector3::new(0.01, -0.02, 999.0), ..after(20) }.validate(&fused, 0.0, 0.02).unwrap();
+    let measured = Params { pose_source: PoseSource::Measured, ..Params::default() };
+    DynamicState { pose_offset: Vector3::new(0.01, -0.02, 999.0), ..after(20) }.validate(&measured, 0.0, 0.02).unwrap();
 }
 
 #[test]
 fn a_state_no_run_reaches_is_refused_naming_it() {
     let p = Params::default();
-    let fused = Params { pose_source: PoseSource::Fused, ..Params::default() };
+    let measured = Params { pose_source: PoseSource::Measured, ..Params::default() };
     let s = after(20);
     for (state, params, start, time, what) in [
         (DynamicState { funnel_lag: 1e308, ..s }, &p, 0.0, 0.02, "funnel lag"),
@@ -33,8 +33,8 @@ fn a_state_no_run_reaches_is_refused_naming_it() {
         (s, &p, 0.0, 0.0, "a step count is 0 exactly at the start time"),
         (after(0), &p, 0.0, 0.02, "a step count is 0 exactly at the start time"),
         (DynamicState { outside_funnel: true, ..after(0) }, &p, 0.0, 0.0, "funnel flag"),
-        (DynamicState { pose_offset: Vector3::new(1e308, 0.0, 0.0), ..s }, &fused, 0.0, 0.02, "fused-pose offset"),
-        (DynamicState { pose_offset: Vector3::new(0.01, 0.0, 0.0), ..s }, &p, 0.0, 0.02, "fused-pose offset"),
+        (DynamicState { pose_offset: Vector3::new(1e308, 0.0, 0.0), ..s }, &measured, 0.0, 0.02, "measured-pose offset"),
+        (DynamicState { pose_offset: Vector3::new(0.01, 0.0, 0.0), ..s }, &p, 0.0, 0.02, "measured-pose offset"),
         (DynamicState { squeeze_offset: Vector3::new(0.0, 0.01, 0.0), ..s }, &p, 0.0, 0.02, "per-arm offset"),
         (DynamicState { force_integral: Vector3::new(0.0, 0.0, 1.0), ..s }, &p, 0.0, 0.02, "internal-force integrator"),
     ] {
