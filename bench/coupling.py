@@ -33,6 +33,7 @@ import numpy as np
 
 from .recording import Recorder
 from .scenarios import Scenario
+from .sensor import POSE, Measurement
 from .variables import UnknownVariable, Variables
 
 REFERENCE = tuple(f"{base}[{k}]" for base in ("xd", "xd_dot", "xd_ddot") for k in (1, 2, 3))
@@ -175,6 +176,19 @@ class CoSimulation:
         )
         self._feed_plant = _row_writer(plant, coupling.plant_from_controller, live.arrays["controller", "Real"],
                                        from_controller)
+        # The measured pose (bench.sensor): the controller's object.* inputs overwritten after the plant's.
+        self._sensor, self._measure = None, lambda j, k: None
+        if scenario.pose_sensor is not None and set(POSE) <= set(coupling.controller_from_plant):
+            self._pose_cols = [plant.outputs["Real"].index(n) for n in POSE]
+            self._measured = np.zeros((1, 3))
+            feed_pose = _row_writer(controller, list(POSE), self._measured, np.arange(3))
+            plant_rows = live.arrays["plant", "Real"]
+
+            def measure(j: int, k: int) -> None:
+                self._measured[0] = self._sensor.deliver(k, plant_rows[j, self._pose_cols])
+                feed_pose(0)
+
+            self._measure = measure
 
     @property
     def jacobi(self) -> bool:
@@ -192,6 +206,9 @@ class CoSimulation:
         plant.exit_initialization_mode()
         self._read_plant(0)
         self._feed_from_plant(0)
+        if self.scenario.pose_sensor is not None:
+            self._sensor = Measurement(self.scenario.pose_sensor, self.scenario.step)
+        self._measure(0, 0)
         self._feed_reference(0)
         controller.exit_initialization_mode()
         if self.jacobi:
@@ -210,6 +227,7 @@ class CoSimulation:
         plant, controller, rec, live = self.plant, self.controller, self.recorder, self._live
         read_plant, read_controller = self._read_plant, self._read_controller
         feed_from_plant, feed_reference, feed_plant = self._feed_from_plant, self._feed_reference, self._feed_plant
+        measure = self._measure
         times, steps = self._times, self._steps
         for k in range(self.k, k_end):
             t, h = times[k], steps[k]
@@ -217,6 +235,7 @@ class CoSimulation:
             if k:
                 read_plant(j)
                 feed_from_plant(j)
+                measure(j, k)
                 feed_reference(k)
             if jacobi and k < n:
                 feed_plant(j - 1 if every == 1 and k else j)  # the controller outputs of t_{k-1}

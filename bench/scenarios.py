@@ -8,6 +8,8 @@ from typing import Protocol
 
 import numpy as np
 
+from .sensor import PoseSensor
+
 MODES = {"gann": 0, "u1": 1, "u2": 2}
 """Controller variants: GANN, u1 = no NN, u2 = no NN and no transient control."""
 COUPLINGS = ("gauss-seidel", "jacobi")
@@ -52,6 +54,8 @@ class Scenario:
     step: float = 1e-3
     coupling: str = "gauss-seidel"
     """Master algorithm: "gauss-seidel" (controller first, no delay) or "jacobi" (one step of delay)."""
+    pose_sensor: PoseSensor | None = None
+    """Noise, latency and sample rate of the controller's measured pose inputs (bench.sensor); None: exact."""
 
     def __post_init__(self) -> None:
         if self.mode not in MODES:

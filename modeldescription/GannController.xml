@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{2cf25be3-5d1d-3405-5e84-d3f99c067f3e}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{97e7435c-3ea5-9336-85be-d16acd9946bd}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GannController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -456,13 +456,13 @@
     <ScalarVariable name="kin.right.grip_heading" valueReference="142" description="right gripper heading minus object heading" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="1.5707963267948966"/>
     </ScalarVariable>
-    <ScalarVariable name="object.x" valueReference="143" description="Measured object position x (connect the plant&apos;s object.x); used in e when pose.source is 1 or 2" causality="input" variability="continuous">
+    <ScalarVariable name="object.x" valueReference="143" description="Measured object position x (connect the plant&apos;s object.x); used when pose.source is 1" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="object.y" valueReference="144" description="Measured object position y (connect the plant&apos;s object.y); used in e when pose.source is 1 or 2" causality="input" variability="continuous">
+    <ScalarVariable name="object.y" valueReference="144" description="Measured object position y (connect the plant&apos;s object.y); used when pose.source is 1" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="object.theta" valueReference="145" description="Measured object heading theta (connect the plant&apos;s object.theta); used in e when pose.source is 1 or 2" causality="input" variability="continuous">
+    <ScalarVariable name="object.theta" valueReference="145" description="Measured object heading theta (connect the plant&apos;s object.theta); used when pose.source is 1" causality="input" variability="continuous">
       <Real unit="rad" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="funnel.relaxation[1]" valueReference="146" description="Widening r of the funnel half-width over eq. (9), x: the bounds are -beta1 (phi + r), beta2 (phi + r); r &gt; 0 after torques saturated (profile 0; 0 in profile 1)" causality="output" variability="continuous" initial="calculated">
@@ -480,11 +480,11 @@
     <ScalarVariable name="profile" valueReference="150" description="Control law: 0 = sampled-data law (robust-term slope limited by the step, saturation-aware funnel; docs/robustness.md); 1 = the paper&apos;s law eqs. (32)-(34) exactly" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="pose.source" valueReference="151" description="Object pose in e: 0 = rigid-grasp kinematics eq. (1); 1 = measured (inputs object.x, object.y, object.theta); 2 = kinematics plus the low-passed gap to the measurement" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="2" start="0"/>
+    <ScalarVariable name="pose.source" valueReference="151" description="Object pose: 0 = rigid-grasp kinematics eq. (1); 1 = measured (inputs object.x, object.y, object.theta): e, xi, outside_funnel report x_m - x_d; in profile 0 the law runs on the kinematics plus the low-passed gap to the measurement with the relative-motion term of the two grippers (docs/model.md section 8)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="pose.fusion_time" valueReference="152" description="Time constant of the low-pass filter of the gap between measured and kinematic pose (pose.source = 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0001" max="100" start="0.05"/>
+    <ScalarVariable name="pose.fusion_time" valueReference="152" description="Time constant T_f of the low-pass filter of the gap between measured and kinematic pose (pose.source = 1, profile 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0001" max="100" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="sampled.slope_margin" valueReference="153" description="g in (0, 1]: in profile 0 the slope of the robust term of eq. (33) on joint j is at most g m_jj(q) / h" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.001" max="1" start="0.15"/>

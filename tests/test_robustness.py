@@ -17,6 +17,7 @@ from bench.master import run
 from bench.recording import Result
 from bench.robustness import VARIANTS, Case, plant_overrides, torque_smoothness
 from bench.scenarios import Circle, Scenario, circle
+from bench.sensor import PoseSensor
 
 TODAY = {"gann": (0.531, 0.482, 0.574), "u1": (0.618, 0.541, 0.640), "u2": (0.785, 1.345, 0.527)}
 """max |e|/bound (x, y, theta) of the paper's law on the 20 s circle at 1 ms before profile 0 existed."""
@@ -68,21 +69,54 @@ def test_torques_are_smooth_after_the_start(circle_runs: dict[str, Result], defa
     assert torque_smoothness(circle_runs["gann"])[1] > ROUGHNESS
 
 
-def test_measured_pose_makes_the_controller_error_the_true_error():
-    """Coulomb x3, grasp x0.5, the feed-forward squeeze (force.feedback off): with the kinematic pose the
-    true heading leaves the funnel and the controller does not notice; with pose.source = 1 its e is the
-    true error, so outside_funnel says what happens. (The funnel itself is NOT held with the measured
-    pose in the loop: docs/robustness.md §4.)"""
-    kin = run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", pose_source=0, controller={"force.feedback": 0})
-    assert true_ratio(kin).max() >= 1.0 and not kin["controller.outside_funnel"].any()
-    measured = run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", pose_source=1, controller={"force.feedback": 0})
-    # equal as a pose: the heading compared as an angle (the analysis wraps it to (-pi, pi]; the controller's
-    # e is continuous, and in this diverging loop the object turns by more than pi)
-    diff = measured.stack("controller.e[{}]") - a.true_error(measured)
+def assert_reports_the_true_error(r: Result, atol: float) -> None:
+    """The controller's e is the plant's true error (the heading compared as an angle) to `atol` per
+    axis, and outside_funnel is what the true error says against the reported bounds."""
+    diff = r.stack("controller.e[{}]") - a.true_error(r)
     diff[:, 2] = np.angle(np.exp(1j * diff[:, 2]))
-    assert np.abs(diff).max() <= 1e-12, np.abs(diff).max(axis=0)
-    outside = a.funnel_ratio(a.true_error(measured), *a.controller_bounds(measured)).max(axis=1) >= 1.0
-    np.testing.assert_array_equal(measured["controller.outside_funnel"], outside)
+    assert np.all(np.abs(diff).max(axis=0) <= atol), np.abs(diff).max(axis=0)
+    if atol <= 1e-12:
+        outside = a.funnel_ratio(a.true_error(r), *a.controller_bounds(r)).max(axis=1) >= 1.0
+        np.testing.assert_array_equal(r["controller.outside_funnel"], outside)
+
+
+@pytest.mark.parametrize("coupling, step", [("gauss-seidel", 5e-4), ("gauss-seidel", 1e-3), ("gauss-seidel", 2e-3),
+                                            ("jacobi", 1e-3)])
+def test_measured_pose_closes_the_loop(coupling: str, step: float):
+    """pose.source = 1, defaults otherwise (docs/model.md §8): the nominal 20 s circle holds the true-pose
+    funnel, and the controller's e, xi and outside_funnel are the true ones. The paper's law on the same
+    measured pose (profile 1, e of (8) from x_m alone) diverges."""
+    measured = run_case(0, step, coupling, pose_source=1)
+    assert np.all(true_ratio(measured) < 1.0), true_ratio(measured)
+    assert not measured["controller.outside_funnel"].any()
+    assert_reports_the_true_error(measured, 1e-12)
+    if (coupling, step) == ("gauss-seidel", 1e-3):
+        assert true_ratio(run_case(1, step, coupling, pose_source=1)).max() >= 1.0
+
+
+def test_measured_pose_holds_the_funnel_under_friction_and_a_soft_grasp():
+    """Coulomb x3, grasp x0.5: with pose.source = 1 the true-pose funnel holds and the controller's e is
+    the true error."""
+    measured = run_case(0, 1e-3, "gauss-seidel", "Coulomb x3, grasp x0.5", pose_source=1)
+    assert np.all(true_ratio(measured) < 1.0), true_ratio(measured)
+    assert_reports_the_true_error(measured, 1e-12)
+
+
+def test_measured_pose_survives_noise_latency_and_a_low_rate():
+    """A 100 Hz motion capture (bench.sensor): white noise 0.5 mm / 0.5 mm / 1 mrad, 2 steps of
+    latency, sample-and-hold 10 ms at a 1 ms step. The nominal circle holds the funnel, the torque
+    roughness stays within 2x the exact measurement's, and e is the true error to the noise, the
+    latency and the hold (|v| <= 0.16 m/s, 0.05 rad/s over 12 ms, plus 5 sigma)."""
+    exact = run_case(0, 1e-3, "gauss-seidel", pose_source=1)
+    sensor = PoseSensor(sigma=(5e-4, 5e-4, 1e-3), delay=2, period=0.01, seed=24)
+    noisy = run(replace(Case(0, 1e-3, "gauss-seidel", "nominal", {}, pose_source=1).scenario(), pose_sensor=sensor))
+    assert np.all(true_ratio(noisy) < 1.0), true_ratio(noisy)
+    rough, rough_exact = a.torque_roughness(noisy), a.torque_roughness(exact)
+    assert rough <= 2.0 * rough_exact, (rough, rough_exact)
+    assert_reports_the_true_error(noisy, np.array([0.16 * 0.012 + 2.5e-3, 0.16 * 0.012 + 2.5e-3, 0.05 * 0.012 + 5e-3]))
+    again = run(replace(Case(0, 1e-3, "gauss-seidel", "nominal", {}, pose_source=1, duration=0.1).scenario(),
+                        pose_sensor=sensor))
+    np.testing.assert_array_equal(again.stack("controller.e[{}]"), noisy.stack("controller.e[{}]")[: len(again.time)])
 
 
 def test_force_loop_holds_the_funnel_under_friction_and_a_soft_grasp():
