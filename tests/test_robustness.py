@@ -69,15 +69,16 @@ def test_torques_are_smooth_after_the_start(circle_runs: dict[str, Result], defa
     assert torque_smoothness(circle_runs["gann"])[1] > ROUGHNESS
 
 
-def assert_reports_the_true_error(r: Result, atol: float) -> None:
+def assert_reports_the_true_error(r: Result, atol: float | np.ndarray, after: float = 0.0) -> None:
     """The controller's e is the plant's true error (the heading compared as an angle) to `atol` per
-    axis, and outside_funnel is what the true error says against the reported bounds."""
-    diff = r.stack("controller.e[{}]") - a.true_error(r)
+    axis from `after` s on, and outside_funnel is what the true error says against the reported bounds."""
+    late = r.time >= after
+    diff = (r.stack("controller.e[{}]") - a.true_error(r))[late]
     diff[:, 2] = np.angle(np.exp(1j * diff[:, 2]))
     assert np.all(np.abs(diff).max(axis=0) <= atol), np.abs(diff).max(axis=0)
-    if atol <= 1e-12:
+    if np.all(np.asarray(atol) <= 1e-12):
         outside = a.funnel_ratio(a.true_error(r), *a.controller_bounds(r)).max(axis=1) >= 1.0
-        np.testing.assert_array_equal(r["controller.outside_funnel"], outside)
+        np.testing.assert_array_equal(r["controller.outside_funnel"][late], outside[late])
 
 
 @pytest.mark.parametrize("coupling, step", [("gauss-seidel", 5e-4), ("gauss-seidel", 1e-3), ("gauss-seidel", 2e-3),
@@ -109,10 +110,11 @@ sample-and-hold 10 ms (at a 1 ms step)."""
 
 def test_measured_pose_survives_noise_latency_and_a_low_rate():
     """MOCAP: the nominal circle holds the funnel, and e is the true error to the noise, the latency and
-    the hold (|v| <= 0.16 m/s, 0.05 rad/s over 12 ms, plus 5 sigma); the sensor is deterministic."""
+    the hold once the start transient is over (t >= 1 s: |v| <= 0.16 m/s, 0.05 rad/s over 12 ms, plus
+    5 sigma); the sensor is deterministic."""
     noisy = run(replace(Case(0, 1e-3, "gauss-seidel", "nominal", {}, pose_source=1).scenario(), pose_sensor=MOCAP))
     assert np.all(true_ratio(noisy) < 1.0), true_ratio(noisy)
-    assert_reports_the_true_error(noisy, np.array([0.16 * 0.012 + 2.5e-3, 0.16 * 0.012 + 2.5e-3, 0.05 * 0.012 + 5e-3]))
+    assert_reports_the_true_error(noisy, np.array([0.16 * 0.012 + 2.5e-3, 0.16 * 0.012 + 2.5e-3, 0.05 * 0.012 + 5e-3]), after=1.0)
     again = run(replace(Case(0, 1e-3, "gauss-seidel", "nominal", {}, pose_source=1, duration=0.1).scenario(),
                         pose_sensor=MOCAP))
     np.testing.assert_array_equal(again.stack("controller.e[{}]"), noisy.stack("controller.e[{}]")[: len(again.time)])
