@@ -2,21 +2,26 @@
 
 Each FMU binary exports, besides the FMI functions, `fmi_rs_model_description(fmiVersion,
 generationDateAndTime, buffer, size)`: the model description generated from the Rust declaration
-that the binary itself was compiled from. The packager loads the very library it zips and writes
-what that library declares, so an FMU cannot carry a description of another build. The GUID /
+that the binary itself was compiled from. The packager loads the library it zips for this machine and
+writes what that library declares, so an FMU cannot carry a description of another build; the
+libraries of the other platforms come from the same cargo invocation of the same source (and the
+tests have each declare the same text on its own platform, tests/test_platforms.py). The GUID /
 instantiation token in it is a hash of the declaration, and the binary refuses any other one at
 instantiation. The reviewed copies in modeldescription/ are kept equal to the same text (without
 generation date) by `cargo test`.
 
-Library directory: `$FMU_LIB_DIR` if set (e.g. target/x86_64-unknown-linux-gnu/release of a
-cargo-zigbuild build), else target/release.
+Library folders: `$FMU_LIB_DIR` if set, one folder per platform separated by `os.pathsep` (`./run build`
+sets target/<target>/release of each cargo-zigbuild target), else target/release. The platform of each
+library, and so its binaries/ folder, is read from its header.
 """
 
 from __future__ import annotations
 
+import csv
 import ctypes
 import datetime
 import html
+import io
 import os
 import platform
 import subprocess
@@ -50,12 +55,43 @@ COUPLING = {
                        "(t+h) and at the start time after initialization, so a master reading them after a step "
                        "sees x_d(t_k) at t_k. Connect them to the GannController inputs of the same names.",
 }
-REFERENCE_RESULT = """<h2>Reference result</h2>
-<p><a href="reference_result.csv">reference_result.csv</a> holds this FMU's inputs and outputs every 50 ms
-(t = 0 … 19.95 s, 400 rows) of the default circle task: BimanualPlant, GannController and CircleReference with
-every parameter at its default, 20 s, fixed communication step h = 1 ms. Header: <code>name (unit)</code> with
-the FMI 2.0 scalar names (in FMI 3.0, <code>left.q[1]</code> is element 1 of the array <code>left.q</code>);
-Booleans are 0 / 1.</p>
+LS_REF = "extra/org.fmi-standard.fmi-ls-ref"
+"""The folder of the FMI layered standard for reference files, FMI-LS-REF 1.0.0-alpha.1 (a draft): its manifest
+`fmi-ls-manifest.xml` lists the related files; the experiment is in the MA-HS-Experiments format (docs/reference.md,
+"Inside each FMU")."""
+LS_REF_MANIFEST = """<?xml version="1.0" encoding="UTF-8"?>
+<fmiReferences xmlns:fmi-ls="http://fmi-standard.org/fmi-ls-manifest" fmi-ls:fmi-ls-name="org.fmi-standard.fmi-ls-ref"
+  fmi-ls:fmi-ls-version="1.0.0-alpha.1"
+  fmi-ls:fmi-ls-description="Layered Standard providing information on related files included in an FMU.">
+  <Related type="application/x-ma-hs-experiments" source="circle.exp" role="experiment/validation"
+    description="The default circle task: the three FMUs of the system, defaults, 20 s, Gauss-Seidel at 1 ms"/>
+  <Related type="text/csv" source="circle_out.csv" role="result"
+    description="This FMU's outputs every 50 ms of the circle experiment"/>
+  <Related type="text/html" source="../../documentation/fmi-ls-ref.html" role="document"
+    description="How to run the experiment and compare with the result (master, order, tolerance)"/>
+</fmiReferences>
+"""
+LS_REF_EXPERIMENT = """<?xml version="1.0" encoding="UTF-8"?>
+<Experiments xmlns="http://modelica.org/HSExperiments1/HSExperiments" name="{model}"
+  description="Reference experiments of {model} (documentation/fmi-ls-ref.html)">
+  <TransientExperiment name="circle" startTime="0" stopTime="20" stepSize="0.001"
+    description="The default circle task: BimanualPlant, GannController and CircleReference with every parameter at
+its start value, coupled by name, Gauss-Seidel with the controller stepped first, communication step 1 ms. {stimuli}
+Compare each output: |yours - reference| &lt;= 1e-8 x (largest |value| of the column; 1 for a column that is 0).">
+{elements}  </TransientExperiment>
+</Experiments>
+"""
+LS_REF_DOCUMENT = """<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{model}: reference experiment</title></head>
+<body>
+<h1>{model}: reference experiment (FMI-LS-REF)</h1>
+<p><code>extra/org.fmi-standard.fmi-ls-ref/</code> holds, per the FMI layered standard for reference files
+(FMI-LS-REF 1.0.0-alpha.1, a draft): <code>fmi-ls-manifest.xml</code>; <code>circle.exp</code>, the experiment
+(MA-HS-Experiments format); <code>circle_out.csv</code>, this FMU's outputs every 50 ms (t = 0 … 19.95 s, 400
+rows){inputs}. Header: <code>time</code>, then the FMI 2.0 scalar names (in FMI 3.0, <code>left.q[1]</code> is
+element 1 of the array <code>left.q</code>); Booleans are 0 / 1; 12 significant digits.</p>
+<p><b>The experiment.</b> The default circle task: BimanualPlant, GannController and CircleReference with every
+parameter at its start value in modelDescription.xml, 20 s, fixed communication step h = 1 ms.</p>
 <p><b>Master, step, order.</b> At each communication point t: read every output at t; set GannController's
 inputs (BimanualPlant's q, dq/dt and the other outputs of the same names, CircleReference's x_d, dx_d/dt,
 d2x_d/dt2); doStep(t, h) of GannController; set BimanualPlant's torque inputs from GannController's new outputs;
@@ -65,13 +101,62 @@ another step, gives another trajectory, not round-off.</p>
 outputs at t (read before that doStep; at t = 0 after initialization); for GannController the outputs read after
 its doStep(t, h), the torque it holds over [t, t + h) (a tool that records outputs at the end of each step shows
 them at t + h).</p>
-<p><b>Cross-check.</b> Record the same columns at the rows' times and compare each with
+<p><b>Stimuli.</b> The inputs are those of the closed loop; they change at every 1 ms step, so a run of this FMU
+alone, driven by the 50 ms rows, is not the experiment: run the closed loop and use the stimuli to check what
+your master feeds in.</p>
+<p><b>Cross-check.</b> Record the outputs at the rows' times and compare each with
 |yours − reference| ≤ 1e-8 × (largest |value| of the column in the CSV; 1 for a column that is 0 throughout).
 The FMI 2.0 and 3.0 FMUs give the same numbers bit for bit; the RBF kernel a CPU selects (portable, AVX2, AVX-512)
 changes them by at most 7.1e-10 of a column's scale, and a 1e-7 relative change of the object's mass by 1.6e-7
 (docs/reference.md in the source repository).</p>
+</body></html>
 """
+REFERENCE_RESULT = """<h2>Reference result</h2>
+<p>A reference experiment, the default circle task, and this FMU's results of it are in
+<a href="../extra/org.fmi-standard.fmi-ls-ref/fmi-ls-manifest.xml">extra/org.fmi-standard.fmi-ls-ref/</a>
+(FMI-LS-REF): <a href="fmi-ls-ref.html">fmi-ls-ref.html</a> says how to run it and compare.</p>
+"""
+
+
+def ls_ref_files(model: str, xml: str, reference: Path) -> dict[str, bytes]:
+    """The FMI-LS-REF files of `model` (model description `xml`) from its reference CSV
+    (docs/reference/<Model>.csv, header `name (unit)` with FMI 2.0 names): the manifest, the experiment, the
+    outputs and (if any) the inputs as CSV with a `time` column and the names alone, and
+    documentation/fmi-ls-ref.html."""
+    with open(reference, newline="") as f:
+        table = list(csv.reader(f))
+    names = [h.rsplit(" (", 1)[0] for h in table[0]]
+    # FMI 2.0 names each element (`left.q[1]`), FMI 3.0 the array (`left.q`)
+    causality = {v.get("name"): v.get("causality") for v in ElementTree.fromstring(xml).iter() if v.get("causality")}
+    causality = {n: causality.get(n, causality.get(n.split("[")[0])) for n in names}
+    files: dict[str, bytes] = {}
+    elements = ""
+    for kind, part, tag in (("input", "circle_in.csv", "Stimuli"), ("output", "circle_out.csv", "References")):
+        keep = [0] + [i for i, n in enumerate(names) if causality.get(n) == kind]
+        if len(keep) == 1:
+            continue
+        text = io.StringIO()
+        w = csv.writer(text, lineterminator="\n")
+        w.writerows([row[i] for i in keep] for row in [["time", *names[1:]], *table[1:]])
+        files[f"{LS_REF}/{part}"] = text.getvalue().encode()
+        elements += f'    <{tag} source="{part}" type="text/csv"/>\n'
+    stimuli = ("The stimuli are the inputs of the closed loop at the references' instants: they change at every "
+               "step, so this FMU driven by them alone is not the experiment." if f"{LS_REF}/circle_in.csv" in files
+               else "No inputs.")
+    files[f"{LS_REF}/fmi-ls-manifest.xml"] = LS_REF_MANIFEST.encode()
+    files[f"{LS_REF}/circle.exp"] = LS_REF_EXPERIMENT.format(model=model, stimuli=stimuli, elements=elements).encode()
+    inputs = ", and <code>circle_in.csv</code>, the inputs it was given at the same instants (the experiment's stimuli)"
+    files["documentation/fmi-ls-ref.html"] = LS_REF_DOCUMENT.format(
+        model=model, inputs=inputs if f"{LS_REF}/circle_in.csv" in files else "").encode()
+    return dict(sorted(files.items()))
+
+
 ELF_MACHINES = {3: "x86", 62: "x86_64", 183: "aarch64"}
+PE_MACHINES = {0x14C: "x86", 0x8664: "x86_64", 0xAA64: "aarch64"}
+MACHO_CPUS = {7: "x86", 0x01000007: "x86_64", 0x0100000C: "aarch64"}
+"""CPU codes of the three binary formats: ELF e_machine, PE (COFF) Machine, Mach-O cputype."""
+LIBRARY_NAMES = {"linux": "lib{}.so", "windows": "{}.dll", "darwin": "lib{}.dylib"}
+"""cargo's file name of a cdylib `{}` on each system."""
 
 
 def __getattr__(name: str) -> Path:
@@ -81,41 +166,107 @@ def __getattr__(name: str) -> Path:
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def machine(lib: Path | None = None) -> str:
-    """CPU architecture of `lib` (from its ELF header) or, for other formats, of this machine."""
-    if lib is not None and lib.is_file():
-        head = lib.read_bytes()[:20]
-        if head[:4] == b"\x7fELF":
-            code = int.from_bytes(head[18:20], "little" if head[5] == 1 else "big")
-            if code not in ELF_MACHINES:
-                raise ValueError(f"{lib}: unknown ELF machine {code}")
-            return ELF_MACHINES[code]
+def binary_platform(lib: Path) -> tuple[str, str]:
+    """(architecture, system) of the shared library `lib` from its header: ELF (Linux), PE (Windows) or a
+    one-architecture Mach-O (macOS)."""
+    head = lib.read_bytes()[:4096]
+    if head[:4] == b"\x7fELF":
+        code, table, system_ = int.from_bytes(head[18:20], "little" if head[5] == 1 else "big"), ELF_MACHINES, "linux"
+    elif head[:2] == b"MZ":
+        pe = int.from_bytes(head[0x3C:0x40], "little")
+        if head[pe:pe + 4] != b"PE\0\0":
+            raise ValueError(f"{lib}: MZ header without a PE header")
+        code, table, system_ = int.from_bytes(head[pe + 4:pe + 6], "little"), PE_MACHINES, "windows"
+    elif head[:4] in (b"\xcf\xfa\xed\xfe", b"\xce\xfa\xed\xfe"):
+        code, table, system_ = int.from_bytes(head[4:8], "little"), MACHO_CPUS, "darwin"
+    else:
+        raise ValueError(f"{lib}: not an ELF, PE or one-architecture Mach-O file")
+    if code not in table:
+        raise ValueError(f"{lib}: unknown {system_} machine {code:#x}")
+    return table[code], system_
+
+
+def host_platform() -> tuple[str, str]:
+    """(architecture, system) of this machine, in the names of `binary_platform`."""
     arch = platform.machine().lower()
-    return {"amd64": "x86_64", "arm64": "aarch64", "i386": "x86", "i686": "x86"}.get(arch, arch)
+    arch = {"amd64": "x86_64", "arm64": "aarch64", "i386": "x86", "i686": "x86"}.get(arch, arch)
+    return arch, {"Linux": "linux", "Darwin": "darwin", "Windows": "windows"}[platform.system()]
 
 
-def system() -> str:
-    return {"Linux": "linux", "Darwin": "darwin", "Windows": "windows"}[platform.system()]
-
-
-def platform_folder(fmi_version: int, lib: Path | None = None) -> str:
-    """binaries/ folder name: FMI 3.0 `<arch>-<sys>`; FMI 2.0.4 `linux64`, `win32`, ... where the standard
-    names the platform (x86 and x86_64), else the FMI 3.0 name (FMI 2.0.4 recommends it for others)."""
-    arch, sys_ = machine(lib), system()
+def platform_folder(fmi_version: int, arch: str, system_: str) -> str:
+    """binaries/ folder of a library of (arch, system): FMI 3.0 `<arch>-<sys>`; FMI 2.0.4 `linux64`, `win32`,
+    `darwin64`, ... where the standard names the platform (x86 and x86-64), else the FMI 3.0 name (FMI 2.0.4
+    recommends it for others). FMI 2.0 has one macOS folder, `darwin64`, whatever the architecture
+    (`fmi2_binaries` puts a universal library there)."""
+    if fmi_version == 2 and system_ == "darwin":
+        return "darwin64"
     if fmi_version == 3 or arch not in ("x86", "x86_64"):
-        return f"{arch}-{sys_}"
-    bits = "64" if arch == "x86_64" else "32"
-    return {"linux": "linux", "darwin": "darwin", "windows": "win"}[sys_] + bits
+        return f"{arch}-{system_}"
+    return {"linux": "linux", "darwin": "darwin", "windows": "win"}[system_] + ("64" if arch == "x86_64" else "32")
 
 
-def lib_dir() -> Path:
-    return Path(os.environ["FMU_LIB_DIR"]) if os.environ.get("FMU_LIB_DIR") else ROOT / "target" / "release"
+def lib_dirs() -> list[Path]:
+    """The library folders: `$FMU_LIB_DIR`, one folder per platform separated by `os.pathsep`, else
+    target/release."""
+    spec = os.environ.get("FMU_LIB_DIR")
+    return [Path(d) for d in spec.split(os.pathsep) if d] if spec else [ROOT / "target" / "release"]
 
 
-def shared_library(model: str, target: Path | None = None) -> Path:
-    """Path of the cdylib cargo built for `model`."""
-    prefix, suffix = {"linux": ("lib", ".so"), "darwin": ("lib", ".dylib"), "windows": ("", ".dll")}[system()]
-    return (target or lib_dir()) / f"{prefix}{model}{suffix}"
+def libraries(model: str, dirs: list[Path] | None = None) -> dict[tuple[str, str], Path]:
+    """The cdylibs cargo built for `model`, by (architecture, system): at most one per folder, found by
+    cargo's file name of each system."""
+    found: dict[tuple[str, str], Path] = {}
+    for folder in dirs or lib_dirs():
+        for name in LIBRARY_NAMES.values():
+            lib = folder / name.format(model)
+            if lib.is_file():
+                key = binary_platform(lib)
+                if key in found:
+                    raise ValueError(f"{found[key]} and {lib} are both {key[0]}-{key[1]} libraries of {model}")
+                found[key] = lib
+    return found
+
+
+def shared_library(model: str, dirs: list[Path] | None = None) -> Path:
+    """The library of `model` for this machine (the one the packager loads for the model description)."""
+    found = libraries(model, dirs)
+    if host_platform() not in found:
+        where = ", ".join(str(d) for d in dirs or lib_dirs())
+        raise FileNotFoundError(f"no {'-'.join(host_platform())} library of {model} in {where}: "
+                                "run `cargo build --release` first")
+    return found[host_platform()]
+
+
+def universal_macho(slices: list[bytes]) -> bytes:
+    """One universal ("fat") Mach-O of one-architecture Mach-O files, as `lipo -create` writes it:
+    a big-endian fat header, one fat_arch entry (cputype, cpusubtype, offset, size, log2 alignment) per
+    slice, each slice at a multiple of its alignment (16 KiB for arm64's pages, 4 KiB otherwise)."""
+    entries, body, offset = [], b"", 8 + 20 * len(slices)
+    for data in slices:
+        cpu, sub = int.from_bytes(data[4:8], "little"), int.from_bytes(data[8:12], "little")
+        align = 14 if cpu == 0x0100000C else 12
+        pad = -offset % (1 << align)
+        body += b"\0" * pad
+        offset += pad
+        entries.append(b"".join(x.to_bytes(4, "big") for x in (cpu, sub, offset, len(data), align)))
+        body += data
+        offset += len(data)
+    return (0xCAFEBABE).to_bytes(4, "big") + len(slices).to_bytes(4, "big") + b"".join(entries) + body
+
+
+def binaries(model: str, fmi_version: int, libs: dict[tuple[str, str], Path]) -> dict[str, bytes]:
+    """The files of binaries/ of `model`'s FMU, by path: each library in its platform folder; in FMI 2.0
+    the macOS libraries as one universal library in `darwin64`."""
+    files: dict[str, bytes] = {}
+    darwin = [lib for (_, sys_), lib in sorted(libs.items()) if sys_ == "darwin"]
+    for (arch, sys_), lib in sorted(libs.items()):
+        if fmi_version == 2 and sys_ == "darwin":
+            continue
+        files[f"binaries/{platform_folder(fmi_version, arch, sys_)}/{model}{lib.suffix}"] = lib.read_bytes()
+    if fmi_version == 2 and darwin:
+        data = [lib.read_bytes() for lib in darwin]
+        files[f"binaries/darwin64/{model}.dylib"] = data[0] if len(data) == 1 else universal_macho(data)
+    return dict(sorted(files.items()))
 
 
 def generation_date() -> str:
@@ -191,11 +342,11 @@ def documentation(xml: str, fmi_version: int, reference_result: bool = True) -> 
 """
 
 
-def package(model: str, fmi_version: int = 2, out_dir: Path | None = None, target: Path | None = None) -> Path:
-    """Write `<out_dir>/<model>.fmu` (FMI `fmi_version`) from the library and what it declares."""
-    lib = shared_library(model, target)
-    if not lib.is_file():
-        raise FileNotFoundError(f"{lib} is missing: run `cargo build --release` first")
+def package(model: str, fmi_version: int = 2, out_dir: Path | None = None, dirs: list[Path] | None = None) -> Path:
+    """Write `<out_dir>/<model>.fmu` (FMI `fmi_version`) from the libraries of every platform in `dirs`
+    (default `lib_dirs()`) and what this machine's one declares."""
+    libs = libraries(model, dirs)
+    lib = shared_library(model, dirs)
     out_dir = out_dir or fmu_folder(fmi_version)
     generated = generation_date()
     xml = declared_description(lib, fmi_version, generated)
@@ -215,11 +366,13 @@ def package(model: str, fmi_version: int = 2, out_dir: Path | None = None, targe
             info.external_attr = 0o644 << 16
             z.writestr(info, data)
         put("modelDescription.xml", xml.encode())
-        put(f"binaries/{platform_folder(fmi_version, lib)}/{model}{lib.suffix}", lib.read_bytes())
+        for name, data in binaries(model, fmi_version, libs).items():
+            put(name, data)
         put("documentation/index.html", documentation(xml, fmi_version, reference.is_file()).encode())
         put("documentation/licenses/license.txt", LICENSE.read_bytes())
         if reference.is_file():
-            put("documentation/reference_result.csv", reference.read_bytes())
+            for name, data in ls_ref_files(model, xml, reference).items():
+                put(name, data)
     tmp.replace(fmu)
     return fmu
 

@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import ctypes as C
+import os
 import re
 import shutil
 import zipfile
@@ -29,10 +30,11 @@ TOKEN = {2: "guid", 3: "instantiationToken"}
 
 
 def unpack(fmu: Path, into: Path) -> tuple[str, Path]:
-    """modelDescription.xml text and the shared library of `fmu`, extracted into `into`."""
+    """modelDescription.xml text and the shared library of `fmu` for this machine, extracted into `into`."""
     with zipfile.ZipFile(fmu) as z:
         z.extractall(into)
-    libs = [p for p in (into / "binaries").rglob("*") if p.is_file()]
+    libs = [p for p in (into / "binaries").rglob("*") if p.is_file() and p.suffix == ".so"
+            and package.binary_platform(p) == package.host_platform()]
     assert len(libs) == 1, libs
     return (into / "modelDescription.xml").read_text(encoding="utf-8"), libs[0]
 
@@ -111,9 +113,7 @@ def test_contents_and_metadata(version, fmu):
         xml = z.read("modelDescription.xml").decode()
         doc = z.read("documentation/index.html").decode()
         licence = z.read("documentation/licenses/license.txt")
-    folder = {2: "linux64", 3: "x86_64-linux"}[version] if package.machine() == "x86_64" else None
-    if folder:
-        assert f"binaries/{folder}/{fmu.stem}.so" in names
+    assert f"binaries/{package.platform_folder(version, *package.host_platform())}/{fmu.stem}.so" in names
     assert licence == (ROOT / "LICENSE").read_bytes() and b"MIT License" in licence
     for attr in ("version", "author", "license", "generationDateAndTime"):
         assert attribute(xml, attr)
@@ -126,17 +126,36 @@ def test_contents_and_metadata(version, fmu):
 
 
 def test_platform_folder_follows_the_library(tmp_path):
-    """The folder comes from the library's ELF header: an aarch64 library is never called linux64."""
-    lib = tmp_path / "libX.so"
-    head = bytearray(64)
-    head[:4], head[4], head[5] = b"\x7fELF", 2, 1
-    head[18:20] = (183).to_bytes(2, "little")
-    lib.write_bytes(bytes(head))
-    assert package.platform_folder(2, lib) == "aarch64-linux"
-    assert package.platform_folder(3, lib) == "aarch64-linux"
-    head[18:20] = (62).to_bytes(2, "little")
-    lib.write_bytes(bytes(head))
-    assert (package.platform_folder(2, lib), package.platform_folder(3, lib)) == ("linux64", "x86_64-linux")
+    """The folder comes from the library's header (ELF, PE, Mach-O): an aarch64 library is never called linux64."""
+    elf = bytearray(64)
+    elf[:4], elf[4], elf[5] = b"\x7fELF", 2, 1
+    dll = bytearray(0x100)
+    dll[:2], dll[0x3C:0x40], dll[0x80:0x84] = b"MZ", (0x80).to_bytes(4, "little"), b"PE\0\0"
+    dylib = bytearray(32)
+    dylib[:4] = b"\xcf\xfa\xed\xfe"
+    cases = [(elf, 18, 2, 183, ("aarch64-linux", "aarch64-linux")), (elf, 18, 2, 62, ("linux64", "x86_64-linux")),
+             (dll, 0x84, 2, 0x8664, ("win64", "x86_64-windows")),
+             (dylib, 4, 4, 0x0100000C, ("darwin64", "aarch64-darwin")),
+             (dylib, 4, 4, 0x01000007, ("darwin64", "x86_64-darwin"))]
+    for head, at, size, code, folders in cases:
+        head[at:at + size] = code.to_bytes(size, "little")
+        lib = tmp_path / "lib"
+        lib.write_bytes(bytes(head))
+        assert tuple(package.platform_folder(v, *package.binary_platform(lib)) for v in (2, 3)) == folders, code
+    lib.write_bytes(b"#!/bin/sh\n")
+    with pytest.raises(ValueError, match="not an ELF"):
+        package.binary_platform(lib)
+
+
+def test_universal_library_holds_each_slice_aligned(tmp_path):
+    """FMI 2.0's darwin64 library: both Mach-O slices, each at a page boundary (16 KiB for arm64)."""
+    from binary_formats import fat_slices
+
+    slices = [b"\xcf\xfa\xed\xfe" + cpu.to_bytes(4, "little") + bytes(100 + i) for i, cpu in
+              enumerate((0x01000007, 0x0100000C))]
+    fat = package.universal_macho(slices)
+    assert fat_slices(fat) == {0x01000007: slices[0], 0x0100000C: slices[1]}
+    assert fat.index(slices[1]) % (1 << 14) == 0 and fat.index(slices[0]) % (1 << 12) == 0
 
 
 def test_packaging_is_repeatable_and_reads_fmu_lib_dir(tmp_path, monkeypatch):
@@ -145,7 +164,7 @@ def test_packaging_is_repeatable_and_reads_fmu_lib_dir(tmp_path, monkeypatch):
     libs.mkdir()
     model = MODELS[2]
     shutil.copy(package.shared_library(model), libs)  # the build's FMU_LIB_DIR (./run exports it)
-    monkeypatch.setenv("FMU_LIB_DIR", str(libs))
+    monkeypatch.setenv("FMU_LIB_DIR", f"{tmp_path / 'empty'}{os.pathsep}{libs}")
     assert package.shared_library(model) == libs / f"lib{model}.so"
     a = package.package(model, 3, tmp_path / "a").read_bytes()
     b = package.package(model, 3, tmp_path / "b").read_bytes()

@@ -8,8 +8,11 @@ fails for a 1e-6 relative change of one plant parameter. The packaged FMUs carry
 
 from __future__ import annotations
 
+import csv
+import io
 import zipfile
 from dataclasses import replace
+from xml.etree import ElementTree
 
 import pytest
 
@@ -17,6 +20,9 @@ from bench import reference_results
 from bench.master import fmu_folder, run
 from bench.package import FMU3_DIR, FMU_DIR, REFERENCE_DIR
 from bench.scenarios import circle
+
+LS = "http://fmi-standard.org/fmi-ls-manifest"
+HS = "http://modelica.org/HSExperiments1/HSExperiments"
 
 
 @pytest.fixture(scope="module")
@@ -65,6 +71,28 @@ def test_each_fmu_carries_its_reference_result(folder, model):
     fmu = folder / f"{model}.fmu"
     if not fmu.exists():
         pytest.skip(f"{fmu} not built: run `./run build` first")
+    folder = "extra/org.fmi-standard.fmi-ls-ref"
     with zipfile.ZipFile(fmu) as z:
-        assert z.read("documentation/reference_result.csv") == (REFERENCE_DIR / f"{model}.csv").read_bytes()
-        assert 'href="reference_result.csv"' in z.read("documentation/index.html").decode()
+        files = {n.removeprefix(folder + "/"): z.read(n) for n in z.namelist() if n.startswith(folder)}
+        index = z.read("documentation/index.html").decode()
+        assert "circle" in z.read("documentation/fmi-ls-ref.html").decode()
+    manifest = ElementTree.fromstring(files["fmi-ls-manifest.xml"])
+    assert manifest.get(f"{{{LS}}}fmi-ls-name") == "org.fmi-standard.fmi-ls-ref"
+    sources = {r.get("role"): r.get("source") for r in manifest.iter("Related")}
+    assert sources == {"experiment/validation": "circle.exp", "result": "circle_out.csv",
+                       "document": "../../documentation/fmi-ls-ref.html"}
+    experiment = ElementTree.fromstring(files["circle.exp"]).find(f"{{{HS}}}TransientExperiment")
+    assert (experiment.get("stopTime"), experiment.get("stepSize")) == ("20", "0.001")
+    parts = {e.tag.split("}")[1]: e.get("source") for e in experiment}
+    assert parts == ({"References": "circle_out.csv"} if model == "CircleReference"
+                     else {"Stimuli": "circle_in.csv", "References": "circle_out.csv"})
+    # the stimuli and references are the committed CSV's columns, inputs and outputs, with the names alone
+    headers, values = reference_results.read(REFERENCE_DIR / f"{model}.csv")
+    shipped = {}
+    for part in parts.values():
+        with io.StringIO(files[part].decode()) as f:
+            head, *rows = list(csv.reader(f))
+        assert head[0] == "time"
+        shipped.update({name: [float(r[i]) for r in rows] for i, name in enumerate(head)})
+    assert shipped == {h.rsplit(" (", 1)[0] if i else "time": values[:, i].tolist() for i, h in enumerate(headers)}
+    assert 'href="fmi-ls-ref.html"' in index and "../extra/org.fmi-standard.fmi-ls-ref/" in index
