@@ -259,6 +259,7 @@ def test_the_native_run_reproduces_the_reference_results(native):
         ours = data[rows][:, [i for i, _ in picked]]
         theirs = ref[:, [j for _, j in picked]]
         deviation = relative_deviation(ours, theirs)
+        print(f"linux64 {role} vs docs/reference:", worst(deviation, [columns[i] for i, _ in picked]))
         assert deviation.max() <= reference_results.TOLERANCE, worst(deviation, [columns[i] for i, _ in picked])
 
 

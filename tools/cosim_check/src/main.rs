@@ -265,7 +265,7 @@ fn parse(text: &str) -> Result<Plan, String> {
             _ => return Err(bad()),
         }
     }
-    if plan.paths.iter().any(Option::is_none) || plan.n_steps == 0 || !(plan.step > 0.0) {
+    if plan.paths.iter().any(Option::is_none) || plan.n_steps == 0 || plan.step.is_nan() || plan.step <= 0.0 {
         return Err("the plan needs the three fmu lines and a steps line".into());
     }
     Ok(plan)
