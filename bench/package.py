@@ -197,7 +197,7 @@ def platform_folder(fmi_version: int, arch: str, system_: str) -> str:
     """binaries/ folder of a library of (arch, system): FMI 3.0 `<arch>-<sys>`; FMI 2.0.4 `linux64`, `win32`,
     `darwin64`, ... where the standard names the platform (x86 and x86-64), else the FMI 3.0 name (FMI 2.0.4
     recommends it for others). FMI 2.0 has one macOS folder, `darwin64`, whatever the architecture
-    (`fmi2_binaries` puts a universal library there)."""
+    (`binaries` puts a universal library there)."""
     if fmi_version == 2 and system_ == "darwin":
         return "darwin64"
     if fmi_version == 3 or arch not in ("x86", "x86_64"):
