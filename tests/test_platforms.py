@@ -6,8 +6,9 @@
 * `cosim-check` (tools/cosim_check), a small FMI 2.0 master built for each runnable platform, runs the 20 s
   circle task on that platform's libraries as packaged: natively on x86-64 Linux, under wine on Windows,
   under qemu-user on aarch64 Linux. The native run matches the committed reference results
-  (docs/reference.md); the Windows run equals it within `WINDOWS_TOLERANCE` of each signal's scale, the
-  aarch64 run (portable kernel, another libm) within the reference results' tolerance.
+  (docs/reference.md); the Windows run (same kernel, another C library) and the aarch64 run (portable
+  kernel, another C library) agree with it within the reference results' tolerance, the Windows run from
+  last-bit differences at t = 0 (`START_ROUNDING`).
 * Under each runner the libraries declare the reviewed model descriptions, and the RBF kernel picked at
   run time is the one the CPU allows (the same as natively under wine, the portable one on aarch64).
 * The Windows DLLs export exactly the FMI functions of the Linux libraries and import system DLLs only;
@@ -45,9 +46,10 @@ SUFFIX = {"linux64": ".so", "x86_64-linux": ".so", "aarch64-linux": ".so", "win6
 STEP, STEPS = 1e-3, 20000
 QEMU_STEPS = 5000
 """aarch64 under qemu-user: the first 5 s (the run is emulated, about 10x slower)."""
-WINDOWS_TOLERANCE = 1e-9
-"""Largest |Windows − Linux| / signal scale accepted: the same code and kernel; only the C library's
-`sin`, `cos`, `exp` (mingw-w64's, not glibc's) can round differently."""
+START_ROUNDING = 1e-12
+"""Largest |Windows − Linux| / signal scale accepted at t = 0: the runs start apart only in the last bits
+(the plant's initial pose goes through the C library's `atan2`, `sin`, `cos`: mingw-w64's Universal CRT, here
+wine's, against glibc's), and the closed loop then carries that round-off (docs/tools.md, "Platforms")."""
 MIN_MACOS = {CPU_X86_64: (13, 0, 0), CPU_ARM64: (13, 0, 0)}
 """Minimum macOS of the libraries (LC_BUILD_VERSION): macOS 13, the default of the zig 0.15 linker (which
 ignores rustc's lower deployment targets, 10.12 and 11.0)."""
@@ -235,11 +237,12 @@ def native(libraries, tmp_path_factory, request):
     return closed_loop("linux64", libraries, STEPS, tmp_path_factory.mktemp("native"), request)
 
 
-def relative_deviation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Per column: max |a − b| over the rows relative to the column's scale, the largest |b| (1 where b is 0)."""
+def relative_deviation(a: np.ndarray, b: np.ndarray, rows: slice = slice(None)) -> np.ndarray:
+    """Per column: max |a − b| over `rows` relative to the column's scale, the largest |b| of all rows (1 where
+    b is 0)."""
     scale = np.abs(b).max(axis=0)
     scale[scale == 0] = 1.0
-    return (np.abs(a - b) / scale).max(axis=0)
+    return (np.abs(a[rows] - b[rows]) / scale).max(axis=0)
 
 
 def worst(deviation: np.ndarray, columns: list) -> str:
@@ -263,11 +266,15 @@ def test_the_native_run_reproduces_the_reference_results(native):
         assert deviation.max() <= reference_results.TOLERANCE, worst(deviation, [columns[i] for i, _ in picked])
 
 
-def test_windows_equals_linux(native, libraries, tmp_path, request):
+def test_windows_agrees_with_linux(native, libraries, tmp_path, request):
+    """Same code, same kernel; only the C library's rounding differs: the runs start within START_ROUNDING
+    and stay within the reference results' tolerance."""
     data, columns = closed_loop("win64", libraries, STEPS, tmp_path, request)
+    start = relative_deviation(data, native[0], slice(0, 1))
+    assert start.max() <= START_ROUNDING, worst(start, columns)
     deviation = relative_deviation(data, native[0])
     print("win64 vs linux64:", worst(deviation, columns))
-    assert deviation.max() <= WINDOWS_TOLERANCE, worst(deviation, columns)
+    assert deviation.max() <= reference_results.TOLERANCE, worst(deviation, columns)
 
 
 def test_aarch64_agrees_with_linux_x86_64(native, libraries, tmp_path, request):
