@@ -154,6 +154,8 @@ SYMBOLS = {
     "GannController:force.limit": "L",
     "GannController:tracking": "e or e_{i}, eq. (8)",
     "GannController:tracking.offset_time": "T_δ",
+    # Execution (docs/performance.md §5)
+    "GannController:threads": "-",
 }
 ARMS = {"left": "1", "right": "2"}
 CAUSALITIES = ("input", "output", "parameter")

@@ -2,6 +2,7 @@
 
 use crate::funnel::{self, FunnelBounds};
 use crate::internal_force::{self, Tracking};
+use crate::parallel::ArmWorker;
 use crate::params::{Mode, ParamError, Params, PoseSource, Profile, ARM_NAMES};
 use crate::rbf::{self, Factors, Rbf};
 use crate::robust;
@@ -205,7 +206,9 @@ pub struct DynamicState {
 /// GANN controller of both arms (docs/model.md §5). The weights (2 × l × 3
 /// doubles, cache-line aligned, with their deferred updates: [`rbf::Weights`])
 /// are allocated once in [`Controller::new`]; `step` and `evaluate`
-/// do not allocate (except for an error message).
+/// do not allocate (except for an error message). With `threads` = 2 the
+/// controller owns a worker thread ([`crate::parallel`]; a clone starts its
+/// own, dropping the controller joins it).
 #[derive(Clone, Debug)]
 pub struct Controller {
     params: Params,
@@ -213,6 +216,7 @@ pub struct Controller {
     switching: Switching,
     weights: [rbf::Weights; 2],
     state: DynamicState,
+    worker: Option<ArmWorker>,
 }
 
 /// What one arm needs for the NN pass and for the torque.
@@ -234,7 +238,14 @@ impl Controller {
         params.validate()?;
         let rbf = Rbf::new(&params.nn, params.alpha_dot_max());
         let switching = Switching::new(&params.switch, &rbf);
+        let worker = if params.threads == 2 && params.mode.uses_network() {
+            let started = ArmWorker::start();
+            Some(started.map_err(|e| ParamError::new("threads", 2.0, format!("1: no worker thread ({e})")))?)
+        } else {
+            None
+        };
         Ok(Controller {
+            worker,
             params,
             rbf,
             switching,
@@ -384,13 +395,26 @@ impl Controller {
             self.check_nn_bound(&out, &pre, h)?;
         }
         // From here on the step cannot fail.
-        for arm in Arm::BOTH {
-            let i = arm.index();
-            if self.params.mode.uses_network() {
-                let ap = &self.params.arms[i];
-                let decay = 1.0 - h * ap.theta * ap.gamma;
-                let gain = (h * ap.theta * out.arms[i].switch_weight) * out.arms[i].z;
-                let f_hat = self.rbf.output_and_update(&pre[i].factors, &mut self.weights[i], decay, &gain);
+        if self.params.mode.uses_network() {
+            let arms = &self.params.arms;
+            let decay = [0, 1].map(|i| 1.0 - h * arms[i].theta * arms[i].gamma);
+            let gain = [0, 1].map(|i| (h * arms[i].theta * out.arms[i].switch_weight) * out.arms[i].z);
+            // Both arms' network passes: one after the other, or the right arm's on the worker.
+            let (rbf, [left, right]) = (&self.rbf, &mut self.weights);
+            let f_hat = match &self.worker {
+                Some(worker) => {
+                    let (l, r) = worker.run(rbf, &pre[1].factors, right, decay[1], &gain[1], || {
+                        rbf.output_and_update(&pre[0].factors, left, decay[0], &gain[0])
+                    });
+                    [l, r]
+                }
+                None => [
+                    rbf.output_and_update(&pre[0].factors, left, decay[0], &gain[0]),
+                    rbf.output_and_update(&pre[1].factors, right, decay[1], &gain[1]),
+                ],
+            };
+            for i in 0..2 {
+                let (decay, gain, f_hat) = (decay[i], gain[i], f_hat[i]);
                 out.arms[i].f_hat = f_hat;
                 // ‖d w + g s‖² = d² ‖w‖² + 2 d g (wᵀs) + g² ‖s‖², with wᵀs = F̂
                 // (the exact weights' output: the pending updates included).
@@ -402,6 +426,8 @@ impl Controller {
                         .max(0.0);
                 }
             }
+        }
+        for i in 0..2 {
             self.finish_arm(&mut out, &pre[i], i);
         }
         if self.params.profile == Profile::Sampled {

@@ -37,6 +37,7 @@
 pub mod controller;
 pub mod funnel;
 pub mod internal_force;
+pub mod parallel;
 pub mod params;
 pub mod rbf;
 mod restore;

@@ -326,6 +326,9 @@ pub struct Params {
     /// Time constant `T_δ` of the internal offset `δ_0` removed from the per-arm
     /// errors, s (FMI `tracking.offset_time`; 0: no offset; docs/internal_force.md).
     pub offset_time: f64,
+    /// Cores the two arms' network passes run on (FMI `threads`): 1, or 2 (the
+    /// right arm's on a persistent worker thread; docs/performance.md §5).
+    pub threads: usize,
 }
 
 impl Default for Params {
@@ -369,6 +372,7 @@ impl Default for Params {
             force: ForceLoopParams::default(),
             tracking: Tracking::Shared,
             offset_time: 1.0,
+            threads: 1,
         }
     }
 }
@@ -469,6 +473,9 @@ impl Params {
             validate_kinematics(&arm.kinematics, name)?;
         }
         within("tracking.offset_time", self.offset_time, &range::OFFSET_TIME)?;
+        if !(1..=2).contains(&self.threads) {
+            return Err(ParamError::new("threads", self.threads as f64, "1 or 2"));
+        }
         self.force.validate()
     }
 }

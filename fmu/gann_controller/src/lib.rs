@@ -180,6 +180,11 @@ impl GannController {
         p.force.ki_step = values[vr!("force.ki_step")];
         p.tracking = Tracking::from_index(integer(values, vr!("tracking"))?).map_err(|e| e.to_string())?;
         p.offset_time = values[vr!("tracking.offset_time")];
+        let threads = integer(values, vr!("threads"))?;
+        p.threads = usize::try_from(threads).unwrap_or(0);
+        if !(1..=2).contains(&threads) {
+            return Err(format!("parameter threads = {threads} is invalid: it must be 1 or 2"));
+        }
         Ok(p)
     }
 
@@ -644,6 +649,7 @@ pub fn params_into(p: &Params, values: &mut [f64]) {
     values[vr!("force.ki_step")] = p.force.ki_step;
     values[vr!("tracking")] = p.tracking.index() as f64;
     values[vr!("tracking.offset_time")] = p.offset_time;
+    values[vr!("threads")] = p.threads as f64;
 }
 
 fmi2::export_fmi2!(GannController);

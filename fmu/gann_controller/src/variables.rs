@@ -147,4 +147,6 @@ pub const VARIABLES: &[Variable] = &[
     flag("force.active", "The internal-force loop runs on a measurement: force.feedback is true, profile is 0 and left.f, right.f are not all at their start value 0"),
     integer("tracking", |_| d().tracking.index() as f64, "Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)").min(0.0).max(1.0),
     param("tracking.offset_time", 1, &["s"], |_| d().offset_time, "Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)").range(&range::OFFSET_TIME),
+    // Execution (docs/performance.md §5)
+    integer("threads", |_| d().threads as f64, "Cores the two arms' network passes run on: 1 = one after the other; 2 = the right arm's on a persistent worker thread of this instance (bit-identical results; for a single run on an otherwise idle core, not for sweeps that fill the cores)").min(1.0).max(2.0),
 ];

@@ -151,6 +151,7 @@ fn variable_names_follow_the_contract() {
         "force.kp_step",
         "force.ki_step",
         "force.active",
+        "threads",
     ] {
         expected.push(b.to_string());
     }
@@ -168,6 +169,7 @@ fn variable_names_follow_the_contract() {
     assert_eq!(ty("pose.source"), VarType::Integer);
     assert_eq!(ty("force.feedback"), VarType::Boolean);
     assert_eq!(ty("tracking"), VarType::Integer);
+    assert_eq!(ty("threads"), VarType::Integer);
     let input_count: usize = VARIABLES.iter().filter(|v| v.causality == Causality::Input).map(|v| v.size).sum();
     assert_eq!(
         input_count,
