@@ -282,6 +282,9 @@ def load_spec(spec: Path | str | Mapping[str, Any], fmu_dir: Path | None = None)
                 raise SpecError(f"vary[{names.index(f.name)}]: {p} is also set by {owners.get(p, 'fixed')} "
                                 "(a later factor may only scale it: scale = true)")
             owners.setdefault(p, f.name)
+    if "controller.threads" in fixed or "controller.threads" in owners:
+        raise SpecError("controller.threads: a sweep keeps it at 1 (its draws, one per core, already fill the cores: "
+                        "a second thread per draw only adds contention; docs/performance.md §5)")
 
     draws = raw.get("draws", 1)
     if isinstance(draws, bool) or not isinstance(draws, int) or draws < 1:

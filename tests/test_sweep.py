@@ -59,8 +59,10 @@ def results_only(rows: pd.DataFrame) -> pd.DataFrame:
         (lambda s: s["vary"][0].update(log_uniform=[0.0, 1.0]), r"vary\[0\] needs exactly one of"),
         (lambda s: s["scenario"].update(mode="gan"), r"scenario.mode = 'gan' is not one of"),
         (lambda s: s.update(metrics=["held"]), r"metrics: 'held' needs 'max_ratio'"),
+        (lambda s: s.update(fixed={"controller.threads": 2}), r"controller.threads: a sweep keeps it at 1"),
     ],
-    ids=["unknown-name", "empty-range", "negative-draws", "unknown-fixed", "two-distributions", "mode", "metrics"],
+    ids=["unknown-name", "empty-range", "negative-draws", "unknown-fixed", "two-distributions", "mode", "metrics",
+         "threads"],
 )
 def test_bad_spec_names_the_field_before_anything_runs(tmp_path: Path, change, message: str) -> None:
     spec = small_spec()

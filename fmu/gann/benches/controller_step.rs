@@ -1,8 +1,11 @@
 //! Cost of one GANN controller step (both arms, 2 × 20412 nodes, weight update
 //! included), measured along the real circle-task trajectory of the plant.
-//! `cargo bench -p gann` prints medians, quartiles and the ratios; the memory
-//! floors of the same weights (read-modify-write, read-only and write-only
-//! passes, f32) are the other bench target, `--bench memory_floor`.
+//! `cargo bench -p gann` prints medians, quartiles and the ratios; the target
+//! is the table at the end: per kernel this CPU runs, the step against the
+//! raw read of both arms' weights and against the read + fold floor (the
+//! read with one line in 9 given 9 multiply-adds and written back: the least
+//! any deferred step must move and compute), measured in the same rounds.
+//! The other memory floors of the same weights are `--bench memory_floor`.
 //!
 //! All measurements run round-robin (one batch of each per round), so that
 //! the noise of a shared machine hits all of them alike; medians over rounds.
@@ -10,7 +13,7 @@
 //! The step runs with the weight updates deferred over N slices, one folded
 //! per step (`rbf::deferred::default_slices`, 9, the default), with N = 1, 3,
 //! 27, and with today's direct kernel (N = 0, one read-modify-write pass per
-//! step), and on the AVX2 kernel (CPUs without AVX-512) with N = 9 and 0,
+//! step), on every other kernel the CPU runs (N = 9), and with `threads` = 2,
 //! each on its own copy of the controller and the same recorded
 //! inputs; the ratios printed at the end compare the step with the direct
 //! kernel and with the network's read-only pass over the same weights (`F̂`
@@ -30,7 +33,9 @@
 #![allow(clippy::field_reassign_with_default)]
 
 mod common;
+mod floor;
 
+use floor::{Buf, FOLD_LHS};
 use gann::rbf::deferred::{default_slices, Weights};
 use gann::rbf::Kernel;
 use gann::{Arm, Controller, Mode, Params};
@@ -94,19 +99,28 @@ fn main() {
             (n, ctl)
         })
         .collect();
-    // The AVX2 kernel (CPUs without AVX-512), deferred and direct.
-    let avx2_cases: Vec<(usize, Controller)> = if Kernel::Avx2Fma.available() && c.rbf().kernel() != Kernel::Avx2Fma {
-        [default_slices(3), 0]
-            .into_iter()
-            .map(|n| {
-                let mut ctl = c.clone();
-                assert!(ctl.rbf_mut().set_kernel(Kernel::Avx2Fma));
-                ctl.set_update_history(n).unwrap();
-                (n, ctl)
-            })
-            .collect()
-    } else {
-        Vec::new()
+    // Per kernel: the step (N = 9) on its own copy, the raw read of both
+    // arms' weights and the read + fold floor, each on its own buffer.
+    let n_weights = 2 * rbf.weight_len();
+    let kernels: Vec<Kernel> = Kernel::ALL.into_iter().rev().filter(|k| k.available()).collect();
+    let kernel_cases: Vec<_> = kernels
+        .iter()
+        .map(|&kernel| {
+            let mut ctl = c.clone();
+            assert!(ctl.rbf_mut().set_kernel(kernel));
+            (kernel, ctl, Buf::new(n_weights, 0, 0.001f64), Buf::new(n_weights, 0, 0.001f64))
+        })
+        .collect();
+    // Both arms' passes on two cores (`threads` = 2), recorded alike: the
+    // same state bit for bit.
+    let mut parallel = {
+        let mut p = Params::default();
+        p.threads = 2;
+        let mut circle = ClosedLoop::circle_task(Controller::new(p).unwrap());
+        for _ in 0..trajectory.len() {
+            circle.step().unwrap();
+        }
+        circle.controller
     };
     // Every call timed (same inputs): the spread of the step.
     let mut spread = [c.clone(), c.clone()];
@@ -129,14 +143,27 @@ fn main() {
             black_box(ctl.step(black_box(inputs), *t, h).unwrap());
         });
     }
-    for (n, mut ctl) in avx2_cases {
+    for (kernel, mut ctl, mut read, mut fold) in kernel_cases {
+        let name = kernel.name();
         let mut cur = 0usize;
-        cases.add(&format!("  step, avx2 kernel, N = {n}"), move |_k| {
+        cases.add(&format!("  {name}: step, N = {}", default_slices(3)), move |_k| {
             cur = (cur + 1) % replay.len();
             let (t, inputs) = &replay[cur];
             black_box(ctl.step(black_box(inputs), *t, h).unwrap());
         });
+        cases.add(&format!("  {name}: raw read of the weights"), move |_k| {
+            black_box(raw_read(kernel, black_box(read.slice())));
+        });
+        cases.add(&format!("  {name}: read + fold floor"), move |_k| {
+            black_box(read_fold(kernel, fold.slice()));
+        });
     }
+    let mut parallel_cursor = 0usize;
+    cases.add("  step, threads = 2", move |_k| {
+        parallel_cursor = (parallel_cursor + 1) % replay.len();
+        let (t, inputs) = &replay[parallel_cursor];
+        black_box(parallel.step(black_box(inputs), *t, h).unwrap());
+    });
     cases.add("  step + 512 KiB of other traffic", move |_k| {
         polluted_cursor = (polluted_cursor + 1) % replay.len();
         let (t, inputs) = &replay[polluted_cursor];
@@ -196,6 +223,28 @@ fn main() {
             println!("step / {:<44} = {:.2}", name.trim(), step / m);
         }
     }
+    let median = |name: &str| medians.iter().find(|(n, _)| n.trim() == name).map(|m| m.1);
+    if let Some(parallel) = median("step, threads = 2") {
+        println!("step, threads = 2 / threads = 1 = {:.2}", parallel / step);
+    }
+    println!("L2 per core: {}; both arms' weights: {:.0} KiB", l2_size(), n_weights as f64 * 8.0 / 1024.0);
+    println!("kernel    step (µs)  raw read  read + fold  step / raw read  step / (read + fold)  target");
+    for kernel in kernels {
+        let name = kernel.name();
+        let parts = [
+            median(&format!("{name}: step, N = {}", default_slices(3))),
+            median(&format!("{name}: raw read of the weights")),
+            median(&format!("{name}: read + fold floor")),
+        ];
+        if let [Some(step), Some(read), Some(fold)] = parts {
+            let target = if kernel == Kernel::Portable { "≤ 2.5× raw read" } else { "≤ 1.5× raw read" };
+            println!(
+                "{name:<9} {step:9.2} {read:9.2} {fold:12.2} {:16.2} {:21.2}  {target}",
+                step / read,
+                step / fold
+            );
+        }
+    }
     // Rounds of 1000 consecutive calls of each (its weights stay in L2), alternating.
     let mut times = [Vec::new(), Vec::new()];
     for round in 0..20 {
@@ -220,4 +269,35 @@ fn main() {
             at(1.0)
         );
     }
+}
+
+/// The raw read of `w` (`Σ w`) at `kernel`'s vector width.
+fn raw_read(kernel: Kernel, w: &[f64]) -> f64 {
+    match kernel {
+        // SAFETY: the kernel is available, so is its instruction set.
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx512 => unsafe { floor::read_avx512(w) },
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx2Fma => unsafe { floor::read_avx2(w) },
+        _ => floor::read_portable(w),
+    }
+}
+
+/// The read + fold floor over `w` at `kernel`'s vector width.
+fn read_fold(kernel: Kernel, w: &mut [f64]) -> f64 {
+    match kernel {
+        // SAFETY: the kernel is available, so is its instruction set.
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx512 => unsafe { floor::read_fold_avx512(w, &FOLD_LHS) },
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx2Fma => unsafe { floor::read_fold_avx2::<1, false>(w, &FOLD_LHS) },
+        _ => floor::read_fold_portable(w, &FOLD_LHS),
+    }
+}
+
+/// The size of core 0's L2 as the OS reports it (Linux), or "unknown".
+fn l2_size() -> String {
+    std::fs::read_to_string("/sys/devices/system/cpu/cpu0/cache/index2/size")
+        .map(|s| s.trim().to_string())
+        .unwrap_or_else(|_| "unknown".into())
 }

@@ -2,13 +2,16 @@
 //!
 //! One [`ArmWorker`] per controller: a thread started when the controller is
 //! built and joined when it is dropped (no thread is created per step, and a
-//! step allocates nothing). [`ArmWorker::run`] hands the worker one arm's
-//! `output_and_update`, runs the other arm's on the calling thread and waits
-//! for the worker: two atomic stores and a spin. After each job the worker
-//! spins on its job word for [`SPIN`] (a co-simulation's next step comes
-//! within that time), then parks; a parked worker costs one futex wake-up.
-//! Both arms run the code they run with one thread, on their own weights,
-//! so the results are bit-identical.
+//! step allocates nothing). [`ArmWorker::run`] posts one arm's
+//! `output_and_update` to the worker, runs the other arm's on the calling
+//! thread and then takes the posted job back and runs it itself if the
+//! worker has not started it (a worker that is not on a core, on a loaded
+//! machine, costs the step nothing beyond one thread's time), or waits for
+//! it. After each job the worker spins on its job word for [`SPIN`] (a
+//! co-simulation's next step comes within that time), then parks; a parked
+//! worker is woken by the next post. Both arms run the code they run with
+//! one thread, on their own weights, on whichever thread: the results are
+//! bit-identical.
 
 use crate::rbf::{Factors, Rbf, Weights};
 use nalgebra::Vector3;
@@ -24,9 +27,10 @@ pub const SPIN: Duration = Duration::from_micros(250);
 
 const IDLE: u8 = 0;
 const POSTED: u8 = 1;
-const DONE: u8 = 2;
-const FAILED: u8 = 3;
-const EXIT: u8 = 4;
+const RUNNING: u8 = 2;
+const DONE: u8 = 3;
+const FAILED: u8 = 4;
+const EXIT: u8 = 5;
 
 /// One arm's network pass: the arguments of [`Rbf::output_and_update`] and its result.
 struct Job {
@@ -44,10 +48,12 @@ struct Shared {
 }
 
 // SAFETY: `job` has one user at a time, handed over by `state`: the caller
-// writes it before storing POSTED (Release), the worker uses it between
-// loading POSTED (Acquire) and storing DONE or FAILED (Release), and the
-// caller reads it after loading that (Acquire). Its pointers are valid for as
-// long as the worker may use them: `run` returns only after DONE or FAILED.
+// writes it before storing POSTED (Release); the worker uses it only after
+// it turned POSTED into RUNNING (Acquire) and until it stores DONE or FAILED
+// (Release), and the caller reads it after loading that (Acquire); a job the
+// caller took back (POSTED into IDLE) the worker never touches. Its pointers
+// are valid for as long as the worker may use them: `run` returns only after
+// taking the job back or loading DONE or FAILED.
 unsafe impl Sync for Shared {}
 unsafe impl Send for Shared {}
 
@@ -77,8 +83,9 @@ impl ArmWorker {
     }
 
     /// `rbf.output_and_update(factors, weights, decay, gain)` on the worker
-    /// while `here` runs on this thread; both results. Panics (after the
-    /// worker has finished) if the worker's pass panicked.
+    /// (or here, if the worker has not started it when `here` is done) while
+    /// `here` runs on this thread; both results. Panics (after the worker
+    /// has finished) if the worker's pass panicked.
     pub fn run<R>(
         &self,
         rbf: &Rbf,
@@ -89,61 +96,79 @@ impl ArmWorker {
         here: impl FnOnce() -> R,
     ) -> (R, Vector3<f64>) {
         let s = &*self.shared;
-        // SAFETY: the worker is idle (every `run` waits for it), so nobody else uses `job`.
+        // SAFETY: the worker is idle (every `run` ends the job it posts), so nobody else uses `job`.
         unsafe {
-            *s.job.get() = Job { rbf, factors, weights, decay, gain: *gain, f_hat: Vector3::zeros() };
+            *s.job.get() = Job { rbf, factors, weights: &mut *weights, decay, gain: *gain, f_hat: Vector3::zeros() };
         }
         s.state.store(POSTED, Ordering::Release);
         if let Some(t) = &self.thread {
             t.thread().unpark();
         }
-        // Waits for the worker even if `here` panics: its pointers are ours.
-        let wait = Wait(s);
+        // Ends the job even if `here` panics: its pointers are ours.
+        let end = End(s);
         let mine = here();
-        let failed = wait.finish();
-        assert!(!failed, "the worker thread's network pass panicked");
-        // SAFETY: the worker stored DONE (Acquire in `finish`) and no longer uses `job`.
-        (mine, unsafe { (*s.job.get()).f_hat })
+        let theirs = match end.finish() {
+            // Not started: the worker will not touch it, so `weights` is ours again.
+            IDLE => rbf.output_and_update(factors, weights, decay, gain),
+            // SAFETY: the worker stored DONE (loaded with Acquire) and no longer uses `job`.
+            DONE => unsafe { (*s.job.get()).f_hat },
+            _ => panic!("the worker thread's network pass panicked"),
+        };
+        (mine, theirs)
     }
 }
 
-/// Spins until the worker has finished the posted job (also when dropped by a panic).
-struct Wait<'a>(&'a Shared);
+/// Ends the posted job (also when dropped by a panic): takes it back if the
+/// worker has not started it, else waits for the worker.
+struct End<'a>(&'a Shared);
 
-impl Wait<'_> {
-    /// The job failed.
-    fn finish(self) -> bool {
-        let (shared, state) = (self.0, self.wait());
+impl End<'_> {
+    /// IDLE: taken back; DONE or FAILED: the worker's outcome.
+    fn finish(self) -> u8 {
+        let state = self.end();
         std::mem::forget(self);
-        shared.state.store(IDLE, Ordering::Relaxed);
-        state == FAILED
+        state
     }
 
-    fn wait(&self) -> u8 {
+    fn end(&self) -> u8 {
+        let state = &self.0.state;
+        if state.compare_exchange(POSTED, IDLE, Ordering::Acquire, Ordering::Relaxed).is_ok() {
+            return IDLE;
+        }
+        let mut spins = 0u32;
         loop {
-            let state = self.0.state.load(Ordering::Acquire);
-            if state != POSTED {
-                return state;
+            let now = state.load(Ordering::Acquire);
+            if now == DONE || now == FAILED {
+                state.store(IDLE, Ordering::Relaxed);
+                return now;
             }
-            std::hint::spin_loop();
+            // The worker runs the job: spin briefly, then let it have this core.
+            spins += 1;
+            if spins < 4096 {
+                std::hint::spin_loop();
+            } else {
+                thread::yield_now();
+            }
         }
     }
 }
 
-impl Drop for Wait<'_> {
+impl Drop for End<'_> {
     fn drop(&mut self) {
-        self.wait();
-        self.0.state.store(IDLE, Ordering::Relaxed);
+        self.end();
     }
 }
 
-/// The worker's loop: run each posted job; spin for [`SPIN`] after it, then park.
+/// The worker's loop: run each posted job it gets to first; spin for [`SPIN`] after the last, then park.
 fn serve(s: &Shared) {
     let mut last = Instant::now();
     loop {
-        match s.state.load(Ordering::Acquire) {
+        match s.state.load(Ordering::Relaxed) {
             POSTED => {
-                // SAFETY: POSTED hands `job` and what its pointers name to this thread (see `Shared`).
+                if s.state.compare_exchange(POSTED, RUNNING, Ordering::Acquire, Ordering::Relaxed).is_err() {
+                    continue; // taken back
+                }
+                // SAFETY: RUNNING hands `job` and what its pointers name to this thread (see `Shared`).
                 let job = unsafe { &mut *s.job.get() };
                 let pass = catch_unwind(AssertUnwindSafe(|| unsafe {
                     (*job.rbf).output_and_update(&*job.factors, &mut *job.weights, job.decay, &job.gain)
@@ -159,7 +184,7 @@ fn serve(s: &Shared) {
                 last = Instant::now();
             }
             EXIT => return,
-            _ if last.elapsed() < SPIN => std::hint::spin_loop(),
+            _ if last.elapsed() < SPIN => thread::yield_now(),
             _ => thread::park(),
         }
     }
