@@ -37,6 +37,9 @@ from .variables import DTYPES, TYPES, Variable, Variables
 STATUS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
 MAX_PRINTED_WARNINGS = 5
 """Per instance; further warnings are counted, not printed."""
+MAX_RUNS = 3
+"""A row writer sets at most this many runs of consecutive columns in place, one call each (a
+call costs less than gathering the row; more runs are gathered into one call)."""
 
 
 class FMUError(RuntimeError):
@@ -255,18 +258,23 @@ class BaseSlave(ABC):
         return read_row
 
     def row_writer(self, names: Sequence[str], source: np.ndarray, columns: Sequence[int]) -> Callable[[int], None]:
-        """`write_row(k)`: set the Real inputs `names` to `source[k, columns]` in one set call.
-        Where `columns` is a run of consecutive columns of a C-contiguous float64 `source`, the FMU
-        reads them in place; otherwise they are gathered into a buffer first."""
+        """`write_row(k)`: set the Real inputs `names` to `source[k, columns]`. Where `columns` fall
+        into at most MAX_RUNS runs of consecutive columns of a C-contiguous float64 `source` (and the
+        binding can set each run alone: FMI 3.0 sets whole arrays), the FMU reads each run in place,
+        one set call per run; otherwise they are gathered into a buffer first, one set call."""
         names = list(names)
-        set_values, function, keep = self._real_setter(names)
         cols = np.asarray(columns, dtype=np.intp)
         if source.dtype != np.float64 or source.ndim != 2 or len(cols) != len(names):
             raise ValueError(f"{self.name}: a float64 (rows, columns) source with one column per input is needed")
-        n, n_rows = len(names), len(source)
-        in_place = source.flags.c_contiguous and n > 0 and bool(np.all(cols == cols[0] + np.arange(n)))
-        buffer = None if in_place else np.zeros(n)
-        base, stride = (source.ctypes.data + int(cols[0]) * 8, source.strides[0]) if in_place else (buffer.ctypes.data, 0)
+        n_rows, stride = len(source), source.strides[0]
+        setters = self._run_setters(names, source, cols)
+        buffer = None
+        if setters is None:
+            set_values, function, keep = self._real_setter(names)
+            buffer = np.zeros(len(names))
+            setters = [(set_values, function, buffer.ctypes.data, keep)]
+            stride = 0
+        calls = [(set_values, function, base) for set_values, function, base, _ in setters]
         messages, perf_counter = self.messages, clock.perf_counter
 
         def write_row(k: int) -> None:
@@ -275,13 +283,32 @@ class BaseSlave(ABC):
             if buffer is not None:
                 np.take(source[k], cols, out=buffer)
             start, mark = perf_counter(), len(messages)
-            status = set_values(base + k * stride)
-            self.call_time += perf_counter() - start
-            if status > 1:
-                raise self._failed(function, status, mark)
+            try:
+                for set_values, function, base in calls:
+                    status = set_values(base + k * stride)
+                    if status > 1:
+                        raise self._failed(function, status, mark)
+            finally:
+                self.call_time += perf_counter() - start
 
-        write_row.keep = (keep, source, cols, buffer)  # type: ignore[attr-defined]
+        write_row.keep = (setters, source, cols, buffer)  # type: ignore[attr-defined]
         return write_row
+
+    def _run_setters(self, names: list[str], source: np.ndarray, cols: np.ndarray) -> list[tuple] | None:
+        """(set, function, address of row 0, keep) per run of consecutive columns, or None (gather)."""
+        if not source.flags.c_contiguous or len(cols) == 0:
+            return None
+        breaks = [0, *(np.flatnonzero(np.diff(cols) != 1) + 1).tolist(), len(cols)]
+        if len(breaks) - 1 > MAX_RUNS:
+            return None
+        setters = []
+        for i, j in zip(breaks, breaks[1:]):
+            try:
+                set_values, function, keep = self._real_setter(names[i:j])
+            except ValueError:
+                return None
+            setters.append((set_values, function, source.ctypes.data + int(cols[i]) * 8, keep))
+        return setters
 
     def free(self) -> None:
         """Free the instance, unload the library and delete the extracted FMU (idempotent)."""

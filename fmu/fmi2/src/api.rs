@@ -126,7 +126,10 @@ pub(crate) fn check_set(t: Target, state: State, x: f64) -> Result<(), String> {
     if !x.is_finite() {
         return Err(format!("`{}` = {} is not a finite number", name(), shown()));
     }
-    guards::boolean_value(var, &name(), vr, x)?;
+    if var.ty == VarType::Boolean {
+        // The name is formatted only here: a set call builds no String per value.
+        guards::boolean_value(var, &name(), vr, x)?;
+    }
     if var.ty == VarType::Real && var.causality != Causality::Parameter {
         return Ok(());
     }
