@@ -313,23 +313,27 @@ def cmd_steps(args: argparse.Namespace) -> None:
 
 
 def cmd_timing(args: argparse.Namespace) -> None:
-    """Median wall time of the gann circle run under fmpy, and the master's own share."""
+    """Median wall time of the gann circle run under fmpy, split between the FMUs' steps, the get/set
+    calls and the master's Python loop."""
     from . import analysis
 
-    whole_runs, walls, plant, controller = [], [], [], []
+    whole_runs, walls, parts = [], [], {k: [] for k in ("plant", "controller", "plant.step", "controller.step")}
     for _ in range(args.runs):
         start = time.perf_counter()
         r = run_with_bar(args.overrides.apply(circle("gann", args.duration, args.step)), args.fmi)
         whole_runs.append(time.perf_counter() - start)
         walls.append(r.wall_time)
-        plant.append(r.fmu_time["plant"])
-        controller.append(r.fmu_time["controller"])
-    master = [w - p - c for w, p, c in zip(walls, plant, controller)]
+        for k, xs in parts.items():
+            xs.append(r.fmu_time[k])
+    exchange = [p + c - ps - cs for p, c, ps, cs in
+                zip(parts["plant"], parts["controller"], parts["plant.step"], parts["controller.step"])]
+    master = [w - p - c for w, p, c in zip(walls, parts["plant"], parts["controller"])]
     n_steps = round(args.duration / args.step)
     rows = []
     for name, xs in (("run() incl. extract, instantiate, free", whole_runs), ("co-simulation (setup to terminate)", walls),
-                     ("  plant FMU calls", plant), ("  controller FMU calls", controller),
-                     ("  master (outside FMU calls)", master)):
+                     ("  plant DoStep", parts["plant.step"]), ("  controller DoStep", parts["controller.step"]),
+                     ("  get and set calls (both FMUs)", exchange),
+                     ("  master's Python loop (outside FMU calls)", master)):
         med = statistics.median(xs)
         rows.append([name, f"{med:.3f}", f"{min(xs):.3f}", f"{max(xs):.3f}", f"{med / statistics.median(walls):.1%}",
                      f"{med / n_steps * 1e6:.1f}"])

@@ -103,7 +103,7 @@ class Slave(BaseSlave):
         self._fmu.reset()
 
     def do_step(self, t: float, h: float) -> None:
-        self._raw("fmi2DoStep", self._c_do_step, self._component, t, h, 1)
+        self._raw_step("fmi2DoStep", self._c_do_step, self._component, t, h, 1)
 
     def set_real(self, vrs, n: int, values) -> None:
         """fmi2SetReal; `vrs` and `values`: ctypes pointers (or addresses) of n value references / doubles."""

@@ -178,7 +178,7 @@ class Slave3(BaseSlave):
         self._fmu.enterInitializationMode(startTime=self._start, stopTime=self._stop)
 
     def do_step(self, t: float, h: float) -> None:
-        self._raw("fmi3DoStep", self._c_do_step, self._component, t, h, True, *self._flag_ptrs)
+        self._raw_step("fmi3DoStep", self._c_do_step, self._component, t, h, True, *self._flag_ptrs)
         if self._flags[1].value:
             raise FMUError(f"{self.name}: fmi3DoStep at t = {t} asks to terminate the simulation")
 

@@ -64,7 +64,8 @@ def cosimulate(
         signals=signals,
         parameters=parameters,
         wall_time=wall,
-        fmu_time={"plant": plant.call_time, "controller": controller.call_time},
+        fmu_time={"plant": plant.call_time, "controller": controller.call_time,
+                  "plant.step": plant.step_time, "controller.step": controller.step_time},
         warnings={"plant": plant.warnings, "controller": controller.warnings},
     )
 

@@ -18,7 +18,8 @@ class Result:
 
     `<fmu>` is 'plant', 'controller' or 'reference' (the x_d fed to the controller).
     `parameters['<fmu>.<name>']` are the parameter values in effect (start values
-    with the scenario's overrides). `fmu_time` is the wall time spent in each FMU's calls.
+    with the scenario's overrides). `fmu_time` is the wall time spent in each FMU's calls
+(`'<fmu>'`) and in its DoStep calls alone (`'<fmu>.step'`).
     """
 
     scenario: str

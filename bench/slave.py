@@ -2,7 +2,8 @@
 
 `BaseSlave` holds one co-simulation instance addressed by scalar variable names: it keeps the
 instance's log messages (its own callback, no routing through process-wide state), reports a
-failed call with the messages logged during it, times every FMI call, sets parameters by name,
+failed call with the messages logged during it, times every FMI call (`call_time`; the DoStep
+calls alone also in `step_time`), sets parameters by name,
 and reads outputs into / writes inputs from rows of preallocated arrays. A binding supplies the
 variable table, the instantiation, the raw function pointers of the per-step calls and the few
 calls whose signatures differ between FMI 2.0 and 3.0.
@@ -92,6 +93,7 @@ class BaseSlave(ABC):
         self.messages: list[LogMessage] = []
         self.warnings = 0
         self.call_time = 0.0
+        self.step_time = 0.0
         self._instantiated = False
         self._unzipdir: str | None = None
         try:
@@ -197,6 +199,16 @@ class BaseSlave(ABC):
         start, mark = clock.perf_counter(), len(self.messages)
         status = call(*args)
         self.call_time += clock.perf_counter() - start
+        if status > 1:
+            raise self._failed(function, status, mark)
+
+    def _raw_step(self, function: str, call: Callable[..., int], *args) -> None:
+        """`_raw` for the DoStep call: its time also counts in `step_time`."""
+        start, mark = clock.perf_counter(), len(self.messages)
+        status = call(*args)
+        elapsed = clock.perf_counter() - start
+        self.call_time += elapsed
+        self.step_time += elapsed
         if status > 1:
             raise self._failed(function, status, mark)
 
