@@ -7,17 +7,19 @@
 //! thread and then takes the posted job back and runs it itself if the
 //! worker has not started it (a worker that is not on a core, on a loaded
 //! machine, costs the step nothing beyond one thread's time), or waits for
-//! it. After each job the worker spins on its job word for [`SPIN`] (a
-//! co-simulation's next step comes within that time), then parks; a parked
-//! worker is woken by the next post. Both arms run the code they run with
-//! one thread, on their own weights, on whichever thread: the results are
-//! bit-identical.
+//! it. After each job, and after being woken, the worker spins on its job
+//! word for [`SPIN`] (a co-simulation's next step comes within that time),
+//! then parks; a parked worker is woken by the next post. On Linux the
+//! worker keeps off the core the caller last posted from (the scheduler
+//! tends to put a woken thread beside its waker, where the two would take
+//! turns on one core). Both arms run the code they run with one thread, on
+//! their own weights, on whichever thread: the results are bit-identical.
 
 use crate::rbf::{Factors, Rbf, Weights};
 use nalgebra::Vector3;
 use std::cell::UnsafeCell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicU8, Ordering};
+use std::sync::atomic::{AtomicI32, AtomicU8, Ordering};
 use std::sync::Arc;
 use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
@@ -44,6 +46,8 @@ struct Job {
 
 struct Shared {
     state: AtomicU8,
+    /// The CPU the caller last posted from (−1: unknown).
+    caller_cpu: AtomicI32,
     job: UnsafeCell<Job>,
 }
 
@@ -68,6 +72,7 @@ impl ArmWorker {
     pub fn start() -> std::io::Result<ArmWorker> {
         let shared = Arc::new(Shared {
             state: AtomicU8::new(IDLE),
+            caller_cpu: AtomicI32::new(-1),
             job: UnsafeCell::new(Job {
                 rbf: std::ptr::null(),
                 factors: std::ptr::null(),
@@ -100,6 +105,7 @@ impl ArmWorker {
         unsafe {
             *s.job.get() = Job { rbf, factors, weights: &mut *weights, decay, gain: *gain, f_hat: Vector3::zeros() };
         }
+        s.caller_cpu.store(placement::current_cpu(), Ordering::Relaxed);
         s.state.store(POSTED, Ordering::Release);
         if let Some(t) = &self.thread {
             t.thread().unpark();
@@ -135,20 +141,14 @@ impl End<'_> {
         if state.compare_exchange(POSTED, IDLE, Ordering::Acquire, Ordering::Relaxed).is_ok() {
             return IDLE;
         }
-        let mut spins = 0u32;
         loop {
             let now = state.load(Ordering::Acquire);
             if now == DONE || now == FAILED {
                 state.store(IDLE, Ordering::Relaxed);
                 return now;
             }
-            // The worker runs the job: spin briefly, then let it have this core.
-            spins += 1;
-            if spins < 4096 {
-                std::hint::spin_loop();
-            } else {
-                thread::yield_now();
-            }
+            // The worker runs the job (a few µs): spin, keeping this core.
+            std::hint::spin_loop();
         }
     }
 }
@@ -159,9 +159,12 @@ impl Drop for End<'_> {
     }
 }
 
-/// The worker's loop: run each posted job it gets to first; spin for [`SPIN`] after the last, then park.
+/// The worker's loop: run each posted job it gets to first; spin for [`SPIN`]
+/// after the last one (or a wake-up), then park; stay off the caller's CPU.
 fn serve(s: &Shared) {
+    let mut place = placement::Placement::new();
     let mut last = Instant::now();
+    let mut polls = 0u32;
     loop {
         match s.state.load(Ordering::Relaxed) {
             POSTED => {
@@ -181,12 +184,86 @@ fn serve(s: &Shared) {
                     Err(_) => FAILED,
                 };
                 s.state.store(next, Ordering::Release);
+                place.avoid(s.caller_cpu.load(Ordering::Relaxed));
                 last = Instant::now();
             }
             EXIT => return,
-            _ if last.elapsed() < SPIN => thread::yield_now(),
-            _ => thread::park(),
+            _ if last.elapsed() < SPIN => {
+                polls = polls.wrapping_add(1);
+                if polls % 64 == 0 {
+                    place.avoid(s.caller_cpu.load(Ordering::Relaxed));
+                }
+                // Polls without holding the core against other runnable threads.
+                thread::yield_now();
+            }
+            _ => {
+                thread::park();
+                last = Instant::now();
+            }
         }
+    }
+}
+
+/// Where the worker runs: off the caller's CPU (Linux; elsewhere the scheduler decides).
+mod placement {
+    /// The CPU this thread runs on (−1: unknown).
+    #[cfg(target_os = "linux")]
+    pub fn current_cpu() -> i32 {
+        // SAFETY: no arguments, no memory.
+        unsafe { libc::sched_getcpu() }
+    }
+
+    /// The CPUs the worker may use (its affinity when it started) and the one it avoids.
+    #[cfg(target_os = "linux")]
+    pub struct Placement {
+        allowed: Option<libc::cpu_set_t>,
+        avoided: i32,
+    }
+
+    #[cfg(target_os = "linux")]
+    impl Placement {
+        pub fn new() -> Placement {
+            // SAFETY: a zeroed cpu_set_t is a valid empty set; the call writes at most its size.
+            let mut set: libc::cpu_set_t = unsafe { std::mem::zeroed() };
+            let got = unsafe { libc::sched_getaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &mut set) };
+            Placement { allowed: (got == 0).then_some(set), avoided: -1 }
+        }
+
+        /// If this thread runs on `cpu` (the caller's), restrict it to its other allowed CPUs.
+        pub fn avoid(&mut self, cpu: i32) {
+            let Some(allowed) = self.allowed else { return };
+            if cpu < 0 || cpu == self.avoided || current_cpu() != cpu {
+                return;
+            }
+            let mut set = allowed;
+            // SAFETY: `cpu` is a CPU number the kernel reported (< CPU_SETSIZE); the calls
+            // read or write only `set`.
+            unsafe {
+                libc::CPU_CLR(cpu as usize, &mut set);
+                if libc::CPU_COUNT(&set) > 0
+                    && libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) == 0
+                {
+                    self.avoided = cpu;
+                }
+            }
+        }
+    }
+
+    #[cfg(not(target_os = "linux"))]
+    pub fn current_cpu() -> i32 {
+        -1
+    }
+
+    #[cfg(not(target_os = "linux"))]
+    pub struct Placement;
+
+    #[cfg(not(target_os = "linux"))]
+    impl Placement {
+        pub fn new() -> Placement {
+            Placement
+        }
+
+        pub fn avoid(&mut self, _cpu: i32) {}
     }
 }
 
