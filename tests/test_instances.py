@@ -4,7 +4,8 @@ The FMUs keep no global state (fmu/fmi2/src/lib.rs), so instances of one loaded 
 interleaved in one thread or concurrently from several Python threads (ctypes releases the GIL for
 the duration of each foreign call), must give the bit-identical results of separate sequential runs.
 Each closed loop (plant + controller, tests/fmi2_ctypes.py) starts from another object pose, so
-cross-talk between instances would show.
+cross-talk between instances would show. Controllers with `threads` = 2 (each with its own worker
+thread) must give the results of `threads` = 1 bit for bit.
 
 tests/valgrind/run.sh runs a C driver under valgrind memcheck (see there); those tests are marked
 `valgrind`: `pytest -m "not valgrind"` skips them for quick local runs.
@@ -70,6 +71,33 @@ def test_interleaved_instances_equal_sequential_runs(libs: dict[str, Library], s
             c.free()
     for i, (got, expected) in enumerate(zip(runs, sequential)):
         assert got == expected, f"pose {i}"
+
+
+def test_two_thread_controllers_equal_sequential_runs(libs: dict[str, Library], sequential: list[list[bytes]]) -> None:
+    """All pairs alive at once with `threads` = 2, stepped round-robin, then one reset, re-run and
+    freed: the runs of `threads` = 1, bit for bit."""
+    pairs = [pair(libs, f"two-threads{i}") for i in range(len(POSES))]
+    try:
+        for reset in (False, True):
+            if reset:
+                for p, c in pairs:
+                    p.ok("fmi2Reset")
+                    c.ok("fmi2Reset")
+            loops = [ClosedLoop(p, c, N_STEPS, x0=x0, parameters={"controller": {"threads": 2}})
+                     for (p, c), x0 in zip(pairs, POSES)]
+            for loop in loops:
+                loop.start()
+            runs = [[loop.step() for _ in range(N_STEPS)] for loop in loops] if reset else [[] for _ in loops]
+            if not reset:
+                for _ in range(N_STEPS):
+                    for loop, run in zip(loops, runs):
+                        run.append(loop.step())
+            for i, (got, expected) in enumerate(zip(runs, sequential)):
+                assert got == expected, f"pose {i}, {'after a reset' if reset else 'interleaved'}"
+    finally:
+        for p, c in pairs:
+            p.free()
+            c.free()
 
 
 @pytest.mark.parametrize("logging_on", [False, True], ids=["quiet", "logging-every-call"])

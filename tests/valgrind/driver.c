@@ -10,7 +10,9 @@
  * of bench/coupling.py), continues the plant alone up to <plant steps>, makes a series of refused calls
  * (each must return fmi2Error and log a message), takes both FMU states, serializes them, deserializes
  * them (fresh and into a reused state), restores and steps again, refuses corrupted bytes, frees
- * everything; every 10th cycle also resets and re-initializes. Any unexpected status exits 1.
+ * everything; every 10th cycle also resets and re-initializes. Every other cycle runs the controller
+ * with threads = 2 (its worker thread started at initialization, joined at reset and free). Any
+ * unexpected status exits 1.
  */
 #include <dlfcn.h>
 #include <math.h>
@@ -48,6 +50,7 @@ typedef struct {
     fmi2Status (*enter)(fmi2Component), (*exit_init)(fmi2Component), (*terminate)(fmi2Component), (*reset)(fmi2Component);
     fmi2Status (*get_real)(fmi2Component, const fmi2ValueReference *, size_t, fmi2Real *);
     fmi2Status (*set_real)(fmi2Component, const fmi2ValueReference *, size_t, const fmi2Real *);
+    fmi2Status (*set_integer)(fmi2Component, const fmi2ValueReference *, size_t, const fmi2Integer *);
     fmi2Status (*do_step)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
     fmi2Status (*get_state)(fmi2Component, fmi2FMUstate *);
     fmi2Status (*set_state)(fmi2Component, fmi2FMUstate);
@@ -142,6 +145,7 @@ static void load(Fmu *fmu, const char *dir) {
     *(void **)&fmu->reset = symbol(fmu, "fmi2Reset");
     *(void **)&fmu->get_real = symbol(fmu, "fmi2GetReal");
     *(void **)&fmu->set_real = symbol(fmu, "fmi2SetReal");
+    *(void **)&fmu->set_integer = symbol(fmu, "fmi2SetInteger");
     *(void **)&fmu->do_step = symbol(fmu, "fmi2DoStep");
     *(void **)&fmu->get_state = symbol(fmu, "fmi2GetFMUstate");
     *(void **)&fmu->set_state = symbol(fmu, "fmi2SetFMUstate");
@@ -284,7 +288,8 @@ int main(int argc, char **argv) {
     if (cycles < 1 || ctrl_steps < 1 || plant_steps < ctrl_steps) die("bad arguments", NULL);
     Coupling k;
     couple(&k, &plant, &ctrl);
-    const fmi2ValueReference k_lin = vr(&plant, "grasp.k_lin"), k1 = vr(&ctrl, "K1[1]");
+    const fmi2ValueReference k_lin = vr(&plant, "grasp.k_lin"), k1 = vr(&ctrl, "K1[1]"), threads = vr(&ctrl, "threads");
+    const fmi2Integer two = 2;
     long expected_errors = 0;
     for (int cycle = 0; cycle < cycles; cycle++) {
         long before = messages[fmi2Error];
@@ -293,6 +298,7 @@ int main(int argc, char **argv) {
         fmi2Component p = plant.instantiate("plant", 1, plant.guid, "", &callbacks, 0, 0);
         fmi2Component c = ctrl.instantiate("controller", 1, ctrl.guid, "", &callbacks, 0, 0);
         if (!p || !c) die("fmi2Instantiate", "returned NULL");
+        if (cycle % 2 == 0) OK(ctrl.set_integer(c, &threads, 1, &two));
         initialize(&k, &plant, p, &ctrl, c);
         closed_loop(&k, &plant, p, &ctrl, c, 0, ctrl_steps);
         for (int i = ctrl_steps; i < plant_steps; i++) OK(plant.do_step(p, i * 1e-3, 1e-3, 1));
