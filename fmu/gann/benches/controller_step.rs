@@ -238,11 +238,7 @@ fn main() {
         ];
         if let [Some(step), Some(read), Some(fold)] = parts {
             let target = if kernel == Kernel::Portable { "≤ 2.5× raw read" } else { "≤ 1.5× raw read" };
-            println!(
-                "{name:<9} {step:9.2} {read:9.2} {fold:12.2} {:16.2} {:21.2}  {target}",
-                step / read,
-                step / fold
-            );
+            println!("{name:<9} {step:9.2} {read:9.2} {fold:12.2} {:16.2} {:21.2}  {target}", step / read, step / fold);
         }
     }
     // Rounds of 1000 consecutive calls of each (its weights stay in L2), alternating.

@@ -21,9 +21,9 @@
 mod common;
 mod floor;
 
+use floor::{Buf, FOLD_LHS};
 use gann::rbf::Kernel;
 use gann::{Controller, Params};
-use floor::{Buf, FOLD_LHS};
 use std::hint::black_box;
 
 fn main() {

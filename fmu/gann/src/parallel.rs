@@ -190,7 +190,7 @@ fn serve(s: &Shared) {
             EXIT => return,
             _ if last.elapsed() < SPIN => {
                 polls = polls.wrapping_add(1);
-                if polls % 64 == 0 {
+                if polls.is_multiple_of(64) {
                     place.avoid(s.caller_cpu.load(Ordering::Relaxed));
                 }
                 // Polls without holding the core against other runnable threads.
