@@ -24,6 +24,7 @@ from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import wraps
+from itertools import pairwise
 from pathlib import Path
 from typing import Any
 
@@ -314,7 +315,7 @@ class BaseSlave(ABC):
         if len(breaks) - 1 > MAX_RUNS:
             return None
         setters = []
-        for i, j in zip(breaks, breaks[1:]):
+        for i, j in pairwise(breaks):
             try:
                 set_values, function, keep = self._real_setter(names[i:j])
             except ValueError:

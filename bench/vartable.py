@@ -152,7 +152,6 @@ SYMBOLS = {
     "GannController:force.kp": "K_F,P",
     "GannController:force.ki": "K_F,I",
     "GannController:force.limit": "L",
-    "GannController:force.active": "-",
     "GannController:tracking": "e or e_{i}, eq. (8)",
     "GannController:tracking.offset_time": "T_δ",
     # Execution (docs/performance.md §5)

@@ -114,8 +114,7 @@ fn main() {
     // Both arms' passes on two cores (`threads` = 2), recorded alike: the
     // same state bit for bit.
     let mut parallel = {
-        let mut p = Params::default();
-        p.threads = 2;
+        let p = Params { threads: 2, ..Params::default() };
         let mut circle = ClosedLoop::circle_task(Controller::new(p).unwrap());
         for _ in 0..trajectory.len() {
             circle.step().unwrap();

@@ -9,9 +9,7 @@ use gann::{Arm, Controller, Params};
 use testkit::ClosedLoop;
 
 fn with_threads(threads: usize) -> Controller {
-    let mut p = Params::default();
-    p.threads = threads;
-    Controller::new(p).unwrap()
+    Controller::new(Params { threads, ..Params::default() }).unwrap()
 }
 
 #[test]
@@ -60,9 +58,7 @@ fn copies_and_many_controllers_have_their_own_workers() {
 #[test]
 fn threads_other_than_1_or_2_are_refused() {
     for threads in [0, 3] {
-        let mut p = Params::default();
-        p.threads = threads;
-        let err = Controller::new(p).unwrap_err().to_string();
+        let err = Controller::new(Params { threads, ..Params::default() }).unwrap_err().to_string();
         assert!(err.contains("threads"), "{err}");
     }
 }

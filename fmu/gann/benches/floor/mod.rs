@@ -4,6 +4,7 @@
 //! aligned buffer that do nothing but move the values.
 
 #![allow(dead_code)] // each bench uses its own subset
+#![allow(clippy::needless_range_loop)]
 // Off x86-64 only the baseline loops exist.
 #![cfg_attr(not(target_arch = "x86_64"), allow(unused))]
 
