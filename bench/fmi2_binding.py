@@ -92,11 +92,11 @@ class Slave(BaseSlave):
 
     def reset(self) -> None:
         """fmi2Reset: back to the state after instantiation, for the next run; the messages,
-        warning count and call time start again from zero."""
+        warning count and call times start again from zero."""
         self._reset()
         self.messages.clear()
         self.warnings = 0
-        self.call_time = 0.0
+        self.call_time = self.step_time = 0.0
 
     @fmi_call
     def _reset(self) -> None:

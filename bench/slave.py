@@ -83,7 +83,7 @@ class BaseSlave(ABC):
     """One co-simulation instance on fmpy, addressed by variable names; see the module docstring.
 
     `outputs[type]` lists the outputs of each type in value-reference order; `read()` fetches all
-    of them. `call_time` accumulates the time spent in FMI calls. With `logging_on` the FMU logs
+    of them. `call_time` accumulates the time spent in FMI calls, `step_time` in the DoStep calls. With `logging_on` the FMU logs
     every declared category except `quiet` (by default its per-call trace `logCalls`); errors are
     logged in any case. Each instance owns its logger callback, so slaves on different threads are
     independent (each also loads its own copy of the library) and names need not be unique.

@@ -27,7 +27,7 @@ class FakeSlave:
         self.vars = Variables(name, (Variable(n, i, t, c, s) for i, (n, t, c, s) in enumerate(spec)))
         self.outputs = {t: self.vars.names("output", t) for t in TYPES}
         self.v = {n: float(s or 0.0) for n, _, _, s in spec}
-        self.messages, self.warnings, self.call_time = [], 0, 0.0
+        self.messages, self.warnings, self.call_time, self.step_time = [], 0, 0.0, 0.0
         self.calls: list[str] = []
         self.stop_time = None
 
