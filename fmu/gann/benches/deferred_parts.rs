@@ -8,7 +8,7 @@
 //! with every other kernel this CPU runs, and the time of 122 k
 //! independent vector FMAs at this core's peak (the fold's FMA count for 16
 //! updates into 61 236 weights).
-//! µs per call, one arm; docs/performance.md "Where the time went".
+//! µs per call, one arm; docs/performance.md §2.
 
 mod common;
 

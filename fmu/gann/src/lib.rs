@@ -1,7 +1,8 @@
 //! Global adaptive neural-network (GANN) control of a bimanual robot: the
 //! controller of Yang et al., "Neural Control of Bimanual Robots with
 //! Guaranteed Global Stability and Motion Precision" (IEEE TII 2017),
-//! section III, as fixed by docs/model.md §5. Pure Rust, no FFI.
+//! section III, as fixed by docs/model.md §5. Pure Rust; the only FFI is the
+//! `threads` = 2 worker's CPU placement on Linux ([`parallel`]).
 //!
 //! One [`Controller`] drives both planar 3-joint arms that hold one object:
 //!
@@ -26,11 +27,10 @@
 //! 3 doubles = 957 KiB, L2-resident) and, with the adaptation's rank-one
 //! updates deferred ([`rbf::deferred`]), rewrites one ninth of them per step
 //! in the same pass; see [`rbf`] for the factorised kernels (AVX-512 where
-//! available). On the 2-core development VM (Xeon, 2 MiB L2 per core) a GANN
-//! step of both arms takes ≈ 18.0 µs median, against ≈ 25.0 µs for the
-//! direct kernel that rewrites every weight every step and 10.6 µs for the
-//! read-only pass over flat weights (`cargo bench -p gann`,
-//! docs/performance.md).
+//! available). `cargo bench -p gann` prints the step against the raw read of
+//! the weights and the read + fold floor of the same run, per kernel
+//! (docs/performance.md §2). With `threads` = 2 the right arm's pass runs on
+//! a persistent worker thread ([`parallel`]), bit-identical.
 
 #![allow(clippy::needless_range_loop)]
 

@@ -1,6 +1,6 @@
 //! The AVX2 + FMA kernel: the portable loops with fused multiply-adds,
 //! compiled for those features, and the deferred updates' fold in register
-//! tiles of intrinsics (docs/performance.md, "The position-major layout").
+//! tiles of intrinsics (docs/performance.md §3, "Kernels").
 //!
 //! # Safety (every function)
 //! The CPU has AVX2 and FMA (`Kernel::Avx2Fma.available()`).

@@ -393,7 +393,7 @@ unsafe fn read_tile<const B: usize, const K: usize>(
 }
 
 /// Positions read beside the fold of one slice position in [`read_fold`]'s
-/// loop over the blocks (docs/performance.md, "The position-major layout").
+/// loop over the blocks (docs/performance.md §3, "Kernels").
 const PAIRED: usize = 8;
 /// Pending updates folded per sweep over a slice position: their slice
 /// vectors stay in registers.
