@@ -7,7 +7,9 @@
 //! thread and then takes the posted job back and runs it itself if the
 //! worker has not started it (a worker that is not on a core, on a loaded
 //! machine, costs the step nothing beyond one thread's time), or waits for
-//! it. After each job, and after being woken, the worker spins on its job
+//! it. After [`MISSES`] jobs in a row taken back, the next [`BACKOFF`] steps
+//! run both arms on the calling thread without posting: on a machine whose
+//! cores are busy the worker then parks instead of competing for a core. After each job, and after being woken, the worker spins on its job
 //! word for [`SPIN`] (a co-simulation's next step comes within that time),
 //! then parks; a parked worker is woken by the next post. On Linux the
 //! worker keeps off the core the caller last posted from (the scheduler
@@ -17,15 +19,19 @@
 
 use crate::rbf::{Factors, Rbf, Weights};
 use nalgebra::Vector3;
-use std::cell::UnsafeCell;
+use std::cell::{Cell, UnsafeCell};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicI32, AtomicU8, Ordering};
 use std::sync::Arc;
 use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
 
-/// How long the worker spins for the next job before it parks.
+/// How long the worker polls for the next job before it parks.
 pub const SPIN: Duration = Duration::from_micros(250);
+/// Jobs taken back in a row after which the caller stops posting for [`BACKOFF`] steps.
+pub const MISSES: u32 = 4;
+/// Steps run on the calling thread alone after [`MISSES`] jobs taken back in a row.
+pub const BACKOFF: u32 = 1000;
 
 const IDLE: u8 = 0;
 const POSTED: u8 = 1;
@@ -65,6 +71,9 @@ unsafe impl Send for Shared {}
 pub struct ArmWorker {
     shared: Arc<Shared>,
     thread: Option<JoinHandle<()>>,
+    /// Jobs taken back in a row; steps left without posting.
+    missed: Cell<u32>,
+    backoff: Cell<u32>,
 }
 
 impl ArmWorker {
@@ -84,7 +93,7 @@ impl ArmWorker {
         });
         let theirs = Arc::clone(&shared);
         let thread = thread::Builder::new().name("gann-arm".into()).spawn(move || serve(&theirs))?;
-        Ok(ArmWorker { shared, thread: Some(thread) })
+        Ok(ArmWorker { shared, thread: Some(thread), missed: Cell::new(0), backoff: Cell::new(0) })
     }
 
     /// `rbf.output_and_update(factors, weights, decay, gain)` on the worker
@@ -100,6 +109,10 @@ impl ArmWorker {
         gain: &Vector3<f64>,
         here: impl FnOnce() -> R,
     ) -> (R, Vector3<f64>) {
+        if self.backoff.get() > 0 {
+            self.backoff.set(self.backoff.get() - 1);
+            return (here(), rbf.output_and_update(factors, weights, decay, gain));
+        }
         let s = &*self.shared;
         // SAFETY: the worker is idle (every `run` ends the job it posts), so nobody else uses `job`.
         unsafe {
@@ -115,9 +128,19 @@ impl ArmWorker {
         let mine = here();
         let theirs = match end.finish() {
             // Not started: the worker will not touch it, so `weights` is ours again.
-            IDLE => rbf.output_and_update(factors, weights, decay, gain),
+            IDLE => {
+                self.missed.set(self.missed.get() + 1);
+                if self.missed.get() >= MISSES {
+                    self.missed.set(0);
+                    self.backoff.set(BACKOFF);
+                }
+                rbf.output_and_update(factors, weights, decay, gain)
+            }
             // SAFETY: the worker stored DONE (loaded with Acquire) and no longer uses `job`.
-            DONE => unsafe { (*s.job.get()).f_hat },
+            DONE => {
+                self.missed.set(0);
+                unsafe { (*s.job.get()).f_hat }
+            }
             _ => panic!("the worker thread's network pass panicked"),
         };
         (mine, theirs)
