@@ -92,18 +92,18 @@ class Slave(BaseSlave):
 
     def reset(self) -> None:
         """fmi2Reset: back to the state after instantiation, for the next run; the messages,
-        warning count and call time start again from zero."""
+        warning count and call times start again from zero."""
         self._reset()
         self.messages.clear()
         self.warnings = 0
-        self.call_time = 0.0
+        self.call_time = self.step_time = 0.0
 
     @fmi_call
     def _reset(self) -> None:
         self._fmu.reset()
 
     def do_step(self, t: float, h: float) -> None:
-        self._raw("fmi2DoStep", self._c_do_step, self._component, t, h, 1)
+        self._raw_step("fmi2DoStep", self._c_do_step, self._component, t, h, 1)
 
     def set_real(self, vrs, n: int, values) -> None:
         """fmi2SetReal; `vrs` and `values`: ctypes pointers (or addresses) of n value references / doubles."""
