@@ -18,6 +18,10 @@ Contents:
 * a default experiment 0 .. duration with the OSP annotation of a fixed-step algorithm of the
   bench's communication step (used by OSP libcosim).
 
+Beside it, `GannCircleMeasuredPose.ssp` is the same system with the controller's `pose.source` = 1:
+the controller closes the loop on the plant's object pose, wired into its `object.x`, `object.y`,
+`object.theta` inputs (docs/model.md §8), as a motion-capture system would feed it.
+
 The SSD fixes no order of execution: a master that steps all components from the values of the
 previous communication point (Jacobi, e.g. libcosim's fixed-step algorithm) feeds the plant the
 torque of the previous point; see docs/tools.md for the consequences and for fmpy's
@@ -29,7 +33,7 @@ from __future__ import annotations
 import os
 import zipfile
 from collections.abc import Collection
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
@@ -40,6 +44,7 @@ from .scenarios import Circle, Scenario, circle
 from .variables import Variables, read_variables
 
 SSP_NAME = "GannCircle.ssp"
+MEASURED_POSE_SSP_NAME = "GannCircleMeasuredPose.ssp"
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
     "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
@@ -182,7 +187,12 @@ def build(fmu_dir: Path | None = None, out: Path | None = None, scenario: Scenar
     return out
 
 
+def measured_pose(scenario: Scenario) -> Scenario:
+    """`scenario` with the controller closing the loop on the measured object pose (`pose.source` = 1)."""
+    return replace(scenario, controller_params={**scenario.controller_params, "pose.source": 1})
+
+
 def main() -> None:
-    path = build()
-    print(f"{shown(path)}  {path.stat().st_size / 1024:.0f} KiB")
+    for path in (build(), build(out=ssp_folder() / MEASURED_POSE_SSP_NAME, scenario=measured_pose(circle("gann")))):
+        print(f"{shown(path)}  {path.stat().st_size / 1024:.0f} KiB")
 

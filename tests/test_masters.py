@@ -141,6 +141,23 @@ def test_libcosim_holds_the_funnel_with_the_sampled_data_law(tmp_path):
     assert ratio.max() < 1, ratio
 
 
+def test_libcosim_holds_the_funnel_on_the_measured_pose(tmp_path):
+    """The measured-pose SSP (`pose.source` = 1, the plant's object pose wired into the controller's
+    `object.x/y/theta`) holds the true-pose funnel under libcosim's Jacobi coupling at 1 ms, and its
+    run is not the kinematic estimate's (the parameter set takes effect)."""
+    scenario = circle("gann", DURATION)
+    measured = ssp.measured_pose(scenario)
+    got, _, _ = masters.libcosim_run(ssp.build(out=tmp_path / ssp.MEASURED_POSE_SSP_NAME, scenario=measured), measured)
+    kinematic, _, _ = masters.libcosim_run(ssp.build(out=tmp_path / ssp.SSP_NAME, scenario=scenario), scenario)
+    e = np.column_stack([got[p] for p in masters.POSE]) - scenario.task.reference(got["time"])[0]
+    bench = run(scenario)
+    n = min(len(got["time"]), len(bench.time))
+    lower, upper = (x[:n] for x in analysis.funnel(bench))
+    ratio = analysis.funnel_ratio(e[:n], lower, upper).max(axis=0)
+    assert ratio.max() < 1, ratio
+    assert max(masters.pose_difference(got, kinematic).values()) > 1e-6
+
+
 def test_fmpy_simulate_ssp_stops_at_its_zero_first_exchange(ssp_file):
     """fmpy 0.3.32's simulate_ssp writes 0.0 into every connected input before each component's
     first doStep (docs/tools.md): the controller sees q = 0, x_d = 0 and refuses the first step
