@@ -127,17 +127,22 @@ def test_libcosim_coupling_is_not_the_bench_gauss_seidel(ssp_file, bench_runs):
     assert analysis.funnel_ratio(analysis.true_error(bench), *analysis.funnel(bench)).max() < 1
 
 
+def _true_pose_ratio(got: dict[str, np.ndarray], scenario) -> np.ndarray:
+    """Per axis, max |e|/bound of a libcosim run's object pose against the bench's funnel."""
+    e = np.column_stack([got[p] for p in masters.POSE]) - scenario.task.reference(got["time"])[0]
+    bench = run(scenario)
+    n = min(len(got["time"]), len(bench.time))
+    lower, upper = (x[:n] for x in analysis.funnel(bench))
+    return analysis.funnel_ratio(e[:n], lower, upper).max(axis=0)
+
+
 def test_libcosim_holds_the_funnel_with_the_sampled_data_law(tmp_path):
     """The controller's default law (profile 0, docs/model.md §7) holds the true-pose funnel under
     libcosim's Jacobi coupling at 1 ms, where the paper's law (above) lets the heading leave it."""
     scenario = circle("gann", DURATION)
     path = ssp.build(out=tmp_path / "GannCircle.ssp", scenario=scenario)
     got, _, _ = masters.libcosim_run(path, scenario)
-    e = np.column_stack([got[p] for p in masters.POSE]) - scenario.task.reference(got["time"])[0]
-    bench = run(scenario)
-    n = min(len(got["time"]), len(bench.time))
-    lower, upper = (x[:n] for x in analysis.funnel(bench))
-    ratio = analysis.funnel_ratio(e[:n], lower, upper).max(axis=0)
+    ratio = _true_pose_ratio(got, scenario)
     assert ratio.max() < 1, ratio
 
 
@@ -149,11 +154,7 @@ def test_libcosim_holds_the_funnel_on_the_measured_pose(tmp_path):
     measured = ssp.measured_pose(scenario)
     got, _, _ = masters.libcosim_run(ssp.build(out=tmp_path / ssp.MEASURED_POSE_SSP_NAME, scenario=measured), measured)
     kinematic, _, _ = masters.libcosim_run(ssp.build(out=tmp_path / ssp.SSP_NAME, scenario=scenario), scenario)
-    e = np.column_stack([got[p] for p in masters.POSE]) - scenario.task.reference(got["time"])[0]
-    bench = run(scenario)
-    n = min(len(got["time"]), len(bench.time))
-    lower, upper = (x[:n] for x in analysis.funnel(bench))
-    ratio = analysis.funnel_ratio(e[:n], lower, upper).max(axis=0)
+    ratio = _true_pose_ratio(got, scenario)
     assert ratio.max() < 1, ratio
     assert max(masters.pose_difference(got, kinematic).values()) > 1e-6
 
