@@ -52,7 +52,7 @@ from pathlib import Path
 import numpy as np
 from fmpy import simulate_fmu
 
-from . import analysis
+from . import analysis, models
 from .coupling import REFERENCE, couple
 from .fmi2_binding import restore_fmpy_logger
 from .master import run
@@ -60,9 +60,9 @@ from .overrides import NO_OVERRIDES, Overrides
 from .paths import fmu_folder
 from .recording import Result
 from .scenarios import Scenario, circle
-from .variables import read_variables
+from .variables import model_variables, read_variables
 
-PLANT, CONTROLLER = "BimanualPlant.fmu", "GannController.fmu"
+PLANT, CONTROLLER = f"{models.PLANT}.fmu", f"{models.CONTROLLER}.fmu"
 NAME = "GannBimanual"
 STEP = 1e-3
 
@@ -177,9 +177,8 @@ def to_result(table: np.ndarray, scenario: Scenario, fmu_dir: Path) -> Result:
     reference = reference_input(scenario)[:-1]
     signals.update({f"reference.{r}": np.ascontiguousarray(reference[r]) for r in REFERENCE})
     parameters: dict[str, float] = {}
-    for prefix, fmu, overrides in (("plant", PLANT, scenario.plant_parameters()),
-                                   ("controller", CONTROLLER, scenario.controller_parameters())):
-        values = {**read_variables(prefix, fmu_dir / fmu).start_values(), **overrides}
+    for prefix, overrides in (("plant", scenario.plant_parameters()), ("controller", scenario.controller_parameters())):
+        values = {**model_variables(prefix, fmu_dir).start_values(), **overrides}
         parameters.update({f"{prefix}.{k}": float(v) for k, v in values.items()})
     return Result(scenario=scenario.name, mode=scenario.mode, time=np.ascontiguousarray(table["time"][:-1]),
                   signals=signals, parameters=parameters, wall_time=float("nan"))

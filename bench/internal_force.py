@@ -11,10 +11,9 @@ from pathlib import Path
 import numpy as np
 
 from . import analysis
-from .paths import fmu_path
 from .recording import Result
 from .scenarios import Scenario
-from .variables import read_variables
+from .variables import model_variables
 
 VARIANTS: dict[str, dict[str, float]] = {
     "feedforward only": {"force.feedback": 0},
@@ -31,7 +30,7 @@ def plant_overrides(plant: str, fmu_dir: Path | None = None) -> dict[str, float]
     """Plant parameter overrides: none, or every friction.coulomb[k] times COULOMB_SCALE (from the FMU's defaults)."""
     if plant == PLANTS[0]:
         return {}
-    start = read_variables("plant", fmu_path("BimanualPlant", 2, fmu_dir)).start_values()
+    start = model_variables("plant", fmu_dir).start_values()
     return {f"friction.coulomb[{k}]": COULOMB_SCALE * start[f"friction.coulomb[{k}]"] for k in (1, 2, 3)}
 
 

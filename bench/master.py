@@ -12,6 +12,7 @@ import numpy as np
 
 from .coupling import REFERENCE, CoSimulation, check_shared_parameters
 from .fmi2_binding import Slave
+from .models import CONTROLLER, PLANT
 from .paths import fmu_folder, fmu_path
 from .recording import Result
 from .scenarios import Scenario
@@ -80,24 +81,20 @@ def open_slave(fmu: Path, name: str, fmi: int = 2, **kwargs) -> Slave:
     return Slave(fmu, name, **kwargs)
 
 
-PLANTS = {"rust": "BimanualPlant", "mujoco": "BimanualPlantMuJoCo"}
-"""The plant FMUs by engine: the plant crate's, or the same plant on MuJoCo (docs/engines.md §2, FMI 2.0 only)."""
-
-
 def run(
     scenario: Scenario,
     fmu_dir: Path | None = None,
     progress: Callable[[int], None] | None = None,
     record_every: int = 1,
     fmi: int = 2,
-    plant_model: str = "BimanualPlant",
+    plant_model: str = PLANT,
 ) -> Result:
-    """Instantiate the controller and `plant_model` (one of `PLANTS`) of FMI version `fmi` from
+    """Instantiate the controller and `plant_model` (one of `models.PLANTS`) of FMI version `fmi` from
     `fmu_dir` (default: `fmu_folder(fmi)`), run `scenario`, free the instances (`record_every`:
     see cosimulate)."""
     with ExitStack() as stack:
         plant = open_slave(fmu_path(plant_model, fmi, fmu_dir), "plant", fmi)
         stack.callback(plant.free)
-        controller = open_slave(fmu_path("GannController", fmi, fmu_dir), "controller", fmi)
+        controller = open_slave(fmu_path(CONTROLLER, fmi, fmu_dir), "controller", fmi)
         stack.callback(controller.free)
         return cosimulate(plant, controller, scenario, progress, record_every)

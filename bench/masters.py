@@ -35,17 +35,16 @@ from pathlib import Path
 
 import numpy as np
 
+from . import models
 from .coupling import REFERENCE, couple
 from .fmi2_binding import restore_fmpy_logger
 from .master import fmu_folder, open_slave, run
 from .overrides import NO_OVERRIDES, Overrides
-from .package import ROOT
-from .paths import fmu_path
+from .paths import ROOT, fmu_path
 from .recording import Result
-from .scenarios import Scenario, circle
+from .scenarios import Scenario, circle, reference_parameters
 
 POSE = ("object.x", "object.y", "object.theta")
-MODELS = ("BimanualPlant", "GannController", "CircleReference")
 TOOLS_BIN = ROOT / "build" / "tools" / "bin"
 
 
@@ -71,7 +70,7 @@ class Agreement:
 def standalone_io(model: str, bench: Result) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
     """(inputs, expected outputs) of `model` driven standalone with the inputs of the bench run
     `bench`, on the standalone master's rows t_0 .. t_N (see the module docstring)."""
-    if model == "BimanualPlant":
+    if model == models.PLANT:
         plant_inputs = [n_ for n_ in bench.signals if n_.startswith("controller.") and n_.endswith("]")
                         and ".tau[" in n_]
         inputs = {name.removeprefix("controller."): bench[name] for name in plant_inputs}
@@ -82,7 +81,7 @@ def standalone_io(model: str, bench: Result) -> tuple[dict[str, np.ndarray], dic
                 # initialization, the bench after it, so row 0 differs by design
                 outputs[name] = np.concatenate([[np.nan], outputs[name][1:]])
         return inputs, outputs
-    if model == "GannController":
+    if model == models.CONTROLLER:
         names = [s.removeprefix("plant.") for s in bench.signals if s.startswith("plant.")]
         inputs = {name: bench[f"plant.{name}"] for name in names if _controller_input(name)}
         inputs.update({r: bench[f"reference.{r}"] for r in REFERENCE})
@@ -90,7 +89,7 @@ def standalone_io(model: str, bench: Result) -> tuple[dict[str, np.ndarray], dic
         outputs = {name.removeprefix("controller."): np.concatenate([[np.nan], bench[name][:-1]])
                    for name in bench.signals if name.startswith("controller.")}
         return inputs, outputs
-    if model == "CircleReference":
+    if model == models.REFERENCE:
         return {}, {r: bench[f"reference.{r}"] for r in REFERENCE}
     raise ValueError(f"unknown model {model!r}")
 
@@ -144,10 +143,8 @@ def _input_table(time: np.ndarray, inputs: dict[str, np.ndarray], fmi: int) -> n
 
 def model_parameters(model: str, scenario: Scenario) -> dict[str, float]:
     """The scenario's parameter overrides of `model`."""
-    from .ssp import reference_parameters
-
-    return {"BimanualPlant": scenario.plant_parameters, "GannController": scenario.controller_parameters,
-            "CircleReference": lambda: reference_parameters(scenario.task)}[model]()
+    return {models.PLANT: scenario.plant_parameters, models.CONTROLLER: scenario.controller_parameters,
+            models.REFERENCE: lambda: reference_parameters(scenario.task)}[model]()
 
 
 def _start_values(params: dict[str, float], fmi: int, fmu: Path) -> dict:
@@ -269,8 +266,8 @@ def jacobi_run(scenario: Scenario, fmu_dir: Path | None = None, time: np.ndarray
             stack.callback(s.free)
             return s
 
-        plant, controller = slave("BimanualPlant"), slave("GannController")
-        reference = slave("CircleReference") if reference_fmu else None
+        plant, controller = slave(models.PLANT), slave(models.CONTROLLER)
+        reference = slave(models.REFERENCE) if reference_fmu else None
         c = couple(plant.vars, controller.vars)
         n = round(scenario.duration / scenario.step)
         time = np.arange(n + 1) * scenario.step if time is None else time
@@ -307,8 +304,6 @@ def jacobi_run(scenario: Scenario, fmu_dir: Path | None = None, time: np.ndarray
             plant_in.values[:] = ctrl_out[0, t_cols]
             plant_in.push()
             record[k] = plant_out[0, pose]
-
-        from .ssp import reference_parameters
 
         record = np.zeros((n + 1, 3))
         slaves = [s for s in (reference, controller, plant) if s is not None]
@@ -443,16 +438,16 @@ def report(duration: float = 20.0, out: Path = Path("results"), overrides: Overr
 
     scenario = overrides.apply(circle("gann", duration))
     bench = {2: run(scenario, fmi=2)}
-    if (fmu_folder(3) / "GannController.fmu").is_file():
+    if (fmu_folder(3) / f"{models.CONTROLLER}.fmu").is_file():
         bench[3] = run(scenario, fmi=3)
     rows: list[Agreement] = []
     for fmi, result in bench.items():
-        for model in MODELS:
+        for model in models.MODELS:
             if (fmu_folder(fmi) / f"{model}.fmu").is_file():
                 rows.append(fmpy_standalone(model, result, scenario, fmi))
     exe = fmi_sim()
     if exe is not None:
-        rows += [fmi_sim_standalone(m, bench[2], scenario, exe) for m in MODELS if (fmu_folder(2) / f"{m}.fmu").is_file()]
+        rows += [fmi_sim_standalone(m, bench[2], scenario, exe) for m in models.MODELS if (fmu_folder(2) / f"{m}.fmu").is_file()]
     with tempfile.TemporaryDirectory() as tmp:
         for name in (container.PLANT, container.CONTROLLER):
             shutil.copy(fmu_folder(2) / name, Path(tmp) / name)

@@ -27,10 +27,10 @@ import numpy as np
 from . import analysis
 from .fmi2_binding import Slave
 from .master import run
-from .paths import fmu_path
+from .models import CONTROLLER
+from .paths import ROOT, fmu_path
 from .scenarios import circle
 
-ROOT = Path(__file__).resolve().parent.parent
 ARMS = ("left", "right")
 INPUTS = [f"{arm}.{s}[{k}]" for arm in ARMS for s in ("q", "qd") for k in (1, 2, 3)]
 REFERENCE = [f"{b}[{k}]" for b in ("xd", "xd_dot", "xd_ddot") for k in (1, 2, 3)]
@@ -112,7 +112,7 @@ def main(n_steps: int = 200, reps: int = 5, cargo: bool = False) -> str:
     values = np.column_stack([r[f"plant.{n}"] if n in INPUTS else r[f"reference.{n}"] for n in names])[:n_steps]
     values = np.ascontiguousarray(values)
 
-    fmu, fmu_outputs = fmu_steps(fmu_path("GannController"), values, names, h, reps)
+    fmu, fmu_outputs = fmu_steps(fmu_path(CONTROLLER), values, names, h, reps)
 
     params = o.OracleParams(mode=0)
     state = o.OracleState.initial(params)

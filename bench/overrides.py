@@ -13,20 +13,15 @@ applied on top of them.
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from fmpy import read_model_description
+from .models import PREFIXES
+from .scenarios import SHAPES, Circle, Scenario, reference_parameters
+from .variables import Variable, Variables, did_you_mean, model_variables
 
-from .paths import description
-from .scenarios import Circle, Scenario
-from .ssp import SHAPES, reference_parameters
-
-FMUS = {"plant": "BimanualPlant", "controller": "GannController", "reference": "CircleReference"}
-"""Prefix of a `--set` name -> FMU whose model description declares it."""
 INITIAL_POSE = {"object.x0": ("x0", 0), "object.y0": ("x0", 1), "object.theta0": ("x0", 2),
                 "object.vx0": ("v0", 0), "object.vy0": ("v0", 1), "object.omega0": ("v0", 2)}
 """Plant parameters that are fields of the scenario (its initial object pose and velocity)."""
@@ -78,8 +73,8 @@ def split(text: str) -> tuple[str, str, str]:
     prefix, dot, rest = name.strip().partition(".")
     if not sep or not value.strip():
         raise OverrideError(f"{text!r} is not of the form NAME=VALUE (e.g. plant.object.mass=0.3)")
-    if not dot or prefix not in FMUS or not rest:
-        raise OverrideError(f"{name.strip()!r} must start with one of {', '.join(p + '.' for p in FMUS)}")
+    if not dot or prefix not in PREFIXES or not rest:
+        raise OverrideError(f"{name.strip()!r} must start with one of {', '.join(p + '.' for p in PREFIXES)}")
     return prefix, rest, value.strip()
 
 
@@ -90,10 +85,9 @@ def _number(text: str) -> float:
     return value
 
 
-def parse_value(name: str, variable, text: str) -> float | int | bool:
-    """`text` as a value of `variable` (an fmpy ModelVariable), within its declared range."""
-    kind, declared = variable.type, variable.declaredType
-    items = {item.name: int(item.value) for item in declared.items} if kind == "Enumeration" and declared else {}
+def parse_value(name: str, variable: Variable, text: str) -> float | int | bool:
+    """`text` as a value of `variable`, within its declared range."""
+    kind, items = variable.type, dict(variable.items)
     try:
         if kind == "Boolean":
             return {"true": True, "1": True, "false": False, "0": False}[text.lower()]
@@ -105,8 +99,7 @@ def parse_value(name: str, variable, text: str) -> float | int | bool:
     if items and value not in items.values():
         raise OverrideError(f"{name} = {text} is no item of its enumeration "
                             f"({', '.join(f'{v} {n}' for n, v in items.items())})")
-    low = variable.min if variable.min is not None else getattr(declared, "min", None)
-    high = variable.max if variable.max is not None else getattr(declared, "max", None)
+    low, high = variable.min, variable.max
     if (low is not None and value < float(low)) or (high is not None and value > float(high)):
         unit = f" {variable.unit}" if variable.unit else ""
         raise OverrideError(f"{name} = {text} is outside its range [{low if low is not None else '-inf'}, "
@@ -117,23 +110,20 @@ def parse_value(name: str, variable, text: str) -> float | int | bool:
 def parse(assignments: Iterable[str], fmu_dir: Path | None = None) -> Overrides:
     """Check `fmu.NAME=VALUE` assignments against the model descriptions of the FMI 2.0 FMUs in
     `fmu_dir` (default: the FMU folder of `bench.paths`); OverrideError names the first bad one."""
-    values: dict[str, dict[str, float | int | bool]] = {prefix: {} for prefix in FMUS}
-    tables: dict[str, dict] = {}
+    values: dict[str, dict[str, float | int | bool]] = {prefix: {} for prefix in PREFIXES}
+    tables: dict[str, Variables] = {}
     for text in assignments:
         prefix, name, raw = split(text)
         full = f"{prefix}.{name}"
         if full in CHOSEN_BY_COMMAND:
             raise OverrideError(f"{full} cannot be set: {CHOSEN_BY_COMMAND[full]}")
         if prefix not in tables:
-            md = read_model_description(str(description(FMUS[prefix], fmu_dir)), validate=False)
-            tables[prefix] = {v.name: v for v in md.modelVariables}
+            tables[prefix] = model_variables(prefix, fmu_dir)
         table = tables[prefix]
-        variable = table.get(name)
+        variable = table.by_name.get(name)
         if variable is None:
-            parameters = [n for n, v in table.items() if v.causality == "parameter"]
-            close = difflib.get_close_matches(name, parameters, n=3, cutoff=0.6)
-            hint = f"; did you mean {' or '.join(f'{prefix}.{c}' for c in close)}?" if close else ""
-            raise OverrideError(f"{FMUS[prefix]} has no parameter {name!r}{hint}")
+            hint = did_you_mean(full, (f"{prefix}.{n}" for n in table.names("parameter")))
+            raise OverrideError(f"{PREFIXES[prefix]} has no parameter {name!r}{hint}")
         if variable.causality != "parameter":
             raise OverrideError(f"{full} has causality {variable.causality}: only parameters can be set")
         value = parse_value(full, variable, raw)

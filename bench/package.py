@@ -30,12 +30,9 @@ import zipfile
 from pathlib import Path
 from xml.etree import ElementTree
 
-from .paths import fmu_folder
+from .models import CONTROLLER, MODELS, MUJOCO_PLANT, PLANT
+from .paths import PACKAGE, ROOT, fmu_folder, shown
 
-HERE = Path(__file__).resolve().parent
-
-ROOT = Path(__file__).resolve().parent.parent
-MODELS = ("BimanualPlant", "GannController", "CircleReference")
 LICENSE = ROOT / "LICENSE"
 REFERENCE_DIR = ROOT / "docs" / "reference"
 """The decimated reference result of each FMU, `<Model>.csv` (`python -m bench reference-results`)."""
@@ -157,13 +154,6 @@ MACHO_CPUS = {7: "x86", 0x01000007: "x86_64", 0x0100000C: "aarch64"}
 """CPU codes of the three binary formats: ELF e_machine, PE (COFF) Machine, Mach-O cputype."""
 LIBRARY_NAMES = {"linux": "lib{}.so", "windows": "{}.dll", "darwin": "lib{}.dylib"}
 """cargo's file name of a cdylib `{}` on each system."""
-
-
-def __getattr__(name: str) -> Path:
-    """`FMU_DIR` and `FMU3_DIR` (for the tests): the FMU folders of `bench.paths`, resolved when read."""
-    if name in ("FMU_DIR", "FMU3_DIR"):
-        return fmu_folder(2 if name == "FMU_DIR" else 3)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def binary_platform(lib: Path) -> tuple[str, str]:
@@ -377,10 +367,6 @@ def package(model: str, fmi_version: int = 2, out_dir: Path | None = None, dirs:
     return fmu
 
 
-MUJOCO = "BimanualPlantMuJoCo"
-"""BimanualPlant on MuJoCo (docs/engines.md §2), FMI 2.0 only, built by pythonfmu from bench/mujoco_fmu.py."""
-
-
 def mujoco_description(built: str, plant: str) -> str:
     """BimanualPlant's model description `plant` made the MuJoCo FMU's: its variables in their order
     (names, units, start values, causalities, the model structure by index), each numbered by its
@@ -408,17 +394,17 @@ def package_mujoco(out_dir: Path | None = None) -> Path:
     from .variables import read_variables
 
     out_dir = out_dir or fmu_folder(2)
-    with zipfile.ZipFile(out_dir / "BimanualPlant.fmu") as z:
+    with zipfile.ZipFile(out_dir / f"{PLANT}.fmu") as z:
         plant_xml = z.read("modelDescription.xml").decode()
-    frames = arms.frames(read_variables("controller", out_dir / "GannController.fmu").start_values())
-    fmu = out_dir / f"{MUJOCO}.fmu"
+    frames = arms.frames(read_variables("controller", out_dir / f"{CONTROLLER}.fmu").start_values())
+    fmu = out_dir / f"{MUJOCO_PLANT}.fmu"
     with tempfile.TemporaryDirectory(prefix="mujoco-fmu-") as tmp:
         folder = Path(tmp)
         (folder / "BimanualPlant.xml").write_text(plant_xml)
         (folder / "frames.json").write_text(json.dumps(frames, indent=1))
         built = FmuBuilder.build_FMU(
-            HERE / "mujoco_fmu.py", folder / "built.fmu",
-            project_files=[HERE / "arms.py", HERE / "mujoco_plant.py", folder / "BimanualPlant.xml",
+            PACKAGE / "mujoco_fmu.py", folder / "built.fmu",
+            project_files=[PACKAGE / "arms.py", PACKAGE / "mujoco_plant.py", folder / "BimanualPlant.xml",
                            folder / "frames.json"])
         tmp_fmu = fmu.with_suffix(f".{os.getpid()}.tmp")
         with zipfile.ZipFile(built) as src, zipfile.ZipFile(tmp_fmu, "w", zipfile.ZIP_DEFLATED) as dst:
@@ -440,7 +426,3 @@ def main() -> None:
     fmu = package_mujoco()
     print(f"{shown(fmu)}  {fmu.stat().st_size / 1024:.0f} KiB")
 
-
-def shown(path: Path) -> Path:
-    """`path` relative to the current folder where it lies inside it."""
-    return path.relative_to(Path.cwd()) if path.is_relative_to(Path.cwd()) else path

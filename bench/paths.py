@@ -16,7 +16,10 @@ ENV = "GANN_BENCH_FMUS"
 """Environment variable naming the FMU folder."""
 FMI_VERSIONS = (2, 3)
 PACKAGE = Path(__file__).resolve().parent
-CHECKOUT = PACKAGE.parent if (PACKAGE.parent / "Cargo.toml").is_file() and (PACKAGE.parent / "fmu").is_dir() else None
+ROOT = PACKAGE.parent
+"""The repository root when the bench runs from a checkout (see CHECKOUT); the developer commands'
+files (cargo's `target/`, `docs/`, `modeldescription/`, `tests/`) lie below it."""
+CHECKOUT = ROOT if (ROOT / "Cargo.toml").is_file() and (ROOT / "fmu").is_dir() else None
 """The repository the bench is imported from, or None for an installed copy."""
 
 
@@ -68,3 +71,15 @@ def fmu_path(model: str, fmi: int = 2, folder: Path | None = None) -> Path:
         raise MissingFMU(f"{model}.fmu not found in {folder}: run `./run build`, or pass --fmus DIR "
                          f"(or set {ENV}) naming the folder of the FMUs")
     return path
+
+
+def shown(path: Path) -> Path:
+    """`path` relative to the current folder where it lies inside it."""
+    return path.relative_to(Path.cwd()) if path.is_relative_to(Path.cwd()) else path
+
+
+def __getattr__(name: str) -> Path:
+    """`FMU_DIR` and `FMU3_DIR` (for the tests): `fmu_folder(2)` and `fmu_folder(3)`, resolved when read."""
+    if name in ("FMU_DIR", "FMU3_DIR"):
+        return fmu_folder(2 if name == "FMU_DIR" else 3)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

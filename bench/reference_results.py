@@ -19,11 +19,11 @@ import numpy as np
 from fmpy import read_model_description, simulate_fmu
 
 from .master import fmu_folder, run
+from .models import CONTROLLER, PLANT, REFERENCE
 from .package import REFERENCE_DIR
 from .recording import Result
 from .scenarios import circle
 
-MODELS = ("BimanualPlant", "GannController", "CircleReference")
 EVERY = 50
 """Communication points (of h = 1 ms) between two rows: one row per 50 ms."""
 DURATION = 20.0
@@ -75,8 +75,7 @@ def closed_loop_tables(result: Result, fmu_dir: Path) -> list[Table]:
     k = rows(len(result.time))
     # Under Gauss–Seidel the plant's inputs at t_k are the controller's outputs read after its doStep(t_k),
     # the controller's inputs are the plant's outputs at t_k and the reference x_d(t_k): all in row k.
-    sources = {"BimanualPlant": {"input": "controller", "output": "plant"},
-               "GannController": {"input": None, "output": "controller"}}
+    sources = {PLANT: {"input": "controller", "output": "plant"}, CONTROLLER: {"input": None, "output": "controller"}}
     tables = []
     for model, source in sources.items():
         columns = interface(fmu_dir / f"{model}.fmu")
@@ -92,15 +91,15 @@ def closed_loop_tables(result: Result, fmu_dir: Path) -> list[Table]:
 
 def reference_table(fmu_dir: Path, n_points: int) -> Table:
     """CircleReference run alone with fmpy at h = STEP (it has no inputs): its outputs at t_k."""
-    fmu = fmu_dir / "CircleReference.fmu"
+    fmu = fmu_dir / f"{REFERENCE}.fmu"
     columns = interface(fmu)
     out = simulate_fmu(str(fmu), stop_time=DURATION, output_interval=STEP, output=[c.name for c in columns])
     k = rows(n_points)
-    return Table("CircleReference", out["time"][k], columns, np.column_stack([out[c.name][k] for c in columns]))
+    return Table(REFERENCE, out["time"][k], columns, np.column_stack([out[c.name][k] for c in columns]))
 
 
 def compute(fmu_dir: Path | None = None) -> list[Table]:
-    """Run the default circle task and CircleReference; one table per FMU (order of MODELS)."""
+    """Run the default circle task and CircleReference; one table per FMU (order of `models.MODELS`)."""
     fmu_dir = fmu_dir or fmu_folder(2)
     result = run(circle("gann", DURATION, STEP), fmu_dir)
     return [*closed_loop_tables(result, fmu_dir), reference_table(fmu_dir, len(result.time))]

@@ -18,10 +18,9 @@ import numpy as np
 from . import analysis
 from .master import run
 from .overrides import NO_OVERRIDES, Overrides
-from .paths import fmu_path
 from .recording import Result
 from .scenarios import Scenario
-from .variables import read_variables
+from .variables import model_variables
 
 PROFILES = {0: "sampled-data (default)", 1: "paper"}
 SIDES = ("left", "right")
@@ -34,7 +33,7 @@ SCALED = (*(f"friction.{kind}[{k}]" for kind in ("coulomb", "viscous") for k in 
 @cache
 def nominal_plant() -> dict[str, float]:
     """The plant FMU's start values of the scaled parameters."""
-    start = read_variables("plant", fmu_path("BimanualPlant")).start_values()
+    start = model_variables("plant").start_values()
     return {name: float(start[name]) for name in SCALED}
 
 

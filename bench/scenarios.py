@@ -13,6 +13,8 @@ from .sensor import PoseSensor
 MODES = {"gann": 0, "u1": 1, "u2": 2}
 """Controller variants: GANN, u1 = no NN, u2 = no NN and no transient control."""
 COUPLINGS = ("gauss-seidel", "jacobi")
+SHAPES = {"circle": 0, "line": 1, "figure-eight": 2}
+"""CircleReference's `shape` parameter."""
 
 
 class Task(Protocol):
@@ -37,6 +39,15 @@ class Circle:
         xd_dot = np.column_stack([ax * w * c, -ay * w * s, zero])
         xd_ddot = np.column_stack([-ax * w * w * s, -ay * w * w * c, zero])
         return xd, xd_dot, xd_ddot
+
+
+def reference_parameters(task: Circle) -> dict[str, float]:
+    """CircleReference parameters that reproduce the bench's task (eq. (45))."""
+    if not isinstance(task, Circle):
+        raise TypeError(f"CircleReference carries the circle task only, not {type(task).__name__}")
+    return {"centre.x": task.centre[0], "centre.y": task.centre[1], "amplitude.x": task.amplitude[0],
+            "amplitude.y": task.amplitude[1], "period": task.period, "heading": task.theta,
+            "shape": SHAPES["circle"]}
 
 
 @dataclass(frozen=True)

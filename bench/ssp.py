@@ -34,9 +34,9 @@ from pathlib import Path
 from xml.etree import ElementTree as ET
 
 from .coupling import couple
-from .package import shown
-from .paths import fmu_path, ssp_folder
-from .scenarios import Circle, Scenario, circle
+from .models import PREFIXES
+from .paths import fmu_path, shown, ssp_folder
+from .scenarios import Scenario, circle, reference_parameters
 from .variables import Variables, read_variables
 
 SSP_NAME = "GannCircle.ssp"
@@ -46,26 +46,15 @@ NS = {
     "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
     "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
 }
-COMPONENTS = (("reference", "CircleReference"), ("controller", "GannController"), ("plant", "BimanualPlant"))
+COMPONENTS = tuple((prefix, PREFIXES[prefix]) for prefix in ("reference", "controller", "plant"))
 """(component name, model) in the order of the SSD."""
 POSE = ("object.x", "object.y", "object.theta")
-SHAPES = {"circle": 0, "line": 1, "figure-eight": 2}
-"""CircleReference's `shape` parameter."""
 
 
 @dataclass(frozen=True)
 class Connection:
     start: tuple[str, str]
     end: tuple[str, str]
-
-
-def reference_parameters(task: Circle) -> dict[str, float]:
-    """CircleReference parameters that reproduce the bench's task (eq. (45))."""
-    if not isinstance(task, Circle):
-        raise TypeError(f"the SSP carries the circle task only, not {type(task).__name__}")
-    return {"centre.x": task.centre[0], "centre.y": task.centre[1], "amplitude.x": task.amplitude[0],
-            "amplitude.y": task.amplitude[1], "period": task.period, "heading": task.theta,
-            "shape": SHAPES["circle"]}
 
 
 def connections(reference: Variables, controller: Variables, plant: Variables) -> list[Connection]:

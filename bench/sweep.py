@@ -13,7 +13,6 @@ The FMUs reach the workers as bytes (scattered once), never through a shared pat
 
 from __future__ import annotations
 
-import difflib
 import hashlib
 import itertools
 import json
@@ -26,27 +25,28 @@ import threading
 import time as clock
 import tomllib
 import traceback
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
-from fmpy import read_model_description
 from tqdm import tqdm
 
 from . import analysis
 from .fmi2_binding import Slave
-from .master import PLANTS, cosimulate
+from .master import cosimulate
+from .models import CONTROLLER, PLANT, PLANTS, PREFIXES
 from .paths import MissingFMU, fmu_path
 from .scenarios import COUPLINGS, MODES, Circle, Scenario
 from .slave import FMUError
+from .variables import did_you_mean, model_variables
 
-FMUS = {"plant": "BimanualPlant.fmu", "controller": "GannController.fmu"}
+SIMULATED = ("plant", "controller")
+"""The instances a draw runs (`models.PREFIXES`); the reference is the task's own."""
 TASKS = {"circle": Circle}
 """Reference tasks by SPEC name."""
-"""Coupling orders of the master (bench/coupling.py)."""
 DISTRIBUTIONS = ("values", "uniform", "normal", "log_uniform", "integers")
 METRICS = ("max_ratio", "held", "rms", "saturated", "internal_force", "outside_nn", "roughness")
 """Metric groups a SPEC may select; all by default. `held` needs `max_ratio`."""
@@ -87,7 +87,7 @@ class Spec:
     seed: int
     metrics: tuple[str, ...]
     defaults: dict[str, float] = field(repr=False, compare=False)
-    plant: str = "BimanualPlant"
+    plant: str = PLANT
     """The plant FMU (`scenario.plant`): BimanualPlant or BimanualPlantMuJoCo (docs/engines.md)."""
 
     @property
@@ -104,7 +104,7 @@ class Spec:
         """Hash of everything that determines a draw's result except `draws` (so more draws of the
         same SPEC extend its results)."""
         # the default plant is left out, so the SPECs written before `scenario.plant` keep their hash
-        left_out = ("draws", "defaults", "name", *(("plant",) if self.plant == "BimanualPlant" else ()))
+        left_out = ("draws", "defaults", "name", *(("plant",) if self.plant == PLANT else ()))
         content = {k: v for k, v in self.__dict__.items() if k not in left_out}
         text = json.dumps(content, sort_keys=True, default=lambda o: o.__dict__)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
@@ -124,15 +124,12 @@ class Draw:
 def parameter_names(fmu_dir: Path | None = None) -> dict[str, float]:
     """Every settable parameter of both FMUs, `plant.<name>` / `controller.<name>`, with its start value."""
     names = {}
-    for prefix, file in FMUS.items():
+    for prefix in SIMULATED:
         try:
-            path = fmu_path(Path(file).stem, 2, fmu_dir)
+            start = model_variables(prefix, fmu_dir).start_values()
         except MissingFMU as err:
             raise SpecError(str(err)) from None
-        for v in read_model_description(str(path), validate=False).modelVariables:
-            if v.causality == "parameter":
-                start = {"true": 1.0, "false": 0.0}.get(str(v.start).lower(), v.start)
-                names[f"{prefix}.{v.name}"] = float(start)
+        names.update({f"{prefix}.{name}": value for name, value in start.items()})
     return names
 
 
@@ -140,11 +137,6 @@ def _glob(pattern: str) -> re.Pattern[str]:
     """`*` any run of characters, `?` one character; everything else literal (so `coulomb[*]`
     matches `coulomb[1]` .. `coulomb[3]`)."""
     return re.compile("".join(".*" if c == "*" else "." if c == "?" else re.escape(c) for c in pattern))
-
-
-def _hint(name: str, known: Iterable[str]) -> str:
-    close = difflib.get_close_matches(name, list(known), n=3, cutoff=0.5)
-    return f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
 
 
 def _number(where: str, value: Any) -> float:
@@ -176,7 +168,7 @@ def _factor(i: int, entry: Any, known: Mapping[str, float]) -> Factor:
         regex = _glob(pattern)
         hits = sorted(n for n in known if regex.fullmatch(n))
         if not hits:
-            raise SpecError(f"{where}.parameters: {pattern!r} is no parameter of the FMUs{_hint(pattern, known)}")
+            raise SpecError(f"{where}.parameters: {pattern!r} is no parameter of the FMUs{did_you_mean(pattern, known)}")
         matched += [h for h in hits if h not in matched]
     kinds = [d for d in DISTRIBUTIONS if d in entry]
     if len(kinds) != 1:
@@ -250,7 +242,7 @@ def load_spec(spec: Path | str | Mapping[str, Any], fmu_dir: Path | None = None)
     mode = scenario.get("mode", "gann")
     if mode not in MODES:
         raise SpecError(f"scenario.mode = {mode!r} is not one of {', '.join(MODES)}")
-    plant = scenario.get("plant", "BimanualPlant")
+    plant = scenario.get("plant", PLANT)
     if plant not in PLANTS.values():
         raise SpecError(f"scenario.plant = {plant!r} is not one of {', '.join(PLANTS.values())}")
     x0 = _triple("scenario.x0", scenario.get("x0", list(Scenario("").x0)))
@@ -264,7 +256,7 @@ def load_spec(spec: Path | str | Mapping[str, Any], fmu_dir: Path | None = None)
         fixed["controller.profile"] = scenario["profile"]
     for name, value in fixed.items():
         if name not in known:
-            raise SpecError(f"fixed: {name!r} is no parameter of the FMUs{_hint(name, known)}")
+            raise SpecError(f"fixed: {name!r} is no parameter of the FMUs{did_you_mean(name, known)}")
         if not isinstance(value, bool):
             _number(f"fixed.{name}", value)
 
@@ -297,7 +289,7 @@ def load_spec(spec: Path | str | Mapping[str, Any], fmu_dir: Path | None = None)
         raise SpecError("metrics must be a non-empty list")
     for m in metrics:
         if m not in METRICS:
-            raise SpecError(f"metrics: {m!r} is not one of {', '.join(METRICS)}{_hint(str(m), METRICS)}")
+            raise SpecError(f"metrics: {m!r} is not one of {', '.join(METRICS)}{did_you_mean(str(m), METRICS)}")
     if "held" in metrics and "max_ratio" not in metrics:
         raise SpecError("metrics: 'held' needs 'max_ratio'")
     name = raw.get("name", default_name)
@@ -334,7 +326,7 @@ def draws(spec: Spec) -> list[Draw]:
                 for p in f.parameters:
                     params[p] = values[f.name] * params.get(p, spec.defaults[p]) if f.scale else values[f.name]
             split = {prefix: {k.split(".", 1)[1]: v for k, v in params.items() if k.startswith(prefix + ".")}
-                     for prefix in FMUS}
+                     for prefix in SIMULATED}
             out.append(Draw(index, spec.seed, values, split["plant"], split["controller"]))
     return out
 
@@ -357,7 +349,7 @@ def _slaves(fmus: Mapping[str, bytes]) -> tuple[Slave, Slave, float]:
     """This thread's plant and controller, reset for a new run (created on first use or when the FMUs
     change), and the seconds that took."""
     start = clock.perf_counter()
-    digest = hashlib.sha256(b"".join(fmus[k] for k in FMUS)).hexdigest()
+    digest = hashlib.sha256(b"".join(fmus[k] for k in SIMULATED)).hexdigest()
     cached = getattr(_LOCAL, "slaves", None)
     if cached and cached[0] == digest:
         plant, controller = cached[2], cached[3]
@@ -367,8 +359,8 @@ def _slaves(fmus: Mapping[str, bytes]) -> tuple[Slave, Slave, float]:
         _drop_slaves()
         folder = tempfile.TemporaryDirectory(prefix="sweep-fmus-")
         paths = {}
-        for key, file in FMUS.items():
-            paths[key] = Path(folder.name) / file
+        for key in SIMULATED:
+            paths[key] = Path(folder.name) / f"{PREFIXES[key]}.fmu"
             paths[key].write_bytes(fmus[key])
         plant = Slave(paths["plant"], "plant")
         try:
@@ -480,10 +472,10 @@ def _pending(spec: Spec, path: Path) -> tuple[list[Draw], int]:
     return [d for d in draws(spec) if d.index not in finished], len(finished)
 
 
-def fmu_bytes(fmu_dir: Path | None = None, plant: str = "BimanualPlant") -> dict[str, bytes]:
+def fmu_bytes(fmu_dir: Path | None = None, plant: str = PLANT) -> dict[str, bytes]:
     """The two FMUs' files, the plant's from `plant`.fmu (its variables are BimanualPlant's)."""
-    models = {"plant": plant, "controller": Path(FMUS["controller"]).stem}
-    return {key: fmu_path(models[key], 2, fmu_dir).read_bytes() for key in FMUS}
+    models = {"plant": plant, "controller": CONTROLLER}
+    return {key: fmu_path(models[key], 2, fmu_dir).read_bytes() for key in SIMULATED}
 
 
 def _killed_row(spec: Spec, draw: Draw, err: BaseException) -> dict[str, Any]:

@@ -1,5 +1,9 @@
 """The variable table of an FMU: its model description's variables by name, with name resolution
-that fails clearly (the nearest names as a hint)."""
+that fails clearly (the nearest names as a hint).
+
+`model_variables` is the one way the bench learns which parameters an FMU declares (for `--set`,
+a SPEC, start values), and `did_you_mean` the one hint for a misspelt name.
+"""
 
 from __future__ import annotations
 
@@ -11,6 +15,9 @@ from pathlib import Path
 import numpy as np
 from fmpy import read_model_description
 from fmpy.model_description import ModelDescription
+
+from .models import PREFIXES
+from .paths import description
 
 TYPES = ("Real", "Integer", "Boolean")
 """FMI base types the bench handles; Integer and Boolean are stored as int32."""
@@ -33,6 +40,18 @@ class Variable:
     type: str
     causality: str
     start: str | None = None
+    min: str | None = None
+    """Declared minimum (the variable's own, else its type's), as written in the model description."""
+    max: str | None = None
+    unit: str | None = None
+    items: tuple[tuple[str, int], ...] = ()
+    """An Enumeration's items: (name, value)."""
+
+
+def did_you_mean(name: str, known: Iterable[str]) -> str:
+    """The hint for a misspelt `name`: `; did you mean A or B?` with the closest of `known`, or ''."""
+    close = difflib.get_close_matches(name, list(known), n=3)
+    return f"; did you mean {' or '.join(close)}?" if close else ""
 
 
 class Variables:
@@ -54,9 +73,7 @@ class Variables:
         for name in names:
             var = self.by_name.get(name)
             if var is None:
-                close = difflib.get_close_matches(name, self.by_name, n=4)
-                hint = f"; similar: {', '.join(close)}" if close else ""
-                raise UnknownVariable(f"{self.instance}: no variable named {name!r}{hint}")
+                raise UnknownVariable(f"{self.instance}: no variable named {name!r}{did_you_mean(name, self.by_name)}")
             if var.causality not in allowed:
                 raise UnknownVariable(
                     f"{self.instance}: {name!r} is a {var.causality}, expected {' or '.join(sorted(allowed))}"
@@ -77,7 +94,21 @@ class Variables:
 def read_variables(instance: str, fmu: Path | ModelDescription) -> Variables:
     """The variable table of an FMU (or of its parsed model description)."""
     md = fmu if isinstance(fmu, ModelDescription) else read_model_description(str(fmu))
-    return Variables(
-        instance,
-        (Variable(v.name, v.valueReference, v.type, v.causality, v.start) for v in md.modelVariables),
-    )
+    return Variables(instance, (variable_of(v) for v in md.modelVariables))
+
+
+def variable_of(v) -> Variable:
+    """A `Variable` of an fmpy ModelVariable."""
+    declared = v.declaredType
+    items = tuple((item.name, int(item.value)) for item in declared.items) if v.type == "Enumeration" and declared else ()
+    low = v.min if v.min is not None else getattr(declared, "min", None)
+    high = v.max if v.max is not None else getattr(declared, "max", None)
+    return Variable(v.name, v.valueReference, v.type, v.causality, v.start, low, high, v.unit, items)
+
+
+def model_variables(prefix: str, folder: Path | None = None) -> Variables:
+    """The variable table of the FMU of instance `prefix` (`models.PREFIXES`), from its FMI 2.0 model
+    description (`paths.description`: in `folder`, by default the FMU folder or, before the first build,
+    the checkout's reviewed copy). FMI 3.0 runs take the same scalar names."""
+    md = read_model_description(str(description(PREFIXES[prefix], folder)), validate=False)
+    return read_variables(prefix, md)

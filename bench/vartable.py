@@ -16,7 +16,8 @@ from pathlib import Path
 
 from fmpy import read_model_description
 
-from .package import MODELS, ROOT
+from .models import MODELS
+from .paths import ROOT
 
 SOURCE = ROOT / "modeldescription"
 TARGET = ROOT / "docs" / "variables.md"

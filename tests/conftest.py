@@ -6,7 +6,7 @@ import pytest
 from hypothesis import HealthCheck, settings
 
 from bench.master import run
-from bench.package import FMU_DIR
+from bench.paths import FMU_DIR
 from bench.recording import Result
 from bench.scenarios import MODES, circle, global_stability
 

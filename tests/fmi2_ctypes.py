@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from bench.coupling import CoSimulation
-from bench.package import FMU_DIR
+from bench.paths import FMU_DIR
 from bench.scenarios import Scenario
 from bench.slave import InputPort
 from bench.variables import TYPES, Variables, read_variables

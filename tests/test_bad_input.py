@@ -43,7 +43,7 @@ from fmi2_ctypes import (
 )
 
 from bench.coupling import REFERENCE, couple
-from bench.package import FMU_DIR
+from bench.paths import FMU_DIR
 from bench.scenarios import Circle
 from bench.variables import read_variables
 

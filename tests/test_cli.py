@@ -352,22 +352,23 @@ def test_pip_install_gives_a_working_gann_bench_outside_the_repository(tmp_path)
 
 
 def test_set_values_are_parsed_by_type_including_enumerations():
-    """No FMU of the project declares an Enumeration; the parser takes an item's name or value."""
+    """The parser takes an Enumeration item's name or value; the range is the variable's own where it
+    declares one, else its type's (`bench.variables`)."""
     from types import SimpleNamespace
 
     from bench.overrides import OverrideError, parse_value
+    from bench.variables import Variable, variable_of
 
-    items = [SimpleNamespace(name="circle", value="0"), SimpleNamespace(name="line", value="1")]
-    shape = SimpleNamespace(type="Enumeration", declaredType=SimpleNamespace(items=items, min=None, max=None),
-                            min=None, max=None, unit=None)
+    shape = Variable("shape", 0, "Enumeration", "parameter", items=(("circle", 0), ("line", 1)))
     assert (parse_value("x.shape", shape, "line"), parse_value("x.shape", shape, "0")) == (1, 0)
     with pytest.raises(OverrideError, match=r"x.shape = 5 is no item of its enumeration \(0 circle, 1 line\)"):
         parse_value("x.shape", shape, "5")
     with pytest.raises(OverrideError, match="x.shape needs an item of its enumeration"):
         parse_value("x.shape", shape, "square")
-    flag = SimpleNamespace(type="Boolean", declaredType=None, min=None, max=None, unit=None)
+    flag = Variable("flag", 0, "Boolean", "parameter")
     assert [parse_value("x.flag", flag, t) for t in ("true", "False", "1", "0")] == [True, False, True, False]
-    gain = SimpleNamespace(type="Real", declaredType=SimpleNamespace(min="0", max="2"), min=None, max="1", unit="1/s")
+    gain = variable_of(SimpleNamespace(name="gain", valueReference=0, type="Real", causality="parameter", start="0",
+                                     declaredType=SimpleNamespace(min="0", max="2"), min=None, max="1", unit="1/s"))
     assert parse_value("x.gain", gain, "0.5") == 0.5
     with pytest.raises(OverrideError, match=r"x.gain = 1.5 is outside its range \[0, 1\] 1/s"):
         parse_value("x.gain", gain, "1.5")  # the variable's own max wins over its type's

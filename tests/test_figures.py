@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from bench import analysis, figures
-from bench.package import FMU_DIR
+from bench.paths import FMU_DIR
 from bench.recording import Result
 from bench.scenarios import MODES, circle
 

@@ -22,7 +22,7 @@ from fmu_state_layout import flip, offsets, patch, pending_coefficients
 from bench.coupling import CoSimulation
 from bench.fmi2_binding import Slave
 from bench.master import run
-from bench.package import FMU_DIR
+from bench.paths import FMU_DIR
 from bench.scenarios import Scenario, circle
 from bench.slave import FMUError
 

@@ -10,7 +10,7 @@ from fakes import ARM, REF, TAU, FakeController, FakePlant, closed_loop
 
 from bench.coupling import REFERENCE, check_shared_parameters, couple
 from bench.master import cosimulate, run
-from bench.package import FMU_DIR
+from bench.paths import FMU_DIR
 from bench.recording import Result
 from bench.scenarios import Scenario, circle
 from bench.variables import UnknownVariable, Variable, Variables, read_variables
@@ -153,7 +153,7 @@ def test_real_run_records_every_output_at_every_point():
 def test_unknown_parameter_of_a_real_fmu_is_a_clear_error():
     from bench.master import run
 
-    with pytest.raises(UnknownVariable, match=r"controller: no variable named 'K1\[4\]'; similar: .*K1\[1\]"):
+    with pytest.raises(UnknownVariable, match=r"controller: no variable named 'K1\[4\]'; did you mean .*K1\[1\]"):
         run(Scenario("bad", duration=0.01, controller_params={"K1[4]": 1.0}))
 
 

@@ -23,7 +23,8 @@ import pytest
 
 from bench import analysis, masters, ssp
 from bench.master import fmu_folder, run
-from bench.package import FMU_DIR, ROOT
+from bench.models import MODELS
+from bench.paths import FMU_DIR, ROOT
 from bench.scenarios import circle
 
 STANDALONE = 1e-9
@@ -63,7 +64,7 @@ def bench_runs(circle_runs):
 
 @pytest.fixture(scope="module")
 def ssp_file(tmp_path_factory):
-    for model in masters.MODELS:
+    for model in MODELS:
         _require(2, model)
     return ssp.build(out=tmp_path_factory.mktemp("ssp") / "GannCircle.ssp", scenario=SCENARIO)
 
@@ -78,7 +79,7 @@ def test_fmi3_bench_run_equals_fmi2(bench_runs):
 
 
 @pytest.mark.parametrize("fmi", (2, 3))
-@pytest.mark.parametrize("model", masters.MODELS)
+@pytest.mark.parametrize("model", MODELS)
 def test_fmpy_simulate_fmu_standalone(bench_runs, model, fmi):
     _require(fmi, model)
     a = masters.fmpy_standalone(model, bench_runs[fmi], SCENARIO, fmi)
@@ -152,7 +153,7 @@ def test_fmpy_simulate_ssp_stops_at_its_zero_first_exchange(ssp_file):
     assert any("initial tracking error e(0)" in line and "not strictly inside the funnel" in line for line in log), log
 
 
-@pytest.mark.parametrize("model", masters.MODELS)
+@pytest.mark.parametrize("model", MODELS)
 def test_fmi_sim_standalone(bench_runs, model):
     _require(2, model)
     unavailable = ROOT / "build" / "tools" / "fmi-sim.unavailable"

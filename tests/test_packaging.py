@@ -22,7 +22,8 @@ import pytest
 from test_tools import fmpy_validate
 
 from bench import package
-from bench.package import FMU3_DIR, FMU_DIR, MODELS, ROOT
+from bench.models import MODELS
+from bench.paths import FMU3_DIR, FMU_DIR, ROOT
 
 FMUS = [(v, FMU_DIR / f"{m}.fmu" if v == 2 else FMU3_DIR / f"{m}.fmu") for v in (2, 3) for m in MODELS]
 IDS = [f"fmi{v}-{p.stem}" for v, p in FMUS]

@@ -13,7 +13,7 @@ import oracle
 import pytest
 
 from bench.fmi2_binding import Slave
-from bench.package import FMU_DIR
+from bench.paths import FMU_DIR
 from bench.slave import FMUError
 
 PLANT_FMU = FMU_DIR / "BimanualPlant.fmu"

@@ -36,7 +36,9 @@ import pytest
 from binary_formats import CPU_ARM64, CPU_X86_64, LC_CODE_SIGNATURE, MH_DYLIB, elf_exports, fat_slices, macho, pe
 
 from bench import reference_results
-from bench.package import FMU3_DIR, FMU_DIR, MODELS, REFERENCE_DIR, ROOT
+from bench.models import MODELS
+from bench.package import REFERENCE_DIR
+from bench.paths import FMU3_DIR, FMU_DIR, ROOT
 
 FOLDERS = {2: {"linux64", "aarch64-linux", "win64", "darwin64"},
            3: {"x86_64-linux", "aarch64-linux", "x86_64-windows", "x86_64-darwin", "aarch64-darwin"}}

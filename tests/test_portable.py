@@ -17,7 +17,8 @@ import pytest
 from elftools.elf.elffile import ELFFile
 from elftools.elf.gnuversions import GNUVerNeedSection
 
-from bench.package import FMU_DIR, MODELS
+from bench.models import MODELS
+from bench.paths import FMU_DIR
 
 GLIBC_LEVEL = (2, 17)
 """Highest glibc symbol version a shipped library may need."""

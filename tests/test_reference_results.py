@@ -18,7 +18,9 @@ import pytest
 
 from bench import reference_results
 from bench.master import fmu_folder, run
-from bench.package import FMU3_DIR, FMU_DIR, REFERENCE_DIR
+from bench.models import MODELS
+from bench.package import REFERENCE_DIR
+from bench.paths import FMU3_DIR, FMU_DIR
 from bench.scenarios import circle
 
 LS = "http://fmi-standard.org/fmi-ls-manifest"
@@ -37,7 +39,7 @@ def out_of_tolerance(table: reference_results.Table) -> dict[str, float]:
     return {name: d for name, d in deviation.items() if d > reference_results.TOLERANCE}
 
 
-@pytest.mark.parametrize("model", reference_results.MODELS)
+@pytest.mark.parametrize("model", MODELS)
 def test_todays_build_matches_the_committed_reference(tables, model):
     table = tables[model]
     assert len(table.time) == 400 and table.time[-1] == pytest.approx(19.95)
@@ -48,7 +50,7 @@ def test_todays_build_matches_the_committed_reference(tables, model):
 def test_the_controller_sees_the_reference_fmu_and_the_plant_sees_the_controller(tables):
     """The coupling the CSVs document: the controller's x_d inputs are CircleReference's outputs, the
     plant's torque inputs the controller's outputs, the controller's q inputs the plant's outputs (same rows)."""
-    plant, controller, reference = (tables[m] for m in reference_results.MODELS)
+    plant, controller, reference = (tables[m] for m in MODELS)
     for name in ("xd[1]", "xd[2]", "xd_dot[1]", "xd_ddot[2]"):
         assert abs(controller.column(name) - reference.column(name)).max() < 1e-12, name
     for name in ("left.tau[1]", "right.tau[3]", "left.q[2]", "right.qd[3]", "object.theta", "left.f[2]"):
@@ -66,7 +68,7 @@ def test_a_small_parameter_change_is_out_of_tolerance():
 
 
 @pytest.mark.parametrize("folder", [FMU_DIR, FMU3_DIR], ids=["fmi2", "fmi3"])
-@pytest.mark.parametrize("model", reference_results.MODELS)
+@pytest.mark.parametrize("model", MODELS)
 def test_each_fmu_carries_its_reference_result(folder, model):
     fmu = folder / f"{model}.fmu"
     if not fmu.exists():

@@ -20,10 +20,10 @@ import pandas as pd
 import pytest
 
 from bench import sweep
-from bench.package import FMU_DIR, ROOT
+from bench.paths import FMU_DIR, ROOT
 
 pytestmark = pytest.mark.skipif(
-    not all((FMU_DIR / f).exists() for f in sweep.FMUS.values()), reason="FMUs not built: run ./run build"
+    not all((FMU_DIR / f).exists() for f in ("BimanualPlant.fmu", "GannController.fmu")), reason="FMUs not built: run ./run build"
 )
 
 TIMING = ["setup_time", "sim_time", "wall_time", "started", "ended", "worker"]
@@ -52,7 +52,7 @@ def results_only(rows: pd.DataFrame) -> pd.DataFrame:
     ("change", "message"),
     [
         (lambda s: s["vary"][0].update(parameters=["plant.object.mas"]),
-         r"vary\[0\]\.parameters: 'plant.object.mas' is no parameter of the FMUs; did you mean 'plant.object.mass'"),
+         r"vary\[0\]\.parameters: 'plant.object.mas' is no parameter of the FMUs; did you mean plant.object.mass"),
         (lambda s: s["vary"][1].update(uniform=[2.0, 2.0]), r"vary\[1\]\.uniform = \[2, 2\] is an empty range"),
         (lambda s: s.update(draws=-3), r"draws = -3 must be a positive whole number"),
         (lambda s: s.update(fixed={"controller.K1": 2.0}), r"fixed: 'controller.K1' is no parameter.*did you mean"),

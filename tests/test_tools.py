@@ -17,7 +17,8 @@ import pytest
 
 from bench import container, soak, vartable
 from bench.master import run
-from bench.package import FMU_DIR, MODELS
+from bench.models import MODELS
+from bench.paths import FMU_DIR
 from bench.scenarios import circle
 
 BIN = Path(sys.executable).parent
