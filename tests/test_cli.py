@@ -1,5 +1,6 @@
-"""The command line (`gann-bench`, `python -m bench`, `./run`): strict checks before anything runs, `--set`,
-the FMU folder, the soak's verdict, the help, and `pip install .` into a fresh environment.
+"""The command line (`gann-bench` = `python -m bench`, `gann-dev` = `python -m bench.dev`, `./run`): strict
+checks before anything runs, `--set`, the FMU folder, the soak's verdict, the help, the two tools' commands,
+and `pip install .` into a fresh environment.
 
 Every case runs the real command in a subprocess, in a temporary folder; the runs that simulate are
 0.2 s long.
@@ -7,6 +8,7 @@ Every case runs the real command in a subprocess, in a temporary folder; the run
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import shutil
 import subprocess
@@ -17,7 +19,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bench import cli, paths
+from bench import cli, dev, paths
+from bench import command as commands
 from bench.recording import Result
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -25,21 +28,31 @@ FMUS = ROOT / "build" / "fmus"
 needs_fmus = pytest.mark.skipif(not (FMUS / "GannController.fmu").is_file() or not (FMUS / "BimanualPlant.fmu").is_file(),
                                 reason="FMUs not built: run ./run build")
 SHORT = ["--duration", "0.2"]
+TOOLS = (cli.TOOL, dev.TOOL)
+MODULES = {cli.TOOL.prog: "bench", dev.TOOL.prog: "bench.dev"}
+
+
+def tool_of(name: str) -> commands.Tool:
+    """The tool that declares the command `name`."""
+    return next(tool for tool in TOOLS if name in tool.commands)
 
 
 def bench(*args: str, cwd: Path, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
-    """`python -m bench ARGS` in `cwd` with the checkout on the path and the checkout's FMU folder."""
+    """`python -m bench ARGS`, or `python -m bench.dev ARGS` for a developer's command, in `cwd` with the
+    checkout on the path and the checkout's FMU folder."""
     environment = {**os.environ, "PYTHONPATH": str(ROOT), paths.ENV: str(FMUS), **(env or {})}
-    return subprocess.run([sys.executable, "-m", "bench", *args], cwd=cwd, env=environment, capture_output=True,
+    names = [a for a in args if a in cli.TOOL.commands or a in dev.TOOL.commands]
+    module = MODULES[tool_of(names[0]).prog] if names else "bench"
+    return subprocess.run([sys.executable, "-m", module, *args], cwd=cwd, env=environment, capture_output=True,
                           text=True, timeout=600)
 
 
-def assert_one_line_error(p: subprocess.CompletedProcess, command: str, *fragments: str) -> str:
+def assert_one_line_error(p: subprocess.CompletedProcess, name: str, *fragments: str) -> str:
     """Exit status 2, exactly one line on stderr naming the command, no traceback; returns the line."""
     lines = p.stderr.strip().splitlines()
     assert p.returncode == 2, (p.returncode, p.stderr)
     assert len(lines) == 1 and "Traceback" not in p.stderr, p.stderr
-    assert lines[0].startswith(f"gann-bench {command}: error: "), lines[0]
+    assert lines[0].startswith(f"{tool_of(name).prog} {name}: error: "), lines[0]
     for fragment in fragments:
         assert fragment in lines[0], (fragment, lines[0])
     return lines[0]
@@ -81,7 +94,7 @@ BAD_VALUES = [
 @pytest.mark.parametrize(("args", "message"), BAD_VALUES, ids=[" ".join(a) for a, _ in BAD_VALUES])
 def test_a_bad_value_is_one_line_with_exit_2_and_no_folder(tmp_path, args, message):
     out = tmp_path / "out"
-    extra = ["--out", str(out)] if args[0] in cli.SIMULATING and args[0] != "timing" else []
+    extra = ["--out", str(out)] if tool_of(args[0]).commands[args[0]].out == "folder" and args[0] != "sweep-report" else []
     p = bench(*args, *extra, cwd=tmp_path)
     assert_one_line_error(p, args[0], message)
     assert sorted(tmp_path.iterdir()) == [], "a refused command created something"
@@ -144,17 +157,17 @@ def test_an_unexpected_failure_is_one_line_unless_the_traceback_is_asked_for(tmp
     def broken(_args):
         raise RuntimeError("the bug\nand its second line")
 
-    monkeypatch.setitem(cli.COMMANDS, "vartable", broken)
-    monkeypatch.delenv(cli.TRACEBACK_ENV, raising=False)
+    monkeypatch.setitem(dev.TOOL.commands, "vartable", dataclasses.replace(dev.TOOL.commands["vartable"], run=broken))
+    monkeypatch.delenv(commands.TRACEBACK_ENV, raising=False)
     with pytest.raises(SystemExit) as exit_:
-        cli.main(["vartable", "--out", str(tmp_path / "v.md")])
+        dev.main(["vartable", "--out", str(tmp_path / "v.md")])
     assert exit_.value.code == 2
     lines = capsys.readouterr().err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("gann-bench vartable: error: RuntimeError: the bug ("), lines
-    assert cli.TRACEBACK_ENV in lines[0]
-    monkeypatch.setenv(cli.TRACEBACK_ENV, "1")
+    assert len(lines) == 1 and lines[0].startswith("gann-dev vartable: error: RuntimeError: the bug ("), lines
+    assert commands.TRACEBACK_ENV in lines[0]
+    monkeypatch.setenv(commands.TRACEBACK_ENV, "1")
     with pytest.raises(RuntimeError, match="the bug"):
-        cli.main(["vartable", "--out", str(tmp_path / "v.md")])
+        dev.main(["vartable", "--out", str(tmp_path / "v.md")])
 
 
 @needs_fmus
@@ -269,13 +282,38 @@ def test_a_soak_with_two_blocks_runs_every_check(tmp_path):
     assert (p.returncode == 0) == (verdict == "Result: PASS") and verdict in ("Result: PASS", "Result: FAIL")
 
 
-def test_the_help_lists_every_sub_command_on_one_line(tmp_path):
-    p = bench("--help", cwd=tmp_path)
+@pytest.mark.parametrize("tool", TOOLS, ids=[t.prog for t in TOOLS])
+def test_the_help_lists_every_sub_command_on_one_line(tmp_path, tool):
+    p = subprocess.run([sys.executable, "-m", MODULES[tool.prog], "--help"], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=60, env={**os.environ, "PYTHONPATH": str(ROOT)})
     assert p.returncode == 0
-    _, subs = cli.parser()
+    _, subs = tool.parser()
     for name in subs:
         assert any(ln.split()[:1] == [name] and len(ln.split()) > 1 for ln in p.stdout.splitlines()), name
-    assert set(subs) == set(cli.COMMANDS)
+    assert list(subs) == list(tool.commands)
+
+
+def test_the_user_and_the_developer_commands_are_apart():
+    """No command in both tools; the developer's (packaging, SSP, tables, reference results, fuzzing, timing)
+    are not in the user's."""
+    assert not set(cli.TOOL.commands) & set(dev.TOOL.commands)
+    assert {"package", "ssp", "vartable", "reference-results", "fuzz", "oracle-ratio", "sweep-bench",
+            "timing"} == set(dev.TOOL.commands)
+
+
+def test_a_new_command_is_one_declaration():
+    """The decorator alone makes a command: its parser, help line and run; declaring a name twice fails."""
+    tool = commands.Tool("t", "a tool")
+    ran = []
+
+    @tool.command("hello", "say hello", commands.arg("--times", type=commands.count, default=1))
+    def hello(args):
+        ran.append(args.times)
+
+    tool.main(["hello", "--times", "3"])
+    assert ran == [3] and "say hello" in tool.parser()[0].format_help()
+    with pytest.raises(ValueError, match="declared twice"):
+        tool.command("hello", "again")(hello)
 
 
 def _tree_state(folder: Path) -> dict[str, float]:
@@ -287,16 +325,20 @@ def test_run_help_lists_every_sub_command_and_builds_nothing_nor_before_a_bad_op
     before = _tree_state(ROOT / "build"), _tree_state(ROOT / "target")
     env = {**os.environ, "PATH": f"{ROOT / '.venv' / 'bin'}:/usr/bin:/bin"}  # no cargo: a build would fail
     assert shutil.which("cargo", path=env["PATH"]) is None
-    _, subs = cli.parser()
+    names = set(cli.TOOL.commands) | set(dev.TOOL.commands)
     for flag in ("--help", "-h", "help"):
         p = subprocess.run([str(ROOT / "run"), flag], env=env, capture_output=True, text=True, timeout=300)
         assert p.returncode == 0, p.stderr
         listed = {ln.split()[0] for ln in p.stdout.splitlines() if ln.startswith("  ") and len(ln.split()) > 1}
-        assert set(subs) | {"circle", "test", "build", "help"} <= listed, set(subs) - listed
+        assert names | {"circle", "test", "build", "help"} <= listed, names - listed
     p = subprocess.run([str(ROOT / "run"), "circle", "--help"], env=env, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0 and "--set FMU.NAME=VALUE" in p.stdout, p.stderr
     p = subprocess.run([str(ROOT / "run"), "circle", "--step", "-1"], env=env, capture_output=True, text=True, timeout=300)
     assert_one_line_error(p, "circle", "--step must be a positive number of seconds (got -1)")  # before any build
+    p = subprocess.run([str(ROOT / "run"), "timing", "--runs", "0"], env=env, capture_output=True, text=True, timeout=300)
+    assert_one_line_error(p, "timing", "--runs must be a whole number >= 1 (got 0)")  # a developer's command
+    p = subprocess.run([str(ROOT / "run"), "ssp", "--help"], env=env, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0 and p.stdout.startswith("usage: gann-dev ssp"), p.stderr
     assert (_tree_state(ROOT / "build"), _tree_state(ROOT / "target")) == before
 
 
@@ -339,14 +381,14 @@ def test_pip_install_gives_a_working_gann_bench_outside_the_repository(tmp_path)
     assert Path(where).is_relative_to(venv), where  # the installed copy, not the checkout
     gann_bench = venv / "bin" / "gann-bench"
     p = subprocess.run([str(gann_bench), "--help"], cwd=work, env=env, capture_output=True, text=True, timeout=60)
-    assert p.returncode == 0 and all(name in p.stdout for name in cli.COMMANDS), p.stderr
+    assert p.returncode == 0 and all(name in p.stdout for name in cli.TOOL.commands), p.stderr
     p = subprocess.run([str(gann_bench), "circle", *SHORT], cwd=work, env=env, capture_output=True, text=True, timeout=60)
     assert_one_line_error(p, "circle", f"BimanualPlant.fmu not found in {work / 'build' / 'fmus'}", "--fmus")
     p = subprocess.run([str(gann_bench), "--fmus", str(FMUS), "circle", *SHORT, "--modes", "gann", "--set",
                         "plant.object.mass=0.2"], cwd=work, env=env, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     assert (work / "results" / "summary.md").is_file() and (work / "results" / "circle_gann.npz").is_file()
-    p = subprocess.run([str(gann_bench), "timing", "--duration", "0.01", "--runs", "1"], cwd=work,
+    p = subprocess.run([str(venv / "bin" / "gann-dev"), "timing", "--duration", "0.01", "--runs", "1"], cwd=work,
                        env={**env, paths.ENV: str(FMUS)}, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0 and "1 runs" in p.stdout, p.stderr
 
