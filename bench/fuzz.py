@@ -1,4 +1,4 @@
-"""`python -m bench fuzz`: the long run of the fuzz tests (docs/reliability.md).
+"""`gann-dev fuzz`: the long run of the fuzz tests (docs/reliability.md).
 
 The same properties as in CI, with many more cases: the layer's call-sequence fuzz
 (`cargo test -p fmi2 --test fmu fuzz`, FMI2_FUZZ_CASES), its negative control, and the hypothesis

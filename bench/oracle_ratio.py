@@ -1,4 +1,4 @@
-"""`python -m bench oracle-ratio`: the Rust controller step against the numpy oracle, side by side.
+"""`gann-dev oracle-ratio`: the Rust controller step against the numpy oracle, side by side.
 
 In one process and on the same inputs: the first `n` communication points of the gann circle
 co-simulation (plant outputs and reference x_d as the controller saw them) are replayed

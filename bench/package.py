@@ -35,7 +35,7 @@ from .paths import PACKAGE, ROOT, fmu_folder, shown
 
 LICENSE = ROOT / "LICENSE"
 REFERENCE_DIR = ROOT / "docs" / "reference"
-"""The decimated reference result of each FMU, `<Model>.csv` (`python -m bench reference-results`)."""
+"""The decimated reference result of each FMU, `<Model>.csv` (`gann-dev reference-results`)."""
 PAPER = ("C. Yang, Y. Jiang, Z. Li, W. He, C.-Y. Su, “Neural Control of Bimanual Robots with Guaranteed Global "
          "Stability and Motion Precision”, IEEE Transactions on Industrial Informatics 13(3), 2017.")
 COUPLING = {
@@ -342,7 +342,7 @@ def package(model: str, fmi_version: int = 2, out_dir: Path | None = None, dirs:
     xml = declared_description(lib, fmi_version, generated)
     reference = REFERENCE_DIR / f"{model}.csv"
     if not reference.is_file():
-        print(f"warning: {reference} is missing (`python -m bench reference-results` writes it): "
+        print(f"warning: {reference} is missing (`gann-dev reference-results` writes it): "
               f"{model}.fmu has no reference result", file=sys.stderr)
     out_dir.mkdir(parents=True, exist_ok=True)
     fmu = out_dir / f"{model}.fmu"

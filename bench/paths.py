@@ -49,7 +49,7 @@ def fmu_folder(fmi: int = 2) -> Path:
 
 
 def ssp_folder() -> Path:
-    """Where `gann-bench ssp` writes GannCircle.ssp: `ssp/` beside the FMU folder."""
+    """Where `gann-dev ssp` writes GannCircle.ssp: `ssp/` beside the FMU folder."""
     return fmu_folder(2).parent / "ssp"
 
 

@@ -1,4 +1,4 @@
-"""`python -m bench ssp`: the whole circle task as an SSP 1.0 archive, build/ssp/GannCircle.ssp.
+"""`gann-dev ssp`: the whole circle task as an SSP 1.0 archive, build/ssp/GannCircle.ssp.
 
 Contents:
 

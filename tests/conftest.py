@@ -10,7 +10,7 @@ from bench.paths import FMU_DIR
 from bench.recording import Result
 from bench.scenarios import MODES, circle, global_stability
 
-# tests/test_fuzz.py: bounded for CI, or long (`python -m bench fuzz`, --hypothesis-profile=long)
+# tests/test_fuzz.py: bounded for CI, or long (`gann-dev fuzz`, --hypothesis-profile=long)
 for _name, _examples in (("ci", 60), ("long", 3000)):
     settings.register_profile(_name, max_examples=_examples, deadline=None, print_blob=True,
                               suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])

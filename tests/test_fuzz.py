@@ -12,7 +12,7 @@ of the FMU is non-finite; a call that overflows returns fmi2Error with a message
   or restore an instance whose outputs are finite; a changed weight whose running norm no longer
   agrees is refused.
 
-Case counts: the hypothesis profile `ci` (default, bounded for CI) or `long` (`python -m bench fuzz`),
+Case counts: the hypothesis profile `ci` (default, bounded for CI) or `long` (`gann-dev fuzz`),
 both registered in conftest.py;
 hypothesis prints the failing example and the seed to reproduce it (`--hypothesis-seed`).
 """

@@ -80,7 +80,7 @@ def test_bad_spec_file_through_the_cli(tmp_path: Path) -> None:
                            str(tmp_path / "out.parquet")], cwd=ROOT, capture_output=True, text=True)
     assert done.returncode != 0
     assert "error: vary[0].parameters: 'plant.left.link1.mas' is no parameter" in done.stderr
-    assert "'plant.left.link1.mass'" in done.stderr
+    assert "did you mean plant.left.link1.mass" in done.stderr
     assert not (tmp_path / "out.parquet").exists()
 
 

@@ -172,7 +172,7 @@ def test_jacobi_container_lags_one_step(fmu_copies, bench_run):
 
 def test_variable_table_is_current():
     current = vartable.TARGET.read_text(encoding="utf-8") if vartable.TARGET.is_file() else ""
-    assert current == vartable.render(), "docs/variables.md is stale: run `python -m bench vartable`"
+    assert current == vartable.render(), "docs/variables.md is stale: run `./run vartable`"
 
 
 def test_variable_table_lists_every_variable():
