@@ -134,7 +134,7 @@ def read(path: Path) -> tuple[list[str], np.ndarray]:
 
 
 def main(out: Path | None = None, fmu_dir: Path | None = None) -> list[Path]:
-    """Write docs/reference/<Model>.csv (or into `out`) from today's build."""
+    """Write docs/reference/<Model>.csv (or into `out`) from the FMUs of `fmu_dir` (default: the FMU folder)."""
     out = out or REFERENCE_DIR
     return [write(t, out / f"{t.model}.csv") for t in compute(fmu_dir)]
 

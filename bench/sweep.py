@@ -103,7 +103,7 @@ class Spec:
     def digest(self) -> str:
         """Hash of everything that determines a draw's result except `draws` (so more draws of the
         same SPEC extend its results)."""
-        # the default plant is left out, so the SPECs written before `scenario.plant` keep their hash
+        # the default plant is left out: a SPEC naming it hashes as one without `scenario.plant`
         left_out = ("draws", "defaults", "name", *(("plant",) if self.plant == PLANT else ()))
         content = {k: v for k, v in self.__dict__.items() if k not in left_out}
         text = json.dumps(content, sort_keys=True, default=lambda o: o.__dict__)

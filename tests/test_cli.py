@@ -143,7 +143,7 @@ FAILURE_PATHS = [
 
 @pytest.mark.parametrize(("args", "message"), FAILURE_PATHS, ids=[" ".join(a) for a, _ in FAILURE_PATHS])
 def test_a_command_whose_input_cannot_be_read_fails_in_one_line(tmp_path, args, message):
-    """Issue 25: `sweep-report` of a path without results printed a traceback ending in SpecError."""
+    """`sweep-report` of a path without results, a missing or malformed SPEC: one line, nothing left behind."""
     _failure_inputs(tmp_path)
     before = sorted(tmp_path.iterdir())
     p = bench(*args, "--out", str(tmp_path / "out"), cwd=tmp_path)

@@ -228,9 +228,9 @@ def changed_weight(saved: Saved, value: float) -> bytes:
 
 
 def test_a_changed_weight_is_refused_or_restores_consistent_norms(libs: dict[str, Library], saved: Saved) -> None:
-    """Issue 11: a weight changed with the checksum recomputed was accepted with the old norm. Now the
-    running norm must agree with the weights (GannController::NORM_AGREEMENT, 1e-6 relative), and the
-    reported weight norms are those of the weights."""
+    """A weight changed with the checksum recomputed: the restored running norm must agree with the
+    weights (GannController::NORM_AGREEMENT, 1e-6 relative), and the reported weight norms are those of
+    the weights."""
     w = saved.stored(saved.data)
     for value, accepted in ((5.0, False), (1e6, False), (w[100, 0] * (1 + 1e-9), True)):
         inst, status = restore(libs["controller"], changed_weight(saved, value))

@@ -1,4 +1,4 @@
-"""Today's build reproduces the committed reference results docs/reference/<Model>.csv (docs/reference.md).
+"""The build reproduces the committed reference results docs/reference/<Model>.csv (docs/reference.md).
 
 Each FMU's CSV is compared column by column: |run − CSV| / (largest |value| of the column) must stay within
 `reference_results.TOLERANCE` (1e-8), set from the measured difference between the RBF kernels a CI machine
@@ -40,7 +40,7 @@ def out_of_tolerance(table: reference_results.Table) -> dict[str, float]:
 
 
 @pytest.mark.parametrize("model", MODELS)
-def test_todays_build_matches_the_committed_reference(tables, model):
+def test_the_build_matches_the_committed_reference(tables, model):
     table = tables[model]
     assert len(table.time) == 400 and table.time[-1] == pytest.approx(19.95)
     assert {c.causality for c in table.columns} == ({"output"} if model == "CircleReference" else {"input", "output"})

@@ -1,4 +1,4 @@
-"""Issue 25: everything an FMU accepts it can run; what it cannot run it refuses at the door, with a
+"""Everything an FMU accepts it can run; what it cannot run it refuses at the door, with a
 message (docs/reliability.md, "State format rules" and "Declared ranges").
 
 * restored output values are rewritten from the state (plant) or checked against it and against their
@@ -185,9 +185,9 @@ def test_every_declared_range_runs_at_both_ends(libs: dict[str, Library], kind: 
     """Each Real parameter at its declared min and max, the others at their defaults: the circle runs
     CORNER_STEPS steps with every status fmi2OK or fmi2Warning, or the FMUs refuse it for one of the
     documented reasons (a relation, reach, the funnel at t = 0, the adaptation's step), with that
-    message. Before issue 25 the plant's `object.mass` = 1e-3 (its declared min), `object.inertia` =
-    1e-7, `grasp.d_lin` = 1e4, `grasp.d_rot` = 100 and `h_internal` = 1e-2 at a step of that length
-    made the plant state non-finite."""
+    message. Without the relations and ranges, `object.mass` = 1e-3, `object.inertia` = 1e-7,
+    `grasp.d_lin` = 1e4, `grasp.d_rot` = 100 and `h_internal` = 1e-2 at a step of that length make the
+    plant state non-finite."""
     failed = []
     for name, x in corners(libs[kind]):
         plant, controller = Instance(libs["plant"], "plant"), Instance(libs["controller"], "controller")

@@ -19,8 +19,8 @@ from bench.robustness import VARIANTS, Case, plant_overrides, torque_smoothness
 from bench.scenarios import Circle, Scenario, circle
 from bench.sensor import PoseSensor
 
-TODAY = {"gann": (0.531, 0.482, 0.574), "u1": (0.618, 0.541, 0.640), "u2": (0.785, 1.345, 0.527)}
-"""max |e|/bound (x, y, theta) of the paper's law on the 20 s circle at 1 ms before profile 0 existed."""
+PAPER_LAW = {"gann": (0.531, 0.482, 0.574), "u1": (0.618, 0.541, 0.640), "u2": (0.785, 1.345, 0.527)}
+"""max |e|/bound (x, y, theta) of the paper's law (`profile` = 1) on the 20 s circle at 1 ms (README)."""
 
 
 @pytest.fixture(scope="module")
@@ -50,11 +50,11 @@ def test_sampled_law_holds_the_true_pose_funnel_where_the_paper_law_does_not(cir
 
 def test_paper_profile_reproduces_the_numbers_of_the_paper_law(circle_runs: dict[str, Result], default_circle: Result):
     """circle_runs run `profile` = 1 (tests/conftest.py)."""
-    for mode, expected in TODAY.items():
+    for mode, expected in PAPER_LAW.items():
         got = tuple(round(float(x), 3) for x in true_ratio(circle_runs[mode]))
         assert got == expected, f"{mode}: {got} != {expected}"
     default = tuple(round(float(x), 3) for x in true_ratio(default_circle))
-    assert default != TODAY["gann"], "the default profile gives the paper law's numbers: profile has no effect"
+    assert default != PAPER_LAW["gann"], "the default profile gives the paper law's numbers: profile has no effect"
 
 
 ROUGHNESS = 2000.0

@@ -1,5 +1,4 @@
-//! FMI 2.0 and FMI 3.0 co-simulation export layer (crate name kept from
-//! its FMI 2.0-only days): a [`Model`] with its one declaration
+//! FMI 2.0 and FMI 3.0 co-simulation export layer: a [`Model`] with its one declaration
 //! [`Model::VARIABLES`] plus [`export_fmi2!`] and [`export_fmi3!`] make a
 //! cdylib that is the binary of both an FMI 2.0 and an FMI 3.0 FMU, and
 //! that returns its own model descriptions ([`model_description`], exported

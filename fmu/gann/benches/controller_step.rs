@@ -12,7 +12,7 @@
 //!
 //! The step runs with the weight updates deferred over N slices, one folded
 //! per step (`rbf::deferred::default_slices`, 9, the default), with N = 1, 3,
-//! 27, and with today's direct kernel (N = 0, one read-modify-write pass per
+//! 27, and with the direct kernel (N = 0, one read-modify-write pass per
 //! step), on every other kernel the CPU runs (N = 9), and with `threads` = 2,
 //! each on its own copy of the controller and the same recorded
 //! inputs; the ratios printed at the end compare the step with the direct
@@ -89,7 +89,7 @@ fn main() {
     let mut polluted_cursor = 0usize;
     let mut other = vec![1.0f64; 1 << 16];
     let mut other_alone = vec![1.0f64; 1 << 16];
-    // The same step with the updates deferred over N slices (N = 0: today's
+    // The same step with the updates deferred over N slices (N = 0: the
     // direct kernel, one read-modify-write pass per step), same inputs.
     let history_cases: Vec<(usize, Controller)> = [0, 1, 3, 27]
         .into_iter()
@@ -131,11 +131,8 @@ fn main() {
     });
     for (n, mut ctl) in history_cases {
         let mut cur = 0usize;
-        let name = if n == 0 {
-            "  step, direct kernel (today's, N = 0)".to_string()
-        } else {
-            format!("  step, deferred, N = {n}")
-        };
+        let name =
+            if n == 0 { "  step, direct kernel (N = 0)".to_string() } else { format!("  step, deferred, N = {n}") };
         cases.add(&name, move |_k| {
             cur = (cur + 1) % replay.len();
             let (t, inputs) = &replay[cur];

@@ -257,11 +257,11 @@ fn trajectory_difference(a: &[[f64; 24]], b: &[[f64; 24]], steps: usize) -> f64 
 }
 
 /// The closed loop amplifies rounding differences from t ≈ 4.5 s on (by
-/// ≈ 10⁷ within 2 s: torque chatter), so today's kernels themselves (AVX-512,
+/// ≈ 10⁷ within 2 s: torque chatter), so the kernels themselves (AVX-512,
 /// AVX2, portable: the same sums in another order) differ by ≈ 1e-6 over the
 /// 20 s. The deferred updates must agree within 1e-9 while the loop does not
 /// amplify (the first 5 s), and over the 20 s differ no more than 10× as
-/// much as today's kernels differ among themselves.
+/// much as the direct kernels differ among themselves.
 #[test]
 fn circle_trajectory_matches_the_direct_kernel() {
     let best = Kernel::best();
@@ -279,5 +279,5 @@ fn circle_trajectory_matches_the_direct_kernel() {
     };
     let spread = trajectory_difference(&direct, &closed_loop(0, other), 20_000);
     println!("20 s circle, direct {other:?} vs direct {best:?}: {spread:.2e}");
-    assert!(whole < 10.0 * spread, "deferred vs direct {whole:e}, today's kernels among themselves {spread:e}");
+    assert!(whole < 10.0 * spread, "deferred vs direct {whole:e}, the kernels among themselves {spread:e}");
 }

@@ -1,4 +1,4 @@
-//! Issue 25: a restored `DynamicState` is one a run can reach from its start
+//! A restored `DynamicState` is one a run can reach from its start
 //! time to the communication point it was saved at, or it is refused naming
 //! the quantity.
 

@@ -197,7 +197,7 @@ fn substeps_are_bounded() {
 }
 
 /// With default parameters the plant's arms are Baxter's, bit for bit (signed zeros included),
-/// so the link parameters leave today's dynamics unchanged.
+/// so the default link parameters are exactly the arms' fixed dynamics.
 #[test]
 fn default_links_are_baxter_bit_for_bit() {
     let plant = Plant::new(PlantParams::default()).unwrap();
@@ -355,7 +355,7 @@ fn invalid_link_and_limit_parameters_are_named() {
     assert_eq!(e.to_string(), "parameter limits.q_min[2] = 3 is invalid: it must be below limits.q_max");
 }
 
-/// Issue 25: a restored state is refused unless the next step can start from it.
+/// A restored state is refused unless the next step can start from it.
 #[test]
 fn restored_states_beyond_the_physical_bounds_are_refused() {
     let plant = Plant::new(PlantParams::default()).unwrap();

@@ -248,7 +248,7 @@ fn logging_on_at_instantiation_enables_everything() {
     assert_eq!((info.status, info.text.as_str()), (fmi2OK, "initialized with T = 1, y = 0"));
 }
 
-// ---------------------------------------------------------------- issue 11: the smaller gaps
+// ---------------------------------------------------------------- the smaller gaps
 
 #[test]
 fn a_defined_tolerance_must_be_finite_and_positive() {

@@ -18,7 +18,7 @@
 //! for each outer entry `o` the block of `|I|` nodes is processed against the
 //! inner vector (in L1). `S` (outer and inner vectors) is built in stack
 //! buffers that are never zero-filled (a 24 KiB memset per group and arm
-//! used to cost ≈ 1 µs a step and evicted weights from L1).
+//! would cost ≈ 1 µs a step and evict weights from L1).
 //!
 //! That fused pass is the direct kernel, run on flat weights (`[f64]`). The
 //! controller's weights are [`Weights`], which defer the rank-one updates
@@ -116,7 +116,7 @@ pub struct Factors {
 }
 
 /// A weight matrix `Ŵ ∈ R^{l×3}` the network pass can read and adapt: flat
-/// node-major weights (`[f64]`, today's direct kernel, one read-modify-write
+/// node-major weights (`[f64]`, the direct kernel, one read-modify-write
 /// pass per step) or [`Weights`] (the adaptation's rank-one updates
 /// deferred, see [`deferred`]).
 pub trait Adaptive {
@@ -259,7 +259,7 @@ impl Rbf {
         (-sum).exp()
     }
 
-    /// `F̂ = ŴᵀS` (23) without changing `Ŵ` (flat weights: today's kernel;
+    /// `F̂ = ŴᵀS` (23) without changing `Ŵ` (flat weights: the direct kernel;
     /// [`Weights`]: the stored part plus the pending updates).
     pub fn output<W: Adaptive + ?Sized>(&self, f: &Factors, w: &W) -> Vector3<f64> {
         w.output(self, f)
