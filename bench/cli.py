@@ -13,6 +13,7 @@ from pathlib import Path
 from .command import (
     STEP,
     CommandError,
+    Fail,
     Tool,
     arg,
     count,
@@ -24,13 +25,14 @@ from .command import (
     simulation,
     whole_steps,
 )
+from .models import PLANTS
 from .scenarios import COUPLINGS, MODES, circle, global_stability
 
 TOOL = Tool("gann-bench", __doc__)
 STEPS_MS = arg("--steps", type=positive_milliseconds, nargs="+", default=[0.5, 1.0, 2.0, 5.0], help="steps (ms)")
 
 
-def on_steps_grid(args: argparse.Namespace, fail) -> None:
+def on_steps_grid(args: argparse.Namespace, fail: Fail) -> None:
     """`--duration` is a whole number of each of `--steps` (ms)."""
     for ms in args.steps:
         whole_steps(fail, args.duration, ms * 1e-3, "--steps (ms)")
@@ -61,7 +63,7 @@ def save_run(result, out: Path) -> None:
     arg("--modes", nargs="+", choices=list(MODES), default=list(MODES)),
     arg("--profile", type=int, choices=[0, 1], default=None,
         help="controller law: 0 sampled-data (the FMU default), 1 the paper's (docs/robustness.md)"),
-    arg("--plant", choices=["rust", "mujoco"], default="rust",
+    arg("--plant", choices=list(PLANTS), default="rust",
         help="plant FMU: BimanualPlant (rust, default) or BimanualPlantMuJoCo (mujoco, FMI 2.0 only; docs/engines.md)"),
     out="folder")
 def cmd_circle(args: argparse.Namespace) -> None:
@@ -161,7 +163,8 @@ def cmd_masters(args: argparse.Namespace) -> None:
     print(masters.report(args.duration, args.out, args.overrides))
 
 
-def every_divides(args: argparse.Namespace, fail) -> None:
+def every_divides(args: argparse.Namespace, fail: Fail) -> None:
+    """`soak --every` divides the number of communication steps."""
     steps = round(args.duration / args.step)
     if steps % args.every:
         fail(f"--every {args.every} must divide the {steps} communication steps of --duration / --step")
@@ -179,7 +182,8 @@ def cmd_soak(args: argparse.Namespace) -> None:
     raise SystemExit(0 if verdict == soak.PASS else 1)
 
 
-def on_mc_grid(args: argparse.Namespace, fail) -> None:
+def on_mc_grid(args: argparse.Namespace, fail: Fail) -> None:
+    """`--duration` is a whole number of the step of each `robustness --mc` setting."""
     for setting in args.mc or []:
         whole_steps(fail, args.duration, float(setting.split(",")[1]) * 1e-3, "--mc step (ms)")
 
