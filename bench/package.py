@@ -30,7 +30,7 @@ import zipfile
 from pathlib import Path
 from xml.etree import ElementTree
 
-from .models import CONTROLLER, MODELS, MUJOCO_PLANT, PLANT
+from .models import CONTROLLER, MODELS, MUJOCO_PLANT, PLANT, REFERENCE
 from .paths import PACKAGE, ROOT, fmu_folder, shown
 
 LICENSE = ROOT / "LICENSE"
@@ -39,18 +39,18 @@ REFERENCE_DIR = ROOT / "docs" / "reference"
 PAPER = ("C. Yang, Y. Jiang, Z. Li, W. He, C.-Y. Su, “Neural Control of Bimanual Robots with Guaranteed Global "
          "Stability and Motion Precision”, IEEE Transactions on Industrial Informatics 13(3), 2017.")
 COUPLING = {
-    "BimanualPlant": "Inputs: the joint torques left.tau, right.tau from GannController. Outputs left.q, left.qd, "
-                     "right.q, right.qd go to GannController. Per communication step the bench master runs "
-                     "Gauss–Seidel: CircleReference and the controller step from t with the plant's outputs at t, "
-                     "then the plant steps from t with the controller's new torques. Only tau_applied depends "
-                     "directly on an input (tau).",
-    "GannController": "A sampled controller: fmi2DoStep / fmi3DoStep(t, h) samples its inputs (q, dq/dt of both "
-                      "arms from BimanualPlant; x_d, dx_d/dt, d2x_d/dt2 from CircleReference) at t, sets the torques "
-                      "held over [t, t+h) and advances the NN weights to t+h. No output depends directly on an "
-                      "input during stepping; at initialization the outputs are computed from the inputs.",
-    "CircleReference": "No inputs. Outputs xd, xd_dot, xd_ddot (eq. (45)) are evaluated at the end of each step "
-                       "(t+h) and at the start time after initialization, so a master reading them after a step "
-                       "sees x_d(t_k) at t_k. Connect them to the GannController inputs of the same names.",
+    PLANT: "Inputs: the joint torques left.tau, right.tau from GannController. Outputs left.q, left.qd, "
+           "right.q, right.qd go to GannController. Per communication step the bench master runs "
+           "Gauss–Seidel: CircleReference and the controller step from t with the plant's outputs at t, "
+           "then the plant steps from t with the controller's new torques. Only tau_applied depends "
+           "directly on an input (tau).",
+    CONTROLLER: "A sampled controller: fmi2DoStep / fmi3DoStep(t, h) samples its inputs (q, dq/dt of both "
+           "arms from BimanualPlant; x_d, dx_d/dt, d2x_d/dt2 from CircleReference) at t, sets the torques "
+           "held over [t, t+h) and advances the NN weights to t+h. No output depends directly on an "
+           "input during stepping; at initialization the outputs are computed from the inputs.",
+    REFERENCE: "No inputs. Outputs xd, xd_dot, xd_ddot (eq. (45)) are evaluated at the end of each step "
+           "(t+h) and at the start time after initialization, so a master reading them after a step "
+           "sees x_d(t_k) at t_k. Connect them to the GannController inputs of the same names.",
 }
 LS_REF = "extra/org.fmi-standard.fmi-ls-ref"
 """The folder of the FMI layered standard for reference files, FMI-LS-REF 1.0.0-alpha.1 (a draft): its manifest
