@@ -1,4 +1,4 @@
-"""`python -m bench fuzz`: the long run of the fuzz tests (docs/reliability.md).
+"""`gann-dev fuzz`: the long run of the fuzz tests (docs/reliability.md).
 
 The same properties as in CI, with many more cases: the layer's call-sequence fuzz
 (`cargo test -p fmi2 --test fmu fuzz`, FMI2_FUZZ_CASES), its negative control, and the hypothesis
@@ -11,9 +11,8 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+from .paths import ROOT
 
 
 def main(cases: int, seed: int | None) -> bool:

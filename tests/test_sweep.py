@@ -20,10 +20,10 @@ import pandas as pd
 import pytest
 
 from bench import sweep
-from bench.package import FMU_DIR, ROOT
+from bench.paths import FMU_DIR, ROOT
 
 pytestmark = pytest.mark.skipif(
-    not all((FMU_DIR / f).exists() for f in sweep.FMUS.values()), reason="FMUs not built: run ./run build"
+    not all((FMU_DIR / f).exists() for f in ("BimanualPlant.fmu", "GannController.fmu")), reason="FMUs not built: run ./run build"
 )
 
 TIMING = ["setup_time", "sim_time", "wall_time", "started", "ended", "worker"]
@@ -52,7 +52,7 @@ def results_only(rows: pd.DataFrame) -> pd.DataFrame:
     ("change", "message"),
     [
         (lambda s: s["vary"][0].update(parameters=["plant.object.mas"]),
-         r"vary\[0\]\.parameters: 'plant.object.mas' is no parameter of the FMUs; did you mean 'plant.object.mass'"),
+         r"vary\[0\]\.parameters: 'plant.object.mas' is no parameter of the FMUs; did you mean plant.object.mass"),
         (lambda s: s["vary"][1].update(uniform=[2.0, 2.0]), r"vary\[1\]\.uniform = \[2, 2\] is an empty range"),
         (lambda s: s.update(draws=-3), r"draws = -3 must be a positive whole number"),
         (lambda s: s.update(fixed={"controller.K1": 2.0}), r"fixed: 'controller.K1' is no parameter.*did you mean"),
@@ -80,7 +80,7 @@ def test_bad_spec_file_through_the_cli(tmp_path: Path) -> None:
                            str(tmp_path / "out.parquet")], cwd=ROOT, capture_output=True, text=True)
     assert done.returncode != 0
     assert "error: vary[0].parameters: 'plant.left.link1.mas' is no parameter" in done.stderr
-    assert "'plant.left.link1.mass'" in done.stderr
+    assert "did you mean plant.left.link1.mass" in done.stderr
     assert not (tmp_path / "out.parquet").exists()
 
 

@@ -17,7 +17,8 @@ import pytest
 
 from bench import container, soak, vartable
 from bench.master import run
-from bench.package import FMU_DIR, MODELS
+from bench.models import MODELS
+from bench.paths import FMU_DIR
 from bench.scenarios import circle
 
 BIN = Path(sys.executable).parent
@@ -171,7 +172,7 @@ def test_jacobi_container_lags_one_step(fmu_copies, bench_run):
 
 def test_variable_table_is_current():
     current = vartable.TARGET.read_text(encoding="utf-8") if vartable.TARGET.is_file() else ""
-    assert current == vartable.render(), "docs/variables.md is stale: run `python -m bench vartable`"
+    assert current == vartable.render(), "docs/variables.md is stale: run `./run vartable`"
 
 
 def test_variable_table_lists_every_variable():
