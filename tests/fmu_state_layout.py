@@ -40,7 +40,7 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
     o["checksum"] = at
     m = o["model"]
     if kind == "controller":  # initialized: version, controller flag, start time, ... (parameters: in the values)
-        assert struct.unpack_from("<II", data, m) == (3, 1)
+        assert struct.unpack_from("<II", data, m) == (4, 1)  # format version 4
         at = m + 8
         o["model_start"], at = at, at + 8
         o["steps"], at = at, at + 8

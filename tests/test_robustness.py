@@ -120,10 +120,9 @@ def test_measured_pose_survives_noise_latency_and_a_low_rate():
     np.testing.assert_array_equal(again.stack("controller.e[{}]"), noisy.stack("controller.e[{}]")[: len(again.time)])
 
 
-@pytest.mark.xfail(strict=True, reason="the first-order low-pass of (8M) turns each 10 ms sample step into a step "
-                   "of d': roughness 3583 against 1252 N.m/s^2 (docs/robustness.md section 3)")
 def test_measured_pose_torques_stay_smooth_under_noise_latency_and_a_low_rate():
-    """MOCAP: the torque roughness stays within 2x the exact measurement's."""
+    """MOCAP: the torque roughness stays within 2x the exact measurement's (the two-stage low-pass of
+    (8M) turns each new sample into a step of d'' only; one stage made it a step of d', 2.9x)."""
     exact = run_case(0, 1e-3, "gauss-seidel", pose_source=1)
     noisy = run(replace(Case(0, 1e-3, "gauss-seidel", "nominal", {}, pose_source=1).scenario(), pose_sensor=MOCAP))
     rough, rough_exact = a.torque_roughness(noisy), a.torque_roughness(exact)

@@ -195,8 +195,9 @@ pub struct DynamicState {
     /// Funnel lag `λ`, s: the time the funnel clock stood still because a
     /// torque saturated (docs/robustness.md §2.2; 0 in profile 1).
     pub funnel_lag: f64,
-    /// Measured pose in profile 0 only: the low-passed gap `d = x_m − x̂_kin` (docs/model.md §8).
-    pub pose_offset: Vector3<f64>,
+    /// Measured pose in profile 0 only: the two stages `[d', d]` of the
+    /// low-pass of the gap `x_m − x̂_kin`; `d` corrects the pose (docs/model.md §8).
+    pub pose_offset: [Vector3<f64>; 2],
     /// Integrator `v` of the internal-force loop (docs/internal_force.md), N, N, N·m.
     pub force_integral: Vector3<f64>,
     /// Internal offset `δ_0` removed from the per-arm errors (docs/internal_force.md), m, m, rad.
@@ -228,8 +229,8 @@ struct ArmPre {
     p: Vector3<f64>,
     factors: Factors,
     norm_s_sq: f64,
-    /// The measured-pose offset `d` after this step (the same in both arms' entries).
-    pose_offset: Vector3<f64>,
+    /// The measured-pose filter `[d', d]` after this step (the same in both arms' entries).
+    pose_offset: [Vector3<f64>; 2],
 }
 
 impl Controller {
@@ -256,7 +257,7 @@ impl Controller {
                 outside_funnel: false,
                 weight_norm_sq: [Vector3::zeros(); 2],
                 funnel_lag: 0.0,
-                pose_offset: Vector3::zeros(),
+                pose_offset: [Vector3::zeros(); 2],
                 force_integral: Vector3::zeros(),
                 squeeze_offset: Vector3::zeros(),
             },
@@ -675,19 +676,31 @@ impl Controller {
     }
 
     /// The pose in `e` of (8) the law uses (docs/model.md §8) and the
-    /// complementary estimate's offset after this step: kinematics `x̂_kin`;
+    /// complementary estimate's filter after this step: kinematics `x̂_kin`;
     /// the measurement `x_m` (profile 1); or, `pose.source` = 1 in profile 0,
-    /// `x̂_kin + d⁺` with `d⁺ = d + h/(T_f + h) (x_m − x̂_kin − d)` (`d⁺ = x_m − x̂_kin` at the first step).
-    fn pose_estimate(&self, kinematic: &Vector3<f64>, measured: &Vector3<f64>, h: f64) -> (Vector3<f64>, Vector3<f64>) {
+    /// `x̂_kin + d⁺` from two first-order stages of time constant `T_f / 2`,
+    /// `d'⁺ = d' + c (x_m − x̂_kin − d')`, `d⁺ = d + c (d'⁺ − d)`,
+    /// `c = h/(T_f/2 + h)` (both `x_m − x̂_kin` at the first step).
+    fn pose_estimate(
+        &self,
+        kinematic: &Vector3<f64>,
+        measured: &Vector3<f64>,
+        h: f64,
+    ) -> (Vector3<f64>, [Vector3<f64>; 2]) {
         match self.params.pose_source {
-            PoseSource::Kinematics => (*kinematic, Vector3::zeros()),
-            PoseSource::Measured if !self.measured_pose_law() => (*measured, Vector3::zeros()),
+            PoseSource::Kinematics => (*kinematic, [Vector3::zeros(); 2]),
+            PoseSource::Measured if !self.measured_pose_law() => (*measured, [Vector3::zeros(); 2]),
             PoseSource::Measured => {
                 let gap = measured - kinematic;
-                let d = &self.state.pose_offset;
-                let offset =
-                    if self.state.steps == 0 { gap } else { d + h / (self.params.fusion_time + h) * (gap - d) };
-                (kinematic + offset, offset)
+                let filter = if self.state.steps == 0 {
+                    [gap, gap]
+                } else {
+                    let c = h / (0.5 * self.params.fusion_time + h);
+                    let [first, d] = self.state.pose_offset;
+                    let first = first + c * (gap - first);
+                    [first, d + c * (first - d)]
+                };
+                (kinematic + filter[1], filter)
             }
         }
     }

@@ -62,17 +62,23 @@ impl DynamicState {
         if params.profile == Profile::Paper && self.funnel_lag != 0.0 {
             return Err(format!("funnel lag {:e} s in profile 1, which never stops the funnel clock", self.funnel_lag));
         }
-        for (what, v) in [("measured-pose offset", &self.pose_offset), ("per-arm offset", &self.squeeze_offset)] {
+        let offsets = [
+            ("measured-pose offset", &self.pose_offset[0]),
+            ("measured-pose offset", &self.pose_offset[1]),
+            ("per-arm offset", &self.squeeze_offset),
+        ];
+        for (what, v) in offsets {
             if let Some(k) = (0..3).find(|&k| !within(v[k], OFFSET_BOUND)) {
                 return Err(format!("{what} component {} = {:e} beyond +-{OFFSET_BOUND:e}", k + 1, v[k]));
             }
         }
         let zero = |v: &Vector3<f64>| v.iter().all(|&x| x == 0.0);
         let measured_law = params.pose_source == PoseSource::Measured && params.profile == Profile::Sampled;
-        if !measured_law && !zero(&self.pose_offset) {
+        if !measured_law && !self.pose_offset.iter().all(zero) {
             return Err(format!(
-                "measured-pose offset {:?} with pose.source {} in profile {}",
-                self.pose_offset.as_slice(),
+                "measured-pose offset {:?} {:?} with pose.source {} in profile {}",
+                self.pose_offset[0].as_slice(),
+                self.pose_offset[1].as_slice(),
                 params.pose_source.index(),
                 params.profile.index()
             ));

@@ -18,7 +18,9 @@ fn a_state_a_run_reaches_is_accepted() {
     DynamicState { funnel_lag: 0.02, ..after(20) }.validate(&p, 0.0, 0.02).unwrap();
     DynamicState { force_integral: Vector3::new(1.0, -2.0, 0.5), ..after(20) }.validate(&p, 0.0, 0.02).unwrap();
     let measured = Params { pose_source: PoseSource::Measured, ..Params::default() };
-    DynamicState { pose_offset: Vector3::new(0.01, -0.02, 999.0), ..after(20) }.validate(&measured, 0.0, 0.02).unwrap();
+    DynamicState { pose_offset: [Vector3::new(0.01, -0.02, 999.0); 2], ..after(20) }
+        .validate(&measured, 0.0, 0.02)
+        .unwrap();
 }
 
 #[test]
@@ -38,13 +40,19 @@ fn a_state_no_run_reaches_is_refused_naming_it() {
         (after(0), &p, 0.0, 0.02, "a step count is 0 exactly at the start time"),
         (DynamicState { outside_funnel: true, ..after(0) }, &p, 0.0, 0.0, "funnel flag"),
         (
-            DynamicState { pose_offset: Vector3::new(1e308, 0.0, 0.0), ..s },
+            DynamicState { pose_offset: [Vector3::zeros(), Vector3::new(1e308, 0.0, 0.0)], ..s },
             &measured,
             0.0,
             0.02,
             "measured-pose offset",
         ),
-        (DynamicState { pose_offset: Vector3::new(0.01, 0.0, 0.0), ..s }, &p, 0.0, 0.02, "measured-pose offset"),
+        (
+            DynamicState { pose_offset: [Vector3::new(0.01, 0.0, 0.0), Vector3::zeros()], ..s },
+            &p,
+            0.0,
+            0.02,
+            "measured-pose offset",
+        ),
         (DynamicState { squeeze_offset: Vector3::new(0.0, 0.01, 0.0), ..s }, &p, 0.0, 0.02, "per-arm offset"),
         (
             DynamicState { force_integral: Vector3::new(0.0, 0.0, 1.0), ..s },

@@ -79,7 +79,7 @@ pub struct GannController {
 }
 
 /// Version of the model part of the serialized FMU state.
-const STATE_VERSION: u32 = 3;
+const STATE_VERSION: u32 = 4;
 
 /// Largest relative difference between a restored running weight norm and
 /// the norm of the restored weights (the running update (34) accumulates
@@ -341,7 +341,7 @@ impl Model for GannController {
         let n2 = [s.weight_norm_sq[0].as_slice(), s.weight_norm_sq[1].as_slice()].concat();
         w.put_f64s(&n2);
         w.put_f64(s.funnel_lag);
-        w.put_f64s(s.pose_offset.as_slice());
+        w.put_f64s(&[s.pose_offset[0].as_slice(), s.pose_offset[1].as_slice()].concat());
         w.put_f64s(&[s.force_integral.as_slice(), s.squeeze_offset.as_slice()].concat());
         w.put_f64s(&c.adaptive_weights(Arm::Left).stored());
         w.put_f64s(&c.adaptive_weights(Arm::Right).stored());
@@ -411,8 +411,8 @@ impl Model for GannController {
         if force.len() != 6 {
             return Err(bad(format!("{} internal-force loop states, expected 6", force.len())));
         }
-        if pose_offset.len() != 3 {
-            return Err(bad(format!("{} pose offsets, expected 3", pose_offset.len())));
+        if pose_offset.len() != 6 {
+            return Err(bad(format!("{} measured-pose filter states, expected 6", pose_offset.len())));
         }
         if !(funnel_lag.is_finite() && funnel_lag >= 0.0) {
             return Err(bad(format!("funnel lag {funnel_lag}, expected finite and >= 0")));
@@ -488,7 +488,7 @@ impl Model for GannController {
             outside_funnel: outside,
             weight_norm_sq: [Vector3::new(n2[0], n2[1], n2[2]), Vector3::new(n2[3], n2[4], n2[5])],
             funnel_lag,
-            pose_offset: vec3(&pose_offset, 0),
+            pose_offset: [vec3(&pose_offset, 0), vec3(&pose_offset, 3)],
             force_integral: vec3(&force, 0),
             squeeze_offset: vec3(&force, 3),
         };
