@@ -46,7 +46,7 @@ pub struct Inputs {
     pub xd: Vector3<f64>,
     pub xd_dot: Vector3<f64>,
     pub xd_ddot: Vector3<f64>,
-    /// Measured object pose `x_m` (x, y, θ), used when `pose.source` is 1 or 2
+    /// Measured object pose `x_m` (x, y, θ), used when `pose.source` is 1
     /// (docs/robustness.md §4).
     pub object_pose: Vector3<f64>,
     /// Measured grasp wrenches `(F_x, F_y, M_z)` of `[left, right]` (FMI
