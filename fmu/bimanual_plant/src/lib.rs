@@ -103,6 +103,10 @@ impl Model for BimanualPlant {
         "Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits";
 
     const VERSION: &'static str = env!("CARGO_PKG_VERSION");
+    const ABOUT: fmi2::About = project::ABOUT;
+    const UNITS: &'static [fmi2::Unit] = project::UNITS;
+    const DEFAULT_STOP_TIME: f64 = project::DEFAULT_STOP_TIME;
+    const DEFAULT_STEP: f64 = project::DEFAULT_STEP;
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn scalars() -> &'static [Scalar] {

@@ -3,9 +3,10 @@
 //! FMI 3.0 model descriptions (see `fmi2::Variable`). Add a variable here
 //! (one line) and read or write it in `lib.rs` with [`vr!`].
 
-use fmi2::{input, output, param, variable, Causality, VarType, Variable, JOINTS};
+use fmi2::{input, output, param, variable, Causality, VarType, Variable};
 use kinematics::{BAXTER_LINKS, BAXTER_POSITION_LIMIT, BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT};
 use plant::{range, JointLimits, PlantParams};
+use project::JOINTS;
 
 /// Value reference of the first scalar of a variable, checked at compile time.
 #[macro_export]

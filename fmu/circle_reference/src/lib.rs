@@ -12,7 +12,8 @@
 //! thus sees x_d(t_k) at every communication point t_k. No input, so no
 //! output depends on an input.
 
-use fmi2::{output, param, variable, Causality, Log, Model, Scalar, VarType, Variable, POSE};
+use fmi2::{output, param, variable, Causality, Log, Model, Scalar, VarType, Variable};
+use project::POSE;
 pub use reference::{Path, Reference, Shape};
 use std::f64::consts::PI;
 
@@ -93,6 +94,10 @@ impl Model for CircleReference {
     const DESCRIPTION: &'static str =
         "Desired object trajectory of the bimanual circle task (Yang et al., IEEE TII 2017, eq. (45)): pose, velocity and acceleration; circle, line or figure-eight";
     const VERSION: &'static str = env!("CARGO_PKG_VERSION");
+    const ABOUT: fmi2::About = project::ABOUT;
+    const UNITS: &'static [fmi2::Unit] = project::UNITS;
+    const DEFAULT_STOP_TIME: f64 = project::DEFAULT_STOP_TIME;
+    const DEFAULT_STEP: f64 = project::DEFAULT_STEP;
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn scalars() -> &'static [Scalar] {

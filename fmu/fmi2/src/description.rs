@@ -2,16 +2,14 @@
 
 use crate::bytes::fnv1a64;
 use crate::log::LOG_CATEGORIES;
-use crate::model::{scalar_count, value_reference, Causality, Model, Unit, VarType, Variable, UNITS};
+use crate::model::Model;
+use crate::variable::{scalar_count, value_reference, Causality, Unit, VarType, Variable};
 use std::collections::HashSet;
 use std::fmt::Write;
 
-/// `author` of every model description.
-pub const AUTHOR: &str = "The GANN bimanual FMU authors";
-/// `copyright` of every model description.
-pub const COPYRIGHT: &str = "Copyright (c) 2026 The GANN bimanual FMU authors";
-/// `license` of every model description (the workspace's licence).
-pub const LICENSE: &str = "MIT";
+/// The unit of FMI 3.0 time, defined by every FMI 3.0 description: from the
+/// model's catalogue if it has `s`, else this.
+const SECOND: Unit = Unit::new("s", 0, 0, 1, 0);
 
 /// `writeln!` into a `String`, which cannot fail.
 macro_rules! put {
@@ -40,7 +38,7 @@ pub(crate) fn fmt_value(ty: VarType, x: f64) -> String {
 }
 
 /// Checks the model's declaration: scalar count fits a value reference;
-/// names non-empty and unique; sizes ≥ 1; units in [`UNITS`], used only by
+/// names non-empty and unique; sizes ≥ 1; units in [`Model::UNITS`], used only by
 /// Reals, one or one per component; labels none or one per component;
 /// start, min and max finite with `min <= max`; start within min/max for
 /// parameters and inputs; Integer values whole and within `i32`; Boolean
@@ -54,7 +52,7 @@ pub fn validate_variables<M: Model>() -> Result<(), String> {
     }
     let mut names = HashSet::new();
     for var in vars {
-        check_variable(var, vars)
+        check_variable(var, vars, M::UNITS)
             .and_then(|()| match names.insert(var.name) {
                 true => Ok(()),
                 false => Err("the name is used twice".into()),
@@ -72,7 +70,7 @@ pub fn validate_variables<M: Model>() -> Result<(), String> {
     Ok(())
 }
 
-fn check_variable(var: &Variable, vars: &[Variable]) -> Result<(), String> {
+fn check_variable(var: &Variable, vars: &[Variable], units: &[Unit]) -> Result<(), String> {
     if var.name.is_empty() {
         return Err("empty name".into());
     }
@@ -89,8 +87,8 @@ fn check_variable(var: &Variable, vars: &[Variable]) -> Result<(), String> {
         if var.ty != VarType::Real {
             return Err(format!("an {:?} variable cannot have a unit", var.ty));
         }
-        if !UNITS.iter().any(|u| u.name == unit) {
-            return Err(format!("unit \"{unit}\" is not in the unit catalogue UNITS"));
+        if !units.iter().any(|u| u.name == unit) {
+            return Err(format!("unit \"{unit}\" is not in the unit catalogue Model::UNITS"));
         }
     }
     if let Some(input) = var.feedthrough {
@@ -303,10 +301,10 @@ pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>)
         ("modelName", Some(M::MODEL_IDENTIFIER.to_string())),
         (if fmi3 { "instantiationToken" } else { "guid" }, Some(guid)),
         ("description", Some(M::DESCRIPTION.to_string())),
-        ("author", Some(AUTHOR.to_string())),
+        ("author", Some(M::ABOUT.author.to_string()).filter(|a| !a.is_empty())),
         ("version", Some(M::VERSION.to_string())),
-        ("copyright", Some(COPYRIGHT.to_string())),
-        ("license", Some(LICENSE.to_string())),
+        ("copyright", Some(M::ABOUT.copyright.to_string()).filter(|c| !c.is_empty())),
+        ("license", Some(M::ABOUT.license.to_string()).filter(|l| !l.is_empty())),
         ("generationTool", Some(format!("fmi2-rs {}", env!("CARGO_PKG_VERSION")))),
         ("generationDateAndTime", generated.map(str::to_string)),
         ("variableNamingConvention", Some("structured".to_string())),
@@ -348,8 +346,11 @@ pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>)
     let w = &mut x;
     put!(w, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
     put!(w, "<fmiModelDescription{head}>\n  <CoSimulation{flags}/>");
-    let used: Vec<&Unit> =
-        UNITS.iter().filter(|u| vars.iter().any(|v| v.units.contains(&u.name)) || (fmi3 && u.name == "s")).collect();
+    let mut used: Vec<&Unit> =
+        M::UNITS.iter().filter(|u| vars.iter().any(|v| v.units.contains(&u.name)) || (fmi3 && u.name == "s")).collect();
+    if fmi3 && !used.iter().any(|u| u.name == "s") {
+        used.push(&SECOND);
+    }
     if !used.is_empty() {
         put!(w, "  <UnitDefinitions>");
         for u in used {

@@ -9,7 +9,8 @@
 
 use crate::description::fmt_value;
 use crate::ffi::{fmi2Boolean, fmi2False, fmi2True};
-use crate::model::{Causality, Model, VarType, Variable};
+use crate::model::Model;
+use crate::variable::{Causality, VarType, Variable};
 
 /// A Boolean argument `name` (an `fmi2Boolean`, or an FMI 3.0 C `bool`
 /// widened): only true (1) and false (0).

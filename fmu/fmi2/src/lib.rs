@@ -105,14 +105,14 @@ mod guards;
 mod instance;
 mod log;
 mod model;
+mod variable;
 
-pub use description::{
-    check_reviewed_copies, guid, model_description, validate_variables, FmiVersion, AUTHOR, LICENSE,
-};
+pub use description::{check_reviewed_copies, guid, model_description, validate_variables, FmiVersion};
 pub use guards::{non_finite_output_message, suspects};
 pub use instance::{last_error, start_values, FORMAT_VERSION};
 pub use log::LOG_CATEGORIES;
 pub use model::*;
+pub use variable::*;
 
 /// Defines every `fmi2...` function of the FMI 2.0 co-simulation C API
 /// (`#[no_mangle] extern "C"`) for the model type `$model`, each a call of

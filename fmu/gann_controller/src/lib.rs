@@ -244,6 +244,10 @@ impl Model for GannController {
         with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller";
 
     const VERSION: &'static str = env!("CARGO_PKG_VERSION");
+    const ABOUT: fmi2::About = project::ABOUT;
+    const UNITS: &'static [fmi2::Unit] = project::UNITS;
+    const DEFAULT_STOP_TIME: f64 = project::DEFAULT_STOP_TIME;
+    const DEFAULT_STEP: f64 = project::DEFAULT_STEP;
     const INITIAL_OUTPUTS_FROM_INPUTS: bool = true;
     const VARIABLES: &'static [Variable] = VARIABLES;
 

@@ -9,9 +9,10 @@
 //! checks (docs/reliability.md). Add a
 //! variable here (one line) and read or write it in `lib.rs` with [`vr!`].
 
-use fmi2::{input, output, param, variable, Causality, VarType, Variable, JOINTS, POSE};
+use fmi2::{input, output, param, variable, Causality, VarType, Variable};
 use gann::{range, Params};
 use kinematics::BAXTER_TORQUE_LIMIT;
+use project::{JOINTS, POSE};
 
 /// Value reference of the first scalar of a variable, checked at compile time.
 #[macro_export]

@@ -132,8 +132,8 @@ fn lag_description() {
         ("guid", fmi2::guid::<Lag>().as_str()),
         ("description", Lag::DESCRIPTION),
         ("version", "1.2.3"),
-        ("author", fmi2::AUTHOR),
-        ("license", fmi2::LICENSE),
+        ("author", Lag::ABOUT.author),
+        ("license", Lag::ABOUT.license),
         ("generationTool", concat!("fmi2-rs ", env!("CARGO_PKG_VERSION"))),
         ("generationDateAndTime", "2026-01-02T03:04:05Z"),
         ("variableNamingConvention", "structured"),
@@ -233,7 +233,7 @@ const TABLES: [(&[Variable], &str); 10] = [
     (&[real("", |_| 0.0, &[])], "empty name"),
     (&[real("a", |_| 2.0, &[]).min(0.0).max(1.0)], "start = 2.0 of component 1 is outside min/max"),
     (&[real("a", |_| 0.5, &[]).min(1.0).max(0.0)], "min = 1.0 > max = 0.0"),
-    (&[real("a", |_| 0.0, &["furlong"])], "unit \"furlong\" is not in the unit catalogue UNITS"),
+    (&[real("a", |_| 0.0, &["furlong"])], "unit \"furlong\" is not in the unit catalogue Model::UNITS"),
     (&[real("a", |_| f64::NAN, &[])], "start = NaN is not a valid Real value"),
     (&[typed(VarType::Integer, |_| 0.5)], "start = 0.5 is not a valid Integer value"),
     (&[typed(VarType::Integer, |_| 0.0).min(-3e9)], "min = -3000000000.0 is not a valid Integer value"),
@@ -247,6 +247,10 @@ const TABLES: [(&[Variable], &str); 10] = [
 impl<const K: usize> Model for Table<K> {
     const MODEL_IDENTIFIER: &'static str = "table";
     const VERSION: &'static str = "0";
+    const ABOUT: fmi2::About = fmi2::About { author: "", copyright: "", license: "" };
+    const UNITS: &'static [fmi2::Unit] = crate::lag::UNITS;
+    const DEFAULT_STOP_TIME: f64 = 1.0;
+    const DEFAULT_STEP: f64 = 1e-3;
     const DESCRIPTION: &'static str = "";
     const VARIABLES: &'static [Variable] = TABLES[K].0;
     fn scalars() -> &'static [Scalar] {
@@ -311,6 +315,10 @@ impl<const K: usize> Model for Guid<K> {
     const MODEL_IDENTIFIER: &'static str = "guid";
     const DESCRIPTION: &'static str = "";
     const VERSION: &'static str = "0";
+    const ABOUT: fmi2::About = fmi2::About { author: "", copyright: "", license: "" };
+    const UNITS: &'static [fmi2::Unit] = crate::lag::UNITS;
+    const DEFAULT_STOP_TIME: f64 = 1.0;
+    const DEFAULT_STEP: f64 = 1e-3;
     const VARIABLES: &'static [Variable] = GUID_TABLES[K];
     fn scalars() -> &'static [Scalar] {
         &[]

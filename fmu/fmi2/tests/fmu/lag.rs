@@ -2,7 +2,7 @@
 //! `n` explicit Euler substeps, with an output counting the steps.
 
 use fmi2::bytes::{Reader, Writer};
-use fmi2::{input, output, param, variable, Causality, Log, LogLevel, Model, Scalar, VarType, Variable};
+use fmi2::{input, output, param, variable, About, Causality, Log, LogLevel, Model, Scalar, Unit, VarType, Variable};
 
 pub const T: u32 = 0;
 pub const U: u32 = 1;
@@ -15,6 +15,9 @@ pub const HOLD: u32 = 7;
 
 use Causality::*;
 use VarType::*;
+
+/// The unit catalogue of the test models (metre before second).
+pub const UNITS: &[Unit] = &[Unit::new("m", 0, 1, 0, 0), Unit::new("s", 0, 0, 1, 0)];
 
 /// The declaration: value reference = position (all scalars).
 pub const VARIABLES: &[Variable] = &[
@@ -41,7 +44,10 @@ fn at(values: &[f64], vr: u32) -> f64 {
 impl Model for Lag {
     const MODEL_IDENTIFIER: &'static str = "lag";
     const DESCRIPTION: &'static str = "First-order lag y' = (u - y)/T, \"toy\" <test> & more";
+    const ABOUT: About = About { author: "The lag's authors", copyright: "", license: "MIT" };
+    const UNITS: &'static [Unit] = UNITS;
     const DEFAULT_STOP_TIME: f64 = 5.0;
+    const DEFAULT_STEP: f64 = 1e-3;
 
     const VERSION: &'static str = "1.2.3";
     const VARIABLES: &'static [Variable] = VARIABLES;

@@ -18,6 +18,10 @@ impl Model for Panicky {
     const DESCRIPTION: &'static str = "panics on demand";
 
     const VERSION: &'static str = "1";
+    const ABOUT: fmi2::About = fmi2::About { author: "", copyright: "", license: "" };
+    const UNITS: &'static [fmi2::Unit] = crate::lag::UNITS;
+    const DEFAULT_STOP_TIME: f64 = 1.0;
+    const DEFAULT_STEP: f64 = 1e-3;
     const VARIABLES: &'static [Variable] = VARIABLES;
     fn scalars() -> &'static [fmi2::Scalar] {
         fmi2::scalar_table!(VARIABLES)
