@@ -2,7 +2,7 @@
 //! spelled as there.
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
 
-use std::ffi::{c_char, c_int, c_uint, c_void};
+pub use libc::{c_char, c_int, c_uint, c_void, size_t};
 
 /// Pointer to an FMU instance (here a `Box<Instance<M>>`).
 pub type fmi2Component = *mut c_void;
@@ -50,7 +50,7 @@ pub const fmi2Terminated: fmi2StatusKind = 3;
 /// as its one argument.
 pub type fmi2CallbackLogger =
     unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
-pub type fmi2CallbackAllocateMemory = unsafe extern "C" fn(usize, usize) -> *mut c_void;
+pub type fmi2CallbackAllocateMemory = unsafe extern "C" fn(size_t, size_t) -> *mut c_void;
 pub type fmi2CallbackFreeMemory = unsafe extern "C" fn(*mut c_void);
 pub type fmi2StepFinished = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status);
 

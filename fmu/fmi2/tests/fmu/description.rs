@@ -292,7 +292,7 @@ fn invalid_tables_are_rejected() {
     let log = crate::harness::Log::default();
     let functions = crate::harness::callbacks(&log, true);
     let c = unsafe {
-        fmi2::api::instantiate::<Table<0>>(c"t".as_ptr(), 1, c"table".as_ptr(), std::ptr::null(), &functions, 0, 0)
+        fmi2::fmi2::instantiate::<Table<0>>(c"t".as_ptr(), 1, c"table".as_ptr(), std::ptr::null(), &functions, 0, 0)
     };
     assert!(c.is_null());
     assert!(log.lock().unwrap()[0].text.starts_with("fmi2Instantiate: variable `a`: the name is used twice"));

@@ -1,9 +1,9 @@
-//! A model that panics, driven through the generic functions of `fmi2::api`
+//! A model that panics, driven through the generic functions of `fmi2::fmi2`
 //! (this binary's `fmi2...` symbols belong to the lag).
 
 use crate::harness::{callbacks, Log};
-use fmi2::api;
 use fmi2::ffi::*;
+use fmi2::fmi2 as api;
 use fmi2::{Log as ModelLog, Model, Variable};
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
