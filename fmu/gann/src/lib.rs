@@ -33,6 +33,8 @@
 //! a persistent worker thread ([`parallel`]), bit-identical.
 
 #![allow(clippy::needless_range_loop)]
+#![deny(unsafe_op_in_unsafe_fn)]
+#![warn(clippy::undocumented_unsafe_blocks)]
 
 pub mod controller;
 pub mod funnel;

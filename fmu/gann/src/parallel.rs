@@ -65,6 +65,7 @@ struct Shared {
 // are valid for as long as the worker may use them: `run` returns only after
 // taking the job back or loading DONE or FAILED.
 unsafe impl Sync for Shared {}
+// SAFETY: as for `Sync`: one user of `job` at a time, handed over by `state`.
 unsafe impl Send for Shared {}
 
 /// The persistent worker thread of a controller with `threads` = 2.
@@ -136,9 +137,9 @@ impl ArmWorker {
                 }
                 rbf.output_and_update(factors, weights, decay, gain)
             }
-            // SAFETY: the worker stored DONE (loaded with Acquire) and no longer uses `job`.
             DONE => {
                 self.missed.set(0);
+                // SAFETY: the worker stored DONE (loaded with Acquire) and no longer uses `job`.
                 unsafe { (*s.job.get()).f_hat }
             }
             _ => panic!("the worker thread's network pass panicked"),
@@ -196,6 +197,7 @@ fn serve(s: &Shared) {
                 }
                 // SAFETY: RUNNING hands `job` and what its pointers name to this thread (see `Shared`).
                 let job = unsafe { &mut *s.job.get() };
+                // SAFETY: as above: the job's pointers are this thread's until it stores DONE or FAILED.
                 let pass = catch_unwind(AssertUnwindSafe(|| unsafe {
                     (*job.rbf).output_and_update(&*job.factors, &mut *job.weights, job.decay, &job.gain)
                 }));
@@ -248,6 +250,7 @@ mod placement {
         pub fn new() -> Placement {
             // SAFETY: a zeroed cpu_set_t is a valid empty set; the call writes at most its size.
             let mut set: libc::cpu_set_t = unsafe { std::mem::zeroed() };
+            // SAFETY: `set` is a valid cpu_set_t of the size passed.
             let got = unsafe { libc::sched_getaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &mut set) };
             Placement { allowed: (got == 0).then_some(set), avoided: -1 }
         }

@@ -33,6 +33,9 @@
 //! new outputs, plant and reference doStep(t_k, h). At t_N the controller steps once more. Row k of
 //! OUT holds the plant's and reference's outputs at t_k and the controller's after its doStep(t_k).
 
+#![deny(unsafe_op_in_unsafe_fn)]
+#![warn(clippy::undocumented_unsafe_blocks)]
+
 use gann::rbf::Kernel;
 use std::ffi::{c_char, c_double, c_int, c_uint, c_void, CStr, CString};
 use std::process::ExitCode;
@@ -69,6 +72,7 @@ unsafe extern "C" fn logger(
         if p.is_null() {
             String::new()
         } else {
+            // SAFETY: `p` is not null: a C string the FMU passed to its logger.
             unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
         }
     };
@@ -89,17 +93,23 @@ mod dynamic {
 
     pub fn open(path: &str) -> Result<*mut c_void, String> {
         let c = CString::new(path).map_err(|e| e.to_string())?;
+        // SAFETY: `path` is a NUL-terminated string.
         let h = unsafe { dlopen(c.as_ptr(), RTLD_NOW) };
         if h.is_null() {
+            // SAFETY: no precondition.
             let e = unsafe { dlerror() };
-            let why =
-                if e.is_null() { "?".into() } else { unsafe { CStr::from_ptr(e) }.to_string_lossy().into_owned() };
+            let why = match e.is_null() {
+                true => "?".into(),
+                // SAFETY: `e` is not null: the loader's error text.
+                false => unsafe { CStr::from_ptr(e) }.to_string_lossy().into_owned(),
+            };
             return Err(format!("dlopen {path}: {why}"));
         }
         Ok(h)
     }
 
     pub fn symbol(handle: *mut c_void, name: &CStr) -> *mut c_void {
+        // SAFETY: `handle` is an open library, `name` NUL-terminated.
         unsafe { dlsym(handle, name.as_ptr()) }
     }
 }
@@ -117,14 +127,17 @@ mod dynamic {
 
     pub fn open(path: &str) -> Result<*mut c_void, String> {
         let wide: Vec<u16> = std::ffi::OsStr::new(path).encode_wide().chain([0]).collect();
+        // SAFETY: `path` is a NUL-terminated string.
         let h = unsafe { LoadLibraryW(wide.as_ptr()) };
         if h.is_null() {
+            // SAFETY: `path` is a NUL-terminated string.
             return Err(format!("LoadLibraryW {path}: error {}", unsafe { GetLastError() }));
         }
         Ok(h)
     }
 
     pub fn symbol(handle: *mut c_void, name: &CStr) -> *mut c_void {
+        // SAFETY: `handle` is an open library, `name` NUL-terminated.
         unsafe { GetProcAddress(handle, name.as_ptr()) }
     }
 }
@@ -137,6 +150,7 @@ fn function<T: Copy>(lib: *mut c_void, name: &str) -> Result<T, String> {
     if p.is_null() {
         return Err(format!("the library exports no {name}"));
     }
+    // SAFETY: `T` is the function pointer type of the symbol's C signature (the size is checked).
     Ok(unsafe { std::mem::transmute_copy::<*mut c_void, T>(&p) })
 }
 
@@ -145,11 +159,13 @@ type Describe = unsafe extern "C" fn(c_int, *const c_char, *mut c_char, usize) -
 /// The model description `lib` declares (`fmi_rs_model_description`), without generation date.
 fn description(lib: *mut c_void, version: c_int) -> Result<String, String> {
     let f: Describe = function(lib, "fmi_rs_model_description")?;
+    // SAFETY: a null buffer of size 0, or `buf` of `size` bytes.
     let size = unsafe { f(version, std::ptr::null(), std::ptr::null_mut(), 0) };
     if size == 0 {
         return Err(format!("fmi_rs_model_description({version}) failed"));
     }
     let mut buf = vec![0u8; size];
+    // SAFETY: a null buffer of size 0, or `buf` of `size` bytes.
     if unsafe { f(version, std::ptr::null(), buf.as_mut_ptr().cast(), size) } != size {
         return Err("fmi_rs_model_description changed its size".into());
     }
@@ -199,6 +215,7 @@ impl Fmu {
         let instantiate: Instantiate = function(lib, "fmi2Instantiate")?;
         let (n, g, r) = (CString::new(name).unwrap(), CString::new(guid).unwrap(), CString::new("").unwrap());
         // fmi2CoSimulation = 1, not visible, logging off
+        // SAFETY: NUL-terminated strings and callbacks that live for the whole program.
         let c = unsafe { instantiate(n.as_ptr(), 1, g.as_ptr(), r.as_ptr(), &CALLBACKS, 0, 0) };
         if c.is_null() {
             return Err(format!("{name}: fmi2Instantiate failed"));
@@ -288,26 +305,32 @@ fn run(plan: &Plan, out: &str) -> Result<(), String> {
                 continue;
             }
             let f = &fmus[from];
+            // SAFETY: the instance is live and of the library the function came from; the pointers are to live locals.
             f.check("fmi2GetReal", unsafe { (f.get_real)(f.c, &ra, 1, &mut buffer[j]) })?;
             let t = &fmus[to];
+            // SAFETY: the instance is live and of the library the function came from; the pointers are to live locals.
             t.check("fmi2SetReal", unsafe { (t.set_real)(t.c, &rb, 1, &buffer[j]) })?;
         }
         Ok(())
     };
     let stops = [duration, duration + h, duration];
     for (f, stop) in fmus.iter().zip(stops) {
+        // SAFETY: the instance is live and of the library the function came from; the pointers are to live locals.
         f.check("fmi2SetupExperiment", unsafe { (f.setup)(f.c, 0, 0.0, 0.0, 1, stop) })?;
     }
     for i in [plant, controller, reference] {
         let f = &fmus[i];
+        // SAFETY: the instance is live and of the library the function came from; the pointers are to live locals.
         f.check("fmi2EnterInitializationMode", unsafe { (f.enter_init)(f.c) })?;
     }
     for i in [plant, reference] {
         let f = &fmus[i];
+        // SAFETY: the instance is live and of the library the function came from; the pointers are to live locals.
         f.check("fmi2ExitInitializationMode", unsafe { (f.exit_init)(f.c) })?;
     }
     transfer(controller, &mut buffer)?;
     let c = &fmus[controller];
+    // SAFETY: the instance is live and of the library the function came from; the pointers are to live locals.
     c.check("fmi2ExitInitializationMode", unsafe { (c.exit_init)(c.c) })?;
 
     let mut rows = Vec::with_capacity((n + 1) * plan.records.len() * 8);
@@ -318,10 +341,12 @@ fn run(plan: &Plan, out: &str) -> Result<(), String> {
             transfer(controller, &mut buffer)?;
         }
         let c = &fmus[controller];
+        // SAFETY: the instance is live and of the library the function came from; the pointers are to live locals.
         c.check("fmi2DoStep", unsafe { (c.do_step)(c.c, t, h, 1) })?;
         for &(i, r) in &plan.records {
             let f = &fmus[i];
             let mut v = 0.0;
+            // SAFETY: the instance is live and of the library the function came from; the pointers are to live locals.
             f.check("fmi2GetReal", unsafe { (f.get_real)(f.c, &r, 1, &mut v) })?;
             rows.extend_from_slice(&v.to_le_bytes());
         }
@@ -331,12 +356,15 @@ fn run(plan: &Plan, out: &str) -> Result<(), String> {
         transfer(plant, &mut buffer)?;
         for i in [plant, reference] {
             let f = &fmus[i];
+            // SAFETY: the instance is live and of the library the function came from; the pointers are to live locals.
             f.check("fmi2DoStep", unsafe { (f.do_step)(f.c, t, h, 1) })?;
         }
     }
     let wall = started.elapsed().as_secs_f64();
     for f in &fmus {
+        // SAFETY: the instance is live and of the library the function came from; the pointers are to live locals.
         f.check("fmi2Terminate", unsafe { (f.terminate)(f.c) })?;
+        // SAFETY: `f.c` is a live instance of the library `f.free` came from, not used afterwards.
         unsafe { (f.free)(f.c) };
     }
     std::fs::write(out, rows).map_err(|e| format!("{out}: {e}"))?;

@@ -539,8 +539,10 @@ impl Adaptive for Weights {
         // features too (SAFETY: `rbf` holds only kernels this CPU runs).
         match rbf.kernel() {
             #[cfg(target_arch = "x86_64")]
+            // SAFETY: `rbf` holds only kernels this CPU runs (above).
             Kernel::Avx512 => unsafe { step_avx512(self, rbf, f, decay, gain) },
             #[cfg(target_arch = "x86_64")]
+            // SAFETY: `rbf` holds only kernels this CPU runs (above).
             Kernel::Avx2Fma => unsafe { step_avx2(self, rbf, f, decay, gain) },
             _ => self.step(rbf, f, decay, gain),
         }

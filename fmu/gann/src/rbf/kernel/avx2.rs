@@ -28,7 +28,7 @@ pub unsafe fn update_group(w: &mut [f64], outer: &[f64], inner3: &[f64], decay: 
 /// AVX2 and FMA available; the layout and `fold` checked by the caller.
 #[target_feature(enable = "avx2,fma")]
 pub unsafe fn read_fold(w: &mut [f64], outer: &[f64], inner3: &[f64], fold: &FoldSlice) -> [f64; 3] {
-    // SAFETY (the closure): AVX2 and FMA available, as for this function.
+    // SAFETY: the closure runs with AVX2 and FMA available, as this function does.
     portable::read_fold::<Fused, 4>(w, outer, inner3, fold, |w, f, vs| unsafe { fold_positions(w, f, vs) })
 }
 
@@ -47,8 +47,11 @@ pub unsafe fn read_all(w: &[f64], outer: &[f64], inner3: &[f64]) -> [f64; 3] {
 /// AVX2 and FMA available; `fold` checked by the caller.
 #[target_feature(enable = "avx2,fma")]
 pub unsafe fn fold_slice(w: &mut [f64], fold: &FoldSlice) {
-    let (w, _) = w.as_chunks_mut::<8>();
-    fold_positions(w, fold, fold.v0..fold.v0 + fold.vecs);
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let (w, _) = w.as_chunks_mut::<8>();
+        fold_positions(w, fold, fold.v0..fold.v0 + fold.vecs);
+    }
 }
 
 /// [`portable::fold_positions`] in register tiles of 4 blocks × 2 vectors
@@ -59,19 +62,22 @@ pub unsafe fn fold_slice(w: &mut [f64], fold: &FoldSlice) {
 /// AVX2 and FMA available; `fold` within bounds for `w` and `vs`.
 #[target_feature(enable = "avx2,fma")]
 unsafe fn fold_positions(w: &mut [[f64; 8]], fold: &FoldSlice, vs: Range<usize>) {
-    let blocks = fold.blocks;
-    let k = fold.k;
-    for v in vs {
-        let tp = fold.t.as_ptr().add(8 + 8 * (v - fold.v0) - fold.shift);
-        let row = w.as_mut_ptr().add(v * blocks) as *mut f64;
-        let mut o = 0;
-        while o + 4 <= blocks {
-            tile::<4>(row.add(8 * o), tp, fold.a.as_ptr().add(o * k), fold);
-            o += 4;
-        }
-        while o < blocks {
-            tile::<1>(row.add(8 * o), tp, fold.a.as_ptr().add(o * k), fold);
-            o += 1;
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let blocks = fold.blocks;
+        let k = fold.k;
+        for v in vs {
+            let tp = fold.t.as_ptr().add(8 + 8 * (v - fold.v0) - fold.shift);
+            let row = w.as_mut_ptr().add(v * blocks) as *mut f64;
+            let mut o = 0;
+            while o + 4 <= blocks {
+                tile::<4>(row.add(8 * o), tp, fold.a.as_ptr().add(o * k), fold);
+                o += 4;
+            }
+            while o < blocks {
+                tile::<1>(row.add(8 * o), tp, fold.a.as_ptr().add(o * k), fold);
+                o += 1;
+            }
         }
     }
 }
@@ -81,20 +87,23 @@ unsafe fn fold_positions(w: &mut [[f64; 8]], fold: &FoldSlice, vs: Range<usize>)
 #[inline]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn tile<const B: usize>(p: *mut f64, tp: *const f64, a: *const f64, f: &FoldSlice) {
-    let mut acc: [[__m256d; 2]; B] =
-        std::array::from_fn(|b| [_mm256_loadu_pd(p.add(8 * b)), _mm256_loadu_pd(p.add(8 * b + 4))]);
-    for e in 0..f.k {
-        let te = tp.add(*f.rows.get_unchecked(e));
-        let t = [_mm256_loadu_pd(te), _mm256_loadu_pd(te.add(4))];
-        for (b, acc) in acc.iter_mut().enumerate() {
-            let x = _mm256_broadcast_sd(&*a.add(b * f.k + e));
-            acc[0] = _mm256_fmadd_pd(x, t[0], acc[0]);
-            acc[1] = _mm256_fmadd_pd(x, t[1], acc[1]);
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let mut acc: [[__m256d; 2]; B] =
+            std::array::from_fn(|b| [_mm256_loadu_pd(p.add(8 * b)), _mm256_loadu_pd(p.add(8 * b + 4))]);
+        for e in 0..f.k {
+            let te = tp.add(*f.rows.get_unchecked(e));
+            let t = [_mm256_loadu_pd(te), _mm256_loadu_pd(te.add(4))];
+            for (b, acc) in acc.iter_mut().enumerate() {
+                let x = _mm256_broadcast_sd(&*a.add(b * f.k + e));
+                acc[0] = _mm256_fmadd_pd(x, t[0], acc[0]);
+                acc[1] = _mm256_fmadd_pd(x, t[1], acc[1]);
+            }
         }
-    }
-    for (b, acc) in acc.iter().enumerate() {
-        _mm256_storeu_pd(p.add(8 * b), acc[0]);
-        _mm256_storeu_pd(p.add(8 * b + 4), acc[1]);
+        for (b, acc) in acc.iter().enumerate() {
+            _mm256_storeu_pd(p.add(8 * b), acc[0]);
+            _mm256_storeu_pd(p.add(8 * b + 4), acc[1]);
+        }
     }
 }
 

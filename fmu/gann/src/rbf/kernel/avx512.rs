@@ -22,10 +22,13 @@ use std::mem::MaybeUninit;
 #[inline]
 #[target_feature(enable = "avx512f")]
 unsafe fn patterns(g: [f64; 3]) -> [__m512d; 3] {
-    std::array::from_fn(|r| {
-        let a: [f64; 8] = std::array::from_fn(|m| g[(r + m) % 3]);
-        _mm512_loadu_pd(a.as_ptr())
-    })
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        std::array::from_fn(|r| {
+            let a: [f64; 8] = std::array::from_fn(|m| g[(r + m) % 3]);
+            _mm512_loadu_pd(a.as_ptr())
+        })
+    }
 }
 
 /// `out[N·i + k] = prefix[i]·last[k / 3]`, `N = 3·|last|` ≤ 16. For 3
@@ -38,36 +41,39 @@ unsafe fn patterns(g: [f64; 3]) -> [__m512d; 3] {
 /// AVX-512F available; `out` writable for `N·|prefix|` values.
 #[target_feature(enable = "avx512f")]
 pub unsafe fn expand3(prefix: &[f64], last: &[f64], out: *mut f64) {
-    let n = 3 * last.len();
-    let mut start = 0;
-    if n == 9 && (out as usize).is_multiple_of(64) {
-        let l: [f64; 8] = std::array::from_fn(|k| if k < 3 { last[k] } else { 0.0 });
-        let lv = _mm512_loadu_pd(l.as_ptr());
-        let lane = |r: usize, f: fn(usize) -> usize| -> __m512i {
-            let idx: [i64; 8] = std::array::from_fn(|m| f(8 * r + m) as i64);
-            _mm512_loadu_epi64(idx.as_ptr())
-        };
-        let value: [__m512i; 9] = std::array::from_fn(|r| lane(r, |x| x / 9));
-        let pattern: [__m512d; 9] = std::array::from_fn(|r| _mm512_permutexvar_pd(lane(r, |x| x % 9 / 3), lv));
-        let chunks = prefix.len() / 8;
-        for q in 0..chunks {
-            let p = _mm512_loadu_pd(prefix.as_ptr().add(8 * q));
-            let o = out.add(72 * q);
-            for r in 0..9 {
-                _mm512_store_pd(o.add(8 * r), _mm512_mul_pd(_mm512_permutexvar_pd(value[r], p), pattern[r]));
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let n = 3 * last.len();
+        let mut start = 0;
+        if n == 9 && (out as usize).is_multiple_of(64) {
+            let l: [f64; 8] = std::array::from_fn(|k| if k < 3 { last[k] } else { 0.0 });
+            let lv = _mm512_loadu_pd(l.as_ptr());
+            let lane = |r: usize, f: fn(usize) -> usize| -> __m512i {
+                let idx: [i64; 8] = std::array::from_fn(|m| f(8 * r + m) as i64);
+                _mm512_loadu_epi64(idx.as_ptr())
+            };
+            let value: [__m512i; 9] = std::array::from_fn(|r| lane(r, |x| x / 9));
+            let pattern: [__m512d; 9] = std::array::from_fn(|r| _mm512_permutexvar_pd(lane(r, |x| x % 9 / 3), lv));
+            let chunks = prefix.len() / 8;
+            for q in 0..chunks {
+                let p = _mm512_loadu_pd(prefix.as_ptr().add(8 * q));
+                let o = out.add(72 * q);
+                for r in 0..9 {
+                    _mm512_store_pd(o.add(8 * r), _mm512_mul_pd(_mm512_permutexvar_pd(value[r], p), pattern[r]));
+                }
             }
+            start = 8 * chunks;
         }
-        start = 8 * chunks;
-    }
-    let pattern: [f64; 16] = std::array::from_fn(|k| if k < n { last[k / 3] } else { 0.0 });
-    let (p0, p1) = (_mm512_loadu_pd(pattern.as_ptr()), _mm512_loadu_pd(pattern.as_ptr().add(8)));
-    let m0 = ((1u32 << n.min(8)) - 1) as __mmask8;
-    let m1 = ((1u32 << n.saturating_sub(8)) - 1) as __mmask8;
-    for (i, &v) in prefix.iter().enumerate().skip(start) {
-        let v = _mm512_set1_pd(v);
-        let o = out.add(n * i);
-        _mm512_mask_storeu_pd(o, m0, _mm512_mul_pd(v, p0));
-        _mm512_mask_storeu_pd(o.wrapping_add(8), m1, _mm512_mul_pd(v, p1));
+        let pattern: [f64; 16] = std::array::from_fn(|k| if k < n { last[k / 3] } else { 0.0 });
+        let (p0, p1) = (_mm512_loadu_pd(pattern.as_ptr()), _mm512_loadu_pd(pattern.as_ptr().add(8)));
+        let m0 = ((1u32 << n.min(8)) - 1) as __mmask8;
+        let m1 = ((1u32 << n.saturating_sub(8)) - 1) as __mmask8;
+        for (i, &v) in prefix.iter().enumerate().skip(start) {
+            let v = _mm512_set1_pd(v);
+            let o = out.add(n * i);
+            _mm512_mask_storeu_pd(o, m0, _mm512_mul_pd(v, p0));
+            _mm512_mask_storeu_pd(o.wrapping_add(8), m1, _mm512_mul_pd(v, p1));
+        }
     }
 }
 
@@ -89,11 +95,14 @@ unsafe fn masked<const UPDATE: bool>(
     d: __m512d,
     acc: &mut __m512d,
 ) {
-    let x = _mm512_maskz_loadu_pd(mask, p);
-    let s = _mm512_maskz_loadu_pd(mask, s);
-    *acc = _mm512_fmadd_pd(x, s, *acc);
-    if UPDATE {
-        _mm512_mask_storeu_pd(p, mask, _mm512_fmadd_pd(g, s, _mm512_mul_pd(d, x)));
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let x = _mm512_maskz_loadu_pd(mask, p);
+        let s = _mm512_maskz_loadu_pd(mask, s);
+        *acc = _mm512_fmadd_pd(x, s, *acc);
+        if UPDATE {
+            _mm512_mask_storeu_pd(p, mask, _mm512_fmadd_pd(g, s, _mm512_mul_pd(d, x)));
+        }
     }
 }
 
@@ -101,11 +110,14 @@ unsafe fn masked<const UPDATE: bool>(
 #[inline]
 #[target_feature(enable = "avx512f")]
 unsafe fn aligned<const UPDATE: bool>(p: *mut f64, s: *const f64, g: __m512d, d: __m512d, acc: &mut __m512d) {
-    let x = _mm512_load_pd(p);
-    let s = _mm512_loadu_pd(s);
-    *acc = _mm512_fmadd_pd(x, s, *acc);
-    if UPDATE {
-        _mm512_store_pd(p, _mm512_fmadd_pd(g, s, _mm512_mul_pd(d, x)));
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let x = _mm512_load_pd(p);
+        let s = _mm512_loadu_pd(s);
+        *acc = _mm512_fmadd_pd(x, s, *acc);
+        if UPDATE {
+            _mm512_store_pd(p, _mm512_fmadd_pd(g, s, _mm512_mul_pd(d, x)));
+        }
     }
 }
 
@@ -126,34 +138,37 @@ unsafe fn block<const UPDATE: bool, const R: usize>(
     gs: &[__m512d; 3],
     d: __m512d,
 ) -> [__m512d; 3] {
-    let g = [gs[R], gs[(R + 2) % 3], gs[(R + 1) % 3]];
-    let mut acc = [_mm512_setzero_pd(); 6];
-    let mut e = head;
-    while e + 48 <= len {
-        for k in 0..6 {
-            _mm_prefetch::<_MM_HINT_T0>((wb.add(e + 8 * k) as *const i8).wrapping_add(PREFETCH));
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let g = [gs[R], gs[(R + 2) % 3], gs[(R + 1) % 3]];
+        let mut acc = [_mm512_setzero_pd(); 6];
+        let mut e = head;
+        while e + 48 <= len {
+            for k in 0..6 {
+                _mm_prefetch::<_MM_HINT_T0>((wb.add(e + 8 * k) as *const i8).wrapping_add(PREFETCH));
+            }
+            for k in 0..6 {
+                aligned::<UPDATE>(wb.add(e + 8 * k), ip.add(e + 8 * k), g[k % 3], d, &mut acc[k]);
+            }
+            e += 48;
         }
-        for k in 0..6 {
-            aligned::<UPDATE>(wb.add(e + 8 * k), ip.add(e + 8 * k), g[k % 3], d, &mut acc[k]);
+        if e + 24 <= len {
+            for k in 0..3 {
+                aligned::<UPDATE>(wb.add(e + 8 * k), ip.add(e + 8 * k), g[k], d, &mut acc[k]);
+            }
+            e += 24;
         }
-        e += 48;
-    }
-    if e + 24 <= len {
         for k in 0..3 {
-            aligned::<UPDATE>(wb.add(e + 8 * k), ip.add(e + 8 * k), g[k], d, &mut acc[k]);
+            let lanes = len.saturating_sub(e + 8 * k).min(8);
+            let mask = ((1u32 << lanes) - 1) as __mmask8;
+            masked::<UPDATE>(wb.wrapping_add(e + 8 * k), ip.wrapping_add(e + 8 * k), mask, g[k], d, &mut acc[k + 3]);
         }
-        e += 24;
+        let mut out = [_mm512_setzero_pd(); 3];
+        out[R] = _mm512_add_pd(acc[0], acc[3]);
+        out[(R + 2) % 3] = _mm512_add_pd(acc[1], acc[4]);
+        out[(R + 1) % 3] = _mm512_add_pd(acc[2], acc[5]);
+        out
     }
-    for k in 0..3 {
-        let lanes = len.saturating_sub(e + 8 * k).min(8);
-        let mask = ((1u32 << lanes) - 1) as __mmask8;
-        masked::<UPDATE>(wb.wrapping_add(e + 8 * k), ip.wrapping_add(e + 8 * k), mask, g[k], d, &mut acc[k + 3]);
-    }
-    let mut out = [_mm512_setzero_pd(); 3];
-    out[R] = _mm512_add_pd(acc[0], acc[3]);
-    out[(R + 2) % 3] = _mm512_add_pd(acc[1], acc[4]);
-    out[(R + 1) % 3] = _mm512_add_pd(acc[2], acc[5]);
-    out
 }
 
 /// Block `wb` of `|inner3|` weights against the inner values at `ip`
@@ -171,20 +186,23 @@ unsafe fn one_block<const UPDATE: bool>(
     d: __m512d,
     total: &mut [__m512d; 3],
 ) {
-    let sv = _mm512_set1_pd(so);
-    // g_j·s_o, as the scalar product of the other kernels.
-    let gs = [_mm512_mul_pd(base[0], sv), _mm512_mul_pd(base[1], sv), _mm512_mul_pd(base[2], sv)];
-    let head = (((wb as usize).wrapping_neg() % 64) / 8).min(len);
-    let mut head_sum = _mm512_setzero_pd();
-    masked::<UPDATE>(wb, ip, ((1u32 << head) - 1) as __mmask8, gs[0], d, &mut head_sum);
-    let mut b = match head % 3 {
-        0 => block::<UPDATE, 0>(wb, ip, len, head, &gs, d),
-        1 => block::<UPDATE, 1>(wb, ip, len, head, &gs, d),
-        _ => block::<UPDATE, 2>(wb, ip, len, head, &gs, d),
-    };
-    b[0] = _mm512_add_pd(b[0], head_sum);
-    for r in 0..3 {
-        total[r] = _mm512_fmadd_pd(sv, b[r], total[r]);
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let sv = _mm512_set1_pd(so);
+        // g_j·s_o, as the scalar product of the other kernels.
+        let gs = [_mm512_mul_pd(base[0], sv), _mm512_mul_pd(base[1], sv), _mm512_mul_pd(base[2], sv)];
+        let head = (((wb as usize).wrapping_neg() % 64) / 8).min(len);
+        let mut head_sum = _mm512_setzero_pd();
+        masked::<UPDATE>(wb, ip, ((1u32 << head) - 1) as __mmask8, gs[0], d, &mut head_sum);
+        let mut b = match head % 3 {
+            0 => block::<UPDATE, 0>(wb, ip, len, head, &gs, d),
+            1 => block::<UPDATE, 1>(wb, ip, len, head, &gs, d),
+            _ => block::<UPDATE, 2>(wb, ip, len, head, &gs, d),
+        };
+        b[0] = _mm512_add_pd(b[0], head_sum);
+        for r in 0..3 {
+            total[r] = _mm512_fmadd_pd(sv, b[r], total[r]);
+        }
     }
 }
 
@@ -192,7 +210,8 @@ unsafe fn one_block<const UPDATE: bool>(
 #[inline]
 #[target_feature(enable = "avx512f")]
 unsafe fn outputs(total: &[__m512d; 3]) -> [f64; 3] {
-    outputs_of_pattern(total, 1)
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe { outputs_of_pattern(total, 1) }
 }
 
 /// `total[r]`, whose lane `m` holds output `(step·r + m) mod 3`, summed per
@@ -200,15 +219,18 @@ unsafe fn outputs(total: &[__m512d; 3]) -> [f64; 3] {
 #[inline]
 #[target_feature(enable = "avx512f")]
 unsafe fn outputs_of_pattern(total: &[__m512d; 3], step: usize) -> [f64; 3] {
-    let mut out = [0.0; 3];
-    for (r, t) in total.iter().enumerate() {
-        let mut a = [0.0; 8];
-        _mm512_storeu_pd(a.as_mut_ptr(), *t);
-        for (m, x) in a.iter().enumerate() {
-            out[(step * r + m) % 3] += x;
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let mut out = [0.0; 3];
+        for (r, t) in total.iter().enumerate() {
+            let mut a = [0.0; 8];
+            _mm512_storeu_pd(a.as_mut_ptr(), *t);
+            for (m, x) in a.iter().enumerate() {
+                out[(step * r + m) % 3] += x;
+            }
         }
+        out
     }
-    out
 }
 
 /// The blocks `o` of `|inner3|` weights at `w`, in order, one
@@ -226,14 +248,17 @@ pub unsafe fn group<const UPDATE: bool>(
     decay: f64,
     g: [f64; 3],
 ) -> [f64; 3] {
-    let len = inner3.len();
-    let (d, base) = (_mm512_set1_pd(decay), patterns(g));
-    // total[r]: Σ_o s_o (block sums of lane pattern r).
-    let mut total = [_mm512_setzero_pd(); 3];
-    for (o, &so) in outer.iter().enumerate() {
-        one_block::<UPDATE>(w.add(o * len), inner3.as_ptr(), len, so, &base, d, &mut total);
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let len = inner3.len();
+        let (d, base) = (_mm512_set1_pd(decay), patterns(g));
+        // total[r]: Σ_o s_o (block sums of lane pattern r).
+        let mut total = [_mm512_setzero_pd(); 3];
+        for (o, &so) in outer.iter().enumerate() {
+            one_block::<UPDATE>(w.add(o * len), inner3.as_ptr(), len, so, &base, d, &mut total);
+        }
+        outputs(&total)
     }
-    outputs(&total)
 }
 
 /// Room for the inner vector at any offset within a cache line.
@@ -263,56 +288,59 @@ const _: () = assert!(TILE == 4, "the remainder match of `read_group` covers 1 t
 /// aligned; `|inner3| ≤ 3·MAX_INNER`.
 #[target_feature(enable = "avx512f")]
 pub unsafe fn read_group(w: *const f64, outer: &[f64], inner3: &[f64]) -> [f64; 3] {
-    let len = inner3.len();
-    assert!(len <= 3 * MAX_INNER);
-    // total[r]: the sums of lane pattern r.
-    let mut total = [_mm512_setzero_pd(); 3];
-    if len == 0 {
-        return outputs(&total);
-    }
-    // `inner3`, then zeros up to a whole vector past its last one, which the
-    // permutes may read (3·MAX_INNER is a multiple of 8, so this fits).
-    let mut copy = MaybeUninit::<Shifted>::uninit();
-    let ip = copy.as_mut_ptr() as *mut f64;
-    std::ptr::copy_nonoverlapping(inner3.as_ptr(), ip, len);
-    std::ptr::write_bytes(ip.add(len), 0, len.div_ceil(8) * 8 + 8 - len);
-    for shift in 0..8 {
-        let vecs = (len + shift).div_ceil(8);
-        // Lane m of the shifted vector q: inner value 8q + m − shift, i.e.
-        // lane m + 8 − shift of (vector q − 1, vector q).
-        let idx: [i64; 8] = std::array::from_fn(|m| (m + 8 - shift) as i64);
-        let class = Class {
-            ip,
-            vecs,
-            first: (0xffu32 << shift) as __mmask8,
-            last: ((1u32 << (len + shift - 8 * (vecs - 1))) - 1) as __mmask8,
-            idx: _mm512_loadu_epi64(idx.as_ptr()),
-            shift,
-        };
-        let mut tile = [(std::ptr::null::<f64>(), 0.0); TILE];
-        let mut n = 0;
-        for (o, &so) in outer.iter().enumerate() {
-            let wb = w.add(o * len);
-            if (wb as usize % 64) / 8 != shift {
-                continue;
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let len = inner3.len();
+        assert!(len <= 3 * MAX_INNER);
+        // total[r]: the sums of lane pattern r.
+        let mut total = [_mm512_setzero_pd(); 3];
+        if len == 0 {
+            return outputs(&total);
+        }
+        // `inner3`, then zeros up to a whole vector past its last one, which the
+        // permutes may read (3·MAX_INNER is a multiple of 8, so this fits).
+        let mut copy = MaybeUninit::<Shifted>::uninit();
+        let ip = copy.as_mut_ptr() as *mut f64;
+        std::ptr::copy_nonoverlapping(inner3.as_ptr(), ip, len);
+        std::ptr::write_bytes(ip.add(len), 0, len.div_ceil(8) * 8 + 8 - len);
+        for shift in 0..8 {
+            let vecs = (len + shift).div_ceil(8);
+            // Lane m of the shifted vector q: inner value 8q + m − shift, i.e.
+            // lane m + 8 − shift of (vector q − 1, vector q).
+            let idx: [i64; 8] = std::array::from_fn(|m| (m + 8 - shift) as i64);
+            let class = Class {
+                ip,
+                vecs,
+                first: (0xffu32 << shift) as __mmask8,
+                last: ((1u32 << (len + shift - 8 * (vecs - 1))) - 1) as __mmask8,
+                idx: _mm512_loadu_epi64(idx.as_ptr()),
+                shift,
+            };
+            let mut tile = [(std::ptr::null::<f64>(), 0.0); TILE];
+            let mut n = 0;
+            for (o, &so) in outer.iter().enumerate() {
+                let wb = w.add(o * len);
+                if (wb as usize % 64) / 8 != shift {
+                    continue;
+                }
+                // The aligned vector holding the block's first weight.
+                tile[n] = (wb.wrapping_sub(shift), so);
+                n += 1;
+                if n == TILE {
+                    read_tile::<TILE, 3>(&class, &tile, &mut total);
+                    n = 0;
+                }
             }
-            // The aligned vector holding the block's first weight.
-            tile[n] = (wb.wrapping_sub(shift), so);
-            n += 1;
-            if n == TILE {
-                read_tile::<TILE, 3>(&class, &tile, &mut total);
-                n = 0;
+            match n {
+                0 => {}
+                1 => read_tile::<1, 6>(&class, &tile[..1], &mut total),
+                2 => read_tile::<2, 6>(&class, &tile[..2], &mut total),
+                // n < TILE = 4.
+                _ => read_tile::<3, 3>(&class, &tile[..3], &mut total),
             }
         }
-        match n {
-            0 => {}
-            1 => read_tile::<1, 6>(&class, &tile[..1], &mut total),
-            2 => read_tile::<2, 6>(&class, &tile[..2], &mut total),
-            // n < TILE = 4.
-            _ => read_tile::<3, 3>(&class, &tile[..3], &mut total),
-        }
+        outputs(&total)
     }
-    outputs(&total)
 }
 
 /// The blocks of one cache-line class, as [`read_group`] reads them.
@@ -347,47 +375,50 @@ unsafe fn read_tile<const B: usize, const K: usize>(
     blocks: &[(*const f64, f64)],
     total: &mut [__m512d; 3],
 ) {
-    let wp: [*const f64; B] = std::array::from_fn(|b| blocks[b].0);
-    let (ip, vecs, idx) = (class.ip, class.vecs, class.idx);
-    let mut acc = [[_mm512_setzero_pd(); K]; B];
-    // q = 0, in accumulator K − 1 (0 ≡ K − 1 + 1); vector −1 is zero.
-    let m0 = if vecs == 1 { class.first & class.last } else { class.first };
-    let mut prev = _mm512_load_pd(ip);
-    let s = _mm512_permutex2var_pd(_mm512_setzero_pd(), idx, prev);
-    for (a, p) in acc.iter_mut().zip(&wp) {
-        a[K - 1] = _mm512_mul_pd(_mm512_maskz_load_pd(m0, *p), s);
-    }
-    let mut q = 1;
-    while q + K < vecs {
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let wp: [*const f64; B] = std::array::from_fn(|b| blocks[b].0);
+        let (ip, vecs, idx) = (class.ip, class.vecs, class.idx);
+        let mut acc = [[_mm512_setzero_pd(); K]; B];
+        // q = 0, in accumulator K − 1 (0 ≡ K − 1 + 1); vector −1 is zero.
+        let m0 = if vecs == 1 { class.first & class.last } else { class.first };
+        let mut prev = _mm512_load_pd(ip);
+        let s = _mm512_permutex2var_pd(_mm512_setzero_pd(), idx, prev);
+        for (a, p) in acc.iter_mut().zip(&wp) {
+            a[K - 1] = _mm512_mul_pd(_mm512_maskz_load_pd(m0, *p), s);
+        }
+        let mut q = 1;
+        while q + K < vecs {
+            for k in 0..K {
+                let next = _mm512_load_pd(ip.add(8 * (q + k)));
+                let s = _mm512_permutex2var_pd(prev, idx, next);
+                prev = next;
+                for (a, p) in acc.iter_mut().zip(&wp) {
+                    a[k] = _mm512_fmadd_pd(_mm512_load_pd(p.wrapping_add(8 * (q + k))), s, a[k]);
+                }
+            }
+            q += K;
+        }
+        // At most K more vectors, the last one masked.
         for k in 0..K {
-            let next = _mm512_load_pd(ip.add(8 * (q + k)));
+            if q >= vecs {
+                break;
+            }
+            let mask = if q + 1 == vecs { class.last } else { 0xff };
+            let next = _mm512_load_pd(ip.add(8 * q));
             let s = _mm512_permutex2var_pd(prev, idx, next);
             prev = next;
             for (a, p) in acc.iter_mut().zip(&wp) {
-                a[k] = _mm512_fmadd_pd(_mm512_load_pd(p.wrapping_add(8 * (q + k))), s, a[k]);
+                a[k] = _mm512_fmadd_pd(_mm512_maskz_load_pd(mask, p.wrapping_add(8 * q)), s, a[k]);
             }
+            q += 1;
         }
-        q += K;
-    }
-    // At most K more vectors, the last one masked.
-    for k in 0..K {
-        if q >= vecs {
-            break;
-        }
-        let mask = if q + 1 == vecs { class.last } else { 0xff };
-        let next = _mm512_load_pd(ip.add(8 * q));
-        let s = _mm512_permutex2var_pd(prev, idx, next);
-        prev = next;
-        for (a, p) in acc.iter_mut().zip(&wp) {
-            a[k] = _mm512_fmadd_pd(_mm512_maskz_load_pd(mask, p.wrapping_add(8 * q)), s, a[k]);
-        }
-        q += 1;
-    }
-    for (a, &(_, so)) in acc.iter().zip(blocks) {
-        let sv = _mm512_set1_pd(so);
-        for (k, a) in a.iter().enumerate() {
-            let r = (2 * (k + 1) + 9 - class.shift) % 3;
-            total[r] = _mm512_fmadd_pd(sv, *a, total[r]);
+        for (a, &(_, so)) in acc.iter().zip(blocks) {
+            let sv = _mm512_set1_pd(so);
+            for (k, a) in a.iter().enumerate() {
+                let r = (2 * (k + 1) + 9 - class.shift) % 3;
+                total[r] = _mm512_fmadd_pd(sv, *a, total[r]);
+            }
         }
     }
 }
@@ -413,22 +444,24 @@ const SWEEP: usize = 9;
 /// a multiple of 8 values; `fold` within bounds (`FoldSlice::check`).
 #[target_feature(enable = "avx512f")]
 pub unsafe fn read_fold(w: *mut f64, outer: &[f64], inner3: &[f64], fold: Option<&FoldSlice>) -> [f64; 3] {
-    let positions = inner3.len() / 8;
-    let ip = inner3.as_ptr();
-    let mut total = [_mm512_setzero_pd(); 3];
-    let Some(f) = fold.filter(|f| f.k > 0 && f.vecs > 0) else {
-        read_list(w, outer, ip, 0..positions, |i| i, &mut total);
-        return outputs_of_pattern(&total, 2);
-    };
-    let (v0, vecs) = (f.v0, f.vecs);
-    let other = move |i: usize| if i < v0 { i } else { i + vecs };
-    let others = positions - vecs;
-    let mut next = 0;
-    for j in 0..vecs {
-        let share = (others - next) / (vecs - j);
-        let paired = share.min(PAIRED);
-        let list = next..next + paired;
-        macro_rules! go {
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let positions = inner3.len() / 8;
+        let ip = inner3.as_ptr();
+        let mut total = [_mm512_setzero_pd(); 3];
+        let Some(f) = fold.filter(|f| f.k > 0 && f.vecs > 0) else {
+            read_list(w, outer, ip, 0..positions, |i| i, &mut total);
+            return outputs_of_pattern(&total, 2);
+        };
+        let (v0, vecs) = (f.v0, f.vecs);
+        let other = move |i: usize| if i < v0 { i } else { i + vecs };
+        let others = positions - vecs;
+        let mut next = 0;
+        for j in 0..vecs {
+            let share = (others - next) / (vecs - j);
+            let paired = share.min(PAIRED);
+            let list = next..next + paired;
+            macro_rules! go {
             ($($n:literal)*) => {
                 match (paired, f.k >= SWEEP) {
                     $(($n, true) => read_fold_position::<$n, true>(w, outer, ip, f, j, list, other, &mut total),
@@ -437,12 +470,13 @@ pub unsafe fn read_fold(w: *mut f64, outer: &[f64], inner3: &[f64], fold: Option
                 }
             };
         }
-        go!(0 1 2 3 4 5 6 7 8);
-        read_list(w, outer, ip, next + paired..next + share, other, &mut total);
-        next += share;
+            go!(0 1 2 3 4 5 6 7 8);
+            read_list(w, outer, ip, next + paired..next + share, other, &mut total);
+            next += share;
+        }
+        fold_sweeps(w, f, SWEEP);
+        outputs_of_pattern(&total, 2)
     }
-    fold_sweeps(w, f, SWEEP);
-    outputs_of_pattern(&total, 2)
 }
 
 /// [`super::Kernel::fold_slice`]: the fold of [`read_fold`] alone.
@@ -452,7 +486,10 @@ pub unsafe fn read_fold(w: *mut f64, outer: &[f64], inner3: &[f64], fold: Option
 /// `fold` within bounds (`FoldSlice::check`).
 #[target_feature(enable = "avx512f")]
 pub unsafe fn fold_only(w: *mut f64, fold: &FoldSlice) {
-    fold_sweeps(w, fold, 0);
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        fold_sweeps(w, fold, 0);
+    }
 }
 
 /// The updates `from..f.k` folded into every slice position, [`SWEEP`] at
@@ -460,12 +497,15 @@ pub unsafe fn fold_only(w: *mut f64, fold: &FoldSlice) {
 #[inline]
 #[target_feature(enable = "avx512f")]
 unsafe fn fold_sweeps(w: *mut f64, f: &FoldSlice, from: usize) {
-    let mut e0 = from;
-    while e0 < f.k {
-        for j in 0..f.vecs {
-            fold_position(w, f, j, e0..f.k.min(e0 + SWEEP));
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let mut e0 = from;
+        while e0 < f.k {
+            for j in 0..f.vecs {
+                fold_position(w, f, j, e0..f.k.min(e0 + SWEEP));
+            }
+            e0 += SWEEP;
         }
-        e0 += SWEEP;
     }
 }
 
@@ -474,14 +514,17 @@ unsafe fn fold_sweeps(w: *mut f64, f: &FoldSlice, from: usize) {
 #[inline]
 #[target_feature(enable = "avx512f")]
 unsafe fn slice_vectors(f: &FoldSlice, j: usize, es: std::ops::Range<usize>) -> [__m512d; SWEEP] {
-    let tp = f.t.as_ptr().add(8 + 8 * j - f.shift);
-    std::array::from_fn(|e| {
-        if e < es.len() {
-            _mm512_loadu_pd(tp.add(*f.rows.get_unchecked(es.start + e)))
-        } else {
-            _mm512_setzero_pd()
-        }
-    })
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let tp = f.t.as_ptr().add(8 + 8 * j - f.shift);
+        std::array::from_fn(|e| {
+            if e < es.len() {
+                _mm512_loadu_pd(tp.add(*f.rows.get_unchecked(es.start + e)))
+            } else {
+                _mm512_setzero_pd()
+            }
+        })
+    }
 }
 
 /// The positions `pos(i)`, `i ∈ list`, read 4 at a time (two multiply-add
@@ -496,36 +539,39 @@ unsafe fn read_list(
     pos: impl Fn(usize) -> usize,
     total: &mut [__m512d; 3],
 ) {
-    let blocks = outer.len();
-    let op = outer.as_ptr();
-    let mut i = list.start;
-    while i < list.end {
-        let n = (list.end - i).min(4);
-        // Past the last position of the list: repeat it (loaded, not summed).
-        let p: [*const f64; 4] = std::array::from_fn(|k| w.add(8 * blocks * pos(i + k.min(n - 1))));
-        let mut t = [[_mm512_setzero_pd(); 4]; 2];
-        let mut b = 0;
-        while b + 2 <= blocks {
-            let o0 = _mm512_set1_pd(*op.add(b));
-            let o1 = _mm512_set1_pd(*op.add(b + 1));
-            for k in 0..4 {
-                t[0][k] = _mm512_fmadd_pd(o0, _mm512_load_pd(p[k].add(8 * b)), t[0][k]);
-                t[1][k] = _mm512_fmadd_pd(o1, _mm512_load_pd(p[k].add(8 * b + 8)), t[1][k]);
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let blocks = outer.len();
+        let op = outer.as_ptr();
+        let mut i = list.start;
+        while i < list.end {
+            let n = (list.end - i).min(4);
+            // Past the last position of the list: repeat it (loaded, not summed).
+            let p: [*const f64; 4] = std::array::from_fn(|k| w.add(8 * blocks * pos(i + k.min(n - 1))));
+            let mut t = [[_mm512_setzero_pd(); 4]; 2];
+            let mut b = 0;
+            while b + 2 <= blocks {
+                let o0 = _mm512_set1_pd(*op.add(b));
+                let o1 = _mm512_set1_pd(*op.add(b + 1));
+                for k in 0..4 {
+                    t[0][k] = _mm512_fmadd_pd(o0, _mm512_load_pd(p[k].add(8 * b)), t[0][k]);
+                    t[1][k] = _mm512_fmadd_pd(o1, _mm512_load_pd(p[k].add(8 * b + 8)), t[1][k]);
+                }
+                b += 2;
             }
-            b += 2;
-        }
-        if b < blocks {
-            let o0 = _mm512_set1_pd(*op.add(b));
-            for k in 0..4 {
-                t[0][k] = _mm512_fmadd_pd(o0, _mm512_load_pd(p[k].add(8 * b)), t[0][k]);
+            if b < blocks {
+                let o0 = _mm512_set1_pd(*op.add(b));
+                for k in 0..4 {
+                    t[0][k] = _mm512_fmadd_pd(o0, _mm512_load_pd(p[k].add(8 * b)), t[0][k]);
+                }
             }
+            for k in 0..n {
+                let v = pos(i + k);
+                let s = _mm512_add_pd(t[0][k], t[1][k]);
+                total[v % 3] = _mm512_fmadd_pd(s, _mm512_load_pd(ip.add(8 * v)), total[v % 3]);
+            }
+            i += n;
         }
-        for k in 0..n {
-            let v = pos(i + k);
-            let s = _mm512_add_pd(t[0][k], t[1][k]);
-            total[v % 3] = _mm512_fmadd_pd(s, _mm512_load_pd(ip.add(8 * v)), total[v % 3]);
-        }
-        i += n;
     }
 }
 
@@ -546,35 +592,38 @@ unsafe fn read_fold_position<const N: usize, const FULL: bool>(
     pos: impl Fn(usize) -> usize,
     total: &mut [__m512d; 3],
 ) {
-    let blocks = outer.len();
-    let op = outer.as_ptr();
-    let ap = f.a.as_ptr();
-    let v = f.v0 + j;
-    let ps = w.add(8 * blocks * v);
-    let ke = if FULL { SWEEP } else { f.k.min(SWEEP) };
-    let tv = slice_vectors(f, j, 0..ke);
-    let p: [*const f64; N] = std::array::from_fn(|k| w.add(8 * blocks * pos(list.start + k)) as *const f64);
-    let mut t = [_mm512_setzero_pd(); N];
-    let mut ts = _mm512_setzero_pd();
-    for b in 0..blocks {
-        let ob = _mm512_set1_pd(*op.add(b));
-        let ab = ap.add(b * f.k);
-        for (t, p) in t.iter_mut().zip(&p) {
-            *t = _mm512_fmadd_pd(ob, _mm512_load_pd(p.add(8 * b)), *t);
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let blocks = outer.len();
+        let op = outer.as_ptr();
+        let ap = f.a.as_ptr();
+        let v = f.v0 + j;
+        let ps = w.add(8 * blocks * v);
+        let ke = if FULL { SWEEP } else { f.k.min(SWEEP) };
+        let tv = slice_vectors(f, j, 0..ke);
+        let p: [*const f64; N] = std::array::from_fn(|k| w.add(8 * blocks * pos(list.start + k)) as *const f64);
+        let mut t = [_mm512_setzero_pd(); N];
+        let mut ts = _mm512_setzero_pd();
+        for b in 0..blocks {
+            let ob = _mm512_set1_pd(*op.add(b));
+            let ab = ap.add(b * f.k);
+            for (t, p) in t.iter_mut().zip(&p) {
+                *t = _mm512_fmadd_pd(ob, _mm512_load_pd(p.add(8 * b)), *t);
+            }
+            let x = _mm512_load_pd(ps.add(8 * b));
+            ts = _mm512_fmadd_pd(ob, x, ts);
+            let mut y = x;
+            for (e, t) in tv.iter().enumerate().take(ke) {
+                y = _mm512_fmadd_pd(_mm512_set1_pd(*ab.add(e)), *t, y);
+            }
+            _mm512_store_pd(ps.add(8 * b), y);
         }
-        let x = _mm512_load_pd(ps.add(8 * b));
-        ts = _mm512_fmadd_pd(ob, x, ts);
-        let mut y = x;
-        for (e, t) in tv.iter().enumerate().take(ke) {
-            y = _mm512_fmadd_pd(_mm512_set1_pd(*ab.add(e)), *t, y);
+        for (k, t) in t.iter().enumerate() {
+            let u = pos(list.start + k);
+            total[u % 3] = _mm512_fmadd_pd(*t, _mm512_load_pd(ip.add(8 * u)), total[u % 3]);
         }
-        _mm512_store_pd(ps.add(8 * b), y);
+        total[v % 3] = _mm512_fmadd_pd(ts, _mm512_load_pd(ip.add(8 * v)), total[v % 3]);
     }
-    for (k, t) in t.iter().enumerate() {
-        let u = pos(list.start + k);
-        total[u % 3] = _mm512_fmadd_pd(*t, _mm512_load_pd(ip.add(8 * u)), total[u % 3]);
-    }
-    total[v % 3] = _mm512_fmadd_pd(ts, _mm512_load_pd(ip.add(8 * v)), total[v % 3]);
 }
 
 /// Slice position `j` of `f` folded with the updates `es` (at most
@@ -582,10 +631,13 @@ unsafe fn read_fold_position<const N: usize, const FULL: bool>(
 #[inline]
 #[target_feature(enable = "avx512f")]
 unsafe fn fold_position(w: *mut f64, f: &FoldSlice, j: usize, es: std::ops::Range<usize>) {
-    if es.len() == SWEEP {
-        fold_position_n::<true>(w, f, j, es)
-    } else {
-        fold_position_n::<false>(w, f, j, es)
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        if es.len() == SWEEP {
+            fold_position_n::<true>(w, f, j, es)
+        } else {
+            fold_position_n::<false>(w, f, j, es)
+        }
     }
 }
 
@@ -593,18 +645,21 @@ unsafe fn fold_position(w: *mut f64, f: &FoldSlice, j: usize, es: std::ops::Rang
 #[inline]
 #[target_feature(enable = "avx512f")]
 unsafe fn fold_position_n<const FULL: bool>(w: *mut f64, f: &FoldSlice, j: usize, es: std::ops::Range<usize>) {
-    let blocks = f.blocks;
-    let ps = w.add(8 * blocks * (f.v0 + j));
-    let ke = if FULL { SWEEP } else { es.len() };
-    let tv = slice_vectors(f, j, es.clone());
-    let ap = f.a.as_ptr().add(es.start);
-    for b in 0..blocks {
-        let mut y = _mm512_load_pd(ps.add(8 * b));
-        let ab = ap.add(b * f.k);
-        for (e, t) in tv.iter().enumerate().take(ke) {
-            y = _mm512_fmadd_pd(_mm512_set1_pd(*ab.add(e)), *t, y);
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let blocks = f.blocks;
+        let ps = w.add(8 * blocks * (f.v0 + j));
+        let ke = if FULL { SWEEP } else { es.len() };
+        let tv = slice_vectors(f, j, es.clone());
+        let ap = f.a.as_ptr().add(es.start);
+        for b in 0..blocks {
+            let mut y = _mm512_load_pd(ps.add(8 * b));
+            let ab = ap.add(b * f.k);
+            for (e, t) in tv.iter().enumerate().take(ke) {
+                y = _mm512_fmadd_pd(_mm512_set1_pd(*ab.add(e)), *t, y);
+            }
+            _mm512_store_pd(ps.add(8 * b), y);
         }
-        _mm512_store_pd(ps.add(8 * b), y);
     }
 }
 

@@ -163,6 +163,7 @@ impl Kernel {
         match self {
             Kernel::Portable => portable::read_group::<portable::Plain>(w, outer, inner3, acc),
             #[cfg(target_arch = "x86_64")]
+            // SAFETY: see above (the kernel runs on this CPU; the lengths were asserted).
             Kernel::Avx2Fma => unsafe { avx2::read_group(w, outer, inner3, acc) },
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx512 => {
@@ -191,6 +192,7 @@ impl Kernel {
         match self {
             Kernel::Portable => portable::update_group::<portable::Plain>(w, outer, inner3, decay, g, acc),
             #[cfg(target_arch = "x86_64")]
+            // SAFETY: see above (the kernel runs on this CPU; the lengths were asserted).
             Kernel::Avx2Fma => unsafe { avx2::update_group(w, outer, inner3, decay, g, acc) },
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx512 => {
@@ -219,8 +221,10 @@ impl Kernel {
         match self {
             Kernel::Portable => portable::pending_products(hist, unfolded, f, sl),
             #[cfg(target_arch = "x86_64")]
+            // SAFETY: see above (the kernel runs on this CPU).
             Kernel::Avx2Fma => unsafe { avx2::pending_products(hist, unfolded, f, sl) },
             #[cfg(target_arch = "x86_64")]
+            // SAFETY: see above (the kernel runs on this CPU).
             Kernel::Avx512 => unsafe { avx512::pending_products(hist, unfolded, f, sl) },
             #[cfg(not(target_arch = "x86_64"))]
             _ => unreachable!("only the portable kernel runs off x86-64"),
