@@ -1,10 +1,9 @@
-//! `modelDescription.xml`, and the checks of what a model declares.
+//! `modelDescription.xml` of both FMI versions, written from the declaration.
 
-use crate::bytes::fnv1a64;
+use crate::declaration::{guid, validate_variables};
 use crate::log::LOG_CATEGORIES;
 use crate::model::Model;
 use crate::variable::{scalar_count, value_reference, Causality, Unit, VarType, Variable};
-use std::collections::HashSet;
 use std::fmt::Write;
 
 /// The unit of FMI 3.0 time, defined by every FMI 3.0 description: from the
@@ -35,131 +34,6 @@ pub(crate) fn fmt_value(ty: VarType, x: f64) -> String {
         VarType::Integer => format!("{}", x as i64),
         VarType::Boolean => (x != 0.0).to_string(),
     }
-}
-
-/// Checks the model's declaration: scalar count fits a value reference;
-/// names non-empty and unique; sizes ≥ 1; units in [`Model::UNITS`], used only by
-/// Reals, one or one per component; labels none or one per component;
-/// start, min and max finite with `min <= max`; start within min/max for
-/// parameters and inputs; Integer values whole and within `i32`; Boolean
-/// start 0 or 1 and no min/max; feedthrough only from an output to an input
-/// of the same size; default stop time and step size positive.
-pub fn validate_variables<M: Model>() -> Result<(), String> {
-    let vars = M::VARIABLES;
-    let n = scalar_count(vars);
-    if u32::try_from(n).is_err() {
-        return Err(format!("{n} scalars do not fit 32-bit value references"));
-    }
-    let mut names = HashSet::new();
-    for var in vars {
-        check_variable(var, vars, M::UNITS)
-            .and_then(|()| match names.insert(var.name) {
-                true => Ok(()),
-                false => Err("the name is used twice".into()),
-            })
-            .map_err(|e| format!("variable `{}`: {e}", var.name))?;
-    }
-    if M::scalars().len() != n {
-        return Err("Model::scalars() is not scalar_table!(VARIABLES)".into());
-    }
-    for (what, x) in [("DEFAULT_STOP_TIME", M::DEFAULT_STOP_TIME), ("DEFAULT_STEP", M::DEFAULT_STEP)] {
-        if !(x.is_finite() && x > 0.0) {
-            return Err(format!("{what} = {x:?} must be finite and > 0"));
-        }
-    }
-    Ok(())
-}
-
-fn check_variable(var: &Variable, vars: &[Variable], units: &[Unit]) -> Result<(), String> {
-    if var.name.is_empty() {
-        return Err("empty name".into());
-    }
-    if var.size == 0 {
-        return Err("size 0".into());
-    }
-    if !(var.units.len() <= 1 || var.units.len() == var.size) {
-        return Err(format!("{} units for {} components", var.units.len(), var.size));
-    }
-    if !(var.labels.is_empty() || var.labels.len() == var.size) {
-        return Err(format!("{} labels for {} components", var.labels.len(), var.size));
-    }
-    for &unit in var.units.iter().filter(|u| !u.is_empty()) {
-        if var.ty != VarType::Real {
-            return Err(format!("an {:?} variable cannot have a unit", var.ty));
-        }
-        if !units.iter().any(|u| u.name == unit) {
-            return Err(format!("unit \"{unit}\" is not in the unit catalogue Model::UNITS"));
-        }
-    }
-    if let Some(input) = var.feedthrough {
-        let ok = vars.iter().any(|v| v.name == input && v.causality == Causality::Input && v.size == var.size);
-        if var.causality != Causality::Output || !ok {
-            return Err(format!("feedthrough from `{input}`: needs an output and an input of the same size"));
-        }
-    }
-    if let (Some(min), Some(max)) = (var.min, var.max) {
-        if min > max {
-            return Err(format!("min = {min:?} > max = {max:?}"));
-        }
-    }
-    for k in 0..var.size {
-        let start = (var.start)(k);
-        let bounds = [("start", Some(start)), ("min", var.min), ("max", var.max)];
-        for (what, x) in bounds.iter().filter_map(|&(w, x)| x.map(|x| (w, x))) {
-            let whole_i32 = x.fract() == 0.0 && (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&x);
-            if !x.is_finite() || (var.ty == VarType::Integer && !whole_i32) {
-                return Err(format!("{what} = {x:?} is not a valid {:?} value", var.ty));
-            }
-        }
-        if var.ty == VarType::Boolean && (var.min.is_some() || var.max.is_some() || !(start == 0.0 || start == 1.0)) {
-            return Err("a Boolean has start 0 or 1 and no min/max".into());
-        }
-        let outside = var.min.is_some_and(|min| start < min) || var.max.is_some_and(|max| start > max);
-        if var.causality != Causality::Output && outside {
-            return Err(format!("start = {start:?} of component {} is outside min/max", k + 1));
-        }
-    }
-    Ok(())
-}
-
-/// The GUID (FMI 2.0) and instantiation token (FMI 3.0) of `M`: two FNV-1a
-/// 64 hashes of a canonical text of the model identifier and of everything
-/// declared about each variable (order, names, types, causalities, sizes,
-/// units, start values, ranges, descriptions, dependencies), as
-/// `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`. A model description that is not
-/// the binary's therefore carries another GUID and is refused at
-/// instantiation.
-pub fn guid<M: Model>() -> String {
-    let mut text = format!("{}\n", M::MODEL_IDENTIFIER);
-    for v in M::VARIABLES {
-        let starts: Vec<u64> = (0..v.size).map(|k| (v.start)(k).to_bits()).collect();
-        let bits = |x: Option<f64>| x.map(f64::to_bits);
-        let _ = writeln!(
-            text,
-            "{}|{:?}|{:?}|{}|{:?}|{starts:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
-            v.name,
-            v.ty,
-            v.causality,
-            v.size,
-            v.units,
-            bits(v.min),
-            bits(v.max),
-            v.description,
-            v.labels,
-            v.feedthrough,
-        );
-    }
-    let _ = write!(text, "{}", M::INITIAL_OUTPUTS_FROM_INPUTS);
-    let a = fnv1a64(text.as_bytes());
-    let b = fnv1a64(&[text.as_bytes(), &a.to_le_bytes()].concat());
-    format!(
-        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
-        a >> 32,
-        (a >> 16) & 0xffff,
-        a & 0xffff,
-        b >> 48,
-        b & 0xffff_ffff_ffff
-    )
 }
 
 /// `s` escaped for an XML attribute value.
@@ -284,33 +158,34 @@ fn fmi3_variable(out: &mut String, var: &Variable, vr: usize) {
     }
 }
 
-/// The complete co-simulation `modelDescription.xml` of `M` for `version`,
-/// with `generationDateAndTime` if given.
-///
-/// # Panics
-/// If [`validate_variables`] fails (a bug in the declaration).
-pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>) -> String {
-    if let Err(e) = validate_variables::<M>() {
-        panic!("invalid declarations of model {}: {e}", M::MODEL_IDENTIFIER);
-    }
-    let fmi3 = version == FmiVersion::Fmi3;
-    let guid = guid::<M>();
-    let fixed = |list: &[(&'static str, &str)]| attrs(list.iter().map(|&(n, v)| (n, Some(v.to_string()))));
-    let head = attrs([
+/// `name="value"` pairs of fixed texts.
+fn fixed(list: &[(&'static str, &str)]) -> String {
+    attrs(list.iter().map(|&(n, v)| (n, Some(v.to_string()))))
+}
+
+/// The attributes of `<fmiModelDescription>`.
+fn header<M: Model>(fmi3: bool, generated: Option<&str>) -> String {
+    let about = M::ABOUT;
+    let given = |text: &str| Some(text.to_string()).filter(|t| !t.is_empty());
+    attrs([
         ("fmiVersion", Some(if fmi3 { "3.0" } else { "2.0" }.to_string())),
         ("modelName", Some(M::MODEL_IDENTIFIER.to_string())),
-        (if fmi3 { "instantiationToken" } else { "guid" }, Some(guid)),
+        (if fmi3 { "instantiationToken" } else { "guid" }, Some(guid::<M>())),
         ("description", Some(M::DESCRIPTION.to_string())),
-        ("author", Some(M::ABOUT.author.to_string()).filter(|a| !a.is_empty())),
+        ("author", given(about.author)),
         ("version", Some(M::VERSION.to_string())),
-        ("copyright", Some(M::ABOUT.copyright.to_string()).filter(|c| !c.is_empty())),
-        ("license", Some(M::ABOUT.license.to_string()).filter(|l| !l.is_empty())),
+        ("copyright", given(about.copyright)),
+        ("license", given(about.license)),
         ("generationTool", Some(format!("fmi2-rs {}", env!("CARGO_PKG_VERSION")))),
         ("generationDateAndTime", generated.map(str::to_string)),
         ("variableNamingConvention", Some("structured".to_string())),
         ("numberOfEventIndicators", (!fmi3).then(|| "0".to_string())),
-    ]);
-    let flags = if fmi3 {
+    ])
+}
+
+/// The capability flags of `<CoSimulation>`.
+fn capabilities<M: Model>(fmi3: bool) -> String {
+    if fmi3 {
         fixed(&[
             ("modelIdentifier", M::MODEL_IDENTIFIER),
             ("needsExecutionTool", "false"),
@@ -340,49 +215,37 @@ pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>)
             ("canSerializeFMUstate", "true"),
             ("providesDirectionalDerivative", "false"),
         ])
-    };
+    }
+}
+
+/// `<UnitDefinitions>`: the catalogue's units the variables use, and in
+/// FMI 3.0 the unit of time.
+fn unit_definitions<M: Model>(w: &mut String, fmi3: bool) {
     let vars = M::VARIABLES;
-    let mut x = String::new();
-    let w = &mut x;
-    put!(w, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
-    put!(w, "<fmiModelDescription{head}>\n  <CoSimulation{flags}/>");
     let mut used: Vec<&Unit> =
         M::UNITS.iter().filter(|u| vars.iter().any(|v| v.units.contains(&u.name)) || (fmi3 && u.name == "s")).collect();
     if fmi3 && !used.iter().any(|u| u.name == "s") {
         used.push(&SECOND);
     }
-    if !used.is_empty() {
-        put!(w, "  <UnitDefinitions>");
-        for u in used {
-            let exponents = [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)];
-            let base = attrs(exponents.map(|(n, e)| (n, (e != 0).then(|| e.to_string()))));
-            let base = if base.is_empty() { String::new() } else { format!("<BaseUnit{base}/>") };
-            put!(w, "    <Unit name=\"{}\">{base}</Unit>", esc(u.name));
-        }
-        put!(w, "  </UnitDefinitions>");
+    if used.is_empty() {
+        return;
     }
-    put!(w, "  <LogCategories>");
-    for &(name, description) in LOG_CATEGORIES {
-        put!(w, "    <Category{}/>", fixed(&[("name", name), ("description", description)]));
+    put!(w, "  <UnitDefinitions>");
+    for u in used {
+        let exponents = [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)];
+        let base = attrs(exponents.map(|(n, e)| (n, (e != 0).then(|| e.to_string()))));
+        let base = if base.is_empty() { String::new() } else { format!("<BaseUnit{base}/>") };
+        put!(w, "    <Unit name=\"{}\">{base}</Unit>", esc(u.name));
     }
-    put!(w, "  </LogCategories>");
-    let (stop, step) = (fmt_real(M::DEFAULT_STOP_TIME), fmt_real(M::DEFAULT_STEP));
-    put!(w, "  <DefaultExperiment startTime=\"0\" stopTime=\"{stop}\" stepSize=\"{step}\"/>");
-    put!(w, "  <ModelVariables>");
-    if fmi3 {
-        let vr = scalar_count(vars);
-        put!(w, "    <Float64 name=\"time\" valueReference=\"{vr}\" description=\"Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)\" causality=\"independent\" variability=\"continuous\" unit=\"s\"/>");
-    }
-    for var in vars {
-        let vr = value_reference(vars, var.name);
-        match version {
-            FmiVersion::Fmi2 => fmi2_variable(w, var, vr),
-            FmiVersion::Fmi3 => fmi3_variable(w, var, vr),
-        }
-    }
-    put!(w, "  </ModelVariables>\n  <ModelStructure>");
+    put!(w, "  </UnitDefinitions>");
+}
+
+/// `<ModelStructure>`: outputs and initial unknowns with their dependencies.
+fn model_structure<M: Model>(w: &mut String, version: FmiVersion) {
+    let vars = M::VARIABLES;
+    put!(w, "  <ModelStructure>");
     let outputs: Vec<&Variable> = vars.iter().filter(|v| v.causality == Causality::Output).collect();
-    if fmi3 {
+    if version == FmiVersion::Fmi3 {
         for (element, initial) in [("Output", false), ("InitialUnknown", true)] {
             for var in &outputs {
                 let vr = value_reference(vars, var.name);
@@ -403,36 +266,48 @@ pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>)
             put!(w, "    </{element}>");
         }
     }
-    put!(w, "  </ModelStructure>\n</fmiModelDescription>");
-    x
+    put!(w, "  </ModelStructure>");
 }
 
-/// The reviewed copies `<dir>/<id>.xml` (FMI 2.0) and `<dir>/fmi3/<id>.xml`
-/// (FMI 3.0) of `M`'s model descriptions, without generation date: `Ok` if
-/// both equal what the declaration gives. With `UPDATE_MODEL_DESCRIPTION=1`
-/// in the environment they are rewritten first.
-pub fn check_reviewed_copies<M: Model>(dir: &std::path::Path) -> Result<(), String> {
-    let update = std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some_and(|v| v == "1");
-    let mut stale = Vec::new();
-    for (version, sub) in [(FmiVersion::Fmi2, ""), (FmiVersion::Fmi3, "fmi3")] {
-        let path = dir.join(sub).join(format!("{}.xml", M::MODEL_IDENTIFIER));
-        let xml = model_description::<M>(version, None);
-        if update {
-            std::fs::create_dir_all(path.parent().expect("a file has a parent"))
-                .and_then(|()| std::fs::write(&path, &xml))
-                .map_err(|e| format!("{}: {e}", path.display()))?;
-        }
-        if std::fs::read_to_string(&path).ok().as_deref() != Some(xml.as_str()) {
-            stale.push(path.display().to_string());
+/// The complete co-simulation `modelDescription.xml` of `M` for `version`,
+/// with `generationDateAndTime` if given.
+///
+/// # Panics
+/// If [`validate_variables`] fails (a bug in the declaration).
+pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>) -> String {
+    if let Err(e) = validate_variables::<M>() {
+        panic!("invalid declarations of model {}: {e}", M::MODEL_IDENTIFIER);
+    }
+    let fmi3 = version == FmiVersion::Fmi3;
+    let vars = M::VARIABLES;
+    let mut x = String::new();
+    let w = &mut x;
+    put!(w, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
+    put!(w, "<fmiModelDescription{}>\n  <CoSimulation{}/>", header::<M>(fmi3, generated), capabilities::<M>(fmi3));
+    unit_definitions::<M>(w, fmi3);
+    put!(w, "  <LogCategories>");
+    for &(name, description) in LOG_CATEGORIES {
+        put!(w, "    <Category{}/>", fixed(&[("name", name), ("description", description)]));
+    }
+    put!(w, "  </LogCategories>");
+    let (stop, step) = (fmt_real(M::DEFAULT_STOP_TIME), fmt_real(M::DEFAULT_STEP));
+    put!(w, "  <DefaultExperiment startTime=\"0\" stopTime=\"{stop}\" stepSize=\"{step}\"/>");
+    put!(w, "  <ModelVariables>");
+    if fmi3 {
+        let vr = scalar_count(vars);
+        put!(w, "    <Float64 name=\"time\" valueReference=\"{vr}\" description=\"Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)\" causality=\"independent\" variability=\"continuous\" unit=\"s\"/>");
+    }
+    for var in vars {
+        let vr = value_reference(vars, var.name);
+        match version {
+            FmiVersion::Fmi2 => fmi2_variable(w, var, vr),
+            FmiVersion::Fmi3 => fmi3_variable(w, var, vr),
         }
     }
-    match stale.is_empty() {
-        true => Ok(()),
-        false => Err(format!(
-            "stale: {}; rewrite with `UPDATE_MODEL_DESCRIPTION=1 cargo test` of the model crate",
-            stale.join(", ")
-        )),
-    }
+    put!(w, "  </ModelVariables>");
+    model_structure::<M>(w, version);
+    put!(w, "</fmiModelDescription>");
+    x
 }
 
 #[cfg(test)]

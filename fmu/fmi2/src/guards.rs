@@ -2,8 +2,8 @@
 //! checks that hold for every model, and the output invariant — no call
 //! returns `fmi2OK` or `fmi2Warning` while an output is non-finite.
 //!
-//! Each guard is one small function with a one-line call site in `api.rs` or
-//! `instance.rs`. The cargo feature `negative-control` breaks exactly one of
+//! Each guard is one small function with a one-line call site in the core
+//! or a shim. The cargo feature `negative-control` breaks exactly one of
 //! them, [`non_finite_output`], so that the fuzz tests can show they catch
 //! a missing guard (`tests/negative_control.rs`); never enable it otherwise.
 

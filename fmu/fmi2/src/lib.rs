@@ -64,6 +64,7 @@
 
 pub mod bytes;
 pub mod core;
+mod declaration;
 mod description;
 pub mod ffi;
 pub mod fmi2;
@@ -74,7 +75,8 @@ pub mod model;
 mod variable;
 
 pub use crate::core::{last_error, start_values, FORMAT_VERSION};
-pub use description::{check_reviewed_copies, guid, model_description, validate_variables, FmiVersion};
+pub use declaration::{check_reviewed_copies, guid, validate_variables};
+pub use description::{model_description, FmiVersion};
 pub use guards::{non_finite_output_message, suspects};
 pub use log::LOG_CATEGORIES;
 pub use model::*;

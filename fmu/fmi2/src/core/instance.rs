@@ -3,7 +3,7 @@
 
 use super::machine::{Api, State};
 use crate::bytes::fnv1a64;
-use crate::description::guid;
+use crate::declaration::guid;
 use crate::guards;
 use crate::log::Logger;
 use crate::model::{Model, Restoring};

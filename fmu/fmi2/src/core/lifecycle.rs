@@ -13,7 +13,7 @@
 use super::access::{c_str, slice};
 use super::instance::{Instance, Run};
 use super::machine::{call, outcome, Api, State, ERR, INIT, INST, LIVE, STEP};
-use crate::description::{guid, validate_variables};
+use crate::declaration::{guid, validate_variables};
 use crate::ffi::{fmi2Boolean, fmi2OK, fmi2Status, fmi2String};
 use crate::guards;
 use crate::log::Logger;
