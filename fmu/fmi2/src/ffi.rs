@@ -1,5 +1,7 @@
-//! C types of the FMI 2.0 headers (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`),
-//! spelled as there.
+//! C types of the FMI 2.0 headers (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`)
+//! and the FMI 3.0 ones, spelled as there. The platform-dependent C types
+//! come from `libc`; FMI 3.0's fixed-width ones are Rust's (`uint32_t` is
+//! `u32`, and a C `bool` is received as a byte so that any value is safe).
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
 
 pub use libc::{c_char, c_int, c_uint, c_void, size_t};

@@ -16,7 +16,7 @@ unsafe fn get<M: Model, T>(
     c: fmi2Component,
     name: &str,
     ty: VarType,
-    (vr, nvr, value): (*const fmi2ValueReference, usize, *mut T),
+    (vr, nvr, value): (*const fmi2ValueReference, size_t, *mut T),
     conv: fn(f64) -> T,
 ) -> fmi2Status {
     // SAFETY: the caller's pointers are null or as the FMI 2.0 standard requires.
@@ -38,7 +38,7 @@ unsafe fn set<M: Model, T: Copy>(
     c: fmi2Component,
     name: &str,
     ty: VarType,
-    (vr, nvr, value): (*const fmi2ValueReference, usize, *const T),
+    (vr, nvr, value): (*const fmi2ValueReference, size_t, *const T),
     conv: fn(T) -> f64,
 ) -> fmi2Status {
     // SAFETY: the caller's pointers are null or as the FMI 2.0 standard requires.
