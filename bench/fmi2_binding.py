@@ -3,7 +3,7 @@
 The logger. fmi2CallbackLogger is variadic in C, and fmpy's proxy that formats the variadic
 arguments has one process-wide Python target. Instead each `Slave` passes its own ctypes callback
 that takes the variadic text as a sixth argument: the project's FMUs always log as
-`logger(env, instance, status, category, "%s", text)` (fmu/fmi2/src/log.rs), and on x86-64 and AArch64
+`logger(env, instance, status, category, "%s", text)` (fmu/fmi_layer/src/log.rs), and on x86-64 and AArch64
 Linux and on Windows the first variadic pointer is passed where a sixth fixed argument goes (not
 on Apple arm64, whose variadic arguments go on the stack). A message with another format is kept
 unformatted.

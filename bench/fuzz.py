@@ -1,7 +1,7 @@
 """`python -m bench fuzz`: the long run of the fuzz tests (docs/reliability.md).
 
 The same properties as in CI, with many more cases: the layer's call-sequence fuzz
-(`cargo test -p fmi2 --test fmu fuzz`, FMI2_FUZZ_CASES), its negative control, and the hypothesis
+(`cargo test -p fmi_layer --test fmu fuzz`, FMI2_FUZZ_CASES), its negative control, and the hypothesis
 tests of both FMUs (tests/test_fuzz.py, hypothesis profile `long`). A fixed `seed` makes a run
 repeatable; failures print the seed and the minimal failing case.
 """
@@ -21,7 +21,7 @@ def main(cases: int, seed: int | None) -> bool:
     env = dict(os.environ, FMI2_FUZZ_CASES=str(cases))
     if seed is not None:
         env["FMI2_FUZZ_SEED"] = str(seed)
-    cargo = ["cargo", "test", "--release", "--locked", "-p", "fmi2"]
+    cargo = ["cargo", "test", "--release", "--locked", "-p", "fmi_layer"]
     runs = [
         cargo + ["--test", "fmu", "fuzz", "--", "--nocapture"],
         cargo + ["--features", "negative-control", "--test", "negative_control", "--", "--nocapture"],

@@ -1,7 +1,7 @@
 """Where the fields of a serialized FMU state of the project's FMUs sit, and byte edits of one that
 keep its checksum consistent (for tests/test_fmu_state.py and tests/test_fuzz.py).
 
-The layer's part is laid out as the module doc of fmu/fmi2/src/core/snapshot.rs describes; the model part is
+The layer's part is laid out as the module doc of fmu/fmi_layer/src/core/snapshot.rs describes; the model part is
 GannController's `serialize` (fmu/gann_controller/src/lib.rs) or the plant state. The last 8 bytes
 are the FNV-1a 64 checksum of everything before them.
 """

@@ -8,7 +8,7 @@ the relevant names and values, no crash, and then that the same continuation (to
 steps) gives bit-identical outputs on both. A call with a null, foreign or garbage component has no
 instance to log to: there the check is that nothing is logged anywhere.
 
-The FMI 2.0 co-simulation state machine as this layer implements it (fmu/fmi2/src/core/machine.rs): the
+The FMI 2.0 co-simulation state machine as this layer implements it (fmu/fmi_layer/src/core/machine.rs): the
 standard's `error` state is never entered (a refused call changes nothing), `fatal` needs a panic.
 """
 

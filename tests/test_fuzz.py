@@ -297,7 +297,7 @@ def test_mutated_states_are_refused_or_consistent(libs: dict[str, Library], kind
 
 # --- random call sequences on the real FMUs --------------------------------------------------
 
-MACHINE_FILE = Path(__file__).resolve().parent.parent / "fmu" / "fmi2" / "fmi2_state_machine.txt"
+MACHINE_FILE = Path(__file__).resolve().parent.parent / "fmu" / "fmi_layer" / "fmi2_state_machine.txt"
 
 
 def machine() -> dict[str, dict[str, str]]:

@@ -1,6 +1,6 @@
 """Several instances in one process, from several threads, and memory (valgrind) of both FMUs.
 
-The FMUs keep no global state (fmu/fmi2/src/lib.rs), so instances of one loaded library, stepped
+The FMUs keep no global state (fmu/fmi_layer/src/lib.rs), so instances of one loaded library, stepped
 interleaved in one thread or concurrently from several Python threads (ctypes releases the GIL for
 the duration of each foreign call), must give the bit-identical results of separate sequential runs.
 Each closed loop (plant + controller, tests/fmi2_ctypes.py) starts from another object pose, so

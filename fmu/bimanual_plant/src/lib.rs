@@ -8,8 +8,8 @@
 
 mod variables;
 
-use fmi2::bytes::{Reader, Writer};
-use fmi2::{Log, Model, Scalar, Variable};
+use fmi_layer::bytes::{Reader, Writer};
+use fmi_layer::{Log, Model, Scalar, Variable};
 use nalgebra::Vector3;
 use plant::{link_from_values, pose, q, qd, velocity, JointLimits, Plant, PlantParams, State, ARMS};
 pub use variables::*;
@@ -103,14 +103,14 @@ impl Model for BimanualPlant {
         "Two planar Baxter arms (s0, e1, w1) holding one object through a compliant grasp, with joint friction and torque limits";
 
     const VERSION: &'static str = env!("CARGO_PKG_VERSION");
-    const ABOUT: fmi2::About = project::ABOUT;
-    const UNITS: &'static [fmi2::Unit] = project::UNITS;
+    const ABOUT: fmi_layer::About = project::ABOUT;
+    const UNITS: &'static [fmi_layer::Unit] = project::UNITS;
     const DEFAULT_STOP_TIME: f64 = project::DEFAULT_STOP_TIME;
     const DEFAULT_STEP: f64 = project::DEFAULT_STEP;
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn scalars() -> &'static [Scalar] {
-        fmi2::scalar_table!(VARIABLES)
+        fmi_layer::scalar_table!(VARIABLES)
     }
 
     fn new() -> Self {
@@ -153,11 +153,11 @@ impl Model for BimanualPlant {
             return Err(format!("the plant state became non-finite in the step from t = {t} s to {} s", t + h));
         }
         // The outputs of the new state, checked before anything changes.
-        let mut out = [0.0; fmi2::scalar_count(VARIABLES)];
+        let mut out = [0.0; fmi_layer::scalar_count(VARIABLES)];
         out.copy_from_slice(values);
         let prev = std::mem::replace(&mut self.state, next);
         self.write_outputs(&mut out);
-        if let Some(message) = fmi2::non_finite_output_message::<Self>(&out, true) {
+        if let Some(message) = fmi_layer::non_finite_output_message::<Self>(&out, true) {
             self.state = prev;
             return Err(format!("in the step from t = {t} s to {} s, {message}", t + h));
         }
@@ -171,7 +171,7 @@ impl Model for BimanualPlant {
         Writer(out).put_f64s(self.state.as_slice());
     }
 
-    fn deserialize(&mut self, values: &[f64], bytes: &[u8], run: &fmi2::Restoring) -> Result<(), String> {
+    fn deserialize(&mut self, values: &[f64], bytes: &[u8], run: &fmi_layer::Restoring) -> Result<(), String> {
         let mut r = Reader::new(bytes);
         let state = r.get_f64s()?;
         r.finish()?;
@@ -196,12 +196,12 @@ impl Model for BimanualPlant {
 
     /// Every output is a function of the state (and of the commanded torques
     /// for `*.tau_applied`): rewritten, never read back from the saved buffer.
-    fn refresh_outputs(&self, values: &mut [f64], run: &fmi2::Restoring) {
+    fn refresh_outputs(&self, values: &mut [f64], run: &fmi_layer::Restoring) {
         if run.initialized {
             self.write_outputs(values);
         }
     }
 }
 
-fmi2::export_fmi2!(BimanualPlant);
-fmi2::export_fmi3!(BimanualPlant);
+fmi_layer::export_fmi2!(BimanualPlant);
+fmi_layer::export_fmi3!(BimanualPlant);

@@ -1,9 +1,9 @@
 //! The declaration of `BimanualPlant`'s variables: the one source of its
 //! value references, of the layer's get/set tables and of its FMI 2.0 and
-//! FMI 3.0 model descriptions (see `fmi2::Variable`). Add a variable here
+//! FMI 3.0 model descriptions (see `fmi_layer::Variable`). Add a variable here
 //! (one line) and read or write it in `lib.rs` with [`vr!`].
 
-use fmi2::{input, output, param, variable, Causality, VarType, Variable};
+use fmi_layer::{input, output, param, variable, Causality, VarType, Variable};
 use kinematics::{BAXTER_LINKS, BAXTER_POSITION_LIMIT, BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT};
 use plant::{range, JointLimits, PlantParams};
 use project::JOINTS;
@@ -12,7 +12,7 @@ use project::JOINTS;
 #[macro_export]
 macro_rules! vr {
     ($name:literal) => {
-        const { fmi2::value_reference($crate::VARIABLES, $name) }
+        const { fmi_layer::value_reference($crate::VARIABLES, $name) }
     };
 }
 
@@ -450,7 +450,7 @@ mod tests {
     /// Parameter start values are the plant crate's defaults.
     #[test]
     fn defaults_match_plant_crate() {
-        let got = crate::BimanualPlant::params_from(&fmi2::start_values::<crate::BimanualPlant>());
+        let got = crate::BimanualPlant::params_from(&fmi_layer::start_values::<crate::BimanualPlant>());
         assert_eq!(got, PlantParams::default());
     }
 
@@ -463,7 +463,7 @@ mod tests {
             for k in 0..3 {
                 for (f, (field, ..)) in plant::LINK_RANGES.iter().enumerate() {
                     let vr = first + plant::LINK_RANGES.len() * (3 * i + k) + f;
-                    assert_eq!(fmi2::scalar_name(VARIABLES, vr), format!("{side}.link{}.{field}", k + 1));
+                    assert_eq!(fmi_layer::scalar_name(VARIABLES, vr), format!("{side}.link{}.{field}", k + 1));
                 }
             }
         }

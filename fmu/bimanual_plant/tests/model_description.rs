@@ -7,7 +7,7 @@ use BimanualPlant::BimanualPlant as Plant;
 
 #[test]
 fn model_descriptions_are_current() {
-    fmi2::validate_variables::<Plant>().unwrap();
+    fmi_layer::validate_variables::<Plant>().unwrap();
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modeldescription");
-    fmi2::check_reviewed_copies::<Plant>(dir.as_ref()).unwrap();
+    fmi_layer::check_reviewed_copies::<Plant>(dir.as_ref()).unwrap();
 }

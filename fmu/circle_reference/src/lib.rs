@@ -12,7 +12,7 @@
 //! thus sees x_d(t_k) at every communication point t_k. No input, so no
 //! output depends on an input.
 
-use fmi2::{output, param, variable, Causality, Log, Model, Scalar, VarType, Variable};
+use fmi_layer::{output, param, variable, Causality, Log, Model, Scalar, VarType, Variable};
 use project::POSE;
 pub use reference::{Path, Reference, Shape};
 use std::f64::consts::PI;
@@ -20,7 +20,7 @@ use std::f64::consts::PI;
 /// Value reference of the first scalar of a variable, checked at compile time.
 macro_rules! vr {
     ($name:literal) => {
-        const { fmi2::value_reference(VARIABLES, $name) }
+        const { fmi_layer::value_reference(VARIABLES, $name) }
     };
 }
 
@@ -94,14 +94,14 @@ impl Model for CircleReference {
     const DESCRIPTION: &'static str =
         "Desired object trajectory of the bimanual circle task (Yang et al., IEEE TII 2017, eq. (45)): pose, velocity and acceleration; circle, line or figure-eight";
     const VERSION: &'static str = env!("CARGO_PKG_VERSION");
-    const ABOUT: fmi2::About = project::ABOUT;
-    const UNITS: &'static [fmi2::Unit] = project::UNITS;
+    const ABOUT: fmi_layer::About = project::ABOUT;
+    const UNITS: &'static [fmi_layer::Unit] = project::UNITS;
     const DEFAULT_STOP_TIME: f64 = project::DEFAULT_STOP_TIME;
     const DEFAULT_STEP: f64 = project::DEFAULT_STEP;
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn scalars() -> &'static [Scalar] {
-        fmi2::scalar_table!(VARIABLES)
+        fmi_layer::scalar_table!(VARIABLES)
     }
 
     fn new() -> Self {
@@ -123,11 +123,11 @@ impl Model for CircleReference {
 
     /// Whether the path is known (it is the saved parameters').
     fn serialize(&self, out: &mut Vec<u8>) {
-        fmi2::bytes::Writer(out).put_u32(self.path.is_some().into());
+        fmi_layer::bytes::Writer(out).put_u32(self.path.is_some().into());
     }
 
-    fn deserialize(&mut self, values: &[f64], bytes: &[u8], run: &fmi2::Restoring) -> Result<(), String> {
-        let mut r = fmi2::bytes::Reader::new(bytes);
+    fn deserialize(&mut self, values: &[f64], bytes: &[u8], run: &fmi_layer::Restoring) -> Result<(), String> {
+        let mut r = fmi_layer::bytes::Reader::new(bytes);
         let initialized = r.get_u32()?;
         r.finish()?;
         if (initialized == 1) != run.initialized && initialized <= 1 {
@@ -145,12 +145,12 @@ impl Model for CircleReference {
     }
 
     /// The outputs are the path at the restored time (what `do_step` wrote there).
-    fn refresh_outputs(&self, values: &mut [f64], run: &fmi2::Restoring) {
+    fn refresh_outputs(&self, values: &mut [f64], run: &fmi_layer::Restoring) {
         if let Some(path) = &self.path {
             Self::write(path, values, run.time);
         }
     }
 }
 
-fmi2::export_fmi2!(CircleReference);
-fmi2::export_fmi3!(CircleReference);
+fmi_layer::export_fmi2!(CircleReference);
+fmi_layer::export_fmi3!(CircleReference);

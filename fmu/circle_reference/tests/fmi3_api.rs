@@ -4,7 +4,7 @@
 //! machine, FMU state round trip, and the separation of FMI 2.0 and 3.0
 //! instances.
 
-use fmi2::ffi::*;
+use fmi_layer::ffi::*;
 use fmu::{
     fmi2Terminate, fmi3DeserializeFMUState, fmi3DoStep, fmi3EnterEventMode, fmi3EnterInitializationMode,
     fmi3ExitInitializationMode, fmi3FreeFMUState, fmi3FreeInstance, fmi3GetFMUState, fmi3GetFloat32, fmi3GetFloat64,
@@ -17,7 +17,7 @@ use CircleReference as fmu;
 type Cr = fmu::CircleReference;
 
 fn vr(name: &str) -> u32 {
-    fmi2::value_reference(VARIABLES, name) as u32
+    fmi_layer::value_reference(VARIABLES, name) as u32
 }
 
 fn instantiate(token: &str) -> fmi3Instance {
@@ -41,7 +41,7 @@ fn instantiate(token: &str) -> fmi3Instance {
 }
 
 fn last_error(c: fmi3Instance) -> String {
-    unsafe { fmi2::last_error::<Cr>(c) }.unwrap_or_default()
+    unsafe { fmi_layer::last_error::<Cr>(c) }.unwrap_or_default()
 }
 
 fn get(c: fmi3Instance, vrs: &[u32], n: usize) -> (fmi3Status, Vec<f64>) {
@@ -62,7 +62,7 @@ fn step(c: fmi3Instance, t: f64, h: f64) -> (fmi3Status, f64) {
 #[test]
 fn arrays_state_machine_and_fmu_state() {
     assert!(instantiate("{00000000-0000-0000-0000-000000000000}").is_null());
-    let c = instantiate(&fmi2::guid::<Cr>());
+    let c = instantiate(&fmi_layer::guid::<Cr>());
     assert!(!c.is_null());
     unsafe {
         // Outputs cannot be read before initialization; parameters are arrays of 1.
@@ -122,13 +122,13 @@ fn arrays_state_machine_and_fmu_state() {
 }
 
 fn instantiate_me() -> fmi3Instance {
-    let token = CString::new(fmi2::guid::<Cr>()).unwrap();
+    let token = CString::new(fmi_layer::guid::<Cr>()).unwrap();
     unsafe { fmi3InstantiateModelExchange(c"m".as_ptr(), token.as_ptr(), null(), 0, 0, null_mut(), None) }
 }
 
 /// Co-simulation instance with this FMU's token and the flags `visible`, `eventModeUsed`.
 fn instantiate_flags(visible: u8, event_mode_used: u8) -> fmi3Instance {
-    let token = CString::new(fmi2::guid::<Cr>()).unwrap();
+    let token = CString::new(fmi_layer::guid::<Cr>()).unwrap();
     unsafe {
         fmi3InstantiateCoSimulation(
             c"r".as_ptr(),
@@ -150,7 +150,7 @@ fn instantiate_flags(visible: u8, event_mode_used: u8) -> fmi3Instance {
 #[test]
 fn event_mode_and_intermediate_variables_are_refused() {
     assert!(instantiate_flags(0, 1).is_null());
-    let token = CString::new(fmi2::guid::<Cr>()).unwrap();
+    let token = CString::new(fmi_layer::guid::<Cr>()).unwrap();
     let c = unsafe {
         fmi3InstantiateCoSimulation(
             c"r".as_ptr(),
@@ -176,7 +176,7 @@ fn event_mode_and_intermediate_variables_are_refused() {
 #[test]
 fn boolean_and_tolerance_arguments_are_guarded() {
     assert!(instantiate_flags(2, 0).is_null());
-    let c = instantiate(&fmi2::guid::<Cr>());
+    let c = instantiate(&fmi_layer::guid::<Cr>());
     unsafe {
         assert_eq!(fmi3EnterInitializationMode(c, 2, 1e-6, 0.0, 0, 0.0), fmi2Error);
         assert!(last_error(c).contains("toleranceDefined = 2 is neither true (1) nor false (0)"), "{}", last_error(c));

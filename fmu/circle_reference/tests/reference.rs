@@ -2,7 +2,7 @@
 //! (outputs at the end of the step), the shapes, the reviewed model
 //! descriptions.
 
-use fmi2::{Log, LogLevel, Model};
+use fmi_layer::{Log, LogLevel, Model};
 use CircleReference::{CircleReference as Cr, Path, Shape, VARIABLES};
 
 struct NoLog;
@@ -11,7 +11,7 @@ impl Log for NoLog {
 }
 
 fn vr(name: &str) -> usize {
-    fmi2::value_reference(VARIABLES, name)
+    fmi_layer::value_reference(VARIABLES, name)
 }
 
 fn outputs(values: &[f64]) -> [[f64; 3]; 3] {
@@ -20,7 +20,7 @@ fn outputs(values: &[f64]) -> [[f64; 3]; 3] {
 
 #[test]
 fn circle_of_eq_45_at_the_end_of_each_step() {
-    let mut values = fmi2::start_values::<Cr>();
+    let mut values = fmi_layer::start_values::<Cr>();
     let mut m = Cr::new();
     m.initialize(&mut values, 0.0, &mut NoLog).unwrap();
     // t = 0: x = (0.65, 0.12, 0), dx/dt = (a_x w, 0, 0), d2x/dt2 = (0, -a_y w^2, 0).
@@ -62,7 +62,7 @@ fn derivatives_match_finite_differences_for_every_shape() {
 
 #[test]
 fn bad_parameters_are_named() {
-    let mut values = fmi2::start_values::<Cr>();
+    let mut values = fmi_layer::start_values::<Cr>();
     values[vr("period")] = 0.0;
     let e = Cr::new().initialize(&mut values, 0.0, &mut NoLog).unwrap_err();
     assert!(e.contains("period = 0"), "{e}");
@@ -70,16 +70,16 @@ fn bad_parameters_are_named() {
 
 #[test]
 fn model_descriptions_are_current() {
-    fmi2::validate_variables::<Cr>().unwrap();
+    fmi_layer::validate_variables::<Cr>().unwrap();
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modeldescription");
-    fmi2::check_reviewed_copies::<Cr>(dir.as_ref()).unwrap();
+    fmi_layer::check_reviewed_copies::<Cr>(dir.as_ref()).unwrap();
 }
 
 /// The parameters' defaults are the circle of eq. (45), `Path::CIRCLE`: the
 /// FMU outputs what the workspace's tests use as the reference.
 #[test]
 fn defaults_are_the_circle_of_eq_45() {
-    let mut values = fmi2::start_values::<Cr>();
+    let mut values = fmi_layer::start_values::<Cr>();
     let mut m = Cr::new();
     m.initialize(&mut values, 0.7, &mut NoLog).unwrap();
     assert_eq!(outputs(&values), Path::CIRCLE.at(0.7));

@@ -24,7 +24,7 @@
 //!   step count, the funnel flag, the running weight norms and both weight
 //!   matrices as the controller holds them (stored part, scalar decay and the
 //!   pending rank-one updates, so that a restored state replays bit for bit;
-//!   `fmi2::bytes`). The running norms are kept (a recomputed norm differs
+//!   `fmi_layer::bytes`). The running norms are kept (a recomputed norm differs
 //!   from the running one in the last bits) but must agree with the norms of
 //!   the exact (folded) weights ([`NORM_AGREEMENT`]); the outputs
 //!   `*.weight_norm` are rewritten from them. A state is validated completely
@@ -34,8 +34,8 @@
 
 mod variables;
 
-use fmi2::bytes::{Reader, Writer};
-use fmi2::{Log, LogLevel, Model, Scalar, Variable};
+use fmi_layer::bytes::{Reader, Writer};
+use fmi_layer::{Log, LogLevel, Model, Scalar, Variable};
 use gann::rbf::deferred::MAX_HISTORY;
 use gann::rbf::{Factors, Update, MAX_CENTRES};
 use gann::{Arm, Controller, DynamicState, Inputs, Mode, Outputs, Params, PoseSource, Profile, StepError, Tracking};
@@ -110,7 +110,7 @@ fn flag(b: bool) -> f64 {
 fn integer(values: &[f64], vr: usize) -> Result<i64, String> {
     let x = values[vr];
     if x.fract() != 0.0 || !x.is_finite() {
-        return Err(format!("parameter {} = {x} is not an integer", fmi2::scalar_name(VARIABLES, vr)));
+        return Err(format!("parameter {} = {x} is not an integer", fmi_layer::scalar_name(VARIABLES, vr)));
     }
     Ok(x as i64)
 }
@@ -232,7 +232,7 @@ impl GannController {
 /// led there.
 fn step_error(e: StepError, values: &[f64]) -> String {
     match e {
-        StepError::Numerical { .. } => format!("{e} ({})", fmi2::suspects::<GannController>(values, true)),
+        StepError::Numerical { .. } => format!("{e} ({})", fmi_layer::suspects::<GannController>(values, true)),
         _ => e.to_string(),
     }
 }
@@ -244,15 +244,15 @@ impl Model for GannController {
         with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller";
 
     const VERSION: &'static str = env!("CARGO_PKG_VERSION");
-    const ABOUT: fmi2::About = project::ABOUT;
-    const UNITS: &'static [fmi2::Unit] = project::UNITS;
+    const ABOUT: fmi_layer::About = project::ABOUT;
+    const UNITS: &'static [fmi_layer::Unit] = project::UNITS;
     const DEFAULT_STOP_TIME: f64 = project::DEFAULT_STOP_TIME;
     const DEFAULT_STEP: f64 = project::DEFAULT_STEP;
     const INITIAL_OUTPUTS_FROM_INPUTS: bool = true;
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn scalars() -> &'static [Scalar] {
-        fmi2::scalar_table!(VARIABLES)
+        fmi_layer::scalar_table!(VARIABLES)
     }
 
     fn new() -> Self {
@@ -362,7 +362,7 @@ impl Model for GannController {
         }
     }
 
-    fn deserialize(&mut self, values: &[f64], bytes: &[u8], run: &fmi2::Restoring) -> Result<(), String> {
+    fn deserialize(&mut self, values: &[f64], bytes: &[u8], run: &fmi_layer::Restoring) -> Result<(), String> {
         let bad = |what: String| format!("GannController state: {what}");
         let mut r = Reader::new(bytes);
         let version = r.get_u32()?;
@@ -514,7 +514,7 @@ impl Model for GannController {
     }
 
     /// The outputs `*.weight_norm` from the restored (checked) norms.
-    fn refresh_outputs(&self, values: &mut [f64], _run: &fmi2::Restoring) {
+    fn refresh_outputs(&self, values: &mut [f64], _run: &fmi_layer::Restoring) {
         if let Some(c) = &self.controller {
             for arm in Arm::BOTH {
                 put3(values, arms!("weight_norm")[arm.index()], &c.weight_norm(arm));
@@ -533,7 +533,7 @@ impl Model for GannController {
 /// ([`Model::refresh_outputs`]). The layer has checked every saved value
 /// finite.
 fn check_restored_outputs(values: &[f64], p: &Params, state: &DynamicState) -> Result<(), String> {
-    let out = |vr: usize| format!("restored output `{}` = {:e}", fmi2::scalar_name(VARIABLES, vr), values[vr]);
+    let out = |vr: usize| format!("restored output `{}` = {:e}", fmi_layer::scalar_name(VARIABLES, vr), values[vr]);
     let loop_on = p.force.feedback && p.profile == Profile::Sampled;
     if values[vr!("force.active")] != 0.0 && !loop_on {
         return Err(format!("{} with the internal-force loop off", out(vr!("force.active"))));
@@ -656,5 +656,5 @@ pub fn params_into(p: &Params, values: &mut [f64]) {
     values[vr!("threads")] = p.threads as f64;
 }
 
-fmi2::export_fmi2!(GannController);
-fmi2::export_fmi3!(GannController);
+fmi_layer::export_fmi2!(GannController);
+fmi_layer::export_fmi3!(GannController);

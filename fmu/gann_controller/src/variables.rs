@@ -1,7 +1,7 @@
 //! The declaration of `GannController`'s variables (names:
 //! docs/variables.md): the one source of its value references, of the
 //! layer's get/set tables and of its FMI 2.0 and FMI 3.0 model descriptions
-//! (see `fmi2::Variable`). Start values are derived, not re-typed: the
+//! (see `fmi_layer::Variable`). Start values are derived, not re-typed: the
 //! controller defaults from [`Params::default`], the kinematic parameters
 //! from its arms (`kinematics::baxter_left` / `baxter_right`), the torque
 //! limits from `kinematics::BAXTER_TORQUE_LIMIT` (as the plant's); every
@@ -9,7 +9,7 @@
 //! checks (docs/reliability.md). Add a
 //! variable here (one line) and read or write it in `lib.rs` with [`vr!`].
 
-use fmi2::{input, output, param, variable, Causality, VarType, Variable};
+use fmi_layer::{input, output, param, variable, Causality, VarType, Variable};
 use gann::{range, Params};
 use kinematics::BAXTER_TORQUE_LIMIT;
 use project::{JOINTS, POSE};
@@ -18,7 +18,7 @@ use project::{JOINTS, POSE};
 #[macro_export]
 macro_rules! vr {
     ($name:expr) => {
-        const { fmi2::value_reference($crate::VARIABLES, $name) }
+        const { fmi_layer::value_reference($crate::VARIABLES, $name) }
     };
 }
 

@@ -1,6 +1,6 @@
 //! The exported FMI 2.0 C API of GannController, driven as an importer would.
 
-use fmi2::ffi::*;
+use fmi_layer::ffi::*;
 use fmu::{
     arms, fmi2DeSerializeFMUstate, fmi2DoStep, fmi2EnterInitializationMode, fmi2ExitInitializationMode,
     fmi2FreeFMUstate, fmi2FreeInstance, fmi2GetBoolean, fmi2GetFMUstate, fmi2GetReal, fmi2Instantiate,
@@ -25,7 +25,7 @@ fn instantiate() -> fmi2Component {
         stepFinished: None,
         componentEnvironment: null_mut(),
     };
-    let guid = std::ffi::CString::new(fmi2::guid::<Gc>()).unwrap();
+    let guid = std::ffi::CString::new(fmi_layer::guid::<Gc>()).unwrap();
     // The layer copies what it needs from the callbacks; they may go out of scope.
     unsafe { fmi2Instantiate(c"ctrl".as_ptr(), fmi2CoSimulation, guid.as_ptr(), null(), &callbacks, 0, 0) }
 }
@@ -108,7 +108,7 @@ fn bad_parameter_fails_exit_initialization_with_its_name() {
         let bad = [0.5];
         fmi2SetReal(c, refs(vr!("rho_inf"), 1).as_ptr(), 1, bad.as_ptr());
         assert_eq!(fmi2ExitInitializationMode(c), fmi2Error);
-        let msg = fmi2::last_error::<Gc>(c).unwrap();
+        let msg = fmi_layer::last_error::<Gc>(c).unwrap();
         assert!(msg.contains("rho_inf[1] = 0.5"), "{msg}");
         fmi2FreeInstance(c);
     }

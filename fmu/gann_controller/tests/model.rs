@@ -1,7 +1,7 @@
-//! The `fmi2::Model` implementation: variable table, initialization,
+//! The `fmi_layer::Model` implementation: variable table, initialization,
 //! stepping, logging and the serialized state.
 
-use fmi2::{Causality, Log, LogLevel, Model, Restoring, VarType};
+use fmi_layer::{Causality, Log, LogLevel, Model, Restoring, VarType};
 use gann::{Arm, Params};
 use nalgebra::Vector3;
 use std::collections::HashSet;
@@ -23,7 +23,7 @@ impl Logs {
 }
 
 fn start_values() -> Vec<f64> {
-    fmi2::start_values::<Gc>()
+    fmi_layer::start_values::<Gc>()
 }
 
 fn put3(values: &mut [f64], first: usize, v: &Vector3<f64>) {

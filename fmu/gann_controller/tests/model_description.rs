@@ -7,7 +7,7 @@ use GannController::GannController as Controller;
 
 #[test]
 fn model_descriptions_are_current() {
-    fmi2::validate_variables::<Controller>().unwrap();
+    fmi_layer::validate_variables::<Controller>().unwrap();
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modeldescription");
-    fmi2::check_reviewed_copies::<Controller>(dir.as_ref()).unwrap();
+    fmi_layer::check_reviewed_copies::<Controller>(dir.as_ref()).unwrap();
 }

@@ -1,9 +1,9 @@
 //! What every FMU of this project declares alike, passed to the FMI layer
-//! through [`fmi2::Model`]: the authorship and licence of the model
+//! through [`fmi_layer::Model`]: the authorship and licence of the model
 //! descriptions, the one unit catalogue, and the component labels of joint
 //! vectors and object poses.
 
-use fmi2::{About, Unit};
+use fmi_layer::{About, Unit};
 
 /// `author`, `copyright` and `license` of every model description (the
 /// workspace's licence).

@@ -10,7 +10,7 @@
 //! first scalar at compile time:
 //!
 //! ```
-//! use fmi2::{input, output, value_reference, Variable};
+//! use fmi_layer::{input, output, value_reference, Variable};
 //! const VARIABLES: &[Variable] = &[
 //!     input("xd", 3, &["m", "m", "rad"], "Desired pose, {c}").labels(&["x", "y", "theta"]),
 //!     output("e", 1, &["m"], "Error"),

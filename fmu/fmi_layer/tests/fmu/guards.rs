@@ -3,7 +3,7 @@
 use crate::harness::{callbacks, instantiate, Fmu, Log, ERROR, OK};
 use crate::lag::*;
 use crate::*;
-use fmi2::ffi::*;
+use fmi_layer::ffi::*;
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
@@ -24,14 +24,14 @@ fn instantiate_checks_its_arguments() {
         Some("x"),
         fmi2CoSimulation,
         Some(wrong),
-        &format!("fmuGUID \"{wrong}\" does not match the GUID of this FMU \"{}\"", fmi2::guid::<Lag>()),
+        &format!("fmuGUID \"{wrong}\" does not match the GUID of this FMU \"{}\"", fmi_layer::guid::<Lag>()),
     );
-    refused(Some("x"), fmi2ModelExchange, Some(fmi2::guid::<Lag>().as_str()), "supports only fmi2CoSimulation");
+    refused(Some("x"), fmi2ModelExchange, Some(fmi_layer::guid::<Lag>().as_str()), "supports only fmi2CoSimulation");
     refused(Some("x"), fmi2CoSimulation, None, "fmuGUID is a null pointer");
-    refused(None, fmi2CoSimulation, Some(fmi2::guid::<Lag>().as_str()), "instanceName is a null pointer");
+    refused(None, fmi2CoSimulation, Some(fmi_layer::guid::<Lag>().as_str()), "instanceName is a null pointer");
     assert!(log.lock().unwrap().iter().all(|m| m.format == "%s"));
 
-    let guid = CString::new(fmi2::guid::<Lag>()).unwrap();
+    let guid = CString::new(fmi_layer::guid::<Lag>()).unwrap();
     let c = unsafe { fmi2Instantiate(c"x".as_ptr(), fmi2CoSimulation, guid.as_ptr(), null(), null(), 0, 0) };
     assert!(c.is_null(), "null callbacks");
     let silent = callbacks(&log, false);
@@ -39,7 +39,7 @@ fn instantiate_checks_its_arguments() {
     assert!(!c.is_null(), "a null logger is allowed");
     let x = f64::NAN;
     assert_eq!(unsafe { fmi2SetReal(c, &T, 1, &x) }, ERROR, "errors without a logger");
-    assert!(unsafe { fmi2::last_error::<Lag>(c) }.unwrap().contains("not a finite number"));
+    assert!(unsafe { fmi_layer::last_error::<Lag>(c) }.unwrap().contains("not a finite number"));
     unsafe { fmi2FreeInstance(c) };
 }
 
@@ -293,12 +293,12 @@ fn an_unused_stop_time_must_be_zero() {
     let fmu = Fmu::new(false);
     let bytes = fmu.serialize(fmu.save());
     // magic 6, version 4, length 8, GUID (8 + n), machine state 4, start time 8, stop flag 4
-    let at = 18 + 8 + fmi2::guid::<Lag>().len() + 4 + 8 + 4;
+    let at = 18 + 8 + fmi_layer::guid::<Lag>().len() + 4 + 8 + 4;
     for bad in [f64::NAN, f64::INFINITY, 1.0] {
         let mut b = bytes.clone();
         b[at..at + 8].copy_from_slice(&bad.to_le_bytes());
         let n = b.len() - 8;
-        let sum = fmi2::bytes::fnv1a64(&b[..n]);
+        let sum = fmi_layer::bytes::fnv1a64(&b[..n]);
         b[n..].copy_from_slice(&sum.to_le_bytes());
         let mut slot = null_mut();
         fmu.assert_error(fmu.deserialize(&b, &mut slot), &format!("unused stop time holds {bad:?} instead of 0"));

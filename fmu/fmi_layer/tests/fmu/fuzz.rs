@@ -16,7 +16,7 @@
 use crate::harness::Fmu;
 use crate::lag::*;
 use crate::*;
-use fmi2::ffi::*;
+use fmi_layer::ffi::*;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
 use std::ptr::null_mut;
@@ -196,24 +196,24 @@ fn is_bool(b: i32) -> bool {
 
 /// Why the layer must refuse `op` in `now` (a guard), if it must.
 fn guard(op: &Op, now: &Tracked) -> Option<&'static str> {
-    let set = |vr: u32, ty: fmi2::VarType, x: f64| -> Option<&'static str> {
-        let Some(v): Option<fmi2::Variable> = var_of(vr) else { return Some("unknown value reference") };
+    let set = |vr: u32, ty: fmi_layer::VarType, x: f64| -> Option<&'static str> {
+        let Some(v): Option<fmi_layer::Variable> = var_of(vr) else { return Some("unknown value reference") };
         if v.ty != ty {
             return Some("wrong type");
         }
-        if v.causality == fmi2::Causality::Output {
+        if v.causality == fmi_layer::Causality::Output {
             return Some("output");
         }
-        if v.causality == fmi2::Causality::Parameter && now.state == "stepComplete" {
+        if v.causality == fmi_layer::Causality::Parameter && now.state == "stepComplete" {
             return Some("parameter after initialization");
         }
         if !x.is_finite() {
             return Some("non-finite value");
         }
-        if ty == fmi2::VarType::Boolean && !(x == 0.0 || x == 1.0) {
+        if ty == fmi_layer::VarType::Boolean && !(x == 0.0 || x == 1.0) {
             return Some("Boolean other than fmi2True / fmi2False");
         }
-        let ranged = ty == fmi2::VarType::Integer || v.causality == fmi2::Causality::Parameter;
+        let ranged = ty == fmi_layer::VarType::Integer || v.causality == fmi_layer::Causality::Parameter;
         if ranged && (v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m)) {
             return Some("out of range");
         }
@@ -231,9 +231,9 @@ fn guard(op: &Op, now: &Tracked) -> Option<&'static str> {
                 None
             }
         }
-        Op::SetReal { vr, x } => set(vr, fmi2::VarType::Real, x),
-        Op::SetInteger { vr, x } => set(vr, fmi2::VarType::Integer, f64::from(x)),
-        Op::SetBoolean { vr, x } => set(vr, fmi2::VarType::Boolean, f64::from(x)),
+        Op::SetReal { vr, x } => set(vr, fmi_layer::VarType::Real, x),
+        Op::SetInteger { vr, x } => set(vr, fmi_layer::VarType::Integer, f64::from(x)),
+        Op::SetBoolean { vr, x } => set(vr, fmi_layer::VarType::Boolean, f64::from(x)),
         Op::DoStep { dt, h, flag } => {
             let t = now.time + dt;
             if !is_bool(flag) {
@@ -252,15 +252,15 @@ fn guard(op: &Op, now: &Tracked) -> Option<&'static str> {
     }
 }
 
-fn var_of(vr: u32) -> Option<fmi2::Variable> {
-    let s = <Lag as fmi2::Model>::scalars().get(vr as usize)?;
-    Some(<Lag as fmi2::Model>::VARIABLES[s.var as usize])
+fn var_of(vr: u32) -> Option<fmi_layer::Variable> {
+    let s = <Lag as fmi_layer::Model>::scalars().get(vr as usize)?;
+    Some(<Lag as fmi_layer::Model>::VARIABLES[s.var as usize])
 }
 
 /// The machine's name of the call (`:parameter` / `:input` for setters).
 fn function(op: &Op) -> String {
     let setter = |name: &str, vr: u32| match var_of(vr).map(|v| v.causality) {
-        Some(fmi2::Causality::Parameter) => format!("{name}:parameter"),
+        Some(fmi_layer::Causality::Parameter) => format!("{name}:parameter"),
         _ => format!("{name}:input"),
     };
     match op {
@@ -299,7 +299,7 @@ fn outputs(fmu: &Fmu) -> Option<[f64; 2]> {
 }
 
 fn fnv1a64(data: &[u8]) -> u64 {
-    fmi2::bytes::fnv1a64(data)
+    fmi_layer::bytes::fnv1a64(data)
 }
 
 /// Runs one fuzz case: the calls `ops` on a fresh instance.

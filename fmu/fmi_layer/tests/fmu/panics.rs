@@ -1,30 +1,30 @@
-//! A model that panics, driven through the generic functions of `fmi2::fmi2`
+//! A model that panics, driven through the generic functions of `fmi_layer::fmi2`
 //! (this binary's `fmi2...` symbols belong to the lag).
 
 use crate::harness::{callbacks, Log};
-use fmi2::ffi::*;
-use fmi2::fmi2 as api;
-use fmi2::{Log as ModelLog, Model, Variable};
+use fmi_layer::ffi::*;
+use fmi_layer::fmi2 as api;
+use fmi_layer::{Log as ModelLog, Model, Variable};
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
 /// Panics in `do_step` when `u > 0` and in `serialize` when `u < 0`.
 struct Panicky(f64);
 
-const VARIABLES: &[Variable] = &[fmi2::input("u", 1, &[], "")];
+const VARIABLES: &[Variable] = &[fmi_layer::input("u", 1, &[], "")];
 
 impl Model for Panicky {
     const MODEL_IDENTIFIER: &'static str = "panicky";
     const DESCRIPTION: &'static str = "panics on demand";
 
     const VERSION: &'static str = "1";
-    const ABOUT: fmi2::About = fmi2::About { author: "", copyright: "", license: "" };
-    const UNITS: &'static [fmi2::Unit] = crate::lag::UNITS;
+    const ABOUT: fmi_layer::About = fmi_layer::About { author: "", copyright: "", license: "" };
+    const UNITS: &'static [fmi_layer::Unit] = crate::lag::UNITS;
     const DEFAULT_STOP_TIME: f64 = 1.0;
     const DEFAULT_STEP: f64 = 1e-3;
     const VARIABLES: &'static [Variable] = VARIABLES;
-    fn scalars() -> &'static [fmi2::Scalar] {
-        fmi2::scalar_table!(VARIABLES)
+    fn scalars() -> &'static [fmi_layer::Scalar] {
+        fmi_layer::scalar_table!(VARIABLES)
     }
     fn new() -> Self {
         Panicky(0.0)
@@ -40,14 +40,14 @@ impl Model for Panicky {
     fn serialize(&self, _: &mut Vec<u8>) {
         assert!(self.0 >= 0.0, "boom in serialize");
     }
-    fn deserialize(&mut self, _: &[f64], _: &[u8], _: &fmi2::Restoring) -> Result<(), String> {
+    fn deserialize(&mut self, _: &[f64], _: &[u8], _: &fmi_layer::Restoring) -> Result<(), String> {
         Ok(())
     }
 }
 
 /// A started instance of [`Panicky`] with input `u`.
 fn started(log: &Log, u: f64) -> fmi2Component {
-    let guid = CString::new(fmi2::guid::<Panicky>()).unwrap();
+    let guid = CString::new(fmi_layer::guid::<Panicky>()).unwrap();
     let functions = callbacks(log, true);
     unsafe {
         let c = api::instantiate::<Panicky>(c"p".as_ptr(), fmi2CoSimulation, guid.as_ptr(), null(), &functions, 0, 0);
@@ -63,7 +63,7 @@ fn a_panic_is_fatal() {
     let log = Log::default();
     let c = started(&log, 1.0);
     assert_eq!(unsafe { api::do_step::<Panicky>(c, 0.0, 0.1, 0) }, fmi2Fatal);
-    let error = unsafe { fmi2::last_error::<Panicky>(c) }.unwrap();
+    let error = unsafe { fmi_layer::last_error::<Panicky>(c) }.unwrap();
     assert_eq!(error, "fmi2DoStep: panic: boom in do_step");
     let logged = log.lock().unwrap().iter().any(|m| m.status == fmi2Fatal && m.text == error);
     assert!(logged);
@@ -82,7 +82,10 @@ fn a_panic_is_fatal() {
         ]
     };
     assert_eq!(refused, [fmi2Error; 8]);
-    assert_eq!(unsafe { fmi2::last_error::<Panicky>(c) }.unwrap(), "fmi2GetRealStatus is not allowed in state fatal");
+    assert_eq!(
+        unsafe { fmi_layer::last_error::<Panicky>(c) }.unwrap(),
+        "fmi2GetRealStatus is not allowed in state fatal"
+    );
     unsafe { api::free_instance::<Panicky>(c) };
 }
 
@@ -94,7 +97,7 @@ fn a_panic_while_saving_is_fatal() {
     let mut s = null_mut();
     assert_eq!(unsafe { api::get_fmu_state::<Panicky>(c, &mut s) }, fmi2Fatal);
     assert!(s.is_null());
-    assert_eq!(unsafe { fmi2::last_error::<Panicky>(c) }.unwrap(), "fmi2GetFMUstate: panic: boom in serialize");
+    assert_eq!(unsafe { fmi_layer::last_error::<Panicky>(c) }.unwrap(), "fmi2GetFMUstate: panic: boom in serialize");
     unsafe { api::free_instance::<Panicky>(c) };
 }
 

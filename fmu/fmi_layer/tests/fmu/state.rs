@@ -3,8 +3,8 @@
 use crate::harness::{Fmu, OK};
 use crate::lag::*;
 use crate::*;
-use fmi2::bytes::fnv1a64;
-use fmi2::ffi::*;
+use fmi_layer::bytes::fnv1a64;
+use fmi_layer::ffi::*;
 use std::ptr::null_mut;
 
 /// An Euler run with a nontrivial state at t = 0.5.
@@ -137,7 +137,8 @@ fn bad_bytes_are_rejected_and_change_nothing() {
     rejected(&version, "serialized FMU state has format version 2, this FMU reads version 1");
 
     let mut guid = bytes.clone();
-    let at = guid.windows(fmi2::guid::<Lag>().len()).position(|w| w == fmi2::guid::<Lag>().as_bytes()).unwrap();
+    let at =
+        guid.windows(fmi_layer::guid::<Lag>().len()).position(|w| w == fmi_layer::guid::<Lag>().as_bytes()).unwrap();
     guid[at + 1] = b'g';
     reseal(&mut guid);
     rejected(&guid, "serialized FMU state is of GUID \"{g");

@@ -2,7 +2,7 @@
 //! `negative-control`, which removes the layer's output guard
 //! (`src/guards.rs`), the fuzz of `fmu/fuzz.rs` must fail — with a call that
 //! returned fmi2OK while an output was non-finite. Run by `./run test` as
-//! `cargo test -p fmi2 --features negative-control --test negative_control`.
+//! `cargo test -p fmi_layer --features negative-control --test negative_control`.
 
 #[path = "fmu/fuzz.rs"]
 mod fuzz;
@@ -13,7 +13,7 @@ mod harness;
 #[allow(dead_code)]
 mod lag;
 
-fmi2::export_fmi2!(lag::Lag);
+fmi_layer::export_fmi2!(lag::Lag);
 
 /// Cases of the control. At the CI fuzz's 400 cases the fuzz found the
 /// missing guard for 293 of the seeds 1–300 (a case finds it with

@@ -9,15 +9,15 @@
 //!
 //! ```ignore
 //! // lib.rs of a model crate (crate-type = ["cdylib", "rlib"])
-//! pub const VARIABLES: &[fmi2::Variable] = &[fmi2::input("u", 3, &["m"], "input {c}")];
+//! pub const VARIABLES: &[fmi_layer::Variable] = &[fmi_layer::input("u", 3, &["m"], "input {c}")];
 //! pub struct MyModel { /* ... */ }
-//! impl fmi2::Model for MyModel {
-//!     const VARIABLES: &'static [fmi2::Variable] = VARIABLES;
-//!     fn scalars() -> &'static [fmi2::Scalar] { fmi2::scalar_table!(VARIABLES) }
+//! impl fmi_layer::Model for MyModel {
+//!     const VARIABLES: &'static [fmi_layer::Variable] = VARIABLES;
+//!     fn scalars() -> &'static [fmi_layer::Scalar] { fmi_layer::scalar_table!(VARIABLES) }
 //!     /* ... */
 //! }
-//! fmi2::export_fmi2!(MyModel);
-//! fmi2::export_fmi3!(MyModel);
+//! fmi_layer::export_fmi2!(MyModel);
+//! fmi_layer::export_fmi3!(MyModel);
 //! ```
 //!
 //! # Layout

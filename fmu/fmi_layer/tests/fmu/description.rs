@@ -1,7 +1,7 @@
 //! `modelDescription.xml` and the checks of variable tables.
 
 use crate::lag::Lag;
-use fmi2::{
+use fmi_layer::{
     model_description, param, validate_variables, variable, Causality, FmiVersion, Log, Model, Scalar, VarType,
     Variable, LOG_CATEGORIES,
 };
@@ -129,7 +129,7 @@ fn lag_description() {
     for (attr, value) in [
         ("fmiVersion", "2.0"),
         ("modelName", "lag"),
-        ("guid", fmi2::guid::<Lag>().as_str()),
+        ("guid", fmi_layer::guid::<Lag>().as_str()),
         ("description", Lag::DESCRIPTION),
         ("version", "1.2.3"),
         ("author", Lag::ABOUT.author),
@@ -239,7 +239,7 @@ const TABLES: [(&[Variable], &str); 10] = [
     (&[typed(VarType::Integer, |_| 0.0).min(-3e9)], "min = -3000000000.0 is not a valid Integer value"),
     (&[typed(VarType::Boolean, |_| 0.0).min(0.0)], "a Boolean has start 0 or 1 and no min/max"),
     (
-        &[fmi2::output("y", 2, &[], "").feedthrough("u"), fmi2::input("u", 3, &[], "")],
+        &[fmi_layer::output("y", 2, &[], "").feedthrough("u"), fmi_layer::input("u", 3, &[], "")],
         "feedthrough from `u`: needs an output and an input of the same size",
     ),
 ];
@@ -247,8 +247,8 @@ const TABLES: [(&[Variable], &str); 10] = [
 impl<const K: usize> Model for Table<K> {
     const MODEL_IDENTIFIER: &'static str = "table";
     const VERSION: &'static str = "0";
-    const ABOUT: fmi2::About = fmi2::About { author: "", copyright: "", license: "" };
-    const UNITS: &'static [fmi2::Unit] = crate::lag::UNITS;
+    const ABOUT: fmi_layer::About = fmi_layer::About { author: "", copyright: "", license: "" };
+    const UNITS: &'static [fmi_layer::Unit] = crate::lag::UNITS;
     const DEFAULT_STOP_TIME: f64 = 1.0;
     const DEFAULT_STEP: f64 = 1e-3;
     const DESCRIPTION: &'static str = "";
@@ -266,7 +266,7 @@ impl<const K: usize> Model for Table<K> {
         Ok(())
     }
     fn serialize(&self, _: &mut Vec<u8>) {}
-    fn deserialize(&mut self, _: &[f64], _: &[u8], _: &fmi2::Restoring) -> Result<(), String> {
+    fn deserialize(&mut self, _: &[f64], _: &[u8], _: &fmi_layer::Restoring) -> Result<(), String> {
         Ok(())
     }
 }
@@ -292,7 +292,15 @@ fn invalid_tables_are_rejected() {
     let log = crate::harness::Log::default();
     let functions = crate::harness::callbacks(&log, true);
     let c = unsafe {
-        fmi2::fmi2::instantiate::<Table<0>>(c"t".as_ptr(), 1, c"table".as_ptr(), std::ptr::null(), &functions, 0, 0)
+        fmi_layer::fmi2::instantiate::<Table<0>>(
+            c"t".as_ptr(),
+            1,
+            c"table".as_ptr(),
+            std::ptr::null(),
+            &functions,
+            0,
+            0,
+        )
     };
     assert!(c.is_null());
     assert!(log.lock().unwrap()[0].text.starts_with("fmi2Instantiate: variable `a`: the name is used twice"));
@@ -315,8 +323,8 @@ impl<const K: usize> Model for Guid<K> {
     const MODEL_IDENTIFIER: &'static str = "guid";
     const DESCRIPTION: &'static str = "";
     const VERSION: &'static str = "0";
-    const ABOUT: fmi2::About = fmi2::About { author: "", copyright: "", license: "" };
-    const UNITS: &'static [fmi2::Unit] = crate::lag::UNITS;
+    const ABOUT: fmi_layer::About = fmi_layer::About { author: "", copyright: "", license: "" };
+    const UNITS: &'static [fmi_layer::Unit] = crate::lag::UNITS;
     const DEFAULT_STOP_TIME: f64 = 1.0;
     const DEFAULT_STEP: f64 = 1e-3;
     const VARIABLES: &'static [Variable] = GUID_TABLES[K];
@@ -333,7 +341,7 @@ impl<const K: usize> Model for Guid<K> {
         Ok(())
     }
     fn serialize(&self, _: &mut Vec<u8>) {}
-    fn deserialize(&mut self, _: &[f64], _: &[u8], _: &fmi2::Restoring) -> Result<(), String> {
+    fn deserialize(&mut self, _: &[f64], _: &[u8], _: &fmi_layer::Restoring) -> Result<(), String> {
         Ok(())
     }
 }
@@ -345,11 +353,11 @@ impl<const K: usize> Model for Guid<K> {
 #[test]
 fn guid_follows_the_declaration() {
     let guids = [
-        fmi2::guid::<Guid<0>>(),
-        fmi2::guid::<Guid<1>>(),
-        fmi2::guid::<Guid<2>>(),
-        fmi2::guid::<Guid<3>>(),
-        fmi2::guid::<Guid<4>>(),
+        fmi_layer::guid::<Guid<0>>(),
+        fmi_layer::guid::<Guid<1>>(),
+        fmi_layer::guid::<Guid<2>>(),
+        fmi_layer::guid::<Guid<3>>(),
+        fmi_layer::guid::<Guid<4>>(),
     ];
     for (i, a) in guids.iter().enumerate() {
         assert_eq!(a.len(), 38, "{a}");
@@ -357,7 +365,7 @@ fn guid_follows_the_declaration() {
             assert_ne!(a, b);
         }
     }
-    assert_eq!(guids[0], fmi2::guid::<Guid<0>>());
+    assert_eq!(guids[0], fmi_layer::guid::<Guid<0>>());
     let xml = model_description::<Lag>(FmiVersion::Fmi3, None);
-    assert!(xml.contains(&format!("instantiationToken=\"{}\"", fmi2::guid::<Lag>())));
+    assert!(xml.contains(&format!("instantiationToken=\"{}\"", fmi_layer::guid::<Lag>())));
 }

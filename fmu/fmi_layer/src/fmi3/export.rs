@@ -162,7 +162,7 @@ macro_rules! export_fmi3 {
 #[macro_export]
 macro_rules! __export_fmi3 {
     ($($name:ident($($arg:ident: $ty:ty),*) -> $ret:ty => $call:expr;)*) => {$(
-        #[doc = concat!("FMI 3.0 `", stringify!($name), "`: see `fmi2::fmi3`.")]
+        #[doc = concat!("FMI 3.0 `", stringify!($name), "`: see `fmi_layer::fmi3`.")]
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
             // SAFETY: the importer's pointers are as the FMI 3.0 standard requires.
@@ -176,7 +176,7 @@ macro_rules! __export_fmi3 {
 #[macro_export]
 macro_rules! __absent_fmi3_types {
     ($($states:ident: $($name:ident($ty:ty)),*;)*) => {$($(
-        #[doc = concat!("FMI 3.0 `", stringify!($name), "`: no variables of this type (see `fmi2::fmi3::absent_type`).")]
+        #[doc = concat!("FMI 3.0 `", stringify!($name), "`: no variables of this type (see `fmi_layer::fmi3::absent_type`).")]
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name(c: fmi3Instance, vr: Vr, nvr: size_t, _values: *mut $ty, _n: size_t) -> fmi3Status {
             // SAFETY: the importer's pointers are as the FMI 3.0 standard requires.

@@ -10,4 +10,4 @@ mod lag;
 mod panics;
 mod state;
 
-fmi2::export_fmi2!(lag::Lag);
+fmi_layer::export_fmi2!(lag::Lag);

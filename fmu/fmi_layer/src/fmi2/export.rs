@@ -29,7 +29,7 @@ macro_rules! export_fmi2 {
             }
 
             /// The model description of this binary (see
-            /// `fmi2::core::model_description_into`).
+            /// `fmi_layer::core::model_description_into`).
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi_rs_model_description(
                 fmi_version: c_int,
@@ -108,12 +108,12 @@ macro_rules! export_fmi2 {
 }
 
 /// Implementation of [`export_fmi2!`]: one exported function per entry,
-/// calling `fmi2::$f::<M>` with its arguments.
+/// calling `fmi_layer::$f::<M>` with its arguments.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __export_fmi2 {
     ($($name:ident = $f:ident($($arg:ident: $ty:ty),*) -> $ret:ty;)*) => {$(
-        #[doc = concat!("FMI 2.0 `", stringify!($name), "`: see `fmi2::fmi2::", stringify!($f), "`.")]
+        #[doc = concat!("FMI 2.0 `", stringify!($name), "`: see `fmi_layer::fmi2::", stringify!($f), "`.")]
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
             // SAFETY: the importer's pointers are as the FMI 2.0 standard requires.

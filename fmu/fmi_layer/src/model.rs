@@ -69,7 +69,7 @@ pub trait Model: Send + Sized + 'static {
     /// The declaration (see the module doc).
     const VARIABLES: &'static [Variable];
 
-    /// `fmi2::scalar_table!(VARIABLES)`.
+    /// `fmi_layer::scalar_table!(VARIABLES)`.
     fn scalars() -> &'static [Scalar];
 
     /// A fresh model in its default state (after instantiate / reset).

@@ -1,8 +1,10 @@
 //! The toy model: a first-order lag `y' = (u - y) / T`, stepped exactly or by
 //! `n` explicit Euler substeps, with an output counting the steps.
 
-use fmi2::bytes::{Reader, Writer};
-use fmi2::{input, output, param, variable, About, Causality, Log, LogLevel, Model, Scalar, Unit, VarType, Variable};
+use fmi_layer::bytes::{Reader, Writer};
+use fmi_layer::{
+    input, output, param, variable, About, Causality, Log, LogLevel, Model, Scalar, Unit, VarType, Variable,
+};
 
 pub const T: u32 = 0;
 pub const U: u32 = 1;
@@ -53,7 +55,7 @@ impl Model for Lag {
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn scalars() -> &'static [Scalar] {
-        fmi2::scalar_table!(VARIABLES)
+        fmi_layer::scalar_table!(VARIABLES)
     }
 
     fn new() -> Self {
@@ -101,7 +103,7 @@ impl Model for Lag {
         w.put_u32(self.steps);
     }
 
-    fn deserialize(&mut self, _values: &[f64], bytes: &[u8], _run: &fmi2::Restoring) -> Result<(), String> {
+    fn deserialize(&mut self, _values: &[f64], bytes: &[u8], _run: &fmi_layer::Restoring) -> Result<(), String> {
         let mut r = Reader::new(bytes);
         let (y, steps) = (r.get_f64()?, r.get_u32()?);
         r.finish()?;

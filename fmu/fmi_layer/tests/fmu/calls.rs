@@ -3,7 +3,7 @@
 use crate::harness::{Fmu, ERROR, OK};
 use crate::lag::*;
 use crate::*;
-use fmi2::ffi::*;
+use fmi_layer::ffi::*;
 use std::ffi::CStr;
 use std::ptr::{null, null_mut};
 

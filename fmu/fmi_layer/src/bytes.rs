@@ -2,7 +2,7 @@
 //! [`Model::serialize`](crate::Model::serialize) / `deserialize`.
 //!
 //! ```
-//! use fmi2::bytes::{Reader, Writer};
+//! use fmi_layer::bytes::{Reader, Writer};
 //! let mut out = Vec::new();
 //! let mut w = Writer(&mut out);
 //! w.put_f64(1.5);

@@ -11,7 +11,7 @@
 
 use crate::lag::{Lag, Y};
 use crate::*;
-use fmi2::ffi::*;
+use fmi_layer::ffi::*;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
@@ -98,7 +98,7 @@ pub const ERROR: fmi2Status = fmi2Error;
 impl Fmu {
     pub fn new(logging_on: bool) -> Fmu {
         let log = Box::new(Log::default());
-        let c = instantiate(Some("lag1"), fmi2CoSimulation, Some(fmi2::guid::<Lag>().as_str()), &log, logging_on);
+        let c = instantiate(Some("lag1"), fmi2CoSimulation, Some(fmi_layer::guid::<Lag>().as_str()), &log, logging_on);
         assert!(!c.is_null(), "{:?}", log.lock().unwrap());
         Fmu { c, log }
     }
@@ -120,7 +120,7 @@ impl Fmu {
     }
 
     pub fn last_error(&self) -> String {
-        unsafe { fmi2::last_error::<Lag>(self.c) }.unwrap_or_default()
+        unsafe { fmi_layer::last_error::<Lag>(self.c) }.unwrap_or_default()
     }
 
     /// Asserts `status == fmi2Error` and that the last error contains `part`.
