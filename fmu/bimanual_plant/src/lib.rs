@@ -9,7 +9,7 @@
 mod variables;
 
 use fmi2::bytes::{Reader, Writer};
-use fmi2::{Log, Model, Scalar, Variable};
+use fmi2::{vr, Log, Model, Scalar, Variable};
 use nalgebra::Vector3;
 use plant::{link_from_values, pose, q, qd, velocity, JointLimits, Plant, PlantParams, State, ARMS};
 pub use variables::*;
@@ -26,8 +26,44 @@ fn vec3(values: &[f64], first: usize) -> Vector3<f64> {
     Vector3::new(values[first], values[first + 1], values[first + 2])
 }
 
-/// Parameters per link, in the order of [`plant::LINK_RANGES`] (the declaration lists them so).
-const LINK_FIELDS: usize = plant::LINK_RANGES.len();
+/// `[left, right]` value references of `<arm>.<what>`.
+macro_rules! arms {
+    ($what:literal) => {
+        [vr!(concat!("left.", $what)), vr!(concat!("right.", $what))]
+    };
+}
+
+/// Value references of the fields of `<arm>.link<k>`, in the order of [`plant::LINK_RANGES`].
+macro_rules! link {
+    ($arm:literal, $k:literal) => {
+        [
+            vr!(concat!($arm, ".link", $k, ".length")),
+            vr!(concat!($arm, ".link", $k, ".offset")),
+            vr!(concat!($arm, ".link", $k, ".mass")),
+            vr!(concat!($arm, ".link", $k, ".com_along")),
+            vr!(concat!($arm, ".link", $k, ".com_lateral")),
+            vr!(concat!($arm, ".link", $k, ".inertia")),
+        ]
+    };
+}
+
+/// Value references of the link parameters: `[arm][link][field]`.
+const LINKS: [[[usize; 6]; 3]; 2] = [
+    [link!("left", "1"), link!("left", "2"), link!("left", "3")],
+    [link!("right", "1"), link!("right", "2"), link!("right", "3")],
+];
+
+/// Three scalar variables as one vector.
+fn get3(values: &[f64], vr: [usize; 3]) -> Vector3<f64> {
+    Vector3::new(values[vr[0]], values[vr[1]], values[vr[2]])
+}
+
+fn set3(values: &mut [f64], vr: [usize; 3], v: &Vector3<f64>) {
+    (0..3).for_each(|k| values[vr[k]] = v[k]);
+}
+
+/// The object pose outputs (x, y, θ).
+const POSE: [usize; 3] = [vr!("object.x"), vr!("object.y"), vr!("object.theta")];
 
 fn put3(values: &mut [f64], first: usize, v: &Vector3<f64>) {
     values[first..first + 3].copy_from_slice(v.as_slice());
@@ -47,12 +83,7 @@ impl BimanualPlant {
             v_coulomb: values[vr!("friction.v_coulomb")],
             tau_max: vec3(values, vr!("tau_max")),
             h_internal: values[vr!("h_internal")],
-            links: ARMS.map(|i| {
-                [0, 1, 2].map(|k| {
-                    let at = vr!("left.link1.length") + LINK_FIELDS * (3 * i + k);
-                    link_from_values(values[at..at + LINK_FIELDS].try_into().expect("six link fields"))
-                })
-            }),
+            links: LINKS.map(|arm| arm.map(|link| link_from_values(&link.map(|vr| values[vr])))),
             limits: JointLimits {
                 position: values[vr!("limits.position")] != 0.0,
                 velocity: values[vr!("limits.velocity")] != 0.0,
@@ -73,7 +104,7 @@ impl BimanualPlant {
     }
 
     fn commanded(values: &[f64]) -> [Vector3<f64>; 2] {
-        ARMS.map(|i| vec3(values, vr!("left.tau") + 3 * i))
+        arms!("tau").map(|vr| vec3(values, vr))
     }
 
     fn write_outputs(&self, values: &mut [f64]) {
@@ -84,15 +115,15 @@ impl BimanualPlant {
                 Some(bits) => Plant::quantize(&q(s, i), bits),
                 None => q(s, i),
             };
-            put3(values, vr!("left.q") + 3 * i, &measured);
-            put3(values, vr!("left.qd") + 3 * i, &qd(s, i));
-            put3(values, vr!("left.tau_applied") + 3 * i, &self.plant.saturate(&tau[i]));
+            put3(values, arms!("q")[i], &measured);
+            put3(values, arms!("qd")[i], &qd(s, i));
+            put3(values, arms!("tau_applied")[i], &self.plant.saturate(&tau[i]));
         }
         let f1 = self.plant.internal_force(s);
         put3(values, vr!("left.f"), &f1);
-        put3(values, vr!("left.f") + 3, &-f1);
-        put3(values, vr!("object.x"), &pose(s));
-        put3(values, vr!("object.vx"), &velocity(s));
+        put3(values, vr!("right.f"), &-f1);
+        set3(values, POSE, &pose(s));
+        set3(values, [vr!("object.vx"), vr!("object.vy"), vr!("object.omega")], &velocity(s));
         values[vr!("energy")] = self.plant.energy(s);
     }
 }
@@ -119,8 +150,9 @@ impl Model for BimanualPlant {
 
     fn initialize(&mut self, values: &mut [f64], _start_time: f64, _log: &mut dyn Log) -> Result<(), String> {
         let plant = Plant::new(Self::params_from(values)).map_err(|e| e.to_string())?;
-        let x0 = vec3(values, vr!("object.x0"));
-        let state = plant.initial_state(&x0, &vec3(values, vr!("object.vx0"))).map_err(|(arm, e)| {
+        let x0 = get3(values, [vr!("object.x0"), vr!("object.y0"), vr!("object.theta0")]);
+        let v0 = get3(values, [vr!("object.vx0"), vr!("object.vy0"), vr!("object.omega0")]);
+        let state = plant.initial_state(&x0, &v0).map_err(|(arm, e)| {
             format!(
                 "initial object pose (object.x0, object.y0, object.theta0) = ({}, {}, {}) is not reachable by the {} arm, or its velocity is not: {e}",
                 x0.x,

@@ -1,19 +1,11 @@
 //! The declaration of `BimanualPlant`'s variables: the one source of its
 //! value references, of the layer's get/set tables and of its FMI 2.0 and
 //! FMI 3.0 model descriptions (see `fmi2::Variable`). Add a variable here
-//! (one line) and read or write it in `lib.rs` with [`vr!`].
+//! (one line) and read or write it in `lib.rs` with [`fmi2::vr!`].
 
 use fmi2::{input, output, param, variable, Causality, VarType, Variable, JOINTS};
 use kinematics::{BAXTER_LINKS, BAXTER_POSITION_LIMIT, BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT};
 use plant::{range, JointLimits, PlantParams};
-
-/// Value reference of the first scalar of a variable, checked at compile time.
-#[macro_export]
-macro_rules! vr {
-    ($name:literal) => {
-        const { fmi2::value_reference($crate::VARIABLES, $name) }
-    };
-}
 
 fn d() -> PlantParams {
     PlantParams::default()
@@ -451,20 +443,5 @@ mod tests {
     fn defaults_match_plant_crate() {
         let got = crate::BimanualPlant::params_from(&fmi2::start_values::<crate::BimanualPlant>());
         assert_eq!(got, PlantParams::default());
-    }
-
-    /// The link parameters lie where `params_from` reads them: arm, link, then the fields of
-    /// `plant::LINK_RANGES`, from `left.link1.length` on.
-    #[test]
-    fn link_parameters_in_link_ranges_order() {
-        let first = vr!("left.link1.length");
-        for (i, side) in ["left", "right"].iter().enumerate() {
-            for k in 0..3 {
-                for (f, (field, ..)) in plant::LINK_RANGES.iter().enumerate() {
-                    let vr = first + plant::LINK_RANGES.len() * (3 * i + k) + f;
-                    assert_eq!(fmi2::scalar_name(VARIABLES, vr), format!("{side}.link{}.{field}", k + 1));
-                }
-            }
-        }
     }
 }

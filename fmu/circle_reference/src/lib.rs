@@ -12,16 +12,9 @@
 //! thus sees x_d(t_k) at every communication point t_k. No input, so no
 //! output depends on an input.
 
-use fmi2::{output, param, variable, Causality, Log, Model, Scalar, VarType, Variable, POSE};
+use fmi2::{output, param, variable, vr, Causality, Log, Model, Scalar, VarType, Variable, POSE};
 pub use reference::{Path, Reference, Shape};
 use std::f64::consts::PI;
-
-/// Value reference of the first scalar of a variable, checked at compile time.
-macro_rules! vr {
-    ($name:literal) => {
-        const { fmi2::value_reference(VARIABLES, $name) }
-    };
-}
 
 /// The variables of `CircleReference`, in value-reference order.
 pub const VARIABLES: &[Variable] = &[

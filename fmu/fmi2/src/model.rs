@@ -268,6 +268,21 @@ pub const fn value_reference(vars: &[Variable], name: &str) -> usize {
     panic!("no variable of this name in the declaration")
 }
 
+/// Value reference of the first scalar of the variable `name`, checked at
+/// compile time: `vr!(VARS, name)` in the declaration `VARS`, `vr!(name)` in
+/// the declaration `VARIABLES` in scope at the call. Components of an array
+/// variable are `vr!(name) + k`; distinct variables are always addressed by
+/// their own names, never by their position in the declaration.
+#[macro_export]
+macro_rules! vr {
+    ($vars:path, $name:expr) => {
+        const { $crate::value_reference($vars, $name) }
+    };
+    ($name:expr) => {
+        const { $crate::value_reference(VARIABLES, $name) }
+    };
+}
+
 /// FMI 2.0 name of the scalar `vr` of `vars` (`?` if there is none).
 pub fn scalar_name(vars: &[Variable], vr: usize) -> String {
     let mut first = 0;

@@ -35,7 +35,7 @@
 mod variables;
 
 use fmi2::bytes::{Reader, Writer};
-use fmi2::{Log, LogLevel, Model, Scalar, Variable};
+use fmi2::{vr, Log, LogLevel, Model, Scalar, Variable};
 use gann::rbf::deferred::MAX_HISTORY;
 use gann::rbf::{Factors, Update, MAX_CENTRES};
 use gann::{Arm, Controller, DynamicState, Inputs, Mode, Outputs, Params, PoseSource, Profile, StepError, Tracking};
@@ -195,7 +195,7 @@ impl GannController {
             xd: vec3(values, vr!("xd")),
             xd_dot: vec3(values, vr!("xd_dot")),
             xd_ddot: vec3(values, vr!("xd_ddot")),
-            object_pose: vec3(values, vr!("object.x")),
+            object_pose: Vector3::new(values[vr!("object.x")], values[vr!("object.y")], values[vr!("object.theta")]),
             wrench: [vec3(values, arms!("f")[0]), vec3(values, arms!("f")[1])],
         }
     }

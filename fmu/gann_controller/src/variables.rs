@@ -7,25 +7,17 @@
 //! limits from `kinematics::BAXTER_TORQUE_LIMIT` (as the plant's); every
 //! parameter's min/max from `gann::range`, the ranges `Params::validate`
 //! checks (docs/reliability.md). Add a
-//! variable here (one line) and read or write it in `lib.rs` with [`vr!`].
+//! variable here (one line) and read or write it in `lib.rs` with [`fmi2::vr!`].
 
 use fmi2::{input, output, param, variable, Causality, VarType, Variable, JOINTS, POSE};
 use gann::{range, Params};
 use kinematics::BAXTER_TORQUE_LIMIT;
 
-/// Value reference of the first scalar of a variable, checked at compile time.
-#[macro_export]
-macro_rules! vr {
-    ($name:expr) => {
-        const { fmi2::value_reference($crate::VARIABLES, $name) }
-    };
-}
-
-/// `[left, right]` value references of `<arm>.<what>`.
+/// `[left, right]` value references of `<arm>.<what>` ([`fmi2::vr!`]).
 #[macro_export]
 macro_rules! arms {
     ($what:literal) => {
-        [$crate::vr!(concat!("left.", $what)), $crate::vr!(concat!("right.", $what))]
+        [fmi2::vr!($crate::VARIABLES, concat!("left.", $what)), fmi2::vr!($crate::VARIABLES, concat!("right.", $what))]
     };
 }
 

@@ -1,11 +1,12 @@
 //! The exported FMI 2.0 C API of GannController, driven as an importer would.
 
 use fmi2::ffi::*;
+use fmi2::vr;
 use fmu::{
     arms, fmi2DeSerializeFMUstate, fmi2DoStep, fmi2EnterInitializationMode, fmi2ExitInitializationMode,
     fmi2FreeFMUstate, fmi2FreeInstance, fmi2GetBoolean, fmi2GetFMUstate, fmi2GetReal, fmi2Instantiate,
     fmi2SerializeFMUstate, fmi2SerializedFMUstateSize, fmi2SetFMUstate, fmi2SetInteger, fmi2SetReal,
-    fmi2SetupExperiment, fmi2Terminate, vr,
+    fmi2SetupExperiment, fmi2Terminate, VARIABLES,
 };
 use nalgebra::Vector3;
 use std::ptr::{null, null_mut};

@@ -1,11 +1,12 @@
 //! The `fmi2::Model` implementation: variable table, initialization,
 //! stepping, logging and the serialized state.
 
+use fmi2::vr;
 use fmi2::{Causality, Log, LogLevel, Model, Restoring, VarType};
 use gann::{Arm, Params};
 use nalgebra::Vector3;
 use std::collections::HashSet;
-use GannController::{arms, params_into, vr, GannController as Gc, VARIABLES};
+use GannController::{arms, params_into, GannController as Gc, VARIABLES};
 
 #[derive(Default)]
 struct Logs(Vec<(LogLevel, String)>);
