@@ -74,10 +74,16 @@ class Variables:
         return values
 
 
+def _value_type(md: ModelDescription, type_: str) -> str:
+    """The FMI base type a variable is read and written as: an FMI 2.0 Enumeration is an Integer (FMI 3.0
+    keeps "Enumeration", read and written as Int64)."""
+    return "Integer" if type_ == "Enumeration" and md.fmiVersion == "2.0" else type_
+
+
 def read_variables(instance: str, fmu: Path | ModelDescription) -> Variables:
     """The variable table of an FMU (or of its parsed model description)."""
     md = fmu if isinstance(fmu, ModelDescription) else read_model_description(str(fmu))
     return Variables(
         instance,
-        (Variable(v.name, v.valueReference, v.type, v.causality, v.start) for v in md.modelVariables),
+        (Variable(v.name, v.valueReference, _value_type(md, v.type), v.causality, v.start) for v in md.modelVariables),
     )

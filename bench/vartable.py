@@ -4,7 +4,8 @@ Read from modeldescription/*.xml (themselves generated from the Rust variable ta
 document cannot drift from the FMUs: tests/test_tools.py checks that the file is current.
 Vectors `name[1..n]` are collapsed into one row; where the components' descriptions differ
 word by word, the differing words are joined with '/'. The paper symbol of each group comes
-from `SYMBOLS` below (a new variable without a symbol is an error, on purpose).
+from `modeldescription/<model>.symbols` where the model crate's parameter table writes one (a test keeps it
+current), else from `SYMBOLS` below (a new variable without a symbol is an error, on purpose).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from .package import MODELS, ROOT
 SOURCE = ROOT / "modeldescription"
 TARGET = ROOT / "docs" / "variables.md"
 
-# Paper symbol per group, keyed by "<model>:<name without [k]>" with the arm replaced by "{arm}";
+# Paper symbol per input, output and parameter without a table, keyed by "<model>:<name without [k]>" with the arm replaced by "{arm}";
 # "{i}" becomes the paper's arm index (left = 1, right = 2). "-" = not a symbol of the paper.
 SYMBOLS = {
     # BimanualPlant
@@ -86,39 +87,14 @@ SYMBOLS = {
     "GannController:{arm}.saturated": "-",
     "GannController:{arm}.outside_nn_domain": "M_{i} < 1",
     "GannController:{arm}.near_singular": "J_{i}^+ of eq. (19)",
-    "GannController:mode": "u, u_1, u_2 of Fig. 7",
-    "GannController:K1": "K_1, eq. (19)",
-    "GannController:{arm}.K2": "K_2{i}, eq. (32)",
-    "GannController:rho0": "ρ_0k, eq. (9)",
-    "GannController:rho_inf": "ρ_∞k, eq. (9)",
-    "GannController:a": "a_k, eq. (9)",
-    "GannController:beta1": "β_1k, eq. (9)",
-    "GannController:beta2": "β_2k, eq. (9)",
-    "GannController:k_a": "k_a, eq. (19)",
-    "GannController:{arm}.Theta": "Θ_{i}, eq. (34)",
-    "GannController:{arm}.gamma": "γ_{i}, eq. (34)",
-    "GannController:varpi": "ϖ, eq. (33)",
-    "GannController:{arm}.fd": "f_d{i}, eq. (32)",
-    "GannController:nn.centres": "RBF nodes, eqs. (23)-(24)",
-    "GannController:nn.q_min": "RBF centres μ, eq. (24)",
-    "GannController:nn.q_max": "RBF centres μ, eq. (24)",
-    "GannController:nn.v_max": "RBF centres μ, eq. (24)",
-    "GannController:nn.width_scale": "ϑ, eq. (24)",
-    "GannController:switch.d1_scale": "d_1, eq. (31)",
-    "GannController:switch.d2_scale": "d_2, eq. (31)",
-    "GannController:switch.omega": "ω, eq. (31)",
-    "GannController:fU.c0": "f^U, eq. (33)",
-    "GannController:fU.c1": "f^U, eq. (33)",
-    "GannController:fU.c2": "f^U, eq. (33)",
-    "GannController:tau_max": "-",
-    "GannController:xi_max": "-",
-    "GannController:kin.{arm}.base": "p_{i}(q_{i}), J_{i}, eq. (1)",
-    "GannController:kin.{arm}.heading_offset": "p_{i}(q_{i}), eq. (1)",
-    "GannController:kin.{arm}.link1": "p_{i}(q_{i}), eq. (1)",
-    "GannController:kin.{arm}.link2": "p_{i}(q_{i}), eq. (1)",
-    "GannController:kin.{arm}.link3": "p_{i}(q_{i}), eq. (1)",
-    "GannController:kin.{arm}.grasp": "p_{i}(q_{i}), eq. (1)",
-    "GannController:kin.{arm}.grip_heading": "p_{i}(q_{i}), eq. (1)",
+    "GannController:object.x": "x_m (1st component of the measured pose)",
+    "GannController:object.y": "x_m (2nd component)",
+    "GannController:object.theta": "x_m (3rd component, θ)",
+    "GannController:funnel.relaxation": "r_k = φ_k(t − λ) − φ_k(t)",
+    "GannController:funnel.relaxing": "λ̇ = 1 (saturated)",
+    "GannController:{arm}.f": "F_oe,{i} (measured), eq. (5)",
+    "GannController:force.correction": "u (internal-force loop)",
+    "GannController:force.active": "- (f̃ from a measurement)",
     # CircleReference
     "CircleReference:xd": "x_d, eq. (45)",
     "CircleReference:xd_dot": "ẋ_d",
@@ -130,32 +106,6 @@ SYMBOLS = {
     "CircleReference:period": "2π/ω of eq. (45)",
     "CircleReference:heading": "θ_d of eq. (45)",
     "CircleReference:shape": "- (eq. (45) is shape 0)",
-    # docs/robustness.md
-    "GannController:object.x": "x_m (1st component of the measured pose)",
-    "GannController:object.y": "x_m (2nd component)",
-    "GannController:object.theta": "x_m (3rd component, θ)",
-    "GannController:funnel.relaxation": "r_k = φ_k(t − λ) − φ_k(t)",
-    "GannController:funnel.relaxing": "λ̇ = 1 (saturated)",
-    "GannController:profile": "-",
-    "GannController:pose.source": "-",
-    "GannController:pose.fusion_time": "T_f",
-    "GannController:sampled.slope_margin": "g",
-    "GannController:sampled.barrier_step": "h_P",
-    "GannController:sampled.adot_scale": "-",
-    "GannController:force.kp_step": "h_FP",
-    "GannController:force.ki_step": "h_FI",
-    # Internal-force loop and per-arm tracking (docs/internal_force.md)
-    "GannController:{arm}.f": "F_oe,{i} (measured), eq. (5)",
-    "GannController:force.correction": "u (internal-force loop)",
-    "GannController:force.active": "- (f̃ from a measurement)",
-    "GannController:force.feedback": "-",
-    "GannController:force.kp": "K_F,P",
-    "GannController:force.ki": "K_F,I",
-    "GannController:force.limit": "L",
-    "GannController:tracking": "e or e_{i}, eq. (8)",
-    "GannController:tracking.offset_time": "T_δ",
-    # Execution (docs/performance.md §5)
-    "GannController:threads": "-",
 }
 ARMS = {"left": "1", "right": "2"}
 CAUSALITIES = ("input", "output", "parameter")
@@ -212,7 +162,17 @@ def collapse(texts: Sequence[str]) -> str:
     return "".join(merged)
 
 
-def symbol(model: str, base: str) -> str:
+def table_symbols(model: str, source: Path = SOURCE) -> dict[str, str]:
+    """name -> paper symbol of the parameters of `model`'s table, if it writes one."""
+    path = source / f"{model}.symbols"
+    if not path.exists():
+        return {}
+    return dict(line.split("\t", 1) for line in path.read_text(encoding="utf-8").splitlines())
+
+
+def symbol(model: str, base: str, table: dict[str, str] | None = None) -> str:
+    if table and base in table:
+        return table[base]
     arm = next((a for a in ARMS if base == a or base.startswith(a + ".") or f".{a}." in base), None)
     key = f"{model}:{base.replace(arm, '{arm}', 1)}" if arm else f"{model}:{base}"
     if key not in SYMBOLS:
@@ -228,13 +188,13 @@ def value_list(values: Sequence[str]) -> str:
     return values[0] if len(values) == 1 else "(" + ", ".join(values) + ")"
 
 
-def row(model: str, g: Group) -> list[str]:
+def row(model: str, g: Group, table: dict[str, str] | None = None) -> list[str]:
     name = g.base if len(g.names) == 1 and g.names[0] == g.base else f"{g.base}[1..{len(g.names)}]"
     units = list(dict.fromkeys(g.units))
     unit = units[0] if len(units) == 1 else ", ".join(u or "1" for u in g.units)
     default = "(calculated)" if g.causality == "output" else value_list([s if s is not None else "-" for s in g.starts])
     meaning = cell(collapse(g.descriptions))
-    return [f"`{name}`", g.causality, g.type, unit or "-", default, meaning, symbol(model, g.base)]
+    return [f"`{name}`", g.causality, g.type, unit or "-", default, meaning, symbol(model, g.base, table)]
 
 
 def render(source: Path = SOURCE) -> str:
@@ -248,12 +208,13 @@ def render(source: Path = SOURCE) -> str:
     ]
     for model in MODELS:
         gs = groups(source / f"{model}.xml")
+        table = table_symbols(model, source)
         n = sum(len(g.names) for g in gs)
         lines += ["", f"## {model}", "", f"{n} scalar variables.", "",
                   "| name | causality | type | unit | default | meaning | paper symbol |",
                   "|---|---|---|---|---|---|---|"]
         for causality in CAUSALITIES:
-            lines += ["| " + " | ".join(row(model, g)) + " |" for g in gs if g.causality == causality]
+            lines += ["| " + " | ".join(row(model, g, table)) + " |" for g in gs if g.causality == causality]
     return "\n".join(lines) + "\n"
 
 

@@ -57,7 +57,7 @@ ROLES = {
     "plant": dict(real_in="left.tau[1]", real_out="object.x", real_par="grasp.k_lin", other=2500.0,
                   int_par="encoder.bits", bool_var="encoder.quantize", bool_par="encoder.quantize"),
     "controller": dict(real_in="xd[1]", real_out="left.tau[1]", real_par="K1[1]", other=12.0,
-                       int_par="mode", bool_var="outside_funnel", bool_par=None),
+                       int_par="nn.centres", bool_var="outside_funnel", bool_par=None),
 }
 TAU = [3.0, -2.0, 0.5, -2.5, 1.5, -0.4]
 

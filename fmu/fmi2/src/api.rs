@@ -103,7 +103,8 @@ pub(crate) fn wrong_type(t: Target, wanted: &str) -> String {
 /// The scalar `vr` if it exists and is of type `ty`.
 pub(crate) fn typed<M: Model>(vr: u32, ty: VarType) -> Result<Target, String> {
     let t = variable::<M>(vr)?;
-    if t.var.ty == ty {
+    // FMI 2.0 reads and writes an Enumeration as an Integer.
+    if t.var.ty == ty || (ty == VarType::Integer && t.var.ty == VarType::Enumeration) {
         Ok(t)
     } else {
         Err(wrong_type(t, &format!("{ty:?}")))

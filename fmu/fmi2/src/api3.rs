@@ -48,7 +48,10 @@ fn variable3<M: Model>(vr: u32, ty: VarType) -> Result<&'static Variable, String
             vr as usize - t.k
         ));
     }
-    typed::<M>(vr, ty).map(|t| t.var)
+    match typed::<M>(vr, ty)? {
+        t if t.var.ty == ty => Ok(t.var),
+        t => Err(crate::api::wrong_type(t, &format!("{ty:?}"))),
+    }
 }
 
 /// The variables `vr[..nvr]` of type `ty`, checked against `n_values`
@@ -327,6 +330,15 @@ pub unsafe fn set_float64<M: Model>(
 }
 pub unsafe fn set_int32<M: Model>(c: fmi3Instance, vr: *const u32, nvr: usize, v: *const i32, n: usize) -> fmi3Status {
     unsafe { set::<M, _>(c, "fmi3SetInt32", VarType::Integer, (vr, nvr, v, n), f64::from) }
+}
+/// Enumerations (FMI 3.0 reads and writes them as `Int64`).
+pub unsafe fn get_int64<M: Model>(c: fmi3Instance, vr: *const u32, nvr: usize, v: *mut i64, n: usize) -> fmi3Status {
+    unsafe { get::<M, _>(c, "fmi3GetInt64", VarType::Enumeration, (vr, nvr, v, n), |x| x as i64) }
+}
+/// Enumerations; a value is checked against the items' range after its
+/// conversion to `f64`, exact for every value an item can have.
+pub unsafe fn set_int64<M: Model>(c: fmi3Instance, vr: *const u32, nvr: usize, v: *const i64, n: usize) -> fmi3Status {
+    unsafe { set::<M, _>(c, "fmi3SetInt64", VarType::Enumeration, (vr, nvr, v, n), |x| x as f64) }
 }
 /// Only `false` (0) and `true` (1): other bytes are not a C `bool`.
 pub unsafe fn set_boolean<M: Model>(c: fmi3Instance, vr: *const u32, nvr: usize, v: *const u8, n: usize) -> fmi3Status {

@@ -2,7 +2,7 @@
 
 use crate::bytes::fnv1a64;
 use crate::log::LOG_CATEGORIES;
-use crate::model::{scalar_count, value_reference, Causality, Model, Unit, VarType, Variable, UNITS};
+use crate::model::{scalar_count, value_reference, Causality, Enumeration, Model, Unit, VarType, Variable, UNITS};
 use std::collections::HashSet;
 use std::fmt::Write;
 
@@ -34,7 +34,7 @@ fn fmt_real(x: f64) -> String {
 pub(crate) fn fmt_value(ty: VarType, x: f64) -> String {
     match ty {
         VarType::Real => fmt_real(x),
-        VarType::Integer => format!("{}", x as i64),
+        VarType::Integer | VarType::Enumeration => format!("{}", x as i64),
         VarType::Boolean => (x != 0.0).to_string(),
     }
 }
@@ -93,6 +93,12 @@ fn check_variable(var: &Variable, vars: &[Variable]) -> Result<(), String> {
             return Err(format!("unit \"{unit}\" is not in the unit catalogue UNITS"));
         }
     }
+    if (var.ty == VarType::Enumeration) != var.enumeration.is_some() {
+        return Err("an Enumeration variable, and only one, has an enumeration type".into());
+    }
+    if var.enumeration.is_some_and(|e| e.items.is_empty()) {
+        return Err("an enumeration type without items".into());
+    }
     if let Some(input) = var.feedthrough {
         let ok = vars.iter().any(|v| v.name == input && v.causality == Causality::Input && v.size == var.size);
         if var.causality != Causality::Output || !ok {
@@ -109,7 +115,8 @@ fn check_variable(var: &Variable, vars: &[Variable]) -> Result<(), String> {
         let bounds = [("start", Some(start)), ("min", var.min), ("max", var.max)];
         for (what, x) in bounds.iter().filter_map(|&(w, x)| x.map(|x| (w, x))) {
             let whole_i32 = x.fract() == 0.0 && (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&x);
-            if !x.is_finite() || (var.ty == VarType::Integer && !whole_i32) {
+            let whole = matches!(var.ty, VarType::Integer | VarType::Enumeration);
+            if !x.is_finite() || (whole && !whole_i32) {
                 return Err(format!("{what} = {x:?} is not a valid {:?} value", var.ty));
             }
         }
@@ -127,7 +134,8 @@ fn check_variable(var: &Variable, vars: &[Variable]) -> Result<(), String> {
 /// The GUID (FMI 2.0) and instantiation token (FMI 3.0) of `M`: two FNV-1a
 /// 64 hashes of a canonical text of the model identifier and of everything
 /// declared about each variable (order, names, types, causalities, sizes,
-/// units, start values, ranges, descriptions, dependencies), as
+/// units, start values, ranges, descriptions, dependencies, enumeration
+/// types), as
 /// `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`. A model description that is not
 /// the binary's therefore carries another GUID and is refused at
 /// instantiation.
@@ -138,7 +146,7 @@ pub fn guid<M: Model>() -> String {
         let bits = |x: Option<f64>| x.map(f64::to_bits);
         let _ = writeln!(
             text,
-            "{}|{:?}|{:?}|{}|{:?}|{starts:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            "{}|{:?}|{:?}|{}|{:?}|{starts:?}|{:?}|{:?}|{:?}|{:?}|{:?}{}",
             v.name,
             v.ty,
             v.causality,
@@ -149,6 +157,7 @@ pub fn guid<M: Model>() -> String {
             v.description,
             v.labels,
             v.feedthrough,
+            v.enumeration.map_or(String::new(), |e| format!("|{e:?}")),
         );
     }
     let _ = write!(text, "{}", M::INITIAL_OUTPUTS_FROM_INPUTS);
@@ -247,6 +256,7 @@ fn fmi2_variable(out: &mut String, var: &Variable, first_vr: usize) {
         let start = show((var.causality != Causality::Output).then(|| (var.start)(k)));
         let unit = var.unit(k);
         let body = attrs([
+            ("declaredType", var.enumeration.map(|e| e.name.to_string())),
             ("unit", (!unit.is_empty()).then(|| unit.to_string())),
             ("min", show(var.min)),
             ("max", show(var.max)),
@@ -262,6 +272,7 @@ fn fmi3_variable(out: &mut String, var: &Variable, vr: usize) {
         VarType::Real => "Float64",
         VarType::Integer => "Int32",
         VarType::Boolean => "Boolean",
+        VarType::Enumeration => "Enumeration",
     };
     let show = |x: Option<f64>| x.map(|x| fmt_value(var.ty, x));
     let start = (var.causality != Causality::Output)
@@ -274,6 +285,7 @@ fn fmi3_variable(out: &mut String, var: &Variable, vr: usize) {
     ];
     list.extend(kind(var));
     list.extend([
+        ("declaredType", var.enumeration.map(|e| e.name.to_string())),
         ("unit", (!unit.is_empty()).then(|| unit.to_string())),
         ("min", show(var.min)),
         ("max", show(var.max)),
@@ -284,6 +296,42 @@ fn fmi3_variable(out: &mut String, var: &Variable, vr: usize) {
         1 => put!(out, "    <{element}{head}/>"),
         n => put!(out, "    <{element}{head}>\n      <Dimension start=\"{n}\"/>\n    </{element}>"),
     }
+}
+
+/// `<TypeDefinitions>`: each enumeration type the variables use, once, in
+/// order of first use.
+fn type_definitions(w: &mut String, vars: &[Variable], version: FmiVersion) {
+    let mut types: Vec<Enumeration> = Vec::new();
+    for e in vars.iter().filter_map(|v| v.enumeration) {
+        if !types.iter().any(|t| t.name == e.name) {
+            types.push(e);
+        }
+    }
+    if types.is_empty() {
+        return;
+    }
+    put!(w, "  <TypeDefinitions>");
+    for e in types {
+        let (open, close) = match version {
+            FmiVersion::Fmi2 => (
+                format!("    <SimpleType name=\"{}\">\n      <Enumeration>", esc(e.name)),
+                "      </Enumeration>\n    </SimpleType>",
+            ),
+            FmiVersion::Fmi3 => (format!("    <EnumerationType name=\"{}\">", esc(e.name)), "    </EnumerationType>"),
+        };
+        let indent = if version == FmiVersion::Fmi2 { "        " } else { "      " };
+        put!(w, "{open}");
+        for (value, &(name, description)) in e.items.iter().enumerate() {
+            let item = attrs([
+                ("name", Some(name.to_string())),
+                ("value", Some(value.to_string())),
+                ("description", Some(description.to_string()).filter(|d| !d.is_empty())),
+            ]);
+            put!(w, "{indent}<Item{item}/>");
+        }
+        put!(w, "{close}");
+    }
+    put!(w, "  </TypeDefinitions>");
 }
 
 /// The complete co-simulation `modelDescription.xml` of `M` for `version`,
@@ -360,6 +408,7 @@ pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>)
         }
         put!(w, "  </UnitDefinitions>");
     }
+    type_definitions(w, vars, version);
     put!(w, "  <LogCategories>");
     for &(name, description) in LOG_CATEGORIES {
         put!(w, "    <Category{}/>", fixed(&[("name", name), ("description", description)]));

@@ -158,7 +158,7 @@ pub(crate) fn declared_values<M: Model>(values: &[f64]) -> Result<(), String> {
         let x = values[vr];
         let whole = var.ty == VarType::Real || x.fract() == 0.0;
         let boolean = var.ty != VarType::Boolean || x == 0.0 || x == 1.0;
-        let ranged = var.causality != Causality::Input || var.ty == VarType::Integer;
+        let ranged = var.causality != Causality::Input || matches!(var.ty, VarType::Integer | VarType::Enumeration);
         let inside = !ranged || (var.min.is_none_or(|m| x >= m) && var.max.is_none_or(|m| x <= m));
         if !(whole && boolean && inside) {
             let range = format!(

@@ -105,6 +105,7 @@ mod guards;
 mod instance;
 mod log;
 mod model;
+pub mod params;
 
 pub use description::{
     check_reviewed_copies, guid, model_description, validate_variables, FmiVersion, AUTHOR, LICENSE,
@@ -288,12 +289,16 @@ macro_rules! export_fmi3 {
                     => a::get_float64::<M>(c, vr, nvr, v, n);
                 fmi3GetInt32(c: fmi3Instance, vr: Vr, nvr: usize, v: *mut i32, n: usize) -> fmi3Status
                     => a::get_int32::<M>(c, vr, nvr, v, n);
+                fmi3GetInt64(c: fmi3Instance, vr: Vr, nvr: usize, v: *mut i64, n: usize) -> fmi3Status
+                    => a::get_int64::<M>(c, vr, nvr, v, n);
                 fmi3GetBoolean(c: fmi3Instance, vr: Vr, nvr: usize, v: *mut fmi3Boolean, n: usize) -> fmi3Status
                     => a::get_boolean::<M>(c, vr, nvr, v, n);
                 fmi3SetFloat64(c: fmi3Instance, vr: Vr, nvr: usize, v: *const f64, n: usize) -> fmi3Status
                     => a::set_float64::<M>(c, vr, nvr, v, n);
                 fmi3SetInt32(c: fmi3Instance, vr: Vr, nvr: usize, v: *const i32, n: usize) -> fmi3Status
                     => a::set_int32::<M>(c, vr, nvr, v, n);
+                fmi3SetInt64(c: fmi3Instance, vr: Vr, nvr: usize, v: *const i64, n: usize) -> fmi3Status
+                    => a::set_int64::<M>(c, vr, nvr, v, n);
                 fmi3SetBoolean(c: fmi3Instance, vr: Vr, nvr: usize, v: *const fmi3Boolean, n: usize) -> fmi3Status
                     => a::set_boolean::<M>(c, vr, nvr, v, n);
                 fmi3GetFMUState(c: fmi3Instance, s: *mut fmi3FMUState) -> fmi3Status => a::get_fmu_state::<M>(c, s);
@@ -308,10 +313,10 @@ macro_rules! export_fmi3 {
             }
             $crate::__absent_fmi3_types! {
                 GET_STATES: fmi3GetFloat32(f32), fmi3GetInt8(i8), fmi3GetUInt8(u8), fmi3GetInt16(i16),
-                    fmi3GetUInt16(u16), fmi3GetUInt32(u32), fmi3GetInt64(i64), fmi3GetUInt64(u64),
+                    fmi3GetUInt16(u16), fmi3GetUInt32(u32), fmi3GetUInt64(u64),
                     fmi3GetString(fmi3String), fmi3GetClock(fmi3Boolean);
                 SET_STATES: fmi3SetFloat32(f32), fmi3SetInt8(i8), fmi3SetUInt8(u8), fmi3SetInt16(i16),
-                    fmi3SetUInt16(u16), fmi3SetUInt32(u32), fmi3SetInt64(i64), fmi3SetUInt64(u64),
+                    fmi3SetUInt16(u16), fmi3SetUInt32(u32), fmi3SetUInt64(u64),
                     fmi3SetString(fmi3String), fmi3SetClock(fmi3Boolean);
             }
             $crate::__export_fmi3! {

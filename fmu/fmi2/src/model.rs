@@ -25,13 +25,21 @@
 //! assert_eq!(E, 3);
 //! ```
 
-/// FMI base type of a variable (FMI 3.0: `Float64`, `Int32`, `Boolean`).
+/// FMI base type of a variable (FMI 3.0: `Float64`, `Int32`, `Boolean`,
+/// `Enumeration`). An Enumeration is a choice among the items of its
+/// [`Variable::enumeration`], stored as the item's value; FMI 2.0 reads and
+/// writes it with `fmi2Get/SetInteger`, FMI 3.0 with `fmi3Get/SetInt64`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VarType {
     Real,
     Integer,
     Boolean,
+    Enumeration,
 }
+
+/// An enumeration type: its name (`declaredType`) and its items, `(name,
+/// description)`, whose values are their positions 0, 1, ...
+pub use paramtable::Choice as Enumeration;
 
 /// FMI causality. Parameters are `variability="fixed"`, `initial="exact"`;
 /// inputs have a start value; outputs are `initial="calculated"` (the model
@@ -78,6 +86,8 @@ pub struct Variable {
     /// Output whose component `k` depends directly on component `k` of this
     /// input (same size), in steps and at initialization.
     pub feedthrough: Option<&'static str>,
+    /// The type of an Enumeration variable.
+    pub enumeration: Option<Enumeration>,
 }
 
 /// A variable of causality `causality`; see [`param`], [`input`], [`output`].
@@ -101,6 +111,7 @@ pub const fn variable(
         description,
         labels: &[],
         feedthrough: None,
+        enumeration: None,
     }
 }
 
@@ -159,6 +170,12 @@ impl Variable {
     }
     pub const fn feedthrough(self, input: &'static str) -> Self {
         Variable { feedthrough: Some(input), ..self }
+    }
+    /// The same variable as an Enumeration of type `e` (no units, `min` and
+    /// `max` the first and last item's values).
+    pub const fn enumeration(self, e: Enumeration) -> Self {
+        let max = Some(e.items.len() as f64 - 1.0);
+        Variable { ty: VarType::Enumeration, units: &[], min: Some(0.0), max, enumeration: Some(e), ..self }
     }
 
     /// Unit of component `k` (`""` for none).

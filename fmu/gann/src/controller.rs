@@ -272,6 +272,7 @@ impl Controller {
     }
 
     /// Mutable access to the network grid (only to choose the kernel).
+    #[cfg(feature = "testing")]
     pub fn rbf_mut(&mut self) -> &mut Rbf {
         &mut self.rbf
     }
@@ -310,6 +311,7 @@ impl Controller {
     /// [`rbf::deferred::MAX_HISTORY`]; 0: rewrite the weights every step,
     /// the direct kernel). Default [`rbf::deferred::default_slices`]. Folds
     /// what is pending first; an unsupported number changes nothing.
+    #[cfg(feature = "testing")]
     pub fn set_update_history(&mut self, slices: usize) -> Result<(), String> {
         for w in &mut self.weights {
             w.set_capacity(&self.rbf, slices)?;
@@ -318,6 +320,7 @@ impl Controller {
     }
 
     /// Replace `Ŵ_i` (length [`Rbf::weight_len`], all finite).
+    #[cfg(feature = "testing")]
     pub fn set_weights(&mut self, arm: Arm, w: &[f64]) -> Result<(), String> {
         if w.len() != self.rbf.weight_len() {
             return Err(format!("weight vector has {} entries, expected {}", w.len(), self.rbf.weight_len()));

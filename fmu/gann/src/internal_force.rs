@@ -26,7 +26,6 @@
 //!   and leave the steady grasp deflection, which carries the squeeze, to the
 //!   force loop.
 
-use crate::params::{each3, range, within, ParamError};
 use nalgebra::Vector3;
 
 /// Which pose error each arm tracks (FMI Integer `tracking`).
@@ -39,20 +38,10 @@ pub enum Tracking {
     PerArm = 1,
 }
 
-impl Tracking {
-    /// The FMI Integer `tracking` (0 shared, 1 per arm).
-    pub fn from_index(index: i64) -> Result<Tracking, ParamError> {
-        match index {
-            0 => Ok(Tracking::Shared),
-            1 => Ok(Tracking::PerArm),
-            _ => Err(ParamError::new("tracking", index as f64, "0 (shared estimate) or 1 (per arm)")),
-        }
-    }
-
-    pub fn index(self) -> i64 {
-        self as i64
-    }
-}
+paramtable::choice!(Tracking = "Tracking" for "tracking" {
+    Shared: "shared", "the shared error e = xhat - x_d of the paper",
+    PerArm: "per_arm", "each arm's own error e_i = p_i(q_i) - x_d -+ delta_0/2",
+});
 
 /// Gains of the internal-force loop; components are (x, y, moment) in the
 /// pose-conjugate coordinates of the object (docs/model.md §1).
@@ -85,16 +74,6 @@ impl Default for ForceLoopParams {
             kp_step: 0.5e-3,
             ki_step: 1e-3,
         }
-    }
-}
-
-impl ForceLoopParams {
-    pub fn validate(&self) -> Result<(), ParamError> {
-        each3("force.kp", &self.kp, &range::FORCE_KP)?;
-        each3("force.ki", &self.ki, &range::FORCE_KI)?;
-        each3("force.limit", &self.limit, &range::FORCE_LIMIT)?;
-        within("force.kp_step", self.kp_step, &range::STEP_SCALE)?;
-        within("force.ki_step", self.ki_step, &range::STEP_SCALE)
     }
 }
 

@@ -48,7 +48,7 @@ pub mod virtual_control;
 pub use controller::{column_norm_sq, Arm, ArmOutputs, Controller, DynamicState, Inputs, Outputs, StepError};
 pub use internal_force::{ForceLoopParams, Tracking};
 pub use params::{
-    range, ArmParams, FunnelParams, Mode, NnParams, ParamError, Params, PoseSource, Profile, RobustParams,
-    SampledParams, SwitchParams, ARM_NAMES,
+    param, ArmParams, FunnelParams, Mode, NnParams, ParamError, Params, PoseSource, Profile, RobustParams,
+    SampledParams, SwitchParams, ARM_NAMES, PARAMS,
 };
 pub use rbf::Rbf;

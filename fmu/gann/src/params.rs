@@ -5,85 +5,93 @@
 use crate::internal_force::{ForceLoopParams, Tracking};
 use kinematics::{baxter_left, baxter_right, PlanarArm, BAXTER_TORQUE_LIMIT};
 use nalgebra::Vector3;
+pub use paramtable::ParamError;
+use paramtable::{place, Param};
 use std::f64::consts::TAU;
-use std::fmt;
-use std::ops::RangeInclusive;
 
-/// The declared range (FMI `min` / `max`, both inclusive) of every Real
-/// parameter, in its FMI unit: the one definition used by the variable table
-/// and by [`Params::validate`]. Each is physically meaningful for a planar
-/// Baxter arm pair and keeps every intermediate result of a step finite
-/// (docs/reliability.md, "Declared ranges").
-pub mod range {
-    use super::*;
-    type R = RangeInclusive<f64>;
-    /// `K1`, 1/s: error convergence rate of (19).
-    pub const K1: R = 1e-2..=1e3;
-    /// `left.K2`, `right.K2`, N·m·s/rad: joint velocity gain of (32).
-    pub const K2: R = 1e-2..=1e4;
-    /// `rho0`, m or rad: initial funnel half-width of (9).
-    pub const RHO0: R = 1e-4..=10.0;
-    /// `rho_inf`, m or rad: final funnel half-width of (9) (< `rho0`).
-    pub const RHO_INF: R = 1e-5..=1.0;
-    /// `a`, 1/s: funnel convergence rate of (9).
-    pub const A: R = 1e-3..=100.0;
-    /// `beta1`, `beta2`: funnel asymmetry of (9).
-    pub const BETA: R = 1e-2..=100.0;
-    /// `k_a`, 1/s²: offset of σ in (19).
-    pub const K_A: R = 1e-6..=1e4;
-    /// `left.Theta`, `right.Theta`: adaptation gain of (34).
-    pub const THETA: R = 1e-6..=1e4;
-    /// `left.gamma`, `right.gamma`: leakage of (34).
-    pub const GAMMA: R = 1e-6..=1e3;
-    /// `varpi`: smoothing of the robust term (33).
-    pub const VARPI: R = 1e-6..=1e3;
-    /// `left.fd`, `right.fd`, N or N·m: desired internal force of (32).
-    pub const FD: R = -1e3..=1e3;
-    /// `nn.q_min`, `nn.q_max`, rad: joint-angle range of the RBF grid.
-    pub const NN_Q: R = -TAU..=TAU;
-    /// `nn.v_max`, rad/s: range of the velocity-like NN inputs.
-    pub const NN_V_MAX: R = 1e-2..=100.0;
-    /// `nn.width_scale`: Gaussian width per centre spacing, (24).
-    pub const NN_WIDTH_SCALE: R = 0.1..=10.0;
-    /// `switch.d1_scale`, `switch.d2_scale`: switching band of (31).
-    pub const SWITCH_SCALE: R = 1e-2..=100.0;
-    /// `switch.omega`: exponent of (31).
-    pub const SWITCH_OMEGA: R = 1.0..=100.0;
-    /// `fU.c0`, N·m: constant part of the known bound (33).
-    pub const C0: R = 1e-3..=1e3;
-    /// `fU.c1`, `fU.c2`: velocity parts of the known bound (33).
-    pub const C12: R = 0.0..=1e3;
-    /// `tau_max`, N·m: joint torque limit.
-    pub const TAU_MAX: R = 1e-3..=1e3;
-    /// `xi_max`: clamp of ξ in (15), inside (0, 1).
-    pub const XI_MAX: R = 1e-3..=0.999_999;
-    /// `kin.*.base`, `kin.*.link*`, m: the arm's geometry in the base frame.
-    pub const KIN_LENGTH: R = -2.0..=2.0;
-    /// `kin.*.grasp`, m: grasp point in the object frame.
-    pub const KIN_GRASP: R = -1.0..=1.0;
-    /// `kin.*.heading_offset`, `kin.*.grip_heading`, rad.
-    pub const KIN_ANGLE: R = -TAU..=TAU;
-    /// `sampled.slope_margin`: fraction `g` of the largest stable slope of the
-    /// robust term in profile 0 (1: the full `m_jj / h`).
-    pub const SLOPE_MARGIN: R = 1e-3..=1.0;
-    /// `sampled.barrier_step`, `force.kp_step`, `force.ki_step`, s: the step up to which a
-    /// loop acts with its full gain.
-    pub const STEP_SCALE: R = 1e-5..=1.0;
-    /// `sampled.adot_scale`: span of the network's `α̇` axes in units of `nn.v_max`.
-    pub const ADOT_SCALE: R = 1.0..=10.0;
-    /// `pose.fusion_time`, s: time constant of the measured pose's low-pass
-    /// (from a fraction of a millisecond step to minutes).
-    pub const FUSION_TIME: R = 1e-4..=100.0;
-    /// `tracking.offset_time`, s: time constant of the internal offset `δ_0`
-    /// (0: no offset).
-    pub const OFFSET_TIME: R = 0.0..=100.0;
-    /// `force.kp`, N/N: proportional gain of the internal-force loop.
-    pub const FORCE_KP: R = 0.0..=100.0;
-    /// `force.ki`, 1/s: integral gain of the internal-force loop.
-    pub const FORCE_KI: R = 0.0..=1e4;
-    /// `force.limit`, N or N·m: bound of the loop's correction (at most the
-    /// internal-force scale of `left.fd` / `right.fd`).
-    pub const FORCE_LIMIT: R = 1e-3..=1e3;
+const POSE: [&str; 3] = ["x", "y", "theta"];
+const JOINTS: [&str; 3] = ["s0", "e1", "w1"];
+const XY: [&str; 2] = ["x", "y"];
+const LINK: [&str; 2] = ["along", "lateral"];
+const FORCE: [&str; 3] = ["x", "y", "moment"];
+const PU: &[&str] = &["m", "m", "rad"];
+
+/// Every controller parameter, declared once: FMI name, size, unit, allowed
+/// values, paper symbol, description and its place in [`Params`]. The FMU's
+/// variables, its value mappings and the range checks of
+/// [`Params::validate`] are derived from it. Each range, in the FMI unit, is
+/// physically meaningful for a planar Baxter arm pair and keeps every
+/// intermediate result of a step finite (docs/reliability.md, "Declared
+/// ranges"); the relations between parameters are [`Params::validate`]'s.
+#[rustfmt::skip]
+pub const PARAMS: &[Param<Params>] = &[
+    Param::choice("mode", Mode::CHOICE, place!(Params, mode)).doc("u, u_1, u_2 of Fig. 7", "Controller: 0 = GANN eqs. (32)-(34); 1 = u1 (no NN, no robust term, no adaptation); 2 = u2 (u1 and P = 0, sigma = 0); paper Fig. 7"),
+    Param::real("K1", 3, &["1/s"], 1e-2..=1e3, place!(Params, k1)).labels(&POSE).doc("K_1, eq. (19)", "K_1 diagonal, eq. (19), {c}"),
+    Param::real("left.K2", 3, &["N.m.s/rad"], 1e-2..=1e4, place!(Params, arms[0].k2)).labels(&JOINTS).doc("K_21, eq. (32)", "K_21 diagonal, eq. (32), left {c}"),
+    Param::real("right.K2", 3, &["N.m.s/rad"], 1e-2..=1e4, place!(Params, arms[1].k2)).labels(&JOINTS).doc("K_22, eq. (32)", "K_22 diagonal, eq. (32), right {c}"),
+    Param::real("rho0", 3, PU, 1e-4..=10.0, place!(Params, funnel.rho0)).labels(&POSE).doc("ρ_0k, eq. (9)", "rho_0 of the performance function phi, eq. (9), {c} (m, m, rad)"),
+    Param::real("rho_inf", 3, PU, 1e-5..=1.0, place!(Params, funnel.rho_inf)).labels(&POSE).doc("ρ_∞k, eq. (9)", "rho_inf of eq. (9), {c} (0 < rho_inf < rho0; m, m, rad)"),
+    Param::real("a", 3, &["1/s"], 1e-3..=100.0, place!(Params, funnel.a)).labels(&POSE).doc("a_k, eq. (9)", "Convergence rate a of eq. (9), {c}"),
+    Param::real("beta1", 3, &[], 1e-2..=100.0, place!(Params, funnel.beta1)).labels(&POSE).doc("β_1k, eq. (9)", "beta_1 of phi_a = -beta_1 phi, eq. (9), {c}"),
+    Param::real("beta2", 3, &[], 1e-2..=100.0, place!(Params, funnel.beta2)).labels(&POSE).doc("β_2k, eq. (9)", "beta_2 of phi_b = beta_2 phi, eq. (9), {c}"),
+    Param::real("k_a", 1, &["1/s2"], 1e-6..=1e4, place!(Params, k_a)).doc("k_a, eq. (19)", "k_a of sigma_k = sqrt((dphi_a/phi_a)^2 + (dphi_b/phi_b)^2 + k_a), eq. (19)"),
+    Param::real("left.Theta", 1, &[], 1e-6..=1e4, place!(Params, arms[0].theta)).doc("Θ_1, eq. (34)", "Adaptation gain Theta_1 (Theta_1 = diag(Theta), scalar) of eq. (34), left arm"),
+    Param::real("left.gamma", 1, &[], 1e-6..=1e3, place!(Params, arms[0].gamma)).doc("γ_1, eq. (34)", "Leakage gamma_1 of the adaptation law eq. (34), left arm"),
+    Param::real("right.Theta", 1, &[], 1e-6..=1e4, place!(Params, arms[1].theta)).doc("Θ_2, eq. (34)", "Adaptation gain Theta_2 (Theta_2 = diag(Theta), scalar) of eq. (34), right arm"),
+    Param::real("right.gamma", 1, &[], 1e-6..=1e3, place!(Params, arms[1].gamma)).doc("γ_2, eq. (34)", "Leakage gamma_2 of the adaptation law eq. (34), right arm"),
+    Param::real("varpi", 1, &["N.m.rad/s"], 1e-6..=1e3, place!(Params, varpi)).doc("ϖ, eq. (33)", "varpi of the robust term Phi^b = f^U tanh(f^U z / varpi), eq. (33)"),
+    Param::real("left.fd", 3, &["N", "N", "N.m"], -1e3..=1e3, place!(Params, arms[0].fd)).labels(&POSE).doc("f_d1, eq. (32)", "Desired internal force f_d1 of eq. (32), {c} (object coordinates; N, N, N.m)"),
+    Param::real("right.fd", 3, &["N", "N", "N.m"], -1e3..=1e3, place!(Params, arms[1].fd)).labels(&POSE).doc("f_d2, eq. (32)", "Desired internal force f_d2 of eq. (32), {c} (object coordinates; N, N, N.m)"),
+    Param::integer("nn.centres", 2.0..=4.0, place!(Params, nn.centres)).doc("RBF nodes, eqs. (23)-(24)", "RBF centres per input dimension, eqs. (23)-(24): n^6 + n^9 nodes per arm (20412 for n = 3)"),
+    Param::real("nn.q_min", 3, &["rad"], -TAU..=TAU, place!(Params, nn.q_min)).labels(&JOINTS).doc("RBF centres μ, eq. (24)", "Lower end of the NN range (first centre) of the joint angle {c}, both arms"),
+    Param::real("nn.q_max", 3, &["rad"], -TAU..=TAU, place!(Params, nn.q_max)).labels(&JOINTS).doc("RBF centres μ, eq. (24)", "Upper end of the NN range (last centre) of the joint angle {c}, both arms"),
+    Param::real("nn.v_max", 1, &["rad/s"], 1e-2..=100.0, place!(Params, nn.v_max)).doc("RBF centres μ, eq. (24)", "NN range [-v_max, v_max] of every velocity-like input (dq/dt, alpha, dalpha/dt)"),
+    Param::real("nn.width_scale", 1, &[], 0.1..=10.0, place!(Params, nn.width_scale)).doc("ϑ, eq. (24)", "Gaussian width vartheta of eq. (24) = centre spacing x width_scale"),
+    Param::real("switch.d1_scale", 1, &[], 1e-2..=100.0, place!(Params, switch.d1_scale)).doc("d_1, eq. (31)", "d_1 of eq. (31) = d1_scale x half-width of each input's NN range (< d2_scale)"),
+    Param::real("switch.d2_scale", 1, &[], 1e-2..=100.0, place!(Params, switch.d2_scale)).doc("d_2, eq. (31)", "d_2 of eq. (31) = d2_scale x half-width of each input's NN range"),
+    Param::real("switch.omega", 1, &[], 1.0..=100.0, place!(Params, switch.omega)).doc("ω, eq. (31)", "omega of eq. (31) (>= 1)"),
+    Param::real("fU.c0", 3, &["N.m"], 1e-3..=1e3, place!(Params, robust.c0)).labels(&JOINTS).doc("f^U, eq. (33)", "c0 (> 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint {c}"),
+    Param::real("fU.c1", 3, &["N.m.s2/rad"], 0.0..=1e3, place!(Params, robust.c1)).labels(&JOINTS).doc("f^U, eq. (33)", "c1 (>= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint {c}"),
+    Param::real("fU.c2", 3, &["N.m.s2/rad2"], 0.0..=1e3, place!(Params, robust.c2)).labels(&JOINTS).doc("f^U, eq. (33)", "c2 (>= 0) of the known bound f^U_j = c0_j + c1_j ||dalpha/dt|| + c2_j ||dq/dt|| ||alpha|| of eq. (33), joint {c}"),
+    Param::real("tau_max", 3, &["N.m"], 1e-3..=1e3, place!(Params, tau_max)).labels(&JOINTS).doc("-", "Joint torque limit of {c} (both arms): the torque of eq. (32) is saturated to +-tau_max"),
+    Param::real("xi_max", 1, &[], 1e-3..=0.999_999, place!(Params, xi_max)).doc("-", "Largest xi used in eq. (15) (0 < xi_max < 1): outside the funnel xi is clamped to it"),
+    Param::real("kin.left.base", 2, &["m"], -2.0..=2.0, place!(Params, arms[0].kinematics.base)).labels(&XY).doc("p_1(q_1), J_1, eq. (1)", "Position of the left s0 axis in the base frame, {c} (controller's kinematics p_1(q), eq. (1))"),
+    Param::real("kin.left.heading_offset", 1, &["rad"], -TAU..=TAU, place!(Params, arms[0].kinematics.heading_offset)).doc("p_1(q_1), eq. (1)", "Heading psi_0 of the left link 1 at s0 = 0"),
+    Param::real("kin.left.link1", 2, &["m"], -2.0..=2.0, place!(Params, arms[0].kinematics.links[0].vector)).labels(&LINK).doc("p_1(q_1), eq. (1)", "left link 1 vector to the e1 axis in the link's frame, {c}"),
+    Param::real("kin.left.link2", 2, &["m"], -2.0..=2.0, place!(Params, arms[0].kinematics.links[1].vector)).labels(&LINK).doc("p_1(q_1), eq. (1)", "left link 2 vector to the w1 axis in the link's frame, {c}"),
+    Param::real("kin.left.link3", 2, &["m"], -2.0..=2.0, place!(Params, arms[0].kinematics.links[2].vector)).labels(&LINK).doc("p_1(q_1), eq. (1)", "left link 3 vector to the grasp point in the link's frame, {c}"),
+    Param::real("kin.left.grasp", 2, &["m"], -1.0..=1.0, place!(Params, arms[0].kinematics.grasp_point)).labels(&XY).doc("p_1(q_1), eq. (1)", "left grasp point in the object frame, {c}"),
+    Param::real("kin.left.grip_heading", 1, &["rad"], -TAU..=TAU, place!(Params, arms[0].kinematics.grip_heading)).doc("p_1(q_1), eq. (1)", "left gripper heading minus object heading"),
+    Param::real("kin.right.base", 2, &["m"], -2.0..=2.0, place!(Params, arms[1].kinematics.base)).labels(&XY).doc("p_2(q_2), J_2, eq. (1)", "Position of the right s0 axis in the base frame, {c} (controller's kinematics p_2(q), eq. (1))"),
+    Param::real("kin.right.heading_offset", 1, &["rad"], -TAU..=TAU, place!(Params, arms[1].kinematics.heading_offset)).doc("p_2(q_2), eq. (1)", "Heading psi_0 of the right link 1 at s0 = 0"),
+    Param::real("kin.right.link1", 2, &["m"], -2.0..=2.0, place!(Params, arms[1].kinematics.links[0].vector)).labels(&LINK).doc("p_2(q_2), eq. (1)", "right link 1 vector to the e1 axis in the link's frame, {c}"),
+    Param::real("kin.right.link2", 2, &["m"], -2.0..=2.0, place!(Params, arms[1].kinematics.links[1].vector)).labels(&LINK).doc("p_2(q_2), eq. (1)", "right link 2 vector to the w1 axis in the link's frame, {c}"),
+    Param::real("kin.right.link3", 2, &["m"], -2.0..=2.0, place!(Params, arms[1].kinematics.links[2].vector)).labels(&LINK).doc("p_2(q_2), eq. (1)", "right link 3 vector to the grasp point in the link's frame, {c}"),
+    Param::real("kin.right.grasp", 2, &["m"], -1.0..=1.0, place!(Params, arms[1].kinematics.grasp_point)).labels(&XY).doc("p_2(q_2), eq. (1)", "right grasp point in the object frame, {c}"),
+    Param::real("kin.right.grip_heading", 1, &["rad"], -TAU..=TAU, place!(Params, arms[1].kinematics.grip_heading)).doc("p_2(q_2), eq. (1)", "right gripper heading minus object heading"),
+    Param::choice("profile", Profile::CHOICE, place!(Params, profile)).doc("-", "Control law: 0 = sampled-data law (robust-term slope limited by the step, saturation-aware funnel; docs/robustness.md); 1 = the paper's law eqs. (32)-(34) exactly"),
+    Param::choice("pose.source", PoseSource::CHOICE, place!(Params, pose_source)).doc("-", "Object pose: 0 = rigid-grasp kinematics eq. (1); 1 = measured (inputs object.x, object.y, object.theta): e, xi, outside_funnel report x_m - x_d; in profile 0 the law runs on the kinematics plus the low-passed gap to the measurement with the relative-motion term of the two grippers (docs/model.md section 8)"),
+    Param::real("pose.fusion_time", 1, &["s"], 1e-4..=100.0, place!(Params, fusion_time)).doc("T_f", "Time constant T_f of the low-pass filter of the gap between measured and kinematic pose (pose.source = 1, profile 0)"),
+    Param::real("sampled.slope_margin", 1, &[], 1e-3..=1.0, place!(Params, sampled.slope_margin)).doc("g", "g in (0, 1]: in profile 0 the slope of the robust term of eq. (33) on joint j is at most g m_jj(q) / h"),
+    Param::real("sampled.barrier_step", 1, &["s"], 1e-5..=1.0, place!(Params, sampled.barrier_step)).doc("h_P", "h_P: in profile 0 the transient control P of eq. (15) acts with the weight min(1, (h_P / h)^2) at step h (docs/robustness.md)"),
+    Param::real("sampled.adot_scale", 1, &[], 1.0..=10.0, place!(Params, sampled.adot_scale)).doc("-", "In profile 0 the network's alpha-dot inputs and their switching band (31) span adot_scale * nn.v_max (1: the paper's nn.v_max)"),
+    Param::boolean("force.feedback", place!(Params, force.feedback)).doc("-", "Internal-force loop on (profile 0; ignored in profile 1): PI law on f~ = (left.f - right.f)/2 - (f_d1 - f_d2)/2, applied in the null space of the grasp map (docs/internal_force.md)"),
+    Param::real("force.kp", 3, &[], 0.0..=100.0, place!(Params, force.kp)).labels(&FORCE).doc("K_F,P", "Proportional gain K_F,P of the internal-force loop, {c} (N/N, >= 0)"),
+    Param::real("force.ki", 3, &["1/s"], 0.0..=1e4, place!(Params, force.ki)).labels(&FORCE).doc("K_F,I", "Integral gain K_F,I of the internal-force loop, {c} (>= 0)"),
+    Param::real("force.limit", 3, &["N", "N", "N.m"], 1e-3..=1e3, place!(Params, force.limit)).labels(&FORCE).doc("L", "Bound L of the integrator and of the correction u of the internal-force loop, {c} (> 0)"),
+    Param::real("force.kp_step", 1, &["s"], 1e-5..=1.0, place!(Params, force.kp_step)).doc("h_FP", "h_FP: in profile 0 at step h the internal-force loop's proportional gain acts scaled by min(1, sqrt(h_FP / h)) (docs/robustness.md)"),
+    Param::real("force.ki_step", 1, &["s"], 1e-5..=1.0, place!(Params, force.ki_step)).doc("h_FI", "h_FI: in profile 0 at step h the internal-force loop's integral gain acts scaled by min(1, h_FI / h) (docs/robustness.md)"),
+    Param::choice("tracking", Tracking::CHOICE, place!(Params, tracking)).doc("e or e_{i}, eq. (8)", "Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)"),
+    Param::real("tracking.offset_time", 1, &["s"], 0.0..=100.0, place!(Params, offset_time)).doc("T_δ", "Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)"),
+    Param::integer("threads", 1.0..=2.0, place!(Params, threads)).doc("-", "Cores the two arms' network passes run on: 1 = one after the other; 2 = the right arm's on a persistent worker thread of this instance (bit-identical results; for a single run on an otherwise idle core, not for sweeps that fill the cores)"),
+];
+
+/// The parameter called `name` of [`PARAMS`].
+///
+/// # Panics
+/// If there is none.
+pub fn param(name: &str) -> &'static Param<Params> {
+    paramtable::find(PARAMS, name)
 }
 
 /// Which controller runs (paper Fig. 7).
@@ -98,21 +106,13 @@ pub enum Mode {
     U2 = 2,
 }
 
+paramtable::choice!(Mode = "Mode" for "mode" {
+    Gann: "gann", "GANN eqs. (32)-(34)",
+    U1: "u1", "no NN, no robust term, no adaptation",
+    U2: "u2", "u1 and P = 0, sigma = 0",
+});
+
 impl Mode {
-    /// The FMI Integer `mode` (0 gann, 1 u1, 2 u2).
-    pub fn from_index(index: i64) -> Result<Mode, ParamError> {
-        match index {
-            0 => Ok(Mode::Gann),
-            1 => Ok(Mode::U1),
-            2 => Ok(Mode::U2),
-            _ => Err(ParamError::new("mode", index as f64, "0 (gann), 1 (u1) or 2 (u2)")),
-        }
-    }
-
-    pub fn index(self) -> i64 {
-        self as i64
-    }
-
     /// The NN part (`F̂`, `Φ^b`, adaptation) is active.
     pub fn uses_network(self) -> bool {
         self == Mode::Gann
@@ -135,20 +135,12 @@ pub enum Profile {
     Paper = 1,
 }
 
+paramtable::choice!(Profile = "Profile" for "profile" {
+    Sampled: "sampled", "the sampled-data law (docs/robustness.md)",
+    Paper: "paper", "the paper's law eqs. (32)-(34) exactly",
+});
+
 impl Profile {
-    /// The FMI Integer `profile` (0 sampled, 1 paper).
-    pub fn from_index(index: i64) -> Result<Profile, ParamError> {
-        match index {
-            0 => Ok(Profile::Sampled),
-            1 => Ok(Profile::Paper),
-            _ => Err(ParamError::new("profile", index as f64, "0 (sampled-data law) or 1 (the paper's law)")),
-        }
-    }
-
-    pub fn index(self) -> i64 {
-        self as i64
-    }
-
     /// The largest communication step, s, at which the validation
     /// (docs/robustness.md §1: 20 s circle, nominal plant and under uncertainty, Gauss-Seidel)
     /// holds the true-pose funnel with this profile.
@@ -173,44 +165,10 @@ pub enum PoseSource {
     Measured = 1,
 }
 
-impl PoseSource {
-    /// The FMI Integer `pose.source` (0 kinematics, 1 measured).
-    pub fn from_index(index: i64) -> Result<PoseSource, ParamError> {
-        match index {
-            0 => Ok(PoseSource::Kinematics),
-            1 => Ok(PoseSource::Measured),
-            _ => Err(ParamError::new("pose.source", index as f64, "0 (kinematics) or 1 (measured)")),
-        }
-    }
-
-    pub fn index(self) -> i64 {
-        self as i64
-    }
-}
-
-/// A parameter that violates its requirement.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ParamError {
-    /// FMI variable name, e.g. `rho_inf[2]`.
-    pub name: String,
-    pub value: f64,
-    /// What the value must satisfy.
-    pub requirement: String,
-}
-
-impl ParamError {
-    pub fn new(name: impl Into<String>, value: f64, requirement: impl Into<String>) -> Self {
-        ParamError { name: name.into(), value, requirement: requirement.into() }
-    }
-}
-
-impl fmt::Display for ParamError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "parameter {} = {} is invalid: it must be {}", self.name, self.value, self.requirement)
-    }
-}
-
-impl std::error::Error for ParamError {}
+paramtable::choice!(PoseSource = "PoseSource" for "pose.source" {
+    Kinematics: "kinematics", "rigid-grasp kinematics eq. (1)",
+    Measured: "measured", "the inputs object.x, object.y, object.theta",
+});
 
 /// Performance funnel (9): per pose axis `k`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -381,22 +339,6 @@ impl Default for Params {
 /// FMI prefix of arm `i`.
 pub const ARM_NAMES: [&str; 2] = ["left", "right"];
 
-/// `v` within the declared range `r` of parameter `name`.
-pub(crate) fn within(name: &str, v: f64, r: &RangeInclusive<f64>) -> Result<(), ParamError> {
-    if r.contains(&v) {
-        Ok(())
-    } else {
-        Err(ParamError::new(name, v, format!("in its declared range [{}, {}]", r.start(), r.end())))
-    }
-}
-
-pub(crate) fn each3(name: &str, v: &Vector3<f64>, r: &RangeInclusive<f64>) -> Result<(), ParamError> {
-    for k in 0..3 {
-        within(&format!("{name}[{}]", k + 1), v[k], r)?;
-    }
-    Ok(())
-}
-
 impl Params {
     /// Half-width of the network's `α̇` axes (group A of (24)) and of their
     /// switching band (31): `nn.v_max` in profile 1, `sampled.adot_scale ×
@@ -408,13 +350,13 @@ impl Params {
         }
     }
 
-    /// Check every parameter (used at `fmi2ExitInitializationMode`). The error
-    /// names the first offending parameter by its FMI name, with its value.
+    /// Check every parameter (used at `fmi2ExitInitializationMode`): each
+    /// within its declared values ([`PARAMS`]), then the relations between
+    /// them. The error names the first offending parameter by its FMI name,
+    /// with its value.
     pub fn validate(&self) -> Result<(), ParamError> {
-        each3("K1", &self.k1, &range::K1)?;
-        let f = &self.funnel;
-        each3("rho0", &f.rho0, &range::RHO0)?;
-        each3("rho_inf", &f.rho_inf, &range::RHO_INF)?;
+        paramtable::check(PARAMS, self)?;
+        let (f, nn, s) = (&self.funnel, &self.nn, &self.switch);
         for k in 0..3 {
             if f.rho_inf[k] >= f.rho0[k] {
                 return Err(ParamError::new(
@@ -423,24 +365,6 @@ impl Params {
                     format!("< rho0[{}] = {}", k + 1, f.rho0[k]),
                 ));
             }
-        }
-        each3("a", &f.a, &range::A)?;
-        each3("beta1", &f.beta1, &range::BETA)?;
-        each3("beta2", &f.beta2, &range::BETA)?;
-        within("k_a", self.k_a, &range::K_A)?;
-        within("varpi", self.varpi, &range::VARPI)?;
-        within("sampled.slope_margin", self.sampled.slope_margin, &range::SLOPE_MARGIN)?;
-        within("sampled.barrier_step", self.sampled.barrier_step, &range::STEP_SCALE)?;
-        within("sampled.adot_scale", self.sampled.adot_scale, &range::ADOT_SCALE)?;
-        within("pose.fusion_time", self.fusion_time, &range::FUSION_TIME)?;
-
-        let nn = &self.nn;
-        if !(2..=4).contains(&nn.centres) {
-            return Err(ParamError::new("nn.centres", nn.centres as f64, "an integer in 2..=4"));
-        }
-        each3("nn.q_min", &nn.q_min, &range::NN_Q)?;
-        each3("nn.q_max", &nn.q_max, &range::NN_Q)?;
-        for k in 0..3 {
             if nn.q_min[k] >= nn.q_max[k] {
                 return Err(ParamError::new(
                     format!("nn.q_min[{}]", k + 1),
@@ -449,57 +373,21 @@ impl Params {
                 ));
             }
         }
-        within("nn.v_max", nn.v_max, &range::NN_V_MAX)?;
-        within("nn.width_scale", nn.width_scale, &range::NN_WIDTH_SCALE)?;
-
-        let s = &self.switch;
-        within("switch.d1_scale", s.d1_scale, &range::SWITCH_SCALE)?;
-        within("switch.d2_scale", s.d2_scale, &range::SWITCH_SCALE)?;
         if s.d1_scale >= s.d2_scale {
             return Err(ParamError::new("switch.d1_scale", s.d1_scale, format!("< switch.d2_scale = {}", s.d2_scale)));
         }
-        within("switch.omega", s.omega, &range::SWITCH_OMEGA)?;
-
-        each3("fU.c0", &self.robust.c0, &range::C0)?;
-        each3("fU.c1", &self.robust.c1, &range::C12)?;
-        each3("fU.c2", &self.robust.c2, &range::C12)?;
-        each3("tau_max", &self.tau_max, &range::TAU_MAX)?;
-        within("xi_max", self.xi_max, &range::XI_MAX)?;
-
         for (arm, name) in self.arms.iter().zip(ARM_NAMES) {
-            each3(&format!("{name}.K2"), &arm.k2, &range::K2)?;
-            within(&format!("{name}.Theta"), arm.theta, &range::THETA)?;
-            within(&format!("{name}.gamma"), arm.gamma, &range::GAMMA)?;
-            each3(&format!("{name}.fd"), &arm.fd, &range::FD)?;
-            validate_kinematics(&arm.kinematics, name)?;
+            for (l, link) in arm.kinematics.links.iter().enumerate() {
+                if link.vector.norm() == 0.0 {
+                    let n = format!("kin.{name}.link{}", l + 1);
+                    return Err(ParamError::new(
+                        format!("{n}[1]"),
+                        link.vector.x,
+                        format!("such that {n} is a non-zero vector"),
+                    ));
+                }
+            }
         }
-        within("tracking.offset_time", self.offset_time, &range::OFFSET_TIME)?;
-        if !(1..=2).contains(&self.threads) {
-            return Err(ParamError::new("threads", self.threads as f64, "1 or 2"));
-        }
-        self.force.validate()
+        Ok(())
     }
-}
-
-fn validate_kinematics(k: &PlanarArm, arm: &str) -> Result<(), ParamError> {
-    let p = format!("kin.{arm}");
-    within(&format!("{p}.base[1]"), k.base.x, &range::KIN_LENGTH)?;
-    within(&format!("{p}.base[2]"), k.base.y, &range::KIN_LENGTH)?;
-    within(&format!("{p}.heading_offset"), k.heading_offset, &range::KIN_ANGLE)?;
-    for (l, link) in k.links.iter().enumerate() {
-        let n = format!("{p}.link{}", l + 1);
-        within(&format!("{n}[1]"), link.vector.x, &range::KIN_LENGTH)?;
-        within(&format!("{n}[2]"), link.vector.y, &range::KIN_LENGTH)?;
-        if link.vector.norm() == 0.0 {
-            return Err(ParamError::new(
-                format!("{n}[1]"),
-                link.vector.x,
-                format!("such that {n} is a non-zero vector"),
-            ));
-        }
-    }
-    within(&format!("{p}.grasp[1]"), k.grasp_point.x, &range::KIN_GRASP)?;
-    within(&format!("{p}.grasp[2]"), k.grasp_point.y, &range::KIN_GRASP)?;
-    within(&format!("{p}.grip_heading"), k.grip_heading, &range::KIN_ANGLE)?;
-    Ok(())
 }

@@ -501,7 +501,7 @@ fn torque_saturation_is_flagged() {
             }
         }
     }
-    p.tau_max = Vector3::repeat(*gann::range::TAU_MAX.end());
+    p.tau_max = Vector3::repeat(*gann::param("tau_max").range.end());
     let o = Controller::new(p).unwrap().evaluate(&inp, 0.0).unwrap();
     assert!(!o.arms[0].saturated && !o.arms[1].saturated);
     assert_eq!(o.arms[0].tau, o.arms[0].tau_unsaturated);

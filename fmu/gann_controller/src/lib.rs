@@ -38,36 +38,9 @@ use fmi2::bytes::{Reader, Writer};
 use fmi2::{vr, Log, LogLevel, Model, Scalar, Variable};
 use gann::rbf::deferred::MAX_HISTORY;
 use gann::rbf::{Factors, Update, MAX_CENTRES};
-use gann::{Arm, Controller, DynamicState, Inputs, Mode, Outputs, Params, PoseSource, Profile, StepError, Tracking};
-use kinematics::{baxter_left, baxter_right};
-use nalgebra::{Vector2, Vector3};
+use gann::{Arm, Controller, DynamicState, Inputs, Outputs, ParamError, Params, Profile, StepError, PARAMS};
+use nalgebra::Vector3;
 pub use variables::VARIABLES;
-
-/// Value references of the kinematic parameters of arm `i` (0 left, 1 right).
-struct KinRefs {
-    base: usize,
-    heading_offset: usize,
-    link: [usize; 3],
-    grasp: usize,
-    grip_heading: usize,
-}
-
-const KIN: [KinRefs; 2] = [
-    KinRefs {
-        base: vr!("kin.left.base"),
-        heading_offset: vr!("kin.left.heading_offset"),
-        link: [vr!("kin.left.link1"), vr!("kin.left.link2"), vr!("kin.left.link3")],
-        grasp: vr!("kin.left.grasp"),
-        grip_heading: vr!("kin.left.grip_heading"),
-    },
-    KinRefs {
-        base: vr!("kin.right.base"),
-        heading_offset: vr!("kin.right.heading_offset"),
-        link: [vr!("kin.right.link1"), vr!("kin.right.link2"), vr!("kin.right.link3")],
-        grasp: vr!("kin.right.grasp"),
-        grip_heading: vr!("kin.right.grip_heading"),
-    },
-];
 
 /// The model behind the FMU: the controller exists after initialization.
 pub struct GannController {
@@ -90,10 +63,6 @@ fn vec3(values: &[f64], first: usize) -> Vector3<f64> {
     Vector3::new(values[first], values[first + 1], values[first + 2])
 }
 
-fn vec2(values: &[f64], first: usize) -> Vector2<f64> {
-    Vector2::new(values[first], values[first + 1])
-}
-
 fn put3(values: &mut [f64], first: usize, v: &Vector3<f64>) {
     values[first..first + 3].copy_from_slice(v.as_slice());
 }
@@ -106,86 +75,12 @@ fn flag(b: bool) -> f64 {
     }
 }
 
-/// An FMI Integer parameter (stored as `f64`) as `i64`, or an error naming it.
-fn integer(values: &[f64], vr: usize) -> Result<i64, String> {
-    let x = values[vr];
-    if x.fract() != 0.0 || !x.is_finite() {
-        return Err(format!("parameter {} = {x} is not an integer", fmi2::scalar_name(VARIABLES, vr)));
-    }
-    Ok(x as i64)
-}
-
 impl GannController {
-    /// The controller parameters held in a value buffer (unvalidated, apart
-    /// from the integer parameters' conversion).
-    #[allow(clippy::field_reassign_with_default)]
-    pub fn params_from(values: &[f64]) -> Result<Params, String> {
-        let mut p = Params::default();
-        p.mode = Mode::from_index(integer(values, vr!("mode"))?).map_err(|e| e.to_string())?;
-        p.k1 = vec3(values, vr!("K1"));
-        p.funnel.rho0 = vec3(values, vr!("rho0"));
-        p.funnel.rho_inf = vec3(values, vr!("rho_inf"));
-        p.funnel.a = vec3(values, vr!("a"));
-        p.funnel.beta1 = vec3(values, vr!("beta1"));
-        p.funnel.beta2 = vec3(values, vr!("beta2"));
-        p.k_a = values[vr!("k_a")];
-        p.varpi = values[vr!("varpi")];
-        let centres = integer(values, vr!("nn.centres"))?;
-        p.nn.centres = usize::try_from(centres).unwrap_or(0);
-        if !(2..=4).contains(&centres) {
-            return Err(format!("parameter nn.centres = {centres} is invalid: it must be an integer in 2..=4"));
-        }
-        p.nn.q_min = vec3(values, vr!("nn.q_min"));
-        p.nn.q_max = vec3(values, vr!("nn.q_max"));
-        p.nn.v_max = values[vr!("nn.v_max")];
-        p.nn.width_scale = values[vr!("nn.width_scale")];
-        p.switch.d1_scale = values[vr!("switch.d1_scale")];
-        p.switch.d2_scale = values[vr!("switch.d2_scale")];
-        p.switch.omega = values[vr!("switch.omega")];
-        p.robust.c0 = vec3(values, vr!("fU.c0"));
-        p.robust.c1 = vec3(values, vr!("fU.c1"));
-        p.robust.c2 = vec3(values, vr!("fU.c2"));
-        p.tau_max = vec3(values, vr!("tau_max"));
-        p.xi_max = values[vr!("xi_max")];
-        p.profile = Profile::from_index(integer(values, vr!("profile"))?).map_err(|e| e.to_string())?;
-        p.pose_source = PoseSource::from_index(integer(values, vr!("pose.source"))?).map_err(|e| e.to_string())?;
-        p.fusion_time = values[vr!("pose.fusion_time")];
-        p.sampled.slope_margin = values[vr!("sampled.slope_margin")];
-        p.sampled.barrier_step = values[vr!("sampled.barrier_step")];
-        p.sampled.adot_scale = values[vr!("sampled.adot_scale")];
-        for (i, base) in [baxter_left(), baxter_right()].into_iter().enumerate() {
-            let a = &mut p.arms[i];
-            a.k2 = vec3(values, arms!("K2")[i]);
-            a.theta = values[arms!("Theta")[i]];
-            a.gamma = values[arms!("gamma")[i]];
-            a.fd = vec3(values, arms!("fd")[i]);
-            // Joint signs, limits, IK branch and inertias stay Baxter's.
-            let k = &KIN[i];
-            let mut kin = base;
-            kin.base = vec2(values, k.base);
-            kin.heading_offset = values[k.heading_offset];
-            for j in 0..3 {
-                kin.links[j].vector = vec2(values, k.link[j]);
-            }
-            kin.grasp_point = vec2(values, k.grasp);
-            kin.grip_heading = values[k.grip_heading];
-            a.kinematics = kin;
-        }
-        // Internal-force loop and per-arm tracking (docs/internal_force.md).
-        p.force.feedback = values[vr!("force.feedback")] != 0.0;
-        p.force.kp = vec3(values, vr!("force.kp"));
-        p.force.ki = vec3(values, vr!("force.ki"));
-        p.force.limit = vec3(values, vr!("force.limit"));
-        p.force.kp_step = values[vr!("force.kp_step")];
-        p.force.ki_step = values[vr!("force.ki_step")];
-        p.tracking = Tracking::from_index(integer(values, vr!("tracking"))?).map_err(|e| e.to_string())?;
-        p.offset_time = values[vr!("tracking.offset_time")];
-        let threads = integer(values, vr!("threads"))?;
-        p.threads = usize::try_from(threads).unwrap_or(0);
-        if !(1..=2).contains(&threads) {
-            return Err(format!("parameter threads = {threads} is invalid: it must be 1 or 2"));
-        }
-        Ok(p)
+    /// The controller parameters held in a value buffer, each checked
+    /// against its declared values ([`gann::PARAMS`]); the relations between
+    /// them are [`Params::validate`]'s.
+    pub fn params_from(values: &[f64]) -> Result<Params, ParamError> {
+        fmi2::params::params_from(VARIABLES, PARAMS, values)
     }
 
     fn inputs_from(values: &[f64]) -> Inputs {
@@ -256,7 +151,7 @@ impl Model for GannController {
     }
 
     fn initialize(&mut self, values: &mut [f64], start_time: f64, _log: &mut dyn Log) -> Result<(), String> {
-        let params = Self::params_from(values)?;
+        let params = Self::params_from(values).map_err(|e| e.to_string())?;
         let mut controller = Controller::new(params).map_err(|e| e.to_string())?;
         controller.set_start_time(start_time);
         let out = controller
@@ -381,7 +276,7 @@ impl Model for GannController {
             1 => {}
             x => return Err(bad(format!("controller flag {x}"))),
         }
-        let params = Self::params_from(values).map_err(bad)?;
+        let params = Self::params_from(values).map_err(|e| bad(e.to_string()))?;
         let start_time = r.get_f64()?;
         let steps = r.get_u64()?;
         let outside = match r.get_u32()? {
@@ -598,58 +493,7 @@ fn factors_from(v: &[f64]) -> Factors {
 /// Write `p` into the parameter slots of a value buffer (inverse of
 /// [`GannController::params_from`]).
 pub fn params_into(p: &Params, values: &mut [f64]) {
-    values[vr!("mode")] = p.mode.index() as f64;
-    put3(values, vr!("K1"), &p.k1);
-    put3(values, vr!("rho0"), &p.funnel.rho0);
-    put3(values, vr!("rho_inf"), &p.funnel.rho_inf);
-    put3(values, vr!("a"), &p.funnel.a);
-    put3(values, vr!("beta1"), &p.funnel.beta1);
-    put3(values, vr!("beta2"), &p.funnel.beta2);
-    values[vr!("k_a")] = p.k_a;
-    values[vr!("varpi")] = p.varpi;
-    values[vr!("nn.centres")] = p.nn.centres as f64;
-    put3(values, vr!("nn.q_min"), &p.nn.q_min);
-    put3(values, vr!("nn.q_max"), &p.nn.q_max);
-    values[vr!("nn.v_max")] = p.nn.v_max;
-    values[vr!("nn.width_scale")] = p.nn.width_scale;
-    values[vr!("switch.d1_scale")] = p.switch.d1_scale;
-    values[vr!("switch.d2_scale")] = p.switch.d2_scale;
-    values[vr!("switch.omega")] = p.switch.omega;
-    put3(values, vr!("fU.c0"), &p.robust.c0);
-    put3(values, vr!("fU.c1"), &p.robust.c1);
-    put3(values, vr!("fU.c2"), &p.robust.c2);
-    put3(values, vr!("tau_max"), &p.tau_max);
-    values[vr!("xi_max")] = p.xi_max;
-    values[vr!("profile")] = p.profile.index() as f64;
-    values[vr!("pose.source")] = p.pose_source.index() as f64;
-    values[vr!("pose.fusion_time")] = p.fusion_time;
-    values[vr!("sampled.slope_margin")] = p.sampled.slope_margin;
-    values[vr!("sampled.barrier_step")] = p.sampled.barrier_step;
-    values[vr!("sampled.adot_scale")] = p.sampled.adot_scale;
-    for i in 0..2 {
-        let a = &p.arms[i];
-        put3(values, arms!("K2")[i], &a.k2);
-        values[arms!("Theta")[i]] = a.theta;
-        values[arms!("gamma")[i]] = a.gamma;
-        put3(values, arms!("fd")[i], &a.fd);
-        let k = &KIN[i];
-        values[k.base..k.base + 2].copy_from_slice(a.kinematics.base.as_slice());
-        values[k.heading_offset] = a.kinematics.heading_offset;
-        for j in 0..3 {
-            values[k.link[j]..k.link[j] + 2].copy_from_slice(a.kinematics.links[j].vector.as_slice());
-        }
-        values[k.grasp..k.grasp + 2].copy_from_slice(a.kinematics.grasp_point.as_slice());
-        values[k.grip_heading] = a.kinematics.grip_heading;
-    }
-    values[vr!("force.feedback")] = flag(p.force.feedback);
-    put3(values, vr!("force.kp"), &p.force.kp);
-    put3(values, vr!("force.ki"), &p.force.ki);
-    put3(values, vr!("force.limit"), &p.force.limit);
-    values[vr!("force.kp_step")] = p.force.kp_step;
-    values[vr!("force.ki_step")] = p.force.ki_step;
-    values[vr!("tracking")] = p.tracking.index() as f64;
-    values[vr!("tracking.offset_time")] = p.offset_time;
-    values[vr!("threads")] = p.threads as f64;
+    fmi2::params::params_into(VARIABLES, PARAMS, p, values);
 }
 
 fmi2::export_fmi2!(GannController);

@@ -163,13 +163,13 @@ fn variable_names_follow_the_contract() {
         assert!(!v.description.is_empty(), "{} has no description", v.name);
     }
     let ty = |n: &str| VARIABLES.iter().find(|v| v.name == n).unwrap().ty;
-    assert_eq!(ty("mode"), VarType::Integer);
+    assert_eq!(ty("mode"), VarType::Enumeration);
     assert_eq!(ty("nn.centres"), VarType::Integer);
     assert_eq!(ty("left.saturated"), VarType::Boolean);
-    assert_eq!(ty("profile"), VarType::Integer);
-    assert_eq!(ty("pose.source"), VarType::Integer);
+    assert_eq!(ty("profile"), VarType::Enumeration);
+    assert_eq!(ty("pose.source"), VarType::Enumeration);
     assert_eq!(ty("force.feedback"), VarType::Boolean);
-    assert_eq!(ty("tracking"), VarType::Integer);
+    assert_eq!(ty("tracking"), VarType::Enumeration);
     assert_eq!(ty("threads"), VarType::Integer);
     let input_count: usize = VARIABLES.iter().filter(|v| v.causality == Causality::Input).map(|v| v.size).sum();
     assert_eq!(

@@ -71,6 +71,7 @@ pub(super) fn expand3_uninit<'a>(prefix: &[f64], last: &[f64], out: &'a mut [May
 
 /// Kronecker product of `factors[..]` (each of length `n`) into `out`,
 /// first factor most significant. Returns its length `n^len`.
+#[cfg(feature = "testing")]
 pub(super) fn kron_into(factors: &[[f64; MAX_CENTRES]], n: usize, out: &mut [f64]) -> usize {
     out[0] = 1.0;
     let mut len = 1;

@@ -53,7 +53,9 @@ mod kron;
 pub use buffer::WeightBuf;
 pub use deferred::{Update, Weights};
 pub use kernel::Kernel;
-use kron::{kron_into, kron_uninit};
+#[cfg(feature = "testing")]
+use kron::kron_into;
+use kron::kron_uninit;
 
 /// Most centres per dimension (`nn.centres` ≤ 4).
 pub const MAX_CENTRES: usize = 4;
@@ -215,6 +217,7 @@ impl Rbf {
 
     /// Choose the kernel (tests, benchmarks; the only override of
     /// [`Kernel::best`]); `false` (and no change) if this CPU cannot run it.
+    #[cfg(feature = "testing")]
     pub fn set_kernel(&mut self, kernel: Kernel) -> bool {
         let ok = kernel.available();
         if ok {
@@ -238,6 +241,7 @@ impl Rbf {
 
     /// The full regressor `S ∈ R^l` by Kronecker products, into `out[..l]`
     /// (not used by the controller's step, which never stores `S`).
+    #[cfg(feature = "testing")]
     pub fn regressor(&self, f: &Factors, out: &mut [f64]) {
         let na = self.nodes_a();
         kron_into(&f.a, self.n, &mut out[..na]);
@@ -246,6 +250,7 @@ impl Rbf {
 
     /// Node `node` of `S` by the direct formula (24) with per-dimension widths,
     /// `exp(−Σ_d (Z_d − μ_d)²/ϑ_d²)` (reference for tests).
+    #[cfg(feature = "testing")]
     pub fn regressor_direct(&self, za: &[f64; DIMS_A], zb: &[f64; DIMS_B], node: usize) -> f64 {
         let (axes, z, mut idx): (&[Axis], &[f64], usize) =
             if node < self.nodes_a() { (&self.axes_a, za, node) } else { (&self.axes_b, zb, node - self.nodes_a()) };
