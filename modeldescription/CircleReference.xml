@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CircleReference" guid="{c0dc59b4-1c87-d772-48f2-2631a0f14c41}" description="Desired object trajectory of the bimanual circle task (Yang et al., IEEE TII 2017, eq. (45)): pose, velocity and acceleration; circle, line or figure-eight" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CircleReference" guid="{addcd95d-2883-b71c-0f36-d61dd127e8db}" description="Desired object trajectory of the bimanual circle task (Yang et al., IEEE TII 2017, eq. (45)): pose, velocity and acceleration; circle, line or figure-eight" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CircleReference" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -10,6 +10,15 @@
     <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Shape">
+      <Enumeration>
+        <Item name="circle" value="0" description="the circle of eq. (45)"/>
+        <Item name="line" value="1" description="a line along x"/>
+        <Item name="figure_eight" value="2" description="a figure-eight, y = c_y + a_y sin 2 omega t"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Why a call returned fmi2Error or fmi2Fatal (always reported)"/>
     <Category name="logStatusDiscard" description="Why a status request returned fmi2Discard"/>
@@ -65,7 +74,7 @@
       <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="shape" valueReference="15" description="0 = circle of eq. (45), 1 = line along x, 2 = figure-eight (y = c_y + a_y sin 2 omega t)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="2" start="0"/>
+      <Enumeration declaredType="Shape" min="0" max="2" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CircleReference" instantiationToken="{c0dc59b4-1c87-d772-48f2-2631a0f14c41}" description="Desired object trajectory of the bimanual circle task (Yang et al., IEEE TII 2017, eq. (45)): pose, velocity and acceleration; circle, line or figure-eight" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="CircleReference" instantiationToken="{addcd95d-2883-b71c-0f36-d61dd127e8db}" description="Desired object trajectory of the bimanual circle task (Yang et al., IEEE TII 2017, eq. (45)): pose, velocity and acceleration; circle, line or figure-eight" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="CircleReference" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -10,6 +10,13 @@
     <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <EnumerationType name="Shape">
+      <Item name="circle" value="0" description="the circle of eq. (45)"/>
+      <Item name="line" value="1" description="a line along x"/>
+      <Item name="figure_eight" value="2" description="a figure-eight, y = c_y + a_y sin 2 omega t"/>
+    </EnumerationType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Why a call returned fmi2Error or fmi2Fatal (always reported)"/>
     <Category name="logStatusDiscard" description="Why a status request returned fmi2Discard"/>
@@ -35,7 +42,7 @@
     <Float64 name="amplitude.y" valueReference="12" description="Amplitude a_y along y (unused by the line)" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.12"/>
     <Float64 name="period" valueReference="13" description="Period 2 pi / omega of one lap, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" start="5"/>
     <Float64 name="heading" valueReference="14" description="Constant desired heading theta_d" causality="parameter" variability="fixed" initial="exact" unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0"/>
-    <Int32 name="shape" valueReference="15" description="0 = circle of eq. (45), 1 = line along x, 2 = figure-eight (y = c_y + a_y sin 2 omega t)" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="0"/>
+    <Enumeration name="shape" valueReference="15" description="0 = circle of eq. (45), 1 = line along x, 2 = figure-eight (y = c_y + a_y sin 2 omega t)" causality="parameter" variability="fixed" initial="exact" declaredType="Shape" min="0" max="2" start="0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="0" dependencies=""/>

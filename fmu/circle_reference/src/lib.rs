@@ -12,7 +12,7 @@
 //! thus sees x_d(t_k) at every communication point t_k. No input, so no
 //! output depends on an input.
 
-use fmi2::{output, param, variable, vr, Causality, Log, Model, Scalar, VarType, Variable, POSE};
+use fmi2::{output, param, variable, vr, Causality, Enumeration, Log, Model, Scalar, VarType, Variable, POSE};
 pub use reference::{Path, Reference, Shape};
 use std::f64::consts::PI;
 
@@ -42,9 +42,18 @@ pub const VARIABLES: &[Variable] = &[
         &[],
         "0 = circle of eq. (45), 1 = line along x, 2 = figure-eight (y = c_y + a_y sin 2 omega t)",
     )
-    .min(0.0)
-    .max(2.0),
+    .enumeration(SHAPE),
 ];
+
+/// The FMI Enumeration of `shape`, in the order of its values.
+const SHAPE: Enumeration = Enumeration {
+    name: "Shape",
+    items: &[
+        ("circle", "the circle of eq. (45)"),
+        ("line", "a line along x"),
+        ("figure_eight", "a figure-eight, y = c_y + a_y sin 2 omega t"),
+    ],
+};
 
 /// The parameters in a value buffer; `period` must be > 0.
 fn path_from_values(values: &[f64]) -> Result<Path, String> {

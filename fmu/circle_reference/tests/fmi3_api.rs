@@ -9,7 +9,7 @@ use fmu::{
     fmi2Terminate, fmi3DeserializeFMUState, fmi3DoStep, fmi3EnterEventMode, fmi3EnterInitializationMode,
     fmi3ExitInitializationMode, fmi3FreeFMUState, fmi3FreeInstance, fmi3GetFMUState, fmi3GetFloat32, fmi3GetFloat64,
     fmi3InstantiateCoSimulation, fmi3InstantiateModelExchange, fmi3Reset, fmi3SerializeFMUState,
-    fmi3SerializedFMUStateSize, fmi3SetFMUState, fmi3SetFloat64, fmi3SetInt32, fmi3Terminate, VARIABLES,
+    fmi3SerializedFMUStateSize, fmi3SetFMUState, fmi3SetFloat64, fmi3SetInt32, fmi3SetInt64, fmi3Terminate, VARIABLES,
 };
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
@@ -67,9 +67,12 @@ fn arrays_state_machine_and_fmu_state() {
     unsafe {
         // Outputs cannot be read before initialization; parameters are arrays of 1.
         assert_eq!(get(c, &[vr("xd")], 3).0, fmi2Error);
-        let shape = [2];
-        assert_eq!(fmi3SetInt32(c, &vr("shape"), 1, shape.as_ptr(), 1), fmi2OK);
-        assert_eq!(fmi3SetInt32(c, &vr("shape"), 1, [3].as_ptr(), 1), fmi2Error);
+        // `shape` is an Enumeration: Int64, not Int32.
+        assert_eq!(fmi3SetInt32(c, &vr("shape"), 1, [2].as_ptr(), 1), fmi2Error);
+        assert!(last_error(c).contains("is of type Enumeration, not Integer"), "{}", last_error(c));
+        let shape = [2i64];
+        assert_eq!(fmi3SetInt64(c, &vr("shape"), 1, shape.as_ptr(), 1), fmi2OK);
+        assert_eq!(fmi3SetInt64(c, &vr("shape"), 1, [3i64].as_ptr(), 1), fmi2Error);
         assert!(last_error(c).contains("`shape` = 3 is above its maximum 2"), "{}", last_error(c));
         assert_eq!(fmi3EnterInitializationMode(c, 0, 0.0, 0.0, 1, 10.0), fmi2OK);
         assert_eq!(fmi3ExitInitializationMode(c), fmi2OK);

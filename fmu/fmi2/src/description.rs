@@ -334,33 +334,40 @@ fn type_definitions(w: &mut String, vars: &[Variable], version: FmiVersion) {
     put!(w, "  </TypeDefinitions>");
 }
 
-/// The complete co-simulation `modelDescription.xml` of `M` for `version`,
-/// with `generationDateAndTime` if given.
-///
-/// # Panics
-/// If [`validate_variables`] fails (a bug in the declaration).
-pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>) -> String {
-    if let Err(e) = validate_variables::<M>() {
-        panic!("invalid declarations of model {}: {e}", M::MODEL_IDENTIFIER);
-    }
+/// The contents of `<ModelStructure>`: each output with the inputs it
+/// depends on directly, in steps and at initialization.
+fn model_structure<M: Model>(w: &mut String, version: FmiVersion) {
+    let vars = M::VARIABLES;
     let fmi3 = version == FmiVersion::Fmi3;
-    let guid = guid::<M>();
+    let outputs: Vec<&Variable> = vars.iter().filter(|v| v.causality == Causality::Output).collect();
+    if fmi3 {
+        for (element, initial) in [("Output", false), ("InitialUnknown", true)] {
+            for var in &outputs {
+                let vr = value_reference(vars, var.name);
+                let deps = dependencies::<M>(var, 0, initial, version);
+                put!(w, "    <{element} valueReference=\"{vr}\" dependencies=\"{deps}\"/>");
+            }
+        }
+    } else if !outputs.is_empty() {
+        for (element, initial) in [("Outputs", false), ("InitialUnknowns", true)] {
+            put!(w, "    <{element}>");
+            for var in &outputs {
+                for k in 0..var.size {
+                    let index = value_reference(vars, var.name) + k + 1;
+                    let deps = dependencies::<M>(var, k, initial, version);
+                    put!(w, "      <Unknown index=\"{index}\" dependencies=\"{deps}\"/>");
+                }
+            }
+            put!(w, "    </{element}>");
+        }
+    }
+}
+
+/// The attributes of `<CoSimulation>`: the model identifier and the
+/// capabilities of the layer.
+fn capability_flags<M: Model>(fmi3: bool) -> String {
     let fixed = |list: &[(&'static str, &str)]| attrs(list.iter().map(|&(n, v)| (n, Some(v.to_string()))));
-    let head = attrs([
-        ("fmiVersion", Some(if fmi3 { "3.0" } else { "2.0" }.to_string())),
-        ("modelName", Some(M::MODEL_IDENTIFIER.to_string())),
-        (if fmi3 { "instantiationToken" } else { "guid" }, Some(guid)),
-        ("description", Some(M::DESCRIPTION.to_string())),
-        ("author", Some(AUTHOR.to_string())),
-        ("version", Some(M::VERSION.to_string())),
-        ("copyright", Some(COPYRIGHT.to_string())),
-        ("license", Some(LICENSE.to_string())),
-        ("generationTool", Some(format!("fmi2-rs {}", env!("CARGO_PKG_VERSION")))),
-        ("generationDateAndTime", generated.map(str::to_string)),
-        ("variableNamingConvention", Some("structured".to_string())),
-        ("numberOfEventIndicators", (!fmi3).then(|| "0".to_string())),
-    ]);
-    let flags = if fmi3 {
+    if fmi3 {
         fixed(&[
             ("modelIdentifier", M::MODEL_IDENTIFIER),
             ("needsExecutionTool", "false"),
@@ -390,7 +397,36 @@ pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>)
             ("canSerializeFMUstate", "true"),
             ("providesDirectionalDerivative", "false"),
         ])
-    };
+    }
+}
+
+/// The complete co-simulation `modelDescription.xml` of `M` for `version`,
+/// with `generationDateAndTime` if given.
+///
+/// # Panics
+/// If [`validate_variables`] fails (a bug in the declaration).
+pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>) -> String {
+    if let Err(e) = validate_variables::<M>() {
+        panic!("invalid declarations of model {}: {e}", M::MODEL_IDENTIFIER);
+    }
+    let fmi3 = version == FmiVersion::Fmi3;
+    let guid = guid::<M>();
+    let fixed = |list: &[(&'static str, &str)]| attrs(list.iter().map(|&(n, v)| (n, Some(v.to_string()))));
+    let head = attrs([
+        ("fmiVersion", Some(if fmi3 { "3.0" } else { "2.0" }.to_string())),
+        ("modelName", Some(M::MODEL_IDENTIFIER.to_string())),
+        (if fmi3 { "instantiationToken" } else { "guid" }, Some(guid)),
+        ("description", Some(M::DESCRIPTION.to_string())),
+        ("author", Some(AUTHOR.to_string())),
+        ("version", Some(M::VERSION.to_string())),
+        ("copyright", Some(COPYRIGHT.to_string())),
+        ("license", Some(LICENSE.to_string())),
+        ("generationTool", Some(format!("fmi2-rs {}", env!("CARGO_PKG_VERSION")))),
+        ("generationDateAndTime", generated.map(str::to_string)),
+        ("variableNamingConvention", Some("structured".to_string())),
+        ("numberOfEventIndicators", (!fmi3).then(|| "0".to_string())),
+    ]);
+    let flags = capability_flags::<M>(fmi3);
     let vars = M::VARIABLES;
     let mut x = String::new();
     let w = &mut x;
@@ -429,28 +465,7 @@ pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>)
         }
     }
     put!(w, "  </ModelVariables>\n  <ModelStructure>");
-    let outputs: Vec<&Variable> = vars.iter().filter(|v| v.causality == Causality::Output).collect();
-    if fmi3 {
-        for (element, initial) in [("Output", false), ("InitialUnknown", true)] {
-            for var in &outputs {
-                let vr = value_reference(vars, var.name);
-                let deps = dependencies::<M>(var, 0, initial, version);
-                put!(w, "    <{element} valueReference=\"{vr}\" dependencies=\"{deps}\"/>");
-            }
-        }
-    } else if !outputs.is_empty() {
-        for (element, initial) in [("Outputs", false), ("InitialUnknowns", true)] {
-            put!(w, "    <{element}>");
-            for var in &outputs {
-                for k in 0..var.size {
-                    let index = value_reference(vars, var.name) + k + 1;
-                    let deps = dependencies::<M>(var, k, initial, version);
-                    put!(w, "      <Unknown index=\"{index}\" dependencies=\"{deps}\"/>");
-                }
-            }
-            put!(w, "    </{element}>");
-        }
-    }
+    model_structure::<M>(w, version);
     put!(w, "  </ModelStructure>\n</fmiModelDescription>");
     x
 }

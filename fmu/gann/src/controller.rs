@@ -232,6 +232,26 @@ struct ArmPre {
     pose_offset: Vector3<f64>,
 }
 
+/// What [`Controller::prepare`] computes once for both arms.
+#[derive(Clone, Copy)]
+struct Shared {
+    /// `p_i(q_i)` (1).
+    pose: [Vector3<f64>; 2],
+    /// `(J_i, J̇_i)`.
+    jac: [(nalgebra::Matrix3<f64>, nalgebra::Matrix3<f64>); 2],
+    /// `e` of (8) the law uses and its derivative.
+    e: Vector3<f64>,
+    e_dot: Vector3<f64>,
+    b: FunnelBounds,
+    /// `σ` of (19) and its derivative.
+    sigma: Vector3<f64>,
+    sigma_dot: Vector3<f64>,
+    /// `P` of (15) of the shared error, weighted.
+    pv: Vector3<f64>,
+    barrier_weight: f64,
+    pose_offset: Vector3<f64>,
+}
+
 impl Controller {
     /// Validate `params` and allocate `Ŵ_i(0) = 0`. Start time 0.
     pub fn new(params: Params) -> Result<Controller, ParamError> {
@@ -374,15 +394,7 @@ impl Controller {
     /// At the first step, `e(t)` must be strictly inside the funnel (Theorem 1).
     /// On `Err` nothing has changed.
     pub fn step(&mut self, inputs: &Inputs, t: f64, h: f64) -> Result<Outputs, StepError> {
-        if !(h.is_finite() && h > 0.0) {
-            return Err(StepError::BadStepSize { h });
-        }
-        if self.params.mode.uses_network() {
-            let limit = self.params.arms.iter().map(|a| 1.0 / (a.theta * a.gamma)).fold(f64::INFINITY, f64::min);
-            if h >= limit {
-                return Err(StepError::StepTooLongForAdaptation { h, limit });
-            }
-        }
+        self.check_step(h)?;
         let (mut out, pre) = self.prepare(inputs, t, h)?;
         if self.state.steps == 0 {
             let inside = (0..3).all(|k| out.bound_lower[k] < out.e[k] && out.e[k] < out.bound_upper[k]);
@@ -522,14 +534,7 @@ impl Controller {
         let transient = p.mode.uses_transient_control();
 
         // docs/model.md §5.1: shared pose estimate and error.
-        let mut pose = [Vector3::zeros(); 2];
-        let mut jac = [(nalgebra::Matrix3::zeros(), nalgebra::Matrix3::zeros()); 2];
-        for i in 0..2 {
-            let kin = &p.arms[i].kinematics;
-            pose[i] = kin.object_pose(&inp.q[i]);
-            let (j, jd, _) = kin.object_jacobian_and_rate(&inp.q[i], &inp.qd[i]);
-            jac[i] = (j, jd);
-        }
+        let (pose, jac) = self.arm_kinematics(inp);
         let kinematic = 0.5 * (pose[0] + pose[1]);
         let (xhat, pose_offset) = self.pose_estimate(&kinematic, &inp.object_pose, h);
         // e of (8) in the law; the reported error is the measured one where the
@@ -560,6 +565,7 @@ impl Controller {
             (Vector3::zeros(), Vector3::zeros(), Vector3::zeros())
         };
 
+        let shared = Shared { pose, jac, e, e_dot, b, sigma, sigma_dot, pv, barrier_weight, pose_offset };
         let mut arms = [empty_arm(); 2];
         let mut pre = [ArmPre {
             j: nalgebra::Matrix3::zeros(),
@@ -569,67 +575,7 @@ impl Controller {
             pose_offset,
         }; 2];
         for i in 0..2 {
-            let (q, qd) = (&inp.q[i], &inp.qd[i]);
-            let (j, jd) = jac[i];
-            // (19) and its analytic derivative.
-            let pi: PseudoInverse = virtual_control::pseudo_inverse(&j, &jd);
-            // Per-arm tracking (docs/internal_force.md): arm i's own error in (15) and (19).
-            let (e, e_dot, p_arm) = if self.relative_motion() {
-                let (d0, d0_dot) = self.squeeze_offset(&(pose[0] - pose[1]));
-                let s = internal_force::arm_sign(i) * 0.5;
-                let (e_i, e_dot_i) = if p.pose_source == PoseSource::Kinematics {
-                    (pose[i] - inp.xd - s * d0, j * qd - inp.xd_dot - s * d0_dot)
-                } else {
-                    let delta_dot = jac[0].0 * inp.qd[0] - jac[1].0 * inp.qd[1];
-                    (e + s * (pose[0] - pose[1] - d0), e_dot + s * (delta_dot - d0_dot))
-                };
-                let p_i = if p.tracking == Tracking::PerArm && transient {
-                    barrier_weight * funnel::transient_control(&e_i, &funnel::xi(&e_i, &b), &b, p.xi_max)
-                } else {
-                    pv
-                };
-                (e_i, e_dot_i, p_i)
-            } else {
-                (e, e_dot, pv)
-            };
-            let (alpha, v) = virtual_control::alpha(&pi.pinv, &inp.xd_dot, &p.k1, &sigma, &e);
-            let alpha_dot = virtual_control::alpha_dot(&pi, &v, &inp.xd_ddot, &p.k1, &sigma, &sigma_dot, &e, &e_dot);
-            // (8)
-            let z = qd - alpha;
-            // (30)-(31)
-            let m = self.switching.weight(q, qd, &alpha, &alpha_dot);
-            let a = &mut arms[i];
-            a.pose = pose[i];
-            a.alpha = alpha;
-            a.alpha_dot = alpha_dot;
-            a.z = z;
-            a.switch_weight = m;
-            a.outside_nn_domain = m < 1.0;
-            a.pseudo_inverse_svd = pi.used_svd;
-            a.weight_norm = self.weight_norm(Arm::BOTH[i]);
-            if p.mode.uses_network() {
-                // (33)
-                a.f_upper = robust::upper_bound(&p.robust, qd, &alpha, &alpha_dot);
-                a.phi_b = match p.profile {
-                    Profile::Paper => robust::phi_b(&a.f_upper, &z, p.varpi),
-                    Profile::Sampled => {
-                        let m_diag = p.arms[i].kinematics.mass_matrix(q).diagonal();
-                        robust::phi_b_slope_limited(&a.f_upper, &z, p.varpi, &(p.sampled.slope_margin / h * m_diag))
-                    }
-                };
-                // (24) factors of the two groups.
-                let factors = self.rbf.factors(&rbf::input_a(q, &alpha_dot), &rbf::input_b(q, qd, &alpha));
-                pre[i] = ArmPre { j, p: p_arm, factors, norm_s_sq: self.rbf.regressor_norm_sq(&factors), pose_offset };
-            } else {
-                pre[i].j = j;
-                pre[i].p = p_arm;
-            }
-            let finite =
-                alpha.iter().chain(alpha_dot.iter()).chain(a.phi_b.iter()).chain(p_arm.iter()).all(|x| x.is_finite())
-                    && m.is_finite();
-            if !finite {
-                return Err(StepError::Numerical { what: "the virtual control alpha or its derivative" });
-            }
+            self.prepare_arm(i, inp, h, &shared, &mut arms[i], &mut pre[i])?;
         }
         if !pv.iter().chain(e.iter()).chain(e_dot.iter()).chain(xi.iter()).chain(xi_law.iter()).all(|x| x.is_finite()) {
             return Err(StepError::Numerical {
@@ -637,21 +583,7 @@ impl Controller {
             });
         }
         let outside_funnel = outside_axes.iter().any(|&o| o);
-        let (force_error, force_correction, force_gate, force_active) = if self.force_loop_on() {
-            // Wrenches still at their start value 0 are no measurement
-            // (docs/internal_force.md): f̃ = 0, so the integrator holds.
-            let active = internal_force::is_measured(&inp.wrench);
-            let error = if active {
-                internal_force::measured(&inp.wrench) - internal_force::desired([&p.arms[0].fd, &p.arms[1].fd])
-            } else {
-                Vector3::zeros()
-            };
-            let gate = if p.mode.uses_network() { arms[0].switch_weight.min(arms[1].switch_weight) } else { 1.0 };
-            let u = internal_force::correction(&p.force, &self.state.force_integral, &error, self.force_scale(h).0);
-            (error, gate * u, gate, active)
-        } else {
-            (Vector3::zeros(), Vector3::zeros(), 0.0, false)
-        };
+        let (force_error, force_correction, force_gate, force_active) = self.force_loop(inp, &arms, h);
         Ok((
             Outputs {
                 arms,
@@ -675,6 +607,137 @@ impl Controller {
             },
             pre,
         ))
+    }
+
+    /// `h` is a step the explicit Euler step of (34) can take: finite, > 0 and
+    /// below `1 / (Θ_i γ_i)` (where the leakage would flip the weights' sign).
+    fn check_step(&self, h: f64) -> Result<(), StepError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(StepError::BadStepSize { h });
+        }
+        if self.params.mode.uses_network() {
+            let limit = self.params.arms.iter().map(|a| 1.0 / (a.theta * a.gamma)).fold(f64::INFINITY, f64::min);
+            if h >= limit {
+                return Err(StepError::StepTooLongForAdaptation { h, limit });
+            }
+        }
+        Ok(())
+    }
+
+    /// `p_i(q_i)` (1) and `(J_i, J̇_i)` of both arms.
+    #[allow(clippy::type_complexity)]
+    fn arm_kinematics(
+        &self,
+        inp: &Inputs,
+    ) -> ([Vector3<f64>; 2], [(nalgebra::Matrix3<f64>, nalgebra::Matrix3<f64>); 2]) {
+        let mut pose = [Vector3::zeros(); 2];
+        let mut jac = [(nalgebra::Matrix3::zeros(), nalgebra::Matrix3::zeros()); 2];
+        for i in 0..2 {
+            let kin = &self.params.arms[i].kinematics;
+            pose[i] = kin.object_pose(&inp.q[i]);
+            let (j, jd, _) = kin.object_jacobian_and_rate(&inp.q[i], &inp.qd[i]);
+            jac[i] = (j, jd);
+        }
+        (pose, jac)
+    }
+
+    /// Arm `i`'s part of [`Self::prepare`]: its error (per-arm tracking),
+    /// `α`, `α̇` (19), `z` (8), the switching weight (30)-(31), the robust
+    /// term (33) and the RBF factors (24).
+    fn prepare_arm(
+        &self,
+        i: usize,
+        inp: &Inputs,
+        h: f64,
+        shared: &Shared,
+        a: &mut ArmOutputs,
+        pre: &mut ArmPre,
+    ) -> Result<(), StepError> {
+        let p = &self.params;
+        let transient = p.mode.uses_transient_control();
+        let Shared { pose, jac, e, e_dot, b, sigma, sigma_dot, pv, barrier_weight, pose_offset } = *shared;
+        let (q, qd) = (&inp.q[i], &inp.qd[i]);
+        let (j, jd) = jac[i];
+        // (19) and its analytic derivative.
+        let pi: PseudoInverse = virtual_control::pseudo_inverse(&j, &jd);
+        // Per-arm tracking (docs/internal_force.md): arm i's own error in (15) and (19).
+        let (e, e_dot, p_arm) = if self.relative_motion() {
+            let (d0, d0_dot) = self.squeeze_offset(&(pose[0] - pose[1]));
+            let s = internal_force::arm_sign(i) * 0.5;
+            let (e_i, e_dot_i) = if p.pose_source == PoseSource::Kinematics {
+                (pose[i] - inp.xd - s * d0, j * qd - inp.xd_dot - s * d0_dot)
+            } else {
+                let delta_dot = jac[0].0 * inp.qd[0] - jac[1].0 * inp.qd[1];
+                (e + s * (pose[0] - pose[1] - d0), e_dot + s * (delta_dot - d0_dot))
+            };
+            let p_i = if p.tracking == Tracking::PerArm && transient {
+                barrier_weight * funnel::transient_control(&e_i, &funnel::xi(&e_i, &b), &b, p.xi_max)
+            } else {
+                pv
+            };
+            (e_i, e_dot_i, p_i)
+        } else {
+            (e, e_dot, pv)
+        };
+        let (alpha, v) = virtual_control::alpha(&pi.pinv, &inp.xd_dot, &p.k1, &sigma, &e);
+        let alpha_dot = virtual_control::alpha_dot(&pi, &v, &inp.xd_ddot, &p.k1, &sigma, &sigma_dot, &e, &e_dot);
+        // (8)
+        let z = qd - alpha;
+        // (30)-(31)
+        let m = self.switching.weight(q, qd, &alpha, &alpha_dot);
+        a.pose = pose[i];
+        a.alpha = alpha;
+        a.alpha_dot = alpha_dot;
+        a.z = z;
+        a.switch_weight = m;
+        a.outside_nn_domain = m < 1.0;
+        a.pseudo_inverse_svd = pi.used_svd;
+        a.weight_norm = self.weight_norm(Arm::BOTH[i]);
+        if p.mode.uses_network() {
+            // (33)
+            a.f_upper = robust::upper_bound(&p.robust, qd, &alpha, &alpha_dot);
+            a.phi_b = match p.profile {
+                Profile::Paper => robust::phi_b(&a.f_upper, &z, p.varpi),
+                Profile::Sampled => {
+                    let m_diag = p.arms[i].kinematics.mass_matrix(q).diagonal();
+                    robust::phi_b_slope_limited(&a.f_upper, &z, p.varpi, &(p.sampled.slope_margin / h * m_diag))
+                }
+            };
+            // (24) factors of the two groups.
+            let factors = self.rbf.factors(&rbf::input_a(q, &alpha_dot), &rbf::input_b(q, qd, &alpha));
+            *pre = ArmPre { j, p: p_arm, factors, norm_s_sq: self.rbf.regressor_norm_sq(&factors), pose_offset };
+        } else {
+            pre.j = j;
+            pre.p = p_arm;
+        }
+        let finite =
+            alpha.iter().chain(alpha_dot.iter()).chain(a.phi_b.iter()).chain(p_arm.iter()).all(|x| x.is_finite())
+                && m.is_finite();
+        if !finite {
+            return Err(StepError::Numerical { what: "the virtual control alpha or its derivative" });
+        }
+        Ok(())
+    }
+
+    /// The internal-force loop's error `f̃`, correction `u`, gate and whether
+    /// it runs on a measurement (docs/internal_force.md).
+    fn force_loop(&self, inp: &Inputs, arms: &[ArmOutputs; 2], h: f64) -> (Vector3<f64>, Vector3<f64>, f64, bool) {
+        let p = &self.params;
+        if self.force_loop_on() {
+            // Wrenches still at their start value 0 are no measurement
+            // (docs/internal_force.md): f̃ = 0, so the integrator holds.
+            let active = internal_force::is_measured(&inp.wrench);
+            let error = if active {
+                internal_force::measured(&inp.wrench) - internal_force::desired([&p.arms[0].fd, &p.arms[1].fd])
+            } else {
+                Vector3::zeros()
+            };
+            let gate = if p.mode.uses_network() { arms[0].switch_weight.min(arms[1].switch_weight) } else { 1.0 };
+            let u = internal_force::correction(&p.force, &self.state.force_integral, &error, self.force_scale(h).0);
+            (error, gate * u, gate, active)
+        } else {
+            (Vector3::zeros(), Vector3::zeros(), 0.0, false)
+        }
     }
 
     /// The pose in `e` of (8) the law uses (docs/model.md §8) and the

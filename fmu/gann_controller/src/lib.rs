@@ -256,25 +256,11 @@ impl Model for GannController {
     fn deserialize(&mut self, values: &[f64], bytes: &[u8], run: &fmi2::Restoring) -> Result<(), String> {
         let bad = |what: String| format!("GannController state: {what}");
         let mut r = Reader::new(bytes);
-        let version = r.get_u32()?;
-        if version != STATE_VERSION {
-            return Err(bad(format!("version {version}, this FMU reads version {STATE_VERSION}")));
-        }
-        let has_controller = r.get_u32()?;
-        if has_controller <= 1 && (has_controller == 1) != run.initialized {
-            return Err(bad(format!(
-                "controller flag {has_controller} in a state saved {} initialization",
-                if run.initialized { "after" } else { "before" }
-            )));
-        }
-        match has_controller {
-            0 => {
-                r.finish()?;
-                self.controller = None;
-                return Ok(());
-            }
-            1 => {}
-            x => return Err(bad(format!("controller flag {x}"))),
+        let (version, has_controller) = (r.get_u32()?, r.get_u32()?);
+        if !check_header(version, has_controller, run).map_err(bad)? {
+            r.finish()?;
+            self.controller = None;
+            return Ok(());
         }
         let params = Self::params_from(values).map_err(|e| bad(e.to_string()))?;
         let start_time = r.get_f64()?;
@@ -300,83 +286,20 @@ impl Model for GannController {
             pending.push((scale, coef, factors, cursor, masks));
         }
         r.finish()?;
-        if n2.len() != 6 {
-            return Err(bad(format!("{} weight norms, expected 6", n2.len())));
-        }
-        if force.len() != 6 {
-            return Err(bad(format!("{} internal-force loop states, expected 6", force.len())));
-        }
-        if pose_offset.len() != 3 {
-            return Err(bad(format!("{} pose offsets, expected 3", pose_offset.len())));
-        }
-        if !(funnel_lag.is_finite() && funnel_lag >= 0.0) {
-            return Err(bad(format!("funnel lag {funnel_lag}, expected finite and >= 0")));
-        }
+        check_sizes(&n2, &force, &pose_offset, funnel_lag).map_err(bad)?;
         params.validate().map_err(|e| bad(e.to_string()))?;
         let rbf = gann::Rbf::new(&params.nn, params.alpha_dot_max());
         let n = rbf.weight_len();
         if wl.len() != n || wr.len() != n {
             return Err(bad(format!("weight matrices of {} and {} entries, expected {n}", wl.len(), wr.len())));
         }
-        let mut updates: [Vec<Update>; 2] = [Vec::new(), Vec::new()];
-        let template = gann::rbf::Weights::zeros(&rbf);
-        for (i, (scale, coef, factors, cursor, masks)) in pending.iter().enumerate() {
-            let k = coef.len() / 3;
-            if coef.len() % 3 != 0 || factors.len() != k * FACTOR_VALUES || masks.len() != k || k > MAX_HISTORY {
-                return Err(bad(format!(
-                    "{} pending weight updates with {} coefficients, {} factors and {} slice masks, expected at most \
-                     {MAX_HISTORY} with 3, {FACTOR_VALUES} and 1 each",
-                    Arm::BOTH[i].name(),
-                    coef.len(),
-                    factors.len(),
-                    masks.len()
-                )));
-            }
-            if !(scale.is_finite() && *scale > 0.0 && coef.iter().chain(factors).all(|x| x.is_finite())) {
-                return Err(bad(format!("the {} weights: non-finite numbers or a decay <= 0", Arm::BOTH[i].name())));
-            }
-            if let Some(m) = masks.iter().find(|m| !(m.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(*m))) {
-                return Err(bad(format!("slice mask {m}, expected an integer below 2^32")));
-            }
-            updates[i] = (0..k)
-                .map(|e| Update {
-                    factors: factors_from(&factors[e * FACTOR_VALUES..]),
-                    coef: vec3(coef, 3 * e),
-                    unfolded: masks[e] as u32,
-                })
-                .collect();
-            template
-                .check_load(n, *cursor, &updates[i])
-                .map_err(|e| bad(format!("the {} weights: {e}", Arm::BOTH[i].name())))?;
-        }
+        let updates = pending_updates(&rbf, &pending).map_err(bad)?;
         if !(start_time.is_finite()
             && n2.iter().chain(&wl).chain(&wr).chain(&pose_offset).chain(&force).all(|x| x.is_finite()))
         {
             return Err(bad("non-finite numbers".into()));
         }
-        for (i, (arm, stored)) in [("left", &wl), ("right", &wr)].into_iter().enumerate() {
-            let mut exact = gann::rbf::Weights::zeros(&rbf);
-            exact.load(stored, pending[i].0, pending[i].3, &updates[i]);
-            let norm = gann::column_norm_sq(&exact.folded(&rbf)).map(f64::sqrt);
-            for j in 0..3 {
-                if norm[j] >= gann::controller::NN_BOUND {
-                    return Err(bad(format!(
-                        "the {arm} weight column {} has norm {:e}, beyond {:e}",
-                        j + 1,
-                        norm[j],
-                        gann::controller::NN_BOUND
-                    )));
-                }
-                let running = n2[3 * i + j].max(0.0).sqrt();
-                if (running - norm[j]).abs() > NORM_AGREEMENT * norm[j].max(running) {
-                    return Err(bad(format!(
-                        "the running norm {running:e} of the {arm} weight column {} disagrees with the norm {:e} of its weights",
-                        j + 1,
-                        norm[j]
-                    )));
-                }
-            }
-        }
+        check_norms(&rbf, [&wl, &wr], &pending, &updates, &n2).map_err(bad)?;
         let state = DynamicState {
             start_time,
             steps,
@@ -412,6 +335,120 @@ impl Model for GannController {
             }
         }
     }
+}
+
+/// The version and the controller flag of the model's state: whether a
+/// controller follows (it does exactly when the state was saved after
+/// initialization).
+fn check_header(version: u32, has_controller: u32, run: &fmi2::Restoring) -> Result<bool, String> {
+    if version != STATE_VERSION {
+        return Err(format!("version {version}, this FMU reads version {STATE_VERSION}"));
+    }
+    if has_controller <= 1 && (has_controller == 1) != run.initialized {
+        return Err(format!(
+            "controller flag {has_controller} in a state saved {} initialization",
+            if run.initialized { "after" } else { "before" }
+        ));
+    }
+    match has_controller {
+        0 => Ok(false),
+        1 => Ok(true),
+        x => Err(format!("controller flag {x}")),
+    }
+}
+
+/// The restored running norms, force-loop states and pose offset have their
+/// sizes, the funnel lag is finite and >= 0.
+fn check_sizes(n2: &[f64], force: &[f64], pose_offset: &[f64], funnel_lag: f64) -> Result<(), String> {
+    if n2.len() != 6 {
+        return Err(format!("{} weight norms, expected 6", n2.len()));
+    }
+    if force.len() != 6 {
+        return Err(format!("{} internal-force loop states, expected 6", force.len()));
+    }
+    if pose_offset.len() != 3 {
+        return Err(format!("{} pose offsets, expected 3", pose_offset.len()));
+    }
+    if !(funnel_lag.is_finite() && funnel_lag >= 0.0) {
+        return Err(format!("funnel lag {funnel_lag}, expected finite and >= 0"));
+    }
+    Ok(())
+}
+
+/// One arm's deferred weights as the state saves them: scale, coefficients,
+/// factors, cursor and slice masks of the pending rank-one updates.
+type Pending = (f64, Vec<f64>, Vec<f64>, usize, Vec<f64>);
+
+/// The pending rank-one updates of both arms' weights, each checked.
+fn pending_updates(rbf: &gann::Rbf, pending: &[Pending]) -> Result<[Vec<Update>; 2], String> {
+    let n = rbf.weight_len();
+    let mut updates: [Vec<Update>; 2] = [Vec::new(), Vec::new()];
+    let template = gann::rbf::Weights::zeros(rbf);
+    for (i, (scale, coef, factors, cursor, masks)) in pending.iter().enumerate() {
+        let k = coef.len() / 3;
+        if coef.len() % 3 != 0 || factors.len() != k * FACTOR_VALUES || masks.len() != k || k > MAX_HISTORY {
+            return Err(format!(
+                "{} pending weight updates with {} coefficients, {} factors and {} slice masks, expected at most \
+                 {MAX_HISTORY} with 3, {FACTOR_VALUES} and 1 each",
+                Arm::BOTH[i].name(),
+                coef.len(),
+                factors.len(),
+                masks.len()
+            ));
+        }
+        if !(scale.is_finite() && *scale > 0.0 && coef.iter().chain(factors).all(|x| x.is_finite())) {
+            return Err(format!("the {} weights: non-finite numbers or a decay <= 0", Arm::BOTH[i].name()));
+        }
+        if let Some(m) = masks.iter().find(|m| !(m.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(*m))) {
+            return Err(format!("slice mask {m}, expected an integer below 2^32"));
+        }
+        updates[i] = (0..k)
+            .map(|e| Update {
+                factors: factors_from(&factors[e * FACTOR_VALUES..]),
+                coef: vec3(coef, 3 * e),
+                unfolded: masks[e] as u32,
+            })
+            .collect();
+        template
+            .check_load(n, *cursor, &updates[i])
+            .map_err(|e| format!("the {} weights: {e}", Arm::BOTH[i].name()))?;
+    }
+    Ok(updates)
+}
+
+/// The running weight norms `n2` agree with the norms of the exact restored
+/// weights, which lie within [`gann::controller::NN_BOUND`].
+fn check_norms(
+    rbf: &gann::Rbf,
+    stored: [&[f64]; 2],
+    pending: &[Pending],
+    updates: &[Vec<Update>; 2],
+    n2: &[f64],
+) -> Result<(), String> {
+    for (i, (arm, stored)) in [("left", stored[0]), ("right", stored[1])].into_iter().enumerate() {
+        let mut exact = gann::rbf::Weights::zeros(rbf);
+        exact.load(stored, pending[i].0, pending[i].3, &updates[i]);
+        let norm = gann::column_norm_sq(&exact.folded(rbf)).map(f64::sqrt);
+        for j in 0..3 {
+            if norm[j] >= gann::controller::NN_BOUND {
+                return Err(format!(
+                    "the {arm} weight column {} has norm {:e}, beyond {:e}",
+                    j + 1,
+                    norm[j],
+                    gann::controller::NN_BOUND
+                ));
+            }
+            let running = n2[3 * i + j].max(0.0).sqrt();
+            if (running - norm[j]).abs() > NORM_AGREEMENT * norm[j].max(running) {
+                return Err(format!(
+                    "the running norm {running:e} of the {arm} weight column {} disagrees with the norm {:e} of its weights",
+                    j + 1,
+                    norm[j]
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The outputs of a restored value buffer that are not functions of the
