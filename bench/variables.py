@@ -94,16 +94,19 @@ class Variables:
 def read_variables(instance: str, fmu: Path | ModelDescription) -> Variables:
     """The variable table of an FMU (or of its parsed model description)."""
     md = fmu if isinstance(fmu, ModelDescription) else read_model_description(str(fmu))
-    return Variables(instance, (variable_of(v) for v in md.modelVariables))
+    return Variables(instance, (variable_of(v, md.fmiVersion) for v in md.modelVariables))
 
 
-def variable_of(v) -> Variable:
-    """A `Variable` of an fmpy ModelVariable."""
+def variable_of(v, fmi_version: str = "2.0") -> Variable:
+    """A `Variable` of an fmpy ModelVariable of a model description of `fmi_version`: an FMI 2.0
+    Enumeration is read and written as an Integer (FMI 3.0 keeps "Enumeration", read and written as
+    Int64)."""
     declared = v.declaredType
     items = tuple((item.name, int(item.value)) for item in declared.items) if v.type == "Enumeration" and declared else ()
     low = v.min if v.min is not None else getattr(declared, "min", None)
     high = v.max if v.max is not None else getattr(declared, "max", None)
-    return Variable(v.name, v.valueReference, v.type, v.causality, v.start, low, high, v.unit, items)
+    type_ = "Integer" if v.type == "Enumeration" and fmi_version == "2.0" else v.type
+    return Variable(v.name, v.valueReference, type_, v.causality, v.start, low, high, v.unit, items)
 
 
 def model_variables(prefix: str, folder: Path | None = None) -> Variables:

@@ -1,20 +1,12 @@
 //! The declaration of `BimanualPlant`'s variables: the one source of its
 //! value references, of the layer's get/set tables and of its FMI 2.0 and
 //! FMI 3.0 model descriptions (see `fmi_layer::Variable`). Add a variable here
-//! (one line) and read or write it in `lib.rs` with [`vr!`].
+//! (one line) and read or write it in `lib.rs` with [`fmi_layer::vr!`].
 
 use fmi_layer::{input, output, param, variable, Causality, VarType, Variable};
 use kinematics::{BAXTER_LINKS, BAXTER_POSITION_LIMIT, BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT};
 use plant::{range, JointLimits, PlantParams};
 use project::JOINTS;
-
-/// Value reference of the first scalar of a variable, checked at compile time.
-#[macro_export]
-macro_rules! vr {
-    ($name:literal) => {
-        const { fmi_layer::value_reference($crate::VARIABLES, $name) }
-    };
-}
 
 fn d() -> PlantParams {
     PlantParams::default()
@@ -452,20 +444,5 @@ mod tests {
     fn defaults_match_plant_crate() {
         let got = crate::BimanualPlant::params_from(&fmi_layer::start_values::<crate::BimanualPlant>());
         assert_eq!(got, PlantParams::default());
-    }
-
-    /// The link parameters lie where `params_from` reads them: arm, link, then the fields of
-    /// `plant::LINK_RANGES`, from `left.link1.length` on.
-    #[test]
-    fn link_parameters_in_link_ranges_order() {
-        let first = vr!("left.link1.length");
-        for (i, side) in ["left", "right"].iter().enumerate() {
-            for k in 0..3 {
-                for (f, (field, ..)) in plant::LINK_RANGES.iter().enumerate() {
-                    let vr = first + plant::LINK_RANGES.len() * (3 * i + k) + f;
-                    assert_eq!(fmi_layer::scalar_name(VARIABLES, vr), format!("{side}.link{}.{field}", k + 1));
-                }
-            }
-        }
     }
 }

@@ -12,17 +12,10 @@
 //! thus sees x_d(t_k) at every communication point t_k. No input, so no
 //! output depends on an input.
 
-use fmi_layer::{output, param, variable, Causality, Log, Model, Scalar, VarType, Variable};
+use fmi_layer::{output, param, variable, vr, Causality, Enumeration, Log, Model, Scalar, VarType, Variable};
 use project::POSE;
 pub use reference::{Path, Reference, Shape};
 use std::f64::consts::PI;
-
-/// Value reference of the first scalar of a variable, checked at compile time.
-macro_rules! vr {
-    ($name:literal) => {
-        const { fmi_layer::value_reference(VARIABLES, $name) }
-    };
-}
 
 /// The variables of `CircleReference`, in value-reference order.
 pub const VARIABLES: &[Variable] = &[
@@ -50,9 +43,18 @@ pub const VARIABLES: &[Variable] = &[
         &[],
         "0 = circle of eq. (45), 1 = line along x, 2 = figure-eight (y = c_y + a_y sin 2 omega t)",
     )
-    .min(0.0)
-    .max(2.0),
+    .enumeration(SHAPE),
 ];
+
+/// The FMI Enumeration of `shape`, in the order of its values.
+const SHAPE: Enumeration = Enumeration {
+    name: "Shape",
+    items: &[
+        ("circle", "the circle of eq. (45)"),
+        ("line", "a line along x"),
+        ("figure_eight", "a figure-eight, y = c_y + a_y sin 2 omega t"),
+    ],
+};
 
 /// The parameters in a value buffer; `period` must be > 0.
 fn path_from_values(values: &[f64]) -> Result<Path, String> {

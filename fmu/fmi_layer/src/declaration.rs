@@ -54,6 +54,12 @@ fn check_variable(var: &Variable, vars: &[Variable], units: &[Unit]) -> Result<(
     if !(var.labels.is_empty() || var.labels.len() == var.size) {
         return Err(format!("{} labels for {} components", var.labels.len(), var.size));
     }
+    if (var.ty == VarType::Enumeration) != var.enumeration.is_some() {
+        return Err("an Enumeration variable, and only one, has an enumeration type".into());
+    }
+    if var.enumeration.is_some_and(|e| e.items.is_empty()) {
+        return Err("an enumeration type without items".into());
+    }
     for &unit in var.units.iter().filter(|u| !u.is_empty()) {
         if var.ty != VarType::Real {
             return Err(format!("an {:?} variable cannot have a unit", var.ty));
@@ -78,7 +84,8 @@ fn check_variable(var: &Variable, vars: &[Variable], units: &[Unit]) -> Result<(
         let bounds = [("start", Some(start)), ("min", var.min), ("max", var.max)];
         for (what, x) in bounds.iter().filter_map(|&(w, x)| x.map(|x| (w, x))) {
             let whole_i32 = x.fract() == 0.0 && (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&x);
-            if !x.is_finite() || (var.ty == VarType::Integer && !whole_i32) {
+            let whole = matches!(var.ty, VarType::Integer | VarType::Enumeration);
+            if !x.is_finite() || (whole && !whole_i32) {
                 return Err(format!("{what} = {x:?} is not a valid {:?} value", var.ty));
             }
         }
@@ -96,7 +103,8 @@ fn check_variable(var: &Variable, vars: &[Variable], units: &[Unit]) -> Result<(
 /// The GUID (FMI 2.0) and instantiation token (FMI 3.0) of `M`: two FNV-1a
 /// 64 hashes of a canonical text of the model identifier and of everything
 /// declared about each variable (order, names, types, causalities, sizes,
-/// units, start values, ranges, descriptions, dependencies), as
+/// units, start values, ranges, descriptions, dependencies, enumeration
+/// types), as
 /// `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`. A model description that is not
 /// the binary's therefore carries another GUID and is refused at
 /// instantiation.
@@ -107,7 +115,7 @@ pub fn guid<M: Model>() -> String {
         let bits = |x: Option<f64>| x.map(f64::to_bits);
         let _ = writeln!(
             text,
-            "{}|{:?}|{:?}|{}|{:?}|{starts:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            "{}|{:?}|{:?}|{}|{:?}|{starts:?}|{:?}|{:?}|{:?}|{:?}|{:?}{}",
             v.name,
             v.ty,
             v.causality,
@@ -118,6 +126,7 @@ pub fn guid<M: Model>() -> String {
             v.description,
             v.labels,
             v.feedthrough,
+            v.enumeration.map_or(String::new(), |e| format!("|{e:?}")),
         );
     }
     let _ = write!(text, "{}", M::INITIAL_OUTPUTS_FROM_INPUTS);

@@ -3,7 +3,7 @@
 use crate::declaration::{guid, validate_variables};
 use crate::log::LOG_CATEGORIES;
 use crate::model::Model;
-use crate::variable::{scalar_count, value_reference, Causality, Unit, VarType, Variable};
+use crate::variable::{scalar_count, value_reference, Causality, Enumeration, Unit, VarType, Variable};
 use std::fmt::Write;
 
 /// The unit of FMI 3.0 time, defined by every FMI 3.0 description: from the
@@ -31,7 +31,7 @@ fn fmt_real(x: f64) -> String {
 pub(crate) fn fmt_value(ty: VarType, x: f64) -> String {
     match ty {
         VarType::Real => fmt_real(x),
-        VarType::Integer => format!("{}", x as i64),
+        VarType::Integer | VarType::Enumeration => format!("{}", x as i64),
         VarType::Boolean => (x != 0.0).to_string(),
     }
 }
@@ -119,6 +119,7 @@ fn fmi2_variable(out: &mut String, var: &Variable, first_vr: usize) {
         let start = show((var.causality != Causality::Output).then(|| (var.start)(k)));
         let unit = var.unit(k);
         let body = attrs([
+            ("declaredType", var.enumeration.map(|e| e.name.to_string())),
             ("unit", (!unit.is_empty()).then(|| unit.to_string())),
             ("min", show(var.min)),
             ("max", show(var.max)),
@@ -134,6 +135,7 @@ fn fmi3_variable(out: &mut String, var: &Variable, vr: usize) {
         VarType::Real => "Float64",
         VarType::Integer => "Int32",
         VarType::Boolean => "Boolean",
+        VarType::Enumeration => "Enumeration",
     };
     let show = |x: Option<f64>| x.map(|x| fmt_value(var.ty, x));
     let start = (var.causality != Causality::Output)
@@ -146,6 +148,7 @@ fn fmi3_variable(out: &mut String, var: &Variable, vr: usize) {
     ];
     list.extend(kind(var));
     list.extend([
+        ("declaredType", var.enumeration.map(|e| e.name.to_string())),
         ("unit", (!unit.is_empty()).then(|| unit.to_string())),
         ("min", show(var.min)),
         ("max", show(var.max)),
@@ -218,6 +221,42 @@ fn capabilities<M: Model>(fmi3: bool) -> String {
     }
 }
 
+/// `<TypeDefinitions>`: each enumeration type the variables use, once, in
+/// order of first use.
+fn type_definitions(w: &mut String, vars: &[Variable], version: FmiVersion) {
+    let mut types: Vec<Enumeration> = Vec::new();
+    for e in vars.iter().filter_map(|v| v.enumeration) {
+        if !types.iter().any(|t| t.name == e.name) {
+            types.push(e);
+        }
+    }
+    if types.is_empty() {
+        return;
+    }
+    put!(w, "  <TypeDefinitions>");
+    for e in types {
+        let (open, close) = match version {
+            FmiVersion::Fmi2 => (
+                format!("    <SimpleType name=\"{}\">\n      <Enumeration>", esc(e.name)),
+                "      </Enumeration>\n    </SimpleType>",
+            ),
+            FmiVersion::Fmi3 => (format!("    <EnumerationType name=\"{}\">", esc(e.name)), "    </EnumerationType>"),
+        };
+        let indent = if version == FmiVersion::Fmi2 { "        " } else { "      " };
+        put!(w, "{open}");
+        for (value, &(name, description)) in e.items.iter().enumerate() {
+            let item = attrs([
+                ("name", Some(name.to_string())),
+                ("value", Some(value.to_string())),
+                ("description", Some(description.to_string()).filter(|d| !d.is_empty())),
+            ]);
+            put!(w, "{indent}<Item{item}/>");
+        }
+        put!(w, "{close}");
+    }
+    put!(w, "  </TypeDefinitions>");
+}
+
 /// `<UnitDefinitions>`: the catalogue's units the variables use, and in
 /// FMI 3.0 the unit of time.
 fn unit_definitions<M: Model>(w: &mut String, fmi3: bool) {
@@ -285,6 +324,7 @@ pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>)
     put!(w, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
     put!(w, "<fmiModelDescription{}>\n  <CoSimulation{}/>", header::<M>(fmi3, generated), capabilities::<M>(fmi3));
     unit_definitions::<M>(w, fmi3);
+    type_definitions(w, vars, version);
     put!(w, "  <LogCategories>");
     for &(name, description) in LOG_CATEGORIES {
         put!(w, "    <Category{}/>", fixed(&[("name", name), ("description", description)]));

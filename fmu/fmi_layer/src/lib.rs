@@ -72,6 +72,7 @@ pub mod fmi3;
 mod guards;
 mod log;
 pub mod model;
+pub mod params;
 mod variable;
 
 pub use crate::core::{last_error, start_values, FORMAT_VERSION};

@@ -35,39 +35,12 @@
 mod variables;
 
 use fmi_layer::bytes::{Reader, Writer};
-use fmi_layer::{Log, LogLevel, Model, Scalar, Variable};
+use fmi_layer::{vr, Log, LogLevel, Model, Scalar, Variable};
 use gann::rbf::deferred::MAX_HISTORY;
 use gann::rbf::{Factors, Update, MAX_CENTRES};
-use gann::{Arm, Controller, DynamicState, Inputs, Mode, Outputs, Params, PoseSource, Profile, StepError, Tracking};
-use kinematics::{baxter_left, baxter_right};
-use nalgebra::{Vector2, Vector3};
+use gann::{Arm, Controller, DynamicState, Inputs, Outputs, ParamError, Params, Profile, StepError, PARAMS};
+use nalgebra::Vector3;
 pub use variables::VARIABLES;
-
-/// Value references of the kinematic parameters of arm `i` (0 left, 1 right).
-struct KinRefs {
-    base: usize,
-    heading_offset: usize,
-    link: [usize; 3],
-    grasp: usize,
-    grip_heading: usize,
-}
-
-const KIN: [KinRefs; 2] = [
-    KinRefs {
-        base: vr!("kin.left.base"),
-        heading_offset: vr!("kin.left.heading_offset"),
-        link: [vr!("kin.left.link1"), vr!("kin.left.link2"), vr!("kin.left.link3")],
-        grasp: vr!("kin.left.grasp"),
-        grip_heading: vr!("kin.left.grip_heading"),
-    },
-    KinRefs {
-        base: vr!("kin.right.base"),
-        heading_offset: vr!("kin.right.heading_offset"),
-        link: [vr!("kin.right.link1"), vr!("kin.right.link2"), vr!("kin.right.link3")],
-        grasp: vr!("kin.right.grasp"),
-        grip_heading: vr!("kin.right.grip_heading"),
-    },
-];
 
 /// The model behind the FMU: the controller exists after initialization.
 pub struct GannController {
@@ -90,10 +63,6 @@ fn vec3(values: &[f64], first: usize) -> Vector3<f64> {
     Vector3::new(values[first], values[first + 1], values[first + 2])
 }
 
-fn vec2(values: &[f64], first: usize) -> Vector2<f64> {
-    Vector2::new(values[first], values[first + 1])
-}
-
 fn put3(values: &mut [f64], first: usize, v: &Vector3<f64>) {
     values[first..first + 3].copy_from_slice(v.as_slice());
 }
@@ -106,86 +75,12 @@ fn flag(b: bool) -> f64 {
     }
 }
 
-/// An FMI Integer parameter (stored as `f64`) as `i64`, or an error naming it.
-fn integer(values: &[f64], vr: usize) -> Result<i64, String> {
-    let x = values[vr];
-    if x.fract() != 0.0 || !x.is_finite() {
-        return Err(format!("parameter {} = {x} is not an integer", fmi_layer::scalar_name(VARIABLES, vr)));
-    }
-    Ok(x as i64)
-}
-
 impl GannController {
-    /// The controller parameters held in a value buffer (unvalidated, apart
-    /// from the integer parameters' conversion).
-    #[allow(clippy::field_reassign_with_default)]
-    pub fn params_from(values: &[f64]) -> Result<Params, String> {
-        let mut p = Params::default();
-        p.mode = Mode::from_index(integer(values, vr!("mode"))?).map_err(|e| e.to_string())?;
-        p.k1 = vec3(values, vr!("K1"));
-        p.funnel.rho0 = vec3(values, vr!("rho0"));
-        p.funnel.rho_inf = vec3(values, vr!("rho_inf"));
-        p.funnel.a = vec3(values, vr!("a"));
-        p.funnel.beta1 = vec3(values, vr!("beta1"));
-        p.funnel.beta2 = vec3(values, vr!("beta2"));
-        p.k_a = values[vr!("k_a")];
-        p.varpi = values[vr!("varpi")];
-        let centres = integer(values, vr!("nn.centres"))?;
-        p.nn.centres = usize::try_from(centres).unwrap_or(0);
-        if !(2..=4).contains(&centres) {
-            return Err(format!("parameter nn.centres = {centres} is invalid: it must be an integer in 2..=4"));
-        }
-        p.nn.q_min = vec3(values, vr!("nn.q_min"));
-        p.nn.q_max = vec3(values, vr!("nn.q_max"));
-        p.nn.v_max = values[vr!("nn.v_max")];
-        p.nn.width_scale = values[vr!("nn.width_scale")];
-        p.switch.d1_scale = values[vr!("switch.d1_scale")];
-        p.switch.d2_scale = values[vr!("switch.d2_scale")];
-        p.switch.omega = values[vr!("switch.omega")];
-        p.robust.c0 = vec3(values, vr!("fU.c0"));
-        p.robust.c1 = vec3(values, vr!("fU.c1"));
-        p.robust.c2 = vec3(values, vr!("fU.c2"));
-        p.tau_max = vec3(values, vr!("tau_max"));
-        p.xi_max = values[vr!("xi_max")];
-        p.profile = Profile::from_index(integer(values, vr!("profile"))?).map_err(|e| e.to_string())?;
-        p.pose_source = PoseSource::from_index(integer(values, vr!("pose.source"))?).map_err(|e| e.to_string())?;
-        p.fusion_time = values[vr!("pose.fusion_time")];
-        p.sampled.slope_margin = values[vr!("sampled.slope_margin")];
-        p.sampled.barrier_step = values[vr!("sampled.barrier_step")];
-        p.sampled.adot_scale = values[vr!("sampled.adot_scale")];
-        for (i, base) in [baxter_left(), baxter_right()].into_iter().enumerate() {
-            let a = &mut p.arms[i];
-            a.k2 = vec3(values, arms!("K2")[i]);
-            a.theta = values[arms!("Theta")[i]];
-            a.gamma = values[arms!("gamma")[i]];
-            a.fd = vec3(values, arms!("fd")[i]);
-            // Joint signs, limits, IK branch and inertias stay Baxter's.
-            let k = &KIN[i];
-            let mut kin = base;
-            kin.base = vec2(values, k.base);
-            kin.heading_offset = values[k.heading_offset];
-            for j in 0..3 {
-                kin.links[j].vector = vec2(values, k.link[j]);
-            }
-            kin.grasp_point = vec2(values, k.grasp);
-            kin.grip_heading = values[k.grip_heading];
-            a.kinematics = kin;
-        }
-        // Internal-force loop and per-arm tracking (docs/internal_force.md).
-        p.force.feedback = values[vr!("force.feedback")] != 0.0;
-        p.force.kp = vec3(values, vr!("force.kp"));
-        p.force.ki = vec3(values, vr!("force.ki"));
-        p.force.limit = vec3(values, vr!("force.limit"));
-        p.force.kp_step = values[vr!("force.kp_step")];
-        p.force.ki_step = values[vr!("force.ki_step")];
-        p.tracking = Tracking::from_index(integer(values, vr!("tracking"))?).map_err(|e| e.to_string())?;
-        p.offset_time = values[vr!("tracking.offset_time")];
-        let threads = integer(values, vr!("threads"))?;
-        p.threads = usize::try_from(threads).unwrap_or(0);
-        if !(1..=2).contains(&threads) {
-            return Err(format!("parameter threads = {threads} is invalid: it must be 1 or 2"));
-        }
-        Ok(p)
+    /// The controller parameters held in a value buffer, each checked
+    /// against its declared values ([`gann::PARAMS`]); the relations between
+    /// them are [`Params::validate`]'s.
+    pub fn params_from(values: &[f64]) -> Result<Params, ParamError> {
+        fmi_layer::params::params_from(VARIABLES, PARAMS, values)
     }
 
     fn inputs_from(values: &[f64]) -> Inputs {
@@ -195,7 +90,7 @@ impl GannController {
             xd: vec3(values, vr!("xd")),
             xd_dot: vec3(values, vr!("xd_dot")),
             xd_ddot: vec3(values, vr!("xd_ddot")),
-            object_pose: vec3(values, vr!("object.x")),
+            object_pose: Vector3::new(values[vr!("object.x")], values[vr!("object.y")], values[vr!("object.theta")]),
             wrench: [vec3(values, arms!("f")[0]), vec3(values, arms!("f")[1])],
         }
     }
@@ -260,7 +155,7 @@ impl Model for GannController {
     }
 
     fn initialize(&mut self, values: &mut [f64], start_time: f64, _log: &mut dyn Log) -> Result<(), String> {
-        let params = Self::params_from(values)?;
+        let params = Self::params_from(values).map_err(|e| e.to_string())?;
         let mut controller = Controller::new(params).map_err(|e| e.to_string())?;
         controller.set_start_time(start_time);
         let out = controller
@@ -365,27 +260,13 @@ impl Model for GannController {
     fn deserialize(&mut self, values: &[f64], bytes: &[u8], run: &fmi_layer::Restoring) -> Result<(), String> {
         let bad = |what: String| format!("GannController state: {what}");
         let mut r = Reader::new(bytes);
-        let version = r.get_u32()?;
-        if version != STATE_VERSION {
-            return Err(bad(format!("version {version}, this FMU reads version {STATE_VERSION}")));
+        let (version, has_controller) = (r.get_u32()?, r.get_u32()?);
+        if !check_header(version, has_controller, run).map_err(bad)? {
+            r.finish()?;
+            self.controller = None;
+            return Ok(());
         }
-        let has_controller = r.get_u32()?;
-        if has_controller <= 1 && (has_controller == 1) != run.initialized {
-            return Err(bad(format!(
-                "controller flag {has_controller} in a state saved {} initialization",
-                if run.initialized { "after" } else { "before" }
-            )));
-        }
-        match has_controller {
-            0 => {
-                r.finish()?;
-                self.controller = None;
-                return Ok(());
-            }
-            1 => {}
-            x => return Err(bad(format!("controller flag {x}"))),
-        }
-        let params = Self::params_from(values).map_err(bad)?;
+        let params = Self::params_from(values).map_err(|e| bad(e.to_string()))?;
         let start_time = r.get_f64()?;
         let steps = r.get_u64()?;
         let outside = match r.get_u32()? {
@@ -409,83 +290,20 @@ impl Model for GannController {
             pending.push((scale, coef, factors, cursor, masks));
         }
         r.finish()?;
-        if n2.len() != 6 {
-            return Err(bad(format!("{} weight norms, expected 6", n2.len())));
-        }
-        if force.len() != 6 {
-            return Err(bad(format!("{} internal-force loop states, expected 6", force.len())));
-        }
-        if pose_offset.len() != 6 {
-            return Err(bad(format!("{} measured-pose filter states, expected 6", pose_offset.len())));
-        }
-        if !(funnel_lag.is_finite() && funnel_lag >= 0.0) {
-            return Err(bad(format!("funnel lag {funnel_lag}, expected finite and >= 0")));
-        }
+        check_sizes(&n2, &force, &pose_offset, funnel_lag).map_err(bad)?;
         params.validate().map_err(|e| bad(e.to_string()))?;
         let rbf = gann::Rbf::new(&params.nn, params.alpha_dot_max());
         let n = rbf.weight_len();
         if wl.len() != n || wr.len() != n {
             return Err(bad(format!("weight matrices of {} and {} entries, expected {n}", wl.len(), wr.len())));
         }
-        let mut updates: [Vec<Update>; 2] = [Vec::new(), Vec::new()];
-        let template = gann::rbf::Weights::zeros(&rbf);
-        for (i, (scale, coef, factors, cursor, masks)) in pending.iter().enumerate() {
-            let k = coef.len() / 3;
-            if coef.len() % 3 != 0 || factors.len() != k * FACTOR_VALUES || masks.len() != k || k > MAX_HISTORY {
-                return Err(bad(format!(
-                    "{} pending weight updates with {} coefficients, {} factors and {} slice masks, expected at most \
-                     {MAX_HISTORY} with 3, {FACTOR_VALUES} and 1 each",
-                    Arm::BOTH[i].name(),
-                    coef.len(),
-                    factors.len(),
-                    masks.len()
-                )));
-            }
-            if !(scale.is_finite() && *scale > 0.0 && coef.iter().chain(factors).all(|x| x.is_finite())) {
-                return Err(bad(format!("the {} weights: non-finite numbers or a decay <= 0", Arm::BOTH[i].name())));
-            }
-            if let Some(m) = masks.iter().find(|m| !(m.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(*m))) {
-                return Err(bad(format!("slice mask {m}, expected an integer below 2^32")));
-            }
-            updates[i] = (0..k)
-                .map(|e| Update {
-                    factors: factors_from(&factors[e * FACTOR_VALUES..]),
-                    coef: vec3(coef, 3 * e),
-                    unfolded: masks[e] as u32,
-                })
-                .collect();
-            template
-                .check_load(n, *cursor, &updates[i])
-                .map_err(|e| bad(format!("the {} weights: {e}", Arm::BOTH[i].name())))?;
-        }
+        let updates = pending_updates(&rbf, &pending).map_err(bad)?;
         if !(start_time.is_finite()
             && n2.iter().chain(&wl).chain(&wr).chain(&pose_offset).chain(&force).all(|x| x.is_finite()))
         {
             return Err(bad("non-finite numbers".into()));
         }
-        for (i, (arm, stored)) in [("left", &wl), ("right", &wr)].into_iter().enumerate() {
-            let mut exact = gann::rbf::Weights::zeros(&rbf);
-            exact.load(stored, pending[i].0, pending[i].3, &updates[i]);
-            let norm = gann::column_norm_sq(&exact.folded(&rbf)).map(f64::sqrt);
-            for j in 0..3 {
-                if norm[j] >= gann::controller::NN_BOUND {
-                    return Err(bad(format!(
-                        "the {arm} weight column {} has norm {:e}, beyond {:e}",
-                        j + 1,
-                        norm[j],
-                        gann::controller::NN_BOUND
-                    )));
-                }
-                let running = n2[3 * i + j].max(0.0).sqrt();
-                if (running - norm[j]).abs() > NORM_AGREEMENT * norm[j].max(running) {
-                    return Err(bad(format!(
-                        "the running norm {running:e} of the {arm} weight column {} disagrees with the norm {:e} of its weights",
-                        j + 1,
-                        norm[j]
-                    )));
-                }
-            }
-        }
+        check_norms(&rbf, [&wl, &wr], &pending, &updates, &n2).map_err(bad)?;
         let state = DynamicState {
             start_time,
             steps,
@@ -521,6 +339,120 @@ impl Model for GannController {
             }
         }
     }
+}
+
+/// The version and the controller flag of the model's state: whether a
+/// controller follows (it does exactly when the state was saved after
+/// initialization).
+fn check_header(version: u32, has_controller: u32, run: &fmi_layer::Restoring) -> Result<bool, String> {
+    if version != STATE_VERSION {
+        return Err(format!("version {version}, this FMU reads version {STATE_VERSION}"));
+    }
+    if has_controller <= 1 && (has_controller == 1) != run.initialized {
+        return Err(format!(
+            "controller flag {has_controller} in a state saved {} initialization",
+            if run.initialized { "after" } else { "before" }
+        ));
+    }
+    match has_controller {
+        0 => Ok(false),
+        1 => Ok(true),
+        x => Err(format!("controller flag {x}")),
+    }
+}
+
+/// The restored running norms, force-loop states and pose offset have their
+/// sizes, the funnel lag is finite and >= 0.
+fn check_sizes(n2: &[f64], force: &[f64], pose_offset: &[f64], funnel_lag: f64) -> Result<(), String> {
+    if n2.len() != 6 {
+        return Err(format!("{} weight norms, expected 6", n2.len()));
+    }
+    if force.len() != 6 {
+        return Err(format!("{} internal-force loop states, expected 6", force.len()));
+    }
+    if pose_offset.len() != 6 {
+        return Err(format!("{} measured-pose filter states, expected 6", pose_offset.len()));
+    }
+    if !(funnel_lag.is_finite() && funnel_lag >= 0.0) {
+        return Err(format!("funnel lag {funnel_lag}, expected finite and >= 0"));
+    }
+    Ok(())
+}
+
+/// One arm's deferred weights as the state saves them: scale, coefficients,
+/// factors, cursor and slice masks of the pending rank-one updates.
+type Pending = (f64, Vec<f64>, Vec<f64>, usize, Vec<f64>);
+
+/// The pending rank-one updates of both arms' weights, each checked.
+fn pending_updates(rbf: &gann::Rbf, pending: &[Pending]) -> Result<[Vec<Update>; 2], String> {
+    let n = rbf.weight_len();
+    let mut updates: [Vec<Update>; 2] = [Vec::new(), Vec::new()];
+    let template = gann::rbf::Weights::zeros(rbf);
+    for (i, (scale, coef, factors, cursor, masks)) in pending.iter().enumerate() {
+        let k = coef.len() / 3;
+        if coef.len() % 3 != 0 || factors.len() != k * FACTOR_VALUES || masks.len() != k || k > MAX_HISTORY {
+            return Err(format!(
+                "{} pending weight updates with {} coefficients, {} factors and {} slice masks, expected at most \
+                 {MAX_HISTORY} with 3, {FACTOR_VALUES} and 1 each",
+                Arm::BOTH[i].name(),
+                coef.len(),
+                factors.len(),
+                masks.len()
+            ));
+        }
+        if !(scale.is_finite() && *scale > 0.0 && coef.iter().chain(factors).all(|x| x.is_finite())) {
+            return Err(format!("the {} weights: non-finite numbers or a decay <= 0", Arm::BOTH[i].name()));
+        }
+        if let Some(m) = masks.iter().find(|m| !(m.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(*m))) {
+            return Err(format!("slice mask {m}, expected an integer below 2^32"));
+        }
+        updates[i] = (0..k)
+            .map(|e| Update {
+                factors: factors_from(&factors[e * FACTOR_VALUES..]),
+                coef: vec3(coef, 3 * e),
+                unfolded: masks[e] as u32,
+            })
+            .collect();
+        template
+            .check_load(n, *cursor, &updates[i])
+            .map_err(|e| format!("the {} weights: {e}", Arm::BOTH[i].name()))?;
+    }
+    Ok(updates)
+}
+
+/// The running weight norms `n2` agree with the norms of the exact restored
+/// weights, which lie within [`gann::controller::NN_BOUND`].
+fn check_norms(
+    rbf: &gann::Rbf,
+    stored: [&[f64]; 2],
+    pending: &[Pending],
+    updates: &[Vec<Update>; 2],
+    n2: &[f64],
+) -> Result<(), String> {
+    for (i, (arm, stored)) in [("left", stored[0]), ("right", stored[1])].into_iter().enumerate() {
+        let mut exact = gann::rbf::Weights::zeros(rbf);
+        exact.load(stored, pending[i].0, pending[i].3, &updates[i]);
+        let norm = gann::column_norm_sq(&exact.folded(rbf)).map(f64::sqrt);
+        for j in 0..3 {
+            if norm[j] >= gann::controller::NN_BOUND {
+                return Err(format!(
+                    "the {arm} weight column {} has norm {:e}, beyond {:e}",
+                    j + 1,
+                    norm[j],
+                    gann::controller::NN_BOUND
+                ));
+            }
+            let running = n2[3 * i + j].max(0.0).sqrt();
+            if (running - norm[j]).abs() > NORM_AGREEMENT * norm[j].max(running) {
+                return Err(format!(
+                    "the running norm {running:e} of the {arm} weight column {} disagrees with the norm {:e} of its weights",
+                    j + 1,
+                    norm[j]
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The outputs of a restored value buffer that are not functions of the
@@ -602,58 +534,7 @@ fn factors_from(v: &[f64]) -> Factors {
 /// Write `p` into the parameter slots of a value buffer (inverse of
 /// [`GannController::params_from`]).
 pub fn params_into(p: &Params, values: &mut [f64]) {
-    values[vr!("mode")] = p.mode.index() as f64;
-    put3(values, vr!("K1"), &p.k1);
-    put3(values, vr!("rho0"), &p.funnel.rho0);
-    put3(values, vr!("rho_inf"), &p.funnel.rho_inf);
-    put3(values, vr!("a"), &p.funnel.a);
-    put3(values, vr!("beta1"), &p.funnel.beta1);
-    put3(values, vr!("beta2"), &p.funnel.beta2);
-    values[vr!("k_a")] = p.k_a;
-    values[vr!("varpi")] = p.varpi;
-    values[vr!("nn.centres")] = p.nn.centres as f64;
-    put3(values, vr!("nn.q_min"), &p.nn.q_min);
-    put3(values, vr!("nn.q_max"), &p.nn.q_max);
-    values[vr!("nn.v_max")] = p.nn.v_max;
-    values[vr!("nn.width_scale")] = p.nn.width_scale;
-    values[vr!("switch.d1_scale")] = p.switch.d1_scale;
-    values[vr!("switch.d2_scale")] = p.switch.d2_scale;
-    values[vr!("switch.omega")] = p.switch.omega;
-    put3(values, vr!("fU.c0"), &p.robust.c0);
-    put3(values, vr!("fU.c1"), &p.robust.c1);
-    put3(values, vr!("fU.c2"), &p.robust.c2);
-    put3(values, vr!("tau_max"), &p.tau_max);
-    values[vr!("xi_max")] = p.xi_max;
-    values[vr!("profile")] = p.profile.index() as f64;
-    values[vr!("pose.source")] = p.pose_source.index() as f64;
-    values[vr!("pose.fusion_time")] = p.fusion_time;
-    values[vr!("sampled.slope_margin")] = p.sampled.slope_margin;
-    values[vr!("sampled.barrier_step")] = p.sampled.barrier_step;
-    values[vr!("sampled.adot_scale")] = p.sampled.adot_scale;
-    for i in 0..2 {
-        let a = &p.arms[i];
-        put3(values, arms!("K2")[i], &a.k2);
-        values[arms!("Theta")[i]] = a.theta;
-        values[arms!("gamma")[i]] = a.gamma;
-        put3(values, arms!("fd")[i], &a.fd);
-        let k = &KIN[i];
-        values[k.base..k.base + 2].copy_from_slice(a.kinematics.base.as_slice());
-        values[k.heading_offset] = a.kinematics.heading_offset;
-        for j in 0..3 {
-            values[k.link[j]..k.link[j] + 2].copy_from_slice(a.kinematics.links[j].vector.as_slice());
-        }
-        values[k.grasp..k.grasp + 2].copy_from_slice(a.kinematics.grasp_point.as_slice());
-        values[k.grip_heading] = a.kinematics.grip_heading;
-    }
-    values[vr!("force.feedback")] = flag(p.force.feedback);
-    put3(values, vr!("force.kp"), &p.force.kp);
-    put3(values, vr!("force.ki"), &p.force.ki);
-    put3(values, vr!("force.limit"), &p.force.limit);
-    values[vr!("force.kp_step")] = p.force.kp_step;
-    values[vr!("force.ki_step")] = p.force.ki_step;
-    values[vr!("tracking")] = p.tracking.index() as f64;
-    values[vr!("tracking.offset_time")] = p.offset_time;
-    values[vr!("threads")] = p.threads as f64;
+    fmi_layer::params::params_into(VARIABLES, PARAMS, p, values);
 }
 
 fmi_layer::export_fmi2!(GannController);

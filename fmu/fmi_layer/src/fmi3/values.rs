@@ -7,7 +7,7 @@
 //! As [`crate::fmi3`].
 #![allow(clippy::missing_safety_doc)] // the section above covers every function
 
-use crate::core::access::{check_set, refs, slice, slice_mut, typed, variable};
+use crate::core::access::{check_set, refs, slice, slice_mut, typed, variable, wrong_type};
 use crate::core::machine::{call, Api, GET, SET};
 use crate::ffi::*;
 use crate::model::Model;
@@ -27,7 +27,10 @@ fn variable3<M: Model>(vr: u32, ty: VarType) -> Result<&'static Variable, String
             vr as usize - t.k
         ));
     }
-    typed::<M>(vr, ty).map(|t| t.var)
+    match typed::<M>(vr, ty)? {
+        t if t.var.ty == ty => Ok(t.var),
+        t => Err(wrong_type(t, &format!("{ty:?}"))),
+    }
 }
 
 /// The variables `vr[..nvr]` of type `ty`, checked against `n_values`
@@ -170,6 +173,23 @@ pub unsafe fn set_int32<M: Model>(
 ) -> fmi3Status {
     // SAFETY: the caller's pointers are null or as the FMI 3.0 standard requires.
     unsafe { set::<M, _>(c, "fmi3SetInt32", VarType::Integer, (vr, nvr, v, n), f64::from) }
+}
+/// Enumerations (FMI 3.0 reads and writes them as `Int64`).
+pub unsafe fn get_int64<M: Model>(c: fmi3Instance, vr: *const u32, nvr: size_t, v: *mut i64, n: size_t) -> fmi3Status {
+    // SAFETY: the caller's pointers are null or as the FMI 3.0 standard requires.
+    unsafe { get::<M, _>(c, "fmi3GetInt64", VarType::Enumeration, (vr, nvr, v, n), |x| x as i64) }
+}
+/// Enumerations; a value is checked against the items' range after its
+/// conversion to `f64`, exact for every value an item can have.
+pub unsafe fn set_int64<M: Model>(
+    c: fmi3Instance,
+    vr: *const u32,
+    nvr: size_t,
+    v: *const i64,
+    n: size_t,
+) -> fmi3Status {
+    // SAFETY: the caller's pointers are null or as the FMI 3.0 standard requires.
+    unsafe { set::<M, _>(c, "fmi3SetInt64", VarType::Enumeration, (vr, nvr, v, n), |x| x as f64) }
 }
 /// Only `false` (0) and `true` (1): other bytes are not a C `bool`.
 pub unsafe fn set_boolean<M: Model>(
