@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{8696090b-6767-f565-1410-8b9a6de03aa9}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{a3fcf8ad-e675-6fb4-3008-d17a4955c656}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GannController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -540,7 +540,7 @@
     <ScalarVariable name="pose.source" valueReference="161" description="Object pose: 0 = rigid-grasp kinematics eq. (1); 1 = measured (inputs object.x, object.y, object.theta): e, xi, outside_funnel report x_m - x_d; in profile 0 the law runs on the kinematics plus the low-passed gap to the measurement with the relative-motion term of the two grippers (docs/model.md section 8)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="PoseSource" min="0" max="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="pose.fusion_time" valueReference="162" description="Time constant T_f of the low-pass filter of the gap between measured and kinematic pose (pose.source = 1, profile 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pose.fusion_time" valueReference="162" description="Time constant T_f of the low-pass (two stages of T_f / 2) of the gap between measured and kinematic pose (pose.source = 1, profile 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0001" max="100" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="sampled.slope_margin" valueReference="163" description="g in (0, 1]: in profile 0 the slope of the robust term of eq. (33) on joint j is at most g m_jj(q) / h" causality="parameter" variability="fixed" initial="exact">
