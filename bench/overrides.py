@@ -95,6 +95,7 @@ def parse_value(name: str, variable: Variable, text: str) -> float | int | bool:
             else _number(text)
     except (KeyError, ValueError):
         what = {"Boolean": "true or false", "Integer": "a whole number", "Enumeration": "an item of its enumeration"}
+        kind = "Enumeration" if items else kind  # an FMI 2.0 Enumeration is read and written as an Integer
         raise OverrideError(f"{name} needs {what.get(kind, 'a finite number')} (got {text!r})") from None
     if items and value not in items.values():
         raise OverrideError(f"{name} = {text} is no item of its enumeration "

@@ -10,15 +10,6 @@
     <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <SimpleType name="Shape">
-      <Enumeration>
-        <Item name="circle" value="0" description="the circle of eq. (45)"/>
-        <Item name="line" value="1" description="a line along x"/>
-        <Item name="figure_eight" value="2" description="a figure-eight, y = c_y + a_y sin 2 omega t"/>
-      </Enumeration>
-    </SimpleType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Why a call returned fmi2Error or fmi2Fatal (always reported)"/>
     <Category name="logStatusDiscard" description="Why a status request returned fmi2Discard"/>
@@ -74,7 +65,7 @@
       <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="shape" valueReference="15" description="0 = circle of eq. (45), 1 = line along x, 2 = figure-eight (y = c_y + a_y sin 2 omega t)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Shape" min="0" max="2" start="0"/>
+      <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

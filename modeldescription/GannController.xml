@@ -18,33 +18,6 @@
     <Unit name="N.m.s2/rad2"><BaseUnit kg="1" m="2" rad="-2"/></Unit>
     <Unit name="N.m.rad/s"><BaseUnit kg="1" m="2" s="-3" rad="1"/></Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <SimpleType name="Mode">
-      <Enumeration>
-        <Item name="gann" value="0" description="GANN eqs. (32)-(34)"/>
-        <Item name="u1" value="1" description="no NN, no robust term, no adaptation"/>
-        <Item name="u2" value="2" description="u1 and P = 0, sigma = 0"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="Profile">
-      <Enumeration>
-        <Item name="sampled" value="0" description="the sampled-data law (docs/robustness.md)"/>
-        <Item name="paper" value="1" description="the paper&apos;s law eqs. (32)-(34) exactly"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="PoseSource">
-      <Enumeration>
-        <Item name="kinematics" value="0" description="rigid-grasp kinematics eq. (1)"/>
-        <Item name="measured" value="1" description="the inputs object.x, object.y, object.theta"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="Tracking">
-      <Enumeration>
-        <Item name="shared" value="0" description="the shared error e = xhat - x_d of the paper"/>
-        <Item name="per_arm" value="1" description="each arm&apos;s own error e_i = p_i(q_i) - x_d -+ delta_0/2"/>
-      </Enumeration>
-    </SimpleType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Why a call returned fmi2Error or fmi2Fatal (always reported)"/>
     <Category name="logStatusDiscard" description="Why a status request returned fmi2Discard"/>
@@ -277,7 +250,7 @@
       <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="mode" valueReference="74" description="Controller: 0 = GANN eqs. (32)-(34); 1 = u1 (no NN, no robust term, no adaptation); 2 = u2 (u1 and P = 0, sigma = 0); paper Fig. 7" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Mode" min="0" max="2" start="0"/>
+      <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="K1[1]" valueReference="75" description="K_1 diagonal, eq. (19), x" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0.01" max="1000" start="10"/>
@@ -535,10 +508,10 @@
       <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="1.5707963267948966"/>
     </ScalarVariable>
     <ScalarVariable name="profile" valueReference="160" description="Control law: 0 = sampled-data law (robust-term slope limited by the step, saturation-aware funnel; docs/robustness.md); 1 = the paper&apos;s law eqs. (32)-(34) exactly" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Profile" min="0" max="1" start="0"/>
+      <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="pose.source" valueReference="161" description="Object pose: 0 = rigid-grasp kinematics eq. (1); 1 = measured (inputs object.x, object.y, object.theta): e, xi, outside_funnel report x_m - x_d; in profile 0 the law runs on the kinematics plus the low-passed gap to the measurement with the relative-motion term of the two grippers (docs/model.md section 8)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="PoseSource" min="0" max="1" start="0"/>
+      <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="pose.fusion_time" valueReference="162" description="Time constant T_f of the low-pass (two stages of T_f / 2) of the gap between measured and kinematic pose (pose.source = 1, profile 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0001" max="100" start="1"/>
@@ -589,7 +562,7 @@
       <Real unit="s" min="1e-5" max="1" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="tracking" valueReference="178" description="Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Tracking" min="0" max="1" start="0"/>
+      <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="tracking.offset_time" valueReference="179" description="Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" max="100" start="1"/>

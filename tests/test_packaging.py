@@ -120,7 +120,7 @@ def test_contents_and_metadata(version, fmu):
         assert attribute(xml, attr)
     for text in ("Yang", "Coupling", "Outputs", "Parameters"):
         assert text in doc
-    names = re.findall(r'<(?:ScalarVariable|Float64|Int32|Boolean) name="([^"]+)"', xml)
+    names = re.findall(r'<(?:ScalarVariable|Float64|Int32|Boolean|Enumeration) name="([^"]+)"', xml)
     assert len(names) > 10
     for name in names:
         assert name == "time" or f"<td>{name}</td>" in doc, name

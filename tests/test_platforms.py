@@ -58,7 +58,8 @@ ignores rustc's lower deployment targets, 10.12 and 11.0)."""
 WINDOWS_SYSTEM_DLLS = re.compile(r"(kernel32|ntdll|bcryptprimitives|advapi32|ws2_32|userenv|msvcrt|"
                                  r"api-ms-win-[a-z0-9-]+)\.dll")
 """DLLs that every Windows 10 or later has; a mingw runtime DLL (libgcc_s, libwinpthread) is not one."""
-MACOS_SYSTEM = {"/usr/lib/libSystem.B.dylib"}
+MACOS_SYSTEM = {"/usr/lib/libSystem.B.dylib", "/usr/lib/libiconv.2.dylib"}
+"""libSystem, and libiconv, which the `libc` crate links on Apple targets: both in every macOS's /usr/lib."""
 MACOS_RUNTIME = {"rust_eh_personality", "__isOSVersionAtLeast", "__isPlatformVersionAtLeast", "__dso_handle",
                  "_mh_dylib_header"}
 """The C-named symbols the macOS libraries export besides the FMI functions: Rust's unwinding personality,
@@ -301,7 +302,7 @@ def test_windows_dlls_export_the_linux_functions_and_need_only_windows(model):
 
 
 @pytest.mark.parametrize("model", MODELS)
-def test_macos_libraries_export_the_linux_functions_and_need_only_libsystem(model):
+def test_macos_libraries_export_the_linux_functions_and_need_only_system_libraries(model):
     fmi3, fmi2 = binaries(model, 3), binaries(model, 2)
     linux = elf_exports(fmi3["x86_64-linux"])
     slices = fat_slices(fmi2["darwin64"])

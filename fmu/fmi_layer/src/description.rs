@@ -119,13 +119,15 @@ fn fmi2_variable(out: &mut String, var: &Variable, first_vr: usize) {
         let start = show((var.causality != Causality::Output).then(|| (var.start)(k)));
         let unit = var.unit(k);
         let body = attrs([
-            ("declaredType", var.enumeration.map(|e| e.name.to_string())),
             ("unit", (!unit.is_empty()).then(|| unit.to_string())),
             ("min", show(var.min)),
             ("max", show(var.max)),
             ("start", start),
         ]);
-        let (head, ty) = (attrs(head), format!("{:?}", var.ty));
+        // FMI 2.0 declares a choice as an Integer (its items in the description): OSP libcosim, an
+        // FMI 2.0 master, sets no SSP parameter value on an FMI 2.0 Enumeration (docs/fmi.md).
+        let ty = if var.ty == VarType::Enumeration { "Integer".to_string() } else { format!("{:?}", var.ty) };
+        let head = attrs(head);
         put!(out, "    <ScalarVariable{head}>\n      <{ty}{body}/>\n    </ScalarVariable>");
     }
 }
@@ -221,9 +223,9 @@ fn capabilities<M: Model>(fmi3: bool) -> String {
     }
 }
 
-/// `<TypeDefinitions>`: each enumeration type the variables use, once, in
-/// order of first use.
-fn type_definitions(w: &mut String, vars: &[Variable], version: FmiVersion) {
+/// FMI 3.0 `<TypeDefinitions>`: each enumeration type the variables use,
+/// once, in order of first use (FMI 2.0 declares a choice as an Integer).
+fn type_definitions(w: &mut String, vars: &[Variable]) {
     let mut types: Vec<Enumeration> = Vec::new();
     for e in vars.iter().filter_map(|v| v.enumeration) {
         if !types.iter().any(|t| t.name == e.name) {
@@ -235,24 +237,16 @@ fn type_definitions(w: &mut String, vars: &[Variable], version: FmiVersion) {
     }
     put!(w, "  <TypeDefinitions>");
     for e in types {
-        let (open, close) = match version {
-            FmiVersion::Fmi2 => (
-                format!("    <SimpleType name=\"{}\">\n      <Enumeration>", esc(e.name)),
-                "      </Enumeration>\n    </SimpleType>",
-            ),
-            FmiVersion::Fmi3 => (format!("    <EnumerationType name=\"{}\">", esc(e.name)), "    </EnumerationType>"),
-        };
-        let indent = if version == FmiVersion::Fmi2 { "        " } else { "      " };
-        put!(w, "{open}");
+        put!(w, "    <EnumerationType name=\"{}\">", esc(e.name));
         for (value, &(name, description)) in e.items.iter().enumerate() {
             let item = attrs([
                 ("name", Some(name.to_string())),
                 ("value", Some(value.to_string())),
                 ("description", Some(description.to_string()).filter(|d| !d.is_empty())),
             ]);
-            put!(w, "{indent}<Item{item}/>");
+            put!(w, "      <Item{item}/>");
         }
-        put!(w, "{close}");
+        put!(w, "    </EnumerationType>");
     }
     put!(w, "  </TypeDefinitions>");
 }
@@ -324,7 +318,9 @@ pub fn model_description<M: Model>(version: FmiVersion, generated: Option<&str>)
     put!(w, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
     put!(w, "<fmiModelDescription{}>\n  <CoSimulation{}/>", header::<M>(fmi3, generated), capabilities::<M>(fmi3));
     unit_definitions::<M>(w, fmi3);
-    type_definitions(w, vars, version);
+    if fmi3 {
+        type_definitions(w, vars);
+    }
     put!(w, "  <LogCategories>");
     for &(name, description) in LOG_CATEGORIES {
         put!(w, "    <Category{}/>", fixed(&[("name", name), ("description", description)]));
