@@ -214,7 +214,7 @@ def test_the_fmu_folder_option_reaches_the_ssp_writer(tmp_path):
     ("plant.object.mass=-3", ["plant.object.mass = -3 is outside its range [0.005, 10] kg"]),
     ("plant.object.mass=heavy", ["plant.object.mass needs a finite number (got 'heavy')"]),
     ("plant.object.mass=nan", ["plant.object.mass needs a finite number (got 'nan')"]),
-    ("controller.profile=2", ["controller.profile = 2 is no item of its enumeration (0 sampled, 1 paper)"]),
+    ("controller.profile=2", ["controller.profile = 2 is outside its range [0, 1]"]),
     ("controller.profile=0.5", ["controller.profile needs a whole number (got '0.5')"]),
     ("controller.nn.centres=5", ["controller.nn.centres = 5 is outside its range [2, 4]"]),
     ("controller.nn.centres=2.5", ["controller.nn.centres needs a whole number (got '2.5')"]),

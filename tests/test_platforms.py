@@ -58,8 +58,9 @@ ignores rustc's lower deployment targets, 10.12 and 11.0)."""
 WINDOWS_SYSTEM_DLLS = re.compile(r"(kernel32|ntdll|bcryptprimitives|advapi32|ws2_32|userenv|msvcrt|"
                                  r"api-ms-win-[a-z0-9-]+)\.dll")
 """DLLs that every Windows 10 or later has; a mingw runtime DLL (libgcc_s, libwinpthread) is not one."""
-MACOS_SYSTEM = {"/usr/lib/libSystem.B.dylib", "/usr/lib/libiconv.2.dylib"}
-"""libSystem, and libiconv, which the `libc` crate links on Apple targets: both in every macOS's /usr/lib."""
+MACOS_SYSTEM = {"/usr/lib/libSystem.B.dylib", "/usr/lib/libiconv.2.dylib", "/usr/lib/libcharset.1.dylib"}
+"""libSystem, and libiconv with its libcharset, which the `libc` crate links on Apple targets: all in every
+macOS's /usr/lib."""
 MACOS_RUNTIME = {"rust_eh_personality", "__isOSVersionAtLeast", "__isPlatformVersionAtLeast", "__dso_handle",
                  "_mh_dylib_header"}
 """The C-named symbols the macOS libraries export besides the FMI functions: Rust's unwinding personality,
