@@ -244,32 +244,40 @@ const TABLES: [(&[Variable], &str); 10] = [
     ),
 ];
 
-impl<const K: usize> Model for Table<K> {
-    const MODEL_IDENTIFIER: &'static str = "table";
-    const VERSION: &'static str = "0";
-    const ABOUT: fmi_layer::About = fmi_layer::About { author: "", copyright: "", license: "" };
-    const UNITS: &'static [fmi_layer::Unit] = crate::lag::UNITS;
-    const DEFAULT_STOP_TIME: f64 = 1.0;
-    const DEFAULT_STEP: f64 = 1e-3;
-    const DESCRIPTION: &'static str = "";
-    const VARIABLES: &'static [Variable] = TABLES[K].0;
-    fn scalars() -> &'static [Scalar] {
-        &[]
-    }
-    fn new() -> Self {
-        Table
-    }
-    fn initialize(&mut self, _: &mut [f64], _: f64, _: &mut dyn Log) -> Result<(), String> {
-        Ok(())
-    }
-    fn do_step(&mut self, _: &mut [f64], _: f64, _: f64, _: &mut dyn Log) -> Result<(), String> {
-        Ok(())
-    }
-    fn serialize(&self, _: &mut Vec<u8>) {}
-    fn deserialize(&mut self, _: &[f64], _: &[u8], _: &fmi_layer::Restoring) -> Result<(), String> {
-        Ok(())
-    }
+/// A model that only declares the variables `$table` (`K` picks one): for the
+/// checks of a declaration, which run before anything is stepped.
+macro_rules! declaration_only {
+    ($name:ident, $id:literal, $table:expr) => {
+        impl<const K: usize> Model for $name<K> {
+            const MODEL_IDENTIFIER: &'static str = $id;
+            const VERSION: &'static str = "0";
+            const ABOUT: fmi_layer::About = fmi_layer::About { author: "", copyright: "", license: "" };
+            const UNITS: &'static [fmi_layer::Unit] = crate::lag::UNITS;
+            const DEFAULT_STOP_TIME: f64 = 1.0;
+            const DEFAULT_STEP: f64 = 1e-3;
+            const DESCRIPTION: &'static str = "";
+            const VARIABLES: &'static [Variable] = $table;
+            fn scalars() -> &'static [Scalar] {
+                &[]
+            }
+            fn new() -> Self {
+                $name
+            }
+            fn initialize(&mut self, _: &mut [f64], _: f64, _: &mut dyn Log) -> Result<(), String> {
+                Ok(())
+            }
+            fn do_step(&mut self, _: &mut [f64], _: f64, _: f64, _: &mut dyn Log) -> Result<(), String> {
+                Ok(())
+            }
+            fn serialize(&self, _: &mut Vec<u8>) {}
+            fn deserialize(&mut self, _: &[f64], _: &[u8], _: &fmi_layer::Restoring) -> Result<(), String> {
+                Ok(())
+            }
+        }
+    };
 }
+
+declaration_only!(Table, "table", TABLES[K].0);
 
 #[test]
 fn invalid_tables_are_rejected() {
@@ -319,32 +327,7 @@ const GUID_TABLES: [&[Variable]; 5] = [
 
 struct Guid<const K: usize>;
 
-impl<const K: usize> Model for Guid<K> {
-    const MODEL_IDENTIFIER: &'static str = "guid";
-    const DESCRIPTION: &'static str = "";
-    const VERSION: &'static str = "0";
-    const ABOUT: fmi_layer::About = fmi_layer::About { author: "", copyright: "", license: "" };
-    const UNITS: &'static [fmi_layer::Unit] = crate::lag::UNITS;
-    const DEFAULT_STOP_TIME: f64 = 1.0;
-    const DEFAULT_STEP: f64 = 1e-3;
-    const VARIABLES: &'static [Variable] = GUID_TABLES[K];
-    fn scalars() -> &'static [Scalar] {
-        &[]
-    }
-    fn new() -> Self {
-        Guid
-    }
-    fn initialize(&mut self, _: &mut [f64], _: f64, _: &mut dyn Log) -> Result<(), String> {
-        Ok(())
-    }
-    fn do_step(&mut self, _: &mut [f64], _: f64, _: f64, _: &mut dyn Log) -> Result<(), String> {
-        Ok(())
-    }
-    fn serialize(&self, _: &mut Vec<u8>) {}
-    fn deserialize(&mut self, _: &[f64], _: &[u8], _: &fmi_layer::Restoring) -> Result<(), String> {
-        Ok(())
-    }
-}
+declaration_only!(Guid, "guid", GUID_TABLES[K]);
 
 /// The GUID is a function of the declaration: an inserted parameter (the
 /// stale-description case that shifts value references), another start
