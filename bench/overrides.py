@@ -87,7 +87,8 @@ def _number(text: str) -> float:
 
 def parse_value(name: str, variable: Variable, text: str) -> float | int | bool:
     """`text` as a value of `variable`, within its declared range."""
-    kind, items = variable.type, dict(variable.items)
+    items = dict(variable.items)
+    kind = "Enumeration" if items else variable.type  # an FMI 2.0 Enumeration is read and written as an Integer
     try:
         if kind == "Boolean":
             return {"true": True, "1": True, "false": False, "0": False}[text.lower()]
@@ -95,7 +96,6 @@ def parse_value(name: str, variable: Variable, text: str) -> float | int | bool:
             else _number(text)
     except (KeyError, ValueError):
         what = {"Boolean": "true or false", "Integer": "a whole number", "Enumeration": "an item of its enumeration"}
-        kind = "Enumeration" if items else kind  # an FMI 2.0 Enumeration is read and written as an Integer
         raise OverrideError(f"{name} needs {what.get(kind, 'a finite number')} (got {text!r})") from None
     if items and value not in items.values():
         raise OverrideError(f"{name} = {text} is no item of its enumeration "
