@@ -453,11 +453,11 @@ impl Controller {
             }
         }
         self.state.pose_offset = pre[0].pose_offset;
-        if self.relative_motion() {
+        if self.params.relative_motion() {
             let (d0, d0_dot) = self.squeeze_offset(&(out.arms[0].pose - out.arms[1].pose));
             self.state.squeeze_offset = d0 + h * d0_dot;
         }
-        if self.force_loop_on() {
+        if self.params.force_loop_runs() {
             let rate_step = out.force_gate * h * self.force_scale(h).1;
             self.state.force_integral =
                 internal_force::integrate(&self.params.force, &self.state.force_integral, &out.force_error, rate_step);
@@ -466,25 +466,6 @@ impl Controller {
         self.state.outside_funnel = out.outside_funnel;
         self.state.steps += 1;
         Ok(out)
-    }
-
-    /// The arms' errors in (15) and (19) carry the relative-motion term
-    /// `s_i ½ (δ − δ_0)`: per-arm tracking (docs/internal_force.md), or the
-    /// measured pose in profile 0 (docs/model.md §8).
-    fn relative_motion(&self) -> bool {
-        self.params.tracking == Tracking::PerArm || self.measured_pose_law()
-    }
-
-    /// `pose.source` = 1 in profile 0: the law runs on the complementary
-    /// estimate of docs/model.md §8, the outputs report the measured error.
-    fn measured_pose_law(&self) -> bool {
-        self.params.pose_source == PoseSource::Measured && self.params.profile == Profile::Sampled
-    }
-
-    /// The internal-force loop runs: `force.feedback` and profile 0 (profile 1
-    /// is the paper's law, whose squeeze is the feed-forward of (32) alone).
-    fn force_loop_on(&self) -> bool {
-        self.params.force.feedback && self.params.profile == Profile::Sampled
     }
 
     /// Factors `(c_P, c_I)` on the force loop's gains at step `h`
@@ -541,7 +522,7 @@ impl Controller {
         // e of (8) in the law; the reported error is the measured one where the
         // law runs on the complementary estimate (docs/model.md §8).
         let e = xhat - inp.xd;
-        let e_reported = if self.measured_pose_law() { inp.object_pose - inp.xd } else { e };
+        let e_reported = if self.params.measured_pose_law() { inp.object_pose - inp.xd } else { e };
         let e_dot = 0.5 * (jac[0].0 * inp.qd[0] + jac[1].0 * inp.qd[1]) - inp.xd_dot;
 
         // (9)-(11), (15), σ of (19).
@@ -662,7 +643,7 @@ impl Controller {
         // (19) and its analytic derivative.
         let pi: PseudoInverse = virtual_control::pseudo_inverse(&j, &jd);
         // Per-arm tracking (docs/internal_force.md): arm i's own error in (15) and (19).
-        let (e, e_dot, p_arm) = if self.relative_motion() {
+        let (e, e_dot, p_arm) = if self.params.relative_motion() {
             let (d0, d0_dot) = self.squeeze_offset(&(pose[0] - pose[1]));
             let s = internal_force::arm_sign(i) * 0.5;
             let (e_i, e_dot_i) = if p.pose_source == PoseSource::Kinematics {
@@ -724,7 +705,7 @@ impl Controller {
     /// it runs on a measurement (docs/internal_force.md).
     fn force_loop(&self, inp: &Inputs, arms: &[ArmOutputs; 2], h: f64) -> (Vector3<f64>, Vector3<f64>, f64, bool) {
         let p = &self.params;
-        if self.force_loop_on() {
+        if self.params.force_loop_runs() {
             // Wrenches still at their start value 0 are no measurement
             // (docs/internal_force.md): f̃ = 0, so the integrator holds.
             let active = internal_force::is_measured(&inp.wrench);
@@ -755,7 +736,7 @@ impl Controller {
     ) -> (Vector3<f64>, [Vector3<f64>; 2]) {
         match self.params.pose_source {
             PoseSource::Kinematics => (*kinematic, [Vector3::zeros(); 2]),
-            PoseSource::Measured if !self.measured_pose_law() => (*measured, [Vector3::zeros(); 2]),
+            PoseSource::Measured if !self.params.measured_pose_law() => (*measured, [Vector3::zeros(); 2]),
             PoseSource::Measured => {
                 let gap = measured - kinematic;
                 let filter = if self.state.steps == 0 {
@@ -781,7 +762,7 @@ impl Controller {
         let jt = pre.j.transpose();
         let a = &mut out.arms[i];
         let mut tau = -ap.k2.component_mul(&a.z) - jt * pre.p - jt * ap.fd;
-        if self.force_loop_on() {
+        if self.params.force_loop_runs() {
             tau -= internal_force::arm_sign(i) * (jt * out.force_correction);
         }
         if p.mode == Mode::Gann {

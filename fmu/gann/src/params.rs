@@ -350,6 +350,25 @@ impl Params {
         }
     }
 
+    /// `pose.source` = 1 in profile 0: the law runs on the complementary
+    /// estimate of docs/model.md §8, the outputs report the measured error.
+    pub fn measured_pose_law(&self) -> bool {
+        self.pose_source == PoseSource::Measured && self.profile == Profile::Sampled
+    }
+
+    /// The arms' errors in (15) and (19) carry the relative-motion term
+    /// `s_i ½ (δ − δ_0)`: per-arm tracking (docs/internal_force.md), or the
+    /// measured pose in profile 0 (docs/model.md §8).
+    pub fn relative_motion(&self) -> bool {
+        self.tracking == Tracking::PerArm || self.measured_pose_law()
+    }
+
+    /// The internal-force loop runs: `force.feedback` and profile 0 (profile 1
+    /// is the paper's law, whose squeeze is the feed-forward of (32) alone).
+    pub fn force_loop_runs(&self) -> bool {
+        self.force.feedback && self.profile == Profile::Sampled
+    }
+
     /// Check every parameter (used at `fmi2ExitInitializationMode`): each
     /// within its declared values ([`PARAMS`]), then the relations between
     /// them. The error names the first offending parameter by its FMI name,

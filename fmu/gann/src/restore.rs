@@ -3,8 +3,7 @@
 //! parameters and with the communication point it was saved at.
 
 use crate::controller::DynamicState;
-use crate::internal_force::Tracking;
-use crate::params::{Params, PoseSource, Profile};
+use crate::params::{Params, Profile};
 use nalgebra::Vector3;
 
 /// Largest restored pose offset, m or rad: a hundred times the reach of
@@ -73,8 +72,7 @@ impl DynamicState {
             }
         }
         let zero = |v: &Vector3<f64>| v.iter().all(|&x| x == 0.0);
-        let measured_law = params.pose_source == PoseSource::Measured && params.profile == Profile::Sampled;
-        if !measured_law && !self.pose_offset.iter().all(zero) {
+        if !params.measured_pose_law() && !self.pose_offset.iter().all(zero) {
             return Err(format!(
                 "measured-pose offset {:?} {:?} with pose.source {} in profile {}",
                 self.pose_offset[0].as_slice(),
@@ -83,15 +81,14 @@ impl DynamicState {
                 params.profile.index()
             ));
         }
-        let offset_used = (params.tracking == Tracking::PerArm || measured_law) && params.offset_time > 0.0;
+        let offset_used = params.relative_motion() && params.offset_time > 0.0;
         if !offset_used && !zero(&self.squeeze_offset) {
             return Err(format!(
                 "per-arm offset {:?} without per-arm tracking (or pose.source 1 in profile 0) and tracking.offset_time > 0",
                 self.squeeze_offset.as_slice()
             ));
         }
-        let loop_runs = params.force.feedback && params.profile == Profile::Sampled;
-        if !loop_runs && !zero(&self.force_integral) {
+        if !params.force_loop_runs() && !zero(&self.force_integral) {
             return Err(format!(
                 "internal-force integrator {:?} with the loop off (force.feedback off or profile 1)",
                 self.force_integral.as_slice()
