@@ -341,44 +341,59 @@ def scenario(spec: Spec, draw: Draw) -> Scenario:
 
 # --- worker side ---------------------------------------------------------------------------------
 
+@dataclass
+class _Slaves:
+    """A worker thread's two instances and the FMUs they came from."""
+    fmus: Mapping[str, bytes]
+    digest: str
+    folder: tempfile.TemporaryDirectory
+    plant: Slave
+    controller: Slave
+
+
 _LOCAL = threading.local()
-"""Per worker thread: the FMU bytes' digest, a directory holding them, and the two slaves."""
+"""Per worker thread: its `_Slaves`, reused from run to run."""
+
+
+def _digest(fmus: Mapping[str, bytes]) -> str:
+    return hashlib.sha256(b"".join(fmus[k] for k in SIMULATED)).hexdigest()
 
 
 def _slaves(fmus: Mapping[str, bytes]) -> tuple[Slave, Slave, float]:
     """This thread's plant and controller, reset for a new run (created on first use or when the FMUs
-    change), and the seconds that took."""
+    change), and the seconds that took. The FMUs are hashed only when a run brings other bytes objects
+    than the last (a worker receives the scattered FMUs once and passes the same objects to every run;
+    the FMUs of all platforms are megabytes, a hash per run would cost milliseconds)."""
     start = clock.perf_counter()
-    digest = hashlib.sha256(b"".join(fmus[k] for k in SIMULATED)).hexdigest()
-    cached = getattr(_LOCAL, "slaves", None)
-    if cached and cached[0] == digest:
-        plant, controller = cached[2], cached[3]
-        plant.reset()
-        controller.reset()
-    else:
-        _drop_slaves()
-        folder = tempfile.TemporaryDirectory(prefix="sweep-fmus-")
-        paths = {}
-        for key in SIMULATED:
-            paths[key] = Path(folder.name) / f"{PREFIXES[key]}.fmu"
-            paths[key].write_bytes(fmus[key])
-        plant = Slave(paths["plant"], "plant")
-        try:
-            controller = Slave(paths["controller"], "controller")
-        except BaseException:
-            plant.free()
-            raise
-        _LOCAL.slaves = (digest, folder, plant, controller)
+    cached: _Slaves | None = getattr(_LOCAL, "slaves", None)
+    if cached and (all(cached.fmus[k] is fmus[k] for k in SIMULATED) or cached.digest == _digest(fmus)):
+        cached.fmus = dict(fmus)
+        cached.plant.reset()
+        cached.controller.reset()
+        return cached.plant, cached.controller, clock.perf_counter() - start
+    _drop_slaves()
+    folder = tempfile.TemporaryDirectory(prefix="sweep-fmus-")
+    paths = {}
+    for key in SIMULATED:
+        paths[key] = Path(folder.name) / f"{PREFIXES[key]}.fmu"
+        paths[key].write_bytes(fmus[key])
+    plant = Slave(paths["plant"], "plant")
+    try:
+        controller = Slave(paths["controller"], "controller")
+    except BaseException:
+        plant.free()
+        raise
+    _LOCAL.slaves = _Slaves(dict(fmus), _digest(fmus), folder, plant, controller)
     return plant, controller, clock.perf_counter() - start
 
 
 def _drop_slaves() -> None:
-    cached = getattr(_LOCAL, "slaves", None)
+    cached: _Slaves | None = getattr(_LOCAL, "slaves", None)
     _LOCAL.slaves = None
     if cached:
-        cached[2].free()
-        cached[3].free()
-        cached[1].cleanup()
+        cached.plant.free()
+        cached.controller.free()
+        cached.folder.cleanup()
 
 
 def metrics(result, selected: Sequence[str]) -> dict[str, Any]:
