@@ -2,9 +2,12 @@
 //! included), measured along the real circle-task trajectory of the plant.
 //! `cargo bench -p gann` prints medians, quartiles and the ratios; the target
 //! is the table at the end: per kernel this CPU runs, the step against the
-//! raw read of both arms' weights and against the read + fold floor (the
-//! read with one line in 9 given 9 multiply-adds and written back: the least
-//! any deferred step must move and compute), measured in the same rounds.
+//! raw read of both arms' weights, against the read + fold floor (the read
+//! with one line in 9 given 9 multiply-adds and written back: the least any
+//! deferred step must move) and against the larger of the raw read and the
+//! arithmetic floor (the step's multiply-adds, two per weight: one in the
+//! product `F̂ = ŴᵀS`, one in the fold, at the core's peak rate on
+//! registers), measured in the same rounds.
 //! The other memory floors of the same weights are `--bench memory_floor`.
 //!
 //! All measurements run round-robin (one batch of each per round), so that
@@ -100,7 +103,7 @@ fn main() {
         })
         .collect();
     // Per kernel: the step (N = 9) on its own copy, the raw read of both
-    // arms' weights and the read + fold floor, each on its own buffer.
+    // arms' weights and the two floors, each on its own buffer.
     let n_weights = 2 * rbf.weight_len();
     let kernels: Vec<Kernel> = Kernel::ALL.into_iter().rev().filter(|k| k.available()).collect();
     let kernel_cases: Vec<_> = kernels
@@ -152,6 +155,9 @@ fn main() {
         });
         cases.add(&format!("  {name}: read + fold floor"), move |_k| {
             black_box(read_fold(kernel, fold.slice()));
+        });
+        cases.add(&format!("  {name}: arithmetic floor (2 multiply-adds per weight)"), move |_k| {
+            black_box(arithmetic(kernel, 2 * n_weights));
         });
     }
     let mut parallel_cursor = 0usize;
@@ -224,17 +230,25 @@ fn main() {
         println!("step, threads = 2 / threads = 1 = {:.2}", parallel / step);
     }
     println!("L2 per core: {}; both arms' weights: {:.0} KiB", l2_size(), n_weights as f64 * 8.0 / 1024.0);
-    println!("kernel    step (µs)  raw read  read + fold  step / raw read  step / (read + fold)  target");
+    println!(
+        "kernel    step (µs)  raw read  read + fold  arithmetic  step / raw read  step / (read + fold)  step / max(raw read, arithmetic)  target"
+    );
     for kernel in kernels {
         let name = kernel.name();
         let parts = [
             median(&format!("{name}: step, N = {}", default_slices(3))),
             median(&format!("{name}: raw read of the weights")),
             median(&format!("{name}: read + fold floor")),
+            median(&format!("{name}: arithmetic floor (2 multiply-adds per weight)")),
         ];
-        if let [Some(step), Some(read), Some(fold)] = parts {
+        if let [Some(step), Some(read), Some(fold), Some(arithmetic)] = parts {
             let target = if kernel == Kernel::Portable { "≤ 2.5× raw read" } else { "≤ 1.5× raw read" };
-            println!("{name:<9} {step:9.2} {read:9.2} {fold:12.2} {:16.2} {:21.2}  {target}", step / read, step / fold);
+            println!(
+                "{name:<9} {step:9.2} {read:9.2} {fold:12.2} {arithmetic:11.2} {:16.2} {:21.2} {:33.2}  {target}",
+                step / read,
+                step / fold,
+                step / read.max(arithmetic)
+            );
         }
     }
     // Rounds of 1000 consecutive calls of each (its weights stay in L2), alternating.
@@ -284,6 +298,20 @@ fn read_fold(kernel: Kernel, w: &mut [f64]) -> f64 {
         #[cfg(target_arch = "x86_64")]
         Kernel::Avx2Fma => unsafe { floor::read_fold_avx2::<1, false>(w, &FOLD_LHS) },
         _ => floor::read_fold_portable(w, &FOLD_LHS),
+    }
+}
+
+/// The arithmetic floor: `values` multiply-adds at `kernel`'s vector width
+/// and peak rate (registers only).
+fn arithmetic(kernel: Kernel, values: usize) -> f64 {
+    let x = black_box(0.999_999);
+    match kernel {
+        // SAFETY: the kernel is available, so is its instruction set.
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx512 => unsafe { floor::fma_avx512(values / 8, x) },
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx2Fma => unsafe { floor::fma_avx2(values / 4, x) },
+        _ => floor::madd_portable(values, x),
     }
 }
 

@@ -1,7 +1,8 @@
-//! The memory floors of the weights' passes, shared by `memory_floor` (all
-//! of them) and `controller_step` (the raw read and the read + fold floor of
-//! each kernel, beside the step in the same run): passes over a 64-byte
-//! aligned buffer that do nothing but move the values.
+//! The floors of the weights' passes, shared by `memory_floor` (the memory
+//! floors) and `controller_step` (per kernel the raw read, the read + fold
+//! floor and the arithmetic floor, beside the step in the same run): passes
+//! over a 64-byte aligned buffer that do nothing but move the values, and the
+//! step's count of multiply-adds on registers alone.
 
 #![allow(dead_code)] // each bench uses its own subset
 #![allow(clippy::needless_range_loop)]
@@ -86,6 +87,21 @@ pub fn read_fold_portable(w: &mut [f64], a: &[f64; 9]) -> f64 {
         }
     }
     acc.iter().sum()
+}
+
+/// The arithmetic floor in baseline code off x86-64: `n` multiply-adds as
+/// a multiply and an add each, in independent chains, on registers only.
+#[cfg(not(target_arch = "x86_64"))]
+#[inline(never)]
+pub fn madd_portable(n: usize, x: f64) -> f64 {
+    let (mut product, mut sum) = ([1.0; 8], [0.0; 8]);
+    for _ in 0..n / 8 {
+        for (p, s) in product.iter_mut().zip(&mut sum) {
+            *p *= x;
+            *s += x;
+        }
+    }
+    product.iter().chain(&sum).sum()
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -192,6 +208,46 @@ mod x86 {
         sum_avx2(&acc)
     }
 
+    /// The arithmetic floor in baseline x86-64 code (SSE2, 2 doubles per
+    /// vector, no fused multiply-add): `n` multiply-adds as a multiply and an
+    /// add each, in 6 independent multiply chains and 6 add chains, on
+    /// registers only: the core's peak rate, no memory.
+    #[inline(never)]
+    pub fn madd_portable(n: usize, x: f64) -> f64 {
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe {
+            let xv = _mm_set1_pd(x);
+            let (mut product, mut sum) = ([_mm_set1_pd(1.0); 6], [_mm_setzero_pd(); 6]);
+            for _ in 0..n / 12 {
+                for (p, s) in product.iter_mut().zip(&mut sum) {
+                    *p = _mm_mul_pd(*p, xv);
+                    *s = _mm_add_pd(*s, xv);
+                }
+            }
+            let total = product.iter().chain(&sum).fold(_mm_setzero_pd(), |t, v| _mm_add_pd(t, *v));
+            let mut out = [0.0; 2];
+            _mm_storeu_pd(out.as_mut_ptr(), total);
+            out[0] + out[1]
+        }
+    }
+
+    /// The arithmetic floor, AVX2 + FMA: `n` fused multiply-adds of 4
+    /// doubles in 12 independent chains, on registers only.
+    #[target_feature(enable = "avx2,fma")]
+    pub unsafe fn fma_avx2(n: usize, x: f64) -> f64 {
+        let (xv, yv) = (_mm256_set1_pd(x), _mm256_set1_pd(1e-9));
+        let mut acc = [_mm256_setzero_pd(); 12];
+        for _ in 0..n / 12 {
+            for a in &mut acc {
+                *a = _mm256_fmadd_pd(*a, xv, yv);
+            }
+        }
+        let mut s = [0.0; 4];
+        let total = acc.iter().fold(_mm256_setzero_pd(), |t, a| _mm256_add_pd(t, *a));
+        _mm256_storeu_pd(s.as_mut_ptr(), total);
+        s.iter().sum()
+    }
+
     /// AVX2 write only (`w = g`, nothing read).
     #[target_feature(enable = "avx2,fma")]
     pub unsafe fn write_avx2(w: &mut [f64], g: f64) {
@@ -278,6 +334,20 @@ mod x86 {
             l += 9;
         }
         _mm512_reduce_add_pd(_mm512_add_pd(_mm512_add_pd(acc[0], acc[1]), _mm512_add_pd(acc[2], acc[3])))
+    }
+
+    /// The arithmetic floor, AVX-512F: `n` fused multiply-adds of 8
+    /// doubles in 12 independent chains, on registers only.
+    #[target_feature(enable = "avx512f")]
+    pub unsafe fn fma_avx512(n: usize, x: f64) -> f64 {
+        let (xv, yv) = (_mm512_set1_pd(x), _mm512_set1_pd(1e-9));
+        let mut acc = [_mm512_setzero_pd(); 12];
+        for _ in 0..n / 12 {
+            for a in &mut acc {
+                *a = _mm512_fmadd_pd(*a, xv, yv);
+            }
+        }
+        _mm512_reduce_add_pd(acc.iter().fold(_mm512_setzero_pd(), |t, a| _mm512_add_pd(t, *a)))
     }
 
     /// AVX-512F write only (`w = g`, nothing read): the core → L2 write-back bandwidth.
