@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 SIDES = ("left", "right")
 LINK_FIELDS = ("length", "offset", "mass", "com_along", "com_lateral", "inertia")
-"""A link's parameters, in the order of the plant crate's `LINK_RANGES`."""
+"""A link's parameters `<side>.link<k>.*`, in the order of the plant crate's table `plant::PARAMS`."""
 JOINT_SIGNS = {"left": (1.0, -1.0, -1.0), "right": (1.0, 1.0, 1.0)}
 """s_k of ψ_k = ψ0 + Σ_{j≤k} s_j q_j (docs/model.md §2)."""
 

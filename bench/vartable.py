@@ -23,7 +23,7 @@ from .paths import ROOT
 SOURCE = ROOT / "modeldescription"
 TARGET = ROOT / "docs" / "variables.md"
 
-# Paper symbol per input, output and parameter without a table, keyed by "<model>:<name without [k]>" with the arm replaced by "{arm}";
+# Paper symbol per input and output (the parameters' symbols are their tables'), keyed by "<model>:<name without [k]>" with the arm replaced by "{arm}";
 # "{i}" becomes the paper's arm index (left = 1, right = 2). "-" = not a symbol of the paper.
 SYMBOLS = {
     # BimanualPlant
@@ -39,37 +39,6 @@ SYMBOLS = {
     "BimanualPlant:{arm}.f": "f_{i}, eq. (5)",
     "BimanualPlant:{arm}.tau_applied": "τ_{i} after the torque limit",
     "BimanualPlant:energy": "-",
-    "BimanualPlant:object.x0": "x(0)",
-    "BimanualPlant:object.y0": "x(0)",
-    "BimanualPlant:object.theta0": "x(0)",
-    "BimanualPlant:object.vx0": "ẋ(0)",
-    "BimanualPlant:object.vy0": "ẋ(0)",
-    "BimanualPlant:object.omega0": "ẋ(0)",
-    "BimanualPlant:object.mass": "M_o, eq. (3)",
-    "BimanualPlant:object.inertia": "M_o, eq. (3)",
-    "BimanualPlant:grasp.k_lin": "- (plant model: compliant grasp)",
-    "BimanualPlant:grasp.d_lin": "-",
-    "BimanualPlant:grasp.k_rot": "-",
-    "BimanualPlant:grasp.d_rot": "-",
-    "BimanualPlant:grasp.released": "- (plant model: the grasp let go, docs/engines.md §3)",
-    "BimanualPlant:friction.viscous": "- (plant model: joint friction)",
-    "BimanualPlant:friction.coulomb": "-",
-    "BimanualPlant:friction.v_coulomb": "-",
-    "BimanualPlant:tau_max": "-",
-    "BimanualPlant:encoder.quantize": "-",
-    "BimanualPlant:encoder.bits": "-",
-    "BimanualPlant:h_internal": "-",
-    **{f"BimanualPlant:{{arm}}.link{k}.{field}": symbol
-       for k in (1, 2, 3)
-       for field, symbol in (("length", "p_{i}(q_{i}), eq. (1); M_{i}, C_{i}, eq. (2)"),
-                             ("offset", "p_{i}(q_{i}), eq. (1); M_{i}, C_{i}, eq. (2)"),
-                             ("mass", "M_{i}, C_{i}, eq. (2)"),
-                             ("com_along", "M_{i}, C_{i}, eq. (2)"),
-                             ("com_lateral", "M_{i}, C_{i}, eq. (2)"),
-                             ("inertia", "M_{i}, eq. (2)"))},
-    **{f"BimanualPlant:limits.{name}": "- (plant model: joint stops and speed limits)"
-       for name in ("position", "velocity", "q_min", "q_max", "qd_max", "stiffness", "damping",
-                    "velocity_damping")},
     # GannController
     "GannController:{arm}.q": "q_{i}",
     "GannController:{arm}.qd": "q̇_{i}",
@@ -100,13 +69,6 @@ SYMBOLS = {
     "CircleReference:xd": "x_d, eq. (45)",
     "CircleReference:xd_dot": "ẋ_d",
     "CircleReference:xd_ddot": "ẍ_d",
-    "CircleReference:centre.x": "centre of eq. (45)",
-    "CircleReference:centre.y": "centre of eq. (45)",
-    "CircleReference:amplitude.x": "amplitude of eq. (45)",
-    "CircleReference:amplitude.y": "amplitude of eq. (45)",
-    "CircleReference:period": "2π/ω of eq. (45)",
-    "CircleReference:heading": "θ_d of eq. (45)",
-    "CircleReference:shape": "- (eq. (45) is shape 0)",
 }
 ARMS = {"left": "1", "right": "2"}
 CAUSALITIES = ("input", "output", "parameter")

@@ -11,7 +11,7 @@ mod variables;
 use fmi_layer::bytes::{Reader, Writer};
 use fmi_layer::{vr, Log, Model, Scalar, Variable};
 use nalgebra::Vector3;
-use plant::{link_from_values, pose, q, qd, velocity, JointLimits, Plant, PlantParams, State, ARMS};
+use plant::{pose, q, qd, velocity, ParamError, Plant, PlantParams, PlantSetup, State, ARMS, PARAMS};
 pub use variables::*;
 
 /// The model behind the FMU: parameters, the 18 states, and the encoder setting.
@@ -33,31 +33,6 @@ macro_rules! arms {
     };
 }
 
-/// Value references of the fields of `<arm>.link<k>`, in the order of [`plant::LINK_RANGES`].
-macro_rules! link {
-    ($arm:literal, $k:literal) => {
-        [
-            vr!(concat!($arm, ".link", $k, ".length")),
-            vr!(concat!($arm, ".link", $k, ".offset")),
-            vr!(concat!($arm, ".link", $k, ".mass")),
-            vr!(concat!($arm, ".link", $k, ".com_along")),
-            vr!(concat!($arm, ".link", $k, ".com_lateral")),
-            vr!(concat!($arm, ".link", $k, ".inertia")),
-        ]
-    };
-}
-
-/// Value references of the link parameters: `[arm][link][field]`.
-const LINKS: [[[usize; 6]; 3]; 2] = [
-    [link!("left", "1"), link!("left", "2"), link!("left", "3")],
-    [link!("right", "1"), link!("right", "2"), link!("right", "3")],
-];
-
-/// Three scalar variables as one vector.
-fn get3(values: &[f64], vr: [usize; 3]) -> Vector3<f64> {
-    Vector3::new(values[vr[0]], values[vr[1]], values[vr[2]])
-}
-
 fn set3(values: &mut [f64], vr: [usize; 3], v: &Vector3<f64>) {
     (0..3).for_each(|k| values[vr[k]] = v[k]);
 }
@@ -70,37 +45,11 @@ fn put3(values: &mut [f64], first: usize, v: &Vector3<f64>) {
 }
 
 impl BimanualPlant {
-    pub fn params_from(values: &[f64]) -> PlantParams {
-        PlantParams {
-            object_mass: values[vr!("object.mass")],
-            object_inertia: values[vr!("object.inertia")],
-            k_lin: values[vr!("grasp.k_lin")],
-            d_lin: values[vr!("grasp.d_lin")],
-            k_rot: values[vr!("grasp.k_rot")],
-            d_rot: values[vr!("grasp.d_rot")],
-            viscous: vec3(values, vr!("friction.viscous")),
-            coulomb: vec3(values, vr!("friction.coulomb")),
-            v_coulomb: values[vr!("friction.v_coulomb")],
-            tau_max: vec3(values, vr!("tau_max")),
-            h_internal: values[vr!("h_internal")],
-            links: LINKS.map(|arm| arm.map(|link| link_from_values(&link.map(|vr| values[vr])))),
-            limits: JointLimits {
-                position: values[vr!("limits.position")] != 0.0,
-                velocity: values[vr!("limits.velocity")] != 0.0,
-                q_min: vec3(values, vr!("limits.q_min")),
-                q_max: vec3(values, vr!("limits.q_max")),
-                qd_max: vec3(values, vr!("limits.qd_max")),
-                stiffness: values[vr!("limits.stiffness")],
-                damping: values[vr!("limits.damping")],
-                velocity_damping: values[vr!("limits.velocity_damping")],
-            },
-            released: values[vr!("grasp.released")] != 0.0,
-        }
-    }
-
-    /// Encoder resolution in bits if quantization is on.
-    fn encoder_bits(values: &[f64]) -> Option<u32> {
-        (values[vr!("encoder.quantize")] != 0.0).then_some(values[vr!("encoder.bits")] as u32)
+    /// Every parameter in `values`, each checked against its declared
+    /// values ([`plant::PARAMS`]); the relations between them are
+    /// [`PlantParams::validate`]'s.
+    pub fn setup_from(values: &[f64]) -> Result<PlantSetup, ParamError> {
+        fmi_layer::params::params_from(VARIABLES, PARAMS, values)
     }
 
     fn commanded(values: &[f64]) -> [Vector3<f64>; 2] {
@@ -153,9 +102,8 @@ impl Model for BimanualPlant {
     }
 
     fn initialize(&mut self, values: &mut [f64], _start_time: f64, _log: &mut dyn Log) -> Result<(), String> {
-        let plant = Plant::new(Self::params_from(values)).map_err(|e| e.to_string())?;
-        let x0 = get3(values, [vr!("object.x0"), vr!("object.y0"), vr!("object.theta0")]);
-        let v0 = get3(values, [vr!("object.vx0"), vr!("object.vy0"), vr!("object.omega0")]);
+        let PlantSetup { params, x0, v0, encoder } = Self::setup_from(values).map_err(|e| e.to_string())?;
+        let plant = Plant::new(params).map_err(|e| e.to_string())?;
         let state = plant.initial_state(&x0, &v0).map_err(|(arm, e)| {
             format!(
                 "initial object pose (object.x0, object.y0, object.theta0) = ({}, {}, {}) is not reachable by the {} arm, or its velocity is not: {e}",
@@ -165,7 +113,7 @@ impl Model for BimanualPlant {
                 ["left", "right"][arm]
             )
         })?;
-        self.encoder_bits = Self::encoder_bits(values);
+        self.encoder_bits = encoder.bits();
         self.plant = plant;
         self.state = state;
         self.write_outputs(values);
@@ -210,7 +158,9 @@ impl Model for BimanualPlant {
         if state.len() != 18 {
             return Err(format!("BimanualPlant state has {} numbers, expected 18", state.len()));
         }
-        let plant = Plant::new(Self::params_from(values)).map_err(|e| format!("BimanualPlant state: {e}"))?;
+        let bad = |e: ParamError| format!("BimanualPlant state: {e}");
+        let setup = Self::setup_from(values).map_err(bad)?;
+        let plant = Plant::new(setup.params).map_err(bad)?;
         if !state.iter().all(|x| x.is_finite()) {
             return Err("BimanualPlant state holds non-finite numbers".into());
         }
@@ -222,7 +172,7 @@ impl Model for BimanualPlant {
         }
         self.plant = plant;
         self.state = state;
-        self.encoder_bits = Self::encoder_bits(values);
+        self.encoder_bits = setup.encoder.bits();
         Ok(())
     }
 

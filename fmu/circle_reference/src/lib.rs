@@ -12,13 +12,12 @@
 //! thus sees x_d(t_k) at every communication point t_k. No input, so no
 //! output depends on an input.
 
-use fmi_layer::{output, param, variable, vr, Causality, Enumeration, Log, Model, Scalar, VarType, Variable};
+use fmi_layer::{output, vr, Log, Model, Scalar, Variable};
 use project::POSE;
-pub use reference::{Path, Reference, Shape};
-use std::f64::consts::PI;
+pub use reference::{Path, Reference, Shape, PARAMS};
 
-/// The variables of `CircleReference`, in value-reference order.
-pub const VARIABLES: &[Variable] = &[
+/// The outputs of `CircleReference`.
+const IO: &[Variable] = &[
     output("xd", 3, &["m", "m", "rad"], "Desired object pose x_d, eq. (45), {c} (m, m, rad)").labels(&POSE),
     output("xd_dot", 3, &["m/s", "m/s", "rad/s"], "Desired object velocity dx_d/dt (analytic), {c} (m/s, m/s, rad/s)")
         .labels(&POSE),
@@ -29,52 +28,17 @@ pub const VARIABLES: &[Variable] = &[
         "Desired object acceleration d2x_d/dt2 (analytic), {c} (m/s2, m/s2, rad/s2)",
     )
     .labels(&POSE),
-    param("centre.x", 1, &["m"], |_| Path::CIRCLE.centre[0], "Centre c_x of the path"),
-    param("centre.y", 1, &["m"], |_| Path::CIRCLE.centre[1], "Centre c_y of the path"),
-    param("amplitude.x", 1, &["m"], |_| Path::CIRCLE.amplitude[0], "Amplitude a_x along x"),
-    param("amplitude.y", 1, &["m"], |_| Path::CIRCLE.amplitude[1], "Amplitude a_y along y (unused by the line)"),
-    param("period", 1, &["s"], |_| Path::CIRCLE.period, "Period 2 pi / omega of one lap, > 0").min(0.0),
-    param("heading", 1, &["rad"], |_| Path::CIRCLE.heading, "Constant desired heading theta_d").min(-PI).max(PI),
-    variable(
-        "shape",
-        VarType::Integer,
-        Causality::Parameter,
-        1,
-        &[],
-        "0 = circle of eq. (45), 1 = line along x, 2 = figure-eight (y = c_y + a_y sin 2 omega t)",
-    )
-    .enumeration(SHAPE),
 ];
 
-/// The FMI Enumeration of `shape`, in the order of its values.
-const SHAPE: Enumeration = Enumeration {
-    name: "Shape",
-    items: &[
-        ("circle", "the circle of eq. (45)"),
-        ("line", "a line along x"),
-        ("figure_eight", "a figure-eight, y = c_y + a_y sin 2 omega t"),
-    ],
-};
+/// The variables of `CircleReference`, in value-reference order: the
+/// outputs, then the parameters ([`reference::PARAMS`]).
+pub const VARIABLES: &[Variable] = &fmi_layer::params::declaration::<_, { IO.len() + PARAMS.len() }>(IO, PARAMS);
 
-/// The parameters in a value buffer; `period` must be > 0.
+/// The path in a value buffer, validated ([`Path::validate`]).
 fn path_from_values(values: &[f64]) -> Result<Path, String> {
-    let period = values[vr!("period")];
-    if !(period.is_finite() && period > 0.0) {
-        return Err(format!("parameter period = {period} s is invalid: it must be > 0"));
-    }
-    let shape = match values[vr!("shape")] {
-        0.0 => Shape::Circle,
-        1.0 => Shape::Line,
-        2.0 => Shape::FigureEight,
-        x => return Err(format!("parameter shape = {x} is invalid: it must be 0, 1 or 2")),
-    };
-    Ok(Path {
-        centre: [values[vr!("centre.x")], values[vr!("centre.y")]],
-        amplitude: [values[vr!("amplitude.x")], values[vr!("amplitude.y")]],
-        period,
-        heading: values[vr!("heading")],
-        shape,
-    })
+    let path: Path = fmi_layer::params::params_from(VARIABLES, PARAMS, values).map_err(|e| e.to_string())?;
+    path.validate().map_err(|e| e.to_string())?;
+    Ok(path)
 }
 
 /// The model behind the FMU: the path, known after initialization.

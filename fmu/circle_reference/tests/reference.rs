@@ -1,6 +1,6 @@
 //! The reference FMU: eq. (45) and its derivatives, the time convention
 //! (outputs at the end of the step), the shapes, the reviewed model
-//! descriptions.
+//! descriptions and parameter symbols.
 
 use fmi_layer::{Log, LogLevel, Model};
 use CircleReference::{CircleReference as Cr, Path, Shape, VARIABLES};
@@ -73,6 +73,12 @@ fn model_descriptions_are_current() {
     fmi_layer::validate_variables::<Cr>().unwrap();
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modeldescription");
     fmi_layer::check_reviewed_copies::<Cr>(dir.as_ref()).unwrap();
+}
+
+#[test]
+fn parameter_symbols_are_current() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modeldescription");
+    fmi_layer::params::check_reviewed_symbols::<Cr, _>(dir.as_ref(), CircleReference::PARAMS).unwrap();
 }
 
 /// The parameters' defaults are the circle of eq. (45), `Path::CIRCLE`: the

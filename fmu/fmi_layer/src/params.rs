@@ -2,7 +2,9 @@
 //! variables, and the value buffer ↔ parameter struct mappings derived from
 //! it: the FMU declares its inputs and outputs, the table its parameters.
 
+use crate::declaration::check_reviewed;
 use crate::variable::{value_reference, variable, Causality, VarType, Variable};
+use crate::Model;
 use paramtable::{Kind, Param, ParamError};
 
 /// The parameter `p` as an FMI variable: a Real or Integer with the table's
@@ -78,4 +80,12 @@ pub fn params_into<P>(vars: &[Variable], params: &[Param<P>], p: &P, values: &mu
             values[first + k] = (param.get)(p, k);
         }
     }
+}
+
+/// The reviewed copy `<dir>/<id>.symbols` of the paper symbols of `M`'s
+/// parameter table `params` ([`paramtable::symbols`], shown by
+/// docs/variables.md): `Ok` if it is current. With
+/// `UPDATE_MODEL_DESCRIPTION=1` in the environment it is rewritten first.
+pub fn check_reviewed_symbols<M: Model, P>(dir: &std::path::Path, params: &[Param<P>]) -> Result<(), String> {
+    check_reviewed(&[(dir.join(format!("{}.symbols", M::MODEL_IDENTIFIER)), paramtable::symbols(params))])
 }

@@ -15,14 +15,6 @@ fn model_descriptions_are_current() {
 
 #[test]
 fn parameter_symbols_are_current() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modeldescription/GannController.symbols");
-    let symbols = paramtable::symbols(gann::PARAMS);
-    if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some_and(|v| v == "1") {
-        std::fs::write(path, &symbols).unwrap();
-    }
-    let committed = std::fs::read_to_string(path).unwrap_or_default();
-    assert!(
-        committed == symbols,
-        "stale: {path}; rewrite with `UPDATE_MODEL_DESCRIPTION=1 cargo test -p gann_controller`"
-    );
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modeldescription");
+    fmi_layer::params::check_reviewed_symbols::<Controller, _>(dir.as_ref(), gann::PARAMS).unwrap();
 }

@@ -2,14 +2,15 @@
 //! stdin, one arm of the plant built by `Plant::new` from the given link parameters, evaluated
 //! at the given state. Not part of any FMU.
 //!
-//! Input line (whitespace-separated, 28 numbers): `arm` (0 left, 1 right), the 18 link values
-//! of that arm (links 1-3, each in the order of `plant::LINK_RANGES`), `q` (3), `q̇` (3), `τ` (3).
+//! Input line (whitespace-separated, 28 numbers): `arm` (0 left, 1 right), the 18 link parameters
+//! `<arm>.link<k>.*` of that arm in the order of `plant::PARAMS` (links 1-3, each length, offset,
+//! mass, com_along, com_lateral, inertia), `q` (3), `q̇` (3), `τ` (3).
 //! Output line (44 numbers): `M(q)` (9, row-major), `C(q, q̇) q̇` (3), `q̈ = M⁻¹ (τ − C q̇)` (3),
 //! the object pose `p_i(q)` of (1) (3), its Jacobian `J_i` (9, row-major), the grasp point (2)
 //! and the pose Jacobian of the gripper frame at the grasp point (9, row-major).
 
 use nalgebra::{Matrix3, Vector3};
-use plant::{link_from_values, Plant, PlantParams};
+use plant::{Plant, PlantSetup, PARAMS};
 use std::io::{BufRead, Write};
 
 fn main() {
@@ -23,10 +24,10 @@ fn main() {
             .collect();
         assert_eq!(v.len(), 28, "line {}: expected 28 numbers, got {}", n + 1, v.len());
         let arm = v[0] as usize;
-        let mut params = PlantParams::default();
-        params.links[arm] =
-            [0, 1, 2].map(|k| link_from_values(v[1 + 6 * k..7 + 6 * k].try_into().expect("six link values")));
-        let plant = Plant::new(params).unwrap_or_else(|e| panic!("line {}: {e}", n + 1));
+        let mut setup = PlantSetup::default();
+        let links = PARAMS.iter().filter(|p| p.name.starts_with(["left.link", "right.link"][arm]));
+        links.zip(&v[1..19]).for_each(|(p, &x)| (p.set)(&mut setup, 0, x));
+        let plant = Plant::new(setup.params).unwrap_or_else(|e| panic!("line {}: {e}", n + 1));
         let arm = &plant.arms[arm];
         let [q, qd, tau] = [19, 22, 25].map(|i| Vector3::new(v[i], v[i + 1], v[i + 2]));
         let cs = arm.state(&q, &qd);

@@ -7,7 +7,7 @@
 
 mod params;
 
-pub use params::{link_from_values, link_values, range, JointLimits, ParamError, PlantParams, LINK_RANGES};
+pub use params::{Encoder, JointLimits, ParamError, PlantParams, PlantSetup, PARAMS};
 
 use kinematics::{baxter_left, baxter_right, cross, perp, rot, wrap_angle, ChainState, IkError, PlanarArm};
 use nalgebra::{SVector, Vector2, Vector3};

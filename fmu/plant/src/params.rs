@@ -1,75 +1,112 @@
-//! Plant parameters (docs/model.md §3–§4, `docs/uncertainty.md`) and their validation.
+//! Plant parameters (docs/model.md §3–§4, `docs/uncertainty.md`), declared
+//! once in [`PARAMS`], and their validation. Error messages name each
+//! parameter by its FMI variable name (docs/variables.md), so the FMU can
+//! report them verbatim.
 
 use kinematics::{
     LinkData, BAXTER_JOINT_DAMPING, BAXTER_LINKS, BAXTER_POSITION_LIMIT, BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT,
 };
 use nalgebra::Vector3;
-use std::ops::RangeInclusive;
+pub use paramtable::ParamError;
+use paramtable::{place, Param};
+use std::f64::consts::{PI, TAU};
 
-/// The declared range (FMI `min` / `max`, both inclusive) of every Real
-/// parameter of the plant, SI units: the one definition used by the FMU's
-/// variable table and by [`PlantParams::validate`] (docs/reliability.md,
-/// "Declared ranges").
-pub mod range {
-    use super::RangeInclusive;
-    use std::f64::consts::PI;
-    type R = RangeInclusive<f64>;
-    /// `object.x0`, `object.y0`, m: where two Baxter arms can hold an object.
-    pub const POSITION0: R = -2.0..=2.0;
-    /// `object.theta0`, rad.
-    pub const HEADING0: R = -PI..=PI;
-    /// `object.vx0`, `object.vy0`, m/s: above any speed Baxter's joints reach.
-    pub const VELOCITY0: R = -10.0..=10.0;
-    /// `object.omega0`, rad/s.
-    pub const OMEGA0: R = -20.0..=20.0;
-    /// `object.mass`, kg: 5 g to twice Baxter's two-arm payload. Lighter
-    /// objects on the default grasp are unstable under RK4 at the default
-    /// `h_internal` (the floor that runs is 3.6 g, docs/reliability.md).
-    pub const MASS: R = 5e-3..=10.0;
-    /// `object.inertia`, kg·m²: the floor that runs at the default grasp
-    /// and `h_internal` is 1.7e-5.
-    pub const INERTIA: R = 2.5e-5..=1.0;
-    /// `grasp.k_lin`, N/m.
-    pub const K_LIN: R = 1.0..=1e6;
-    /// `grasp.d_lin`, N·s/m: up to 226 runs at the default `h_internal`.
-    pub const D_LIN: R = 0.0..=150.0;
-    /// `grasp.k_rot`, N·m/rad.
-    pub const K_ROT: R = 1e-3..=1e4;
-    /// `grasp.d_rot`, N·m·s/rad: up to 0.54 runs at the default `h_internal`.
-    pub const D_ROT: R = 0.0..=0.35;
-    /// `friction.viscous`, N·m·s/rad.
-    pub const VISCOUS: R = 0.0..=100.0;
-    /// `friction.coulomb`, N·m.
-    pub const COULOMB: R = 0.0..=100.0;
-    /// `friction.v_coulomb`, rad/s.
-    pub const V_COULOMB: R = 1e-4..=10.0;
-    /// `tau_max`, N·m.
-    pub const TAU_MAX: R = 1e-3..=1e3;
-    /// `h_internal`, s: the RK4 step; 2 ms is unstable on the defaults.
-    pub const H_INTERNAL: R = 1e-6..=1e-3;
-    /// `*.link*.length`, m: along-heading component of a link vector.
-    pub const LINK_LENGTH: R = 1e-3..=2.0;
-    /// `*.link*.offset`, m: lateral component of a link vector.
-    pub const LINK_OFFSET: R = -1.0..=1.0;
-    /// `*.link*.mass`, kg.
-    pub const LINK_MASS: R = 1e-3..=200.0;
-    /// `*.link*.com_along`, m.
-    pub const LINK_COM_ALONG: R = -2.0..=2.0;
-    /// `*.link*.com_lateral`, m.
-    pub const LINK_COM_LATERAL: R = -1.0..=1.0;
-    /// `*.link*.inertia`, kg·m² about the centre of mass.
-    pub const LINK_INERTIA: R = 1e-6..=50.0;
-    /// `limits.q_min`, `limits.q_max`, rad: one turn either way.
-    pub const Q_LIMIT: R = -2.0 * PI..=2.0 * PI;
-    /// `limits.qd_max`, rad/s.
-    pub const QD_MAX: R = 1e-3..=100.0;
-    /// `limits.stiffness`, N·m/rad: position stop.
-    pub const STOP_STIFFNESS: R = 1.0..=1e6;
-    /// `limits.damping`, N·m·s/rad: position stop in contact.
-    pub const STOP_DAMPING: R = 0.0..=1e3;
-    /// `limits.velocity_damping`, N·m·s/rad: braking above `limits.qd_max`.
-    pub const VELOCITY_DAMPING: R = 1e-3..=1e3;
+const JOINTS: [&str; 3] = ["s0", "e1", "w1"];
+/// The paper symbol of the joint stops and speed limits.
+const LIMITS: &str = "- (plant model: joint stops and speed limits)";
+
+/// The table of [`PARAMS`]: the `head` entries, then for each `(arm, i, k,
+/// joint, span)` the six parameters `<arm>.link<k>.*` of link `k` of arm `i`
+/// (1 left, 2 right, as in the paper), which starts at joint `joint` and
+/// spans `span`, then the `tail` entries.
+macro_rules! with_links {
+    (
+        head: [$($head:expr,)*]
+        links: [$(($arm:literal, $i:literal, $k:literal, $joint:literal, $span:literal),)*]
+        tail: [$($tail:expr,)*]
+    ) => {
+        &[
+            $($head,)*
+            $(
+                Param::real(concat!($arm, ".link", $k, ".length"), 1, &["m"], 1e-3..=2.0, place!(PlantSetup, params.links[$i - 1][$k - 1].length))
+                    .doc(concat!("p_", $i, "(q_", $i, "), eq. (1); M_", $i, ", C_", $i, ", eq. (2)"), concat!("Link vector of ", $arm, " link ", $k, " (", $span, "), component along the link heading, > 0")),
+                Param::real(concat!($arm, ".link", $k, ".offset"), 1, &["m"], -1.0..=1.0, place!(PlantSetup, params.links[$i - 1][$k - 1].offset))
+                    .doc(concat!("p_", $i, "(q_", $i, "), eq. (1); M_", $i, ", C_", $i, ", eq. (2)"), concat!("Link vector of ", $arm, " link ", $k, ", lateral component (to the left of the heading)")),
+                Param::real(concat!($arm, ".link", $k, ".mass"), 1, &["kg"], 1e-3..=200.0, place!(PlantSetup, params.links[$i - 1][$k - 1].mass))
+                    .doc(concat!("M_", $i, ", C_", $i, ", eq. (2)"), concat!("Mass of ", $arm, " link ", $k, " (in M_i of eq. (2)), > 0")),
+                Param::real(concat!($arm, ".link", $k, ".com_along"), 1, &["m"], -2.0..=2.0, place!(PlantSetup, params.links[$i - 1][$k - 1].com_along))
+                    .doc(concat!("M_", $i, ", C_", $i, ", eq. (2)"), concat!("Centre of mass of ", $arm, " link ", $k, " from joint ", $joint, ", along the heading")),
+                Param::real(concat!($arm, ".link", $k, ".com_lateral"), 1, &["m"], -1.0..=1.0, place!(PlantSetup, params.links[$i - 1][$k - 1].com_lateral))
+                    .doc(concat!("M_", $i, ", C_", $i, ", eq. (2)"), concat!("Centre of mass of ", $arm, " link ", $k, " from joint ", $joint, ", lateral")),
+                Param::real(concat!($arm, ".link", $k, ".inertia"), 1, &["kg.m2"], 1e-6..=50.0, place!(PlantSetup, params.links[$i - 1][$k - 1].izz))
+                    .doc(concat!("M_", $i, ", eq. (2)"), concat!("Inertia of ", $arm, " link ", $k, " about its centre of mass (z), > 0")),
+            )*
+            $($tail,)*
+        ]
+    };
 }
+
+/// Every parameter of the `BimanualPlant` FMU, declared once: FMI name,
+/// size, unit, allowed values, paper symbol, description and its place in
+/// [`PlantSetup`]. The FMU's variables, its value mappings and the range
+/// checks of [`PlantParams::validate`] are derived from it. Each range (FMI
+/// `min` / `max`, both inclusive, SI units) is a physical bound for two
+/// planar Baxter arms, wide enough for studies and narrow enough that no
+/// intermediate result of a step overflows (docs/reliability.md, "Declared
+/// ranges"); the relations between parameters are [`PlantParams::validate`]'s.
+pub const PARAMS: &[Param<PlantSetup>] = with_links! {
+    head: [
+        // Where two Baxter arms can hold an object.
+        Param::real("object.x0", 1, &["m"], -2.0..=2.0, place!(PlantSetup, x0.x)).doc("x(0)", "Initial object position x; joints start at its inverse kinematics"),
+        Param::real("object.y0", 1, &["m"], -2.0..=2.0, place!(PlantSetup, x0.y)).doc("x(0)", "Initial object position y"),
+        Param::real("object.theta0", 1, &["rad"], -PI..=PI, place!(PlantSetup, x0.z)).doc("x(0)", "Initial object heading"),
+        // 5 g to twice Baxter's two-arm payload. Lighter objects on the default
+        // grasp are unstable under RK4 at the default `h_internal` (the floor
+        // that runs is 3.6 g, docs/reliability.md).
+        Param::real("object.mass", 1, &["kg"], 5e-3..=10.0, place!(PlantSetup, params.object_mass)).doc("M_o, eq. (3)", "Object mass (M_o of eq. (3)), > 0"),
+        // The floor that runs at the default grasp and `h_internal` is 1.7e-5.
+        Param::real("object.inertia", 1, &["kg.m2"], 2.5e-5..=1.0, place!(PlantSetup, params.object_inertia)).doc("M_o, eq. (3)", "Object inertia about z (M_o of eq. (3)), > 0"),
+        Param::real("grasp.k_lin", 1, &["N/m"], 1.0..=1e6, place!(PlantSetup, params.k_lin)).doc("- (plant model: compliant grasp)", "Grasp translational stiffness, > 0"),
+        // Up to 226 runs at the default `h_internal`.
+        Param::real("grasp.d_lin", 1, &["N.s/m"], 0.0..=150.0, place!(PlantSetup, params.d_lin)).doc("-", "Grasp translational damping"),
+        Param::real("grasp.k_rot", 1, &["N.m/rad"], 1e-3..=1e4, place!(PlantSetup, params.k_rot)).doc("-", "Grasp rotational stiffness, > 0"),
+        // Up to 0.54 runs at the default `h_internal`.
+        Param::real("grasp.d_rot", 1, &["N.m.s/rad"], 0.0..=0.35, place!(PlantSetup, params.d_rot)).doc("-", "Grasp rotational damping"),
+        Param::real("friction.viscous", 3, &["N.m.s/rad"], 0.0..=100.0, place!(PlantSetup, params.viscous)).labels(&JOINTS).doc("- (plant model: joint friction)", "Viscous friction b of {c} (both arms)"),
+        Param::real("friction.coulomb", 3, &["N.m"], 0.0..=100.0, place!(PlantSetup, params.coulomb)).labels(&JOINTS).doc("-", "Coulomb friction tau_c of {c}: tau_c tanh(qd/v_coulomb)"),
+        Param::real("friction.v_coulomb", 1, &["rad/s"], 1e-4..=10.0, place!(PlantSetup, params.v_coulomb)).doc("-", "Velocity scale of the smoothed Coulomb friction, > 0"),
+        Param::real("tau_max", 3, &["N.m"], 1e-3..=1e3, place!(PlantSetup, params.tau_max)).labels(&JOINTS).doc("-", "Torque limit of {c} (both arms), > 0"),
+        Param::boolean("encoder.quantize", place!(PlantSetup, encoder.quantize)).doc("-", "Quantize the measured joint angles to the encoder resolution"),
+        Param::integer("encoder.bits", 1.0..=31.0, place!(PlantSetup, encoder.bits)).doc("-", "Encoder resolution in bits per turn (Baxter: 14)"),
+        // The RK4 step: 2 ms is unstable on the defaults.
+        Param::real("h_internal", 1, &["s"], 1e-6..=1e-3, place!(PlantSetup, params.h_internal)).doc("-", "Longest internal RK4 step; each communication step is split into equal substeps"),
+        // Above any speed Baxter's joints reach.
+        Param::real("object.vx0", 1, &["m/s"], -10.0..=10.0, place!(PlantSetup, v0.x)).doc("ẋ(0)", "Initial object velocity along x; the arms start moving with it (dq/dt = J_i^-1 dx/dt)"),
+        Param::real("object.vy0", 1, &["m/s"], -10.0..=10.0, place!(PlantSetup, v0.y)).doc("ẋ(0)", "Initial object velocity along y"),
+        Param::real("object.omega0", 1, &["rad/s"], -20.0..=20.0, place!(PlantSetup, v0.z)).doc("ẋ(0)", "Initial object angular velocity about z"),
+    ]
+    // Uncertainty: link geometry and inertia per arm and link (docs/model.md §2).
+    links: [
+        ("left", 1, 1, "s0", "s0 to e1"),
+        ("left", 1, 2, "e1", "e1 to w1"),
+        ("left", 1, 3, "w1", "w1 to the grasp point"),
+        ("right", 2, 1, "s0", "s0 to e1"),
+        ("right", 2, 2, "e1", "e1 to w1"),
+        ("right", 2, 3, "w1", "w1 to the grasp point"),
+    ]
+    tail: [
+        Param::boolean("limits.position", place!(PlantSetup, params.limits.position)).doc(LIMITS, "Enforce the joint position limits limits.q_min/q_max with a stiff, damped stop (off: no stop)"),
+        Param::boolean("limits.velocity", place!(PlantSetup, params.limits.velocity)).doc(LIMITS, "Brake joints faster than limits.qd_max (off: no speed limit)"),
+        // One turn either way.
+        Param::real("limits.q_min", 3, &["rad"], -TAU..=TAU, place!(PlantSetup, params.limits.q_min)).labels(&JOINTS).doc(LIMITS, "Lower position limit of {c} (both arms; URDF)"),
+        Param::real("limits.q_max", 3, &["rad"], -TAU..=TAU, place!(PlantSetup, params.limits.q_max)).labels(&JOINTS).doc(LIMITS, "Upper position limit of {c} (both arms; URDF), > limits.q_min[{k}]"),
+        Param::real("limits.qd_max", 3, &["rad/s"], 1e-3..=100.0, place!(PlantSetup, params.limits.qd_max)).labels(&JOINTS).doc(LIMITS, "Speed limit of {c} (both arms; URDF), > 0"),
+        Param::real("limits.stiffness", 1, &["N.m/rad"], 1.0..=1e6, place!(PlantSetup, params.limits.stiffness)).doc(LIMITS, "Stiffness of the position stops, > 0"),
+        Param::real("limits.damping", 1, &["N.m.s/rad"], 0.0..=1e3, place!(PlantSetup, params.limits.damping)).doc(LIMITS, "Damping of the position stops while in contact"),
+        Param::real("limits.velocity_damping", 1, &["N.m.s/rad"], 1e-3..=1e3, place!(PlantSetup, params.limits.velocity_damping)).doc(LIMITS, "Braking torque per rad/s of speed above limits.qd_max, > 0"),
+        Param::boolean("grasp.released", place!(PlantSetup, params.released)).doc("- (plant model: the grasp let go, docs/engines.md §3)", "The grippers have let go: no grasp wrench, the object moves on by itself (off: held)"),
+    ]
+};
 
 /// Joint position stops and speed limits (`docs/uncertainty.md` §2), both off by default.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -171,96 +208,61 @@ impl Default for PlantParams {
     }
 }
 
-/// Declared range of each link parameter: `(FMI name suffix, range)`.
-pub const LINK_RANGES: [(&str, RangeInclusive<f64>); 6] = [
-    ("length", range::LINK_LENGTH),
-    ("offset", range::LINK_OFFSET),
-    ("mass", range::LINK_MASS),
-    ("com_along", range::LINK_COM_ALONG),
-    ("com_lateral", range::LINK_COM_LATERAL),
-    ("inertia", range::LINK_INERTIA),
-];
-
-/// The values of one link in the order of [`LINK_RANGES`].
-pub fn link_values(l: &LinkData) -> [f64; 6] {
-    [l.length, l.offset, l.mass, l.com_along, l.com_lateral, l.izz]
+/// The joint encoders: whether the measured angles are quantized, and to
+/// what resolution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Encoder {
+    pub quantize: bool,
+    /// Resolution in bits per turn.
+    pub bits: u32,
 }
 
-/// A link from its values in the order of [`LINK_RANGES`] (the inverse of [`link_values`]).
-pub fn link_from_values(v: &[f64; 6]) -> LinkData {
-    LinkData { length: v[0], offset: v[1], mass: v[2], com_along: v[3], com_lateral: v[4], izz: v[5] }
-}
-
-/// An invalid parameter: its FMI name, value and what it must be.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ParamError {
-    pub name: String,
-    pub value: f64,
-    pub requirement: String,
-}
-
-impl std::fmt::Display for ParamError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "parameter {} = {} is invalid: it must be {}", self.name, self.value, self.requirement)
+impl Encoder {
+    /// The resolution in bits if quantization is on.
+    pub fn bits(&self) -> Option<u32> {
+        self.quantize.then_some(self.bits)
     }
 }
 
-fn check(name: &str, value: f64, ok: bool, requirement: &str) -> Result<(), ParamError> {
-    if ok && value.is_finite() {
-        Ok(())
-    } else {
-        Err(ParamError { name: name.to_string(), value, requirement: requirement.to_string() })
-    }
+/// Every parameter of the `BimanualPlant` FMU ([`PARAMS`]): the plant's, the
+/// object's initial motion (the arms start at its inverse kinematics, moving
+/// with it) and the encoders.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlantSetup {
+    pub params: PlantParams,
+    /// Initial object pose (x, y, θ), m, m, rad.
+    pub x0: Vector3<f64>,
+    /// Initial object velocity (ẋ, ẏ, θ̇), m/s, m/s, rad/s.
+    pub v0: Vector3<f64>,
+    pub encoder: Encoder,
 }
 
-/// `value` within the declared range `range`.
-fn within(name: &str, value: f64, range: &RangeInclusive<f64>) -> Result<(), ParamError> {
-    let requirement = format!("in its declared range [{}, {}]", range.start(), range.end());
-    check(name, value, range.contains(&value), &requirement)
+impl Default for PlantSetup {
+    /// The default plant holding the object at the start of the circle task
+    /// (docs/model.md §6), at rest; Baxter's 14-bit encoders, quantization off.
+    fn default() -> Self {
+        PlantSetup {
+            params: PlantParams::default(),
+            x0: Vector3::new(0.55, 0.2, 0.2),
+            v0: Vector3::zeros(),
+            encoder: Encoder { quantize: false, bits: 14 },
+        }
+    }
 }
 
 impl PlantParams {
-    /// Every parameter within its declared range ([`range`]); names as in the FMU.
+    /// Every parameter within its declared values ([`PARAMS`]; the table's
+    /// initial motion and encoder at their defaults), then the relations
+    /// between them. The error names the first offending parameter by its
+    /// FMI name, with its value.
     pub fn validate(&self) -> Result<(), ParamError> {
-        within("object.mass", self.object_mass, &range::MASS)?;
-        within("object.inertia", self.object_inertia, &range::INERTIA)?;
-        within("grasp.k_lin", self.k_lin, &range::K_LIN)?;
-        within("grasp.d_lin", self.d_lin, &range::D_LIN)?;
-        within("grasp.k_rot", self.k_rot, &range::K_ROT)?;
-        within("grasp.d_rot", self.d_rot, &range::D_ROT)?;
+        paramtable::check(PARAMS, &PlantSetup { params: *self, ..PlantSetup::default() })?;
+        let l = &self.limits;
         for k in 0..3 {
-            within(&format!("friction.viscous[{}]", k + 1), self.viscous[k], &range::VISCOUS)?;
-            within(&format!("friction.coulomb[{}]", k + 1), self.coulomb[k], &range::COULOMB)?;
-            within(&format!("tau_max[{}]", k + 1), self.tau_max[k], &range::TAU_MAX)?;
-        }
-        within("friction.v_coulomb", self.v_coulomb, &range::V_COULOMB)?;
-        within("h_internal", self.h_internal, &range::H_INTERNAL)?;
-        for (side, links) in ["left", "right"].iter().zip(&self.links) {
-            for (k, link) in links.iter().enumerate() {
-                for ((what, r), v) in LINK_RANGES.iter().zip(link_values(link)) {
-                    within(&format!("{side}.link{}.{what}", k + 1), v, r)?;
-                }
+            if l.q_min[k] >= l.q_max[k] {
+                return Err(ParamError::new(format!("limits.q_min[{}]", k + 1), l.q_min[k], "below limits.q_max"));
             }
         }
-        self.limits.validate()
-    }
-}
-
-impl JointLimits {
-    fn validate(&self) -> Result<(), ParamError> {
-        for k in 0..3 {
-            within(&format!("limits.q_min[{}]", k + 1), self.q_min[k], &range::Q_LIMIT)?;
-            within(&format!("limits.q_max[{}]", k + 1), self.q_max[k], &range::Q_LIMIT)?;
-            check(
-                &format!("limits.q_min[{}]", k + 1),
-                self.q_min[k],
-                self.q_min[k] < self.q_max[k],
-                "below limits.q_max",
-            )?;
-            within(&format!("limits.qd_max[{}]", k + 1), self.qd_max[k], &range::QD_MAX)?;
-        }
-        within("limits.stiffness", self.stiffness, &range::STOP_STIFFNESS)?;
-        within("limits.damping", self.damping, &range::STOP_DAMPING)?;
-        within("limits.velocity_damping", self.velocity_damping, &range::VELOCITY_DAMPING)
+        Ok(())
     }
 }
