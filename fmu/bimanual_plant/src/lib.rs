@@ -22,6 +22,7 @@ pub struct BimanualPlant {
     encoder_bits: Option<u32>,
 }
 
+/// The array variable of three components at `first`.
 fn vec3(values: &[f64], first: usize) -> Vector3<f64> {
     Vector3::new(values[first], values[first + 1], values[first + 2])
 }
@@ -33,6 +34,7 @@ macro_rules! arms {
     };
 }
 
+/// `v` into three scalar variables.
 fn set3(values: &mut [f64], vr: [usize; 3], v: &Vector3<f64>) {
     (0..3).for_each(|k| values[vr[k]] = v[k]);
 }
@@ -40,6 +42,7 @@ fn set3(values: &mut [f64], vr: [usize; 3], v: &Vector3<f64>) {
 /// The object pose outputs (x, y, θ).
 const POSE: [usize; 3] = [vr!("object.x"), vr!("object.y"), vr!("object.theta")];
 
+/// `v` into the array variable of three components at `first`.
 fn put3(values: &mut [f64], first: usize, v: &Vector3<f64>) {
     values[first..first + 3].copy_from_slice(v.as_slice());
 }

@@ -32,7 +32,7 @@ pub const PARAMS: &[Param<Path>] = &[
     Param::real("centre.y", 1, &["m"], ANY, place!(Path, centre[1])).doc("centre of eq. (45)", "Centre c_y of the path"),
     Param::real("amplitude.x", 1, &["m"], ANY, place!(Path, amplitude[0])).doc("amplitude of eq. (45)", "Amplitude a_x along x"),
     Param::real("amplitude.y", 1, &["m"], ANY, place!(Path, amplitude[1])).doc("amplitude of eq. (45)", "Amplitude a_y along y (unused by the line)"),
-    // > 0: the strict bound is [`Path::validate`]'s.
+    // Positive and finite: the strict bounds are [`Path::validate`]'s (a range includes its ends).
     Param::real("period", 1, &["s"], 0.0..=f64::INFINITY, place!(Path, period)).doc("2π/ω of eq. (45)", "Period 2 pi / omega of one lap, > 0"),
     Param::real("heading", 1, &["rad"], -PI..=PI, place!(Path, heading)).doc("θ_d of eq. (45)", "Constant desired heading theta_d"),
     Param::choice("shape", Shape::CHOICE, place!(Path, shape)).doc("- (eq. (45) is shape 0)", "0 = circle of eq. (45), 1 = line along x, 2 = figure-eight (y = c_y + a_y sin 2 omega t)"),
@@ -78,12 +78,12 @@ impl Path {
     pub const CIRCLE: Path =
         Path { centre: [0.65, 0.0], amplitude: [0.10, 0.12], period: 5.0, heading: 0.0, shape: Shape::Circle };
 
-    /// Every parameter within its declared values ([`PARAMS`]) and `period`
-    /// > 0; the error names the first that is not.
+    /// Every parameter within its declared values ([`PARAMS`]), and the
+    /// period finite and positive; the error names the first that is not.
     pub fn validate(&self) -> Result<(), ParamError> {
         paramtable::check(PARAMS, self)?;
-        if self.period <= 0.0 {
-            return Err(ParamError::new("period", self.period, "> 0"));
+        if !(self.period > 0.0 && self.period.is_finite()) {
+            return Err(ParamError::new("period", self.period, "finite and > 0"));
         }
         Ok(())
     }
