@@ -1,7 +1,11 @@
-//! Test support of the workspace, never shipped (a dev-dependency of the
-//! crates' tests, benchmarks and examples only): the circle task's reference
-//! of eq. (45) and the closed loop of the GANN controller with the plant
-//! (docs/model.md §6).
+//! Test and research support of the workspace, never shipped (a
+//! dev-dependency of the crates' tests and benchmarks only): the circle task's
+//! reference of eq. (45) and the closed loop of the GANN controller with the
+//! plant (docs/model.md §6). Its `examples/` are the research closed loops in
+//! pure Rust: `circle` (the task per mode), `force_loop` (the internal-force
+//! options and an unshipped momentum observer of the grasp wrench,
+//! docs/internal_force.md §3) and `sweep` (step, coupling and plant variants,
+//! docs/robustness.md).
 //!
 //! The reference is the `CircleReference` FMU's own model ([`Path::CIRCLE`]
 //! of the `reference` crate), so the tests and the product cannot drift apart.
@@ -11,7 +15,7 @@
 //! `kinematics` and `gann` list this crate as a dev-dependency although it
 //! depends on them: their integration tests and benchmarks link the one copy
 //! of each crate, but a unit test inside their `src/` would see a second copy
-//! of their types, so only `tests/`, `benches/` and `examples/` use it.
+//! of their types, so only their `tests/` and `benches/` use it.
 
 mod closed_loop;
 pub mod metrics;

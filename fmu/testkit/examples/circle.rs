@@ -1,6 +1,7 @@
 //! The circle task in pure Rust (no FMI): controller and plant coupled in the
 //! bench's Gauss-Seidel order at 1 ms (`testkit::ClosedLoop`). Prints max |e|/bound per axis on the true
-//! object pose, for a quick look at the physics: `cargo run --release --example closed_loop [mode]`.
+//! object pose, for a quick look at the physics: `cargo run --release -p testkit --example circle [u1|u2]`
+//! (`DIAG=1` also prints every step after 1.5 s in which an arm's switch weight is below 1).
 
 use gann::{Controller, Mode, Params};
 use nalgebra::Vector3;

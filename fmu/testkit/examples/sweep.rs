@@ -2,7 +2,7 @@
 //! chosen step, coupling, plant variant and controller option, with the
 //! metrics of the validation (docs/robustness.md §1, `testkit::metrics`).
 //!
-//! `cargo run --release -p gann_controller --example sweep -- h=0.002 jacobi=1 coulomb=3 feedback=0`
+//! `cargo run --release -p testkit --example sweep -- h=0.002 jacobi=1 coulomb=3 feedback=0`
 
 use gann::{Controller, Params};
 use nalgebra::Vector3;

@@ -2,7 +2,7 @@
 //! (docs/internal_force.md): prints the internal-force error and tracking
 //! metrics of the last 5 s on the true object pose, as `./run circle` does.
 //!
-//! `cargo run --release -p gann_controller --example force_loop -- [key=value ...]`
+//! `cargo run --release -p testkit --example force_loop -- [key=value ...]`
 //! keys: `feedback` (0/1), `tracking` (0/1), `coulomb` (scale of the plant's
 //! Coulomb friction), `kp`, `ki`, `limit` (all three components alike),
 //! `estimate` (0/1: grasp wrench estimated by a momentum observer from the
