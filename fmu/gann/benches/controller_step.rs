@@ -12,8 +12,8 @@
 //!
 //! The step runs with the weight updates deferred over N slices, one folded
 //! per step (`rbf::deferred::default_slices`, 9, the default), with N = 1, 3,
-//! 27, and with the direct kernel (N = 0, one read-modify-write pass per
-//! step), on every other kernel the CPU runs (N = 9), and with `threads` = 2,
+//! 27, and with the direct kernel (`UpdateScheme::Direct`, one
+//! read-modify-write pass per step), on every other kernel the CPU runs (N = 9), and with `threads` = 2,
 //! each on its own copy of the controller and the same recorded
 //! inputs; the ratios printed at the end compare the step with the direct
 //! kernel and with the network's read-only pass over the same weights (`F̂`
@@ -37,7 +37,7 @@ mod floor;
 
 use floor::{Buf, FOLD_LHS};
 use gann::rbf::deferred::{default_slices, Weights};
-use gann::rbf::Kernel;
+use gann::rbf::{Kernel, UpdateScheme};
 use gann::{Arm, Controller, Mode, Params};
 use nalgebra::Vector3;
 use std::hint::black_box;
@@ -89,14 +89,14 @@ fn main() {
     let mut polluted_cursor = 0usize;
     let mut other = vec![1.0f64; 1 << 16];
     let mut other_alone = vec![1.0f64; 1 << 16];
-    // The same step with the updates deferred over N slices (N = 0: the
-    // direct kernel, one read-modify-write pass per step), same inputs.
-    let history_cases: Vec<(usize, Controller)> = [0, 1, 3, 27]
-        .into_iter()
-        .map(|n| {
+    // The same step with the direct kernel (one read-modify-write pass per
+    // step) and with the updates deferred over N slices, same inputs.
+    let scheme_cases: Vec<(UpdateScheme, Controller)> = std::iter::once(UpdateScheme::Direct)
+        .chain([1, 3, 27].map(|slices| UpdateScheme::Deferred { slices }))
+        .map(|scheme| {
             let mut ctl = c.clone();
-            ctl.set_update_history(n).unwrap();
-            (n, ctl)
+            ctl.set_update_scheme(scheme).unwrap();
+            (scheme, ctl)
         })
         .collect();
     // Per kernel: the step (N = 9) on its own copy, the raw read of both
@@ -123,16 +123,18 @@ fn main() {
     };
     // Every call timed (same inputs): the spread of the step.
     let mut spread = [c.clone(), c.clone()];
-    spread[1].set_update_history(0).unwrap();
+    spread[1].set_update_scheme(UpdateScheme::Direct).unwrap();
     let mut cases = common::Cases::default();
     cases.add(&format!("controller step, both arms (gann, N = {})", default_slices(3)), |_k| {
         let (t, inputs) = next_inputs();
         black_box(c.step(black_box(inputs), *t, h).unwrap());
     });
-    for (n, mut ctl) in history_cases {
+    for (scheme, mut ctl) in scheme_cases {
         let mut cur = 0usize;
-        let name =
-            if n == 0 { "  step, direct kernel (N = 0)".to_string() } else { format!("  step, deferred, N = {n}") };
+        let name = match scheme {
+            UpdateScheme::Direct => "  step, direct kernel".to_string(),
+            UpdateScheme::Deferred { slices } => format!("  step, deferred, N = {slices}"),
+        };
         cases.add(&name, move |_k| {
             cur = (cur + 1) % replay.len();
             let (t, inputs) = &replay[cur];

@@ -12,7 +12,7 @@
 
 mod common;
 
-use gann::rbf::{Kernel, Update, Weights};
+use gann::rbf::{Kernel, Update, UpdateScheme, Weights};
 use gann::{Controller, Params};
 use nalgebra::Vector3;
 use std::hint::black_box;
@@ -32,7 +32,7 @@ fn main() {
     let mut weights = Weights::zeros(&rbf);
     weights.set(&w0);
     let mut cases = common::Cases::default();
-    cases.add("direct step (N = 0)", |k| {
+    cases.add("direct step", |k| {
         black_box(rbf.output_and_update(&factors[k % 64], &mut direct[..], 0.999_98, &g));
     });
     cases.add("read-only pass, flat weights", |k| {
@@ -48,13 +48,13 @@ fn main() {
             .map(|e| Update { factors: fs[e], coef: g, unfolded: (((1u64 << p) - 1) & !((1u64 << e) - 1)) as u32 })
             .collect();
         let mut read = Weights::zeros(&rbf);
-        read.set_capacity(&rbf, p).unwrap();
+        read.set_scheme(&rbf, UpdateScheme::Deferred { slices: p }).unwrap();
         read.load(&w0, 1.0, 0, &pending);
         cases.add(&format!("read + {p} pending products"), move |k| {
             black_box(rbf.output(&fs[k % 64], &read));
         });
         let mut step = Weights::zeros(&rbf);
-        step.set_capacity(&rbf, p).unwrap();
+        step.set_scheme(&rbf, UpdateScheme::Deferred { slices: p }).unwrap();
         step.set(&w0);
         cases.add(&format!("deferred step, {p} slices"), move |k| {
             black_box(rbf.output_and_update(&fs[k % 64], &mut step, 0.999_98, &g));

@@ -327,15 +327,14 @@ impl Controller {
         &self.weights[arm.index()]
     }
 
-    /// Defer the weight updates of (34) over `slices` slices of the
-    /// weights, one folded per step (a power of `nn.centres` up to
-    /// [`rbf::deferred::MAX_HISTORY`]; 0: rewrite the weights every step,
-    /// the direct kernel). Default [`rbf::deferred::default_slices`]. Folds
-    /// what is pending first; an unsupported number changes nothing.
+    /// Apply the weight updates of (34) by `scheme` (by default deferred
+    /// over [`rbf::deferred::default_slices`] slices; the direct kernel is
+    /// the reference of the tests). Folds what is pending first; an
+    /// unsupported slice count changes nothing.
     #[cfg(feature = "testing")]
-    pub fn set_update_history(&mut self, slices: usize) -> Result<(), String> {
+    pub fn set_update_scheme(&mut self, scheme: rbf::UpdateScheme) -> Result<(), String> {
         for w in &mut self.weights {
-            w.set_capacity(&self.rbf, slices)?;
+            w.set_scheme(&self.rbf, scheme)?;
         }
         Ok(())
     }

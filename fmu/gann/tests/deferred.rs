@@ -1,6 +1,6 @@
 //! The deferred weight updates (`rbf::Weights`) against the direct kernel
 //! (flat weights, one read-modify-write pass per step): random steps with
-//! `M = 0` spells, capacity changes and a save/restore in the middle of a
+//! `M = 0` spells, scheme changes and a save/restore in the middle of a
 //! history, for every kernel this CPU runs (a kernel named in
 //! `GANN_REQUIRE_KERNELS` that cannot run fails the tests); and the 20 s
 //! closed-loop circle.
@@ -8,7 +8,7 @@
 mod common;
 
 use gann::rbf::deferred::{default_slices, MAX_HISTORY};
-use gann::rbf::{Factors, Kernel, Update, Weights};
+use gann::rbf::{Factors, Kernel, Update, UpdateScheme, Weights};
 use gann::{Arm, Controller, Inputs, Params, Rbf};
 use nalgebra::Vector3;
 use testkit::{ClosedLoop, Step};
@@ -55,16 +55,17 @@ fn max_diff(a: &[f64], b: &[f64]) -> f64 {
 
 /// `steps` random steps of the deferred and the direct update from the same
 /// random weights. Every 97 steps a spell of `M = 0` (zero gain) of up to 40
-/// steps; at step `steps / 3` the capacity changes (to direct and back); at
+/// steps; at step `steps / 3` the scheme changes (to direct and back); at
 /// `steps / 2` the deferred weights are saved and loaded into a fresh
 /// instance, which must then replay the original bit for bit.
-fn agree(centres: usize, kernel: Kernel, capacity: usize, steps: usize) {
+fn agree(centres: usize, kernel: Kernel, slices: usize, steps: usize) {
+    let scheme = UpdateScheme::Deferred { slices };
     let rbf = rbf(centres, kernel);
-    let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ (centres * 131 + capacity) as u64);
+    let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ (centres * 131 + slices) as u64);
     let w0: Vec<f64> = (0..rbf.weight_len()).map(|_| rng.uniform(-0.3, 0.3)).collect();
     let mut direct = w0.clone();
     let mut deferred = Weights::zeros(&rbf);
-    deferred.set_capacity(&rbf, capacity).unwrap();
+    deferred.set_scheme(&rbf, scheme).unwrap();
     deferred.set(&w0);
     let mut restored: Option<Weights> = None;
     let mut zero_until = 0;
@@ -77,15 +78,15 @@ fn agree(centres: usize, kernel: Kernel, capacity: usize, steps: usize) {
         }
         let gain = if k < zero_until { Vector3::zeros() } else { Vector3::from_fn(|_, _| rng.uniform(-0.02, 0.02)) };
         if k == steps / 3 {
-            deferred.set_capacity(&rbf, 0).unwrap();
+            deferred.set_scheme(&rbf, UpdateScheme::Direct).unwrap();
         }
         if k == steps / 3 + 5 {
-            deferred.set_capacity(&rbf, capacity).unwrap();
+            deferred.set_scheme(&rbf, scheme).unwrap();
         }
         if k == steps / 2 {
             let pending: Vec<Update> = deferred.pending().collect();
             let mut fresh = Weights::zeros(&rbf);
-            fresh.set_capacity(&rbf, capacity).unwrap();
+            fresh.set_scheme(&rbf, scheme).unwrap();
             fresh.load(&deferred.stored(), deferred.scale(), deferred.cursor(), &pending);
             restored = Some(fresh);
         }
@@ -93,32 +94,29 @@ fn agree(centres: usize, kernel: Kernel, capacity: usize, steps: usize) {
         let got = rbf.output_and_update(&f, &mut deferred, decay, &gain);
         pending_seen = pending_seen.max(deferred.pending().count());
         let scale = expect.norm().max(1e-3);
-        assert!(
-            (got - expect).norm() < 1e-11 * scale,
-            "{kernel:?} n={centres} N={capacity} step {k}: {got} vs {expect}"
-        );
+        assert!((got - expect).norm() < 1e-11 * scale, "{kernel:?} n={centres} N={slices} step {k}: {got} vs {expect}");
         if let Some(r) = &mut restored {
             let again = rbf.output_and_update(&f, r, decay, &gain);
             assert_eq!(
                 again, got,
-                "{kernel:?} n={centres} N={capacity} step {k}: the restored weights replay differently"
+                "{kernel:?} n={centres} N={slices} step {k}: the restored weights replay differently"
             );
         }
         if k % 211 == 0 || k + 1 == steps {
             let exact = deferred.folded(&rbf);
             let d = max_diff(&exact, &direct);
-            assert!(d < 1e-13 * max_abs(&direct), "{kernel:?} n={centres} N={capacity} step {k}: weights off by {d}");
+            assert!(d < 1e-13 * max_abs(&direct), "{kernel:?} n={centres} N={slices} step {k}: weights off by {d}");
         }
     }
     assert!(restored.is_some());
-    assert_eq!(pending_seen, capacity, "{kernel:?} n={centres}: the history never filled up");
+    assert_eq!(pending_seen, slices, "{kernel:?} n={centres}: the history never filled up");
 }
 
 #[test]
 fn deferred_and_direct_updates_agree_over_random_steps() {
     for kernel in common::kernels() {
-        for capacity in [1, 3, 9, 27] {
-            agree(3, kernel, capacity, 3000);
+        for slices in [1, 3, 9, 27] {
+            agree(3, kernel, slices, 3000);
         }
         agree(2, kernel, 4, 2000);
         agree(2, kernel, MAX_HISTORY, 2000);
@@ -160,7 +158,7 @@ fn restored_copy(c: &Controller) -> Controller {
 }
 
 /// The controller with deferred updates (default N) against the direct
-/// kernel (N = 0) over 3000 steps of random joint states: spells far outside
+/// kernel over 3000 steps of random joint states: spells far outside
 /// the NN domain (switch weight 0: M = 0, nothing appended), back inside, a
 /// change of N and back, and at step 1500, with updates pending, a copy
 /// restored from the state, which must replay bit for bit.
@@ -168,7 +166,7 @@ fn restored_copy(c: &Controller) -> Controller {
 fn controller_steps_agree_with_the_direct_kernel_across_spells_outside_the_domain_and_a_restore() {
     let p = Params::default();
     let mut direct = Controller::new(p).unwrap();
-    direct.set_update_history(0).unwrap();
+    direct.set_update_scheme(UpdateScheme::Direct).unwrap();
     let mut deferred = Controller::new(p).unwrap();
     let mut rng = Rng(0x5EED);
     let mut copy: Option<Controller> = None;
@@ -185,10 +183,10 @@ fn controller_steps_agree_with_the_direct_kernel_across_spells_outside_the_domai
             inp.qd[i] = Vector3::from_fn(|_, _| rng.uniform(-0.3, 0.3));
         }
         if k == 2000 {
-            deferred.set_update_history(3).unwrap();
+            deferred.set_update_scheme(UpdateScheme::Deferred { slices: 3 }).unwrap();
         }
         if k == 2100 {
-            deferred.set_update_history(default_slices(3)).unwrap();
+            deferred.set_update_scheme(UpdateScheme::Deferred { slices: default_slices(3) }).unwrap();
         }
         if k == 1500 {
             assert!(deferred.adaptive_weights(Arm::Left).pending().count() > 0, "nothing pending at the save");
@@ -221,9 +219,9 @@ fn controller_steps_agree_with_the_direct_kernel_across_spells_outside_the_domai
 
 /// The 20 s circle task in closed loop with the plant (1 ms steps): joint
 /// angles, velocities, torques and weight norms of every step.
-fn closed_loop(history: usize, kernel: Kernel) -> Vec<[f64; 24]> {
+fn closed_loop(scheme: UpdateScheme, kernel: Kernel) -> Vec<[f64; 24]> {
     let mut c = Controller::new(Params::default()).unwrap();
-    c.set_update_history(history).unwrap();
+    c.set_update_scheme(scheme).unwrap();
     assert!(c.rbf_mut().set_kernel(kernel));
     let mut circle = ClosedLoop::circle_task(c);
     let mut out = Vec::new();
@@ -265,8 +263,8 @@ fn trajectory_difference(a: &[[f64; 24]], b: &[[f64; 24]], steps: usize) -> f64 
 #[test]
 fn circle_trajectory_matches_the_direct_kernel() {
     let best = Kernel::best();
-    let direct = closed_loop(0, best);
-    let deferred = closed_loop(default_slices(3), best);
+    let direct = closed_loop(UpdateScheme::Direct, best);
+    let deferred = closed_loop(UpdateScheme::Deferred { slices: default_slices(3) }, best);
     assert!(direct[19_999][9] > 0.0, "the weights never adapted");
     let early = trajectory_difference(&direct, &deferred, 5000);
     let whole = trajectory_difference(&direct, &deferred, 20_000);
@@ -277,7 +275,7 @@ fn circle_trajectory_matches_the_direct_kernel() {
         println!("only the {best:?} kernel runs here: the 20 s difference is not compared with another kernel's");
         return;
     };
-    let spread = trajectory_difference(&direct, &closed_loop(0, other), 20_000);
+    let spread = trajectory_difference(&direct, &closed_loop(UpdateScheme::Direct, other), 20_000);
     println!("20 s circle, direct {other:?} vs direct {best:?}: {spread:.2e}");
     assert!(whole < 10.0 * spread, "deferred vs direct {whole:e}, the kernels among themselves {spread:e}");
 }

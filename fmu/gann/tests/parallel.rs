@@ -5,6 +5,7 @@
 
 mod common;
 
+use gann::rbf::{deferred::default_slices, UpdateScheme};
 use gann::{Arm, Controller, Params};
 use testkit::ClosedLoop;
 
@@ -15,21 +16,24 @@ fn with_threads(threads: usize) -> Controller {
 #[test]
 fn two_threads_give_the_results_of_one_bit_for_bit() {
     for kernel in common::kernels() {
-        for slices in [gann::rbf::deferred::default_slices(3), 0] {
+        for scheme in [UpdateScheme::Deferred { slices: default_slices(3) }, UpdateScheme::Direct] {
             let mut loops = [1, 2].map(|threads| {
                 let mut c = with_threads(threads);
                 assert!(c.rbf_mut().set_kernel(kernel));
-                c.set_update_history(slices).unwrap();
+                c.set_update_scheme(scheme).unwrap();
                 ClosedLoop::circle_task(c)
             });
             for k in 0..1500 {
                 let [one, two] = &mut loops;
                 let (a, b) = (one.step().unwrap(), two.step().unwrap());
-                assert_eq!(a.outputs, b.outputs, "{kernel:?}, {slices} slices, step {k}");
+                assert_eq!(a.outputs, b.outputs, "{kernel:?}, {scheme:?}, step {k}");
             }
             for arm in Arm::BOTH {
                 let w = loops.each_ref().map(|l| l.controller.weights(arm));
-                assert!(w[0].iter().zip(&w[1]).all(|(x, y)| x.to_bits() == y.to_bits()), "{kernel:?} {arm:?}");
+                assert!(
+                    w[0].iter().zip(&w[1]).all(|(x, y)| x.to_bits() == y.to_bits()),
+                    "{kernel:?} {scheme:?} {arm:?}"
+                );
             }
         }
     }

@@ -34,8 +34,9 @@
 //! a group lie side by side, so that the read streams each position's
 //! blocks in one run of aligned loads and a slice (whole positions) is one
 //! contiguous range. The result
-//! equals the direct update up to rounding. `0` slices keep flat weights
-//! and run the direct kernel (one read-modify-write pass per step).
+//! equals the direct update up to rounding; [`UpdateScheme::Direct`] keeps flat
+//! weights and runs the direct kernel instead (one read-modify-write pass
+//! per step), the reference of the tests and benchmarks.
 
 #[cfg(target_arch = "x86_64")]
 use super::kernel::Kernel;
@@ -64,6 +65,19 @@ pub fn default_slices(n: usize) -> usize {
     pow(n, SLICE_DIMS)
 }
 
+/// How [`Weights`] apply the adaptation's rank-one updates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UpdateScheme {
+    /// Every weight rewritten every step, in one read-modify-write pass over
+    /// flat node-major weights (the direct kernel): the reference the
+    /// deferred updates are tested and measured against.
+    Direct,
+    /// Deferred and folded one of `slices` slices per step in the
+    /// position-major layout (`slices` a power of `n` up to
+    /// [`MAX_HISTORY`]; [`default_slices`] in the controller).
+    Deferred { slices: usize },
+}
+
 /// One pending rank-one update: the factors of `S`, `ĉ = g/D` and the
 /// slices it is not yet folded into (bit `s`: slice `s`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -76,12 +90,14 @@ pub struct Update {
 /// The position-major layout and the slices of one grid.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Layout {
-    /// Centres per dimension, slices (0: flat weights, the direct kernel),
-    /// the inner dimensions that select one and each slice's centres.
+    /// Flat weights (direct) or position-major, in slices (deferred).
+    scheme: UpdateScheme,
+    /// Centres per dimension, slices, the inner dimensions that select one
+    /// and each slice's centres (direct: one slice of depth 0, not used).
     sl: Slicing,
-    /// Weights per block (`3n⁵`) and the values kept per block (0 slices:
-    /// the same, flat; else rounded up to whole vectors of 8, `stride / 8`
-    /// positions).
+    /// Weights per block (`3n⁵`) and the values kept per block (direct:
+    /// the same, flat; deferred: rounded up to whole vectors of 8,
+    /// `stride / 8` positions).
     len: usize,
     stride: usize,
     /// Blocks of groups A and B (`n`, `n⁴`).
@@ -93,23 +109,26 @@ struct Layout {
 }
 
 impl Layout {
-    fn new(n: usize, slices: usize) -> Result<Layout, String> {
+    fn new(n: usize, scheme: UpdateScheme) -> Result<Layout, String> {
         let len = 3 * pow(n, INNER_DIMS);
         let blocks = [pow(n, DIMS_A - INNER_DIMS), pow(n, DIMS_B - INNER_DIMS)];
-        if slices == 0 {
-            let sl = Slicing { n, depth: 0, slices, digits: [[0; INNER_DIMS]; MAX_HISTORY] };
-            return Ok(Layout { sl, len, stride: len, blocks, width: len, row: 0 });
-        }
+        let slices = match scheme {
+            UpdateScheme::Direct => {
+                let sl = Slicing { n, depth: 0, slices: 1, digits: [[0; INNER_DIMS]; MAX_HISTORY] };
+                return Ok(Layout { scheme, sl, len, stride: len, blocks, width: len, row: 0 });
+            }
+            UpdateScheme::Deferred { slices } => slices,
+        };
         let depth = (0..=INNER_DIMS)
             .find(|&d| pow(n, d) == slices && slices <= MAX_HISTORY)
-            .ok_or_else(|| format!("{slices} slices: expected 0 or a power of {n} up to {MAX_HISTORY}"))?;
+            .ok_or_else(|| format!("{slices} slices: expected a power of {n} up to {MAX_HISTORY}"))?;
         let width = 3 * pow(n, INNER_DIMS - depth);
         let digits = std::array::from_fn(|s| {
             std::array::from_fn(|d| if d < depth { (s / pow(n, depth - 1 - d) % n) as u8 } else { 0 })
         });
         let row = (width + 16).div_ceil(8) * 8;
         let sl = Slicing { n, depth, slices, digits };
-        Ok(Layout { sl, len, stride: len.div_ceil(8) * 8, blocks, width, row })
+        Ok(Layout { scheme, sl, len, stride: len.div_ceil(8) * 8, blocks, width, row })
     }
 
     #[inline(always)]
@@ -126,13 +145,12 @@ impl Layout {
 
     /// Where column `c` of block `o` of group `g` is stored within the
     /// group: position-major, the vector of columns `8v..8v + 8` of every
-    /// block side by side (0 slices: flat, block after block).
+    /// block side by side (direct: flat, block after block).
     #[inline(always)]
     fn at(&self, g: usize, o: usize, c: usize) -> usize {
-        if self.sl.slices == 0 {
-            o * self.stride + c
-        } else {
-            8 * ((c / 8) * self.blocks[g] + o) + c % 8
+        match self.scheme {
+            UpdateScheme::Direct => o * self.stride + c,
+            UpdateScheme::Deferred { .. } => 8 * ((c / 8) * self.blocks[g] + o) + c % 8,
         }
     }
 
@@ -193,10 +211,12 @@ impl std::fmt::Debug for Weights {
 }
 
 impl Weights {
-    /// `Ŵ = 0` on `rbf`'s grid, [`default_slices`] slices.
+    /// `Ŵ = 0` on `rbf`'s grid, deferred over [`default_slices`] slices.
     pub fn zeros(rbf: &Rbf) -> Weights {
         let n = rbf.centres();
-        Weights::with_layout(Layout::new(n, default_slices(n)).expect("n² ≤ 16 slices"))
+        Weights::with_layout(
+            Layout::new(n, UpdateScheme::Deferred { slices: default_slices(n) }).expect("n² ≤ 16 slices"),
+        )
     }
 
     fn with_layout(layout: Layout) -> Weights {
@@ -217,15 +237,10 @@ impl Weights {
         }
     }
 
-    /// Slices (0: the direct kernel, every step).
-    pub fn capacity(&self) -> usize {
-        self.layout.sl.slices
-    }
-
-    /// Fold what is pending, then use `slices` slices (0, or a power of
-    /// `n` up to [`MAX_HISTORY`]); the exact weights are kept.
-    pub fn set_capacity(&mut self, rbf: &Rbf, slices: usize) -> Result<(), String> {
-        let layout = Layout::new(rbf.centres(), slices)?;
+    /// Fold what is pending, then apply the updates by `scheme`; the
+    /// exact weights are kept. An unsupported slice count changes nothing.
+    pub fn set_scheme(&mut self, rbf: &Rbf, scheme: UpdateScheme) -> Result<(), String> {
+        let layout = Layout::new(rbf.centres(), scheme)?;
         let w = self.folded(rbf);
         *self = Weights::with_layout(layout);
         self.set(&w);
@@ -320,11 +335,11 @@ impl Weights {
         if stored != expected {
             return Err(format!("{stored} stored weights, expected {expected}"));
         }
-        if l.sl.slices == 0 {
+        if l.scheme == UpdateScheme::Direct {
             return if pending.is_empty() && cursor == 0 {
                 Ok(())
             } else {
-                Err("pending updates for weights without slices".into())
+                Err("pending updates for directly updated weights".into())
             };
         }
         if cursor >= l.sl.slices {
@@ -462,9 +477,9 @@ impl Weights {
         }
     }
 
-    /// Fold every pending update (`Ŵ = D·W₀` after it).
+    /// Fold every pending update (`Ŵ = D·W₀` after it; direct: none).
     fn fold_all(&mut self, rbf: &Rbf) {
-        if self.layout.sl.slices == 0 {
+        if self.layout.scheme == UpdateScheme::Direct {
             return;
         }
         let (positions, kernel) = (self.layout.stride / 8, rbf.kernel());
@@ -515,7 +530,7 @@ impl Weights {
 impl Adaptive for Weights {
     fn output(&self, rbf: &Rbf, f: &Factors) -> Vector3<f64> {
         let l = self.layout;
-        if l.sl.slices == 0 {
+        if l.scheme == UpdateScheme::Direct {
             return rbf.output_direct(f, &self.stored);
         }
         let mut sum = self.pending_output(rbf, f);
@@ -529,10 +544,10 @@ impl Adaptive for Weights {
         self.scale * sum
     }
 
-    /// Reads `W₀` once and folds one slice in the same pass. 0 slices: the
-    /// direct kernel.
+    /// Reads `W₀` once and folds one slice in the same pass (direct: the
+    /// direct kernel).
     fn output_and_update(&mut self, rbf: &Rbf, f: &Factors, decay: f64, gain: &Vector3<f64>) -> Vector3<f64> {
-        if self.layout.sl.slices == 0 {
+        if self.layout.scheme == UpdateScheme::Direct {
             return rbf.output_and_update_direct(f, &mut self.stored, decay, gain);
         }
         // The bookkeeping around the kernels compiled for the kernel's
@@ -550,7 +565,7 @@ impl Adaptive for Weights {
 }
 
 impl Weights {
-    /// [`Adaptive::output_and_update`] with slices.
+    /// [`Adaptive::output_and_update`], deferred.
     #[inline(always)]
     fn step(&mut self, rbf: &Rbf, f: &Factors, decay: f64, gain: &Vector3<f64>) -> Vector3<f64> {
         let l = self.layout;

@@ -23,7 +23,8 @@
 //! That fused pass is the direct kernel, run on flat weights (`[f64]`). The
 //! controller's weights are [`Weights`], which defer the rank-one updates
 //! and fold one slice of the weights per step, in a position-major layout
-//! ([`deferred`]); both implement [`Adaptive`].
+//! ([`deferred`]), or run the direct kernel on flat weights as the tests'
+//! reference ([`UpdateScheme`]); both implement [`Adaptive`].
 //!
 //! # Layout of this module
 //! * here: the grid ([`Axis`], [`Rbf`]), the per-dimension factors
@@ -51,7 +52,7 @@ mod kernel;
 mod kron;
 
 pub use buffer::WeightBuf;
-pub use deferred::{Update, Weights};
+pub use deferred::{Update, UpdateScheme, Weights};
 pub use kernel::Kernel;
 #[cfg(feature = "testing")]
 use kron::kron_into;
