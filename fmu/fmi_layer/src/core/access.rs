@@ -96,6 +96,11 @@ impl Target {
     pub(crate) fn name(&self) -> String {
         self.var.scalar_name(self.k)
     }
+
+    /// The scalar `k` places after this one in the same variable.
+    pub(crate) fn element(self, k: usize) -> Target {
+        Target { k: self.k + k, vr: self.vr + k as u32, ..self }
+    }
 }
 
 pub(crate) fn variable<M: Model>(vr: u32) -> Result<Target, String> {

@@ -1,8 +1,9 @@
 //! The FMI 2.0 getters and setters of variables and statuses: one value
-//! reference per scalar, checked against the declaration by the core.
+//! reference per scalar, each call a translation to [`values`] of the core.
 
-use crate::core::access::{check_set, refs, slice, slice_mut, target, typed, variable, wrong_type};
+use crate::core::access::{refs, target, variable, wrong_type};
 use crate::core::machine::{call, Api, GET, SET, STATUS};
+use crate::core::values::{self, Fmi2};
 use crate::ffi::*;
 use crate::log::Category;
 use crate::model::Model;
@@ -10,52 +11,6 @@ use crate::variable::VarType;
 use libc::size_t;
 
 const API: Api = Api::Fmi2;
-
-/// `fmi2Get<type>`: `value[i] = conv(values[vr[i]])`.
-unsafe fn get<M: Model, T>(
-    c: fmi2Component,
-    name: &str,
-    ty: VarType,
-    (vr, nvr, value): (*const fmi2ValueReference, size_t, *mut T),
-    conv: fn(f64) -> T,
-) -> fmi2Status {
-    // SAFETY: the caller's pointers are null or as the FMI 2.0 standard requires.
-    unsafe {
-        call::<M>(API, c, name, GET, format_args!("nvr = {nvr}"), |inst| {
-            let vrs = refs::<M>(vr, nvr)?;
-            let out = slice_mut(value, nvr, "value")?;
-            for (o, &r) in out.iter_mut().zip(vrs) {
-                typed::<M>(r, ty)?;
-                *o = conv(inst.run.values[r as usize]);
-            }
-            Ok(fmi2OK)
-        })
-    }
-}
-
-/// `fmi2Set<type>`: checks every pair, then `values[vr[i]] = conv(value[i])`.
-unsafe fn set<M: Model, T: Copy>(
-    c: fmi2Component,
-    name: &str,
-    ty: VarType,
-    (vr, nvr, value): (*const fmi2ValueReference, size_t, *const T),
-    conv: fn(T) -> f64,
-) -> fmi2Status {
-    // SAFETY: the caller's pointers are null or as the FMI 2.0 standard requires.
-    unsafe {
-        call::<M>(API, c, name, SET, format_args!("nvr = {nvr}"), |inst| {
-            let vrs = refs::<M>(vr, nvr)?;
-            let vals = slice(value, nvr, "value")?;
-            for (&r, &v) in vrs.iter().zip(vals) {
-                check_set(typed::<M>(r, ty)?, inst.run.state, conv(v))?;
-            }
-            for (&r, &v) in vrs.iter().zip(vals) {
-                inst.run.values[r as usize] = conv(v);
-            }
-            Ok(fmi2OK)
-        })
-    }
-}
 
 /// `fmi2GetString` / `fmi2SetString`: the models have no String variables,
 /// so only `nvr = 0` succeeds.
@@ -91,7 +46,7 @@ pub unsafe fn get_real<M: Model>(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     // SAFETY: the caller's pointers are null or as the FMI 2.0 standard requires.
-    unsafe { get::<M, _>(c, "fmi2GetReal", VarType::Real, (vr, nvr, value), |x| x) }
+    unsafe { values::get::<M, Fmi2, _>(c, "fmi2GetReal", VarType::Real, (vr, nvr, value, nvr), |x| x) }
 }
 
 pub unsafe fn get_integer<M: Model>(
@@ -101,7 +56,9 @@ pub unsafe fn get_integer<M: Model>(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: the caller's pointers are null or as the FMI 2.0 standard requires.
-    unsafe { get::<M, _>(c, "fmi2GetInteger", VarType::Integer, (vr, nvr, value), |x| x as fmi2Integer) }
+    unsafe {
+        values::get::<M, Fmi2, _>(c, "fmi2GetInteger", VarType::Integer, (vr, nvr, value, nvr), |x| x as fmi2Integer)
+    }
 }
 
 pub unsafe fn get_boolean<M: Model>(
@@ -111,7 +68,9 @@ pub unsafe fn get_boolean<M: Model>(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: the caller's pointers are null or as the FMI 2.0 standard requires.
-    unsafe { get::<M, _>(c, "fmi2GetBoolean", VarType::Boolean, (vr, nvr, value), |x| (x != 0.0).into()) }
+    unsafe {
+        values::get::<M, Fmi2, _>(c, "fmi2GetBoolean", VarType::Boolean, (vr, nvr, value, nvr), |x| (x != 0.0).into())
+    }
 }
 
 pub unsafe fn get_string<M: Model>(
@@ -131,7 +90,7 @@ pub unsafe fn set_real<M: Model>(
     value: *const fmi2Real,
 ) -> fmi2Status {
     // SAFETY: the caller's pointers are null or as the FMI 2.0 standard requires.
-    unsafe { set::<M, _>(c, "fmi2SetReal", VarType::Real, (vr, nvr, value), |x| x) }
+    unsafe { values::set::<M, Fmi2, _>(c, "fmi2SetReal", VarType::Real, (vr, nvr, value, nvr), |x| x) }
 }
 
 pub unsafe fn set_integer<M: Model>(
@@ -141,7 +100,7 @@ pub unsafe fn set_integer<M: Model>(
     value: *const fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: the caller's pointers are null or as the FMI 2.0 standard requires.
-    unsafe { set::<M, _>(c, "fmi2SetInteger", VarType::Integer, (vr, nvr, value), f64::from) }
+    unsafe { values::set::<M, Fmi2, _>(c, "fmi2SetInteger", VarType::Integer, (vr, nvr, value, nvr), f64::from) }
 }
 
 /// Only `fmi2True` and `fmi2False`.
@@ -152,7 +111,7 @@ pub unsafe fn set_boolean<M: Model>(
     value: *const fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: the caller's pointers are null or as the FMI 2.0 standard requires.
-    unsafe { set::<M, _>(c, "fmi2SetBoolean", VarType::Boolean, (vr, nvr, value), f64::from) }
+    unsafe { values::set::<M, Fmi2, _>(c, "fmi2SetBoolean", VarType::Boolean, (vr, nvr, value, nvr), f64::from) }
 }
 
 pub unsafe fn set_string<M: Model>(
