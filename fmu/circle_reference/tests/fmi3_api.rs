@@ -80,6 +80,7 @@ fn arrays_state_machine_and_fmu_state() {
         let (s, x) = get(c, &[vr("xd"), vr("xd_dot")], 6);
         assert_eq!(s, fmi2OK);
         assert_eq!(&x[..3], &[0.65, 0.0, 0.0]);
+        assert_eq!(x[3..], get(c, &[vr("xd_dot")], 3).1, "the second array follows the first");
         assert_eq!(get(c, &[vr("xd")], 2).0, fmi2Error);
         assert!(last_error(c).contains("nValues = 2, but the 1 variables have 3 elements"), "{}", last_error(c));
         assert_eq!(get(c, &[vr("xd") + 1], 1).0, fmi2Error);
