@@ -73,12 +73,14 @@ mod guards;
 mod log;
 pub mod model;
 pub mod params;
+mod reviewed;
 mod variable;
 
 pub use crate::core::{last_error, start_values, FORMAT_VERSION};
-pub use declaration::{check_reviewed_copies, guid, validate_variables};
+pub use declaration::{guid, validate_variables};
 pub use description::{model_description, FmiVersion};
 pub use guards::{non_finite_output_message, suspects};
 pub use log::LOG_CATEGORIES;
 pub use model::*;
+pub use reviewed::check_reviewed_copies;
 pub use variable::*;

@@ -2,7 +2,7 @@
 //! variables, and the value buffer ↔ parameter struct mappings derived from
 //! it: the FMU declares its inputs and outputs, the table its parameters.
 
-use crate::declaration::check_reviewed;
+use crate::reviewed::check_reviewed;
 use crate::variable::{value_reference, variable, Causality, VarType, Variable};
 use crate::Model;
 use paramtable::{Kind, Param, ParamError};

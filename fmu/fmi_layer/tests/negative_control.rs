@@ -5,6 +5,7 @@
 //! `cargo test -p fmi_layer --features negative-control --test negative_control`.
 
 #[path = "fmu/fuzz.rs"]
+#[allow(dead_code)]
 mod fuzz;
 #[path = "fmu/harness.rs"]
 #[allow(dead_code)]

@@ -7,7 +7,8 @@
 
 mod common;
 
-use gann::rbf::deferred::{default_slices, MAX_HISTORY};
+use gann::rbf::deferred::default_slices;
+use gann::rbf::MAX_HISTORY;
 use gann::rbf::{Factors, Kernel, Update, UpdateScheme, Weights};
 use gann::{Arm, Controller, Inputs, Params, Rbf};
 use nalgebra::Vector3;

@@ -36,7 +36,7 @@ mod variables;
 
 use fmi_layer::bytes::{Reader, Writer};
 use fmi_layer::{vr, Log, LogLevel, Model, Scalar, Variable};
-use gann::rbf::deferred::MAX_HISTORY;
+use gann::rbf::MAX_HISTORY;
 use gann::rbf::{Factors, Update, MAX_CENTRES};
 use gann::{Arm, Controller, DynamicState, Inputs, Outputs, ParamError, Params, Profile, StepError, PARAMS};
 use nalgebra::Vector3;

@@ -7,7 +7,8 @@
 #![allow(clippy::missing_safety_doc)] // the section above covers every function
 
 use super::access::{slice, slice_mut, target};
-use super::machine::{call, Api, ERR, LIVE};
+use super::call::call;
+use super::machine::{Api, ERR, LIVE};
 use super::snapshot::{check, Snapshot};
 use crate::ffi::{fmi2OK, fmi2Status};
 use crate::model::Model;

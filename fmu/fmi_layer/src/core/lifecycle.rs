@@ -11,8 +11,9 @@
 #![allow(clippy::missing_safety_doc)] // the section above covers every function
 
 use super::access::{c_str, slice};
+use super::call::{call, outcome};
 use super::instance::{Instance, Run};
-use super::machine::{call, outcome, Api, State, ERR, INIT, INST, LIVE, STEP};
+use super::machine::{Api, State, ERR, INIT, INST, LIVE, STEP};
 use crate::declaration::{guid, validate_variables};
 use crate::ffi::{fmi2Boolean, fmi2OK, fmi2Status, fmi2String};
 use crate::guards;

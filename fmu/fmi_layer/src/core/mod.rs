@@ -5,6 +5,7 @@
 //! [`crate::fmi2`] and [`crate::fmi3`] translate their C signatures to these.
 
 pub(crate) mod access;
+pub(crate) mod call;
 pub(crate) mod fmu_state;
 pub(crate) mod instance;
 pub(crate) mod lifecycle;

@@ -13,7 +13,8 @@
 #![allow(clippy::missing_safety_doc)] // the section above covers every function
 
 use super::access::{check_set, refs, slice, slice_mut, typed, variable, wrong_type, Target};
-use super::machine::{call, Api, GET, SET};
+use super::call::call;
+use super::machine::{Api, GET, SET};
 use crate::ffi::{fmi2OK, fmi2Status};
 use crate::model::Model;
 use crate::variable::VarType;

@@ -2,7 +2,8 @@
 //! reference per scalar, each call a translation to [`values`] of the core.
 
 use crate::core::access::{refs, target, variable, wrong_type};
-use crate::core::machine::{call, Api, GET, SET, STATUS};
+use crate::core::call::call;
+use crate::core::machine::{Api, GET, SET, STATUS};
 use crate::core::values::{self, Fmi2};
 use crate::ffi::*;
 use crate::log::Category;

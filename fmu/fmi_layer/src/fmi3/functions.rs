@@ -5,8 +5,9 @@
 //! As [`crate::fmi3`].
 #![allow(clippy::missing_safety_doc)] // the section above covers every function
 
+use crate::core::call::call;
 use crate::core::lifecycle as life;
-use crate::core::machine::{call, Api, LIVE};
+use crate::core::machine::{Api, LIVE};
 use crate::core::{access, fmu_state};
 use crate::ffi::*;
 use crate::guards;

@@ -9,7 +9,8 @@
 #![allow(clippy::missing_safety_doc)] // the section above covers every function
 
 use crate::core::access::{refs, variable};
-use crate::core::machine::{call, Api, GET, SET};
+use crate::core::call::call;
+use crate::core::machine::{Api, GET, SET};
 use crate::core::values::{self, Fmi3};
 use crate::ffi::*;
 use crate::model::Model;

@@ -3,6 +3,8 @@
 
 mod calls;
 mod description;
+// With `negative-control` its test is off (tests/negative_control.rs runs the fuzz instead).
+#[cfg_attr(feature = "negative-control", allow(dead_code))]
 mod fuzz;
 mod guards;
 mod harness;

@@ -43,13 +43,12 @@ use super::kernel::Kernel;
 use super::kernel::{FoldSlice, History, Slicing};
 use super::kron::kron_uninit;
 use super::{
-    pow, Adaptive, Factors, InnerBuf, Rbf, WeightBuf, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES, MAX_INNER, MAX_OUTER,
+    pow, Adaptive, Factors, InnerBuf, Rbf, WeightBuf, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES, MAX_HISTORY, MAX_INNER,
+    MAX_OUTER,
 };
 use nalgebra::Vector3;
 use std::mem::MaybeUninit;
 
-/// Most pending updates a [`Weights`] can hold (and most slices).
-pub const MAX_HISTORY: usize = 32;
 /// Inner dimensions that select a slice by default: `n²` slices, 9 for
 /// `n = 3` (chosen by measurement: docs/performance.md).
 pub const SLICE_DIMS: usize = 2;

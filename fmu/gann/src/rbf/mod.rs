@@ -60,6 +60,8 @@ use kron::kron_uninit;
 
 /// Most centres per dimension (`nn.centres` ≤ 4).
 pub const MAX_CENTRES: usize = 4;
+/// Most pending updates a [`Weights`] can hold (and most slices).
+pub const MAX_HISTORY: usize = 32;
 /// Input dimensions of group A = `(q, α̇)` and group B = `(q, q̇, α)`.
 pub const DIMS_A: usize = 6;
 pub const DIMS_B: usize = 9;

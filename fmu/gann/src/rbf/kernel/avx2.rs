@@ -5,7 +5,7 @@
 //! # Safety (every function)
 //! The CPU has AVX2 and FMA (`Kernel::Avx2Fma.available()`).
 
-use super::super::{deferred::MAX_HISTORY, Factors};
+use super::super::{Factors, MAX_HISTORY};
 use super::portable::{self, Fused};
 use super::{FoldSlice, History, Slicing};
 use std::arch::x86_64::*;

@@ -12,7 +12,7 @@
 //! The CPU has AVX-512F (`Kernel::Avx512.available()`), plus what each
 //! function states about its pointers.
 
-use super::super::{deferred::MAX_HISTORY, Factors, MAX_INNER};
+use super::super::{Factors, MAX_HISTORY, MAX_INNER};
 use super::{portable, FoldSlice, History, Slicing};
 use std::arch::x86_64::*;
 use std::mem::MaybeUninit;

@@ -15,8 +15,7 @@
 //! A [`super::Rbf`] only ever holds a kernel that [`Kernel::available`]
 //! accepted; the dispatch below relies on that for its `unsafe` calls.
 
-use super::deferred::MAX_HISTORY;
-use super::{Factors, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES};
+use super::{Factors, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES, MAX_HISTORY};
 use std::mem::MaybeUninit;
 
 /// The pending updates' factors, `[dimension (A then B)][centre][slot]`.

@@ -5,8 +5,7 @@
 //! 24 doubles (a multiple of lcm(3, 4) = 12) so that lane `l` always holds
 //! output `l mod 3`.
 
-use super::super::deferred::MAX_HISTORY;
-use super::super::{Factors, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES};
+use super::super::{Factors, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES, MAX_HISTORY};
 use super::{FoldSlice, History, Slicing};
 use std::ops::Range;
 
