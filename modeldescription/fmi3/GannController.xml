@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="GannController" instantiationToken="{a3fcf8ad-e675-6fb4-3008-d17a4955c656}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="GannController" instantiationToken="{b55769e7-c4d3-5aae-1f24-ba1b80b71d7d}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="GannController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -46,7 +46,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="181" description="Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="182" description="Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)" causality="independent" variability="continuous" unit="s"/>
     <Float64 name="left.q" valueReference="0" description="Measured angle of the left s0/e1/w1, a component of q_1 (arm 1 of the paper), sampled at the communication point" causality="input" variability="continuous" unit="rad" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
@@ -235,9 +235,10 @@
     </Float64>
     <Float64 name="force.kp_step" valueReference="176" description="h_FP: in profile 0 at step h the internal-force loop&apos;s proportional gain acts scaled by min(1, sqrt(h_FP / h)) (docs/robustness.md)" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-5" max="1" start="0.0005"/>
     <Float64 name="force.ki_step" valueReference="177" description="h_FI: in profile 0 at step h the internal-force loop&apos;s integral gain acts scaled by min(1, h_FI / h) (docs/robustness.md)" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-5" max="1" start="0.001"/>
-    <Enumeration name="tracking" valueReference="178" description="Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact" declaredType="Tracking" min="0" max="1" start="0"/>
-    <Float64 name="tracking.offset_time" valueReference="179" description="Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="100" start="1"/>
-    <Int32 name="threads" valueReference="180" description="Cores the two arms&apos; network passes run on: 1 = one after the other; 2 = the right arm&apos;s on a persistent worker thread of this instance (bit-identical results; for a single run on an otherwise idle core, not for sweeps that fill the cores)" causality="parameter" variability="fixed" initial="exact" min="1" max="2" start="1"/>
+    <Float64 name="force.kp_filter" valueReference="178" description="r_F: in profile 0 the internal-force loop&apos;s proportional path acts on f~ low-passed with coefficient min(1, r_F / (1 + c_P K_F,P)), the pole 1 - r_F on a rigid grasp; 0 = no filter (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact" min="0" max="1.9" start="0"/>
+    <Enumeration name="tracking" valueReference="179" description="Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact" declaredType="Tracking" min="0" max="1" start="0"/>
+    <Float64 name="tracking.offset_time" valueReference="180" description="Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="100" start="1"/>
+    <Int32 name="threads" valueReference="181" description="Cores the two arms&apos; network passes run on: 1 = one after the other; 2 = the right arm&apos;s on a persistent worker thread of this instance (bit-identical results; for a single run on an otherwise idle core, not for sweeps that fill the cores)" causality="parameter" variability="fixed" initial="exact" min="1" max="2" start="1"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="21" dependencies=""/>

@@ -200,6 +200,9 @@ pub struct DynamicState {
     pub pose_offset: [Vector3<f64>; 2],
     /// Integrator `v` of the internal-force loop (docs/internal_force.md), N, N, N·m.
     pub force_integral: Vector3<f64>,
+    /// The internal-force loop's low-passed error `f̃_F` of its proportional
+    /// path (docs/internal_force.md §2), N, N, N·m; 0 while `force.kp_filter` = 0.
+    pub force_filtered: Vector3<f64>,
     /// Internal offset `δ_0` removed from the per-arm errors (docs/internal_force.md), m, m, rad.
     pub squeeze_offset: Vector3<f64>,
 }
@@ -279,6 +282,7 @@ impl Controller {
                 funnel_lag: 0.0,
                 pose_offset: [Vector3::zeros(); 2],
                 force_integral: Vector3::zeros(),
+                force_filtered: Vector3::zeros(),
                 squeeze_offset: Vector3::zeros(),
             },
         })
@@ -458,9 +462,14 @@ impl Controller {
             self.state.squeeze_offset = d0 + h * d0_dot;
         }
         if self.params.force_loop_runs() {
-            let rate_step = out.force_gate * h * self.force_scale(h).1;
+            let (scale_p, scale_i) = self.force_scale(h);
+            let rate_step = out.force_gate * h * scale_i;
             self.state.force_integral =
                 internal_force::integrate(&self.params.force, &self.state.force_integral, &out.force_error, rate_step);
+            if self.params.force.kp_filter > 0.0 {
+                self.state.force_filtered =
+                    internal_force::filtered(&self.params.force, &self.state.force_filtered, &out.force_error, scale_p);
+            }
         }
         out.left_funnel_now = out.outside_funnel && !self.state.outside_funnel;
         self.state.outside_funnel = out.outside_funnel;
@@ -715,7 +724,9 @@ impl Controller {
                 Vector3::zeros()
             };
             let gate = if p.mode.uses_network() { arms[0].switch_weight.min(arms[1].switch_weight) } else { 1.0 };
-            let u = internal_force::correction(&p.force, &self.state.force_integral, &error, self.force_scale(h).0);
+            let scale = self.force_scale(h).0;
+            let filtered = internal_force::filtered(&p.force, &self.state.force_filtered, &error, scale);
+            let u = internal_force::correction(&p.force, &self.state.force_integral, &filtered, scale);
             (error, gate * u, gate, active)
         } else {
             (Vector3::zeros(), Vector3::zeros(), 0.0, false)

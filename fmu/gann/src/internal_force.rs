@@ -62,6 +62,12 @@ pub struct ForceLoopParams {
     /// `h_FI`, s: at step `h` the integral gain acts scaled by `min(1, h_FI / h)`
     /// (FMI `force.ki_step`).
     pub ki_step: f64,
+    /// `r_F`: the proportional path acts on `f̃` low-passed with coefficient
+    /// `c_F = min(1, r_F / (1 + c_P K_F,P))` per component, which puts the pole
+    /// of that path on a rigid grasp (`f̄_{k+1} − f̄_k = u_k − u_{k−1}`) at
+    /// `1 − r_F` (FMI `force.kp_filter`, 0 ≤ r_F < 2; 0: no filter,
+    /// docs/internal_force.md §2).
+    pub kp_filter: f64,
 }
 
 impl Default for ForceLoopParams {
@@ -73,6 +79,7 @@ impl Default for ForceLoopParams {
             limit: Vector3::new(20.0, 20.0, 5.0),
             kp_step: 0.5e-3,
             ki_step: 1e-3,
+            kp_filter: 0.0,
         }
     }
 }
@@ -95,9 +102,25 @@ pub fn desired(fd: [&Vector3<f64>; 2]) -> Vector3<f64> {
     0.5 * (fd[0] - fd[1])
 }
 
-/// Correction `u = sat_L(v − K_F,P f̃)` for the integrator state `v`.
+/// Correction `u = sat_L(v − c_P K_F,P f̃_F)` for the integrator state `v`
+/// and the proportional path's input `f̃_F` ([`filtered`]).
 pub fn correction(p: &ForceLoopParams, v: &Vector3<f64>, error: &Vector3<f64>, scale: f64) -> Vector3<f64> {
     Vector3::from_fn(|k, _| (v[k] - scale * p.kp[k] * error[k]).clamp(-p.limit[k], p.limit[k]))
+}
+
+/// The proportional path's input `f̃_F,k = f̃_F,k−1 + c_F (f̃_k − f̃_F,k−1)`,
+/// `c_F = min(1, r_F / (1 + c_P K_F,P))` per component (`scale` = `c_P`), from
+/// `previous` = `f̃_F,k−1` (docs/internal_force.md §2, (F1F)). `r_F` = 0 or
+/// `c_F` = 1: `f̃_F = f̃` exactly.
+pub fn filtered(p: &ForceLoopParams, previous: &Vector3<f64>, error: &Vector3<f64>, scale: f64) -> Vector3<f64> {
+    Vector3::from_fn(|k, _| {
+        let c = p.kp_filter / (1.0 + scale * p.kp[k]);
+        if p.kp_filter == 0.0 || c >= 1.0 {
+            error[k]
+        } else {
+            previous[k] + c * (error[k] - previous[k])
+        }
+    })
 }
 
 /// Integrator after one explicit-Euler step `h` of `v̇ = −K_F,I f̃`, clamped to

@@ -94,6 +94,13 @@ impl DynamicState {
                 self.force_integral.as_slice()
             ));
         }
+        let filter_used = params.force_loop_runs() && params.force.kp_filter > 0.0;
+        if !filter_used && !zero(&self.force_filtered) {
+            return Err(format!(
+                "internal-force filter state {:?} without the filter (force.kp_filter = 0, force.feedback off or profile 1)",
+                self.force_filtered.as_slice()
+            ));
+        }
         if let Some(k) = (0..3).find(|&k| !within(self.force_integral[k], params.force.limit[k])) {
             return Err(format!(
                 "internal-force integrator component {} = {:e} beyond force.limit = {:e}",

@@ -211,3 +211,39 @@ fn non_finite_wrench_inputs_are_refused() {
     let err = Controller::new(p).unwrap().evaluate(&inp, 0.0).unwrap_err();
     assert!(err.to_string().contains("right.f[2]"), "{err}");
 }
+
+/// The largest step-to-step change of the correction `u` over `t ∈ [1, 3]` s
+/// of the circle task (GS 1 ms) on a rigid contact: the measured internal
+/// force is the plant's plus the previous step's correction, `f̄_k = f_1,k +
+/// u_{k−1}` (the commanded squeeze passes through within one step, as on
+/// MuJoCo's welds; docs/engines.md §4), and the largest `|f̃_y|` over that time.
+fn on_a_rigid_contact(kp_filter: f64) -> (f64, f64) {
+    let mut p = Params::default();
+    p.force.kp_filter = kp_filter;
+    let mut circle = testkit::ClosedLoop::circle_task(Controller::new(p).unwrap());
+    let (mut u, mut jump, mut error) = (Vector3::zeros(), 0.0_f64, 0.0_f64);
+    while circle.time() < 3.0 {
+        let mut inp = circle.inputs();
+        let f1 = inp.wrench[0] + u;
+        inp.wrench = [f1, -f1];
+        let step = circle.step_with(inp).unwrap();
+        let next = step.outputs.force_correction;
+        if step.t >= 1.0 {
+            jump = jump.max((next - u).amax());
+            error = error.max(step.outputs.force_error.y.abs());
+        }
+        u = next;
+    }
+    (jump, error)
+}
+
+#[test]
+fn the_filtered_proportional_path_is_stable_on_a_rigid_contact() {
+    // Today's default: the P path is an algebraic loop of gain −c_P K_P ≈ −5.7
+    // and u swings between its bounds ±L every step.
+    let (jump, error) = on_a_rigid_contact(0.0);
+    assert!(jump > 10.0 && error > 5.0, "unfiltered: |Δu| {jump:.3} N, |f̃_y| {error:.3} N");
+    // r_F = 1: the pole of that loop at 0 (docs/internal_force.md (F1F)).
+    let (jump, error) = on_a_rigid_contact(1.0);
+    assert!(jump < 0.05 && error < 0.1, "r_F = 1: |Δu| {jump:.4} N, |f̃_y| {error:.4} N");
+}

@@ -17,6 +17,10 @@ fn a_state_a_run_reaches_is_accepted() {
     after(20).validate(&p, 0.0, 0.02).unwrap();
     DynamicState { funnel_lag: 0.02, ..after(20) }.validate(&p, 0.0, 0.02).unwrap();
     DynamicState { force_integral: Vector3::new(1.0, -2.0, 0.5), ..after(20) }.validate(&p, 0.0, 0.02).unwrap();
+    let filtered = Params { force: ForceLoopParams { kp_filter: 1.0, ..ForceLoopParams::default() }, ..p };
+    DynamicState { force_filtered: Vector3::new(0.3, -40.0, 0.01), ..after(20) }
+        .validate(&filtered, 0.0, 0.02)
+        .unwrap();
     let measured = Params { pose_source: PoseSource::Measured, ..Params::default() };
     DynamicState { pose_offset: [Vector3::new(0.01, -0.02, 999.0); 2], ..after(20) }
         .validate(&measured, 0.0, 0.02)
@@ -69,6 +73,7 @@ fn a_state_no_run_reaches_is_refused_naming_it() {
             "internal-force integrator",
         ),
         (DynamicState { force_integral: Vector3::new(0.0, 0.0, 5.5), ..s }, &p, 0.0, 0.02, "beyond force.limit"),
+        (DynamicState { force_filtered: Vector3::new(0.0, 0.1, 0.0), ..s }, &p, 0.0, 0.02, "internal-force filter"),
     ] {
         let e = state.validate(params, start, time).unwrap_err();
         assert!(e.contains(what), "{what}: {e}");

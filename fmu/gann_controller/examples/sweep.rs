@@ -3,10 +3,12 @@
 //! metrics of the validation (docs/robustness.md §1, `testkit::metrics`).
 //!
 //! `cargo run --release -p gann_controller --example sweep -- h=0.002 jacobi=1 coulomb=3 feedback=0`
+//! (`plant.NAME=value` or `plant.NAME[k]=value` sets a plant parameter by its
+//! FMI name, e.g. one Monte-Carlo draw of docs/robustness.md §1.2).
 
 use gann::{Controller, Params};
 use nalgebra::Vector3;
-use plant::{Plant, PlantParams};
+use plant::{Plant, PlantParams, PlantSetup};
 use testkit::{metrics, ClosedLoop, Coupling};
 
 fn main() {
@@ -40,6 +42,7 @@ fn main() {
             "dlin" => pp.d_lin *= f,
             "krot" => pp.k_rot *= f,
             "drot" => pp.d_rot *= f,
+            "h_internal" => pp.h_internal = f,
             "links" => {
                 for l in pp.links.iter_mut().flatten() {
                     l.mass *= f;
@@ -56,6 +59,7 @@ fn main() {
             "as" => cp.sampled.adot_scale = f,
             "hfp" => cp.force.kp_step = f,
             "hfi" => cp.force.ki_step = f,
+            "kpf" => cp.force.kp_filter = f,
             "hp" => cp.sampled.barrier_step = f,
             "feedback" => cp.force.feedback = f != 0.0,
             "kp" => cp.force.kp = Vector3::repeat(f),
@@ -66,6 +70,7 @@ fn main() {
             "vx0" => v0.x = f,
             "tend" => tend = f,
             "bits" => bits = Some(f as u32),
+            _ if k.starts_with("plant.") => set_plant(&mut pp, &k["plant.".len()..], f),
             _ => panic!("unknown key {k}"),
         }
     }
@@ -93,4 +98,17 @@ fn main() {
         r.at.1,
         m.stopped.as_deref().map(|s| format!(" stopped: {s}")).unwrap_or_default()
     );
+}
+
+/// Component `k` (`name[k]`, 1-based; a scalar: `name`) of the plant parameter `name` of `plant::PARAMS`.
+fn set_plant(pp: &mut PlantParams, name: &str, x: f64) {
+    let (base, k) = match name.split_once('[') {
+        Some((b, i)) => (b, i.trim_end_matches(']').parse::<usize>().expect("index") - 1),
+        None => (name, 0),
+    };
+    let param = plant::PARAMS.iter().find(|p| p.name == base).expect("a plant parameter");
+    param.check(k, x).expect("plant parameter in range");
+    let mut setup = PlantSetup { params: *pp, ..PlantSetup::default() };
+    (param.set)(&mut setup, k, x);
+    *pp = setup.params;
 }

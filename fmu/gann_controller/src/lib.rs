@@ -52,7 +52,7 @@ pub struct GannController {
 }
 
 /// Version of the model part of the serialized FMU state.
-const STATE_VERSION: u32 = 4;
+const STATE_VERSION: u32 = 5;
 
 /// Largest relative difference between a restored running weight norm and
 /// the norm of the restored weights (the running update (34) accumulates
@@ -219,8 +219,8 @@ impl Model for GannController {
     /// Layout: version (u32), has-controller flag (u32); then, with a
     /// controller (whose parameters are the saved values'): start time,
     /// step count (u64), funnel flag (u32), squared running weight norms (f64s, 6),
-    /// funnel lag (f64), fused-pose offset (f64s, 3), the internal-force
-    /// integrator and the per-arm offset `δ_0` (f64s, 6), left and right stored weights `W₀` (f64s each,
+    /// funnel lag (f64), fused-pose offset (f64s, 6), the internal-force
+    /// integrator, the per-arm offset `δ_0` and the force loop's low-passed error `f̃_F` (f64s, 9), left and right stored weights `W₀` (f64s each,
     /// flat node-major); then per arm the scalar decay `D` (f64), the pending updates' coefficients
     /// `ĉ` (f64s, 3 each) and factors (f64s, 15 × 4 each, `gann::rbf::Factors` a then b), oldest
     /// first, the slice folded next (u32) and each pending update's slices still to fold (f64s,
@@ -241,7 +241,7 @@ impl Model for GannController {
         w.put_f64s(&n2);
         w.put_f64(s.funnel_lag);
         w.put_f64s(&[s.pose_offset[0].as_slice(), s.pose_offset[1].as_slice()].concat());
-        w.put_f64s(&[s.force_integral.as_slice(), s.squeeze_offset.as_slice()].concat());
+        w.put_f64s(&[s.force_integral.as_slice(), s.squeeze_offset.as_slice(), s.force_filtered.as_slice()].concat());
         w.put_f64s(&c.adaptive_weights(Arm::Left).stored());
         w.put_f64s(&c.adaptive_weights(Arm::Right).stored());
         for arm in Arm::BOTH {
@@ -313,6 +313,7 @@ impl Model for GannController {
             pose_offset: [vec3(&pose_offset, 0), vec3(&pose_offset, 3)],
             force_integral: vec3(&force, 0),
             squeeze_offset: vec3(&force, 3),
+            force_filtered: vec3(&force, 6),
         };
         state.validate(&params, run.start_time, run.time).map_err(bad)?;
         check_restored_outputs(values, &params, &state).map_err(bad)?;
@@ -367,8 +368,8 @@ fn check_sizes(n2: &[f64], force: &[f64], pose_offset: &[f64], funnel_lag: f64) 
     if n2.len() != 6 {
         return Err(format!("{} weight norms, expected 6", n2.len()));
     }
-    if force.len() != 6 {
-        return Err(format!("{} internal-force loop states, expected 6", force.len()));
+    if force.len() != 9 {
+        return Err(format!("{} internal-force loop states, expected 9", force.len()));
     }
     if pose_offset.len() != 6 {
         return Err(format!("{} measured-pose filter states, expected 6", pose_offset.len()));

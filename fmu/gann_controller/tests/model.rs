@@ -151,6 +151,7 @@ fn variable_names_follow_the_contract() {
         "sampled.adot_scale",
         "force.kp_step",
         "force.ki_step",
+        "force.kp_filter",
         "force.active",
         "threads",
     ] {
