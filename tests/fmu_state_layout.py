@@ -48,7 +48,7 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
         at += 8 + 8 * u64(data, at)  # squared weight norms
         o["funnel_lag"], at = at, at + 8
         o["pose_offset"], at = at + 8, at + 8 + 8 * u64(data, at)
-        o["force_loop"], at = at + 8, at + 8 + 8 * u64(data, at)  # integrator v, per-arm offset delta_0, filtered error
+        o["force_loop"], at = at + 8, at + 8 + 8 * u64(data, at)  # integrator v, per-arm offset delta_0, filtered error, gate
         o["weights_left"], at = at + 8, at + 8 + 8 * u64(data, at)
         o["weights_right"], at = at + 8, at + 8 + 8 * u64(data, at)
         # then the left arm's decay D, its pending updates (coefficients, factors), the slice folded

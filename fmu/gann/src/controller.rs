@@ -203,6 +203,9 @@ pub struct DynamicState {
     /// The internal-force loop's low-passed error `f̃_F` of its proportional
     /// path (docs/internal_force.md §2), N, N, N·m; 0 while `force.kp_filter` = 0.
     pub force_filtered: Vector3<f64>,
+    /// The internal-force loop's gate `M̲` at the last step, rate-limited
+    /// ([`internal_force::gate`]); 0 before the first step and while the loop is off.
+    pub force_gate: f64,
     /// Internal offset `δ_0` removed from the per-arm errors (docs/internal_force.md), m, m, rad.
     pub squeeze_offset: Vector3<f64>,
 }
@@ -283,6 +286,7 @@ impl Controller {
                 pose_offset: [Vector3::zeros(); 2],
                 force_integral: Vector3::zeros(),
                 force_filtered: Vector3::zeros(),
+                force_gate: 0.0,
                 squeeze_offset: Vector3::zeros(),
             },
         })
@@ -462,6 +466,7 @@ impl Controller {
         }
         if self.params.force_loop_runs() {
             let (scale_p, scale_i) = self.force_scale(h);
+            self.state.force_gate = out.force_gate;
             let rate_step = out.force_gate * h * scale_i;
             self.state.force_integral =
                 internal_force::integrate(&self.params.force, &self.state.force_integral, &out.force_error, rate_step);
@@ -722,7 +727,8 @@ impl Controller {
             } else {
                 Vector3::zeros()
             };
-            let gate = if p.mode.uses_network() { arms[0].switch_weight.min(arms[1].switch_weight) } else { 1.0 };
+            let weights = if p.mode.uses_network() { arms[0].switch_weight.min(arms[1].switch_weight) } else { 1.0 };
+            let gate = internal_force::gate(&p.force, self.state.force_gate, weights, h);
             let scale = self.force_scale(h).0;
             let filtered = internal_force::filtered(&p.force, &self.state.force_filtered, &error, scale);
             let u = internal_force::correction(&p.force, &self.state.force_integral, &filtered, scale);

@@ -101,6 +101,13 @@ impl DynamicState {
                 self.force_filtered.as_slice()
             ));
         }
+        let gate_allowed = if params.force_loop_runs() && self.steps > 0 { 1.0 } else { 0.0 };
+        if !(0.0..=gate_allowed).contains(&self.force_gate) {
+            return Err(format!(
+                "internal-force gate {:e} outside [0, {gate_allowed}] (0 with the loop off or before the first step)",
+                self.force_gate
+            ));
+        }
         if let Some(k) = (0..3).find(|&k| !within(self.force_integral[k], params.force.limit[k])) {
             return Err(format!(
                 "internal-force integrator component {} = {:e} beyond force.limit = {:e}",

@@ -241,7 +241,10 @@ impl Model for GannController {
         w.put_f64s(&n2);
         w.put_f64(s.funnel_lag);
         w.put_f64s(&[s.pose_offset[0].as_slice(), s.pose_offset[1].as_slice()].concat());
-        w.put_f64s(&[s.force_integral.as_slice(), s.squeeze_offset.as_slice(), s.force_filtered.as_slice()].concat());
+        w.put_f64s(
+            &[s.force_integral.as_slice(), s.squeeze_offset.as_slice(), s.force_filtered.as_slice(), &[s.force_gate]]
+                .concat(),
+        );
         w.put_f64s(&c.adaptive_weights(Arm::Left).stored());
         w.put_f64s(&c.adaptive_weights(Arm::Right).stored());
         for arm in Arm::BOTH {
@@ -314,6 +317,7 @@ impl Model for GannController {
             force_integral: vec3(&force, 0),
             squeeze_offset: vec3(&force, 3),
             force_filtered: vec3(&force, 6),
+            force_gate: force[9],
         };
         state.validate(&params, run.start_time, run.time).map_err(bad)?;
         check_restored_outputs(values, &params, &state).map_err(bad)?;
@@ -368,8 +372,8 @@ fn check_sizes(n2: &[f64], force: &[f64], pose_offset: &[f64], funnel_lag: f64) 
     if n2.len() != 6 {
         return Err(format!("{} weight norms, expected 6", n2.len()));
     }
-    if force.len() != 9 {
-        return Err(format!("{} internal-force loop states, expected 9", force.len()));
+    if force.len() != 10 {
+        return Err(format!("{} internal-force loop states, expected 10", force.len()));
     }
     if pose_offset.len() != 6 {
         return Err(format!("{} measured-pose filter states, expected 6", pose_offset.len()));

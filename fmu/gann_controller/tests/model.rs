@@ -152,6 +152,7 @@ fn variable_names_follow_the_contract() {
         "force.kp_step",
         "force.ki_step",
         "force.kp_filter",
+        "force.gate_time",
         "force.active",
         "threads",
     ] {
