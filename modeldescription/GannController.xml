@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{45365098-5f6f-9c33-43f9-f3c83820459b}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{e7af7f36-a802-9a82-2b82-cd3d2e3685b1}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GannController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -564,8 +564,8 @@
     <ScalarVariable name="force.kp_filter" valueReference="178" description="r_F: in profile 0 the internal-force loop&apos;s proportional path acts on f~ low-passed with coefficient min(1, r_F / (1 + c_P K_F,P)), the pole 1 - r_F on a rigid grasp; 0 = no filter (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1.9" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="force.gate_time" valueReference="179" description="T_g: in profile 0 the internal-force loop&apos;s gate follows min(M_1, M_2) by at most h / T_g per step, so that the correction engages and lets go smoothly where the arms cross the NN domain&apos;s boundary; 0 = the gate is min(M_1, M_2) (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" max="10" start="0.05"/>
+    <ScalarVariable name="force.gate_time" valueReference="179" description="T_g: in profile 0 the internal-force loop&apos;s gate, at most min(M_1, M_2), rises by at most h / T_g per step and falls at once, so that the correction engages smoothly where the arms (re-)enter the NN domain; 0 = the gate is min(M_1, M_2) (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="10" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="tracking" valueReference="180" description="Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>

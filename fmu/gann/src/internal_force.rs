@@ -68,9 +68,10 @@ pub struct ForceLoopParams {
     /// `1 − r_F` (FMI `force.kp_filter`, 0 ≤ r_F < 2; 0: no filter,
     /// docs/internal_force.md §2).
     pub kp_filter: f64,
-    /// `T_g`, s: in profile 0 the loop's gate `M̲` follows the smaller
-    /// switching weight `min(M_1, M_2)` (1 inside both NN domains) by at most
-    /// `h / T_g` per step (FMI `force.gate_time`; 0: `M̲ = min(M_1, M_2)`).
+    /// `T_g`, s: in profile 0 the loop's gate `M̲` (at most the smaller
+    /// switching weight `min(M_1, M_2)`, 1 inside both NN domains) rises by at
+    /// most `h / T_g` per step and falls at once (FMI `force.gate_time`; 0:
+    /// `M̲ = min(M_1, M_2)`).
     pub gate_time: f64,
 }
 
@@ -84,7 +85,7 @@ impl Default for ForceLoopParams {
             kp_step: 0.5e-3,
             ki_step: 1e-3,
             kp_filter: 0.0,
-            gate_time: 0.05,
+            gate_time: 0.0,
         }
     }
 }
@@ -107,12 +108,12 @@ pub fn desired(fd: [&Vector3<f64>; 2]) -> Vector3<f64> {
     0.5 * (fd[0] - fd[1])
 }
 
-/// The gate after the gate `M̲` of the previous step: `min(M_1, M_2)` moved
-/// by at most `h / T_g` (`T_g` = 0: `min(M_1, M_2)` itself), docs/internal_force.md (F3G).
+/// The gate `min(M_1, M_2, M̲ + h / T_g)` after the gate `M̲` of the previous
+/// step: it rises by at most `h / T_g` and falls at once (`T_g` = 0:
+/// `min(M_1, M_2)`), docs/internal_force.md (F3G).
 pub fn gate(p: &ForceLoopParams, previous: f64, weights: f64, h: f64) -> f64 {
     if p.gate_time > 0.0 {
-        let rate = h / p.gate_time;
-        weights.clamp(previous - rate, previous + rate)
+        weights.min(previous + h / p.gate_time)
     } else {
         weights
     }

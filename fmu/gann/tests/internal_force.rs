@@ -250,22 +250,25 @@ fn the_filtered_proportional_path_is_stable_on_a_rigid_contact() {
     assert!(jump < 0.05 && error < 0.1, "r_F = 1: |Δu| {jump:.4} N, |f̃_y| {error:.4} N");
 }
 
-/// Over the first second of the circle task (GS 1 ms, defaults but the
-/// gate's `T_g`): the largest step-to-step change of the loop's gate, and the
-/// largest RMS over 50 ms windows of the commanded torques' second
-/// difference / h² from 0.2 s on, where the arms re-enter the NN domain and
-/// the switching weights flicker between 0 and 1.
-fn start(gate_time: f64) -> (f64, f64) {
+/// Over the first second of the circle task (GS 1 ms, the defaults with the
+/// gate's `T_g`): the largest step-to-step rise of the loop's gate, its
+/// largest excess over `min(M_1, M_2)`, and the largest RMS over 50 ms
+/// windows of the commanded torques' second difference / h² from 0.2 s on,
+/// where the arms re-enter the NN domain and the switching weights flicker
+/// between 0 and 1.
+fn start(gate_time: f64) -> (f64, f64, f64) {
     let mut p = Params::default();
     p.force.gate_time = gate_time;
     let mut circle = testkit::ClosedLoop::circle_task(Controller::new(p).unwrap());
-    let (mut gate, mut jump, mut tau) = (0.0, 0.0_f64, Vec::new());
+    let (mut gate, mut rise, mut above, mut tau) = (0.0, 0.0_f64, f64::NEG_INFINITY, Vec::new());
     while circle.time() < 1.0 {
         let step = circle.step().unwrap();
-        jump = jump.max((step.outputs.force_gate - gate).abs());
-        gate = step.outputs.force_gate;
+        let out = &step.outputs;
+        rise = rise.max(out.force_gate - gate);
+        above = above.max(out.force_gate - out.arms[0].switch_weight.min(out.arms[1].switch_weight));
+        gate = out.force_gate;
         if step.t >= 0.2 {
-            tau.push([step.outputs.arms[0].tau, step.outputs.arms[1].tau]);
+            tau.push([out.arms[0].tau, out.arms[1].tau]);
         }
     }
     let h = 1e-3;
@@ -274,20 +277,23 @@ fn start(gate_time: f64) -> (f64, f64) {
         .map(|w| (0..2).map(|i| (w[2][i] - 2.0 * w[1][i] + w[0][i]).norm_squared()).sum::<f64>() / (h * h * h * h))
         .collect();
     let rough = d2.chunks(50).map(|c| (c.iter().sum::<f64>() / (6 * c.len()) as f64).sqrt()).fold(0.0, f64::max);
-    (jump, rough)
+    (rise, above, rough)
 }
 
 #[test]
-fn the_gate_engages_and_releases_the_loop_smoothly_at_the_nn_boundary() {
-    // The plain gate min(M_1, M_2) jumps with the flickering switching weights,
-    // and the correction (up to L = 20 N) with it.
-    let (jump, rough_plain) = start(0.0);
-    assert!(jump > 0.5, "T_g = 0: gate jump {jump:.3}");
-    // The default T_g: the gate moves by at most h / T_g per step (F3G), and
-    // the torques' start transient is smoother.
-    let t_g = Params::default().force.gate_time;
-    let (jump, rough) = start(t_g);
+fn the_gate_engages_the_loop_smoothly_at_the_nn_boundary() {
+    // The plain gate min(M_1, M_2) (the default, T_g = 0) jumps with the
+    // flickering switching weights (more than ten times faster than T_g = 50 ms
+    // lets it rise), and the correction (up to L = 20 N) with it.
+    assert_eq!(Params::default().force.gate_time, 0.0);
+    let t_g = 0.05;
+    let (rise, _, rough_plain) = start(0.0);
+    assert!(rise > 10.0 * 1e-3 / t_g, "T_g = 0: gate rise {rise:.3}");
+    // T_g = 50 ms: the gate rises by at most h / T_g per step and is never
+    // above min(M_1, M_2) (F3G); the torques' start transient is smoother.
+    let (rise, above, rough) = start(t_g);
     println!("start roughness: {rough_plain:.3e} with the plain gate, {rough:.3e} with T_g = {t_g} s");
-    assert!(jump <= 1e-3 / t_g + 1e-12, "T_g = {t_g}: gate jump {jump:.4}");
-    assert!(rough < rough_plain / 5.0, "roughness {rough:.3e} with T_g = {t_g}, {rough_plain:.3e} without");
+    assert!(rise <= 1e-3 / t_g + 1e-12, "T_g = {t_g}: gate rise {rise:.4}");
+    assert!(above <= 0.0, "gate above min(M_1, M_2) by {above:e}");
+    assert!(rough < rough_plain, "roughness {rough:.3e} with T_g = {t_g}, {rough_plain:.3e} without");
 }
