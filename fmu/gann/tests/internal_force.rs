@@ -252,32 +252,24 @@ fn the_filtered_proportional_path_is_stable_on_a_rigid_contact() {
 
 /// Over the first second of the circle task (GS 1 ms, the defaults with the
 /// gate's `T_g`): the largest step-to-step rise of the loop's gate, its
-/// largest excess over `min(M_1, M_2)`, and the largest RMS over 50 ms
-/// windows of the commanded torques' second difference / h² from 0.2 s on,
-/// where the arms re-enter the NN domain and the switching weights flicker
-/// between 0 and 1.
+/// largest excess over `min(M_1, M_2)`, and the torque roughness
+/// (`testkit::metrics::Roughness`) from 0.2 s on, where the arms re-enter
+/// the NN domain and the switching weights flicker between 0 and 1.
 fn start(gate_time: f64) -> (f64, f64, f64) {
     let mut p = Params::default();
     p.force.gate_time = gate_time;
     let mut circle = testkit::ClosedLoop::circle_task(Controller::new(p).unwrap());
-    let (mut gate, mut rise, mut above, mut tau) = (0.0, 0.0_f64, f64::NEG_INFINITY, Vec::new());
+    let mut roughness = testkit::metrics::Roughness::after(1e-3, 0.2);
+    let (mut gate, mut rise, mut above) = (0.0, 0.0_f64, f64::NEG_INFINITY);
     while circle.time() < 1.0 {
         let step = circle.step().unwrap();
         let out = &step.outputs;
         rise = rise.max(out.force_gate - gate);
         above = above.max(out.force_gate - out.arms[0].switch_weight.min(out.arms[1].switch_weight));
         gate = out.force_gate;
-        if step.t >= 0.2 {
-            tau.push([out.arms[0].tau, out.arms[1].tau]);
-        }
+        roughness.push(step.t, std::array::from_fn(|j| out.arms[j / 3].tau[j % 3]));
     }
-    let h = 1e-3;
-    let d2: Vec<f64> = tau
-        .windows(3)
-        .map(|w| (0..2).map(|i| (w[2][i] - 2.0 * w[1][i] + w[0][i]).norm_squared()).sum::<f64>() / (h * h * h * h))
-        .collect();
-    let rough = d2.chunks(50).map(|c| (c.iter().sum::<f64>() / (6 * c.len()) as f64).sqrt()).fold(0.0, f64::max);
-    (rise, above, rough)
+    (rise, above, roughness.max)
 }
 
 #[test]

@@ -14,11 +14,12 @@ pub const ROUGHNESS_WINDOW: f64 = 0.05;
 pub const LAST: f64 = 5.0;
 
 /// Torque roughness, N·m/s²: the largest, over the six joints and over
-/// windows of [`ROUGHNESS_WINDOW`] from [`ROUGHNESS_AFTER`] on, of the RMS of
+/// windows of [`ROUGHNESS_WINDOW`] from [`ROUGHNESS_AFTER`] (or another start) on, of the RMS of
 /// the commanded torque's second difference divided by `h²`.
 #[derive(Clone, Debug)]
 pub struct Roughness {
     h: f64,
+    after: f64,
     window: usize,
     last: [[f64; 6]; 2],
     seen: usize,
@@ -31,8 +32,15 @@ pub struct Roughness {
 
 impl Roughness {
     pub fn new(h: f64) -> Roughness {
+        Self::after(h, ROUGHNESS_AFTER)
+    }
+
+    /// The same measure from `after` s on instead of [`ROUGHNESS_AFTER`]
+    /// (e.g. over the start transient).
+    pub fn after(h: f64, after: f64) -> Roughness {
         Roughness {
             h,
+            after,
             window: ((ROUGHNESS_WINDOW / h).round() as usize).max(1),
             last: [[0.0; 6]; 2],
             seen: 0,
@@ -45,7 +53,7 @@ impl Roughness {
 
     /// The commanded torques of both arms at `t`.
     pub fn push(&mut self, t: f64, tau: [f64; 6]) {
-        if t < ROUGHNESS_AFTER - 1e-9 {
+        if t < self.after - 1e-9 {
             return;
         }
         if self.seen >= 2 {
