@@ -98,6 +98,20 @@ fn count<V: Version>(t: Target) -> usize {
     }
 }
 
+/// The first scalar of value reference `vr` in a call whose references
+/// [`references`] accepted: FMI 2.0 resolves it here (it is checked one by
+/// one, as it goes); FMI 3.0 looks it up, checked already.
+#[inline(always)]
+fn resolved<M: Model, V: Version>(vr: u32, ty: VarType) -> Result<Target, String> {
+    match V::API {
+        Api::Fmi2 => resolve::<M, V>(vr, ty),
+        Api::Fmi3 => {
+            let s = M::scalars()[vr as usize];
+            Ok(Target { var: &M::VARIABLES[s.var as usize], k: 0, vr })
+        }
+    }
+}
+
 /// [`count`] for the value reference `vr`, already resolved.
 #[inline(always)]
 fn width<M: Model, V: Version>(vr: u32) -> usize {
@@ -150,7 +164,7 @@ pub(crate) unsafe fn get<M: Model, V: Version, T>(
             let mut out = slice_mut(value, n_values, V::VALUES)?.iter_mut();
             let values = &inst.run.values[..];
             for &r in vrs {
-                let n = count::<V>(resolve::<M, V>(r, ty)?);
+                let n = count::<V>(resolved::<M, V>(r, ty)?);
                 // The values first: `zip` takes from `out` only what they give.
                 for (&x, o) in values[r as usize..r as usize + n].iter().zip(&mut out) {
                     *o = conv(x);
@@ -179,7 +193,7 @@ pub(crate) unsafe fn set<M: Model, V: Version, T: Copy>(
             let vals = slice(value, n_values, V::VALUES)?;
             let mut i = 0;
             for &r in vrs {
-                let t = resolve::<M, V>(r, ty)?;
+                let t = resolved::<M, V>(r, ty)?;
                 let n = count::<V>(t);
                 for k in 0..n {
                     check_set(t.element(k), inst.run.state, conv(vals[i + k]))?;

@@ -575,10 +575,18 @@ unsafe fn read_list(
     }
 }
 
+/// Blocks of one slice position folded together in [`read_fold_position`]:
+/// per pending update, `FOLD_TILE` independent multiply-add chains, so the
+/// fold's chains (one per weight, [`SWEEP`] long) interleave in program order
+/// instead of waiting one behind the other.
+const FOLD_TILE: usize = 4;
+
 /// Slice position `j` of `f` read and folded (the first [`SWEEP`] updates;
-/// `FULL`: `f.k ≥ SWEEP`) in one loop over the blocks, with the read of the
-/// `N` positions `pos(i)`, `i ∈ list`; the read sees the weights before the
-/// fold.
+/// `FULL`: `f.k ≥ SWEEP`) in one loop over the blocks, [`FOLD_TILE`] at a
+/// time, with the read of the `N` positions `pos(i)`, `i ∈ list`; the read
+/// sees the weights before the fold. Per weight the arithmetic is that of
+/// [`fold_position`] (updates in order), per position the read sums the
+/// blocks in order.
 #[inline]
 #[target_feature(enable = "avx512f")]
 #[allow(clippy::too_many_arguments)]
@@ -604,7 +612,30 @@ unsafe fn read_fold_position<const N: usize, const FULL: bool>(
         let p: [*const f64; N] = std::array::from_fn(|k| w.add(8 * blocks * pos(list.start + k)) as *const f64);
         let mut t = [_mm512_setzero_pd(); N];
         let mut ts = _mm512_setzero_pd();
-        for b in 0..blocks {
+        let mut b = 0;
+        while b + FOLD_TILE <= blocks {
+            let ob: [__m512d; FOLD_TILE] = std::array::from_fn(|i| _mm512_set1_pd(*op.add(b + i)));
+            for i in 0..FOLD_TILE {
+                for (t, p) in t.iter_mut().zip(&p) {
+                    *t = _mm512_fmadd_pd(ob[i], _mm512_load_pd(p.add(8 * (b + i))), *t);
+                }
+            }
+            let x: [__m512d; FOLD_TILE] = std::array::from_fn(|i| _mm512_load_pd(ps.add(8 * (b + i))));
+            for i in 0..FOLD_TILE {
+                ts = _mm512_fmadd_pd(ob[i], x[i], ts);
+            }
+            let mut y = x;
+            for (e, t) in tv.iter().enumerate().take(ke) {
+                for (i, y) in y.iter_mut().enumerate() {
+                    *y = _mm512_fmadd_pd(_mm512_set1_pd(*ap.add((b + i) * f.k + e)), *t, *y);
+                }
+            }
+            for (i, y) in y.iter().enumerate() {
+                _mm512_store_pd(ps.add(8 * (b + i)), *y);
+            }
+            b += FOLD_TILE;
+        }
+        while b < blocks {
             let ob = _mm512_set1_pd(*op.add(b));
             let ab = ap.add(b * f.k);
             for (t, p) in t.iter_mut().zip(&p) {
@@ -617,6 +648,7 @@ unsafe fn read_fold_position<const N: usize, const FULL: bool>(
                 y = _mm512_fmadd_pd(_mm512_set1_pd(*ab.add(e)), *t, y);
             }
             _mm512_store_pd(ps.add(8 * b), y);
+            b += 1;
         }
         for (k, t) in t.iter().enumerate() {
             let u = pos(list.start + k);
