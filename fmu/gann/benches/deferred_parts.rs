@@ -5,7 +5,9 @@
 //! `rbf::Weights`, that read with P pending updates (their products `S_k|ᵀS|`), the
 //! deferred step with P slices (read, one slice folded in the same pass, the
 //! update appended), the same three (direct, read, deferred step)
-//! with every other kernel this CPU runs, and the time of 122 k
+//! with every other kernel this CPU runs, both arms' deferred steps one
+//! after the other (twice the weights: against twice one arm's step, what
+//! the L2 costs when both no longer fit), and the time of 122 k
 //! independent vector FMAs at this core's peak (the fold's FMA count for 16
 //! updates into 61 236 weights).
 //! µs per call, one arm; docs/performance.md §2.
@@ -60,6 +62,12 @@ fn main() {
             black_box(rbf.output_and_update(&fs[k % 64], &mut step, 0.999_98, &g));
         });
     }
+    let mut arms = [weights.clone(), weights.clone()];
+    cases.add("both arms' deferred steps, 9 slices", move |k| {
+        for w in &mut arms {
+            black_box(rbf.output_and_update(&fs[k % 64], w, 0.999_98, &g));
+        }
+    });
     // The other kernels this CPU runs (the FMUs choose the fastest; the
     // others are what a CPU without AVX-512, or off x86-64, runs).
     for kernel in Kernel::ALL.into_iter().filter(|&k| k.available() && k != rbf.kernel()) {
