@@ -5,9 +5,10 @@
 //! `rbf::Weights`, that read with P pending updates (their products `S_k|ᵀS|`), the
 //! deferred step with P slices (read, one slice folded in the same pass, the
 //! update appended), the same three (direct, read, deferred step)
-//! with every other kernel this CPU runs, both arms' deferred steps one
-//! after the other (twice the weights: against twice one arm's step, what
-//! the L2 costs when both no longer fit), and the time of 122 k
+//! with every other kernel this CPU runs, both arms' deferred steps and
+//! both arms' read-only passes one after the other (twice the weights:
+//! against twice one arm, what the L2 costs when the step's bookkeeping is
+//! added to both arms' weights), and the time of 122 k
 //! independent vector FMAs at this core's peak (the fold's FMA count for 16
 //! updates into 61 236 weights).
 //! µs per call, one arm; docs/performance.md §2.
@@ -66,6 +67,12 @@ fn main() {
     cases.add("both arms' deferred steps, 9 slices", move |k| {
         for w in &mut arms {
             black_box(rbf.output_and_update(&fs[k % 64], w, 0.999_98, &g));
+        }
+    });
+    let arms = [weights.clone(), weights.clone()];
+    cases.add("both arms' read-only passes, deferred weights", move |k| {
+        for w in &arms {
+            black_box(rbf.output(&fs[k % 64], w));
         }
     });
     // The other kernels this CPU runs (the FMUs choose the fastest; the
