@@ -103,7 +103,17 @@ fn main() {
     }
     cases.filter_by_argument(0);
     println!("one arm: {} weights", rbf.weight_len());
-    cases.run(21, 320);
+    let medians = cases.run(21, 320);
+    let median = |name: &str| medians.iter().find(|(n, _)| n == name).map(|m| m.1);
+    let pairs = [
+        ("deferred steps", "both arms' deferred steps, 9 slices", "deferred step, 9 slices"),
+        ("read-only passes", "both arms' read-only passes, deferred weights", "read-only pass, deferred weights"),
+    ];
+    for (what, both, one) in pairs {
+        if let (Some(both), Some(one)) = (median(both), median(one)) {
+            println!("both arms / one arm, {what}: {:.2} (2 while both arms' working set fits the L2)", both / one);
+        }
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
