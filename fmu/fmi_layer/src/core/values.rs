@@ -100,15 +100,13 @@ fn count<V: Version>(t: Target) -> usize {
 
 /// The first scalar of value reference `vr` in a call whose references
 /// [`references`] accepted: FMI 2.0 resolves it here (it is checked one by
-/// one, as it goes); FMI 3.0 looks it up, checked already.
+/// one, as it goes); FMI 3.0 only looks it up (its element and type were
+/// checked there).
 #[inline(always)]
 fn resolved<M: Model, V: Version>(vr: u32, ty: VarType) -> Result<Target, String> {
     match V::API {
         Api::Fmi2 => resolve::<M, V>(vr, ty),
-        Api::Fmi3 => {
-            let s = M::scalars()[vr as usize];
-            Ok(Target { var: &M::VARIABLES[s.var as usize], k: 0, vr })
-        }
+        Api::Fmi3 => variable::<M>(vr),
     }
 }
 
