@@ -227,7 +227,7 @@ fn main() {
             println!("step / {:<44} = {:.2}", name.trim(), step / m);
         }
     }
-    let median = |name: &str| medians.iter().find(|(n, _)| n.trim() == name).map(|m| m.1);
+    let median = |name: &str| common::median(&medians, name);
     if let Some(parallel) = median("step, threads = 2") {
         println!("step, threads = 2 / threads = 1 = {:.2}", parallel / step);
     }

@@ -104,7 +104,7 @@ fn main() {
     cases.filter_by_argument(0);
     println!("one arm: {} weights", rbf.weight_len());
     let medians = cases.run(21, 320);
-    let median = |name: &str| medians.iter().find(|(n, _)| n == name).map(|m| m.1);
+    let median = |name: &str| common::median(&medians, name);
     let pairs = [
         ("deferred steps", "both arms' deferred steps, 9 slices", "deferred step, 9 slices"),
         ("read-only passes", "both arms' read-only passes, deferred weights", "read-only pass, deferred weights"),

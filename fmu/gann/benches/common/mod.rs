@@ -62,3 +62,9 @@ impl<'a> Cases<'a> {
         medians
     }
 }
+
+/// The median of case `name` (its indentation aside) in [`Cases::run`]'s result.
+#[allow(dead_code)] // memory_floor prints its table without it
+pub fn median(medians: &[(String, f64)], name: &str) -> Option<f64> {
+    medians.iter().find(|(n, _)| n.trim() == name).map(|m| m.1)
+}
