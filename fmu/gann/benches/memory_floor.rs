@@ -4,7 +4,9 @@
 //! but move them: read-modify-write with SSE2, AVX2 and AVX-512 loops (the
 //! wider ones only where the CPU has them), with software prefetch,
 //! misaligned by 16 B, read only and write only (the write-back to L2 is what
-//! bounds the floor of any step that rewrites every weight); the deferred
+//! bounds the floor of any step that rewrites every weight), the read of one
+//! arm's half (its bandwidth against the whole read's says whether both arms'
+//! 957 KiB stay in this core's L2 when streamed, one arm's 478 KiB); the deferred
 //! step's floors on AVX2 (every value read, one ninth of the lines also given
 //! 9 multiply-adds per value, in runs of 1, 9 or 81 lines); and the RMW floor
 //! and the NN pass with `f32` weights (half the bytes; benchmark only — the
@@ -36,12 +38,14 @@ fn main() {
     let mut floor_avx512_pf = Buf::new(n, 0, 0.001f64);
     let mut floor_avx512_mis = Buf::new(n, 2, 0.001f64);
     let mut read256 = Buf::new(n, 0, 0.001f64);
+    let mut read256_arm = Buf::new(n / 2, 0, 0.001f64);
     let mut fold_1 = Buf::new(n, 0, 0.001f64);
     let mut fold_9 = Buf::new(n, 0, 0.001f64);
     let mut fold_81 = Buf::new(n, 0, 0.001f64);
     let mut fold_1_loaded = Buf::new(n, 0, 0.001f64);
     let mut write256 = Buf::new(n, 0, 0.001f64);
     let mut read512 = Buf::new(n, 0, 0.001f64);
+    let mut read512_arm = Buf::new(n / 2, 0, 0.001f64);
     let mut write512 = Buf::new(n, 0, 0.001f64);
     let mut floor_f32 = Buf::new(n, 0, 0.001f32);
     let mut pass32 = Buf::new(n, 0, 0.001f32);
@@ -61,6 +65,9 @@ fn main() {
             });
             cases.add("read-only pass, AVX2", |_k| {
                 unsafe { black_box(floor::read_avx2(black_box(read256.slice()))) };
+            });
+            cases.add("read-only pass, AVX2, one arm (half the bytes)", |_k| {
+                unsafe { black_box(floor::read_avx2(black_box(read256_arm.slice()))) };
             });
             cases.add("read + fold floor, AVX2, 1 line in 9 folded", |_k| {
                 unsafe { black_box(floor::read_fold_avx2::<1, false>(fold_1.slice(), black_box(&FOLD_LHS))) };
@@ -99,6 +106,9 @@ fn main() {
             cases.add("read-only pass, AVX-512", |_k| {
                 unsafe { black_box(floor::read_avx512(black_box(read512.slice()))) };
             });
+            cases.add("read-only pass, AVX-512, one arm (half the bytes)", |_k| {
+                unsafe { black_box(floor::read_avx512(black_box(read512_arm.slice()))) };
+            });
             cases.add("write-only pass, AVX-512", |k| {
                 unsafe { floor::write_avx512(write512.slice(), black_box(1e-9 * k as f64)) };
                 black_box(write512.slice()[0]);
@@ -122,7 +132,8 @@ fn main() {
             let gbs = 2.0 * bytes as f64 / (m * 1e-6) / 1e9;
             println!("{:<44} moves {gbs:.0} GB/s read + write", name);
         } else if name.starts_with("read-only") || name.starts_with("write-only") {
-            println!("{:<44} moves {:.0} GB/s", name, bytes as f64 / (m * 1e-6) / 1e9);
+            let moved = if name.contains("one arm") { bytes / 2 } else { bytes };
+            println!("{:<44} moves {:.0} GB/s", name, moved as f64 / (m * 1e-6) / 1e9);
         }
     }
 }
