@@ -5,8 +5,8 @@
 //! wider ones only where the CPU has them), with software prefetch,
 //! misaligned by 16 B, read only and write only (the write-back to L2 is what
 //! bounds the floor of any step that rewrites every weight), the read of one
-//! arm's half (its bandwidth against the whole read's says whether both arms'
-//! 957 KiB stay in this core's L2 when streamed, one arm's 478 KiB); the deferred
+//! arm's 478 KiB (its bandwidth against the whole read's says whether the
+//! streamed 957 KiB stay in this core's L2); the deferred
 //! step's floors on AVX2 (every value read, one ninth of the lines also given
 //! 9 multiply-adds per value, in runs of 1, 9 or 81 lines); and the RMW floor
 //! and the NN pass with `f32` weights (half the bytes; benchmark only — the
