@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{e7af7f36-a802-9a82-2b82-cd3d2e3685b1}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{9d6fd8db-b749-7482-2efa-6b75e6b5c1db}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GannController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -575,6 +575,12 @@
     </ScalarVariable>
     <ScalarVariable name="threads" valueReference="182" description="Cores the two arms&apos; network passes run on: 1 = one after the other; 2 = the right arm&apos;s on a persistent worker thread of this instance (bit-identical results; for a single run on an otherwise idle core, not for sweeps that fill the cores)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="encoder.quantize" valueReference="183" description="The measured joint angles come quantized from encoders of encoder.bits per turn (as the plant&apos;s encoder.quantize): in profile 0 the law then uses their estimate between ticks from the measured velocities, kept within the reported tick (docs/model.md section 7.7); false = exact angles, used as they are" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="encoder.bits" valueReference="184" description="Encoder resolution in bits per turn (Baxter: 14), with encoder.quantize" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="31" start="14"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

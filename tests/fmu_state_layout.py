@@ -40,7 +40,7 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
     o["checksum"] = at
     m = o["model"]
     if kind == "controller":  # initialized: version, controller flag, start time, ... (parameters: in the values)
-        assert struct.unpack_from("<II", data, m) == (5, 1)  # format version 5
+        assert struct.unpack_from("<II", data, m) == (6, 1)  # format version 6
         at = m + 8
         o["model_start"], at = at, at + 8
         o["steps"], at = at, at + 8
@@ -49,6 +49,7 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
         o["funnel_lag"], at = at, at + 8
         o["pose_offset"], at = at + 8, at + 8 + 8 * u64(data, at)
         o["force_loop"], at = at + 8, at + 8 + 8 * u64(data, at)  # integrator v, per-arm offset delta_0, filtered error, gate
+        o["joint_angles"], at = at + 8, at + 8 + 8 * u64(data, at)  # estimates and velocities (encoder.quantize)
         o["weights_left"], at = at + 8, at + 8 + 8 * u64(data, at)
         o["weights_right"], at = at + 8, at + 8 + 8 * u64(data, at)
         # then the left arm's decay D, its pending updates (coefficients, factors), the slice folded

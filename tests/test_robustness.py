@@ -161,3 +161,17 @@ def test_step_beyond_the_validated_step_warns_once():
     assert r.warnings["controller"] == 1
     short = run(Scenario(name="short_step", step=5e-3, duration=0.1))
     assert short.warnings["controller"] == 0
+
+
+def test_the_joint_angle_estimate_keeps_the_torques_smooth_with_14_bit_encoders():
+    """The plant reads its joint angles with Baxter's 14-bit encoders and the controller is told so
+    (`encoder.quantize`, the same parameter in both FMUs; docs/model.md §7.7): the nominal 20 s circle at
+    1 ms holds the true-pose funnel and its torques stay within the roughness target. The same angles
+    used as read are 2e6 N.m/s^2 (fmu/gann/tests/recommended.rs); the bench refuses to tell only the plant."""
+    quantized = {"encoder.quantize": 1, "encoder.bits": 14}
+    scenario = replace(circle("gann"), plant_params=quantized, controller_params=quantized)
+    estimated = run(scenario)
+    assert np.all(true_ratio(estimated) < 1.0), true_ratio(estimated)
+    assert a.torque_roughness(estimated) <= ROUGHNESS, a.torque_roughness(estimated)
+    with pytest.raises(ValueError, match="encoder.quantize = 1 in the plant, 0 in the controller"):
+        run(replace(scenario, controller_params={}))

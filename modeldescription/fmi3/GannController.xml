@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="GannController" instantiationToken="{e7af7f36-a802-9a82-2b82-cd3d2e3685b1}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="GannController" instantiationToken="{9d6fd8db-b749-7482-2efa-6b75e6b5c1db}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="GannController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -46,7 +46,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="183" description="Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="185" description="Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)" causality="independent" variability="continuous" unit="s"/>
     <Float64 name="left.q" valueReference="0" description="Measured angle of the left s0/e1/w1, a component of q_1 (arm 1 of the paper), sampled at the communication point" causality="input" variability="continuous" unit="rad" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
@@ -240,6 +240,8 @@
     <Enumeration name="tracking" valueReference="180" description="Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact" declaredType="Tracking" min="0" max="1" start="0"/>
     <Float64 name="tracking.offset_time" valueReference="181" description="Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="100" start="1"/>
     <Int32 name="threads" valueReference="182" description="Cores the two arms&apos; network passes run on: 1 = one after the other; 2 = the right arm&apos;s on a persistent worker thread of this instance (bit-identical results; for a single run on an otherwise idle core, not for sweeps that fill the cores)" causality="parameter" variability="fixed" initial="exact" min="1" max="2" start="1"/>
+    <Boolean name="encoder.quantize" valueReference="183" description="The measured joint angles come quantized from encoders of encoder.bits per turn (as the plant&apos;s encoder.quantize): in profile 0 the law then uses their estimate between ticks from the measured velocities, kept within the reported tick (docs/model.md section 7.7); false = exact angles, used as they are" causality="parameter" variability="fixed" initial="exact" start="false"/>
+    <Int32 name="encoder.bits" valueReference="184" description="Encoder resolution in bits per turn (Baxter: 14), with encoder.quantize" causality="parameter" variability="fixed" initial="exact" min="1" max="31" start="14"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="21" dependencies=""/>

@@ -1,5 +1,6 @@
 //! The bimanual GANN controller: one step of docs/model.md §5 for both arms.
 
+use crate::encoder;
 use crate::funnel::{self, FunnelBounds};
 use crate::internal_force::{self, Tracking};
 use crate::parallel::ArmWorker;
@@ -208,6 +209,10 @@ pub struct DynamicState {
     pub force_gate: f64,
     /// Internal offset `δ_0` removed from the per-arm errors (docs/internal_force.md), m, m, rad.
     pub squeeze_offset: Vector3<f64>,
+    /// The joint-angle estimate `q̂` and the measured velocity at the last
+    /// step, `[left, right]` ([`crate::encoder`]; 0 unless `encoder.quantize` in profile 0).
+    pub angles: [Vector3<f64>; 2],
+    pub angle_rates: [Vector3<f64>; 2],
 }
 
 /// GANN controller of both arms (docs/model.md §5). The weights (2 × l × 3
@@ -237,6 +242,8 @@ struct ArmPre {
     norm_s_sq: f64,
     /// The measured-pose filter `[d', d]` after this step (the same in both arms' entries).
     pose_offset: [Vector3<f64>; 2],
+    /// The joint angles the law used ([`Controller::joint_angles`]).
+    angles: Vector3<f64>,
 }
 
 /// What [`Controller::prepare`] computes once for both arms.
@@ -288,6 +295,8 @@ impl Controller {
                 force_filtered: Vector3::zeros(),
                 force_gate: 0.0,
                 squeeze_offset: Vector3::zeros(),
+                angles: [Vector3::zeros(); 2],
+                angle_rates: [Vector3::zeros(); 2],
             },
         })
     }
@@ -460,6 +469,10 @@ impl Controller {
             }
         }
         self.state.pose_offset = pre[0].pose_offset;
+        if self.params.encoder_tick() > 0.0 {
+            self.state.angles = [pre[0].angles, pre[1].angles];
+            self.state.angle_rates = inputs.qd;
+        }
         if self.params.relative_motion() {
             let (d0, d0_dot) = self.squeeze_offset(&(out.arms[0].pose - out.arms[1].pose));
             self.state.squeeze_offset = d0 + h * d0_dot;
@@ -479,6 +492,18 @@ impl Controller {
         self.state.outside_funnel = out.outside_funnel;
         self.state.steps += 1;
         Ok(out)
+    }
+
+    /// The joint angles the law uses: the measured ones, or with an encoder
+    /// tick ([`Params::encoder_tick`]) after the first step their estimate
+    /// between ticks ([`encoder::estimate`]).
+    fn joint_angles(&self, inp: &Inputs, h: f64) -> [Vector3<f64>; 2] {
+        let tick = self.params.encoder_tick();
+        if tick == 0.0 || self.state.steps == 0 {
+            return inp.q;
+        }
+        let s = &self.state;
+        [0, 1].map(|i| encoder::estimate(&s.angles[i], &s.angle_rates[i], &inp.qd[i], &inp.q[i], h, tick))
     }
 
     /// Factors `(c_P, c_I)` on the force loop's gains at step `h`
@@ -525,6 +550,7 @@ impl Controller {
     /// `z`, `M`, the robust term and the RBF factors.
     fn prepare(&self, inp: &Inputs, t: f64, h: f64) -> Result<(Outputs, [ArmPre; 2]), StepError> {
         check_inputs(inp, t)?;
+        let inp = &Inputs { q: self.joint_angles(inp, h), ..*inp };
         let p = &self.params;
         let transient = p.mode.uses_transient_control();
 
@@ -568,8 +594,10 @@ impl Controller {
             factors: self.rbf.factors(&[0.0; 6], &[0.0; 9]),
             norm_s_sq: 0.0,
             pose_offset,
+            angles: Vector3::zeros(),
         }; 2];
         for i in 0..2 {
+            pre[i].angles = inp.q[i];
             self.prepare_arm(i, inp, h, &shared, &mut arms[i], &mut pre[i])?;
         }
         if !pv.iter().chain(e.iter()).chain(e_dot.iter()).chain(xi.iter()).chain(xi_law.iter()).all(|x| x.is_finite()) {
@@ -700,7 +728,8 @@ impl Controller {
             };
             // (24) factors of the two groups.
             let factors = self.rbf.factors(&rbf::input_a(q, &alpha_dot), &rbf::input_b(q, qd, &alpha));
-            *pre = ArmPre { j, p: p_arm, factors, norm_s_sq: self.rbf.regressor_norm_sq(&factors), pose_offset };
+            *pre =
+                ArmPre { j, p: p_arm, factors, norm_s_sq: self.rbf.regressor_norm_sq(&factors), pose_offset, ..*pre };
         } else {
             pre.j = j;
             pre.p = p_arm;

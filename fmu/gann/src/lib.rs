@@ -37,6 +37,7 @@
 #![warn(clippy::undocumented_unsafe_blocks)]
 
 pub mod controller;
+pub mod encoder;
 pub mod funnel;
 pub mod internal_force;
 pub mod parallel;
@@ -48,6 +49,7 @@ pub mod switching;
 pub mod virtual_control;
 
 pub use controller::{column_norm_sq, Arm, ArmOutputs, Controller, DynamicState, Inputs, Outputs, StepError};
+pub use encoder::EncoderParams;
 pub use internal_force::{ForceLoopParams, Tracking};
 pub use params::{
     param, ArmParams, FunnelParams, Mode, NnParams, ParamError, Params, PoseSource, Profile, RobustParams,

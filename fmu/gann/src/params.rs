@@ -2,6 +2,7 @@
 //! validation. Error messages name each parameter by its FMI variable name
 //! (docs/variables.md), so the FMU can report them verbatim.
 
+use crate::encoder::EncoderParams;
 use crate::internal_force::{ForceLoopParams, Tracking};
 use kinematics::{baxter_left, baxter_right, PlanarArm, BAXTER_TORQUE_LIMIT};
 use nalgebra::Vector3;
@@ -86,6 +87,8 @@ pub const PARAMS: &[Param<Params>] = &[
     Param::choice("tracking", Tracking::CHOICE, place!(Params, tracking)).doc("e or e_{i}, eq. (8)", "Tracking error of each arm: 0 = shared e = xhat - x_d (paper); 1 = per arm e_i = p_i(q_i) - x_d -+ delta_0/2 (docs/internal_force.md)"),
     Param::real("tracking.offset_time", 1, &["s"], 0.0..=100.0, place!(Params, offset_time)).doc("T_δ", "Time constant T_delta of the internal offset delta_0 (low-pass of p_1 - p_2) removed from the per-arm errors; 0 = none (tracking = 1 only)"),
     Param::integer("threads", 1.0..=2.0, place!(Params, threads)).doc("-", "Cores the two arms' network passes run on: 1 = one after the other; 2 = the right arm's on a persistent worker thread of this instance (bit-identical results; for a single run on an otherwise idle core, not for sweeps that fill the cores)"),
+    Param::boolean("encoder.quantize", place!(Params, encoder.quantize)).doc("-", "The measured joint angles come quantized from encoders of encoder.bits per turn (as the plant's encoder.quantize): in profile 0 the law then uses their estimate between ticks from the measured velocities, kept within the reported tick (docs/model.md section 7.7); false = exact angles, used as they are"),
+    Param::integer("encoder.bits", 1.0..=31.0, place!(Params, encoder.bits)).doc("-", "Encoder resolution in bits per turn (Baxter: 14), with encoder.quantize"),
 ];
 
 /// The parameter called `name` of [`PARAMS`].
@@ -287,6 +290,9 @@ pub struct Params {
     /// Time constant `T_δ` of the internal offset `δ_0` removed from the per-arm
     /// errors, s (FMI `tracking.offset_time`; 0: no offset; docs/internal_force.md).
     pub offset_time: f64,
+    /// The joint encoders (FMI `encoder.quantize`, `encoder.bits`): with
+    /// quantised angles the law estimates them between ticks ([`crate::encoder`]).
+    pub encoder: EncoderParams,
     /// Cores the two arms' network passes run on (FMI `threads`): 1, or 2 (the
     /// right arm's on a persistent worker thread; docs/performance.md §5).
     pub threads: usize,
@@ -333,6 +339,7 @@ impl Default for Params {
             force: ForceLoopParams::default(),
             tracking: Tracking::Shared,
             offset_time: 1.0,
+            encoder: EncoderParams::default(),
             threads: 1,
         }
     }
@@ -363,6 +370,16 @@ impl Params {
     /// measured pose in profile 0 (docs/model.md §8).
     pub fn relative_motion(&self) -> bool {
         self.tracking == Tracking::PerArm || self.measured_pose_law()
+    }
+
+    /// The tick of the joint encoders whose angles the law estimates between
+    /// ticks ([`crate::encoder`]): `encoder.quantize` in profile 0; else 0
+    /// (the measured angles as they are; profile 1 is the paper's law).
+    pub fn encoder_tick(&self) -> f64 {
+        match (self.profile, self.encoder.quantize) {
+            (Profile::Sampled, true) => crate::encoder::tick(self.encoder.bits),
+            _ => 0.0,
+        }
     }
 
     /// The internal-force loop runs: `force.feedback` and profile 0 (profile 1

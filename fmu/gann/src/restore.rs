@@ -33,6 +33,8 @@ impl DynamicState {
     ///   internal-force integrator is 0 with the loop off (`force.feedback` off or
     ///   profile 1) and within
     ///   `±force.limit` (its clamp, docs/internal_force.md) with it on;
+    /// * the joint-angle estimates and velocities are 0 before the first step
+    ///   and without an encoder tick ([`Params::encoder_tick`]);
     /// * both offsets, differences of object poses, within ±[`OFFSET_BOUND`].
     pub fn validate(&self, params: &Params, start_time: f64, time: f64) -> Result<(), String> {
         if self.start_time.to_bits() != start_time.to_bits() {
@@ -99,6 +101,14 @@ impl DynamicState {
             return Err(format!(
                 "internal-force filter state {:?} without the filter (force.kp_filter = 0, force.feedback off or profile 1)",
                 self.force_filtered.as_slice()
+            ));
+        }
+        let estimating = params.encoder_tick() > 0.0 && self.steps > 0;
+        if !estimating && !self.angles.iter().chain(&self.angle_rates).all(zero) {
+            return Err(format!(
+                "joint-angle estimate {:?} {:?} without quantised angles (encoder.quantize off or profile 1) or before the first step",
+                self.angles[0].as_slice(),
+                self.angles[1].as_slice()
             ));
         }
         let gate_allowed = if params.force_loop_runs() && self.steps > 0 { 1.0 } else { 0.0 };

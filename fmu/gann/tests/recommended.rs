@@ -4,7 +4,7 @@
 //! each of its step-aware parts is needed for that (the same run without it
 //! misses a target).
 
-use gann::{Controller, Mode, Params};
+use gann::{Controller, EncoderParams, Mode, Params};
 use nalgebra::Vector3;
 use plant::{Plant, PlantParams};
 use testkit::metrics::{self, RunMetrics};
@@ -17,11 +17,17 @@ const FORCE_RMS: f64 = 0.1;
 
 /// The 20 s circle with `params` at step `h` and `coupling`.
 fn circle(params: Params, h: f64, coupling: Coupling) -> RunMetrics {
+    circle_with_encoder(params, h, coupling, None)
+}
+
+/// [`circle`] with the plant's joint angles read by an encoder of `bits` per turn.
+fn circle_with_encoder(params: Params, h: f64, coupling: Coupling, bits: Option<u32>) -> RunMetrics {
     let plant = Plant::new(PlantParams::default()).expect("valid plant");
     let controller = Controller::new(params).expect("valid parameters");
     let mut lp =
         ClosedLoop::new(plant, controller, &testkit::start_pose(), &Vector3::zeros(), h).expect("reachable start");
     lp.coupling = coupling;
+    lp.encoder_bits = bits;
     metrics::run(&mut lp, 20.0)
 }
 
@@ -102,5 +108,23 @@ fn profile_1_is_the_paper_law_whatever_the_profile_0_options() {
             assert_eq!(sa.outputs.arms[0].tau, sb.outputs.arms[0].tau);
             assert_eq!(sa.outputs.arms[1].tau, sb.outputs.arms[1].tau);
         }
+    }
+}
+
+/// With Baxter's 14-bit encoders (and 16 bits) the joint-angle estimate
+/// (`encoder.quantize`, gann::encoder) keeps the torques as smooth as with exact
+/// angles at every validated setting; the quantised angles used as they are
+/// miss the roughness target by orders of magnitude.
+#[test]
+fn the_angle_estimate_keeps_the_torques_smooth_with_quantising_encoders() {
+    use Coupling::{GaussSeidel as GS, Jacobi as J};
+    for bits in [14, 16] {
+        let estimating = Params { encoder: EncoderParams { quantize: true, bits }, ..Params::default() };
+        for (h, coupling) in [(0.5e-3, GS), (1e-3, GS), (2e-3, GS), (5e-3, GS), (0.5e-3, J), (1e-3, J), (2e-3, J)] {
+            let m = circle_with_encoder(estimating, h, coupling, Some(bits));
+            assert!(meets_targets(&m), "{bits} bits, {coupling:?} {h} s: {}", describe(&m));
+        }
+        let raw = circle_with_encoder(Params::default(), 1e-3, GS, Some(bits));
+        assert!(raw.held() && raw.roughness.max > 100.0 * ROUGHNESS, "{bits} bits, angles as read: {}", describe(&raw));
     }
 }

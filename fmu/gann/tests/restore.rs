@@ -2,7 +2,7 @@
 //! time to the communication point it was saved at, or it is refused naming
 //! the quantity.
 
-use gann::{Controller, DynamicState, ForceLoopParams, Params, PoseSource, Profile};
+use gann::{Controller, DynamicState, EncoderParams, ForceLoopParams, Params, PoseSource, Profile};
 use nalgebra::Vector3;
 
 /// The state of a controller that has taken `steps` steps since t0 = 0.
@@ -25,6 +25,14 @@ fn a_state_a_run_reaches_is_accepted() {
     DynamicState { pose_offset: [Vector3::new(0.01, -0.02, 999.0); 2], ..after(20) }
         .validate(&measured, 0.0, 0.02)
         .unwrap();
+    let encoder = Params { encoder: EncoderParams { quantize: true, bits: 14 }, ..Params::default() };
+    DynamicState {
+        angles: [Vector3::new(0.1, -0.5, 1.0); 2],
+        angle_rates: [Vector3::new(0.2, 0.0, -0.1); 2],
+        ..after(20)
+    }
+    .validate(&encoder, 0.0, 0.02)
+    .unwrap();
 }
 
 #[test]
@@ -34,6 +42,8 @@ fn a_state_no_run_reaches_is_refused_naming_it() {
         Params { force: ForceLoopParams { feedback: false, ..ForceLoopParams::default() }, ..Params::default() };
     let paper = Params { profile: Profile::Paper, ..Params::default() };
     let measured = Params { pose_source: PoseSource::Measured, ..Params::default() };
+    let encoder_paper =
+        Params { encoder: EncoderParams { quantize: true, bits: 14 }, profile: Profile::Paper, ..Params::default() };
     let s = after(20);
     for (state, params, start, time, what) in [
         (DynamicState { funnel_lag: 1e308, ..s }, &p, 0.0, 0.02, "funnel lag"),
@@ -74,6 +84,14 @@ fn a_state_no_run_reaches_is_refused_naming_it() {
         ),
         (DynamicState { force_integral: Vector3::new(0.0, 0.0, 5.5), ..s }, &p, 0.0, 0.02, "beyond force.limit"),
         (DynamicState { force_filtered: Vector3::new(0.0, 0.1, 0.0), ..s }, &p, 0.0, 0.02, "internal-force filter"),
+        (DynamicState { angles: [Vector3::new(0.0, 0.1, 0.0); 2], ..s }, &p, 0.0, 0.02, "joint-angle estimate"),
+        (
+            DynamicState { angle_rates: [Vector3::new(0.0, 0.1, 0.0); 2], ..s },
+            &encoder_paper,
+            0.0,
+            0.02,
+            "joint-angle estimate",
+        ),
     ] {
         let e = state.validate(params, start, time).unwrap_err();
         assert!(e.contains(what), "{what}: {e}");

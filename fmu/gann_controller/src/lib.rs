@@ -52,7 +52,7 @@ pub struct GannController {
 }
 
 /// Version of the model part of the serialized FMU state.
-const STATE_VERSION: u32 = 5;
+const STATE_VERSION: u32 = 6;
 
 /// Largest relative difference between a restored running weight norm and
 /// the norm of the restored weights (the running update (34) accumulates
@@ -220,7 +220,9 @@ impl Model for GannController {
     /// controller (whose parameters are the saved values'): start time,
     /// step count (u64), funnel flag (u32), squared running weight norms (f64s, 6),
     /// funnel lag (f64), fused-pose offset (f64s, 6), the internal-force
-    /// integrator, the per-arm offset `δ_0` and the force loop's low-passed error `f̃_F` (f64s, 9), left and right stored weights `W₀` (f64s each,
+    /// integrator, the per-arm offset `δ_0`, the force loop's low-passed error `f̃_F` and its gate (f64s, 10), the
+    /// joint-angle estimates and velocities of the last step (f64s, 12: left, right angles, then left, right
+    /// velocities), left and right stored weights `W₀` (f64s each,
     /// flat node-major); then per arm the scalar decay `D` (f64), the pending updates' coefficients
     /// `ĉ` (f64s, 3 each) and factors (f64s, 15 × 4 each, `gann::rbf::Factors` a then b), oldest
     /// first, the slice folded next (u32) and each pending update's slices still to fold (f64s,
@@ -245,6 +247,7 @@ impl Model for GannController {
             &[s.force_integral.as_slice(), s.squeeze_offset.as_slice(), s.force_filtered.as_slice(), &[s.force_gate]]
                 .concat(),
         );
+        w.put_f64s(&[s.angles, s.angle_rates].concat().iter().flat_map(|v| v.iter().copied()).collect::<Vec<_>>());
         w.put_f64s(&c.adaptive_weights(Arm::Left).stored());
         w.put_f64s(&c.adaptive_weights(Arm::Right).stored());
         for arm in Arm::BOTH {
@@ -281,6 +284,7 @@ impl Model for GannController {
         let funnel_lag = r.get_f64()?;
         let pose_offset = r.get_f64s()?;
         let force = r.get_f64s()?;
+        let angles = r.get_f64s()?;
         let wl = r.get_f64s()?;
         let wr = r.get_f64s()?;
         let mut pending = Vec::with_capacity(2);
@@ -293,7 +297,7 @@ impl Model for GannController {
             pending.push((scale, coef, factors, cursor, masks));
         }
         r.finish()?;
-        check_sizes(&n2, &force, &pose_offset, funnel_lag).map_err(bad)?;
+        check_sizes(&n2, &force, &pose_offset, &angles, funnel_lag).map_err(bad)?;
         params.validate().map_err(|e| bad(e.to_string()))?;
         let rbf = gann::Rbf::new(&params.nn, params.alpha_dot_max());
         let n = rbf.weight_len();
@@ -302,7 +306,7 @@ impl Model for GannController {
         }
         let updates = pending_updates(&rbf, &pending).map_err(bad)?;
         if !(start_time.is_finite()
-            && n2.iter().chain(&wl).chain(&wr).chain(&pose_offset).chain(&force).all(|x| x.is_finite()))
+            && n2.iter().chain(&wl).chain(&wr).chain(&pose_offset).chain(&force).chain(&angles).all(|x| x.is_finite()))
         {
             return Err(bad("non-finite numbers".into()));
         }
@@ -318,6 +322,8 @@ impl Model for GannController {
             squeeze_offset: vec3(&force, 3),
             force_filtered: vec3(&force, 6),
             force_gate: force[9],
+            angles: [vec3(&angles, 0), vec3(&angles, 3)],
+            angle_rates: [vec3(&angles, 6), vec3(&angles, 9)],
         };
         state.validate(&params, run.start_time, run.time).map_err(bad)?;
         check_restored_outputs(values, &params, &state).map_err(bad)?;
@@ -368,7 +374,7 @@ fn check_header(version: u32, has_controller: u32, run: &fmi_layer::Restoring) -
 
 /// The restored running norms, force-loop states and pose offset have their
 /// sizes, the funnel lag is finite and >= 0.
-fn check_sizes(n2: &[f64], force: &[f64], pose_offset: &[f64], funnel_lag: f64) -> Result<(), String> {
+fn check_sizes(n2: &[f64], force: &[f64], pose_offset: &[f64], angles: &[f64], funnel_lag: f64) -> Result<(), String> {
     if n2.len() != 6 {
         return Err(format!("{} weight norms, expected 6", n2.len()));
     }
@@ -377,6 +383,9 @@ fn check_sizes(n2: &[f64], force: &[f64], pose_offset: &[f64], funnel_lag: f64) 
     }
     if pose_offset.len() != 6 {
         return Err(format!("{} measured-pose filter states, expected 6", pose_offset.len()));
+    }
+    if angles.len() != 12 {
+        return Err(format!("{} joint-angle estimate states, expected 12", angles.len()));
     }
     if !(funnel_lag.is_finite() && funnel_lag >= 0.0) {
         return Err(format!("funnel lag {funnel_lag}, expected finite and >= 0"));

@@ -154,6 +154,8 @@ fn variable_names_follow_the_contract() {
         "force.kp_filter",
         "force.gate_time",
         "force.active",
+        "encoder.quantize",
+        "encoder.bits",
         "threads",
     ] {
         expected.push(b.to_string());
@@ -415,6 +417,45 @@ fn force_loop_state_round_trips() {
     let saved_values = values.clone();
     run(&mut a, &mut values, 10, 20, &mut logs);
     assert!(get3(&values, vr!("force.correction")).norm() > 0.0);
+    let mut b = Gc::new();
+    b.deserialize(&saved_values, &bytes, &after_steps(10)).unwrap();
+    assert_eq!(b.controller().unwrap().dynamic_state(), saved);
+    let mut v = saved_values;
+    run(&mut b, &mut v, 10, 20, &mut logs);
+    assert_eq!(
+        v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+        values.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+    );
+}
+
+/// The joint-angle estimate (`encoder.quantize`) is part of the state: a restored model continues bit
+/// for bit from quantised angles.
+#[test]
+fn angle_estimate_state_round_trips() {
+    let mut values = start_values();
+    values[vr!("encoder.quantize")] = 1.0;
+    let mut a = initialized(&mut values);
+    let tick = gann::encoder::tick(14);
+    let mut logs = Logs::default();
+    let run = |m: &mut Gc, values: &mut Vec<f64>, from: usize, to: usize, logs: &mut Logs| {
+        for k in from..to {
+            let t = k as f64 * 1e-3;
+            set_inputs(values, Vector3::new(0.55 + 0.01 * t, 0.2 - 0.02 * t, 0.2), t);
+            for i in 0..2 {
+                let q = get3(values, arms!("q")[i]).map(|a| (a / tick).round() * tick);
+                put3(values, arms!("q")[i], &q);
+                put3(values, arms!("qd")[i], &Vector3::new(0.01, -0.02, 0.03));
+            }
+            m.do_step(values, t, 1e-3, logs).unwrap();
+        }
+    };
+    run(&mut a, &mut values, 0, 10, &mut logs);
+    let mut bytes = Vec::new();
+    a.serialize(&mut bytes);
+    let saved = a.controller().unwrap().dynamic_state();
+    assert!(saved.angles[0].norm() > 0.0 && saved.angle_rates[1].norm() > 0.0);
+    let saved_values = values.clone();
+    run(&mut a, &mut values, 10, 20, &mut logs);
     let mut b = Gc::new();
     b.deserialize(&saved_values, &bytes, &after_steps(10)).unwrap();
     assert_eq!(b.controller().unwrap().dynamic_state(), saved);

@@ -3,6 +3,8 @@
 //! metrics of the validation (docs/robustness.md §1, `testkit::metrics`).
 //!
 //! `cargo run --release -p testkit --example sweep -- h=0.002 jacobi=1 coulomb=3 feedback=0`
+//! (`bits=14`: the plant's encoder quantises to 14 bits; `estimate=1`: the controller is told so,
+//! `encoder.quantize`)
 //! (`plant.NAME=value` or `plant.NAME[k]=value` sets a plant parameter by its
 //! FMI name, e.g. one Monte-Carlo draw of docs/robustness.md §1.2).
 
@@ -69,7 +71,11 @@ fn main() {
             "th0" => x0.z = f,
             "vx0" => v0.x = f,
             "tend" => tend = f,
-            "bits" => bits = Some(f as u32),
+            "bits" => {
+                bits = Some(f as u32);
+                cp.encoder.bits = f as u32;
+            }
+            "estimate" => cp.encoder.quantize = f != 0.0,
             _ if k.starts_with("plant.") => set_plant(&mut pp, &k["plant.".len()..], f),
             _ => panic!("unknown key {k}"),
         }
