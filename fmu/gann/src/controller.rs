@@ -209,10 +209,12 @@ pub struct DynamicState {
     pub force_gate: f64,
     /// Internal offset `δ_0` removed from the per-arm errors (docs/internal_force.md), m, m, rad.
     pub squeeze_offset: Vector3<f64>,
-    /// The joint-angle estimate `q̂` and the measured velocity at the last
-    /// step, `[left, right]` ([`crate::encoder`]; 0 unless `encoder.quantize` in profile 0).
+    /// The joint-angle estimate `q̂`, the measured velocity `[left, right]`
+    /// and the communication point of the last step ([`crate::encoder`]; 0
+    /// unless `encoder.quantize` in profile 0).
     pub angles: [Vector3<f64>; 2],
     pub angle_rates: [Vector3<f64>; 2],
+    pub angle_time: f64,
 }
 
 /// GANN controller of both arms (docs/model.md §5). The weights (2 × l × 3
@@ -297,6 +299,7 @@ impl Controller {
                 squeeze_offset: Vector3::zeros(),
                 angles: [Vector3::zeros(); 2],
                 angle_rates: [Vector3::zeros(); 2],
+                angle_time: 0.0,
             },
         })
     }
@@ -472,6 +475,7 @@ impl Controller {
         if self.params.encoder_tick() > 0.0 {
             self.state.angles = [pre[0].angles, pre[1].angles];
             self.state.angle_rates = inputs.qd;
+            self.state.angle_time = t;
         }
         if self.params.relative_motion() {
             let (d0, d0_dot) = self.squeeze_offset(&(out.arms[0].pose - out.arms[1].pose));
@@ -494,16 +498,17 @@ impl Controller {
         Ok(out)
     }
 
-    /// The joint angles the law uses: the measured ones, or with an encoder
-    /// tick ([`Params::encoder_tick`]) after the first step their estimate
-    /// between ticks ([`encoder::estimate`]).
-    fn joint_angles(&self, inp: &Inputs, h: f64) -> [Vector3<f64>; 2] {
+    /// The joint angles the law uses at `t`: the measured ones, or with an
+    /// encoder tick ([`Params::encoder_tick`]) after the first step their
+    /// estimate between ticks over the time since the last step
+    /// ([`encoder::estimate`]).
+    fn joint_angles(&self, inp: &Inputs, t: f64) -> [Vector3<f64>; 2] {
         let tick = self.params.encoder_tick();
         if tick == 0.0 || self.state.steps == 0 {
             return inp.q;
         }
-        let s = &self.state;
-        [0, 1].map(|i| encoder::estimate(&s.angles[i], &s.angle_rates[i], &inp.qd[i], &inp.q[i], h, tick))
+        let (s, dt) = (&self.state, t - self.state.angle_time);
+        [0, 1].map(|i| encoder::estimate(&s.angles[i], &s.angle_rates[i], &inp.qd[i], &inp.q[i], dt, tick))
     }
 
     /// Factors `(c_P, c_I)` on the force loop's gains at step `h`
@@ -550,7 +555,7 @@ impl Controller {
     /// `z`, `M`, the robust term and the RBF factors.
     fn prepare(&self, inp: &Inputs, t: f64, h: f64) -> Result<(Outputs, [ArmPre; 2]), StepError> {
         check_inputs(inp, t)?;
-        let inp = &Inputs { q: self.joint_angles(inp, h), ..*inp };
+        let inp = &Inputs { q: self.joint_angles(inp, t), ..*inp };
         let p = &self.params;
         let transient = p.mode.uses_transient_control();
 

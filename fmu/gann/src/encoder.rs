@@ -42,8 +42,8 @@ pub fn tick(bits: u32) -> f64 {
 }
 
 /// The estimate at this step from the previous estimate and velocity, the
-/// measured velocity `qd` and angle `measured` (see the module
-/// documentation); `tick` = 0 returns `measured`.
+/// measured velocity `qd` and angle `measured`, `h` after the previous step
+/// (see the module documentation); `tick` = 0 returns `measured`.
 pub fn estimate(
     previous: &Vector3<f64>,
     previous_qd: &Vector3<f64>,

@@ -33,8 +33,9 @@ impl DynamicState {
     ///   internal-force integrator is 0 with the loop off (`force.feedback` off or
     ///   profile 1) and within
     ///   `±force.limit` (its clamp, docs/internal_force.md) with it on;
-    /// * the joint-angle estimates and velocities are 0 before the first step
-    ///   and without an encoder tick ([`Params::encoder_tick`]);
+    /// * the joint-angle estimates, velocities and their time are 0 before the
+    ///   first step and without an encoder tick ([`Params::encoder_tick`]); with
+    ///   one the time lies in `[start_time, time)`;
     /// * both offsets, differences of object poses, within ±[`OFFSET_BOUND`].
     pub fn validate(&self, params: &Params, start_time: f64, time: f64) -> Result<(), String> {
         if self.start_time.to_bits() != start_time.to_bits() {
@@ -104,7 +105,13 @@ impl DynamicState {
             ));
         }
         let estimating = params.encoder_tick() > 0.0 && self.steps > 0;
-        if !estimating && !self.angles.iter().chain(&self.angle_rates).all(zero) {
+        if estimating && !(self.angle_time >= start_time && self.angle_time < time) {
+            return Err(format!(
+                "joint-angle estimate taken at t = {:e} s, expected in [{start_time:e}, {time:e}) s",
+                self.angle_time
+            ));
+        }
+        if !estimating && !(self.angles.iter().chain(&self.angle_rates).all(zero) && self.angle_time == 0.0) {
             return Err(format!(
                 "joint-angle estimate {:?} {:?} without quantised angles (encoder.quantize off or profile 1) or before the first step",
                 self.angles[0].as_slice(),

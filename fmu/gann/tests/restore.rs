@@ -29,6 +29,7 @@ fn a_state_a_run_reaches_is_accepted() {
     DynamicState {
         angles: [Vector3::new(0.1, -0.5, 1.0); 2],
         angle_rates: [Vector3::new(0.2, 0.0, -0.1); 2],
+        angle_time: 0.019,
         ..after(20)
     }
     .validate(&encoder, 0.0, 0.02)
@@ -42,6 +43,7 @@ fn a_state_no_run_reaches_is_refused_naming_it() {
         Params { force: ForceLoopParams { feedback: false, ..ForceLoopParams::default() }, ..Params::default() };
     let paper = Params { profile: Profile::Paper, ..Params::default() };
     let measured = Params { pose_source: PoseSource::Measured, ..Params::default() };
+    let encoder = Params { encoder: EncoderParams { quantize: true, bits: 14 }, ..Params::default() };
     let encoder_paper =
         Params { encoder: EncoderParams { quantize: true, bits: 14 }, profile: Profile::Paper, ..Params::default() };
     let s = after(20);
@@ -85,6 +87,7 @@ fn a_state_no_run_reaches_is_refused_naming_it() {
         (DynamicState { force_integral: Vector3::new(0.0, 0.0, 5.5), ..s }, &p, 0.0, 0.02, "beyond force.limit"),
         (DynamicState { force_filtered: Vector3::new(0.0, 0.1, 0.0), ..s }, &p, 0.0, 0.02, "internal-force filter"),
         (DynamicState { angles: [Vector3::new(0.0, 0.1, 0.0); 2], ..s }, &p, 0.0, 0.02, "joint-angle estimate"),
+        (DynamicState { angle_time: 0.02, ..s }, &encoder, 0.0, 0.02, "joint-angle estimate taken at t = 2e-2 s"),
         (
             DynamicState { angle_rates: [Vector3::new(0.0, 0.1, 0.0); 2], ..s },
             &encoder_paper,

@@ -221,8 +221,8 @@ impl Model for GannController {
     /// step count (u64), funnel flag (u32), squared running weight norms (f64s, 6),
     /// funnel lag (f64), fused-pose offset (f64s, 6), the internal-force
     /// integrator, the per-arm offset `δ_0`, the force loop's low-passed error `f̃_F` and its gate (f64s, 10), the
-    /// joint-angle estimates and velocities of the last step (f64s, 12: left, right angles, then left, right
-    /// velocities), left and right stored weights `W₀` (f64s each,
+    /// joint-angle estimates and velocities of the last step and its time (f64s, 13: left, right angles, left,
+    /// right velocities, time), left and right stored weights `W₀` (f64s each,
     /// flat node-major); then per arm the scalar decay `D` (f64), the pending updates' coefficients
     /// `ĉ` (f64s, 3 each) and factors (f64s, 15 × 4 each, `gann::rbf::Factors` a then b), oldest
     /// first, the slice folded next (u32) and each pending update's slices still to fold (f64s,
@@ -247,7 +247,8 @@ impl Model for GannController {
             &[s.force_integral.as_slice(), s.squeeze_offset.as_slice(), s.force_filtered.as_slice(), &[s.force_gate]]
                 .concat(),
         );
-        w.put_f64s(&[s.angles, s.angle_rates].concat().iter().flat_map(|v| v.iter().copied()).collect::<Vec<_>>());
+        let angles: Vec<f64> = [s.angles, s.angle_rates].concat().iter().flat_map(|v| v.iter().copied()).collect();
+        w.put_f64s(&[&angles[..], &[s.angle_time]].concat());
         w.put_f64s(&c.adaptive_weights(Arm::Left).stored());
         w.put_f64s(&c.adaptive_weights(Arm::Right).stored());
         for arm in Arm::BOTH {
@@ -324,6 +325,7 @@ impl Model for GannController {
             force_gate: force[9],
             angles: [vec3(&angles, 0), vec3(&angles, 3)],
             angle_rates: [vec3(&angles, 6), vec3(&angles, 9)],
+            angle_time: angles[12],
         };
         state.validate(&params, run.start_time, run.time).map_err(bad)?;
         check_restored_outputs(values, &params, &state).map_err(bad)?;
@@ -384,8 +386,8 @@ fn check_sizes(n2: &[f64], force: &[f64], pose_offset: &[f64], angles: &[f64], f
     if pose_offset.len() != 6 {
         return Err(format!("{} measured-pose filter states, expected 6", pose_offset.len()));
     }
-    if angles.len() != 12 {
-        return Err(format!("{} joint-angle estimate states, expected 12", angles.len()));
+    if angles.len() != 13 {
+        return Err(format!("{} joint-angle estimate states, expected 13", angles.len()));
     }
     if !(funnel_lag.is_finite() && funnel_lag >= 0.0) {
         return Err(format!("funnel lag {funnel_lag}, expected finite and >= 0"));
