@@ -9,7 +9,7 @@
 //! joint velocities and keeps it inside the measured cell:
 //!
 //! `q̂_k = clamp(q̂_{k−1} + h (q̇_{k−1} + q̇_k)/2, q_m − tick/2, q_m + tick/2)`,
-//! `q̂_0 = q_m`.
+//! `q̂_0 = q_m`, `h` the time since the previous step.
 //!
 //! Between two readings it moves with the velocity; where the integral
 //! leaves the cell (an error in the start value, or in the velocity) the
