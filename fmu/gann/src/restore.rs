@@ -111,7 +111,8 @@ impl DynamicState {
                 self.angle_time
             ));
         }
-        if !estimating && !(self.angles.iter().chain(&self.angle_rates).all(zero) && self.angle_time == 0.0) {
+        let unused = self.angles.iter().chain(&self.angle_rates).all(zero) && self.angle_time == 0.0;
+        if !estimating && !unused {
             return Err(format!(
                 "joint-angle estimate {:?} {:?} without quantised angles (encoder.quantize off or profile 1) or before the first step",
                 self.angles[0].as_slice(),
