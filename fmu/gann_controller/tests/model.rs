@@ -3,7 +3,7 @@
 
 use fmi_layer::vr;
 use fmi_layer::{Causality, Log, LogLevel, Model, Restoring, VarType};
-use gann::{Arm, Params};
+use gann::{Arm, DynamicState, Params};
 use nalgebra::Vector3;
 use std::collections::HashSet;
 use GannController::{arms, params_into, GannController as Gc, VARIABLES};
@@ -389,6 +389,37 @@ fn serialized_state_round_trips_and_continues_identically() {
     assert!(m.controller().is_none());
 }
 
+/// Runs a model initialized from `values` for 20 steps, `set(values, t)` giving each step's inputs, and
+/// restores the state saved after step 10 into a fresh model: it holds the same dynamic state and
+/// continues bit for bit. Returns the saved dynamic state and the values after step 20.
+fn restored_run_continues_identically(mut values: Vec<f64>, set: impl Fn(&mut [f64], f64)) -> (DynamicState, Vec<f64>) {
+    let mut a = initialized(&mut values);
+    let mut logs = Logs::default();
+    let mut run = |m: &mut Gc, values: &mut Vec<f64>, from: usize, to: usize| {
+        for k in from..to {
+            let t = k as f64 * 1e-3;
+            set(values, t);
+            m.do_step(values, t, 1e-3, &mut logs).unwrap();
+        }
+    };
+    run(&mut a, &mut values, 0, 10);
+    let mut bytes = Vec::new();
+    a.serialize(&mut bytes);
+    let saved = a.controller().unwrap().dynamic_state();
+    let saved_values = values.clone();
+    run(&mut a, &mut values, 10, 20);
+    let mut b = Gc::new();
+    b.deserialize(&saved_values, &bytes, &after_steps(10)).unwrap();
+    assert_eq!(b.controller().unwrap().dynamic_state(), saved);
+    let mut v = saved_values;
+    run(&mut b, &mut v, 10, 20);
+    assert_eq!(
+        v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+        values.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+    );
+    (saved, values)
+}
+
 /// The internal-force integrator and the per-arm offset (docs/internal_force.md) are part of the
 /// state: a restored model continues bit for bit.
 #[test]
@@ -397,35 +428,14 @@ fn force_loop_state_round_trips() {
     values[vr!("mode")] = 1.0; // u1: the loop's gate is 1 from the first step
     values[vr!("force.feedback")] = 1.0;
     values[vr!("tracking")] = 1.0;
-    let mut a = initialized(&mut values);
-    let mut logs = Logs::default();
-    let run = |m: &mut Gc, values: &mut Vec<f64>, from: usize, to: usize, logs: &mut Logs| {
-        for k in from..to {
-            let t = k as f64 * 1e-3;
-            set_inputs(values, Vector3::new(0.55 + 0.01 * t, 0.2 - 0.02 * t, 0.2), t);
-            let f1 = Vector3::new(0.1, 3.0 + 5.0 * t, -0.02);
-            put3(values, vr!("left.f"), &f1);
-            put3(values, vr!("right.f"), &-f1);
-            m.do_step(values, t, 1e-3, logs).unwrap();
-        }
-    };
-    run(&mut a, &mut values, 0, 10, &mut logs);
-    let mut bytes = Vec::new();
-    a.serialize(&mut bytes);
-    let saved = a.controller().unwrap().dynamic_state();
+    let (saved, after) = restored_run_continues_identically(values, |values, t| {
+        set_inputs(values, Vector3::new(0.55 + 0.01 * t, 0.2 - 0.02 * t, 0.2), t);
+        let f1 = Vector3::new(0.1, 3.0 + 5.0 * t, -0.02);
+        put3(values, vr!("left.f"), &f1);
+        put3(values, vr!("right.f"), &-f1);
+    });
     assert!(saved.force_integral.norm() > 0.0 && saved.squeeze_offset.norm() > 0.0);
-    let saved_values = values.clone();
-    run(&mut a, &mut values, 10, 20, &mut logs);
-    assert!(get3(&values, vr!("force.correction")).norm() > 0.0);
-    let mut b = Gc::new();
-    b.deserialize(&saved_values, &bytes, &after_steps(10)).unwrap();
-    assert_eq!(b.controller().unwrap().dynamic_state(), saved);
-    let mut v = saved_values;
-    run(&mut b, &mut v, 10, 20, &mut logs);
-    assert_eq!(
-        v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
-        values.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
-    );
+    assert!(get3(&after, vr!("force.correction")).norm() > 0.0);
 }
 
 /// The joint-angle estimate (`encoder.quantize`) is part of the state: a restored model continues bit
@@ -434,37 +444,16 @@ fn force_loop_state_round_trips() {
 fn angle_estimate_state_round_trips() {
     let mut values = start_values();
     values[vr!("encoder.quantize")] = 1.0;
-    let mut a = initialized(&mut values);
     let tick = gann::encoder::tick(14);
-    let mut logs = Logs::default();
-    let run = |m: &mut Gc, values: &mut Vec<f64>, from: usize, to: usize, logs: &mut Logs| {
-        for k in from..to {
-            let t = k as f64 * 1e-3;
-            set_inputs(values, Vector3::new(0.55 + 0.01 * t, 0.2 - 0.02 * t, 0.2), t);
-            for i in 0..2 {
-                let q = get3(values, arms!("q")[i]).map(|a| (a / tick).round() * tick);
-                put3(values, arms!("q")[i], &q);
-                put3(values, arms!("qd")[i], &Vector3::new(0.01, -0.02, 0.03));
-            }
-            m.do_step(values, t, 1e-3, logs).unwrap();
+    let (saved, _) = restored_run_continues_identically(values, |values, t| {
+        set_inputs(values, Vector3::new(0.55 + 0.01 * t, 0.2 - 0.02 * t, 0.2), t);
+        for i in 0..2 {
+            let q = get3(values, arms!("q")[i]).map(|a| (a / tick).round() * tick);
+            put3(values, arms!("q")[i], &q);
+            put3(values, arms!("qd")[i], &Vector3::new(0.01, -0.02, 0.03));
         }
-    };
-    run(&mut a, &mut values, 0, 10, &mut logs);
-    let mut bytes = Vec::new();
-    a.serialize(&mut bytes);
-    let saved = a.controller().unwrap().dynamic_state();
+    });
     assert!(saved.angles[0].norm() > 0.0 && saved.angle_rates[1].norm() > 0.0);
-    let saved_values = values.clone();
-    run(&mut a, &mut values, 10, 20, &mut logs);
-    let mut b = Gc::new();
-    b.deserialize(&saved_values, &bytes, &after_steps(10)).unwrap();
-    assert_eq!(b.controller().unwrap().dynamic_state(), saved);
-    let mut v = saved_values;
-    run(&mut b, &mut v, 10, 20, &mut logs);
-    assert_eq!(
-        v.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
-        values.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
-    );
 }
 
 #[test]
