@@ -43,7 +43,8 @@ pub fn tick(bits: u32) -> f64 {
 
 /// The estimate at this step from the previous estimate and velocity, the
 /// measured velocity `qd` and angle `measured`, `h` after the previous step
-/// (see the module documentation); `tick` = 0 returns `measured`.
+/// (see the module documentation); a zero `tick` (exact angles) gives
+/// `measured`.
 pub fn estimate(
     previous: &Vector3<f64>,
     previous_qd: &Vector3<f64>,
@@ -52,9 +53,6 @@ pub fn estimate(
     h: f64,
     tick: f64,
 ) -> Vector3<f64> {
-    if tick == 0.0 {
-        return *measured;
-    }
     let predicted = previous + 0.5 * h * (previous_qd + qd);
     Vector3::from_fn(|j, _| predicted[j].clamp(measured[j] - 0.5 * tick, measured[j] + 0.5 * tick))
 }
