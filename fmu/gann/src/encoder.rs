@@ -32,13 +32,8 @@ pub struct EncoderParams {
 impl Default for EncoderParams {
     /// Baxter's 14-bit encoders, read as exact angles.
     fn default() -> Self {
-        EncoderParams { quantize: false, bits: 14 }
+        EncoderParams { quantize: false, bits: kinematics::BAXTER_ENCODER_BITS }
     }
-}
-
-/// The width of one tick of an encoder with `bits` (≥ 1) per turn, rad.
-pub fn tick(bits: u32) -> f64 {
-    std::f64::consts::TAU / f64::from(bits.clamp(1, 31)).exp2()
 }
 
 /// The estimate at this step from the previous estimate and velocity, the
@@ -60,14 +55,10 @@ pub fn estimate(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use kinematics::encoder_tick;
 
     fn quantize(q: f64, tick: f64) -> f64 {
         (q / tick).round() * tick
-    }
-
-    #[test]
-    fn tick_of_a_14_bit_encoder() {
-        assert!((tick(14) - 2.0 * std::f64::consts::PI / 16384.0).abs() < 1e-18);
     }
 
     #[test]
@@ -82,7 +73,7 @@ mod tests {
     /// once the angle has crossed a cell boundary, and its steps are smooth.
     #[test]
     fn tracks_a_smooth_motion_inside_the_cell() {
-        let (h, t14) = (1e-3, tick(14));
+        let (h, t14) = (1e-3, encoder_tick(14));
         let q = |t: f64| 0.4 * (2.0 * t).sin() + 0.1 * t;
         let qd = |t: f64| 0.8 * (2.0 * t).cos() + 0.1;
         let m0 = quantize(q(0.0), t14);
@@ -115,7 +106,7 @@ mod tests {
     /// A wrong start value or a biased velocity is held to the cell.
     #[test]
     fn a_velocity_bias_stays_within_the_cell() {
-        let (h, t12) = (1e-3, tick(12));
+        let (h, t12) = (1e-3, encoder_tick(12));
         let q = |t: f64| 0.2 * t;
         let mut est = Vector3::repeat(quantize(q(0.0), t12) + 0.5 * t12);
         for k in 1..5000 {

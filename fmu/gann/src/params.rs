@@ -377,7 +377,7 @@ impl Params {
     /// (the measured angles as they are; profile 1 is the paper's law).
     pub fn encoder_tick(&self) -> f64 {
         match (self.profile, self.encoder.quantize) {
-            (Profile::Sampled, true) => crate::encoder::tick(self.encoder.bits),
+            (Profile::Sampled, true) => kinematics::encoder_tick(self.encoder.bits),
             _ => 0.0,
         }
     }

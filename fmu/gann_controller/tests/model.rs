@@ -444,7 +444,7 @@ fn force_loop_state_round_trips() {
 fn angle_estimate_state_round_trips() {
     let mut values = start_values();
     values[vr!("encoder.quantize")] = 1.0;
-    let tick = gann::encoder::tick(14);
+    let tick = kinematics::encoder_tick(14);
     let (saved, _) = restored_run_continues_identically(values, |values, t| {
         set_inputs(values, Vector3::new(0.55 + 0.01 * t, 0.2 - 0.02 * t, 0.2), t);
         for i in 0..2 {

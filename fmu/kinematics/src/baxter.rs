@@ -12,6 +12,8 @@ pub const BAXTER_TORQUE_LIMIT: [f64; 3] = [50.0, 50.0, 15.0];
 pub const BAXTER_VELOCITY_LIMIT: [f64; 3] = [1.5, 1.5, 4.0];
 /// URDF viscous joint damping (N·m·s/rad).
 pub const BAXTER_JOINT_DAMPING: f64 = 0.7;
+/// Resolution of the joint encoders, bits per turn.
+pub const BAXTER_ENCODER_BITS: u32 = 14;
 /// Joint position limits `[lower, upper]` of s0, e1, w1 (rad), the same for both arms.
 #[allow(clippy::approx_constant)] // -1.5708 is the URDF's w1 limit as published, not π/2
 pub const BAXTER_POSITION_LIMIT: [[f64; 3]; 2] = [[-1.70168, -0.05, -1.5708], [1.70168, 2.618, 2.094]];

@@ -9,12 +9,19 @@ mod baxter;
 mod chain;
 
 pub use baxter::{
-    baxter_left, baxter_right, LinkData, BAXTER_JOINT_DAMPING, BAXTER_LINKS, BAXTER_POSITION_LIMIT,
-    BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT,
+    baxter_left, baxter_right, LinkData, BAXTER_ENCODER_BITS, BAXTER_JOINT_DAMPING, BAXTER_LINKS,
+    BAXTER_POSITION_LIMIT, BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT,
 };
 pub use chain::{ChainState, IkError, Link, PlanarArm};
 
 use nalgebra::{Matrix2, Vector2};
+
+/// The width of one tick of a joint encoder with `bits` per turn (clamped
+/// to 1..=31), rad: the plant quantises the angles it reports to it, and the
+/// controller's estimate between ticks stays within it (docs/model.md §7.7).
+pub fn encoder_tick(bits: u32) -> f64 {
+    std::f64::consts::TAU / f64::from(bits.clamp(1, 31)).exp2()
+}
 
 /// Rotation by `angle` in the plane.
 #[inline]

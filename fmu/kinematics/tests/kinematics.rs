@@ -1,7 +1,7 @@
 //! Kinematics and dynamics against the Baxter data of docs/model.md §2, finite differences and the
 //! Lagrangian.
 
-use kinematics::{baxter_left, baxter_right, PlanarArm};
+use kinematics::{baxter_left, baxter_right, encoder_tick, PlanarArm, BAXTER_ENCODER_BITS};
 use nalgebra::{Matrix3, Vector3};
 
 const H: f64 = 1e-6;
@@ -158,4 +158,12 @@ fn velocity_product_term_is_coriolis_times_qdot() {
             assert!((bias - arm.coriolis_matrix(&q, &qd) * qd).norm() < 1e-12);
         }
     }
+}
+
+#[test]
+fn a_baxter_encoder_tick_is_a_turn_in_16384() {
+    assert_eq!(BAXTER_ENCODER_BITS, 14);
+    assert!((encoder_tick(BAXTER_ENCODER_BITS) - 2.0 * std::f64::consts::PI / 16384.0).abs() < 1e-18);
+    assert_eq!(encoder_tick(1), std::f64::consts::PI);
+    assert_eq!(encoder_tick(40), encoder_tick(31), "clamped to 31 bits");
 }

@@ -338,9 +338,9 @@ impl Plant {
         Ok(())
     }
 
-    /// Joint angles as a 14-bit (or `bits`) encoder reports them.
+    /// Joint angles as an encoder of `bits` per turn reports them.
     pub fn quantize(q: &Vector3<f64>, bits: u32) -> Vector3<f64> {
-        let tick = 2.0 * std::f64::consts::PI / f64::from(2u32.pow(bits.min(31)));
+        let tick = kinematics::encoder_tick(bits);
         q.map(|a| (a / tick).round() * tick)
     }
 }

@@ -245,7 +245,7 @@ impl Default for PlantSetup {
             params: PlantParams::default(),
             x0: Vector3::new(0.55, 0.2, 0.2),
             v0: Vector3::zeros(),
-            encoder: Encoder { quantize: false, bits: 14 },
+            encoder: Encoder { quantize: false, bits: kinematics::BAXTER_ENCODER_BITS },
         }
     }
 }
