@@ -260,7 +260,8 @@ CORRUPTIONS = [
     ("model_version_3", ("controller",), lambda d, o: patch(d, o["model"], "<I", 3), "GannController state: version 3"),
     ("model_version_4", ("controller",), lambda d, o: patch(d, o["model"], "<I", 4), "GannController state: version 4"),
     ("model_version_5", ("controller",), lambda d, o: patch(d, o["model"], "<I", 5), "GannController state: version 5"),
-    ("model_version_7", ("controller",), lambda d, o: patch(d, o["model"], "<I", 7), "GannController state: version 7"),
+    ("model_version_6", ("controller",), lambda d, o: patch(d, o["model"], "<I", 6), "GannController state: version 6"),
+    ("model_version_8", ("controller",), lambda d, o: patch(d, o["model"], "<I", 8), "GannController state: version 8"),
     ("joint_angle_estimate_without_encoder", ("controller",),
      lambda d, o: patch(d, o["joint_angles"], "<d", 0.25), "joint-angle estimate"),
     ("cursor_9", ("controller",), lambda d, o: patch(d, o["cursor_left"], "<I", 9), "next slice 9, expected < 9"),
@@ -283,11 +284,22 @@ CORRUPTIONS = [
      "non-finite numbers"),
     ("filter_state_without_filter", ("controller",), lambda d, o: patch(d, o["force_loop"] + 8 * 7, "<d", 0.5),
      "internal-force filter state"),
+    ("reference_offset_without_walk", ("controller",), lambda d, o: reference_offset_without_walk(d, o),
+     "internal-force reference offset"),
     ("nan_plant_state", ("plant",), lambda d, o: patch(d, o["plant_state"] + 16, "<d", float("nan")),
      "non-finite"),
     ("invalid_mass_in_values", ("plant",),
      lambda d, o: patch(d, o["values"] + 8 * value_index("plant", "object.mass"), "<d", -1.0), "`object.mass` = -1.0 is not a value it can be set to"),
 ]
+
+
+def reference_offset_without_walk(data: bytes, o: dict[str, int]) -> bytes:
+    """A reference offset of 0.5 N in a state whose `force.reference_rate` is 0 (the offset is then
+    always 0: docs/internal_force.md (F0R))."""
+    data = patch(data, o["force_loop"] + 8 * 11, "<d", 0.5)
+    for k in (1, 2, 3):
+        data = patch(data, o["values"] + 8 * value_index("controller", f"force.reference_rate[{k}]"), "<d", 0.0)
+    return data
 
 
 def value_index(kind: str, name: str) -> int:

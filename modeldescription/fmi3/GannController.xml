@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="GannController" instantiationToken="{9d6fd8db-b749-7482-2efa-6b75e6b5c1db}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="GannController" instantiationToken="{475ed615-e2b8-728f-4f3a-eced9b1acb70}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="GannController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -13,6 +13,8 @@
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="N/s"><BaseUnit kg="1" m="1" s="-3"/></Unit>
+    <Unit name="N.m/s"><BaseUnit kg="1" m="2" s="-3"/></Unit>
     <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
     <Unit name="N.m.s2/rad"><BaseUnit kg="1" m="2" rad="-1"/></Unit>
     <Unit name="N.m.s2/rad2"><BaseUnit kg="1" m="2" rad="-2"/></Unit>
@@ -46,7 +48,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="185" description="Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="188" description="Simulation time (the FMI 3.0 independent variable; not readable by fmi3GetFloat64)" causality="independent" variability="continuous" unit="s"/>
     <Float64 name="left.q" valueReference="0" description="Measured angle of the left s0/e1/w1, a component of q_1 (arm 1 of the paper), sampled at the communication point" causality="input" variability="continuous" unit="rad" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
@@ -242,6 +244,9 @@
     <Int32 name="threads" valueReference="182" description="Cores the two arms&apos; network passes run on: 1 = one after the other; 2 = the right arm&apos;s on a persistent worker thread of this instance (bit-identical results; for a single run on an otherwise idle core, not for sweeps that fill the cores)" causality="parameter" variability="fixed" initial="exact" min="1" max="2" start="1"/>
     <Boolean name="encoder.quantize" valueReference="183" description="The measured joint angles come quantized from encoders of encoder.bits per turn (as the plant&apos;s encoder.quantize): in profile 0 the law then uses their estimate between ticks from the measured velocities, kept within the reported tick (docs/model.md section 7.7); false = exact angles, used as they are" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Int32 name="encoder.bits" valueReference="184" description="Encoder resolution in bits per turn (Baxter: 14), with encoder.quantize" causality="parameter" variability="fixed" initial="exact" min="1" max="31" start="14"/>
+    <Float64 name="force.reference_rate" valueReference="185" description="Rate R_f of the internal-force loop&apos;s reference, x/y/moment: in profile 0, while the loop&apos;s gate was 0 at the last step, the reference is the measured internal force (error 0: the loop engages without a jump), then it walks to f_d by at most R_f h per step; 0 = the reference is f_d at every step (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact" min="0" max="1000000" start="30 30 7.5">
+      <Dimension start="3"/>
+    </Float64>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="21" dependencies=""/>

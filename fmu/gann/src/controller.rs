@@ -135,11 +135,26 @@ pub struct Outputs {
     /// of the measured wrenches and the null-space correction `u` (both 0 when the loop is off).
     pub force_error: Vector3<f64>,
     pub force_correction: Vector3<f64>,
+    /// Offset `f_r − f_d` of the loop's reference (docs/internal_force.md (F0R)): the loop
+    /// acts on `f̃ − (f_r − f_d)`; 0 with `force.reference_rate` = 0 or the loop off.
+    pub force_reference_offset: Vector3<f64>,
     /// Gate `M̲` of the loop: `min(M_1, M_2)` of (30) in mode gann, 1 in u1/u2 (0 when the loop is off).
     pub force_gate: f64,
     /// The loop is on and the wrench inputs carry a measurement (not all six
     /// at their start value 0).
     pub force_active: bool,
+}
+
+/// The internal-force loop's error `f̃`, correction `u`, reference offset,
+/// gate and whether it runs on a measurement: the fields of [`Outputs`] of
+/// the same names (all 0 and false with the loop off).
+#[derive(Default)]
+struct ForceLoopStep {
+    error: Vector3<f64>,
+    correction: Vector3<f64>,
+    reference_offset: Vector3<f64>,
+    gate: f64,
+    active: bool,
 }
 
 /// Why a step was refused. Nothing changed.
@@ -207,6 +222,9 @@ pub struct DynamicState {
     /// The internal-force loop's gate `M̲` at the last step, rate-limited
     /// ([`internal_force::gate`]); 0 before the first step and while the loop is off.
     pub force_gate: f64,
+    /// The offset `f_r − f_d` of the loop's reference at the last step
+    /// ([`internal_force::reference_offset`]), N, N, N·m; 0 with `force.reference_rate` = 0.
+    pub force_reference_offset: Vector3<f64>,
     /// Internal offset `δ_0` removed from the per-arm errors (docs/internal_force.md), m, m, rad.
     pub squeeze_offset: Vector3<f64>,
     /// The joint-angle estimate `q̂`, the measured velocity `[left, right]`
@@ -296,6 +314,7 @@ impl Controller {
                 force_integral: Vector3::zeros(),
                 force_filtered: Vector3::zeros(),
                 force_gate: 0.0,
+                force_reference_offset: Vector3::zeros(),
                 squeeze_offset: Vector3::zeros(),
                 angles: [Vector3::zeros(); 2],
                 angle_rates: [Vector3::zeros(); 2],
@@ -484,12 +503,14 @@ impl Controller {
         if self.params.force_loop_runs() {
             let (scale_p, scale_i) = self.force_scale(h);
             self.state.force_gate = out.force_gate;
+            self.state.force_reference_offset = out.force_reference_offset;
+            let error = out.force_error - out.force_reference_offset;
             let rate_step = out.force_gate * h * scale_i;
             self.state.force_integral =
-                internal_force::integrate(&self.params.force, &self.state.force_integral, &out.force_error, rate_step);
+                internal_force::integrate(&self.params.force, &self.state.force_integral, &error, rate_step);
             if self.params.force.kp_filter > 0.0 {
                 self.state.force_filtered =
-                    internal_force::filtered(&self.params.force, &self.state.force_filtered, &out.force_error, scale_p);
+                    internal_force::filtered(&self.params.force, &self.state.force_filtered, &error, scale_p);
             }
         }
         out.left_funnel_now = out.outside_funnel && !self.state.outside_funnel;
@@ -611,7 +632,7 @@ impl Controller {
             });
         }
         let outside_funnel = outside_axes.iter().any(|&o| o);
-        let (force_error, force_correction, force_gate, force_active) = self.force_loop(inp, &arms, h);
+        let force = self.force_loop(inp, &arms, h);
         Ok((
             Outputs {
                 arms,
@@ -628,10 +649,11 @@ impl Controller {
                 funnel_relaxation,
                 funnel_relaxing: false,
                 left_funnel_now: false,
-                force_error,
-                force_correction,
-                force_gate,
-                force_active,
+                force_error: force.error,
+                force_correction: force.correction,
+                force_reference_offset: force.reference_offset,
+                force_gate: force.gate,
+                force_active: force.active,
             },
             pre,
         ))
@@ -748,9 +770,8 @@ impl Controller {
         Ok(())
     }
 
-    /// The internal-force loop's error `f̃`, correction `u`, gate and whether
-    /// it runs on a measurement (docs/internal_force.md).
-    fn force_loop(&self, inp: &Inputs, arms: &[ArmOutputs; 2], h: f64) -> (Vector3<f64>, Vector3<f64>, f64, bool) {
+    /// The internal-force loop at this step (docs/internal_force.md).
+    fn force_loop(&self, inp: &Inputs, arms: &[ArmOutputs; 2], h: f64) -> ForceLoopStep {
         let p = &self.params;
         if self.params.force_loop_runs() {
             // Wrenches still at their start value 0 are no measurement
@@ -764,11 +785,18 @@ impl Controller {
             let weights = if p.mode.uses_network() { arms[0].switch_weight.min(arms[1].switch_weight) } else { 1.0 };
             let gate = internal_force::gate(&p.force, self.state.force_gate, weights, h);
             let scale = self.force_scale(h).0;
-            let filtered = internal_force::filtered(&p.force, &self.state.force_filtered, &error, scale);
+            let offset = internal_force::reference_offset(
+                &p.force,
+                &self.state.force_reference_offset,
+                self.state.force_gate,
+                &error,
+                h,
+            );
+            let filtered = internal_force::filtered(&p.force, &self.state.force_filtered, &(error - offset), scale);
             let u = internal_force::correction(&p.force, &self.state.force_integral, &filtered, scale);
-            (error, gate * u, gate, active)
+            ForceLoopStep { error, correction: gate * u, reference_offset: offset, gate, active }
         } else {
-            (Vector3::zeros(), Vector3::zeros(), 0.0, false)
+            ForceLoopStep::default()
         }
     }
 

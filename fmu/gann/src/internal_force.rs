@@ -73,6 +73,13 @@ pub struct ForceLoopParams {
     /// most `h / T_g` per step and falls at once (FMI `force.gate_time`; 0:
     /// `M̲ = min(M_1, M_2)`).
     pub gate_time: f64,
+    /// Rate `R_f` of the loop's reference, N/s, N/s, N·m/s: in profile 0,
+    /// while the gate was 0 at the last step, the reference is the measured
+    /// internal force (the loop's error 0, so it engages without a jump); from
+    /// there it walks to `f_d` by at most `R_f h` per step (FMI
+    /// `force.reference_rate`, ≥ 0; a component 0: that component's reference
+    /// is `f_d` at every step, docs/internal_force.md (F0R)).
+    pub reference_rate: Vector3<f64>,
 }
 
 impl Default for ForceLoopParams {
@@ -86,6 +93,7 @@ impl Default for ForceLoopParams {
             ki_step: 1e-3,
             kp_filter: 0.0,
             gate_time: 0.0,
+            reference_rate: Vector3::new(30.0, 30.0, 7.5),
         }
     }
 }
@@ -117,6 +125,30 @@ pub fn gate(p: &ForceLoopParams, previous: f64, weights: f64, h: f64) -> f64 {
     } else {
         weights
     }
+}
+
+/// The reference's offset `f_r − f_d` at this step after `previous` at the
+/// last one, for the error `f̃ = f̄ − f_d`: `f̃` while the gate was 0 at the last
+/// step (`previous_gate`), else `previous` moved to 0 by at most `R_f h` per
+/// component; 0 in a component whose `R_f` is 0 (docs/internal_force.md (F0R)). The loop
+/// acts on `f̃ − (f_r − f_d)`.
+pub fn reference_offset(
+    p: &ForceLoopParams,
+    previous: &Vector3<f64>,
+    previous_gate: f64,
+    error: &Vector3<f64>,
+    h: f64,
+) -> Vector3<f64> {
+    Vector3::from_fn(|k, _| {
+        let walk = p.reference_rate[k] * h;
+        if walk == 0.0 {
+            0.0
+        } else if previous_gate == 0.0 {
+            error[k]
+        } else {
+            previous[k] - previous[k].clamp(-walk, walk)
+        }
+    })
 }
 
 /// Correction `u = sat_L(v − c_P K_F,P f̃_F)` for the integrator state `v`

@@ -89,6 +89,7 @@ pub const PARAMS: &[Param<Params>] = &[
     Param::integer("threads", 1.0..=2.0, place!(Params, threads)).doc("-", "Cores the two arms' network passes run on: 1 = one after the other; 2 = the right arm's on a persistent worker thread of this instance (bit-identical results; for a single run on an otherwise idle core, not for sweeps that fill the cores)"),
     Param::boolean("encoder.quantize", place!(Params, encoder.quantize)).doc("-", "The measured joint angles come quantized from encoders of encoder.bits per turn (as the plant's encoder.quantize): in profile 0 the law then uses their estimate between ticks from the measured velocities, kept within the reported tick (docs/model.md section 7.7); false = exact angles, used as they are"),
     Param::integer("encoder.bits", 1.0..=31.0, place!(Params, encoder.bits)).doc("-", "Encoder resolution in bits per turn (Baxter: 14), with encoder.quantize"),
+    Param::real("force.reference_rate", 3, &["N/s", "N/s", "N.m/s"], 0.0..=1e6, place!(Params, force.reference_rate)).labels(&FORCE).doc("R_f", "Rate R_f of the internal-force loop's reference, {c}: in profile 0, while the loop's gate was 0 at the last step, the reference is the measured internal force (error 0: the loop engages without a jump), then it walks to f_d by at most R_f h per step; 0 = the reference is f_d at every step (docs/internal_force.md)"),
 ];
 
 /// The parameter called `name` of [`PARAMS`].

@@ -119,6 +119,13 @@ impl DynamicState {
                 self.angles[1].as_slice()
             ));
         }
+        let reference_used = params.force_loop_runs() && params.force.reference_rate != Vector3::zeros();
+        if !reference_used && !zero(&self.force_reference_offset) {
+            return Err(format!(
+                "internal-force reference offset {:?} without a walking reference (force.reference_rate = 0, force.feedback off or profile 1)",
+                self.force_reference_offset.as_slice()
+            ));
+        }
         let gate_allowed = if params.force_loop_runs() && self.steps > 0 { 1.0 } else { 0.0 };
         if !(0.0..=gate_allowed).contains(&self.force_gate) {
             return Err(format!(

@@ -2,7 +2,7 @@
 
 #![allow(clippy::field_reassign_with_default, clippy::needless_range_loop)]
 
-use gann::{Controller, Inputs, Mode, Params, Tracking};
+use gann::{internal_force, Controller, Inputs, Mode, Params, Tracking};
 use nalgebra::Vector3;
 
 /// Both arms at the inverse kinematics of `x[i]`, at rest, reference at `xd`.
@@ -24,14 +24,15 @@ fn squeezed(params: &Params) -> Inputs {
     )
 }
 
-/// The loop with its gains unscaled at the steps of these tests (`h_FP = h_FI = 1 s`)
-/// and its gate not rate-limited (`T_g = 0`).
+/// The loop with its gains unscaled at the steps of these tests (`h_FP = h_FI = 1 s`),
+/// its gate not rate-limited (`T_g = 0`) and its reference `f_d` (`R_f = 0`).
 fn loop_on(mode: Mode) -> Params {
     let mut p = Params { mode, ..Params::default() };
     p.force.feedback = true;
     p.force.kp_step = 1.0;
     p.force.ki_step = 1.0;
     p.force.gate_time = 0.0;
+    p.force.reference_rate = Vector3::zeros();
     p
 }
 
@@ -250,14 +251,14 @@ fn the_filtered_proportional_path_is_stable_on_a_rigid_contact() {
     assert!(jump < 0.05 && error < 0.1, "r_F = 1: |Δu| {jump:.4} N, |f̃_y| {error:.4} N");
 }
 
-/// Over the first second of the circle task (GS 1 ms, the defaults with the
-/// gate's `T_g`): the largest step-to-step rise of the loop's gate, its
+/// Over the first second of the circle task (GS 1 ms, the defaults with
+/// `change` applied): the largest step-to-step rise of the loop's gate, its
 /// largest excess over `min(M_1, M_2)`, and the torque roughness
 /// (`testkit::metrics::Roughness`) from 0.2 s on, where the arms re-enter
 /// the NN domain and the switching weights flicker between 0 and 1.
-fn start(gate_time: f64) -> (f64, f64, f64) {
+fn start(change: impl Fn(&mut Params)) -> (f64, f64, f64) {
     let mut p = Params::default();
-    p.force.gate_time = gate_time;
+    change(&mut p);
     let mut circle = testkit::ClosedLoop::circle_task(Controller::new(p).unwrap());
     let mut roughness = testkit::metrics::Roughness::after(1e-3, 0.2);
     let (mut gate, mut rise, mut above) = (0.0, 0.0_f64, f64::NEG_INFINITY);
@@ -276,16 +277,75 @@ fn start(gate_time: f64) -> (f64, f64, f64) {
 fn the_gate_engages_the_loop_smoothly_at_the_nn_boundary() {
     // The plain gate min(M_1, M_2) (the default, T_g = 0) jumps with the
     // flickering switching weights (more than ten times faster than T_g = 50 ms
-    // lets it rise), and the correction (up to L = 20 N) with it.
+    // lets it rise); with the reference f_d at once (R_f = 0) the correction
+    // (up to L = 20 N) jumps with it.
     assert_eq!(Params::default().force.gate_time, 0.0);
     let t_g = 0.05;
-    let (rise, _, rough_plain) = start(0.0);
+    let (rise, _, rough_plain) = start(|p| p.force.reference_rate = Vector3::zeros());
     assert!(rise > 10.0 * 1e-3 / t_g, "T_g = 0: gate rise {rise:.3}");
     // T_g = 50 ms: the gate rises by at most h / T_g per step and is never
     // above min(M_1, M_2) (F3G); the torques' start transient is smoother.
-    let (rise, above, rough) = start(t_g);
+    let (rise, above, rough) = start(|p| {
+        p.force.reference_rate = Vector3::zeros();
+        p.force.gate_time = t_g;
+    });
     println!("start roughness: {rough_plain:.3e} with the plain gate, {rough:.3e} with T_g = {t_g} s");
     assert!(rise <= 1e-3 / t_g + 1e-12, "T_g = {t_g}: gate rise {rise:.4}");
     assert!(above <= 0.0, "gate above min(M_1, M_2) by {above:e}");
     assert!(rough < rough_plain, "roughness {rough:.3e} with T_g = {t_g}, {rough_plain:.3e} without");
+}
+
+#[test]
+fn the_reference_follows_the_measurement_while_the_gate_is_closed_and_then_walks_to_f_d() {
+    let mut p = loop_on(Mode::U1).force;
+    p.reference_rate = Vector3::new(30.0, 30.0, 0.0);
+    let h = 1e-3;
+    let error = Vector3::new(8.0, -0.02, 1.0);
+    // Gate closed at the last step: the reference is the measurement.
+    let closed = internal_force::reference_offset(&p, &Vector3::new(3.0, 3.0, 3.0), 0.0, &error, h);
+    assert_eq!(closed, Vector3::new(8.0, -0.02, 0.0));
+    // Open: the offset walks to 0 by R_f h per step and stays there, whatever f̃ does.
+    let mut offset = closed;
+    for k in 1..=300 {
+        offset = internal_force::reference_offset(&p, &offset, 0.4, &(error * k as f64), h);
+        let expected = (8.0 - 0.03 * k as f64).max(0.0);
+        assert!((offset.x - expected).abs() < 1e-12, "step {k}: {}", offset.x);
+        assert_eq!((offset.y, offset.z), (0.0, 0.0), "step {k}");
+    }
+}
+
+#[test]
+fn a_loop_engaging_on_a_measured_error_starts_from_it_without_a_jump() {
+    // Default R_f: at the first step (gate 0 before it) the loop's reference is
+    // the measurement, so u = 0 however large f̃ is; after it the reference
+    // walks at R_f and u grows with it.
+    let mut p = loop_on(Mode::U1);
+    p.force.reference_rate = Params::default().force.reference_rate;
+    let error = Vector3::new(6.0, -9.0, 0.5);
+    let inp = with_wrench(squeezed(&p), &p, error);
+    let mut c = Controller::new(p).unwrap();
+    let h = 1e-3;
+    let first = c.step(&inp, 0.0, h).unwrap();
+    assert_eq!(first.force_error, error);
+    assert_eq!(first.force_reference_offset, error);
+    assert_eq!(first.force_correction, Vector3::zeros());
+    assert_eq!(c.dynamic_state().force_integral, Vector3::zeros());
+    let second = c.step(&inp, h, h).unwrap();
+    let walked = p.force.reference_rate * h;
+    assert!((second.force_reference_offset - (error - error.map(f64::signum).component_mul(&walked))).norm() < 1e-12);
+    let seen = error - second.force_reference_offset;
+    assert!((second.force_correction + p.force.kp.component_mul(&seen)).norm() < 1e-12);
+}
+
+#[test]
+fn the_walking_reference_removes_the_start_burst_of_the_gate() {
+    // The default R_f against the reference f_d at once and against the loop
+    // off: from 0.2 s, where the arms re-enter the NN domain, the loop adds no
+    // more than the law's own start transient to the torque roughness.
+    let (_, _, walking) = start(|_| {});
+    let (_, _, at_once) = start(|p| p.force.reference_rate = Vector3::zeros());
+    let (_, _, off) = start(|p| p.force.feedback = false);
+    println!("start roughness from 0.2 s: {walking:.3e} walking, {at_once:.3e} f_d at once, {off:.3e} loop off");
+    assert!(at_once > 10.0 * off, "f_d at once {at_once:.3e}, loop off {off:.3e}");
+    assert!(walking < 1.5 * off, "walking {walking:.3e}, loop off {off:.3e}");
 }

@@ -52,7 +52,7 @@ pub struct GannController {
 }
 
 /// Version of the model part of the serialized FMU state.
-const STATE_VERSION: u32 = 6;
+const STATE_VERSION: u32 = 7;
 
 /// Largest relative difference between a restored running weight norm and
 /// the norm of the restored weights (the running update (34) accumulates
@@ -244,8 +244,14 @@ impl Model for GannController {
         w.put_f64(s.funnel_lag);
         w.put_f64s(&[s.pose_offset[0].as_slice(), s.pose_offset[1].as_slice()].concat());
         w.put_f64s(
-            &[s.force_integral.as_slice(), s.squeeze_offset.as_slice(), s.force_filtered.as_slice(), &[s.force_gate]]
-                .concat(),
+            &[
+                s.force_integral.as_slice(),
+                s.squeeze_offset.as_slice(),
+                s.force_filtered.as_slice(),
+                &[s.force_gate],
+                s.force_reference_offset.as_slice(),
+            ]
+            .concat(),
         );
         let angles: Vec<f64> = [s.angles, s.angle_rates].concat().iter().flat_map(|v| v.iter().copied()).collect();
         w.put_f64s(&[&angles[..], &[s.angle_time]].concat());
@@ -323,6 +329,7 @@ impl Model for GannController {
             squeeze_offset: vec3(&force, 3),
             force_filtered: vec3(&force, 6),
             force_gate: force[9],
+            force_reference_offset: vec3(&force, 10),
             angles: [vec3(&angles, 0), vec3(&angles, 3)],
             angle_rates: [vec3(&angles, 6), vec3(&angles, 9)],
             angle_time: angles[12],
@@ -380,8 +387,8 @@ fn check_sizes(n2: &[f64], force: &[f64], pose_offset: &[f64], angles: &[f64], f
     if n2.len() != 6 {
         return Err(format!("{} weight norms, expected 6", n2.len()));
     }
-    if force.len() != 10 {
-        return Err(format!("{} internal-force loop states, expected 10", force.len()));
+    if force.len() != 13 {
+        return Err(format!("{} internal-force loop states, expected 13", force.len()));
     }
     if pose_offset.len() != 6 {
         return Err(format!("{} measured-pose filter states, expected 6", pose_offset.len()));

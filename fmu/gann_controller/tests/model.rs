@@ -138,6 +138,7 @@ fn variable_names_follow_the_contract() {
     }
     // Additions beyond the draft: near_singular, and docs/robustness.md's variables.
     expected.extend(idx("funnel.relaxation", 3));
+    expected.extend(idx("force.reference_rate", 3));
     for b in [
         "object.x",
         "object.y",

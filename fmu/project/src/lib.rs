@@ -35,6 +35,8 @@ pub const UNITS: &[Unit] = &[
     Unit::new("kg.m2", 1, 2, 0, 0),
     Unit::new("N", 1, 1, -2, 0),
     Unit::new("N.m", 1, 2, -2, 0),
+    Unit::new("N/s", 1, 1, -3, 0),
+    Unit::new("N.m/s", 1, 2, -3, 0),
     Unit::new("J", 1, 2, -2, 0),
     Unit::new("N/m", 1, 0, -2, 0),
     Unit::new("N.s/m", 1, 0, -1, 0),

@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release -p testkit --example sweep -- h=0.002 jacobi=1 coulomb=3 feedback=0`
 //! (`bits=14`: the plant's encoder quantises to 14 bits; `estimate=1`: the controller is told so,
-//! `encoder.quantize`)
+//! `encoder.quantize`; `rf=30`: `force.reference_rate` (30, 30, 7.5); `tg=0.05`: `force.gate_time`)
 //! (`plant.NAME=value` or `plant.NAME[k]=value` sets a plant parameter by its
 //! FMI name, e.g. one Monte-Carlo draw of docs/robustness.md §1.2).
 
@@ -62,6 +62,8 @@ fn main() {
             "hfp" => cp.force.kp_step = f,
             "hfi" => cp.force.ki_step = f,
             "kpf" => cp.force.kp_filter = f,
+            "tg" => cp.force.gate_time = f,
+            "rf" => cp.force.reference_rate = Vector3::new(f, f, 0.25 * f),
             "hp" => cp.sampled.barrier_step = f,
             "feedback" => cp.force.feedback = f != 0.0,
             "kp" => cp.force.kp = Vector3::repeat(f),
