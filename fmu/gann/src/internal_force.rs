@@ -93,7 +93,7 @@ impl Default for ForceLoopParams {
             ki_step: 1e-3,
             kp_filter: 0.0,
             gate_time: 0.0,
-            reference_rate: Vector3::new(30.0, 30.0, 7.5),
+            reference_rate: Vector3::zeros(),
         }
     }
 }

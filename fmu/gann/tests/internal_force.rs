@@ -277,23 +277,23 @@ fn start(change: impl Fn(&mut Params)) -> (f64, f64, f64) {
 fn the_gate_engages_the_loop_smoothly_at_the_nn_boundary() {
     // The plain gate min(M_1, M_2) (the default, T_g = 0) jumps with the
     // flickering switching weights (more than ten times faster than T_g = 50 ms
-    // lets it rise); with the reference f_d at once (R_f = 0) the correction
-    // (up to L = 20 N) jumps with it.
+    // lets it rise); with the reference f_d at once (the default R_f = 0) the
+    // correction (up to L = 20 N) jumps with it.
     assert_eq!(Params::default().force.gate_time, 0.0);
     let t_g = 0.05;
-    let (rise, _, rough_plain) = start(|p| p.force.reference_rate = Vector3::zeros());
+    let (rise, _, rough_plain) = start(|_| {});
     assert!(rise > 10.0 * 1e-3 / t_g, "T_g = 0: gate rise {rise:.3}");
     // T_g = 50 ms: the gate rises by at most h / T_g per step and is never
     // above min(M_1, M_2) (F3G); the torques' start transient is smoother.
-    let (rise, above, rough) = start(|p| {
-        p.force.reference_rate = Vector3::zeros();
-        p.force.gate_time = t_g;
-    });
+    let (rise, above, rough) = start(|p| p.force.gate_time = t_g);
     println!("start roughness: {rough_plain:.3e} with the plain gate, {rough:.3e} with T_g = {t_g} s");
     assert!(rise <= 1e-3 / t_g + 1e-12, "T_g = {t_g}: gate rise {rise:.4}");
     assert!(above <= 0.0, "gate above min(M_1, M_2) by {above:e}");
     assert!(rough < rough_plain, "roughness {rough:.3e} with T_g = {t_g}, {rough_plain:.3e} without");
 }
+
+/// The walking reference's rates of docs/internal_force.md (F0R), N/s, N/s, N·m/s.
+const WALK: Vector3<f64> = Vector3::new(30.0, 30.0, 7.5);
 
 #[test]
 fn the_reference_follows_the_measurement_while_the_gate_is_closed_and_then_walks_to_f_d() {
@@ -316,11 +316,11 @@ fn the_reference_follows_the_measurement_while_the_gate_is_closed_and_then_walks
 
 #[test]
 fn a_loop_engaging_on_a_measured_error_starts_from_it_without_a_jump() {
-    // Default R_f: at the first step (gate 0 before it) the loop's reference is
+    // R_f > 0: at the first step (gate 0 before it) the loop's reference is
     // the measurement, so u = 0 however large f̃ is; after it the reference
     // walks at R_f and u grows with it.
     let mut p = loop_on(Mode::U1);
-    p.force.reference_rate = Params::default().force.reference_rate;
+    p.force.reference_rate = WALK;
     let error = Vector3::new(6.0, -9.0, 0.5);
     let inp = with_wrench(squeezed(&p), &p, error);
     let mut c = Controller::new(p).unwrap();
@@ -339,11 +339,12 @@ fn a_loop_engaging_on_a_measured_error_starts_from_it_without_a_jump() {
 
 #[test]
 fn the_walking_reference_removes_the_start_burst_of_the_gate() {
-    // The default R_f against the reference f_d at once and against the loop
-    // off: from 0.2 s, where the arms re-enter the NN domain, the loop adds no
-    // more than the law's own start transient to the torque roughness.
-    let (_, _, walking) = start(|_| {});
-    let (_, _, at_once) = start(|p| p.force.reference_rate = Vector3::zeros());
+    // R_f = (30, 30, 7.5) against the reference f_d at once (the default) and
+    // against the loop off: from 0.2 s, where the arms re-enter the NN domain,
+    // the loop adds no more than the law's own start transient to the torque roughness.
+    assert_eq!(Params::default().force.reference_rate, Vector3::zeros());
+    let (_, _, walking) = start(|p| p.force.reference_rate = WALK);
+    let (_, _, at_once) = start(|_| {});
     let (_, _, off) = start(|p| p.force.feedback = false);
     println!("start roughness from 0.2 s: {walking:.3e} walking, {at_once:.3e} f_d at once, {off:.3e} loop off");
     assert!(at_once > 10.0 * off, "f_d at once {at_once:.3e}, loop off {off:.3e}");
