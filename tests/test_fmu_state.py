@@ -284,22 +284,14 @@ CORRUPTIONS = [
      "non-finite numbers"),
     ("filter_state_without_filter", ("controller",), lambda d, o: patch(d, o["force_loop"] + 8 * 7, "<d", 0.5),
      "internal-force filter state"),
-    ("reference_offset_without_walk", ("controller",), lambda d, o: reference_offset_without_walk(d, o),
+    # the saved state has the default force.reference_rate = 0, under which the offset is always 0
+    ("reference_offset_without_walk", ("controller",), lambda d, o: patch(d, o["force_loop"] + 8 * 11, "<d", 0.5),
      "internal-force reference offset"),
     ("nan_plant_state", ("plant",), lambda d, o: patch(d, o["plant_state"] + 16, "<d", float("nan")),
      "non-finite"),
     ("invalid_mass_in_values", ("plant",),
      lambda d, o: patch(d, o["values"] + 8 * value_index("plant", "object.mass"), "<d", -1.0), "`object.mass` = -1.0 is not a value it can be set to"),
 ]
-
-
-def reference_offset_without_walk(data: bytes, o: dict[str, int]) -> bytes:
-    """A reference offset of 0.5 N in a state whose `force.reference_rate` is 0 (the offset is then
-    always 0: docs/internal_force.md (F0R))."""
-    data = patch(data, o["force_loop"] + 8 * 11, "<d", 0.5)
-    for k in (1, 2, 3):
-        data = patch(data, o["values"] + 8 * value_index("controller", f"force.reference_rate[{k}]"), "<d", 0.0)
-    return data
 
 
 def value_index(kind: str, name: str) -> int:

@@ -119,11 +119,13 @@ impl DynamicState {
                 self.angles[1].as_slice()
             ));
         }
-        let reference_used = params.force_loop_runs() && params.force.reference_rate != Vector3::zeros();
-        if !reference_used && !zero(&self.force_reference_offset) {
+        let walks = |k: usize| params.force_loop_runs() && params.force.reference_rate[k] > 0.0;
+        if let Some(k) = (0..3).find(|&k| !walks(k) && self.force_reference_offset[k] != 0.0) {
             return Err(format!(
-                "internal-force reference offset {:?} without a walking reference (force.reference_rate = 0, force.feedback off or profile 1)",
-                self.force_reference_offset.as_slice()
+                "internal-force reference offset component {} = {:e} without a walking reference (force.reference_rate[{}] = 0, force.feedback off or profile 1)",
+                k + 1,
+                self.force_reference_offset[k],
+                k + 1
             ));
         }
         let gate_allowed = if params.force_loop_runs() && self.steps > 0 { 1.0 } else { 0.0 };

@@ -421,14 +421,16 @@ fn restored_run_continues_identically(mut values: Vec<f64>, set: impl Fn(&mut [f
     (saved, values)
 }
 
-/// The internal-force integrator and the per-arm offset (docs/internal_force.md) are part of the
-/// state: a restored model continues bit for bit.
+/// The internal-force integrator, the per-arm offset and the walking reference's offset
+/// (docs/internal_force.md) are part of the state: a restored model continues bit for bit.
 #[test]
 fn force_loop_state_round_trips() {
     let mut values = start_values();
     values[vr!("mode")] = 1.0; // u1: the loop's gate is 1 from the first step
     values[vr!("force.feedback")] = 1.0;
     values[vr!("tracking")] = 1.0;
+    // 1 N/s: the offset taken at the first step is still walking at the save after step 10.
+    put3(&mut values, vr!("force.reference_rate"), &Vector3::repeat(1.0));
     let (saved, after) = restored_run_continues_identically(values, |values, t| {
         set_inputs(values, Vector3::new(0.55 + 0.01 * t, 0.2 - 0.02 * t, 0.2), t);
         let f1 = Vector3::new(0.1, 3.0 + 5.0 * t, -0.02);
@@ -436,6 +438,7 @@ fn force_loop_state_round_trips() {
         put3(values, vr!("right.f"), &-f1);
     });
     assert!(saved.force_integral.norm() > 0.0 && saved.squeeze_offset.norm() > 0.0);
+    assert!(saved.force_reference_offset.norm() > 0.0);
     assert!(get3(&after, vr!("force.correction")).norm() > 0.0);
 }
 
