@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{e609adb6-28ed-16c6-0e3e-eed5db4ce0f5}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GannController" guid="{2affa4b1-aeda-b687-4227-cccea7573166}" description="Global adaptive neural-network (GANN) controller of two planar Baxter arms holding one object, with prescribed-performance funnel (Yang et al., IEEE TII 2017); a sampled controller" author="The GANN bimanual FMU authors" version="0.1.0" copyright="Copyright (c) 2026 The GANN bimanual FMU authors" license="MIT" generationTool="fmi2-rs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GannController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -584,14 +584,14 @@
     <ScalarVariable name="encoder.bits" valueReference="184" description="Encoder resolution in bits per turn (Baxter: 14), with encoder.quantize" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="31" start="14"/>
     </ScalarVariable>
-    <ScalarVariable name="force.reference_rate[1]" valueReference="185" description="Rate R_f of the internal-force loop&apos;s reference, x: in profile 0, while the loop&apos;s gate was 0 at the last step, the reference is the measured internal force (error 0: the loop engages without a jump), then it walks to f_d by at most R_f h per step; 0 = the reference is f_d at every step (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/s" min="0" max="1000000" start="0"/>
+    <ScalarVariable name="force.reference_rate[1]" valueReference="185" description="Rate R_f of the internal-force loop&apos;s reference, x: in profile 0, until the loop first acts on a measurement, the reference is the measured internal force (error 0: the loop engages without a jump), then it walks to f_d by at most R_f h per step; 0 = the reference is f_d at every step, as in the paper (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/s" min="0" max="1000000" start="30"/>
     </ScalarVariable>
-    <ScalarVariable name="force.reference_rate[2]" valueReference="186" description="Rate R_f of the internal-force loop&apos;s reference, y: in profile 0, while the loop&apos;s gate was 0 at the last step, the reference is the measured internal force (error 0: the loop engages without a jump), then it walks to f_d by at most R_f h per step; 0 = the reference is f_d at every step (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/s" min="0" max="1000000" start="0"/>
+    <ScalarVariable name="force.reference_rate[2]" valueReference="186" description="Rate R_f of the internal-force loop&apos;s reference, y: in profile 0, until the loop first acts on a measurement, the reference is the measured internal force (error 0: the loop engages without a jump), then it walks to f_d by at most R_f h per step; 0 = the reference is f_d at every step, as in the paper (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/s" min="0" max="1000000" start="30"/>
     </ScalarVariable>
-    <ScalarVariable name="force.reference_rate[3]" valueReference="187" description="Rate R_f of the internal-force loop&apos;s reference, moment: in profile 0, while the loop&apos;s gate was 0 at the last step, the reference is the measured internal force (error 0: the loop engages without a jump), then it walks to f_d by at most R_f h per step; 0 = the reference is f_d at every step (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m/s" min="0" max="1000000" start="0"/>
+    <ScalarVariable name="force.reference_rate[3]" valueReference="187" description="Rate R_f of the internal-force loop&apos;s reference, moment: in profile 0, until the loop first acts on a measurement, the reference is the measured internal force (error 0: the loop engages without a jump), then it walks to f_d by at most R_f h per step; 0 = the reference is f_d at every step, as in the paper (docs/internal_force.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/s" min="0" max="1000000" start="7.5"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -40,7 +40,7 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
     o["checksum"] = at
     m = o["model"]
     if kind == "controller":  # initialized: version, controller flag, start time, ... (parameters: in the values)
-        assert struct.unpack_from("<II", data, m) == (7, 1)  # format version 7
+        assert struct.unpack_from("<II", data, m) == (8, 1)  # format version 8
         at = m + 8
         o["model_start"], at = at, at + 8
         o["steps"], at = at, at + 8
@@ -48,7 +48,7 @@ def offsets(data: bytes, kind: str) -> dict[str, int]:
         at += 8 + 8 * u64(data, at)  # squared weight norms
         o["funnel_lag"], at = at, at + 8
         o["pose_offset"], at = at + 8, at + 8 + 8 * u64(data, at)
-        o["force_loop"], at = at + 8, at + 8 + 8 * u64(data, at)  # integrator v, per-arm offset delta_0, filtered error, gate, reference offset
+        o["force_loop"], at = at + 8, at + 8 + 8 * u64(data, at)  # integrator v, per-arm offset delta_0, filtered error, gate, reference offset, engaged
         o["joint_angles"], at = at + 8, at + 8 + 8 * u64(data, at)  # estimates and velocities (encoder.quantize)
         o["weights_left"], at = at + 8, at + 8 + 8 * u64(data, at)
         o["weights_right"], at = at + 8, at + 8 + 8 * u64(data, at)

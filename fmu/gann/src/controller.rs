@@ -225,6 +225,10 @@ pub struct DynamicState {
     /// The offset `f_r − f_d` of the loop's reference at the last step
     /// ([`internal_force::reference_offset`]), N, N, N·m; 0 with `force.reference_rate` = 0.
     pub force_reference_offset: Vector3<f64>,
+    /// The loop has acted on a measurement (gate > 0 with the wrench inputs
+    /// connected) at an earlier step: its reference no longer follows the
+    /// measurement (docs/internal_force.md (F0R)).
+    pub force_engaged: bool,
     /// Internal offset `δ_0` removed from the per-arm errors (docs/internal_force.md), m, m, rad.
     pub squeeze_offset: Vector3<f64>,
     /// The joint-angle estimate `q̂`, the measured velocity `[left, right]`
@@ -315,6 +319,7 @@ impl Controller {
                 force_filtered: Vector3::zeros(),
                 force_gate: 0.0,
                 force_reference_offset: Vector3::zeros(),
+                force_engaged: false,
                 squeeze_offset: Vector3::zeros(),
                 angles: [Vector3::zeros(); 2],
                 angle_rates: [Vector3::zeros(); 2],
@@ -504,6 +509,7 @@ impl Controller {
             let (scale_p, scale_i) = self.force_scale(h);
             self.state.force_gate = out.force_gate;
             self.state.force_reference_offset = out.force_reference_offset;
+            self.state.force_engaged |= out.force_gate > 0.0 && out.force_active;
             let error = out.force_error - out.force_reference_offset;
             let rate_step = out.force_gate * h * scale_i;
             self.state.force_integral =
@@ -788,7 +794,7 @@ impl Controller {
             let offset = internal_force::reference_offset(
                 &p.force,
                 &self.state.force_reference_offset,
-                self.state.force_gate,
+                self.state.force_engaged,
                 &error,
                 h,
             );

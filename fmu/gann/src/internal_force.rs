@@ -74,9 +74,9 @@ pub struct ForceLoopParams {
     /// `M̲ = min(M_1, M_2)`).
     pub gate_time: f64,
     /// Rate `R_f` of the loop's reference, N/s, N/s, N·m/s: in profile 0,
-    /// while the gate was 0 at the last step, the reference is the measured
-    /// internal force (the loop's error 0, so it engages without a jump); from
-    /// there it walks to `f_d` by at most `R_f h` per step (FMI
+    /// until the loop first acts on a measurement, the reference is the
+    /// measured internal force (the loop's error 0, so it engages without a
+    /// jump); from there it walks to `f_d` by at most `R_f h` per step (FMI
     /// `force.reference_rate`, ≥ 0; a component 0: that component's reference
     /// is `f_d` at every step, docs/internal_force.md (F0R)).
     pub reference_rate: Vector3<f64>,
@@ -93,7 +93,7 @@ impl Default for ForceLoopParams {
             ki_step: 1e-3,
             kp_filter: 0.0,
             gate_time: 0.0,
-            reference_rate: Vector3::zeros(),
+            reference_rate: Vector3::new(30.0, 30.0, 7.5),
         }
     }
 }
@@ -128,14 +128,14 @@ pub fn gate(p: &ForceLoopParams, previous: f64, weights: f64, h: f64) -> f64 {
 }
 
 /// The reference's offset `f_r − f_d` at this step after `previous` at the
-/// last one, for the error `f̃ = f̄ − f_d`: `f̃` while the gate was 0 at the last
-/// step (`previous_gate`), else `previous` moved to 0 by at most `R_f h` per
-/// component; 0 in a component whose `R_f` is 0 (docs/internal_force.md (F0R)). The loop
-/// acts on `f̃ − (f_r − f_d)`.
+/// last one, for the error `f̃ = f̄ − f_d`: `f̃` until the loop has acted on a
+/// measurement (`engaged` false), else `previous` moved to 0 by at most `R_f h`
+/// per component; 0 in a component whose `R_f` is 0 (docs/internal_force.md
+/// (F0R)). The loop acts on `f̃ − (f_r − f_d)`.
 pub fn reference_offset(
     p: &ForceLoopParams,
     previous: &Vector3<f64>,
-    previous_gate: f64,
+    engaged: bool,
     error: &Vector3<f64>,
     h: f64,
 ) -> Vector3<f64> {
@@ -143,7 +143,7 @@ pub fn reference_offset(
         let walk = p.reference_rate[k] * h;
         if walk == 0.0 {
             0.0
-        } else if previous_gate == 0.0 {
+        } else if !engaged {
             error[k]
         } else {
             previous[k] - previous[k].clamp(-walk, walk)

@@ -143,6 +143,15 @@ impl DynamicState {
                 params.force.limit[k]
             ));
         }
+        if self.force_engaged && !(params.force_loop_runs() && self.steps > 0) {
+            return Err("internal-force loop engaged with the loop off or before the first step".into());
+        }
+        if !self.force_engaged && !zero(&self.force_integral) {
+            return Err(format!(
+                "internal-force integrator {:?} before the loop has engaged (it integrates only once engaged)",
+                self.force_integral.as_slice()
+            ));
+        }
         Ok(())
     }
 }

@@ -277,37 +277,41 @@ fn start(change: impl Fn(&mut Params)) -> (f64, f64, f64) {
 fn the_gate_engages_the_loop_smoothly_at_the_nn_boundary() {
     // The plain gate min(M_1, M_2) (the default, T_g = 0) jumps with the
     // flickering switching weights (more than ten times faster than T_g = 50 ms
-    // lets it rise); with the reference f_d at once (the default R_f = 0) the
-    // correction (up to L = 20 N) jumps with it.
+    // lets it rise); with the reference f_d at once (R_f = 0) the correction
+    // (up to L = 20 N) jumps with it.
     assert_eq!(Params::default().force.gate_time, 0.0);
     let t_g = 0.05;
-    let (rise, _, rough_plain) = start(|_| {});
+    let at_once = |p: &mut Params| p.force.reference_rate = Vector3::zeros();
+    let (rise, _, rough_plain) = start(at_once);
     assert!(rise > 10.0 * 1e-3 / t_g, "T_g = 0: gate rise {rise:.3}");
     // T_g = 50 ms: the gate rises by at most h / T_g per step and is never
     // above min(M_1, M_2) (F3G); the torques' start transient is smoother.
-    let (rise, above, rough) = start(|p| p.force.gate_time = t_g);
+    let (rise, above, rough) = start(|p| {
+        at_once(p);
+        p.force.gate_time = t_g;
+    });
     println!("start roughness: {rough_plain:.3e} with the plain gate, {rough:.3e} with T_g = {t_g} s");
     assert!(rise <= 1e-3 / t_g + 1e-12, "T_g = {t_g}: gate rise {rise:.4}");
     assert!(above <= 0.0, "gate above min(M_1, M_2) by {above:e}");
     assert!(rough < rough_plain, "roughness {rough:.3e} with T_g = {t_g}, {rough_plain:.3e} without");
 }
 
-/// The walking reference's rates of docs/internal_force.md (F0R), N/s, N/s, N·m/s.
+/// The walking reference's default rates of docs/internal_force.md (F0R), N/s, N/s, N·m/s.
 const WALK: Vector3<f64> = Vector3::new(30.0, 30.0, 7.5);
 
 #[test]
-fn the_reference_follows_the_measurement_while_the_gate_is_closed_and_then_walks_to_f_d() {
+fn the_reference_follows_the_measurement_until_the_loop_engages_and_then_walks_to_f_d() {
     let mut p = loop_on(Mode::U1).force;
     p.reference_rate = Vector3::new(30.0, 30.0, 0.0);
     let h = 1e-3;
     let error = Vector3::new(8.0, -0.02, 1.0);
-    // Gate closed at the last step: the reference is the measurement.
-    let closed = internal_force::reference_offset(&p, &Vector3::new(3.0, 3.0, 3.0), 0.0, &error, h);
+    // Not yet engaged: the reference is the measurement.
+    let closed = internal_force::reference_offset(&p, &Vector3::new(3.0, 3.0, 3.0), false, &error, h);
     assert_eq!(closed, Vector3::new(8.0, -0.02, 0.0));
-    // Open: the offset walks to 0 by R_f h per step and stays there, whatever f̃ does.
+    // Engaged: the offset walks to 0 by R_f h per step and stays there, whatever f̃ does.
     let mut offset = closed;
     for k in 1..=300 {
-        offset = internal_force::reference_offset(&p, &offset, 0.4, &(error * k as f64), h);
+        offset = internal_force::reference_offset(&p, &offset, true, &(error * k as f64), h);
         let expected = (8.0 - 0.03 * k as f64).max(0.0);
         assert!((offset.x - expected).abs() < 1e-12, "step {k}: {}", offset.x);
         assert_eq!((offset.y, offset.z), (0.0, 0.0), "step {k}");
@@ -316,20 +320,23 @@ fn the_reference_follows_the_measurement_while_the_gate_is_closed_and_then_walks
 
 #[test]
 fn a_loop_engaging_on_a_measured_error_starts_from_it_without_a_jump() {
-    // R_f > 0: at the first step (gate 0 before it) the loop's reference is
-    // the measurement, so u = 0 however large f̃ is; after it the reference
-    // walks at R_f and u grows with it.
+    // The default R_f > 0: at the first step (the loop not yet engaged) its
+    // reference is the measurement, so u = 0 however large f̃ is; after it the
+    // reference walks at R_f and u grows with it.
+    assert_eq!(Params::default().force.reference_rate, WALK);
     let mut p = loop_on(Mode::U1);
     p.force.reference_rate = WALK;
     let error = Vector3::new(6.0, -9.0, 0.5);
     let inp = with_wrench(squeezed(&p), &p, error);
     let mut c = Controller::new(p).unwrap();
     let h = 1e-3;
+    assert!(!c.dynamic_state().force_engaged);
     let first = c.step(&inp, 0.0, h).unwrap();
     assert_eq!(first.force_error, error);
     assert_eq!(first.force_reference_offset, error);
     assert_eq!(first.force_correction, Vector3::zeros());
     assert_eq!(c.dynamic_state().force_integral, Vector3::zeros());
+    assert!(c.dynamic_state().force_engaged);
     let second = c.step(&inp, h, h).unwrap();
     let walked = p.force.reference_rate * h;
     assert!((second.force_reference_offset - (error - error.map(f64::signum).component_mul(&walked))).norm() < 1e-12);
@@ -338,13 +345,42 @@ fn a_loop_engaging_on_a_measured_error_starts_from_it_without_a_jump() {
 }
 
 #[test]
+fn the_reference_does_not_restart_when_the_gate_closes_after_the_loop_engaged() {
+    // Mode gann: the gate is min(M_1, M_2). Inside both NN domains the loop
+    // engages; far outside them (M = 0) the gate closes, and the reference
+    // keeps walking from where it was instead of jumping to the measurement.
+    let mut p = loop_on(Mode::Gann);
+    p.force.reference_rate = WALK;
+    let error = Vector3::new(6.0, -9.0, 0.5);
+    let inside = with_wrench(squeezed(&p), &p, error);
+    let mut c = Controller::new(p).unwrap();
+    let h = 1e-3;
+    let first = c.step(&inside, 0.0, h).unwrap();
+    assert_eq!(first.force_gate, 1.0);
+    assert_eq!(first.force_reference_offset, error);
+    let mut outside = inside;
+    outside.qd = [Vector3::repeat(50.0); 2];
+    let closed = c.step(&outside, h, h).unwrap();
+    assert_eq!(closed.force_gate, 0.0, "the gate with both arms outside the NN domain");
+    let again = c.step(&inside, 2.0 * h, h).unwrap();
+    let walked = 2.0 * WALK * h;
+    let expected = error - error.map(f64::signum).component_mul(&walked);
+    assert!((again.force_reference_offset - expected).norm() < 1e-12, "{:?}", again.force_reference_offset);
+    // Before the loop has engaged, a closed gate keeps the reference on the measurement.
+    let mut fresh = Controller::new(p).unwrap();
+    let shut = fresh.step(&outside, 0.0, h).unwrap();
+    assert_eq!((shut.force_gate, shut.force_reference_offset), (0.0, error));
+    assert!(!fresh.dynamic_state().force_engaged);
+}
+
+#[test]
 fn the_walking_reference_removes_the_start_burst_of_the_gate() {
-    // R_f = (30, 30, 7.5) against the reference f_d at once (the default) and
-    // against the loop off: from 0.2 s, where the arms re-enter the NN domain,
-    // the loop adds no more than the law's own start transient to the torque roughness.
-    assert_eq!(Params::default().force.reference_rate, Vector3::zeros());
-    let (_, _, walking) = start(|p| p.force.reference_rate = WALK);
-    let (_, _, at_once) = start(|_| {});
+    // The default R_f = (30, 30, 7.5) against the reference f_d at once
+    // (R_f = 0) and against the loop off: from 0.2 s, where the arms re-enter
+    // the NN domain, the loop adds no more than the law's own start transient
+    // to the torque roughness.
+    let (_, _, walking) = start(|_| {});
+    let (_, _, at_once) = start(|p| p.force.reference_rate = Vector3::zeros());
     let (_, _, off) = start(|p| p.force.feedback = false);
     println!("start roughness from 0.2 s: {walking:.3e} walking, {at_once:.3e} f_d at once, {off:.3e} loop off");
     assert!(at_once > 10.0 * off, "f_d at once {at_once:.3e}, loop off {off:.3e}");

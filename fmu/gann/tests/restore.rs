@@ -16,7 +16,9 @@ fn a_state_a_run_reaches_is_accepted() {
     after(0).validate(&p, 0.0, 0.0).unwrap();
     after(20).validate(&p, 0.0, 0.02).unwrap();
     DynamicState { funnel_lag: 0.02, ..after(20) }.validate(&p, 0.0, 0.02).unwrap();
-    DynamicState { force_integral: Vector3::new(1.0, -2.0, 0.5), ..after(20) }.validate(&p, 0.0, 0.02).unwrap();
+    DynamicState { force_integral: Vector3::new(1.0, -2.0, 0.5), force_engaged: true, ..after(20) }
+        .validate(&p, 0.0, 0.02)
+        .unwrap();
     let filtered = Params { force: ForceLoopParams { kp_filter: 1.0, ..ForceLoopParams::default() }, ..p };
     DynamicState { force_filtered: Vector3::new(0.3, -40.0, 0.01), ..after(20) }
         .validate(&filtered, 0.0, 0.02)
@@ -85,6 +87,15 @@ fn a_state_no_run_reaches_is_refused_naming_it() {
             "internal-force integrator",
         ),
         (DynamicState { force_integral: Vector3::new(0.0, 0.0, 5.5), ..s }, &p, 0.0, 0.02, "beyond force.limit"),
+        (
+            DynamicState { force_integral: Vector3::new(0.0, 0.0, 1.0), ..s },
+            &p,
+            0.0,
+            0.02,
+            "integrator [0.0, 0.0, 1.0] before the loop has engaged",
+        ),
+        (DynamicState { force_engaged: true, ..s }, &no_loop, 0.0, 0.02, "engaged with the loop off"),
+        (DynamicState { force_engaged: true, ..after(0) }, &p, 0.0, 0.0, "engaged with the loop off or before"),
         (DynamicState { force_filtered: Vector3::new(0.0, 0.1, 0.0), ..s }, &p, 0.0, 0.02, "internal-force filter"),
         (DynamicState { angles: [Vector3::new(0.0, 0.1, 0.0); 2], ..s }, &p, 0.0, 0.02, "joint-angle estimate"),
         (DynamicState { angle_time: 0.02, ..s }, &encoder, 0.0, 0.02, "joint-angle estimate taken at t = 2e-2 s"),

@@ -52,7 +52,7 @@ pub struct GannController {
 }
 
 /// Version of the model part of the serialized FMU state.
-const STATE_VERSION: u32 = 7;
+const STATE_VERSION: u32 = 8;
 
 /// Largest relative difference between a restored running weight norm and
 /// the norm of the restored weights (the running update (34) accumulates
@@ -220,7 +220,8 @@ impl Model for GannController {
     /// controller (whose parameters are the saved values'): start time,
     /// step count (u64), funnel flag (u32), squared running weight norms (f64s, 6),
     /// funnel lag (f64), fused-pose offset (f64s, 6), the internal-force
-    /// integrator, the per-arm offset `δ_0`, the force loop's low-passed error `f̃_F` and its gate (f64s, 10), the
+    /// integrator, the per-arm offset `δ_0`, the force loop's low-passed error `f̃_F`, its gate, its reference
+    /// offset and whether it has engaged (0 or 1) (f64s, 14), the
     /// joint-angle estimates and velocities of the last step and its time (f64s, 13: left, right angles, left,
     /// right velocities, time), left and right stored weights `W₀` (f64s each,
     /// flat node-major); then per arm the scalar decay `D` (f64), the pending updates' coefficients
@@ -250,6 +251,7 @@ impl Model for GannController {
                 s.force_filtered.as_slice(),
                 &[s.force_gate],
                 s.force_reference_offset.as_slice(),
+                &[f64::from(u8::from(s.force_engaged))],
             ]
             .concat(),
         );
@@ -330,6 +332,7 @@ impl Model for GannController {
             force_filtered: vec3(&force, 6),
             force_gate: force[9],
             force_reference_offset: vec3(&force, 10),
+            force_engaged: engaged_flag(force[13]).map_err(bad)?,
             angles: [vec3(&angles, 0), vec3(&angles, 3)],
             angle_rates: [vec3(&angles, 6), vec3(&angles, 9)],
             angle_time: angles[12],
@@ -387,8 +390,8 @@ fn check_sizes(n2: &[f64], force: &[f64], pose_offset: &[f64], angles: &[f64], f
     if n2.len() != 6 {
         return Err(format!("{} weight norms, expected 6", n2.len()));
     }
-    if force.len() != 13 {
-        return Err(format!("{} internal-force loop states, expected 13", force.len()));
+    if force.len() != 14 {
+        return Err(format!("{} internal-force loop states, expected 14", force.len()));
     }
     if pose_offset.len() != 6 {
         return Err(format!("{} measured-pose filter states, expected 6", pose_offset.len()));
@@ -400,6 +403,15 @@ fn check_sizes(n2: &[f64], force: &[f64], pose_offset: &[f64], angles: &[f64], f
         return Err(format!("funnel lag {funnel_lag}, expected finite and >= 0"));
     }
     Ok(())
+}
+
+/// The internal-force loop's engagement flag as the state saves it: 0 or 1.
+fn engaged_flag(x: f64) -> Result<bool, String> {
+    match x {
+        0.0 => Ok(false),
+        1.0 => Ok(true),
+        _ => Err(format!("internal-force engagement flag {x}, expected 0 or 1")),
+    }
 }
 
 /// One arm's deferred weights as the state saves them: scale, coefficients,

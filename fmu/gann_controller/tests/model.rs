@@ -281,12 +281,17 @@ fn unconnected_wrench_inputs_hold_the_force_loop_and_warn_once() {
     assert_eq!(m.controller().unwrap().dynamic_state().force_integral, Vector3::zeros());
     assert_eq!(logs.warnings(), 1, "{:?}", logs.0);
     assert!(logs.0[0].1.contains("left.f and right.f are all 0"), "{}", logs.0[0].1);
-    // Connected: the loop runs on the measurement.
+    assert!(!m.controller().unwrap().dynamic_state().force_engaged);
+    // Connected: the loop runs on the measurement. It engages from it (the
+    // walking reference, docs/internal_force.md (F0R)), then corrects.
     let fd = Params::default().arms[0].fd;
     put3(&mut values, vr!("left.f"), &(fd + Vector3::new(0.0, 1.0, 0.0)));
     put3(&mut values, vr!("right.f"), &-(fd + Vector3::new(0.0, 1.0, 0.0)));
     m.do_step(&mut values, 4e-3, 1e-3, &mut logs).unwrap();
     assert_eq!(values[vr!("force.active")], 1.0);
+    assert_eq!(get3(&values, vr!("force.correction")), Vector3::zeros());
+    assert!(m.controller().unwrap().dynamic_state().force_engaged);
+    m.do_step(&mut values, 5e-3, 1e-3, &mut logs).unwrap();
     assert!(get3(&values, vr!("force.correction")).y < 0.0);
     assert!(m.controller().unwrap().dynamic_state().force_integral.y < 0.0);
     assert_eq!(logs.warnings(), 1);
@@ -438,7 +443,7 @@ fn force_loop_state_round_trips() {
         put3(values, vr!("right.f"), &-f1);
     });
     assert!(saved.force_integral.norm() > 0.0 && saved.squeeze_offset.norm() > 0.0);
-    assert!(saved.force_reference_offset.norm() > 0.0);
+    assert!(saved.force_reference_offset.norm() > 0.0 && saved.force_engaged);
     assert!(get3(&after, vr!("force.correction")).norm() > 0.0);
 }
 

@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release -p testkit --example sweep -- h=0.002 jacobi=1 coulomb=3 feedback=0`
 //! (`bits=14`: the plant's encoder quantises to 14 bits; `estimate=1`: the controller is told so,
-//! `encoder.quantize`; `rf=30`: `force.reference_rate` (30, 30, 7.5); `tg=0.05`: `force.gate_time`)
+//! `encoder.quantize`; `rf=f`: `force.reference_rate` (f, f, f / 4), default 30, 0: off; `tg=0.05`: `force.gate_time`)
 //! (`plant.NAME=value` or `plant.NAME[k]=value` sets a plant parameter by its
 //! FMI name, e.g. one Monte-Carlo draw of docs/robustness.md §1.2).
 
