@@ -6,7 +6,8 @@
 //! (`bits=14`: the plant's encoder quantises to 14 bits; `estimate=1`: the controller is told so,
 //! `encoder.quantize`; `rf=f`: `force.reference_rate` (f, f, f / 4), default 30, 0: off; `tg=0.05`: `force.gate_time`)
 //! (`plant.NAME=value` or `plant.NAME[k]=value` sets a plant parameter by its
-//! FMI name, e.g. one Monte-Carlo draw of docs/robustness.md §1.2).
+//! FMI name, e.g. one Monte-Carlo draw of docs/robustness.md §1.2). `start` is the
+//! roughness over the start transient, 0.2–1.2 s (`testkit::metrics::START_TRANSIENT`).
 
 use gann::{Controller, Params};
 use nalgebra::Vector3;
@@ -91,7 +92,7 @@ fn main() {
     let m = metrics::run(&mut circle, tend);
     let (w, c, r) = (m.worst_true, m.worst_controller, &m.roughness);
     println!(
-        "true {:.3}/{:.3}/{:.3} controller {:.3}/{:.3}/{:.3} saturated {:.2}% dips {:.2}% fy_rms {:.4} rough {:.0} (t={:.2}, joint {}){}",
+        "true {:.3}/{:.3}/{:.3} controller {:.3}/{:.3}/{:.3} saturated {:.2}% dips {:.2}% fy_rms {:.4} rough {:.0} (t={:.2}, joint {}) start {:.3e}{}",
         w.x,
         w.y,
         w.z,
@@ -104,6 +105,7 @@ fn main() {
         r.max,
         r.at.0,
         r.at.1,
+        m.start_roughness.max,
         m.stopped.as_deref().map(|s| format!(" stopped: {s}")).unwrap_or_default()
     );
 }

@@ -12,6 +12,9 @@ pub const ROUGHNESS_AFTER: f64 = 2.0;
 pub const ROUGHNESS_WINDOW: f64 = 0.05;
 /// Length of the steady-state window at the end of a run, s.
 pub const LAST: f64 = 5.0;
+/// The start transient over which [`RunMetrics::start_roughness`] is taken,
+/// s: where the arms (re-)enter the NN domain (docs/internal_force.md §2).
+pub const START_TRANSIENT: (f64, f64) = (0.2, 1.2);
 
 /// Torque roughness, N·m/s²: the largest, over the six joints and over
 /// windows of [`ROUGHNESS_WINDOW`] from [`ROUGHNESS_AFTER`] (or another start) on, of the RMS of
@@ -89,6 +92,8 @@ pub struct RunMetrics {
     /// RMS of `f_1 − f_d1` on y over the last [`LAST`] s, N.
     pub force_rms_y: f64,
     pub roughness: Roughness,
+    /// The same roughness over [`START_TRANSIENT`] (not part of the validation's metric).
+    pub start_roughness: Roughness,
     /// Fractions of the steps after [`ROUGHNESS_AFTER`] with a saturated
     /// torque and with a switching weight below 1 (either arm).
     pub saturated: f64,
@@ -114,6 +119,7 @@ pub fn run(circle: &mut ClosedLoop, duration: f64) -> RunMetrics {
         worst_controller: Vector3::zeros(),
         force_rms_y: f64::NAN,
         roughness: Roughness::new(h),
+        start_roughness: Roughness::after(h, START_TRANSIENT.0),
         saturated: 0.0,
         switch_dips: 0.0,
         stopped: None,
@@ -129,7 +135,11 @@ pub fn run(circle: &mut ClosedLoop, duration: f64) -> RunMetrics {
         };
         m.worst_true = m.worst_true.sup(&step.true_funnel_ratio());
         m.worst_controller = m.worst_controller.sup(&out.xi);
-        m.roughness.push(t, std::array::from_fn(|j| out.arms[j / 3].tau[j % 3]));
+        let tau = std::array::from_fn(|j| out.arms[j / 3].tau[j % 3]);
+        m.roughness.push(t, tau);
+        if t < START_TRANSIENT.1 {
+            m.start_roughness.push(t, tau);
+        }
         if t >= ROUGHNESS_AFTER {
             late += 1;
             m.saturated += f64::from(u8::from(out.arms.iter().any(|a| a.saturated)));
