@@ -82,3 +82,26 @@ def test_correction_stays_inside_its_bound(force_runs):
         u = np.abs(r.stack("controller.force.correction[{}]"))
         limit = a.vector(r, "controller.force.limit[{}]")
         assert np.all(u <= limit), f"{variant}, {plant}: max |u| {u.max(axis=0)} vs {limit}"
+
+
+START = (0.2, 1.2)
+"""The start transient, s: where the arms (re-)enter the NN domain (docs/internal_force.md §2)."""
+
+
+def start_roughness(coupling: str, **controller: float) -> float:
+    """Torque roughness over the start transient of the gann circle at 1 ms."""
+    r = run(Scenario(name="start", duration=START[1], coupling=coupling, controller_params=controller))
+    return a.torque_roughness(r, after=START[0])
+
+
+@pytest.mark.parametrize("coupling", ["gauss-seidel", "jacobi"])
+def test_the_default_start_has_no_torque_burst(coupling: str):
+    """The loop's gate flickers where the arms re-enter the NN domain; with its reference f_d at once
+    (force.reference_rate = 0) the correction chatters with it (measured 7.9e6 / 8.5e6 N.m/s^2 against
+    2.3e5 / 1.7e5 with the loop off). The defaults' walking reference (F0R) engages the loop from the
+    measured force: no rougher than 1.5x the loop off (measured 2.4e5 / 2.6e5)."""
+    default = start_roughness(coupling)
+    at_once = start_roughness(coupling, **{f"force.reference_rate[{k}]": 0.0 for k in (1, 2, 3)})
+    off = start_roughness(coupling, **{"force.feedback": 0})
+    assert at_once > 10.0 * off, f"R_f = 0: {at_once:.3g}, loop off {off:.3g}: no burst to remove"
+    assert default < 1.5 * off, f"default {default:.3g} against the loop off {off:.3g}"
