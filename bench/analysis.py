@@ -82,6 +82,9 @@ ROUGHNESS_AFTER = 2.0
 """Start (s) of the torque-roughness measurement: after the funnel's transient."""
 ROUGHNESS_WINDOW = 0.05
 """Window (s) of the torque-roughness measurement."""
+START_TRANSIENT = (0.2, 1.2)
+"""The start transient (s), where the arms (re-)enter the NN domain: the window of the start roughness
+(docs/internal_force.md §2; testkit::metrics::START_TRANSIENT)."""
 
 
 def torque_roughness(r: Result, after: float = ROUGHNESS_AFTER, window: float = ROUGHNESS_WINDOW) -> float:

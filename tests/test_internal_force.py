@@ -84,14 +84,11 @@ def test_correction_stays_inside_its_bound(force_runs):
         assert np.all(u <= limit), f"{variant}, {plant}: max |u| {u.max(axis=0)} vs {limit}"
 
 
-START = (0.2, 1.2)
-"""The start transient, s: where the arms (re-)enter the NN domain (docs/internal_force.md §2)."""
-
-
 def start_roughness(coupling: str, **controller: float) -> float:
-    """Torque roughness over the start transient of the gann circle at 1 ms."""
-    r = run(Scenario(name="start", duration=START[1], coupling=coupling, controller_params=controller))
-    return a.torque_roughness(r, after=START[0])
+    """Torque roughness over the start transient (bench.analysis.START_TRANSIENT) of the gann circle at 1 ms."""
+    start, end = a.START_TRANSIENT
+    r = run(Scenario(name="start", duration=end, coupling=coupling, controller_params=controller))
+    return a.torque_roughness(r, after=start)
 
 
 @pytest.mark.parametrize("coupling", ["gauss-seidel", "jacobi"])

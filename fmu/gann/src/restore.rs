@@ -128,7 +128,8 @@ impl DynamicState {
                 k + 1
             ));
         }
-        let gate_allowed = if params.force_loop_runs() && self.steps > 0 { 1.0 } else { 0.0 };
+        let loop_ran = params.force_loop_runs() && self.steps > 0;
+        let gate_allowed = if loop_ran { 1.0 } else { 0.0 };
         if !(0.0..=gate_allowed).contains(&self.force_gate) {
             return Err(format!(
                 "internal-force gate {:e} outside [0, {gate_allowed}] (0 with the loop off or before the first step)",
@@ -143,7 +144,7 @@ impl DynamicState {
                 params.force.limit[k]
             ));
         }
-        if self.force_engaged && !(params.force_loop_runs() && self.steps > 0) {
+        if self.force_engaged && !loop_ran {
             return Err("internal-force loop engaged with the loop off or before the first step".into());
         }
         if !self.force_engaged && !zero(&self.force_integral) {

@@ -254,15 +254,17 @@ fn the_filtered_proportional_path_is_stable_on_a_rigid_contact() {
 /// Over the first second of the circle task (GS 1 ms, the defaults with
 /// `change` applied): the largest step-to-step rise of the loop's gate, its
 /// largest excess over `min(M_1, M_2)`, and the torque roughness
-/// (`testkit::metrics::Roughness`) from 0.2 s on, where the arms re-enter
-/// the NN domain and the switching weights flicker between 0 and 1.
+/// (`testkit::metrics::Roughness`) over `testkit::metrics::START_TRANSIENT`,
+/// where the arms re-enter the NN domain and the switching weights flicker
+/// between 0 and 1.
 fn start(change: impl Fn(&mut Params)) -> (f64, f64, f64) {
     let mut p = Params::default();
     change(&mut p);
     let mut circle = testkit::ClosedLoop::circle_task(Controller::new(p).unwrap());
-    let mut roughness = testkit::metrics::Roughness::after(1e-3, 0.2);
+    let (from, to) = testkit::metrics::START_TRANSIENT;
+    let mut roughness = testkit::metrics::Roughness::after(1e-3, from);
     let (mut gate, mut rise, mut above) = (0.0, 0.0_f64, f64::NEG_INFINITY);
-    while circle.time() < 1.0 {
+    while circle.time() < to {
         let step = circle.step().unwrap();
         let out = &step.outputs;
         rise = rise.max(out.force_gate - gate);
@@ -281,7 +283,6 @@ fn the_gate_engages_the_loop_smoothly_at_the_nn_boundary() {
     // (up to L = 20 N) jumps with it.
     assert_eq!(Params::default().force.gate_time, 0.0);
     let t_g = 0.05;
-    let at_once = |p: &mut Params| p.force.reference_rate = Vector3::zeros();
     let (rise, _, rough_plain) = start(at_once);
     assert!(rise > 10.0 * 1e-3 / t_g, "T_g = 0: gate rise {rise:.3}");
     // T_g = 50 ms: the gate rises by at most h / T_g per step and is never
@@ -298,6 +299,18 @@ fn the_gate_engages_the_loop_smoothly_at_the_nn_boundary() {
 
 /// The walking reference's default rates of docs/internal_force.md (F0R), N/s, N/s, N·m/s.
 const WALK: Vector3<f64> = Vector3::new(30.0, 30.0, 7.5);
+
+/// The loop's reference `f_d` at every step (`R_f` = 0).
+fn at_once(p: &mut Params) {
+    p.force.reference_rate = Vector3::zeros();
+}
+
+/// [`loop_on`] with the walking reference at its default rates.
+fn walking(mode: Mode) -> Params {
+    let mut p = loop_on(mode);
+    p.force.reference_rate = WALK;
+    p
+}
 
 #[test]
 fn the_reference_follows_the_measurement_until_the_loop_engages_and_then_walks_to_f_d() {
@@ -324,8 +337,7 @@ fn a_loop_engaging_on_a_measured_error_starts_from_it_without_a_jump() {
     // reference is the measurement, so u = 0 however large f̃ is; after it the
     // reference walks at R_f and u grows with it.
     assert_eq!(Params::default().force.reference_rate, WALK);
-    let mut p = loop_on(Mode::U1);
-    p.force.reference_rate = WALK;
+    let p = walking(Mode::U1);
     let error = Vector3::new(6.0, -9.0, 0.5);
     let inp = with_wrench(squeezed(&p), &p, error);
     let mut c = Controller::new(p).unwrap();
@@ -349,8 +361,7 @@ fn the_reference_does_not_restart_when_the_gate_closes_after_the_loop_engaged() 
     // Mode gann: the gate is min(M_1, M_2). Inside both NN domains the loop
     // engages; far outside them (M = 0) the gate closes, and the reference
     // keeps walking from where it was instead of jumping to the measurement.
-    let mut p = loop_on(Mode::Gann);
-    p.force.reference_rate = WALK;
+    let p = walking(Mode::Gann);
     let error = Vector3::new(6.0, -9.0, 0.5);
     let inside = with_wrench(squeezed(&p), &p, error);
     let mut c = Controller::new(p).unwrap();
@@ -376,13 +387,13 @@ fn the_reference_does_not_restart_when_the_gate_closes_after_the_loop_engaged() 
 #[test]
 fn the_walking_reference_removes_the_start_burst_of_the_gate() {
     // The default R_f = (30, 30, 7.5) against the reference f_d at once
-    // (R_f = 0) and against the loop off: from 0.2 s, where the arms re-enter
+    // (R_f = 0) and against the loop off: over the start transient, where the arms re-enter
     // the NN domain, the loop adds no more than the law's own start transient
     // to the torque roughness.
     let (_, _, walking) = start(|_| {});
-    let (_, _, at_once) = start(|p| p.force.reference_rate = Vector3::zeros());
+    let (_, _, at_once) = start(at_once);
     let (_, _, off) = start(|p| p.force.feedback = false);
-    println!("start roughness from 0.2 s: {walking:.3e} walking, {at_once:.3e} f_d at once, {off:.3e} loop off");
+    println!("start roughness: {walking:.3e} walking, {at_once:.3e} f_d at once, {off:.3e} loop off");
     assert!(at_once > 10.0 * off, "f_d at once {at_once:.3e}, loop off {off:.3e}");
     assert!(walking < 1.5 * off, "walking {walking:.3e}, loop off {off:.3e}");
 }

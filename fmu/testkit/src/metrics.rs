@@ -13,7 +13,8 @@ pub const ROUGHNESS_WINDOW: f64 = 0.05;
 /// Length of the steady-state window at the end of a run, s.
 pub const LAST: f64 = 5.0;
 /// The start transient over which [`RunMetrics::start_roughness`] is taken,
-/// s: where the arms (re-)enter the NN domain (docs/internal_force.md §2).
+/// s: where the arms (re-)enter the NN domain (docs/internal_force.md §2;
+/// `bench.analysis.START_TRANSIENT`).
 pub const START_TRANSIENT: (f64, f64) = (0.2, 1.2);
 
 /// Torque roughness, N·m/s²: the largest, over the six joints and over
