@@ -448,10 +448,13 @@ impl Weights {
             rows[k] = (2 * slot + g) * l.row;
             k += 1;
         }
-        for (e, (&slot, &sigma)) in slots.iter().zip(&sigma).take(k).enumerate() {
-            let o = &self.outer[slot * l.total_blocks() + outer_start..][..blocks];
-            for (b, x) in o.iter().enumerate() {
-                self.lhs[lhs_start + b * k + e] = x * sigma;
+        if k > 0 {
+            let lhs = &mut self.lhs[lhs_start..][..blocks * k];
+            for (e, (&slot, &sigma)) in slots.iter().zip(&sigma).take(k).enumerate() {
+                let o = &self.outer[slot * l.total_blocks() + outer_start..][..blocks];
+                for (x, a) in o.iter().zip(lhs.chunks_exact_mut(k)) {
+                    a[e] = x * sigma;
+                }
             }
         }
         (k, lhs_start)

@@ -56,7 +56,8 @@ pub unsafe fn fold_slice(w: &mut [f64], fold: &FoldSlice) {
 
 /// [`portable::fold_positions`] in register tiles of 4 blocks × 2 vectors
 /// of 4 (8 multiply-add chains; per update 2 loads of the slice row and 4
-/// broadcasts), the same arithmetic per weight.
+/// broadcasts), or of 2 positions × all blocks in a group of fewer than 4
+/// (group A), the same arithmetic per weight.
 ///
 /// # Safety
 /// AVX2 and FMA available; `fold` within bounds for `w` and `vs`.
@@ -66,6 +67,11 @@ unsafe fn fold_positions(w: &mut [[f64; 8]], fold: &FoldSlice, vs: Range<usize>)
     unsafe {
         let blocks = fold.blocks;
         let k = fold.k;
+        let vs = match blocks {
+            2 => pairs::<2>(w, fold, vs),
+            3 => pairs::<3>(w, fold, vs),
+            _ => vs,
+        };
         for v in vs {
             let tp = fold.t.as_ptr().add(8 + 8 * (v - fold.v0) - fold.shift);
             let row = w.as_mut_ptr().add(v * blocks) as *mut f64;
@@ -77,6 +83,57 @@ unsafe fn fold_positions(w: &mut [[f64; 8]], fold: &FoldSlice, vs: Range<usize>)
             while o < blocks {
                 tile::<1>(row.add(8 * o), tp, fold.a.as_ptr().add(o * k), fold);
                 o += 1;
+            }
+        }
+    }
+}
+
+/// The positions of `vs` two at a time for a group of `B < 4` blocks
+/// (4`B` multiply-add chains instead of 2`B`); returns the position left over.
+///
+/// # Safety
+/// As [`fold_positions`].
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn pairs<const B: usize>(w: &mut [[f64; 8]], fold: &FoldSlice, vs: Range<usize>) -> Range<usize> {
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let mut v = vs.start;
+        while v + 2 <= vs.end {
+            let tp = fold.t.as_ptr().add(8 + 8 * (v - fold.v0) - fold.shift);
+            pair::<B>(w.as_mut_ptr().add(v * B) as *mut f64, tp, fold);
+            v += 2;
+        }
+        v..vs.end
+    }
+}
+
+/// Positions `v` and `v + 1` of a group of `B` blocks at `p` (their rows
+/// adjacent), the slice rows of `v` at `tp`: [`tile`] on both.
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn pair<const B: usize>(p: *mut f64, tp: *const f64, f: &FoldSlice) {
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let at = |j: usize, b: usize| p.add(8 * (B * j + b));
+        let mut acc: [[[__m256d; 2]; B]; 2] = std::array::from_fn(|j| {
+            std::array::from_fn(|b| [_mm256_loadu_pd(at(j, b)), _mm256_loadu_pd(at(j, b).add(4))])
+        });
+        for e in 0..f.k {
+            let te = tp.add(*f.rows.get_unchecked(e));
+            for (j, acc) in acc.iter_mut().enumerate() {
+                let t = [_mm256_loadu_pd(te.add(8 * j)), _mm256_loadu_pd(te.add(8 * j + 4))];
+                for (b, acc) in acc.iter_mut().enumerate() {
+                    let x = _mm256_broadcast_sd(&*f.a.as_ptr().add(b * f.k + e));
+                    acc[0] = _mm256_fmadd_pd(x, t[0], acc[0]);
+                    acc[1] = _mm256_fmadd_pd(x, t[1], acc[1]);
+                }
+            }
+        }
+        for (j, acc) in acc.iter().enumerate() {
+            for (b, acc) in acc.iter().enumerate() {
+                _mm256_storeu_pd(at(j, b), acc[0]);
+                _mm256_storeu_pd(at(j, b).add(4), acc[1]);
             }
         }
     }

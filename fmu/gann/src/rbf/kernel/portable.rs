@@ -120,6 +120,12 @@ fn read_positions<A: Arith, const P: usize>(
     acc: &mut [[f64; 8]; 3],
 ) {
     let blocks = outer.len();
+    match blocks {
+        2 => return read_positions_few::<A, 2>(w, outer, inner3, vs, acc),
+        3 => return read_positions_few::<A, 3>(w, outer, inner3, vs, acc),
+        4 => return read_positions_few::<A, 4>(w, outer, inner3, vs, acc),
+        _ => {}
+    }
     let mut v = vs.start;
     while v < vs.end {
         let n = (vs.end - v).min(P);
@@ -139,6 +145,33 @@ fn read_positions<A: Arith, const P: usize>(
             }
         }
         v += n;
+    }
+}
+
+/// [`read_positions`] for a group of `B ≤ 4` blocks (group A: one outer
+/// dimension): one position at a time with the outer values held in
+/// registers, the same operations in the same order.
+#[inline(always)]
+fn read_positions_few<A: Arith, const B: usize>(
+    w: &[[f64; 8]],
+    outer: &[f64],
+    inner3: &[[f64; 8]],
+    vs: Range<usize>,
+    acc: &mut [[f64; 8]; 3],
+) {
+    let s: [f64; B] = outer.try_into().unwrap();
+    for v in vs {
+        let row: &[[f64; 8]; B] = w[v * B..][..B].try_into().unwrap();
+        let mut t = [0.0; 8];
+        for (so, x) in s.iter().zip(row) {
+            for m in 0..8 {
+                t[m] = A::mul_add(*so, x[m], t[m]);
+            }
+        }
+        let a = &mut acc[v % 3];
+        for m in 0..8 {
+            a[m] = A::mul_add(t[m], inner3[v][m], a[m]);
+        }
     }
 }
 
