@@ -246,7 +246,7 @@ impl Kernel {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: see above; the layout was checked.
             Kernel::Avx2Fma => unsafe { avx2::read_all(w, outer, inner3) },
-            _ => portable::read_all::<portable::Plain, 2>(w, outer, inner3),
+            _ => portable::read_all::<portable::Plain, 3>(w, outer, inner3),
         }
     }
 
@@ -263,7 +263,7 @@ impl Kernel {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: see above; the layout and the fold's bounds were checked.
             Kernel::Avx2Fma => unsafe { avx2::read_fold(w, outer, inner3, fold) },
-            _ => portable::read_fold::<portable::Plain, 2>(
+            _ => portable::read_fold::<portable::Plain, 3>(
                 w,
                 outer,
                 inner3,

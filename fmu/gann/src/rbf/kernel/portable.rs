@@ -194,13 +194,12 @@ pub fn fold_positions<A: Arith>(w: &mut [[f64; 8]], fold: &FoldSlice, vs: Range<
         let row = &mut w[v * blocks..][..blocks];
         let (pairs, rest) = row.as_chunks_mut::<2>();
         for (x, a) in pairs.iter_mut().zip(fold.a.chunks_exact(2 * k)) {
+            let (a0, a1) = a.split_at(k);
             let mut acc = *x;
-            for (e, t) in t.iter().enumerate().take(k) {
-                let a = [a[e], a[k + e]];
-                for b in 0..2 {
-                    for m in 0..8 {
-                        acc[b][m] = A::mul_add(a[b], t[m], acc[b][m]);
-                    }
+            for ((t, &a0), &a1) in t[..k].iter().zip(a0).zip(a1) {
+                for m in 0..8 {
+                    acc[0][m] = A::mul_add(a0, t[m], acc[0][m]);
+                    acc[1][m] = A::mul_add(a1, t[m], acc[1][m]);
                 }
             }
             *x = acc;
