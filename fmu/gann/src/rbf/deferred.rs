@@ -425,7 +425,7 @@ impl Weights {
     /// `self.lhs` (block by block, `a[o·k + e]`) and the operands (no
     /// pending update: `k = 0`).
     #[inline(always)]
-    fn fold_operands(&mut self, g: usize, s: usize, rows: &mut [usize; MAX_HISTORY]) -> (usize, usize) {
+    fn fold_operands(&mut self, kernel: Kernel, g: usize, s: usize, rows: &mut [usize; MAX_HISTORY]) -> (usize, usize) {
         let l = self.layout;
         let (g0, gd) = GROUPS[g];
         let first_slice_dim = g0 + gd - INNER_DIMS;
@@ -448,15 +448,10 @@ impl Weights {
             rows[k] = (2 * slot + g) * l.row;
             k += 1;
         }
-        if k > 0 {
-            let lhs = &mut self.lhs[lhs_start..][..blocks * k];
-            for (e, (&slot, &sigma)) in slots.iter().zip(&sigma).take(k).enumerate() {
-                let o = &self.outer[slot * l.total_blocks() + outer_start..][..blocks];
-                for (x, a) in o.iter().zip(lhs.chunks_exact_mut(k)) {
-                    a[e] = x * sigma;
-                }
-            }
-        }
+        let tb = l.total_blocks();
+        let outer: [&[f64]; MAX_HISTORY] =
+            std::array::from_fn(|e| if e < k { &self.outer[slots[e] * tb + outer_start..][..blocks] } else { &[] });
+        kernel.left_hand_values(&outer, &sigma, k, &mut self.lhs[lhs_start..][..blocks * k]);
         (k, lhs_start)
     }
 
@@ -489,7 +484,7 @@ impl Weights {
             let (v0, vecs, shift) = self.slice_vectors(s);
             for g in 0..2 {
                 let mut rows = [0; MAX_HISTORY];
-                let (k, lhs) = self.fold_operands(g, s, &mut rows);
+                let (k, lhs) = self.fold_operands(kernel, g, s, &mut rows);
                 if k == 0 {
                     continue;
                 }
@@ -517,7 +512,7 @@ impl Weights {
         let mut inner_buf = InnerBuf::uninit();
         let (outer, inner3) = rbf.split_padded(fs, &mut outer_buf, &mut inner_buf, stride);
         let mut rows = [0; MAX_HISTORY];
-        let (k, lhs) = self.fold_operands(g, s, &mut rows);
+        let (k, lhs) = self.fold_operands(rbf.kernel(), g, s, &mut rows);
         let (v0, vecs, shift) = self.slice_vectors(s);
         let blocks = self.layout.blocks[g];
         let w = &mut self.stored[self.layout.group(g)];

@@ -164,6 +164,50 @@ unsafe fn tile<const B: usize>(p: *mut f64, tp: *const f64, a: *const f64, f: &F
     }
 }
 
+/// [`portable::left_hand_values`] for 9 pending updates: 4 blocks at a
+/// time, the 9 products of each as vectors over the blocks, turned into
+/// block rows by two 4 × 4 transposes and one lane per block (the same
+/// products).
+///
+/// # Safety
+/// AVX2 available; `out` holds 9 values per block and every `outer[e]`, `e < 9`, at least as many blocks.
+#[target_feature(enable = "avx2,fma")]
+pub unsafe fn left_hand_values_9(outer: &[&[f64]; MAX_HISTORY], sigma: &[f64; MAX_HISTORY], out: &mut [f64]) {
+    const K: usize = 9;
+    let blocks = out.len() / K;
+    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
+    unsafe {
+        let s: [__m256d; K] = std::array::from_fn(|e| _mm256_set1_pd(sigma[e]));
+        let mut b = 0;
+        while b + 4 <= blocks {
+            let v: [__m256d; K] =
+                std::array::from_fn(|e| _mm256_mul_pd(_mm256_loadu_pd(outer[e].as_ptr().add(b)), s[e]));
+            let o = out.as_mut_ptr().add(K * b);
+            for h in [0, 4] {
+                let lo = _mm256_unpacklo_pd(v[h], v[h + 1]);
+                let hi = _mm256_unpackhi_pd(v[h], v[h + 1]);
+                let lo2 = _mm256_unpacklo_pd(v[h + 2], v[h + 3]);
+                let hi2 = _mm256_unpackhi_pd(v[h + 2], v[h + 3]);
+                _mm256_storeu_pd(o.add(h), _mm256_permute2f128_pd::<0x20>(lo, lo2));
+                _mm256_storeu_pd(o.add(K + h), _mm256_permute2f128_pd::<0x20>(hi, hi2));
+                _mm256_storeu_pd(o.add(2 * K + h), _mm256_permute2f128_pd::<0x31>(lo, lo2));
+                _mm256_storeu_pd(o.add(3 * K + h), _mm256_permute2f128_pd::<0x31>(hi, hi2));
+            }
+            let mut last = [0.0; 4];
+            _mm256_storeu_pd(last.as_mut_ptr(), v[8]);
+            for (i, x) in last.iter().enumerate() {
+                *o.add(K * i + 8) = *x;
+            }
+            b += 4;
+        }
+        for (b, a) in out.chunks_exact_mut(K).enumerate().skip(b) {
+            for (e, a) in a.iter_mut().enumerate() {
+                *a = outer[e][b] * sigma[e];
+            }
+        }
+    }
+}
+
 #[target_feature(enable = "avx2,fma")]
 pub unsafe fn pending_products(
     hist: &History,

@@ -273,6 +273,26 @@ impl Kernel {
         }
     }
 
+    /// The fold's left-hand values block by block: `out[b·k + e] =
+    /// outer[e][b]·sigma[e]` for `e < k` (`out` holds `k` values per block).
+    #[inline(always)]
+    pub(super) fn left_hand_values(
+        self,
+        outer: &[&[f64]; MAX_HISTORY],
+        sigma: &[f64; MAX_HISTORY],
+        k: usize,
+        out: &mut [f64],
+    ) {
+        let blocks = if k == 0 { 0 } else { out.len() / k };
+        assert!(out.len() == blocks * k && outer[..k].iter().all(|o| o.len() >= blocks));
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: see above; the lengths were checked.
+            Kernel::Avx2Fma if k == 9 => unsafe { avx2::left_hand_values_9(outer, sigma, out) },
+            _ => portable::left_hand_values(outer, sigma, k, out),
+        }
+    }
+
     /// `fold` alone (the same arithmetic per weight as in [`Kernel::read_fold`]);
     /// `w` holds `positions` positions.
     pub(super) fn fold_slice(self, w: &mut [f64], positions: usize, fold: &FoldSlice) {

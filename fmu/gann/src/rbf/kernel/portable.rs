@@ -272,6 +272,19 @@ fn pattern_outputs(acc: &[[f64; 8]; 3]) -> [f64; 3] {
     out
 }
 
+/// [`super::Kernel::left_hand_values`]: update by update into each block's row.
+#[inline(always)]
+pub fn left_hand_values(outer: &[&[f64]; MAX_HISTORY], sigma: &[f64; MAX_HISTORY], k: usize, out: &mut [f64]) {
+    if k == 0 {
+        return;
+    }
+    for (e, (o, &sigma)) in outer.iter().zip(sigma).take(k).enumerate() {
+        for (x, a) in o.iter().zip(out.chunks_exact_mut(k)) {
+            a[e] = x * sigma;
+        }
+    }
+}
+
 /// [`super::Kernel::pending_products`], 8 slots at a time (vector lanes
 /// when compiled for AVX2 or AVX-512); chunks without a pending update are
 /// skipped (their values are left 0).
