@@ -283,7 +283,7 @@ impl Kernel {
         k: usize,
         out: &mut [f64],
     ) {
-        let blocks = if k == 0 { 0 } else { out.len() / k };
+        let blocks = out.len().checked_div(k).unwrap_or(0);
         assert!(out.len() == blocks * k && outer[..k].iter().all(|o| o.len() >= blocks));
         match self {
             #[cfg(target_arch = "x86_64")]
