@@ -313,3 +313,36 @@ fn check_positions(w_ptr: *const f64, w_len: usize, outer: &[f64], inner3: &[f64
     assert!(inner3.len().is_multiple_of(8) && w_len == outer.len() * inner3.len());
     assert!((inner3.as_ptr() as usize).is_multiple_of(64) && (w_ptr as usize).is_multiple_of(64));
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every kernel forms the same left-hand values, bit for bit, for any
+    /// count of blocks (the 4-block vector path and its remainder) and of
+    /// pending updates.
+    #[test]
+    fn left_hand_values_are_the_same_products_on_every_kernel() {
+        for blocks in [1, 3, 4, 7, 16, 81] {
+            let rows: Vec<Vec<f64>> = (0..MAX_HISTORY)
+                .map(|e| (0..blocks).map(|b| ((7 * e + 3 * b) % 11) as f64 * 0.37 + 0.01).collect())
+                .collect();
+            let outer: [&[f64]; MAX_HISTORY] = std::array::from_fn(|e| &rows[e][..]);
+            let sigma: [f64; MAX_HISTORY] = std::array::from_fn(|e| 1.0 / (e as f64 + 3.0));
+            for k in [0, 1, 5, 9, MAX_HISTORY] {
+                let mut expect = vec![0.0; blocks * k];
+                for (b, a) in expect.chunks_exact_mut(k.max(1)).enumerate().take(blocks) {
+                    for (e, a) in a.iter_mut().enumerate().take(k) {
+                        *a = outer[e][b] * sigma[e];
+                    }
+                }
+                for kernel in Kernel::ALL.into_iter().filter(|k| k.available()) {
+                    let mut out = vec![f64::NAN; blocks * k];
+                    kernel.left_hand_values(&outer, &sigma, k, &mut out);
+                    let same = out.iter().zip(&expect).all(|(x, y)| x.to_bits() == y.to_bits());
+                    assert!(same, "{kernel:?}, {blocks} blocks, k = {k}: {out:?} vs {expect:?}");
+                }
+            }
+        }
+    }
+}
