@@ -38,9 +38,7 @@
 //! weights and runs the direct kernel instead (one read-modify-write pass
 //! per step), the reference of the tests and benchmarks.
 
-#[cfg(target_arch = "x86_64")]
-use super::kernel::Kernel;
-use super::kernel::{FoldSlice, History, Slicing};
+use super::kernel::{FoldSlice, History, Kernel, Slicing};
 use super::kron::kron_uninit;
 use super::{
     pow, Adaptive, Factors, InnerBuf, Rbf, WeightBuf, DIMS_A, DIMS_B, INNER_DIMS, MAX_CENTRES, MAX_HISTORY, MAX_INNER,
