@@ -77,11 +77,11 @@ unsafe fn fold_positions(w: &mut [[f64; 8]], fold: &FoldSlice, vs: Range<usize>)
             let row = w.as_mut_ptr().add(v * blocks) as *mut f64;
             let mut o = 0;
             while o + 4 <= blocks {
-                tile::<4>(row.add(8 * o), tp, fold.a.as_ptr().add(o * k), fold);
+                tile::<1, 4>(row.add(8 * o), 0, tp, fold.a.as_ptr().add(o * k), fold);
                 o += 4;
             }
             while o < blocks {
-                tile::<1>(row.add(8 * o), tp, fold.a.as_ptr().add(o * k), fold);
+                tile::<1, 1>(row.add(8 * o), 0, tp, fold.a.as_ptr().add(o * k), fold);
                 o += 1;
             }
         }
@@ -101,22 +101,30 @@ unsafe fn pairs<const B: usize>(w: &mut [[f64; 8]], fold: &FoldSlice, vs: Range<
         let mut v = vs.start;
         while v + 2 <= vs.end {
             let tp = fold.t.as_ptr().add(8 + 8 * (v - fold.v0) - fold.shift);
-            pair::<B>(w.as_mut_ptr().add(v * B) as *mut f64, tp, fold);
+            tile::<2, B>(w.as_mut_ptr().add(v * B) as *mut f64, 8 * B, tp, fold.a.as_ptr(), fold);
             v += 2;
         }
         v..vs.end
     }
 }
 
-/// Positions `v` and `v + 1` of a group of `B` blocks at `p` (their rows
-/// adjacent), the slice rows of `v` at `tp`: [`tile`] on both.
+/// `J` slice positions × `B` consecutive blocks at `p` (position `j`'s
+/// blocks at `p + stride·j`, its slice rows 8 values after position
+/// `j − 1`'s, those of the first at `tp`): per update `e`,
+/// `p[j][b] += a[b·k + e]·t_e[j]` (the slice row at `tp + rows[e]`).
 #[inline]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn pair<const B: usize>(p: *mut f64, tp: *const f64, f: &FoldSlice) {
+unsafe fn tile<const J: usize, const B: usize>(
+    p: *mut f64,
+    stride: usize,
+    tp: *const f64,
+    a: *const f64,
+    f: &FoldSlice,
+) {
     // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
     unsafe {
-        let at = |j: usize, b: usize| p.add(8 * (B * j + b));
-        let mut acc: [[[__m256d; 2]; B]; 2] = std::array::from_fn(|j| {
+        let at = |j: usize, b: usize| p.add(stride * j + 8 * b);
+        let mut acc: [[[__m256d; 2]; B]; J] = std::array::from_fn(|j| {
             std::array::from_fn(|b| [_mm256_loadu_pd(at(j, b)), _mm256_loadu_pd(at(j, b).add(4))])
         });
         for e in 0..f.k {
@@ -124,7 +132,7 @@ unsafe fn pair<const B: usize>(p: *mut f64, tp: *const f64, f: &FoldSlice) {
             for (j, acc) in acc.iter_mut().enumerate() {
                 let t = [_mm256_loadu_pd(te.add(8 * j)), _mm256_loadu_pd(te.add(8 * j + 4))];
                 for (b, acc) in acc.iter_mut().enumerate() {
-                    let x = _mm256_broadcast_sd(&*f.a.as_ptr().add(b * f.k + e));
+                    let x = _mm256_broadcast_sd(&*a.add(b * f.k + e));
                     acc[0] = _mm256_fmadd_pd(x, t[0], acc[0]);
                     acc[1] = _mm256_fmadd_pd(x, t[1], acc[1]);
                 }
@@ -135,31 +143,6 @@ unsafe fn pair<const B: usize>(p: *mut f64, tp: *const f64, f: &FoldSlice) {
                 _mm256_storeu_pd(at(j, b), acc[0]);
                 _mm256_storeu_pd(at(j, b).add(4), acc[1]);
             }
-        }
-    }
-}
-
-/// `B` consecutive blocks of one slice position at `p`: per update `e`,
-/// `p[b] += a[b·k + e]·t_e` (the slice row at `tp + rows[e]`).
-#[inline]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn tile<const B: usize>(p: *mut f64, tp: *const f64, a: *const f64, f: &FoldSlice) {
-    // SAFETY: the caller upholds this function's contract: its target features are available and every pointer and index stays within the bounds its doc states.
-    unsafe {
-        let mut acc: [[__m256d; 2]; B] =
-            std::array::from_fn(|b| [_mm256_loadu_pd(p.add(8 * b)), _mm256_loadu_pd(p.add(8 * b + 4))]);
-        for e in 0..f.k {
-            let te = tp.add(*f.rows.get_unchecked(e));
-            let t = [_mm256_loadu_pd(te), _mm256_loadu_pd(te.add(4))];
-            for (b, acc) in acc.iter_mut().enumerate() {
-                let x = _mm256_broadcast_sd(&*a.add(b * f.k + e));
-                acc[0] = _mm256_fmadd_pd(x, t[0], acc[0]);
-                acc[1] = _mm256_fmadd_pd(x, t[1], acc[1]);
-            }
-        }
-        for (b, acc) in acc.iter().enumerate() {
-            _mm256_storeu_pd(p.add(8 * b), acc[0]);
-            _mm256_storeu_pd(p.add(8 * b + 4), acc[1]);
         }
     }
 }
