@@ -40,7 +40,9 @@
 //!
 //! The updated weights are bit-identical between AVX2 and AVX-512 (both
 //! `fma(g_j s_o, I_i, decay · w)`); `F̂` differs by summation order only.
-//! Fused and portable results differ only by rounding (fused multiply-add).
+//! The portable kernel's results differ from theirs only by rounding (fused
+//! multiply-adds, summation order), and on aarch64, where it fuses its
+//! multiply-adds, from its own on x86-64 the same way.
 
 use crate::params::NnParams;
 use nalgebra::Vector3;

@@ -6,7 +6,8 @@
 //! [`super::Rbf::set_kernel`] the only override (tests, benchmarks). Every
 //! operation that differs between kernels is a method of [`Kernel`] below,
 //! which dispatches to
-//! * [`portable`]: plain Rust, no fused multiply-add (any CPU);
+//! * [`portable`]: plain Rust (any CPU), with fused multiply-adds on aarch64
+//!   (every aarch64 CPU has them) and without elsewhere (x86-64's SSE2 has none);
 //! * [`avx2`]: the portable loops compiled for AVX2 + FMA, with fused
 //!   multiply-adds (24 doubles = 6 ymm per iteration), and the fold in
 //!   register tiles of intrinsics;
@@ -31,6 +32,13 @@ pub(super) struct Slicing {
     pub slices: usize,
     pub digits: [[u8; INNER_DIMS]; MAX_HISTORY],
 }
+
+/// The portable kernel's multiply-add: fused where the architecture
+/// guarantees it (aarch64), else a multiply and an add.
+#[cfg(target_arch = "aarch64")]
+type PortableArith = portable::Fused;
+#[cfg(not(target_arch = "aarch64"))]
+type PortableArith = portable::Plain;
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
@@ -78,7 +86,7 @@ impl FoldSlice<'_> {
 /// The inner loops of the NN pass (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kernel {
-    /// Portable Rust, no fused multiply-add.
+    /// Portable Rust; fused multiply-adds on aarch64 only.
     Portable,
     /// x86-64 with AVX2 and FMA.
     Avx2Fma,
@@ -160,7 +168,7 @@ impl Kernel {
     pub(super) fn read_group(self, w: &[f64], outer: &[f64], inner3: &[f64], acc: &mut [f64; 12]) {
         assert_eq!(w.len(), outer.len() * inner3.len());
         match self {
-            Kernel::Portable => portable::read_group::<portable::Plain>(w, outer, inner3, acc),
+            Kernel::Portable => portable::read_group::<PortableArith>(w, outer, inner3, acc),
             #[cfg(target_arch = "x86_64")]
             // SAFETY: see above (the kernel runs on this CPU; the lengths were asserted).
             Kernel::Avx2Fma => unsafe { avx2::read_group(w, outer, inner3, acc) },
@@ -189,7 +197,7 @@ impl Kernel {
     ) {
         assert_eq!(w.len(), outer.len() * inner3.len());
         match self {
-            Kernel::Portable => portable::update_group::<portable::Plain>(w, outer, inner3, decay, g, acc),
+            Kernel::Portable => portable::update_group::<PortableArith>(w, outer, inner3, decay, g, acc),
             #[cfg(target_arch = "x86_64")]
             // SAFETY: see above (the kernel runs on this CPU; the lengths were asserted).
             Kernel::Avx2Fma => unsafe { avx2::update_group(w, outer, inner3, decay, g, acc) },
@@ -246,7 +254,7 @@ impl Kernel {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: see above; the layout was checked.
             Kernel::Avx2Fma => unsafe { avx2::read_all(w, outer, inner3) },
-            _ => portable::read_all::<portable::Plain, 3>(w, outer, inner3),
+            _ => portable::read_all::<PortableArith, 3>(w, outer, inner3),
         }
     }
 
@@ -263,12 +271,12 @@ impl Kernel {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: see above; the layout and the fold's bounds were checked.
             Kernel::Avx2Fma => unsafe { avx2::read_fold(w, outer, inner3, fold) },
-            _ => portable::read_fold::<portable::Plain, 3>(
+            _ => portable::read_fold::<PortableArith, 3>(
                 w,
                 outer,
                 inner3,
                 fold,
-                portable::fold_positions::<portable::Plain>,
+                portable::fold_positions::<PortableArith>,
             ),
         }
     }
@@ -304,7 +312,7 @@ impl Kernel {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: see above; the bounds were checked.
             Kernel::Avx2Fma => unsafe { avx2::fold_slice(w, fold) },
-            _ => portable::fold_slice::<portable::Plain>(w, fold),
+            _ => portable::fold_slice::<PortableArith>(w, fold),
         }
     }
 }

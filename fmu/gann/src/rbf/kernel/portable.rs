@@ -14,14 +14,16 @@ pub trait Arith {
     fn mul_add(a: f64, b: f64, c: f64) -> f64;
 }
 
-/// Fused multiply-add (one rounding; the AVX2 kernel).
-#[cfg(target_arch = "x86_64")]
+/// Fused multiply-add (one rounding): the AVX2 kernel, and the portable
+/// kernel on aarch64, where every CPU has it.
+#[cfg(any(target_arch = "x86_64", target_arch = "aarch64"))]
 pub struct Fused;
 
-/// Multiply, then add (two roundings).
+/// Multiply, then add (two roundings): the portable kernel elsewhere.
+#[cfg(not(target_arch = "aarch64"))]
 pub struct Plain;
 
-#[cfg(target_arch = "x86_64")]
+#[cfg(any(target_arch = "x86_64", target_arch = "aarch64"))]
 impl Arith for Fused {
     #[inline(always)]
     fn mul_add(a: f64, b: f64, c: f64) -> f64 {
@@ -29,6 +31,7 @@ impl Arith for Fused {
     }
 }
 
+#[cfg(not(target_arch = "aarch64"))]
 impl Arith for Plain {
     #[inline(always)]
     fn mul_add(a: f64, b: f64, c: f64) -> f64 {
