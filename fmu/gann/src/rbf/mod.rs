@@ -40,9 +40,9 @@
 //!
 //! The updated weights are bit-identical between AVX2 and AVX-512 (both
 //! `fma(g_j s_o, I_i, decay · w)`); `F̂` differs by summation order only.
-//! The portable kernel's results differ from theirs only by rounding (fused
-//! multiply-adds, summation order), and on aarch64, where it fuses its
-//! multiply-adds, from its own on x86-64 the same way.
+//! The portable kernel runs the AVX2 kernel's loops in the same order; on
+//! x86-64 it multiplies, then adds, so its results differ from AVX2's by
+//! rounding; on aarch64 it fuses its multiply-adds like AVX2 does.
 
 use crate::params::NnParams;
 use nalgebra::Vector3;
