@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 from .command import STEP, Tool, arg, count, fixed_step, non_negative, positive_seconds, run_with_bar, simulation
-from .scenarios import circle
+from .scenarios import MODES, circle
 
 TOOL = Tool("gann-dev", __doc__)
 
@@ -82,17 +82,19 @@ def cmd_sweep_bench(args: argparse.Namespace) -> None:
     print(sweep_report.bench(args.draws, args.reps, args.workers, args.duration))
 
 
-@TOOL.command("timing", "time the gann circle co-simulation", *simulation(out=False), STEP,
-              arg("--runs", type=count, default=5, help="timed runs (>= 1)"))
+@TOOL.command("timing", "time the circle co-simulation", *simulation(out=False), STEP,
+              arg("--runs", type=count, default=5, help="timed runs (>= 1)"),
+              arg("--mode", choices=list(MODES), default="gann",
+                  help="controller mode (u1: the same loop without the network's 957 KiB of weights)"))
 def cmd_timing(args: argparse.Namespace) -> None:
-    """Median wall time of the gann circle run under fmpy, split between the FMUs' steps, the get/set
+    """Median wall time of the circle run under fmpy, split between the FMUs' steps, the get/set
     calls and the master's Python loop."""
     from . import analysis
 
     whole_runs, walls, parts = [], [], {k: [] for k in ("plant", "controller", "plant.step", "controller.step")}
     for _ in range(args.runs):
         start = time.perf_counter()
-        r = run_with_bar(args.overrides.apply(circle("gann", args.duration, args.step)), args.fmi)
+        r = run_with_bar(args.overrides.apply(circle(args.mode, args.duration, args.step)), args.fmi)
         whole_runs.append(time.perf_counter() - start)
         walls.append(r.wall_time)
         for k, xs in parts.items():
@@ -109,7 +111,7 @@ def cmd_timing(args: argparse.Namespace) -> None:
         med = statistics.median(xs)
         rows.append([name, f"{med:.3f}", f"{min(xs):.3f}", f"{max(xs):.3f}", f"{med / statistics.median(walls):.1%}",
                      f"{med / n_steps * 1e6:.1f}"])
-    print(f"gann circle, {args.duration:g} s at {args.step * 1e3:g} ms, {args.runs} runs "
+    print(f"{args.mode} circle, {args.duration:g} s at {args.step * 1e3:g} ms, {args.runs} runs "
           f"(median real-time factor {args.duration / statistics.median(walls):.1f})")
     print(analysis.markdown(["part", "median (s)", "min (s)", "max (s)", "of co-simulation", "per step (us)"], rows))
 

@@ -12,8 +12,6 @@ unformatted.
 from __future__ import annotations
 
 import ctypes
-from collections.abc import Callable
-from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -29,7 +27,7 @@ from fmpy.fmi2 import (
 from fmpy.logging import addLoggerProxy
 from fmpy.model_description import ModelDescription
 
-from .slave import BaseSlave, Getter, InputPort, fmi_call
+from .slave import BaseSlave, InputPort, RowCall, RowFunction, fmi_call, memory_view
 from .variables import TYPES, Variable, Variables, read_variables
 
 LOGGER = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p,
@@ -77,7 +75,9 @@ class Slave(BaseSlave):
         bind, vp, size = self._bind, ctypes.c_void_p, ctypes.c_size_t
         self._c_do_step = bind("fmi2DoStep", vp, ctypes.c_double, ctypes.c_double, ctypes.c_int)
         self._c_set_real = bind("fmi2SetReal", vp, vp, size, vp)
-        self._c_get = {t: bind(f"fmi2Get{t}", vp, vp, size, vp) for t in TYPES}
+        self._row_set = self._untyped("fmi2SetReal")
+        self._row_get = {t: self._untyped(f"fmi2Get{t}") for t in TYPES}
+        self._instance = vp(self._component)
         self._out_vrs = {
             t: np.array([self.vars.by_name[n].vr for n in names], dtype=np.uint32) for t, names in self.outputs.items()
         }
@@ -133,12 +133,16 @@ class Slave(BaseSlave):
         """A port for the Real inputs `names` (resolved now; unknown names raise)."""
         return InputPort(self, names)
 
-    def _getters(self, type_: str, array: np.ndarray) -> list[Getter]:
-        """One fmi2Get<type> of all outputs of the type, straight into the row."""
-        vrs = self._out_vrs[type_]
-        get = partial(self._c_get[type_], self._component, vrs.ctypes.data, len(vrs))
-        return [(get, f"fmi2Get{type_}", array.ctypes.data, array.strides[0], None)]
+    def _row_function(self, function, name: str, vrs: np.ndarray) -> RowFunction:
+        """`function(instance, vrs, len(vrs), values)`."""
+        before = (self._instance, ctypes.c_void_p(vrs.ctypes.data), ctypes.c_size_t(len(vrs)))
+        return RowFunction(function, name, before, (), vrs)
 
-    def _real_setter(self, names: list[str]) -> tuple[Callable[[int], int], str, object]:
+    def _getters(self, type_: str, array: np.ndarray) -> list[RowCall]:
+        """One fmi2Get<type> of all outputs of the type, straight into the row."""
+        call = self._row_function(self._row_get[type_], f"fmi2Get{type_}", self._out_vrs[type_])
+        return [RowCall(call, memory_view(array), 0, array.strides[0])]
+
+    def _real_setter(self, names: list[str]) -> RowFunction:
         vrs = np.array([v.vr for v in self.vars.resolve(names, "input")], dtype=np.uint32)
-        return partial(self._c_set_real, self._component, vrs.ctypes.data, len(vrs)), "fmi2SetReal", vrs
+        return self._row_function(self._row_set, "fmi2SetReal", vrs)

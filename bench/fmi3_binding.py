@@ -18,9 +18,8 @@ variadic).
 from __future__ import annotations
 
 import ctypes
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -28,7 +27,7 @@ from fmpy import read_model_description
 from fmpy.fmi3 import FMU3Slave
 from fmpy.model_description import ModelDescription
 
-from .slave import BaseSlave, FMUError, Getter, fmi_call
+from .slave import BaseSlave, FMUError, RowCall, RowFunction, fmi_call, memory_view
 from .variables import TYPES, Variable, Variables
 
 FMI3_TYPES = {
@@ -135,8 +134,10 @@ class Slave3(BaseSlave):
         self._flags = (ctypes.c_bool(), ctypes.c_bool(), ctypes.c_bool(), ctypes.c_double())
         self._flag_ptrs = tuple(ctypes.addressof(f) for f in self._flags)
         kinds = {k for _, k, _ in FMI3_TYPES.values()}
-        self._c_get = {k: bind(f"fmi3Get{k}", vp, vp, size, vp, size) for k in kinds}
         self._c_set = {k: bind(f"fmi3Set{k}", vp, vp, size, vp, size) for k in kinds}
+        self._row_get = {k: self._untyped(f"fmi3Get{k}") for k in kinds}
+        self._row_set = self._untyped("fmi3SetFloat64")
+        self._instance = vp(self._component)
         self._groups = {t: self._output_groups(t) for t in TYPES}  # raises unless whole arrays in element order
 
     def _arrays(self, names: Sequence[str]) -> list[tuple[int, int, str]]:
@@ -207,14 +208,19 @@ class Slave3(BaseSlave):
             self._raw(f"fmi3Set{kind}", self._c_set[kind], self._component, vr_array.ctypes.data, len(vrs), buffer,
                       len(flat))
 
-    def _getters(self, type_: str, array: np.ndarray) -> list[Getter]:
+    def _row_function(self, function, name: str, vrs: np.ndarray, n_values: int) -> RowFunction:
+        """`function(instance, vrs, len(vrs), values, n_values)`: the fmi3Get/Set argument order."""
+        before = (self._instance, ctypes.c_void_p(vrs.ctypes.data), ctypes.c_size_t(len(vrs)))
+        return RowFunction(function, name, before, (ctypes.c_size_t(n_values),), vrs)
+
+    def _getters(self, type_: str, array: np.ndarray) -> list[RowCall]:
         """One get call per FMI type among the outputs of `type_`: the Real outputs straight into the
         row, the others through a typed buffer."""
-        calls: list[Getter] = []
+        calls: list[RowCall] = []
         for g in self._groups[type_]:
-            get = partial(_array_call, self._c_get[g.function], self._component, g.vrs.ctypes.data, len(g.vrs), g.n_values)
+            call = self._row_function(self._row_get[g.function], f"fmi3Get{g.function}", g.vrs, g.n_values)
             if g.buffer is None:
-                calls.append((get, f"fmi3Get{g.function}", array.ctypes.data, array.strides[0], None))
+                calls.append(RowCall(call, memory_view(array), 0, array.strides[0]))
                 continue
             first = int(g.positions[0])
             run = g.positions.tolist() == list(range(first, first + len(g.positions)))
@@ -224,21 +230,14 @@ class Slave3(BaseSlave):
             def copy(k: int, array=array, columns=columns, buffered=buffered) -> None:
                 array[k, columns] = buffered
 
-            calls.append((get, f"fmi3Get{g.function}", ctypes.addressof(g.buffer), 0, copy))
+            calls.append(RowCall(call, g.buffer, 0, 0, copy))
         return calls
 
-    def _real_setter(self, names: list[str]) -> tuple[Callable[[int], int], str, object]:
+    def _real_setter(self, names: list[str]) -> RowFunction:
         """The Float64 inputs `names` (whole arrays, in element order) in one fmi3SetFloat64 call."""
         self.vars.resolve(names, "input")
         arrays = self._arrays(names)
         if any(kind != "Float64" for _, _, kind in arrays):
             raise ValueError(f"{self.name}: row writers set Float64 inputs only")
         vrs = np.array([vr for vr, _, _ in arrays], dtype=np.uint32)
-        call = partial(_array_call, self._c_set["Float64"], self._component, vrs.ctypes.data, len(vrs), len(names))
-        return call, "fmi3SetFloat64", vrs
-
-
-def _array_call(function, instance, vrs: int, n_vrs: int, n_values: int, address: int) -> int:
-    """`function(instance, vrs, n_vrs, values at address, n_values)`: the argument order of the
-    fmi3Get/Set functions, with the values' address last (for functools.partial)."""
-    return function(instance, vrs, n_vrs, address, n_values)
+        return self._row_function(self._row_set, "fmi3SetFloat64", vrs, len(names))

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from functools import wraps
 from itertools import pairwise
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -74,9 +74,39 @@ def fmi_call(method):
     return wrapper
 
 
-Getter = tuple[Callable[[int], int], str, int, int, Callable[[int], None] | None]
-"""One get call of a row reader: (call(address) -> status, FMI function name, address of row 0,
-row stride in bytes, copy(k) from a typed buffer into row k or None)."""
+class RowFunction(NamedTuple):
+    """An FMI get or set call with every argument but the values bound:
+    `function(*before, pointer to the values, *after)` returns the status. `function` is an
+    untyped ctypes function pointer (`BaseSlave._untyped`), so every argument is a ctypes object
+    (ctypes converts nothing per call)."""
+
+    function: Callable[..., int]
+    name: str
+    """The FMI function, for error messages."""
+    before: tuple
+    after: tuple
+    keep: object = None
+    """What the pointers among the arguments point into (value references), kept alive with it."""
+
+
+class RowCall(NamedTuple):
+    """A `RowFunction` whose values are row k of a buffer: the `view` of its memory, `offset` bytes
+    to row 0 and `stride` bytes per row (0: one row for every k); `copy(k)`, if any, then moves
+    the values from that buffer into row k of the caller's array."""
+
+    call: RowFunction
+    view: ctypes.Array
+    offset: int
+    stride: int
+    copy: Callable[[int], None] | None = None
+
+
+def memory_view(array: np.ndarray) -> ctypes.Array:
+    """The memory of a C-contiguous `array` as a ctypes byte array (no copy; the caller keeps
+    `array` alive as long as the view is used)."""
+    if not array.flags.c_contiguous:
+        raise ValueError("a C-contiguous array is needed")
+    return (ctypes.c_char * max(array.nbytes, 1)).from_address(array.ctypes.data)
 
 
 class BaseSlave(ABC):
@@ -132,13 +162,13 @@ class BaseSlave(ABC):
         """The ctypes function pointers of the per-step calls (`_bind`)."""
 
     @abstractmethod
-    def _getters(self, type_: str, array: np.ndarray) -> list[Getter]:
-        """The get calls that fill a row of `array` with the outputs of `type_`."""
+    def _getters(self, type_: str, array: np.ndarray) -> list[RowCall]:
+        """The get calls that fill a row of `array` (C-contiguous, (rows, outputs)) with the
+        outputs of `type_`."""
 
     @abstractmethod
-    def _real_setter(self, names: list[str]) -> tuple[Callable[[int], int], str, object]:
-        """(set(address) -> status for len(names) doubles at address, FMI function name, objects to
-        keep alive) for the Real inputs `names`; unknown names raise."""
+    def _real_setter(self, names: list[str]) -> RowFunction:
+        """The set call of len(names) doubles for the Real inputs `names`; unknown names raise."""
 
     @abstractmethod
     def _set_values(self, pairs: list[tuple[Variable, float | int | bool]]) -> None:
@@ -172,6 +202,13 @@ class BaseSlave(ABC):
         (item access makes a new one; attribute access would share fmpy's and its argtypes)."""
         function = self._fmu.dll[name]
         function.argtypes, function.restype = argtypes, ctypes.c_int
+        return function
+
+    def _untyped(self, name: str) -> Callable[..., int]:
+        """`_bind` without argument types, for the per-step calls of `RowFunction`: every argument
+        must be a ctypes object of the parameter's C type (a Python int would pass as a C int)."""
+        function = self._fmu.dll[name]
+        function.argtypes, function.restype = None, ctypes.c_int
         return function
 
     # -- messages and failures -------------------------------------------------------------------
@@ -241,8 +278,8 @@ class BaseSlave(ABC):
     def row_reader(self, arrays: Mapping[str, np.ndarray]) -> Callable[[int], None]:
         """`read_row(k)`: all outputs into row k of `arrays[type]` (C-contiguous (rows, n_outputs)
         arrays of the type's dtype, kept alive by the closure), without per-call dictionaries or
-        ctypes pointer objects (the addresses are computed)."""
-        calls: list[Getter] = []
+        argument conversions (`RowCall`)."""
+        calls: list[RowCall] = []
         for type_, array in arrays.items():
             n = len(self.outputs[type_])
             if n == 0:
@@ -251,24 +288,7 @@ class BaseSlave(ABC):
                 raise ValueError(f"{self.name}: {type_} outputs need a C-contiguous (rows, {n}) array")
             calls.extend(self._getters(type_, array))
         n_rows = min((len(a) for a in arrays.values()), default=0)
-        messages, perf_counter = self.messages, clock.perf_counter
-
-        def read_row(k: int) -> None:
-            if not 0 <= k < n_rows:
-                raise IndexError(f"row {k} of {n_rows}")
-            start, mark = perf_counter(), len(messages)
-            try:
-                for get, function, base, stride, copy in calls:
-                    status = get(base + k * stride)
-                    if status > 1:
-                        raise self._failed(function, status, mark)
-                    if copy is not None:
-                        copy(k)
-            finally:
-                self.call_time += perf_counter() - start
-
-        read_row.keep = arrays  # type: ignore[attr-defined]
-        return read_row
+        return self._row_exchange(calls, n_rows, arrays)
 
     def row_writer(self, names: Sequence[str], source: np.ndarray, columns: Sequence[int]) -> Callable[[int], None]:
         """`write_row(k)`: set the Real inputs `names` to `source[k, columns]`. Where `columns` fall
@@ -279,49 +299,75 @@ class BaseSlave(ABC):
         cols = np.asarray(columns, dtype=np.intp)
         if source.dtype != np.float64 or source.ndim != 2 or len(cols) != len(names):
             raise ValueError(f"{self.name}: a float64 (rows, columns) source with one column per input is needed")
-        n_rows, stride = len(source), source.strides[0]
-        setters = self._run_setters(names, source, cols)
-        buffer = None
-        if setters is None:
-            set_values, function, keep = self._real_setter(names)
+        calls = self._run_setters(names, source, cols)
+        gather = None
+        if calls is None:
+            call = self._real_setter(names)
             buffer = np.zeros(len(names))
-            setters = [(set_values, function, buffer.ctypes.data, keep)]
-            stride = 0
-        calls = [(set_values, function, base) for set_values, function, base, _ in setters]
-        messages, perf_counter = self.messages, clock.perf_counter
+            calls = [RowCall(call, memory_view(buffer), 0, 0)]
 
-        def write_row(k: int) -> None:
-            if not 0 <= k < n_rows:
-                raise IndexError(f"row {k} of {n_rows}")
-            if buffer is not None:
+            def gather(k: int) -> None:
                 np.take(source[k], cols, out=buffer)
-            start, mark = perf_counter(), len(messages)
-            try:
-                for set_values, function, base in calls:
-                    status = set_values(base + k * stride)
-                    if status > 1:
-                        raise self._failed(function, status, mark)
-            finally:
-                self.call_time += perf_counter() - start
 
-        write_row.keep = (setters, source, cols, buffer)  # type: ignore[attr-defined]
-        return write_row
+        return self._row_exchange(calls, len(source), (source, cols, gather), gather)
 
-    def _run_setters(self, names: list[str], source: np.ndarray, cols: np.ndarray) -> list[tuple] | None:
-        """(set, function, address of row 0, keep) per run of consecutive columns, or None (gather)."""
+    def _run_setters(self, names: list[str], source: np.ndarray, cols: np.ndarray) -> list[RowCall] | None:
+        """One set call per run of consecutive columns, straight from `source`, or None (gather)."""
         if not source.flags.c_contiguous or len(cols) == 0:
             return None
         breaks = [0, *(np.flatnonzero(np.diff(cols) != 1) + 1).tolist(), len(cols)]
         if len(breaks) - 1 > MAX_RUNS:
             return None
-        setters = []
+        view, calls = memory_view(source), []
         for i, j in pairwise(breaks):
             try:
-                set_values, function, keep = self._real_setter(names[i:j])
+                call = self._real_setter(names[i:j])
             except ValueError:
                 return None
-            setters.append((set_values, function, source.ctypes.data + int(cols[i]) * 8, keep))
-        return setters
+            calls.append(RowCall(call, view, int(cols[i]) * source.itemsize, source.strides[0]))
+        return calls
+
+    def _row_exchange(self, calls: list[RowCall], n_rows: int, keep: object,
+                      prepare: Callable[[int], None] | None = None) -> Callable[[int], None]:
+        """`exchange(k)` for k < n_rows: `prepare(k)` if any, then `calls` on row k, timed in
+        `call_time`; a status above Warning raises `FMUError` with the messages logged since the
+        first call. One call with nothing to prepare or copy (the common case) runs on a shorter path."""
+        messages, perf_counter, byref, failed = self.messages, clock.perf_counter, ctypes.byref, self._failed
+
+        def out_of_range(k: int) -> IndexError:
+            return IndexError(f"{self.name}: row {k} of {n_rows}")
+
+        single = len(calls) == 1 and calls[0].copy is None and prepare is None and len(calls[0].call.before) == 3
+        if single:
+            ((function, name, (a, b, c), after, _), view, offset, stride, _), = calls
+
+            def exchange(k: int) -> None:
+                if not 0 <= k < n_rows:
+                    raise out_of_range(k)
+                start, mark = perf_counter(), len(messages)
+                status = function(a, b, c, byref(view, offset + k * stride), *after)
+                self.call_time += perf_counter() - start
+                if status > 1:
+                    raise failed(name, status, mark)
+        else:
+            def exchange(k: int) -> None:
+                if not 0 <= k < n_rows:
+                    raise out_of_range(k)
+                if prepare is not None:
+                    prepare(k)
+                start, mark = perf_counter(), len(messages)
+                try:
+                    for (function, name, before, after, _), view, offset, stride, copy in calls:
+                        status = function(*before, byref(view, offset + k * stride), *after)
+                        if status > 1:
+                            raise failed(name, status, mark)
+                        if copy is not None:
+                            copy(k)
+                finally:
+                    self.call_time += perf_counter() - start
+
+        exchange.keep = (calls, keep)  # type: ignore[attr-defined]
+        return exchange
 
     def free(self) -> None:
         """Free the instance, unload the library and delete the extracted FMU (idempotent)."""

@@ -1,7 +1,7 @@
 //! A planar 3-joint serial chain holding an object rigidly.
 
 use crate::{perp, rot, wrap_angle};
-use nalgebra::{Matrix2x3, Matrix3, RowVector3, Vector2, Vector3};
+use nalgebra::{Matrix2, Matrix2x3, Matrix3, RowVector3, Vector2, Vector3};
 
 /// One rigid link, described in its own frame (x along the heading).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,6 +75,8 @@ pub struct ChainState {
     pub psi_dot: Vector3<f64>,
     /// Joint positions `j_k` (joint k at the start of link k).
     pub joint: [Vector2<f64>; 3],
+    /// Link rotations `R(psi_k)`.
+    pub rot: [Matrix2<f64>; 3],
     /// Link vectors `R(psi_k) L_k` in the world; the last ends at the grasp point.
     pub seg: [Vector2<f64>; 3],
     pub signs: Vector3<f64>,
@@ -93,9 +95,10 @@ impl PlanarArm {
             psi[k] = h;
             psi_dot[k] = hd;
         }
-        let seg = [0, 1, 2].map(|k| rot(psi[k]) * self.links[k].vector);
+        let rot = [0, 1, 2].map(|k| rot(psi[k]));
+        let seg = [0, 1, 2].map(|k| rot[k] * self.links[k].vector);
         let joint = [self.base, self.base + seg[0], self.base + seg[0] + seg[1]];
-        ChainState { psi, psi_dot, joint, seg, signs: s }
+        ChainState { psi, psi_dot, joint, rot, seg, signs: s }
     }
 
     /// Object pose `p_i(q_i)` through the rigid grasp (1): `(x, y, theta)`.
@@ -225,7 +228,7 @@ impl PlanarArm {
 
     /// Centre of mass of link `k` in the world.
     fn link_com(&self, cs: &ChainState, k: usize) -> Vector2<f64> {
-        cs.joint[k] + rot(cs.psi[k]) * self.links[k].com
+        cs.joint[k] + cs.rot[k] * self.links[k].com
     }
 
     /// Kinetic energy `½ q̇ᵀ M q̇` of the links.

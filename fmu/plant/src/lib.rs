@@ -10,7 +10,7 @@ mod params;
 pub use params::{Encoder, JointLimits, ParamError, PlantParams, PlantSetup, PARAMS};
 
 use kinematics::{baxter_left, baxter_right, cross, perp, rot, wrap_angle, ChainState, IkError, PlanarArm};
-use nalgebra::{SVector, Vector2, Vector3};
+use nalgebra::{Matrix2, SVector, Vector2, Vector3};
 
 /// `[q_left, q̇_left, q_right, q̇_right, x_object, ẋ_object]`, each in R³.
 pub type State = SVector<f64, 18>;
@@ -81,6 +81,32 @@ pub struct Grasp {
     pub energy: f64,
 }
 
+/// The engaged grasp spring of one arm: its wrench on the gripper and where it acts.
+struct Spring {
+    /// `(F_x, F_y, M_z)` on the gripper, at the grasp point.
+    on_gripper: Vector3<f64>,
+    force: Vector2<f64>,
+    moment: f64,
+    /// Object origin to its grasp point, in the world.
+    r: Vector2<f64>,
+    /// The gripper's grasp point.
+    grip: Vector2<f64>,
+    deflection: Vector2<f64>,
+    twist: f64,
+}
+
+impl Spring {
+    /// Generalized force on the object `(F_x, F_y, M_z about its origin)`: −force at x + r.
+    fn on_object(&self) -> Vector3<f64> {
+        Vector3::new(-self.force.x, -self.force.y, -self.moment - cross(self.r, self.force))
+    }
+
+    /// Joint torques on the arm of chain state `cs`.
+    fn joint_torque(&self, cs: &ChainState) -> Vector3<f64> {
+        cs.rigid_jacobian(self.grip, 2).transpose() * self.on_gripper
+    }
+}
+
 /// Two Baxter arms and the object, with their parameters.
 #[derive(Clone, Debug)]
 pub struct Plant {
@@ -139,8 +165,41 @@ impl Plant {
                 energy: 0.0,
             };
         }
+        let sp = self.spring(i, cs, s, &rot(pose(s).z));
+        // Object origin as the arm's rigid kinematics sees it (1).
+        let lever = rot(cs.psi[2] - arm.grip_heading) * arm.grasp_point;
+        Grasp {
+            on_gripper: sp.on_gripper,
+            on_gripper_at_object: Vector3::new(sp.force.x, sp.force.y, sp.moment + cross(lever, sp.force)),
+            on_object: sp.on_object(),
+            joint_torque: sp.joint_torque(cs),
+            energy: 0.5 * p.k_lin * sp.deflection.norm_squared() + 0.5 * p.k_rot * sp.twist * sp.twist,
+        }
+    }
+
+    /// What the grasp of arm `i` applies `(to its joints, to the object)`, the object turned by
+    /// `object_rot` = R(θ): [`Plant::grasp`]'s `joint_torque` and `on_object`, without the
+    /// quantities only the outputs need.
+    fn grasp_load(
+        &self,
+        i: usize,
+        cs: &ChainState,
+        s: &State,
+        object_rot: &Matrix2<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        if self.params.released {
+            return (Vector3::zeros(), Vector3::zeros());
+        }
+        let sp = self.spring(i, cs, s, object_rot);
+        (sp.joint_torque(cs), sp.on_object())
+    }
+
+    /// The grasp spring of arm `i` (engaged), the object turned by `object_rot` = R(θ).
+    fn spring(&self, i: usize, cs: &ChainState, s: &State, object_rot: &Matrix2<f64>) -> Spring {
+        let arm = &self.arms[i];
+        let p = &self.params;
         let (x, v) = (pose(s), velocity(s));
-        let r = rot(x.z) * arm.grasp_point;
+        let r = object_rot * arm.grasp_point;
         let grip = arm.grasp_position(cs);
         let deflection = grip - (Vector2::new(x.x, x.y) + r);
         let slip = cs.point_velocity(grip, 2) - (Vector2::new(v.x, v.y) + v.z * perp(r));
@@ -148,17 +207,7 @@ impl Plant {
         let twist_rate = cs.psi_dot[2] - v.z;
         let force = -p.k_lin * deflection - p.d_lin * slip;
         let moment = -p.k_rot * twist - p.d_rot * twist_rate;
-        let on_gripper = Vector3::new(force.x, force.y, moment);
-        // Object origin as the arm's rigid kinematics sees it (1).
-        let lever = rot(cs.psi[2] - arm.grip_heading) * arm.grasp_point;
-        Grasp {
-            on_gripper,
-            on_gripper_at_object: Vector3::new(force.x, force.y, moment + cross(lever, force)),
-            // −force acts at the object's grasp point x + r.
-            on_object: Vector3::new(-force.x, -force.y, -moment - cross(r, force)),
-            joint_torque: cs.rigid_jacobian(grip, 2).transpose() * on_gripper,
-            energy: 0.5 * p.k_lin * deflection.norm_squared() + 0.5 * p.k_rot * twist * twist,
-        }
+        Spring { on_gripper: Vector3::new(force.x, force.y, moment), force, moment, r, grip, deflection, twist }
     }
 
     /// Joint friction `b q̇ + τ_c tanh(q̇ / v_c)` (docs/model.md §4).
@@ -209,15 +258,16 @@ impl Plant {
     pub fn derivative(&self, s: &State, tau: &[Vector3<f64>; 2]) -> State {
         let mut ds = State::zeros();
         let mut object_force = Vector3::zeros();
+        let object_rot = rot(pose(s).z);
         for i in ARMS {
             let (q, qd) = (q(s, i), qd(s, i));
             let cs = self.arms[i].state(&q, &qd);
             let (m, bias) = self.arms[i].mass_and_bias(&cs);
-            let g = self.grasp(i, &cs, s);
-            object_force += g.on_object;
+            let (grasp_torque, on_object) = self.grasp_load(i, &cs, s, &object_rot);
+            object_force += on_object;
             // The forward dynamics of `PlanarArm::forward_dynamics`, with the terms summed in this
             // order (the results of profile 1 are reproduced to the last bit, docs/model.md §7).
-            let mut rhs = tau[i] - bias - self.friction(&qd) + g.joint_torque;
+            let mut rhs = tau[i] - bias - self.friction(&qd) + grasp_torque;
             if self.params.limits.position || self.params.limits.velocity {
                 rhs += self.limit_torque(&q, &qd);
             }
