@@ -690,9 +690,8 @@ impl Controller {
         let mut jac = [(nalgebra::Matrix3::zeros(), nalgebra::Matrix3::zeros()); 2];
         for i in 0..2 {
             let kin = &self.params.arms[i].kinematics;
-            pose[i] = kin.object_pose(&inp.q[i]);
-            let (j, jd, _) = kin.object_jacobian_and_rate(&inp.q[i], &inp.qd[i]);
-            jac[i] = (j, jd);
+            let (p, j, jd) = kin.object_pose_and_jacobians(&inp.q[i], &inp.qd[i]);
+            (pose[i], jac[i]) = (p, (j, jd));
         }
         (pose, jac)
     }

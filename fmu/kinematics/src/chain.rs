@@ -104,8 +104,24 @@ impl PlanarArm {
     /// Object pose `p_i(q_i)` through the rigid grasp (1): `(x, y, theta)`.
     pub fn object_pose(&self, q: &Vector3<f64>) -> Vector3<f64> {
         let cs = self.state(q, &Vector3::zeros());
+        self.pose_at(&cs, self.object_origin(&cs))
+    }
+
+    /// `(p_i, J_i, J̇_i)` at `(q, q̇)` from one chain state: [`Self::object_pose`] and the first
+    /// two of [`Self::object_jacobian_and_rate`] (the pose does not depend on `q̇`).
+    pub fn object_pose_and_jacobians(
+        &self,
+        q: &Vector3<f64>,
+        qd: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>, Matrix3<f64>) {
+        let cs = self.state(q, qd);
         let o = self.object_origin(&cs);
-        Vector3::new(o.x, o.y, cs.psi[2] - self.grip_heading)
+        (self.pose_at(&cs, o), cs.rigid_jacobian(o, 2), cs.rigid_jacobian_dot(o, 2))
+    }
+
+    /// The object pose at a chain state whose object origin is `o`.
+    fn pose_at(&self, cs: &ChainState, o: Vector2<f64>) -> Vector3<f64> {
+        Vector3::new(o.x, o.y, self.object_heading(cs))
     }
 
     /// Object heading at this chain state.

@@ -80,6 +80,20 @@ fn jacobian_matches_finite_differences() {
 }
 
 #[test]
+fn pose_and_jacobians_from_one_chain_state_equal_the_separate_evaluations() {
+    for arm in arms() {
+        for q in configurations(&arm) {
+            for qd in [Vector3::zeros(), Vector3::new(0.4, -0.7, 1.1), Vector3::new(-3.0, 2.5, -9.0)] {
+                let (pose, j, jdot) = arm.object_pose_and_jacobians(&q, &qd);
+                let (j_alone, jdot_alone, _) = arm.object_jacobian_and_rate(&q, &qd);
+                // Bit for bit: the controller's results do not depend on which is called.
+                assert_eq!((pose, j, jdot), (arm.object_pose(&q), j_alone, jdot_alone));
+            }
+        }
+    }
+}
+
+#[test]
 fn jacobian_rate_matches_finite_differences() {
     let qd = Vector3::new(0.4, -0.7, 1.1);
     for arm in arms() {
