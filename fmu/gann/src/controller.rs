@@ -690,8 +690,8 @@ impl Controller {
         let mut jac = [(nalgebra::Matrix3::zeros(), nalgebra::Matrix3::zeros()); 2];
         for i in 0..2 {
             let kin = &self.params.arms[i].kinematics;
-            let (p, j, jd) = kin.object_pose_and_jacobians(&inp.q[i], &inp.qd[i]);
-            (pose[i], jac[i]) = (p, (j, jd));
+            let m = kin.object_motion(&inp.q[i], &inp.qd[i]);
+            (pose[i], jac[i]) = (m.pose, (m.jacobian, m.jacobian_rate));
         }
         (pose, jac)
     }

@@ -82,6 +82,19 @@ pub struct ChainState {
     pub signs: Vector3<f64>,
 }
 
+/// The object's pose and first-order kinematics through one arm (1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObjectMotion {
+    /// `p_i(q_i) = (x, y, theta)`.
+    pub pose: Vector3<f64>,
+    /// `J_i = ∂p_i/∂q_i`.
+    pub jacobian: Matrix3<f64>,
+    /// `J̇_i`.
+    pub jacobian_rate: Matrix3<f64>,
+    /// `J̇_i q̇_i`.
+    pub bias: Vector3<f64>,
+}
+
 impl PlanarArm {
     /// Evaluate the chain at `(q, q̇)`.
     pub fn state(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> ChainState {
@@ -105,18 +118,6 @@ impl PlanarArm {
     pub fn object_pose(&self, q: &Vector3<f64>) -> Vector3<f64> {
         let cs = self.state(q, &Vector3::zeros());
         self.pose_at(&cs, self.object_origin(&cs))
-    }
-
-    /// `(p_i, J_i, J̇_i)` at `(q, q̇)` from one chain state: [`Self::object_pose`] and the first
-    /// two of [`Self::object_jacobian_and_rate`] (the pose does not depend on `q̇`).
-    pub fn object_pose_and_jacobians(
-        &self,
-        q: &Vector3<f64>,
-        qd: &Vector3<f64>,
-    ) -> (Vector3<f64>, Matrix3<f64>, Matrix3<f64>) {
-        let cs = self.state(q, qd);
-        let o = self.object_origin(&cs);
-        (self.pose_at(&cs, o), cs.rigid_jacobian(o, 2), cs.rigid_jacobian_dot(o, 2))
     }
 
     /// The object pose at a chain state whose object origin is `o`.
@@ -145,15 +146,17 @@ impl PlanarArm {
         cs.rigid_jacobian(self.object_origin(&cs), 2)
     }
 
-    /// `(J_i, J̇_i, J̇_i q̇_i)` of the object point at `(q, q̇)`.
-    pub fn object_jacobian_and_rate(
-        &self,
-        q: &Vector3<f64>,
-        qd: &Vector3<f64>,
-    ) -> (Matrix3<f64>, Matrix3<f64>, Vector3<f64>) {
+    /// `(p_i, J_i, J̇_i, J̇_i q̇_i)` of the object at `(q, q̇)`, from one chain state (the pose is
+    /// [`Self::object_pose`]'s: it does not depend on `q̇`).
+    pub fn object_motion(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> ObjectMotion {
         let cs = self.state(q, qd);
         let o = self.object_origin(&cs);
-        (cs.rigid_jacobian(o, 2), cs.rigid_jacobian_dot(o, 2), cs.rigid_bias(o, 2))
+        ObjectMotion {
+            pose: self.pose_at(&cs, o),
+            jacobian: cs.rigid_jacobian(o, 2),
+            jacobian_rate: cs.rigid_jacobian_dot(o, 2),
+            bias: cs.rigid_bias(o, 2),
+        }
     }
 
     /// Inverse kinematics of the object pose `x = (x, y, theta)` on the elbow

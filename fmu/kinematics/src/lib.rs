@@ -12,7 +12,7 @@ pub use baxter::{
     baxter_left, baxter_right, LinkData, BAXTER_ENCODER_BITS, BAXTER_JOINT_DAMPING, BAXTER_LINKS,
     BAXTER_POSITION_LIMIT, BAXTER_TORQUE_LIMIT, BAXTER_VELOCITY_LIMIT,
 };
-pub use chain::{ChainState, IkError, Link, PlanarArm};
+pub use chain::{ChainState, IkError, Link, ObjectMotion, PlanarArm};
 
 use nalgebra::{Matrix2, Vector2};
 

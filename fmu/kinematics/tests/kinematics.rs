@@ -80,14 +80,13 @@ fn jacobian_matches_finite_differences() {
 }
 
 #[test]
-fn pose_and_jacobians_from_one_chain_state_equal_the_separate_evaluations() {
+fn object_motion_pose_and_jacobian_equal_the_separate_evaluations() {
     for arm in arms() {
         for q in configurations(&arm) {
             for qd in [Vector3::zeros(), Vector3::new(0.4, -0.7, 1.1), Vector3::new(-3.0, 2.5, -9.0)] {
-                let (pose, j, jdot) = arm.object_pose_and_jacobians(&q, &qd);
-                let (j_alone, jdot_alone, _) = arm.object_jacobian_and_rate(&q, &qd);
-                // Bit for bit: the controller's results do not depend on which is called.
-                assert_eq!((pose, j, jdot), (arm.object_pose(&q), j_alone, jdot_alone));
+                let m = arm.object_motion(&q, &qd);
+                // The pose from a chain state with heading rates is the pose without them.
+                assert_eq!((m.pose, m.jacobian), (arm.object_pose(&q), arm.object_jacobian(&q)));
             }
         }
     }
@@ -98,7 +97,7 @@ fn jacobian_rate_matches_finite_differences() {
     let qd = Vector3::new(0.4, -0.7, 1.1);
     for arm in arms() {
         for q in configurations(&arm) {
-            let (j, jdot, bias) = arm.object_jacobian_and_rate(&q, &qd);
+            let kinematics::ObjectMotion { jacobian: j, jacobian_rate: jdot, bias, .. } = arm.object_motion(&q, &qd);
             let fd = (arm.object_jacobian(&(q + H * qd)) - arm.object_jacobian(&(q - H * qd))) / (2.0 * H);
             assert!((jdot - fd).abs().max() < 1e-7, "Jdot {jdot} fd {fd}");
             assert!((bias - jdot * qd).norm() < 1e-12);
