@@ -83,8 +83,7 @@ pub struct Grasp {
 
 /// The engaged grasp spring of one arm: its wrench on the gripper and where it acts.
 struct Spring {
-    /// `(F_x, F_y, M_z)` on the gripper, at the grasp point.
-    on_gripper: Vector3<f64>,
+    /// Force and moment on the gripper, at the grasp point.
     force: Vector2<f64>,
     moment: f64,
     /// Object origin to its grasp point, in the world.
@@ -96,6 +95,11 @@ struct Spring {
 }
 
 impl Spring {
+    /// `(F_x, F_y, M_z)` on the gripper, at the grasp point.
+    fn on_gripper(&self) -> Vector3<f64> {
+        Vector3::new(self.force.x, self.force.y, self.moment)
+    }
+
     /// Generalized force on the object `(F_x, F_y, M_z about its origin)`: −force at x + r.
     fn on_object(&self) -> Vector3<f64> {
         Vector3::new(-self.force.x, -self.force.y, -self.moment - cross(self.r, self.force))
@@ -103,7 +107,7 @@ impl Spring {
 
     /// Joint torques on the arm of chain state `cs`.
     fn joint_torque(&self, cs: &ChainState) -> Vector3<f64> {
-        cs.rigid_jacobian(self.grip, 2).transpose() * self.on_gripper
+        cs.rigid_jacobian(self.grip, 2).transpose() * self.on_gripper()
     }
 }
 
@@ -169,7 +173,7 @@ impl Plant {
         // Object origin as the arm's rigid kinematics sees it (1).
         let lever = rot(cs.psi[2] - arm.grip_heading) * arm.grasp_point;
         Grasp {
-            on_gripper: sp.on_gripper,
+            on_gripper: sp.on_gripper(),
             on_gripper_at_object: Vector3::new(sp.force.x, sp.force.y, sp.moment + cross(lever, sp.force)),
             on_object: sp.on_object(),
             joint_torque: sp.joint_torque(cs),
@@ -207,7 +211,7 @@ impl Plant {
         let twist_rate = cs.psi_dot[2] - v.z;
         let force = -p.k_lin * deflection - p.d_lin * slip;
         let moment = -p.k_rot * twist - p.d_rot * twist_rate;
-        Spring { on_gripper: Vector3::new(force.x, force.y, moment), force, moment, r, grip, deflection, twist }
+        Spring { force, moment, r, grip, deflection, twist }
     }
 
     /// Joint friction `b q̇ + τ_c tanh(q̇ / v_c)` (docs/model.md §4).
